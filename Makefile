@@ -1,0 +1,33 @@
+# circlecut: `make demo` and `make test` set everything up from the package registries.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+export VIRTUAL_ENV := $(abspath $(VENV))
+
+.PHONY: demo test test-rust test-python install vectors clean
+
+$(BIN)/maturin:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet "maturin>=1.5,<2" "numpy>=1.24" "pytest>=7" "hypothesis>=6.80"
+
+install: $(BIN)/maturin
+	$(BIN)/maturin develop --release --quiet
+
+demo: install
+	$(BIN)/circlecut demo out
+
+test: test-rust test-python
+
+test-rust:
+	cargo test -p circlecut
+
+test-python: install
+	$(BIN)/python -m pytest
+
+# Regenerates tests/vectors/ from the core (review the diff before committing it).
+vectors: install
+	$(BIN)/python tools/make_vectors.py tests/vectors
+
+clean:
+	rm -rf $(VENV) target out

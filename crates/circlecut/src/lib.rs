@@ -1,0 +1,48 @@
+//! # circlecut
+//!
+//! Curves in the plane by subdivision, built around J.-A. Lian's nonlinear circular-invariant
+//! 4-point corner-cutting scheme (2012): every polygon with an incircle — every triangle, every
+//! regular polygon, every tangential polygon — converges to exactly that circle, and the rule falls
+//! back to Chaikin's where the data is not locally convex. Around it: the classic linear schemes and
+//! the other nonlinear schemes the paper compares, all to one contract (`spec/schemes.md`).
+//!
+//! The core is pure computation: no I/O, no allocation per level beyond two buffers.
+//!
+//! ```
+//! use circlecut::{subdivide, Point, Scheme, Topology, DEFAULT_MAX_POINTS};
+//!
+//! // A square around the unit circle: every edge of every lian4 level stays tangent to it.
+//! let square = [Point::new(1.0, 1.0), Point::new(-1.0, 1.0), Point::new(-1.0, -1.0), Point::new(1.0, -1.0)];
+//! let curve = subdivide(&square, &Scheme::by_name("lian4")?, 8, Topology::Closed, DEFAULT_MAX_POINTS)?;
+//! assert_eq!(curve.len(), 4 << 8);
+//! for (i, &p) in curve.iter().enumerate() {
+//!     let q = curve[(i + 1) % curve.len()];
+//!     let distance = (p.cross(q - p) / (q - p).length()).abs(); // centre to the edge's line
+//!     assert!((distance - 1.0).abs() < 1e-14);
+//! }
+//! # Ok::<(), circlecut::Error>(())
+//! ```
+
+mod error;
+mod lian3;
+mod lian4;
+mod linear;
+mod local;
+mod nasri;
+mod point;
+mod ratbez;
+mod registry;
+mod sabin_dodgson;
+mod scheme;
+mod subdivide;
+pub mod tolerance;
+mod topology;
+
+pub use error::Error;
+pub use linear::{LinearScheme, MAX_ARITY, MAX_OFFSET};
+pub use point::{as_points, into_flat, Point};
+pub use registry::{lookup, registry, ParamInfo, Preserves, Range, SchemeInfo};
+pub use scheme::Scheme;
+pub use subdivide::{check_points, level_sizes, padded, subdivide};
+pub use tolerance::{DEFAULT_MAX_POINTS, MAX_LEVELS};
+pub use topology::{fill_padding, phantom_after, phantom_before, Padding, Phantom, Topology};

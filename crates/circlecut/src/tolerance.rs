@@ -1,0 +1,29 @@
+//! Every numerical tolerance of circlecut, in one place.
+//!
+//! The rules are exact formulas; the tolerances below only decide which branch of a rule applies to
+//! (nearly) degenerate data. They are scale-free: each compares a sine or a ratio, never a length.
+
+/// Default `ε` of `lian4`: a vertex counts as turning only when `|sin θ| > ε`, where `θ` is its
+/// turning angle. Below it the edge takes Chaikin's rule (spec §3, step 1). Also the sine below which
+/// a triple counts as collinear for `lian3`/`lian3b`, whose circle is then a line.
+pub const TURN_SINE: f64 = 1e-12;
+
+/// How close the weights of one slot of a user-defined linear rule must sum to 1
+/// (a subdivision rule has to reproduce constants to be affine invariant).
+pub const WEIGHT_SUM: f64 = 1e-12;
+
+/// A slot of a linear rule whose weighted mean offset is within this of 0 is attached to the vertex
+/// (used only when the user does not say how many vertex slots a rule has).
+pub const VERTEX_SLOT_CENTROID: f64 = 1e-12;
+
+/// Default point budget: the largest output a call may produce (spec §6).
+pub const DEFAULT_MAX_POINTS: usize = 50_000_000;
+
+/// Most levels one call may ask for. Every scheme at least doubles a closed polygon per level, so the
+/// point budget stops a growing curve long before; the cap stops the one curve that does not grow
+/// (two points, open, ends not kept, cut by a binary corner-cutting rule) from looping for ever.
+pub const MAX_LEVELS: usize = 64;
+
+/// A polygon has an incircle when one circle is tangent to every edge line within this fraction of
+/// its radius (used to find and draw incircles, not by any rule).
+pub const INCIRCLE_RESIDUAL: f64 = 1e-9;

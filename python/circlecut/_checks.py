@@ -1,0 +1,43 @@
+"""Validation at the boundary: everything that enters circlecut from Python passes here once."""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+from ._native import InputError
+
+
+def as_points(points, what: str = "points") -> np.ndarray:
+    """An ``(n, 2)`` C-contiguous float64 copy-or-view of an array-like of real numbers."""
+    try:
+        array = np.asarray(points)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{what} must be an (n, 2) array of real numbers ({exc})") from None
+    if array.dtype.kind == "O":
+        try:
+            array = array.astype(np.float64)
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"{what} must be an (n, 2) array of real numbers ({exc})") from None
+    if array.dtype.kind not in "iuf":
+        raise InputError(f"{what} must be an (n, 2) array of real numbers, got dtype {array.dtype}")
+    if array.ndim != 2 or array.shape[1] != 2:
+        raise InputError(f"{what} must have shape (n, 2), got shape {array.shape}")
+    return np.ascontiguousarray(array, dtype=np.float64)
+
+
+def as_count(name: str, value) -> int:
+    """A whole number >= 0 (``levels``, ``max_points``)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InputError(f"{name} must be a whole number >= 0, got {value!r}")
+    if value < 0:
+        raise InputError(f"{name} must be a whole number >= 0, got {value}")
+    return int(value)
+
+
+def as_real(scheme: str, name: str, value) -> float:
+    """A real parameter value; its range is checked by the core."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(f"{scheme}: parameter {name} must be a real number, got {value!r}")
+    return float(value)
