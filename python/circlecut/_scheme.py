@@ -103,7 +103,7 @@ def LinearScheme(arity: int, rules, *, vertex_slots: int | None = None, name: st
         raise InputError(f"invalid linear rule: rules must be lists of (offset, weight) pairs ({exc})") from None
     if vertex_slots is not None:
         vertex_slots = as_count("vertex_slots", vertex_slots)
-    return Scheme(_native.Scheme.linear(str(name), as_count("arity", arity), masks, vertex_slots))
+    return Scheme(_native.Scheme.from_rules(str(name), as_count("arity", arity), masks, vertex_slots))
 
 
 class NonlinearScheme(_Subdivision):
@@ -139,7 +139,7 @@ class NonlinearScheme(_Subdivision):
             "_params": {k: as_real(name, k, v) for k, v in (params or {}).items()},
             # Level sizes follow from arity and vertex slots alone: a native stand-in with the same
             # layout computes them, and the budget check, exactly as for the built-in schemes.
-            "_sizes": _native.Scheme.linear(str(name), arity, [[(0, 1.0)]] * arity, vertex_slots),
+            "_sizes": _native.Scheme.from_rules(str(name), arity, [[(0, 1.0)]] * arity, vertex_slots),
         }
         for key, value in fields.items():
             object.__setattr__(self, key, value)

@@ -63,7 +63,7 @@ impl PyScheme {
     /// A user-defined linear scheme: per slot a list of (offset, weight).
     #[staticmethod]
     #[pyo3(signature = (name, arity, rules, vertex_slots=None))]
-    fn linear(name: &str, arity: usize, rules: Vec<Vec<(i32, f64)>>, vertex_slots: Option<usize>) -> PyResult<Self> {
+    fn from_rules(name: &str, arity: usize, rules: Vec<Vec<(i32, f64)>>, vertex_slots: Option<usize>) -> PyResult<Self> {
         let rule = LinearScheme::new(arity, rules, vertex_slots).map_err(input_error)?;
         Ok(PyScheme { inner: Scheme::linear(name, rule) })
     }

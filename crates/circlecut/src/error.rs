@@ -19,6 +19,8 @@ pub enum Error {
     BadRule { reason: String },
     /// More levels than [`crate::tolerance::MAX_LEVELS`].
     TooManyLevels { levels: usize, max: usize },
+    /// The curve leaves the float64 range (input coordinates near the largest float).
+    OutOfRange { index: usize },
     /// The output would exceed the point budget.
     TooManyPoints { size: Option<usize>, levels: usize, budget: usize },
 }
@@ -48,6 +50,9 @@ impl fmt::Display for Error {
                 write!(f, "unknown scheme {name:?} (known: {})", names.join(", "))
             }
             Error::BadRule { reason } => write!(f, "invalid linear rule: {reason}"),
+            Error::OutOfRange { index } => {
+                write!(f, "output point {index} is beyond the float64 range: the input coordinates are too large")
+            }
             Error::TooManyLevels { levels, max } => {
                 write!(f, "levels = {levels} is too many: at most {max} (a float64 curve stops changing long before)")
             }

@@ -45,10 +45,12 @@ impl Point {
         self.length_squared().sqrt()
     }
 
-    /// `(1 − t)·self + t·other`, written so that `t = 0` and `t = 1` give the end points exactly.
+    /// `(1 − t)·self + t·other`, computed as `self + t·(other − self)` so that a point cut from a
+    /// zero-length edge is exactly that point: repeated vertices stay repeated at every level, and the
+    /// rules' zero-length cases keep applying to them instead of to an edge of rounding noise.
     #[inline]
     pub fn lerp(self, other: Point, t: f64) -> Point {
-        self * (1.0 - t) + other * t
+        self + (other - self) * t
     }
 
     /// The vector turned a quarter turn clockwise: the right-hand normal direction of `self`.
@@ -125,11 +127,12 @@ mod tests {
     use super::*;
 
     #[test]
-    fn lerp_hits_the_ends_exactly() {
+    fn lerp_of_a_zero_length_edge_is_exact() {
         let a = Point::new(0.1, 0.7);
-        let b = Point::new(-3.3, 1e-9);
-        assert_eq!(a.lerp(b, 0.0), a);
-        assert_eq!(a.lerp(b, 1.0), b);
+        assert_eq!(a.lerp(Point::new(-3.3, 1e-9), 0.0), a);
+        for t in [0.25, 0.3, 0.75, 0.1234567] {
+            assert_eq!(a.lerp(a, t), a);
+        }
     }
 
     #[test]

@@ -1,0 +1,153 @@
+//! Property tests of the invariants every scheme promises (spec §3–§5).
+
+use circlecut::{subdivide, Point, Scheme, Topology, DEFAULT_MAX_POINTS};
+use proptest::prelude::*;
+
+const TANGENCY: f64 = 1e-13;
+
+fn run(points: &[Point], name: &str, levels: usize, topology: Topology) -> Vec<Point> {
+    subdivide(points, &Scheme::by_name(name).unwrap(), levels, topology, DEFAULT_MAX_POINTS).unwrap()
+}
+
+fn worst_tangency(points: &[Point], centre: Point, r: f64) -> f64 {
+    (0..points.len())
+        .map(|i| {
+            let (p, q) = (points[i], points[(i + 1) % points.len()]);
+            let e = q - p;
+            ((e.cross(centre - p) / e.length()).abs() - r).abs() / r
+        })
+        .fold(0.0, f64::max)
+}
+
+/// A triangle with every angle at least ~6°, so that its incircle is well conditioned.
+fn triangle() -> impl Strategy<Value = [Point; 3]> {
+    (prop::array::uniform6(-10.0..10.0f64)).prop_filter_map("thin triangle", |c| {
+        let t = [Point::new(c[0], c[1]), Point::new(c[2], c[3]), Point::new(c[4], c[5])];
+        let area = (t[1] - t[0]).cross(t[2] - t[0]).abs() / 2.0;
+        let longest = (0..3).map(|i| (t[(i + 1) % 3] - t[i]).length()).fold(0.0, f64::max);
+        (area > 0.05 * longest * longest).then_some(t)
+    })
+}
+
+fn incircle(t: &[Point; 3]) -> (Point, f64) {
+    let (a, b, c) = ((t[1] - t[2]).length(), (t[2] - t[0]).length(), (t[0] - t[1]).length());
+    let perimeter = a + b + c;
+    let centre = (t[0] * a + t[1] * b + t[2] * c) * (1.0 / perimeter);
+    let area = (t[1] - t[0]).cross(t[2] - t[0]).abs() / 2.0;
+    (centre, 2.0 * area / perimeter)
+}
+
+fn polygon(min: usize, max: usize) -> impl Strategy<Value = Vec<Point>> {
+    prop::collection::vec((-50.0..50.0f64, -50.0..50.0f64).prop_map(|(x, y)| Point::new(x, y)), min..max)
+}
+
+const SCHEMES: [&str; 10] =
+    ["chaikin", "dlg4", "quintic", "quartic3", "lian4", "ratbez", "nasri", "lian3", "lian3b", "sabin_dodgson"];
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn lian4_keeps_every_edge_of_a_triangle_tangent_to_its_incircle(t in triangle()) {
+        let (centre, r) = incircle(&t);
+        let curve = run(&t, "lian4", 10, Topology::Closed);
+        prop_assert!(worst_tangency(&curve, centre, r) <= TANGENCY);
+    }
+
+    #[test]
+    fn lian4_cuts_corners_within_each_edge(p in polygon(3, 12)) {
+        let out = run(&p, "lian4", 1, Topology::Closed);
+        for k in 0..p.len() {
+            let (a, b) = (p[k], p[(k + 1) % p.len()]);
+            let e = b - a;
+            if e.length() == 0.0 {
+                continue;
+            }
+            let w1 = (out[2 * k] - a).dot(e) / e.length_squared();
+            let w2 = (b - out[2 * k + 1]).dot(e) / e.length_squared();
+            prop_assert!(w1 >= 0.0 && w2 >= 0.0 && w1 + w2 <= 1.0 + 1e-15, "edge {k}: {w1} {w2}");
+            prop_assert!((out[2 * k] - a).cross(e).abs() <= 1e-12 * e.length_squared());
+        }
+    }
+
+    #[test]
+    fn every_scheme_commutes_with_a_cyclic_shift(p in polygon(3, 9), shift in 1usize..8) {
+        let shift = shift % p.len();
+        let mut rolled = p.clone();
+        rolled.rotate_left(shift);
+        for name in SCHEMES {
+            let out = run(&p, name, 2, Topology::Closed);
+            let mut expected = out.clone();
+            let a = Scheme::by_name(name).unwrap().arity();
+            expected.rotate_left(a * a * shift);
+            prop_assert_eq!(run(&rolled, name, 2, Topology::Closed), expected, "{}", name);
+        }
+    }
+
+    #[test]
+    fn nonlinear_schemes_commute_with_similarities(p in polygon(3, 8), angle in 0.0..6.3f64,
+                                                  scale in 0.01..100.0f64, dx in -1e3..1e3f64, mirror in any::<bool>()) {
+        let (c, s) = (angle.cos() * scale, angle.sin() * scale);
+        let map = |q: Point| {
+            let q = if mirror { Point::new(q.x, -q.y) } else { q };
+            Point::new(c * q.x - s * q.y + dx, s * q.x + c * q.y - dx / 2.0)
+        };
+        let moved: Vec<Point> = p.iter().map(|&q| map(q)).collect();
+        for name in ["lian4", "ratbez", "nasri", "lian3", "lian3b", "sabin_dodgson"] {
+            for topology in [Topology::Closed, Topology::Open { keep_ends: true }] {
+                let expected: Vec<Point> = run(&p, name, 2, topology).into_iter().map(map).collect();
+                let got = run(&moved, name, 2, topology);
+                let size = moved.iter().fold(1.0f64, |m, q| m.max(q.x.abs()).max(q.y.abs()));
+                for (g, e) in got.iter().zip(&expected) {
+                    prop_assert!((*g - *e).length() <= 1e-9 * size, "{}: {:?} vs {:?}", name, g, e);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bad_or_extreme_input_is_an_error_or_finite_output(
+        coords in prop::collection::vec(prop_oneof![
+            4 => -1e3..1e3f64, 1 => Just(f64::NAN), 1 => Just(f64::INFINITY),
+            1 => Just(1e300), 1 => Just(-1e300), 1 => Just(1e-300), 1 => Just(0.0)], 0..14),
+        levels in 0usize..5, closed in any::<bool>()) {
+        let p: Vec<Point> = coords.chunks_exact(2).map(|c| Point::new(c[0], c[1])).collect();
+        let topology = if closed { Topology::Closed } else { Topology::Open { keep_ends: true } };
+        for name in SCHEMES {
+            if let Ok(out) = subdivide(&p, &Scheme::by_name(name).unwrap(), levels, topology, DEFAULT_MAX_POINTS) {
+                prop_assert!(out.iter().all(|q| q.is_finite()), "{}: {:?} -> non-finite", name, p);
+            }
+        }
+    }
+}
+
+#[test]
+fn regular_polygons_stay_tangent_for_twelve_levels() {
+    for n in 3..=12 {
+        let r = (std::f64::consts::PI / n as f64).cos();
+        let centre = Point::new(0.3, -1.7);
+        let p: Vec<Point> = (0..n)
+            .map(|k| {
+                let a = 0.4 + 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+                centre + Point::new(a.cos(), a.sin())
+            })
+            .collect();
+        let curve = run(&p, "lian4", 12, Topology::Closed);
+        assert!(worst_tangency(&curve, centre, r) <= TANGENCY, "n = {n}");
+    }
+}
+
+#[test]
+fn reversal_gives_the_same_curve_except_for_nasri() {
+    let p = [Point::new(0.0, 0.0), Point::new(4.0, 0.5), Point::new(5.0, 3.0), Point::new(2.0, 2.0), Point::new(0.5, 4.0)];
+    let reversed: Vec<Point> = p.iter().rev().copied().collect();
+    for name in SCHEMES {
+        let scheme = Scheme::by_name(name).unwrap();
+        let edge_slots = scheme.arity() - scheme.vertex_slots();
+        let mut forward = run(&p, name, 1, Topology::Closed);
+        forward.rotate_right(edge_slots);
+        let backward: Vec<Point> = run(&reversed, name, 1, Topology::Closed).into_iter().rev().collect();
+        let same = forward.iter().zip(&backward).all(|(a, b)| (*a - *b).length() < 1e-13);
+        assert_eq!(same, name != "nasri", "{name}");
+    }
+}

@@ -1,0 +1,156 @@
+"""Helpers for the Python tests, written from the spec and the paper, independently of circlecut's
+own code: reference geometry, reference rules, and the tests' tolerances (all here, one place)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: Edge-to-incircle tangency, relative to the radius, for lian4 (spec §3: ≤ 1e-13 after 12 levels).
+TANGENCY = 1e-13
+#: Points of one circle staying on it, relative to the radius (spec §3, §4: ≤ 1e-13 after 6 levels).
+ON_CIRCLE = 1e-13
+#: lian4's formula against the literal construction, relative to the quadruple's size.
+CONSTRUCTION = 1e-12
+#: Golden vectors, relative to the input's largest coordinate (the contract of every port).
+GOLDEN = 1e-12
+#: Two computations of one curve that differ only in rounding (transformed data, other masks).
+ROUNDING = 1e-10
+
+SCHEMES = ["chaikin", "dlg4", "quintic", "quartic3", "lian4", "ratbez", "nasri", "lian3", "lian3b",
+           "sabin_dodgson"]
+LINEAR = ["chaikin", "dlg4", "quintic", "quartic3"]
+NONLINEAR = [s for s in SCHEMES if s not in LINEAR]
+#: Slots attached to each vertex, per scheme (spec §2–§4).
+VERTEX_SLOTS = {"dlg4": 1, "quintic": 1, "quartic3": 1, "lian3": 1, "sabin_dodgson": 1}
+ARITY = {"quartic3": 3, "lian3": 3}
+
+
+def cross(u, v):
+    """z of the cross product of 2D vectors (or rows of them)."""
+    u, v = np.asarray(u), np.asarray(v)
+    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+
+def regular(n: int, radius: float = 1.0, phase: float = 0.0, step: int = 1, centre=(0.0, 0.0)) -> np.ndarray:
+    angles = phase + 2 * np.pi * step * np.arange(n) / n
+    return np.asarray(centre) + radius * np.column_stack([np.cos(angles), np.sin(angles)])
+
+
+def tangent_polygon(angles, centre=(0.0, 0.0), radius: float = 1.0) -> np.ndarray:
+    """Vertices where the circle's tangents at consecutive ``angles`` meet (line–line intersection)."""
+    c = np.asarray(centre, dtype=float)
+    pts = []
+    for a, b in zip(np.roll(angles, 1), angles):
+        # Tangent at angle t: x cos t + y sin t = r (relative to the centre).
+        m = np.array([[math.cos(a), math.sin(a)], [math.cos(b), math.sin(b)]])
+        pts.append(c + np.linalg.solve(m, [radius, radius]))
+    return np.array(pts)
+
+
+def triangle_incircle(t):
+    a, b, c = (np.linalg.norm(t[1] - t[2]), np.linalg.norm(t[2] - t[0]), np.linalg.norm(t[0] - t[1]))
+    area = abs(cross(t[1] - t[0], t[2] - t[0])) / 2
+    return (a * t[0] + b * t[1] + c * t[2]) / (a + b + c), 2 * area / (a + b + c)
+
+
+def tangency(points, centre, r, closed=True) -> float:
+    p = np.asarray(points)
+    q = np.roll(p, -1, 0) if closed else p[1:]
+    p = p if closed else p[:-1]
+    e, d = q - p, np.asarray(centre) - p
+    dist = np.abs(e[:, 0] * d[:, 1] - e[:, 1] * d[:, 0]) / np.linalg.norm(e, axis=1)
+    return float(np.max(np.abs(dist - r)) / r)
+
+
+def turn_sines(p, closed=True):
+    p = np.asarray(p, dtype=float)
+    if closed:
+        u, v = p - np.roll(p, 1, 0), np.roll(p, -1, 0) - p
+    else:
+        u, v = p[1:-1] - p[:-2], p[2:] - p[1:-1]
+    ll = np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1)
+    cr = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+    return np.where(ll > 0, cr / np.where(ll > 0, ll, 1), 0.0)
+
+
+def lian4_weights_paper(prev, p, q, nxt):
+    """(ω₁, ω₂) of edge p→q from the paper's eq. (29) with trigonometry, or None where the spec's
+    fallback applies."""
+    def angle(a, b, c):
+        u, v = b - a, c - b
+        return math.atan2(abs(float(cross(u, v))), float(np.dot(u, v))), float(cross(u, v)) / (
+            np.linalg.norm(u) * np.linalg.norm(v) or 1)
+    (t1, s1), (t2, s2) = angle(prev, p, q), angle(p, q, nxt)
+    if not (s1 * s2 > 0 and abs(s1) > 1e-12 and abs(s2) > 1e-12):
+        return None
+    alpha1, alpha2 = math.pi - t1, math.pi - t2
+    den = math.tan((math.pi - alpha1) / 2) + math.tan((math.pi - alpha2) / 2)
+    w1 = math.tan((math.pi - alpha1) / 4) / (math.cos((math.pi - alpha1) / 2) * den)
+    w2 = math.tan((math.pi - alpha2) / 4) / (math.cos((math.pi - alpha2) / 2) * den)
+    return w1, w2
+
+
+def literal_construction(prev, p, q, nxt):
+    """The paper's steps 1–3 done literally, in extended precision: angle bisectors at p and q meet at
+    c; the tangent of the circle about c (radius = its distance to line pq) perpendicular to c→p,
+    resp. c→q, crosses pq at the new points."""
+    prev, p, q, nxt = (np.asarray(x, dtype=np.longdouble) for x in (prev, p, q, nxt))
+
+    def unit(v):
+        return v / np.sqrt(np.sum(v * v))
+
+    def meet(a, da, b, db):
+        m = np.array([[da[0], -db[0]], [da[1], -db[1]]], dtype=np.longdouble)
+        rhs = b - a
+        det = m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]
+        s = (rhs[0] * m[1, 1] - m[0, 1] * rhs[1]) / det
+        return a + s * da
+
+    c = meet(p, unit(prev - p) + unit(q - p), q, unit(p - q) + unit(nxt - q))
+    e = q - p
+    r = abs(e[0] * (c - p)[1] - e[1] * (c - p)[0]) / np.sqrt(np.sum(e * e))
+
+    def cut(a, direction):
+        n = unit(a - c)  # tangent line: (x − c)·n = r
+        s = (r - np.sum((a - c) * n)) / np.sum(direction * n)
+        return a + s * direction
+
+    return cut(p, e).astype(float), cut(q, -e).astype(float)
+
+
+#: The linear masks as the spec's table writes them: (vertex slots, [slot masks as {offset: weight}]).
+SPEC_MASKS = {
+    "chaikin": (0, [{0: 3 / 4, 1: 1 / 4}, {0: 1 / 4, 1: 3 / 4}]),
+    "dlg4": (1, [{0: 1.0}, {-1: -1 / 16, 0: 9 / 16, 1: 9 / 16, 2: -1 / 16}]),
+    "quintic": (1, [{-1: 3 / 16, 0: 5 / 8, 1: 3 / 16}, {-1: 1 / 32, 0: 15 / 32, 1: 15 / 32, 2: 1 / 32}]),
+    "quartic3": (1, [{-1: 5 / 27, 0: 17 / 27, 1: 5 / 27}, {-1: 5 / 81, 0: 5 / 9, 1: 10 / 27, 2: 1 / 81},
+                     {-1: 1 / 81, 0: 10 / 27, 1: 5 / 9, 2: 5 / 81}]),
+}
+
+
+def convolve(points, vertex_slots, masks, closed=True, keep_ends=True):
+    """One level of a linear scheme by direct mask convolution (spec §1, §2, §5)."""
+    p = np.asarray(points, dtype=float)
+    n = len(p)
+    if closed:
+        def at(i):
+            return p[i % n]
+        rows = [sum(w * at(k + o) for o, w in m.items()) for k in range(n) for m in masks]
+        return np.array(rows)
+    reach = max(abs(o) for m in masks for o in m) + 1
+
+    def at(i):  # straight continuation beyond the ends
+        if i < 0:
+            return p[0] + (-i) * (p[0] - p[1])
+        if i >= n:
+            return p[-1] + (i - n + 1) * (p[-1] - p[-2])
+        return p[i]
+    assert reach < n + 8
+    rows = [sum(w * at(k + o) for o, w in m.items()) for k in range(n - 1) for m in masks]
+    rows += [sum(w * at(n - 1 + o) for o, w in m.items()) for m in masks[:vertex_slots]]
+    out = np.array(rows)
+    if keep_ends and vertex_slots == 0:
+        out = np.vstack([p[:1], out, p[-1:]])
+    return out

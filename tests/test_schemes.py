@@ -1,0 +1,228 @@
+"""Every scheme: linear masks against an independent convolution, circles kept, invariances, user rules."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings, strategies as st
+
+import circlecut
+from support import (ARITY, LINEAR, NONLINEAR, ON_CIRCLE, ROUNDING, SCHEMES, SPEC_MASKS, VERTEX_SLOTS,
+                     convolve, lian4_weights_paper, regular, turn_sines)
+
+coordinate = st.floats(-20, 20, allow_nan=False)
+polygons = st.lists(st.tuples(coordinate, coordinate), min_size=3, max_size=9).map(np.array)
+
+
+@pytest.mark.parametrize("name", LINEAR)
+@pytest.mark.parametrize("closed,keep_ends", [(True, True), (False, True), (False, False)])
+@settings(max_examples=25, deadline=None)
+@given(p=polygons)
+def test_linear_schemes_are_their_mask_convolution(name, closed, keep_ends, p):
+    v, masks = SPEC_MASKS[name]
+    expected = p
+    for _ in range(3):
+        expected = convolve(expected, v, masks, closed, keep_ends)
+    got = circlecut.subdivide(p, name, 3, closed=closed, keep_ends=keep_ends)
+    assert got.shape == expected.shape
+    np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12 * (np.abs(p).max() + 1))
+    if not closed and keep_ends:
+        assert np.array_equal(got[0], p[0]) and np.array_equal(got[-1], p[-1])
+
+
+def test_a_user_linear_scheme_runs_in_the_native_kernel():
+    # The 6-point interpolating scheme (Dyn, Gregory, Levin), offsets −2..3: not built in.
+    six = [{0: 1.0}, {-2: 3 / 256, -1: -25 / 256, 0: 150 / 256, 1: 150 / 256, 2: -25 / 256, 3: 3 / 256}]
+    scheme = circlecut.LinearScheme(2, [list(m.items()) for m in six], name="six_point")
+    assert scheme.vertex_slots == 1 and scheme.linear and scheme.interpolating and scheme.name == "six_point"
+    p = regular(7, 2.0, 0.3) * [1.0, 0.6]
+    for closed in (True, False):
+        expected = p
+        for _ in range(3):
+            expected = convolve(expected, 1, six, closed)
+        np.testing.assert_allclose(scheme.subdivide(p, 3, closed=closed), expected, rtol=0, atol=1e-13)
+
+
+def test_user_linear_chaikin_equals_the_builtin():
+    mine = circlecut.LinearScheme(2, [[(0, 0.75), (1, 0.25)], [(0, 0.25), (1, 0.75)]])
+    p = regular(5)
+    for closed in (True, False):
+        np.testing.assert_array_equal(mine.subdivide(p, 4, closed=closed), circlecut.subdivide(p, "chaikin", 4, closed=closed))
+
+
+def paper_lian4(prev, p, q, following):
+    """lian4 rewritten from the paper's trigonometric eq. (29), row by row, as a user rule."""
+    out = np.empty((len(p), 2, 2))
+    for k in range(len(p)):
+        w = lian4_weights_paper(prev[k], p[k], q[k], following[k])
+        if np.array_equal(p[k], q[k]):
+            w = None
+        w1, w2 = w or (0.25, 0.25)
+        out[k] = [(1 - w1) * p[k] + w1 * q[k], w2 * p[k] + (1 - w2) * q[k]]
+    return out
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_a_user_nonlinear_rule_reproduces_native_lian4(closed):
+    mine = circlecut.NonlinearScheme("paper_lian4", 2, paper_lian4)
+    p = np.array([[0, 0], [4, 0], [5, 3], [3, 2.5], [1, 4], [1, 4]])
+    np.testing.assert_allclose(mine.subdivide(p, 4, closed=closed), circlecut.subdivide(p, "lian4", 4, closed=closed),
+                               rtol=0, atol=1e-12)
+
+
+EVEN = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+UNEVEN = np.array([0.0, 0.3, 1.4, 1.9, 3.5, 4.1, 5.6])
+
+
+@pytest.mark.parametrize("name,angles", [("lian3", EVEN), ("lian3b", EVEN), ("lian3b", UNEVEN),
+                                         ("sabin_dodgson", EVEN), ("sabin_dodgson", UNEVEN)])
+def test_circle_schemes_keep_points_of_one_circle_on_it(name, angles):
+    centre, radius = np.array([0.3, -0.2]), 2.5
+    p = centre + radius * np.column_stack([np.cos(angles), np.sin(angles)])
+    out = circlecut.subdivide(p, name, 6)
+    assert np.max(np.abs(np.linalg.norm(out - centre, axis=1) - radius)) / radius <= ON_CIRCLE
+
+
+def test_lian3_folds_on_unevenly_spaced_circle_points():
+    # Not a rounding problem: on uneven data the new points right_k and left_{k+1} of one edge come out
+    # in the wrong order along the arc, so later circles pass through nearly coincident points.
+    p = np.column_stack([np.cos(UNEVEN), np.sin(UNEVEN)])
+    out = circlecut.subdivide(p, "lian3", 2)
+    angles = np.unwrap(np.arctan2(out[:, 1], out[:, 0]))
+    assert np.any(np.diff(angles) < 0)
+    assert np.max(np.abs(np.linalg.norm(out, axis=1) - 1)) <= ON_CIRCLE  # still on the circle
+
+
+def test_sabin_dodgson_check_value_both_ways():
+    quad = np.array([[1, 1.1], [2.2, 0.5], [3, 1.5], [3.5, 2.9]])
+    expected = [2.64619661516195, 0.8388990046231528]
+    for q in (quad, quad[::-1]):
+        out = circlecut.subdivide(q, "sabin_dodgson", 1, closed=False, keep_ends=False)
+        np.testing.assert_allclose(out[3], expected, rtol=0, atol=1e-14)
+
+
+def test_nasri_is_asymmetric_as_printed():
+    square = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)
+    out = circlecut.subdivide(square, "nasri", 1)
+    # On edge (1,1) → (−1,1): a cut of τ/2 = 0.2929 of the edge after the corner, 0.2071 before the next.
+    np.testing.assert_allclose(out[:2], [[1 - 2 * 0.2928932188134524, 1], [-1 + 2 * 0.2071067811865476, 1]], atol=1e-15)
+
+
+def edge_slots(name):
+    return ARITY.get(name, 2) - VERTEX_SLOTS.get(name, 0)
+
+
+@pytest.mark.parametrize("name", SCHEMES)
+@settings(max_examples=20, deadline=None)
+@given(p=polygons)
+def test_reversal_gives_the_same_curve(name, p):
+    if name == "nasri":
+        return  # asymmetric as printed: see test_nasri_is_asymmetric_as_printed
+    scale = np.abs(p).max() + 1
+    closed_fwd = circlecut.subdivide(p, name, 2)
+    closed_back = circlecut.subdivide(p[::-1], name, 2)[::-1]
+    # One level moves the last edge's points to the front (canonical order); two levels do it twice.
+    shift = edge_slots(name) * (ARITY.get(name, 2) + 1)
+    np.testing.assert_allclose(np.roll(closed_fwd, shift, 0), closed_back, rtol=0, atol=ROUNDING * scale)
+    open_fwd = circlecut.subdivide(p, name, 2, closed=False)
+    open_back = circlecut.subdivide(p[::-1], name, 2, closed=False)[::-1]
+    np.testing.assert_allclose(open_fwd, open_back, rtol=0, atol=ROUNDING * scale)
+
+
+@pytest.mark.parametrize("name", SCHEMES)
+@settings(max_examples=20, deadline=None)
+@given(p=polygons, shift=st.integers(1, 8))
+def test_cyclic_shift_shifts_the_output(name, p, shift):
+    a = ARITY.get(name, 2)
+    out = circlecut.subdivide(p, name, 2)
+    np.testing.assert_array_equal(circlecut.subdivide(np.roll(p, -shift, 0), name, 2), np.roll(out, -shift * a * a, 0))
+
+
+def generic(p):
+    """No turn and no edge near the rules' degenerate cases, whose branch rounding could flip."""
+    p = np.asarray(p)
+    size = np.abs(p).max() + 1
+    edges = np.linalg.norm(np.roll(p, -1, 0) - p, axis=1)
+    return np.all(np.abs(turn_sines(p)) > 1e-6) and np.all(edges > 1e-6 * size)
+
+
+@pytest.mark.parametrize("name", NONLINEAR)
+@settings(max_examples=20, deadline=None)
+@given(p=polygons, angle=st.floats(0, 2 * math.pi), scale=st.floats(1e-3, 1e3), mirror=st.booleans(),
+       shift=st.tuples(st.floats(-1e3, 1e3), st.floats(-1e3, 1e3)))
+def test_nonlinear_schemes_commute_with_similarities(name, p, angle, scale, mirror, shift):
+    assume(generic(p))
+    m = scale * np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
+    if mirror:
+        m = m @ np.diag([1.0, -1.0])
+
+    def apply(x):
+        return x @ m.T + np.asarray(shift)
+    for closed in (True, False):
+        got = circlecut.subdivide(apply(p), name, 2, closed=closed)
+        expected = apply(circlecut.subdivide(p, name, 2, closed=closed))
+        np.testing.assert_allclose(got, expected, rtol=0, atol=ROUNDING * (np.abs(expected).max() + 1))
+
+
+@pytest.mark.parametrize("name", NONLINEAR)
+@settings(max_examples=30, deadline=None)
+@given(cells=st.lists(st.tuples(st.integers(-3, 3), st.integers(-3, 3)), min_size=3, max_size=9),
+       quarter_turns=st.integers(0, 3), mirror=st.booleans(), power=st.integers(-3, 3),
+       shift=st.tuples(st.integers(-5, 5), st.integers(-5, 5)))
+def test_degenerate_input_commutes_with_exact_similarities(name, cells, quarter_turns, mirror, power, shift):
+    # Repeated, collinear and reflex vertices take the same branches when the map is exact in float64.
+    p = np.array(cells, dtype=float)
+    m = np.linalg.matrix_power(np.array([[0.0, -1.0], [1.0, 0.0]]), quarter_turns) * 2.0 ** power
+    if mirror:
+        m = m @ np.diag([1.0, -1.0])
+
+    def apply(x):
+        return x @ m.T + np.asarray(shift, dtype=float)
+    for closed in (True, False):
+        got = circlecut.subdivide(apply(p), name, 2, closed=closed)
+        expected = apply(circlecut.subdivide(p, name, 2, closed=closed))
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", LINEAR)
+@settings(max_examples=20, deadline=None)
+@given(p=polygons, m=st.lists(st.floats(-3, 3), min_size=4, max_size=4), shift=st.tuples(coordinate, coordinate))
+def test_linear_schemes_commute_with_affine_maps(name, p, m, shift):
+    m = np.array(m).reshape(2, 2)
+    if abs(m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]) < 1e-3:
+        return
+    for closed in (True, False):
+        got = circlecut.subdivide(p @ m.T + shift, name, 3, closed=closed)
+        expected = circlecut.subdivide(p, name, 3, closed=closed) @ m.T + shift
+        np.testing.assert_allclose(got, expected, rtol=0, atol=ROUNDING * (np.abs(expected).max() + 1))
+
+
+def test_registry_lists_every_scheme_with_its_metadata():
+    infos = {info["name"]: info for info in circlecut.schemes()}
+    assert list(infos) == SCHEMES
+    assert infos["lian4"]["preserves"] == "incircle" and not infos["lian4"]["linear"]
+    assert {p["name"]: p["default"] for p in infos["lian4"]["params"]} == {"kappa": 1.0, "eps": 1e-12}
+    assert [n for n, i in infos.items() if i["interpolating"]] == ["dlg4", "lian3", "sabin_dodgson"]
+    assert {n for n, i in infos.items() if i["preserves"] == "circumcircle"} == {"lian3", "lian3b", "sabin_dodgson"}
+    assert infos["quartic3"]["arity"] == 3 and infos["lian3"]["arity"] == 3
+    for name, info in infos.items():
+        scheme = circlecut.scheme(name)
+        assert scheme.arity == info["arity"] and scheme.linear == info["linear"]
+        assert scheme.params == {p["name"]: p["default"] for p in info["params"]}
+
+
+def test_schemes_are_immutable_and_with_params_makes_a_new_one():
+    base = circlecut.scheme("lian4")
+    tight = base.with_params(kappa=0.9)
+    assert base.params["kappa"] == 1.0 and tight.params["kappa"] == 0.9 and base != tight
+    assert tight == circlecut.scheme("lian4", kappa=0.9) and hash(tight) == hash(circlecut.scheme("lian4", kappa=0.9))
+    with pytest.raises(AttributeError):
+        base.name = "other"
+    np.testing.assert_array_equal(circlecut.subdivide(regular(4), tight, 3), circlecut.subdivide(regular(4), "lian4", 3, kappa=0.9))
+
+
+def test_levels_zero_returns_a_copy_and_step_is_one_level():
+    p = regular(5)
+    out = circlecut.subdivide(p, "lian4", 0)
+    assert out is not p and np.array_equal(out, p) and out.dtype == np.float64
+    np.testing.assert_array_equal(circlecut.scheme("lian4").step(p), circlecut.subdivide(p, "lian4", 1))
