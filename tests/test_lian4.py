@@ -121,15 +121,18 @@ def test_named_degenerate_shapes_take_chaikin_on_the_edges_worked_out_by_hand():
         assert is_chaikin == (k in fallback), k
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=300, deadline=None)
 @given(st.lists(st.tuples(coordinate, coordinate), min_size=3, max_size=12))
 def test_new_points_cut_each_edge_within_its_bounds(cells):
     p = np.array(cells)
     if np.any(np.linalg.norm(np.roll(p, -1, 0) - p, axis=1) < 1e-6):
         return
     w1, w2, off = cut_ratios(p, circlecut.subdivide(p, "lian4", 1))
-    assert np.all(w1 >= 0) and np.all(w2 >= 0) and np.all(w1 + w2 <= 1 + 1e-15)
-    assert np.all(off <= 1e-12 * (np.abs(p).max() + 1))
+    # Bounds hold to the rounding of a coordinate, measured in units of each edge.
+    scale = np.abs(p).max() + 1
+    slack = 4e-16 * scale / np.linalg.norm(np.roll(p, -1, 0) - p, axis=1)
+    assert np.all(w1 >= -slack) and np.all(w2 >= -slack) and np.all(w1 + w2 <= 1 + 2 * slack)
+    assert np.all(off <= 1e-15 * scale)
 
 
 @settings(max_examples=40, deadline=None)

@@ -139,11 +139,16 @@ def test_cyclic_shift_shifts_the_output(name, p, shift):
 
 
 def generic(p):
-    """No turn and no edge near the rules' degenerate cases, whose branch rounding could flip."""
+    """No turn, edge or right angle near the rules' branch points, which rounding could flip (a right
+    angle is one for sabin_dodgson: the opposite edge of its circle is a diameter, s = 1)."""
     p = np.asarray(p)
     size = np.abs(p).max() + 1
-    edges = np.linalg.norm(np.roll(p, -1, 0) - p, axis=1)
-    return np.all(np.abs(turn_sines(p)) > 1e-6) and np.all(edges > 1e-6 * size)
+    edges = np.roll(p, -1, 0) - p
+    lengths = np.linalg.norm(edges, axis=1)
+    if not (np.all(np.abs(turn_sines(p)) > 1e-6) and np.all(lengths > 1e-6 * size)):
+        return False
+    cosines = np.einsum("ij,ij->i", edges, np.roll(edges, 1, 0)) / (lengths * np.roll(lengths, 1))
+    return bool(np.all(np.abs(cosines) > 1e-6))
 
 
 @pytest.mark.parametrize("name", NONLINEAR)
@@ -164,13 +169,15 @@ def test_nonlinear_schemes_commute_with_similarities(name, p, angle, scale, mirr
         np.testing.assert_allclose(got, expected, rtol=0, atol=ROUNDING * (np.abs(expected).max() + 1))
 
 
-@pytest.mark.parametrize("name", NONLINEAR)
+@pytest.mark.parametrize("name", [n for n in NONLINEAR if n != "sabin_dodgson"])
 @settings(max_examples=30, deadline=None)
 @given(cells=st.lists(st.tuples(st.integers(-3, 3), st.integers(-3, 3)), min_size=3, max_size=9),
        quarter_turns=st.integers(0, 3), mirror=st.booleans(), power=st.integers(-3, 3),
        shift=st.tuples(st.integers(-5, 5), st.integers(-5, 5)))
 def test_degenerate_input_commutes_with_exact_similarities(name, cells, quarter_turns, mirror, power, shift):
     # Repeated, collinear and reflex vertices take the same branches when the map is exact in float64.
+    # Not sabin_dodgson: grid data is full of right angles, where its s = 1 exactly and the spec's
+    # guard s >= 1 picks the circle point or the 4-point rule by the last bit of rounding.
     p = np.array(cells, dtype=float)
     m = np.linalg.matrix_power(np.array([[0.0, -1.0], [1.0, 0.0]]), quarter_turns) * 2.0 ** power
     if mirror:
@@ -226,3 +233,15 @@ def test_levels_zero_returns_a_copy_and_step_is_one_level():
     out = circlecut.subdivide(p, "lian4", 0)
     assert out is not p and np.array_equal(out, p) and out.dtype == np.float64
     np.testing.assert_array_equal(circlecut.scheme("lian4").step(p), circlecut.subdivide(p, "lian4", 1))
+
+
+@pytest.mark.parametrize("name", SCHEMES)
+@pytest.mark.parametrize("closed", [True, False])
+def test_results_do_not_depend_on_where_the_curve_is(name, closed):
+    # A 10 m polyline at UTM-sized coordinates: the rules see it in a frame centred on it, so the kept
+    # ends' straight stubs and collinear runs take the same branches as at the origin.
+    p = np.array([[0, 0], [3, 0], [6, 0], [8, 2], [9, 5], [7, 8], [4, 9]], dtype=float)
+    far = np.array([512_345.25, 4_201_077.5])
+    here = circlecut.subdivide(p, name, 5, closed=closed)
+    there = circlecut.subdivide(p + far, name, 5, closed=closed)
+    assert np.abs(there - far - here).max() <= 4 * np.spacing(far).max()

@@ -16,10 +16,12 @@ def as_points(points, what: str = "points") -> np.ndarray:
     except (TypeError, ValueError) as exc:
         raise InputError(f"{what} must be an (n, 2) array of real numbers ({exc})") from None
     if array.dtype.kind == "O":
-        try:
-            array = array.astype(np.float64)
-        except (TypeError, ValueError) as exc:
-            raise InputError(f"{what} must be an (n, 2) array of real numbers ({exc})") from None
+        # numpy would turn None into NaN: name the first entry that is no real number instead.
+        for index, value in enumerate(array.flat):
+            if isinstance(value, bool) or not isinstance(value, numbers.Real):
+                where = f"point {index // 2}" if array.ndim == 2 and array.shape[-1] == 2 else f"entry {index}"
+                raise InputError(f"{what} must be an (n, 2) array of real numbers: {where} has {value!r}")
+        array = array.astype(np.float64)
     if array.dtype.kind not in "iuf":
         raise InputError(f"{what} must be an (n, 2) array of real numbers, got dtype {array.dtype}")
     if array.ndim != 2 or array.shape[1] != 2:

@@ -4,12 +4,14 @@
 //! At vertex `P_k`, with `C_k` the circle through `P_{k−1}, P_k, P_{k+1}`, `left_k` is where the line
 //! through `A = wP_{k−1} + (1−w)P_k` parallel to `P_{k+1}P_k` meets `C_k` on the arc before `P_k`, and
 //! `right_k` the mirror construction after it. Both come from the power of a point,
-//! `|A + ξd − c|² = ρ²` ⇔ `|d|²ξ² + 2(w d·(P_{k−1} − P_k) + |d|²/2)ξ − w(1−w)|P_{k−1}P_k|² = 0`,
+//! `|A + ξd − c|² = ρ²` ⇔ `|d|²ξ² + 2(w d·e + |d|²/2)ξ − w(1−w)|e|² = 0` (`d` the direction,
+//! `e` the chord from `A`'s vertex to its neighbour, `d = P_k − P_{k+1}`, `e = P_{k−1} − P_k` for left),
 //! which needs no circumcentre: the centre of a nearly straight triple is far away and imprecise,
 //! while these coefficients stay exact to rounding.
 
 use crate::local::LocalRule;
 use crate::tolerance::TURN_SINE;
+use crate::point::unit_turn;
 use crate::Point;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,29 +34,29 @@ pub(crate) struct ArcPoints {
 /// `left_k` and `right_k` of vertex `p`; on a collinear triple (its circle a line) `ξ = η = 0`.
 #[inline]
 fn arc_points(w: f64, prev: Point, p: Point, next: Point) -> ArcPoints {
-    let left = p.lerp(prev, w);
-    let right = p.lerp(next, w);
-    let (u, v) = (p - prev, next - p);
-    let lengths = u.length() * v.length();
-    if lengths == 0.0 || (u.cross(v) / lengths).abs() <= TURN_SINE {
-        return ArcPoints { left, right };
+    let (left, right) = (p.lerp(prev, w), p.lerp(next, w));
+    match unit_turn(prev, p, next) {
+        Some((sine, cosine, lu, lv)) if sine.abs() > TURN_SINE => {
+            let (u, v) = ((p - prev) * (1.0 / lu), (next - p) * (1.0 / lv));
+            // left moves along −v, right along u, each by a multiple of the other edge's length.
+            ArcPoints { left: left - v * (lu * reach(w, cosine, lv / lu)), right: right + u * (lv * reach(w, cosine, lu / lv)) }
+        }
+        _ => ArcPoints { left, right },
     }
-    // left moves along −v from the chord −u; the root depends on them only through d·e, |d|², |e|².
-    ArcPoints { left: left - v * nonnegative_root(w, v, u), right: right + u * nonnegative_root(w, u, v) }
 }
 
-/// The root `ξ ≥ 0` of `|d|²ξ² + 2(w d·e + |d|²/2)ξ − w(1−w)|e|² = 0`, where `d` is the direction the
-/// point moves in and `e` the chord it starts on, each from the form that does not cancel.
+/// The quadratic above in units of the chord `e` the point starts on: `x = ξ|d|/|e|` solves
+/// `x² + 2(w cos θ + ρ/2)x − w(1 − w) = 0` with `ρ = |d|/|e|`; its root `x ≥ 0`, from the form that
+/// does not cancel. Dimensionless, so no length ratio can overflow it into NaN.
 #[inline]
-fn nonnegative_root(w: f64, d: Point, e: Point) -> f64 {
-    let dd = d.length_squared();
-    let b = w * d.dot(e) + dd / 2.0;
-    let c = w * (1.0 - w) * e.length_squared();
-    let root = (b * b + dd * c).sqrt();
+fn reach(w: f64, cosine: f64, ratio: f64) -> f64 {
+    let b = w * cosine + ratio / 2.0;
+    let c = w * (1.0 - w);
+    let root = (b * b + c).sqrt();
     if b > 0.0 {
         c / (b + root)
     } else {
-        (root - b) / dd
+        root - b
     }
 }
 

@@ -8,6 +8,7 @@
 //! trigonometric call, and `r` cancels.
 
 use crate::local::LocalRule;
+use crate::point::unit_turn;
 use crate::Point;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,19 +25,15 @@ pub(crate) struct Turn {
 }
 
 impl Turn {
-    /// `sine = cross(u, v)/(|u||v|)` and `tan(θ/2)`, each from the branch without cancellation:
-    /// `sin θ/(1 + cos θ)` while `cos θ ≥ 0`, `(1 − cos θ)/sin θ` beyond. A zero-length edge gives a
-    /// zero turn.
+    /// The signed sine and `tan(θ/2)`, each from the branch without cancellation: `sin θ/(1 + cos θ)`
+    /// while `cos θ ≥ 0`, `(1 − cos θ)/sin θ` beyond. A zero-length edge gives a zero turn.
     #[inline]
     pub fn at(prev: Point, p: Point, next: Point) -> Turn {
-        let (u, v) = (p - prev, next - p);
-        let lengths = u.length() * v.length();
-        if lengths == 0.0 {
+        let Some((sine, cosine, _, _)) = unit_turn(prev, p, next) else {
             return Turn { sine: 0.0, half_tan: 0.0 };
-        }
-        let (c, d) = (u.cross(v), u.dot(v));
-        let half_tan = if d >= 0.0 { c.abs() / (lengths + d) } else { (lengths - d) / c.abs() };
-        Turn { sine: c / lengths, half_tan }
+        };
+        let half_tan = if cosine >= 0.0 { sine.abs() / (1.0 + cosine) } else { (1.0 - cosine) / sine.abs() };
+        Turn { sine, half_tan }
     }
 }
 

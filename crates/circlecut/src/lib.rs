@@ -24,6 +24,7 @@
 //! ```
 
 mod error;
+mod frame;
 mod lian3;
 mod lian4;
 mod linear;

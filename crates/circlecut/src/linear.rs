@@ -5,6 +5,7 @@
 //! `[(0, ¾), (1, ¼)]`, `[(0, ¼), (1, ¾)]` with no vertex slot.
 
 use crate::error::Error;
+use crate::frame::Frame;
 use crate::tolerance::{VERTEX_SLOT_CENTROID, WEIGHT_SUM};
 use crate::{Padding, Point, Topology};
 
@@ -83,16 +84,18 @@ impl LinearScheme {
     }
 
     /// One level: `ext[padding.before + i] = P_i` with the padding filled; `out` is exactly a level long.
-    pub(crate) fn refine(&self, ext: &[Point], n: usize, topology: Topology, out: &mut [Point]) {
+    pub(crate) fn refine(&self, ext: &[Point], n: usize, topology: Topology, out: &mut [Point], frame: Frame) {
         let base = self.padding.before;
         let apply = |mask: &[(i32, f64)], k: usize| {
-            mask.iter().fold(Point::ZERO, |acc, &(offset, w)| acc + ext[(base + k).wrapping_add_signed(offset as isize)] * w)
+            frame.to_world(
+                mask.iter().fold(Point::ZERO, |acc, &(offset, w)| acc + ext[(base + k).wrapping_add_signed(offset as isize)] * w),
+            )
         };
         let closed = topology.is_closed();
         let cut_ends = topology.keep_ends() && self.vertex_slots == 0;
         let mut o = 0;
         if cut_ends {
-            out[0] = ext[base];
+            out[0] = frame.to_world(ext[base]);
             o = 1;
         }
         let n_edges = if closed { n } else { n - 1 };
@@ -108,12 +111,12 @@ impl LinearScheme {
                 o += 1;
             }
             if cut_ends {
-                out[o] = ext[base + n - 1];
+                out[o] = frame.to_world(ext[base + n - 1]);
                 o += 1;
             } else if topology.keep_ends() {
                 // The B-spline vertex rules reach the ends only up to rounding; keep them exactly.
-                out[0] = ext[base];
-                out[o - 1] = ext[base + n - 1];
+                out[0] = frame.to_world(ext[base]);
+                out[o - 1] = frame.to_world(ext[base + n - 1]);
             }
         }
         debug_assert_eq!(o, out.len());

@@ -4,6 +4,7 @@
 //! computed once from its three-point neighbourhood and shared by both adjacent edges, and an edge's
 //! new points depend on its two end points and their two vertex quantities — a 4-point rule.
 
+use crate::frame::Frame;
 use crate::{Padding, Point, Topology};
 
 /// The neighbours a local rule reads beyond the polygon: `P₋₁` and `P_n`.
@@ -28,13 +29,20 @@ pub(crate) trait LocalRule {
 
 /// One level of a local rule. `ext[i + 1] = P_i` for `i` in `-1 ..= n` (padding filled); `out` has
 /// exactly [`level_len`] points.
-pub(crate) fn refine_local<R: LocalRule>(rule: &R, ext: &[Point], n: usize, topology: Topology, out: &mut [Point]) {
+pub(crate) fn refine_local<R: LocalRule>(
+    rule: &R,
+    ext: &[Point],
+    n: usize,
+    topology: Topology,
+    out: &mut [Point],
+    frame: Frame,
+) {
     let (v, e) = (R::VERTEX_SLOTS, R::EDGE_SLOTS);
     let closed = topology.is_closed();
     let cut_ends = topology.keep_ends() && v == 0;
     let mut o = 0;
     if cut_ends {
-        out[0] = ext[1];
+        out[0] = frame.to_world(ext[1]);
         o = 1;
     }
     let n_edges = if closed { n } else { n - 1 };
@@ -44,23 +52,32 @@ pub(crate) fn refine_local<R: LocalRule>(rule: &R, ext: &[Point], n: usize, topo
         // On a closed polygon the last edge ends at P₀, whose quantity is already known.
         let next = if closed && k + 1 == n { first } else { rule.vertex(ext[k + 1], ext[k + 2], ext[k + 3]) };
         rule.vertex_points(ext[k + 1], &current, &mut out[o..o + v]);
-        o += v;
-        rule.edge_points(ext[k + 1], ext[k + 2], &current, &next, &mut out[o..o + e]);
-        o += e;
+        rule.edge_points(ext[k + 1], ext[k + 2], &current, &next, &mut out[o + v..o + v + e]);
+        to_world(frame, &mut out[o..o + v + e]);
+        o += v + e;
         current = next;
     }
     if !closed {
         rule.vertex_points(ext[n], &current, &mut out[o..o + v]);
+        to_world(frame, &mut out[o..o + v]);
         o += v;
         if cut_ends {
-            out[o] = ext[n];
+            out[o] = frame.to_world(ext[n]);
             o += 1;
         } else if topology.keep_ends() {
-            out[0] = ext[1];
-            out[o - 1] = ext[n];
+            out[0] = frame.to_world(ext[1]);
+            out[o - 1] = frame.to_world(ext[n]);
         }
     }
     debug_assert_eq!(o, out.len());
+}
+
+/// Maps freshly stored points out of the local frame while they are still in cache.
+#[inline]
+pub(crate) fn to_world(frame: Frame, points: &mut [Point]) {
+    for p in points {
+        *p = frame.to_world(*p);
+    }
 }
 
 /// The size of one level's output: `a·n` closed; open, `v` points per vertex and `a − v` per edge,

@@ -2,6 +2,7 @@
 //! It cuts more where the corner is sharper, but it is not circular-invariant (the paper's Fig. 5).
 
 use crate::local::LocalRule;
+use crate::point::unit_turn;
 use crate::Point;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,16 +31,10 @@ impl LocalRule for RatBez {
 /// Beyond a right turn it uses `cos²(θ/2) = sin²θ / (2(1 − cos θ))`, which does not cancel.
 #[inline]
 fn half_interior_sine(prev: Point, p: Point, next: Point) -> f64 {
-    let (u, v) = (p - prev, next - p);
-    let lengths = u.length() * v.length();
-    if lengths == 0.0 {
-        return 1.0;
-    }
-    let d = u.dot(v);
-    if d >= 0.0 {
-        ((lengths + d) / (2.0 * lengths)).sqrt()
-    } else {
-        u.cross(v).abs() / (2.0 * lengths * (lengths - d)).sqrt()
+    match unit_turn(prev, p, next) {
+        None => 1.0,
+        Some((_, cosine, _, _)) if cosine >= 0.0 => ((1.0 + cosine) / 2.0).sqrt(),
+        Some((sine, cosine, _, _)) => sine.abs() / (2.0 * (1.0 - cosine)).sqrt(),
     }
 }
 

@@ -3,6 +3,8 @@
 //! circle on it even when they are unevenly spaced.
 
 use crate::local::LocalRule;
+use crate::point::unit_turn;
+use crate::tolerance::ZERO_LENGTH;
 use crate::Point;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,10 +31,11 @@ impl LocalRule for SabinDodgson {
 
     #[inline]
     fn vertex(&self, prev: Point, p: Point, next: Point) -> Bend {
-        let (u, v) = (p - prev, next - p);
         let chord = (next - prev).length();
-        let lengths = u.length() * v.length() * chord;
-        let curvature = if lengths == 0.0 { 0.0 } else { 2.0 * u.cross(v) / lengths };
+        let curvature = match unit_turn(prev, p, next) {
+            Some((sine, ..)) if chord >= ZERO_LENGTH => 2.0 * sine / chord,
+            _ => 0.0,
+        };
         Bend { curvature, chord, prev, next }
     }
 
@@ -57,7 +60,7 @@ fn circle_point(b: Point, c: Point, vb: &Bend, vc: &Bend) -> Option<Point> {
     let (ac, bd) = (vb.chord, vc.chord);
     let edge = c - b;
     let len = edge.length();
-    if ac == 0.0 || bd == 0.0 || len == 0.0 {
+    if ac < ZERO_LENGTH || bd < ZERO_LENGTH || len < ZERO_LENGTH {
         return None;
     }
     let curvature = (bd * vb.curvature + ac * vc.curvature) / (ac + bd);

@@ -1,6 +1,7 @@
 //! [`Scheme`]: an immutable, named subdivision scheme with its parameter values.
 
 use crate::error::Error;
+use crate::frame::Frame;
 use crate::lian3::{Lian3, Lian3b};
 use crate::lian4::Lian4;
 use crate::linear::{self, LinearScheme};
@@ -158,17 +159,17 @@ impl Scheme {
         level_len(self.arity(), self.vertex_slots(), n, topology)
     }
 
-    /// One level from a padded polygon (`ext[padding.before + i] = P_i`, padding filled by
-    /// [`crate::fill_padding`]) into `out`, exactly `level_len(n)` points long.
-    pub fn refine(&self, ext: &[Point], n: usize, topology: Topology, out: &mut [Point]) {
+    /// One level from a padded polygon (`ext[padding.before + i] = P_i`, padding filled) into `out`,
+    /// exactly `level_len(n)` points long, each mapped out of `frame` as it is stored.
+    pub(crate) fn refine(&self, ext: &[Point], n: usize, topology: Topology, out: &mut [Point], frame: Frame) {
         match &self.kind {
-            Kind::Linear(rule) => rule.refine(ext, n, topology, out),
-            Kind::Lian4(rule) => refine_local(rule, ext, n, topology, out),
-            Kind::RatBez => refine_local(&RatBez, ext, n, topology, out),
-            Kind::Nasri => refine_local(&Nasri, ext, n, topology, out),
-            Kind::Lian3(rule) => refine_local(rule, ext, n, topology, out),
-            Kind::Lian3b(rule) => refine_local(rule, ext, n, topology, out),
-            Kind::SabinDodgson => refine_local(&SabinDodgson, ext, n, topology, out),
+            Kind::Linear(rule) => rule.refine(ext, n, topology, out, frame),
+            Kind::Lian4(rule) => refine_local(rule, ext, n, topology, out, frame),
+            Kind::RatBez => refine_local(&RatBez, ext, n, topology, out, frame),
+            Kind::Nasri => refine_local(&Nasri, ext, n, topology, out, frame),
+            Kind::Lian3(rule) => refine_local(rule, ext, n, topology, out, frame),
+            Kind::Lian3b(rule) => refine_local(rule, ext, n, topology, out, frame),
+            Kind::SabinDodgson => refine_local(&SabinDodgson, ext, n, topology, out, frame),
         }
     }
 }

@@ -2,6 +2,7 @@
 //! buffers reserved once, the last level straight into the returned vector.
 
 use crate::error::Error;
+use crate::frame::Frame;
 use crate::tolerance::MAX_LEVELS;
 use crate::{fill_padding, Padding, Phantom, Point, Scheme, Topology};
 
@@ -29,55 +30,44 @@ pub fn subdivide(
     if levels == 0 {
         return Ok(points.to_vec());
     }
-    match exact_rescale(points) {
-        None => Ok(refine_levels(points, scheme, &sizes, topology)),
-        Some((factor, back)) => {
-            // Every rule is homogeneous in the coordinates and a power of two scales exactly, so this is
-            // the same curve, computed where no product of lengths overflows or underflows.
-            let scaled: Vec<Point> = points.iter().map(|&p| p * factor).collect();
-            let mut out = refine_levels(&scaled, scheme, &sizes, topology);
-            out.iter_mut().for_each(|p| *p = *p * back);
-            match out.iter().position(|p| !p.is_finite()) {
-                Some(index) => Err(Error::OutOfRange { index }),
-                None => Ok(out),
-            }
+    let frame = Frame::around(points);
+    let mut out = refine_levels(points, scheme, &sizes, topology, frame);
+    if topology.keep_ends() {
+        // Mapping back to the frame rounds: the kept ends are the input's own points.
+        let last = out.len() - 1;
+        out[0] = points[0];
+        out[last] = points[points.len() - 1];
+    }
+    if frame.rescales() {
+        if let Some(index) = out.iter().position(|p| !p.is_finite()) {
+            return Err(Error::OutOfRange { index });
         }
     }
+    Ok(out)
 }
 
-/// The power of two that brings the largest coordinate near 1, and its inverse, when that coordinate
-/// is beyond `2^±RANGE_EXPONENT`. The exponent stays within ±1000 so that neither factor overflows.
-fn exact_rescale(points: &[Point]) -> Option<(f64, f64)> {
-    let largest = points.iter().fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
-    if largest == 0.0 || (largest < RANGE_EXPONENT.exp2() && largest > (-RANGE_EXPONENT).exp2()) {
-        return None;
-    }
-    let exponent = (-largest.log2().round()).clamp(-1000.0, 1000.0);
-    Some((exponent.exp2(), (-exponent).exp2()))
-}
-
-/// Beyond this exponent the rules' fourth powers of lengths could leave the float64 range.
-const RANGE_EXPONENT: f64 = 100.0;
-
-fn refine_levels(points: &[Point], scheme: &Scheme, sizes: &[usize], topology: Topology) -> Vec<Point> {
+/// Every level in the local frame, the last one mapped back as it is stored.
+fn refine_levels(points: &[Point], scheme: &Scheme, sizes: &[usize], topology: Topology, frame: Frame) -> Vec<Point> {
     let levels = sizes.len() - 1;
     let (pad, phantom) = (scheme.padding(), scheme.phantom());
     let largest_input = sizes[..levels].iter().copied().max().unwrap_or(0);
     let mut ext = Vec::with_capacity(pad.total() + largest_input);
     ext.resize(pad.total() + points.len(), Point::ZERO);
-    ext[pad.before..pad.before + points.len()].copy_from_slice(points);
+    for (slot, &p) in ext[pad.before..].iter_mut().zip(points) {
+        *slot = frame.to_local(p);
+    }
     fill_padding(&mut ext, points.len(), pad, topology, phantom);
     let mut spare = Vec::with_capacity(if levels > 1 { pad.total() + largest_input } else { 0 });
     for level in 0..levels {
         let (n, m) = (sizes[level], sizes[level + 1]);
         if level + 1 == levels {
             let mut out = vec![Point::ZERO; m];
-            scheme.refine(&ext, n, topology, &mut out);
+            scheme.refine(&ext, n, topology, &mut out, frame);
             return out;
         }
         spare.clear();
         spare.resize(pad.total() + m, Point::ZERO);
-        scheme.refine(&ext, n, topology, &mut spare[pad.before..pad.before + m]);
+        scheme.refine(&ext, n, topology, &mut spare[pad.before..pad.before + m], Frame::IDENTITY);
         fill_padding(&mut spare, m, pad, topology, phantom);
         std::mem::swap(&mut ext, &mut spare);
     }

@@ -27,3 +27,9 @@ pub const MAX_LEVELS: usize = 64;
 /// A polygon has an incircle when one circle is tangent to every edge line within this fraction of
 /// its radius (used to find and draw incircles, not by any rule).
 pub const INCIRCLE_RESIDUAL: f64 = 1e-9;
+
+/// Edges shorter than this (2⁻⁵⁰⁰) count as zero length. The core first scales the coordinates by an
+/// exact power of two so that the largest lies within 2^±100, so this is below 2⁻⁴⁰⁰ of the polygon's
+/// size, far below the rounding of any of its coordinates; above it, squares of lengths are normal
+/// float64 numbers and unit vectors are exact to rounding.
+pub const ZERO_LENGTH: f64 = 3.054936363499605e-151;

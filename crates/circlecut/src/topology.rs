@@ -107,10 +107,10 @@ pub fn phantom_after(points: &[Point], phantom: Phantom) -> Point {
 /// when the segment has no length (then the bisector is undefined).
 fn reflect_in_bisector(q: Point, a: Point, b: Point) -> Point {
     let d = b - a;
-    let dd = d.length_squared();
-    if dd == 0.0 {
+    if d.length() < crate::tolerance::ZERO_LENGTH {
         return a * 2.0 - b;
     }
+    let dd = d.length_squared();
     let mid = (a + b) * 0.5;
     q - d * (2.0 * (q - mid).dot(d) / dd)
 }

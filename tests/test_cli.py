@@ -1,0 +1,133 @@
+"""The circlecut command: formats, stdin/stdout, atomic output, exit status 2 with one line on stderr."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import circlecut
+from support import SCHEMES
+
+EXE = Path(sys.executable).with_name("circlecut")
+TRIANGLE = [[0, 0], [4, 0], [1, 3]]
+
+
+def run(*args, stdin=""):
+    command = [str(EXE)] if EXE.exists() else [sys.executable, "-m", "circlecut.cli"]
+    return subprocess.run(command + [str(a) for a in args], input=stdin, capture_output=True, text=True, timeout=60)
+
+
+def test_schemes_prints_the_registry_as_a_table():
+    result = run("schemes")
+    assert result.returncode == 0
+    lines = result.stdout.splitlines()
+    assert lines[0].split()[:3] == ["name", "arity", "kind"]
+    assert [line.split()[0] for line in lines[1:]] == SCHEMES
+    assert "kappa=1, eps=1e-12" in next(line for line in lines if line.startswith("lian4"))
+
+
+def test_smooth_a_bare_list_from_stdin_to_stdout():
+    result = run("smooth", "-", "--scheme", "lian4", "--levels", "3", stdin=json.dumps(TRIANGLE))
+    assert result.returncode == 0, result.stderr
+    out = json.loads(result.stdout)
+    assert out["closed"] is True
+    np.testing.assert_array_equal(out["points"], circlecut.subdivide(TRIANGLE, "lian4", 3))
+
+
+def test_numbers_round_trip_exactly(tmp_path):
+    source = tmp_path / "in.json"
+    source.write_text(json.dumps({"points": TRIANGLE, "closed": False, "name": "kept"}))
+    result = run("smooth", source, "-o", tmp_path / "out.json", "--scheme", "quintic", "--levels", "2")
+    assert result.returncode == 0 and result.stdout == ""
+    out = json.loads((tmp_path / "out.json").read_text())
+    assert out["closed"] is False and out["name"] == "kept"
+    expected = circlecut.subdivide(TRIANGLE, "quintic", 2, closed=False)
+    assert np.array_equal(np.array(out["points"]), expected)  # bit for bit through the text
+
+
+def test_many_curves_keep_their_shape_and_topology(tmp_path):
+    curves = [{"points": TRIANGLE, "closed": True}, {"points": [[0, 0], [1, 1], [2, 0]], "closed": False},
+              {"points": [[0, 0], [3, 0], [3, 3], [0, 3]]}]
+    source = tmp_path / "many.json"
+    source.write_text(json.dumps(curves))
+    result = run("smooth", source, "--open", "--scheme", "chaikin", "--levels", "1")
+    out = json.loads(result.stdout)
+    assert [c["closed"] for c in out] == [True, False, False]  # --open only where "closed" is absent
+    assert [len(c["points"]) for c in out] == [6, 6, 8]
+
+
+def test_csv_in_and_out(tmp_path):
+    source = tmp_path / "in.csv"
+    source.write_text("x,y\n0,0\n4,0\n1,3\n\n0,0\n2,0\n2,2\n0,2\n")
+    result = run("smooth", source, "-o", tmp_path / "out.csv", "--scheme", "lian4", "--levels", "2")
+    assert result.returncode == 0, result.stderr
+    blocks = (tmp_path / "out.csv").read_text().strip().split("\n\n")
+    assert [len(b.splitlines()) for b in blocks] == [12, 16]
+    first = np.array([[float(v) for v in line.split(",")] for line in blocks[0].splitlines()])
+    np.testing.assert_array_equal(first, circlecut.subdivide(TRIANGLE, "lian4", 2))
+    as_json = run("smooth", source, "--to", "json", "--levels", "1")
+    assert [len(c["points"]) for c in json.loads(as_json.stdout)] == [6, 8]
+
+
+def test_parameters_reach_the_scheme():
+    plain = json.loads(run("smooth", "-", "--levels", "2", stdin=json.dumps(TRIANGLE)).stdout)["points"]
+    tight = json.loads(run("smooth", "-", "--levels", "2", "--kappa", "0.5", stdin=json.dumps(TRIANGLE)).stdout)
+    np.testing.assert_array_equal(tight["points"], circlecut.subdivide(TRIANGLE, "lian4", 2, kappa=0.5))
+    assert tight["points"] != plain
+    ends = json.loads(run("smooth", "-", "--open", "--no-keep-ends", "--scheme", "chaikin",
+                          stdin=json.dumps(TRIANGLE)).stdout)["points"]
+    assert ends[0] == [1.0, 0.0]
+
+
+@pytest.mark.parametrize("stdin,args,message", [
+    ('[[0,0],[1,0],[NaN,1]]', [], "NaN is not a number circlecut accepts"),
+    ('[[0,0],[1,0],[1e999,1]]', [], "point 2 has a non-finite coordinate"),
+    ('[[0,0],[1,0]]', [], "closed polygon needs at least 3 points, got 2"),
+    ('[[0,0],[1,"a"],[2,2]]', [], "point 1 must be [x, y] with two numbers"),
+    ('{"points": [[0,0],[1,0],[1,1]], "closed": "yes"}', [], '"closed" must be true or false'),
+    ('[[0,0],[1,0],[1,1]', [], "JSON: Expecting"),
+    ('[{"points": [[0,0],[1,0],[1,1]]}, {"points": [[0,0]]}]', [], "curve 1: a closed polygon needs"),
+    ('[[0,0],[1,0],[1,1]]', ["--levels", "-1"], "levels must be a whole number >= 0, got -1"),
+    ('[[0,0],[1,0],[1,1]]', ["--kappa", "0"], "kappa = 0 is out of range"),
+    ('[[0,0],[1,0],[1,1]]', ["--w", "1.5", "--scheme", "lian3"], "w = 1.5 is out of range"),
+    ('[[0,0],[1,0],[1,1]]', ["--scheme", "nope"], 'unknown scheme "nope"'),
+    ('[[0,0],[1,0],[1,1]]', ["--levels", "30"], "over the budget of 50000000 points"),
+    ('[[0,0],[1,0],[1,1]]', ["--levels", "x"], "invalid int value: 'x'"),
+    ('[[0,0],[1,0],[1,1]]', ["--bogus"], "unrecognized arguments: --bogus"),
+])
+def test_bad_input_exits_2_with_one_line_and_leaves_no_file(tmp_path, stdin, args, message):
+    target = tmp_path / "out.json"
+    result = run("smooth", "-", "-o", target, *args, stdin=stdin)
+    assert result.returncode == 2
+    assert len(result.stderr.splitlines()) == 1 and message in result.stderr, result.stderr
+    assert not target.exists() and os.listdir(tmp_path) == []
+
+
+def test_an_error_never_touches_an_existing_output(tmp_path):
+    target = tmp_path / "out.json"
+    target.write_text("precious")
+    result = run("smooth", "-", "-o", target, "--levels", "-1", stdin=json.dumps(TRIANGLE))
+    assert result.returncode == 2 and target.read_text() == "precious"
+    assert os.listdir(tmp_path) == ["out.json"]
+
+
+def test_unreadable_input_and_unwritable_output_are_input_errors(tmp_path):
+    missing = run("smooth", tmp_path / "missing.json")
+    assert missing.returncode == 2 and "cannot read" in missing.stderr
+    nowhere = run("smooth", "-", "-o", tmp_path / "no" / "such" / "dir.json", stdin=json.dumps(TRIANGLE))
+    assert nowhere.returncode == 2 and "cannot write" in nowhere.stderr
+    odd = run("smooth", tmp_path / "in.txt")
+    assert odd.returncode == 2 and "cannot tell the format" in odd.stderr
+
+
+def test_demo_writes_drawings(tmp_path):
+    result = run("demo", tmp_path / "demo")
+    assert result.returncode == 0, result.stderr
+    written = sorted(p.name for p in (tmp_path / "demo").iterdir())
+    assert "index.html" in written and "square.svg" in written and len(written) >= 9
+    svg = (tmp_path / "demo" / "scalene_triangle.svg").read_text()
+    assert svg.startswith("<svg") and svg.rstrip().endswith("</svg>") and "stroke-dasharray=\"4 3\"" in svg
