@@ -118,6 +118,11 @@ def edge_slots(name):
 def test_reversal_gives_the_same_curve(name, p):
     if name == "nasri":
         return  # asymmetric as printed: see test_nasri_is_asymmetric_as_printed
+    if name == "sabin_dodgson":
+        # Its arithmetic is not mirror-symmetric bit for bit, so at its branch points (a zero chord, a
+        # semicircle) the two directions can round to different branches.
+        p = off_grid(p)
+        assume(generic(p))
     scale = np.abs(p).max() + 1
     closed_fwd = circlecut.subdivide(p, name, 2)
     closed_back = circlecut.subdivide(p[::-1], name, 2)[::-1]
@@ -138,6 +143,14 @@ def test_cyclic_shift_shifts_the_output(name, p, shift):
     np.testing.assert_array_equal(circlecut.subdivide(np.roll(p, -shift, 0), name, 2), np.roll(out, -shift * a * a, 0))
 
 
+def off_grid(p):
+    """``p`` moved by a fixed irregular pattern of 10⁻³: no exact right angles are left in it. For
+    sabin_dodgson, where the spec's guard s >= 1 sits on every right angle opposite an edge (BC a
+    diameter, s = 1 exactly) and rounding picks the circle point or the 4-point rule, O(|BC|) apart."""
+    p = np.asarray(p, dtype=float)
+    return p + 1e-3 * np.sin(1.7 * np.arange(p.size).reshape(p.shape) + 0.3)
+
+
 def generic(p):
     """No turn, edge or right angle near the rules' branch points, which rounding could flip (a right
     angle is one for sabin_dodgson: the opposite edge of its circle is a diameter, s = 1)."""
@@ -156,6 +169,7 @@ def generic(p):
 @given(p=polygons, angle=st.floats(0, 2 * math.pi), scale=st.floats(1e-3, 1e3), mirror=st.booleans(),
        shift=st.tuples(st.floats(-1e3, 1e3), st.floats(-1e3, 1e3)))
 def test_nonlinear_schemes_commute_with_similarities(name, p, angle, scale, mirror, shift):
+    p = off_grid(p) if name == "sabin_dodgson" else p
     assume(generic(p))
     m = scale * np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
     if mirror:

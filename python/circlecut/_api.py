@@ -27,7 +27,7 @@ def schemes() -> list[dict]:
     return _native.registry()
 
 
-def subdivide(points, scheme: str | Scheme | NonlinearScheme = "lian4", levels: int = 1, *, closed: bool = True,
+def subdivide(points, scheme: str | Scheme | NonlinearScheme = "lian4", levels: int = 1, closed: bool = True, *,
               keep_ends: bool = True, max_points: int = DEFAULT_MAX_POINTS, **params) -> np.ndarray:
     """Subdivide a polygon ``levels`` times; returns an ``(N, 2)`` float64 array.
 

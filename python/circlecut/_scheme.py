@@ -23,13 +23,13 @@ class _Subdivision:
     def __setattr__(self, name, value):
         raise AttributeError(f"{type(self).__name__} is immutable: use with_params(...) for a changed copy")
 
-    def subdivide(self, points, levels: int = 1, *, closed: bool = True, keep_ends: bool = True,
+    def subdivide(self, points, levels: int = 1, closed: bool = True, *, keep_ends: bool = True,
                   max_points: int = DEFAULT_MAX_POINTS) -> np.ndarray:
         """``levels`` levels of this scheme; an ``(N, 2)`` float64 array (a copy for ``levels=0``)."""
         return self._run(as_points(points), as_count("levels", levels), bool(closed), bool(keep_ends),
                          as_count("max_points", max_points))
 
-    def step(self, points, *, closed: bool = True, keep_ends: bool = True) -> np.ndarray:
+    def step(self, points, closed: bool = True, *, keep_ends: bool = True) -> np.ndarray:
         """One level."""
         return self.subdivide(points, 1, closed=closed, keep_ends=keep_ends)
 

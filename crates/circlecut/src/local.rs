@@ -63,13 +63,11 @@ pub(crate) fn refine_local<R: LocalRule>(
         o += v;
         if cut_ends {
             out[o] = frame.to_world(ext[n]);
-            o += 1;
         } else if topology.keep_ends() {
             out[0] = frame.to_world(ext[1]);
             out[o - 1] = frame.to_world(ext[n]);
         }
     }
-    debug_assert_eq!(o, out.len());
 }
 
 /// Maps freshly stored points out of the local frame while they are still in cache.

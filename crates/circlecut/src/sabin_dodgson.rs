@@ -66,7 +66,10 @@ fn circle_point(b: Point, c: Point, vb: &Bend, vc: &Bend) -> Option<Point> {
     let curvature = (bd * vb.curvature + ac * vc.curvature) / (ac + bd);
     let mu = ac / bd;
     let s = (curvature * len / 2.0).powi(2);
-    if !(s < 1.0) {
+    // The spec's guard. In exact arithmetic s ≤ 1 (every circle through B and C has a radius of at
+    // least |BC|/2, and κ blends two of them), so it only meets s = 1: BC a diameter, a right angle
+    // opposite it, where rounding decides between this point and the 4-point rule.
+    if s >= 1.0 {
         return None;
     }
     let root = (1.0 - s).sqrt();

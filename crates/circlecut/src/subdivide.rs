@@ -58,20 +58,18 @@ fn refine_levels(points: &[Point], scheme: &Scheme, sizes: &[usize], topology: T
     }
     fill_padding(&mut ext, points.len(), pad, topology, phantom);
     let mut spare = Vec::with_capacity(if levels > 1 { pad.total() + largest_input } else { 0 });
-    for level in 0..levels {
+    let last = levels - 1;
+    for level in 0..last {
         let (n, m) = (sizes[level], sizes[level + 1]);
-        if level + 1 == levels {
-            let mut out = vec![Point::ZERO; m];
-            scheme.refine(&ext, n, topology, &mut out, frame);
-            return out;
-        }
         spare.clear();
         spare.resize(pad.total() + m, Point::ZERO);
         scheme.refine(&ext, n, topology, &mut spare[pad.before..pad.before + m], Frame::IDENTITY);
         fill_padding(&mut spare, m, pad, topology, phantom);
         std::mem::swap(&mut ext, &mut spare);
     }
-    unreachable!("the loop returns at its last level")
+    let mut out = vec![Point::ZERO; sizes[levels]];
+    scheme.refine(&ext, sizes[last], topology, &mut out, frame);
+    out
 }
 
 /// The point counts of levels `0 ..= levels`, refused when one is over the budget.

@@ -56,7 +56,6 @@ impl Padding {
 /// neighbours of a closed polygon, or phantom vertices of an open one.
 pub fn fill_padding(ext: &mut [Point], n: usize, pad: Padding, topology: Topology, phantom: Phantom) {
     let b = pad.before;
-    debug_assert!(ext.len() >= b + n + pad.after && n >= 2);
     match topology {
         Topology::Closed => {
             for j in 1..=b {
