@@ -230,6 +230,10 @@ def test_registry_lists_every_scheme_with_its_metadata():
         scheme = circlecut.scheme(name)
         assert scheme.arity == info["arity"] and scheme.linear == info["linear"]
         assert scheme.params == {p["name"]: p["default"] for p in info["params"]}
+        assert scheme.info()["equations"] == info["equations"] and scheme.info()["values"] == scheme.params
+    assert circlecut.scheme("lian4", kappa=0.5).info()["values"]["kappa"] == 0.5
+    custom = circlecut.LinearScheme(2, [[(0, 0.75), (1, 0.25)], [(0, 0.25), (1, 0.75)]], name="mine").info()
+    assert custom["name"] == "mine" and custom["linear"] and custom["rules"][1] == [(0, 0.25), (1, 0.75)]
 
 
 def test_schemes_are_immutable_and_with_params_makes_a_new_one():

@@ -18,7 +18,7 @@ def scheme(name: str, **params) -> Scheme:
     """
     if not isinstance(name, str):
         raise InputError(f"scheme name must be a string, got {name!r}")
-    return Scheme(_native.Scheme.builtin(name)).with_params(**params)
+    return Scheme(_native.Scheme.named(name)).with_params(**params)
 
 
 def schemes() -> list[dict]:

@@ -68,6 +68,14 @@ class Scheme(_Subdivision):
             native = native.with_param(key, as_real(self.name, key, value))
         return Scheme(native)
 
+    def info(self) -> dict:
+        """The registry entry of a built-in scheme (summary, equations, parameter ranges and docs) with
+        this scheme's values; the same fields, as far as known, for a user's linear scheme."""
+        if self._native.builtin:
+            entry = next(d for d in _native.registry() if d["name"] == self.name)
+            return {**entry, "values": self.params}
+        return {**super().info(), "rules": self.rules}
+
     def level_sizes(self, n: int, levels: int, *, closed: bool = True, keep_ends: bool = True,
                     max_points: int = DEFAULT_MAX_POINTS) -> list[int]:
         """Point counts of levels 0..levels for an ``n``-point polygon (InputError over the budget)."""

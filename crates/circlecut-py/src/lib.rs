@@ -56,7 +56,7 @@ struct PyScheme {
 impl PyScheme {
     /// The built-in scheme with its default parameters.
     #[staticmethod]
-    fn builtin(name: &str) -> PyResult<Self> {
+    fn named(name: &str) -> PyResult<Self> {
         Scheme::by_name(name).map(|inner| PyScheme { inner }).map_err(input_error)
     }
 
