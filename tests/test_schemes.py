@@ -83,6 +83,23 @@ def test_circle_schemes_keep_points_of_one_circle_on_it(name, angles):
     assert np.max(np.abs(np.linalg.norm(out - centre, axis=1) - radius)) / radius <= ON_CIRCLE
 
 
+@pytest.mark.parametrize("n", range(3, 13))
+def test_lian3_below_a_quarter_keeps_regular_polygons_on_their_circle(n):
+    centre, radius = np.array([0.3, -0.2]), 2.5
+    p = centre + radius * np.column_stack([np.cos(2 * np.pi * np.arange(n) / n), np.sin(2 * np.pi * np.arange(n) / n)])
+    out = circlecut.subdivide(p, "lian3", 6, w=0.2)
+    assert np.max(np.abs(np.linalg.norm(out - centre, axis=1) - radius)) / radius <= ON_CIRCLE
+    assert np.all(np.diff(np.unwrap(np.arctan2(*(out - centre).T[::-1]))) > 0)  # in order along the circle
+
+
+def test_lian3_at_the_default_w_folds_even_on_regular_polygons():
+    # An edge between two much shorter ones gets its new points at sqrt(w) of it from each end, so they
+    # cross when w >= 1/4; level 1 of lian3 makes such edges (arcs of 0.41, 0.18, 0.41 on a hexagon).
+    p = np.column_stack([np.cos(2 * np.pi * np.arange(5) / 5), np.sin(2 * np.pi * np.arange(5) / 5)])
+    out = circlecut.subdivide(p, "lian3", 3)
+    assert np.any(np.diff(np.unwrap(np.arctan2(out[:, 1], out[:, 0]))) < 0)
+
+
 def test_lian3_folds_on_unevenly_spaced_circle_points():
     # Not a rounding problem: on uneven data the new points right_k and left_{k+1} of one edge come out
     # in the wrong order along the arc, so later circles pass through nearly coincident points.
