@@ -4,18 +4,20 @@ VENV := .venv
 BIN := $(VENV)/bin
 export VIRTUAL_ENV := $(abspath $(VENV))
 
-.PHONY: demo test test-rust test-python install vectors clean
+.PHONY: demo test test-rust test-python install vectors findings clean
 
 $(BIN)/maturin:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet "maturin>=1.5,<2" "numpy>=1.24" "pytest>=7" "hypothesis>=6.80"
+	$(BIN)/python -m pip install --quiet "maturin>=1.5,<2" "numpy>=1.24" "pytest>=7" "hypothesis>=6.80" "matplotlib>=3.7"
 
 install: $(BIN)/maturin
 	$(BIN)/maturin develop --release --quiet
 
 demo: install
 	$(BIN)/circlecut demo out
+	$(BIN)/circlecut gallery out/gallery
+	$(BIN)/circlecut findings out/findings.md
 
 test: test-rust test-python
 
@@ -28,6 +30,10 @@ test-python: install
 # Regenerates tests/vectors/ from the core (review the diff before committing it).
 vectors: install
 	$(BIN)/python tools/make_vectors.py tests/vectors
+
+# Rewrites docs/findings.md from measurements.
+findings: install
+	$(BIN)/circlecut findings docs/findings.md
 
 clean:
 	rm -rf $(VENV) target out

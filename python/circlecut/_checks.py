@@ -43,3 +43,13 @@ def as_real(scheme: str, name: str, value) -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise InputError(f"{scheme}: parameter {name} must be a real number, got {value!r}")
     return float(value)
+
+
+def as_finite_points(points, what: str = "points") -> np.ndarray:
+    """``as_points``, and every coordinate finite (the analysis functions measure, they do not guess)."""
+    array = as_points(points, what)
+    bad = np.flatnonzero(~np.isfinite(array).all(axis=1))
+    if bad.size:
+        x, y = array[bad[0]]
+        raise InputError(f"{what}: point {bad[0]} has a non-finite coordinate ({x}, {y})")
+    return array

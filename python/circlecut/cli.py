@@ -1,4 +1,4 @@
-"""The ``circlecut`` command: ``schemes``, ``smooth``, ``demo``."""
+"""The ``circlecut`` command: ``schemes``, ``smooth``, ``demo``, ``gallery``, ``findings``."""
 
 from __future__ import annotations
 
@@ -54,6 +54,13 @@ def _parser() -> argparse.ArgumentParser:
 
     demo = sub.add_parser("demo", help="draw the bundled shapes with every classic scheme as SVG")
     demo.add_argument("outdir", nargs="?", default="out", help="folder to write into (default out)")
+
+    gallery = sub.add_parser("gallery", help="redraw every figure of the paper as SVG and PNG (needs matplotlib)")
+    gallery.add_argument("outdir", help="folder to write into")
+    gallery.add_argument("--editor", help="link the index page to the curve editor at this address")
+
+    findings = sub.add_parser("findings", help="measure every scheme and write the findings as Markdown")
+    findings.add_argument("output", nargs="?", default="docs/findings.md", help="file to write (default docs/findings.md)")
     return parser
 
 
@@ -108,6 +115,15 @@ def main(argv: list[str] | None = None) -> int:
 
             for path in write_demo(args.outdir):
                 print(path)
+        elif args.command == "gallery":
+            from .gallery import write_gallery
+
+            paths = write_gallery(args.outdir, editor=args.editor)
+            print(f"{len(paths)} files in {args.outdir}, open {paths[-1]}")
+        elif args.command == "findings":
+            from .findings import write_findings
+
+            print(write_findings(args.output))
     except InputError as exc:
         sys.stderr.write(f"circlecut: error: {exc}\n")
         return 2

@@ -9,7 +9,7 @@ from html import escape
 from ._api import scheme, subdivide
 from ._io import write_atomic
 from .examples import SHAPES
-from .geometry import incircle
+from .analysis import incircle
 from .svg import Layer, Panel, figure
 
 #: Schemes drawn for every shape, with the levels that give comparable point counts.

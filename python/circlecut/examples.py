@@ -46,6 +46,23 @@ SPIRAL_OPEN = np.array([[np.cos(t) * t, np.sin(t) * t] for t in np.linspace(0.5,
 #: Fig. 14(a) stand-in: an irregular convex quadrilateral.
 QUADRILATERAL = np.array([[0.0, 0.0], [4.0, 0.0], [5.0, 3.0], [1.0, 4.0]])
 
+EQUILATERAL_TRIANGLE = regular(3, 1.0, np.pi / 2)
+REGULAR_PENTAGON = regular(5, 1.0, np.pi / 2)
+REGULAR_HEXAGON = regular(6, 1.0)
+#: Fig. 14(b) stand-in: an irregular convex hexagon (no incircle).
+IRREGULAR_HEXAGON = np.array([[0.0, 0.0], [3.0, -0.5], [5.0, 1.0], [5.5, 3.5], [3.0, 5.0], [0.5, 3.5]])
+#: Fig. 10(c) stand-in: an irregular star polygon, every turn to the left, winding twice.
+IRREGULAR_STAR = regular(5, 2.0, np.pi / 2, step=2) * np.array([1.0, 1.0]) + np.array(
+    [[0.0, 0.3], [0.25, -0.1], [-0.2, 0.2], [0.4, 0.25], [-0.1, -0.35]])
+#: Fig. 15(d) stand-in: a second, thinner cross.
+CROSS_THIN = np.array([[0.5, -0.5], [4, -0.5], [4, 0.5], [0.5, 0.5], [0.5, 2], [-0.5, 2], [-0.5, 0.5], [-4, 0.5],
+                       [-4, -0.5], [-0.5, -0.5], [-0.5, -2], [0.5, -2]], dtype=float)
+#: Fig. 16(a) stand-in: a non-convex polygon with four corners (a dart).
+DART = np.array([[0.0, 0.0], [4.0, 1.5], [0.0, 5.0], [1.2, 2.2]])
+#: Fig. 12: impulses, open polylines along the x axis with one or two points raised.
+IMPULSE_ONE = np.array([[x, 1.0 if x == 0 else 0.0] for x in range(-4, 5)], dtype=float)
+IMPULSE_TWO = np.array([[x, 1.0 if x in (0, 1) else 0.0] for x in range(-4, 6)], dtype=float)
+
 #: Name → (points, closed) for demos, golden vectors and tests.
 SHAPES: dict[str, tuple[np.ndarray, bool]] = {
     "square": (SQUARE, True),
