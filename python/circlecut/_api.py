@@ -28,13 +28,15 @@ def schemes() -> list[dict]:
 
 
 def subdivide(points, scheme: str | Scheme | NonlinearScheme = "lian4", levels: int = 1, closed: bool = True, *,
-              keep_ends: bool = True, max_points: int = DEFAULT_MAX_POINTS, **params) -> np.ndarray:
+              keep_ends: bool = True, max_points: int = DEFAULT_MAX_POINTS, threads: int | None = None,
+              **params) -> np.ndarray:
     """Subdivide a polygon ``levels`` times; returns an ``(N, 2)`` float64 array.
 
     ``points`` is any ``(n, 2)`` array-like of real numbers; ``scheme`` a name or a scheme object,
     ``params`` its parameters (``kappa``, ``eps`` for lian4, ``w`` for dlg4/lian3/lian3b). Open
     polygons (``closed=False``) keep their end points unless ``keep_ends=False``. Bad input raises
     ``circlecut.InputError`` naming the problem; so does an output over ``max_points`` points.
+    ``threads`` caps the threads of large levels (default: every core; the result is the same).
 
     >>> import circlecut
     >>> circlecut.subdivide([[1, 1], [-1, 1], [-1, -1], [1, -1]], "lian4", levels=3).shape
@@ -46,4 +48,4 @@ def subdivide(points, scheme: str | Scheme | NonlinearScheme = "lian4", levels: 
         chosen = scheme.with_params(**params) if params else scheme
     else:
         raise InputError(f"scheme must be a name or a scheme object, got {scheme!r}")
-    return chosen.subdivide(points, levels, closed=closed, keep_ends=keep_ends, max_points=max_points)
+    return chosen.subdivide(points, levels, closed=closed, keep_ends=keep_ends, max_points=max_points, threads=threads)

@@ -24,10 +24,13 @@ class _Subdivision:
         raise AttributeError(f"{type(self).__name__} is immutable: use with_params(...) for a changed copy")
 
     def subdivide(self, points, levels: int = 1, closed: bool = True, *, keep_ends: bool = True,
-                  max_points: int = DEFAULT_MAX_POINTS) -> np.ndarray:
-        """``levels`` levels of this scheme; an ``(N, 2)`` float64 array (a copy for ``levels=0``)."""
+                  max_points: int = DEFAULT_MAX_POINTS, threads: int | None = None) -> np.ndarray:
+        """``levels`` levels of this scheme; an ``(N, 2)`` float64 array (a copy for ``levels=0``).
+        ``threads``: how many threads large levels may use (default: every core)."""
+        if threads is not None:
+            threads = as_count("threads", threads)
         return self._run(as_points(points), as_count("levels", levels), bool(closed), bool(keep_ends),
-                         as_count("max_points", max_points))
+                         as_count("max_points", max_points), threads)
 
     def step(self, points, closed: bool = True, *, keep_ends: bool = True) -> np.ndarray:
         """One level."""
@@ -82,8 +85,8 @@ class Scheme(_Subdivision):
         return self._native.level_sizes(as_count("n", n), as_count("levels", levels), bool(closed),
                                         bool(keep_ends), as_count("max_points", max_points))
 
-    def _run(self, points, levels, closed, keep_ends, max_points):
-        return self._native.subdivide(points, levels, closed, keep_ends, max_points)
+    def _run(self, points, levels, closed, keep_ends, max_points, threads=None):
+        return self._native.subdivide(points, levels, closed, keep_ends, max_points, threads)
 
     def __eq__(self, other):
         return isinstance(other, Scheme) and self._native == other._native
@@ -163,7 +166,7 @@ class NonlinearScheme(_Subdivision):
                                params={**self._params, **params}, interpolating=self.interpolating,
                                preserves=self.preserves)
 
-    def _run(self, points, levels, closed, keep_ends, max_points):
+    def _run(self, points, levels, closed, keep_ends, max_points, threads=None):
         self._sizes.level_sizes(len(points), levels, closed, keep_ends, max_points)
         for level in range(levels):
             points = self._level(points, closed, keep_ends, level)

@@ -4,7 +4,7 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use circlecut::{Error, LinearScheme, Padding, Phantom, Point, Scheme, SchemeInfo, Topology};
+use circlecut::{Error, LinearScheme, Options, Padding, Phantom, Point, Scheme, SchemeInfo, Threads, Topology};
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -124,6 +124,7 @@ impl PyScheme {
         circlecut::level_sizes(&self.inner, n, levels, topology(closed, keep_ends), max_points).map_err(input_error)
     }
 
+    #[pyo3(signature = (points, levels, closed, keep_ends, max_points, threads=None))]
     fn subdivide<'py>(
         &self,
         py: Python<'py>,
@@ -132,10 +133,12 @@ impl PyScheme {
         closed: bool,
         keep_ends: bool,
         max_points: usize,
+        threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let points = points_of(&points)?;
         let scheme = &self.inner;
-        let out = run_native(py, || circlecut::subdivide(points, scheme, levels, topology(closed, keep_ends), max_points))?;
+        let options = Options { max_points, threads: threads.map_or(Threads::Auto, Threads::Fixed) };
+        let out = run_native(py, || circlecut::subdivide_with(points, scheme, levels, topology(closed, keep_ends), &options))?;
         to_array(py, out)
     }
 

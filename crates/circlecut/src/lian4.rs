@@ -8,7 +8,7 @@
 //! trigonometric call, and `r` cancels.
 
 use crate::local::LocalRule;
-use crate::point::unit_turn;
+use crate::tolerance::ZERO_LENGTH;
 use crate::Point;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -17,44 +17,60 @@ pub(crate) struct Lian4 {
     pub eps: f64,
 }
 
-/// The turn at a vertex: signed sine and `tan(θ/2)` of the turning angle θ.
+/// What an edge needs of each end vertex: the direction it turns (`+1` left, `−1` right, `0` for a
+/// turn with `|sin θ| ≤ ε` or a zero-length edge), `t = tan(θ/2)` and `R/(R + κ)` with
+/// `R = √(t² + κ²)`, each computed once per vertex.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Turn {
-    pub sine: f64,
+    pub direction: i8,
     pub half_tan: f64,
-}
-
-impl Turn {
-    /// The signed sine and `tan(θ/2)`, each from the branch without cancellation: `sin θ/(1 + cos θ)`
-    /// while `cos θ ≥ 0`, `(1 − cos θ)/sin θ` beyond. A zero-length edge gives a zero turn.
-    #[inline]
-    pub fn at(prev: Point, p: Point, next: Point) -> Turn {
-        let Some((sine, cosine, _, _)) = unit_turn(prev, p, next) else {
-            return Turn { sine: 0.0, half_tan: 0.0 };
-        };
-        let half_tan = if cosine >= 0.0 { sine.abs() / (1.0 + cosine) } else { (1.0 - cosine) / sine.abs() };
-        Turn { sine, half_tan }
-    }
+    pub share: f64,
 }
 
 impl Lian4 {
-    /// The two cut ratios `(ω₁, ω₂)` of an edge whose end turns are `a` and `b`.
+    /// The turn at `p`. `|u||v|` comes from one square root of `|u|²|v|²`, which stays a normal
+    /// number above [`ZERO_LENGTH`] in the core's frame; `tan(θ/2)` from the branch without
+    /// cancellation: `|u×v|/(|u||v| + u·v)` while `u·v ≥ 0`, `(|u||v| − u·v)/|u×v|` beyond.
     #[inline]
-    pub fn weights(&self, a: &Turn, b: &Turn) -> (f64, f64) {
-        let locally_convex = a.sine * b.sine > 0.0 && a.sine.abs() > self.eps && b.sine.abs() > self.eps;
-        let sum = a.half_tan + b.half_tan;
-        if !(locally_convex && sum.is_finite()) {
-            return (0.25, 0.25);
+    pub fn turn(&self, prev: Point, p: Point, next: Point) -> Turn {
+        const FLAT: Turn = Turn { direction: 0, half_tan: 0.0, share: 0.0 };
+        let (u, v) = (p - prev, next - p);
+        let (uu, vv) = (u.length_squared(), v.length_squared());
+        if !(uu >= ZERO_LENGTH * ZERO_LENGTH && vv >= ZERO_LENGTH * ZERO_LENGTH) {
+            return FLAT;
         }
-        (a.half_tan / sum * self.radius_share(a.half_tan), b.half_tan / sum * self.radius_share(b.half_tan))
+        let lengths = (uu * vv).sqrt();
+        let (c, d) = (u.cross(v), u.dot(v));
+        if c.abs() <= self.eps * lengths {
+            return FLAT;
+        }
+        let half_tan = if d >= 0.0 { c.abs() / (lengths + d) } else { (lengths - d) / c.abs() };
+        Turn { direction: if c > 0.0 { 1 } else { -1 }, half_tan, share: self.radius_share(half_tan) }
     }
 
-    /// `R/(R + κ)` with `R = √(t² + κ²)`, scaled so that no square overflows.
+    /// The two cut ratios `(ω₁, ω₂)` of an edge whose end turns are `a` and `b`: Lian's where both
+    /// turn the same way, Chaikin's ¼ elsewhere.
+    #[inline]
+    pub fn weights(&self, a: &Turn, b: &Turn) -> (f64, f64) {
+        let sum = a.half_tan + b.half_tan;
+        if a.direction != b.direction || a.direction == 0 || !sum.is_finite() {
+            return (0.25, 0.25);
+        }
+        let inverse = 1.0 / sum;
+        (a.half_tan * a.share * inverse, b.half_tan * b.share * inverse)
+    }
+
+    /// `R/(R + κ)` with `R = √(t² + κ²)`, scaled where a square could overflow.
     #[inline]
     fn radius_share(&self, t: f64) -> f64 {
-        let (big, small) = if t > self.kappa { (t, self.kappa) } else { (self.kappa, t) };
-        let r = big * (1.0 + (small / big) * (small / big)).sqrt();
-        r / (r + self.kappa)
+        let k = self.kappa;
+        let r = if t < 1e150 && k < 1e150 {
+            (t * t + k * k).sqrt()
+        } else {
+            let (big, small) = if t > k { (t, k) } else { (k, t) };
+            big * (1.0 + (small / big) * (small / big)).sqrt()
+        };
+        r / (r + k)
     }
 }
 
@@ -65,7 +81,7 @@ impl LocalRule for Lian4 {
 
     #[inline]
     fn vertex(&self, prev: Point, p: Point, next: Point) -> Turn {
-        Turn::at(prev, p, next)
+        self.turn(prev, p, next)
     }
 
     #[inline]
@@ -81,8 +97,10 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
+    const RULE: Lian4 = Lian4 { kappa: 1.0, eps: 1e-12 };
+
     fn turn_of_angle(theta: f64) -> Turn {
-        Turn::at(Point::new(-1.0, 0.0), Point::ZERO, Point::new(theta.cos(), theta.sin()))
+        RULE.turn(Point::new(-1.0, 0.0), Point::ZERO, Point::new(theta.cos(), theta.sin()))
     }
 
     #[test]
@@ -116,18 +134,21 @@ mod tests {
         let right = turn_of_angle(-0.5);
         assert_eq!(rule.weights(&left, &right), (0.25, 0.25));
         assert_eq!(rule.weights(&left, &turn_of_angle(0.0)), (0.25, 0.25));
-        let repeated = Turn::at(Point::ZERO, Point::ZERO, Point::new(1.0, 0.0));
+        let repeated = rule.turn(Point::ZERO, Point::ZERO, Point::new(1.0, 0.0));
         assert_eq!(rule.weights(&left, &repeated), (0.25, 0.25));
     }
 
     #[test]
     fn weights_stay_in_the_corner_cutting_bounds_for_every_kappa() {
-        for &kappa in &[1e-3, 0.5, 0.9, 1.0, 1.1, 10.0, 1e6] {
+        for &kappa in &[1e-3, 0.5, 0.9, 1.0, 1.1, 10.0, 1e6, 1e200] {
+            // As κ grows ω₁ + ω₂ falls to ½ (reached in rounding by κ = 1e200).
+            let low = if kappa > 1e100 { 0.5 - 1e-15 } else { 0.5 };
             let rule = Lian4 { kappa, eps: 1e-12 };
+            let turn = |theta: f64| rule.turn(Point::new(-1.0, 0.0), Point::ZERO, Point::new(theta.cos(), theta.sin()));
             for i in 1..40 {
                 for j in 1..40 {
-                    let (w1, w2) = rule.weights(&turn_of_angle(i as f64 * 0.078), &turn_of_angle(j as f64 * 0.078));
-                    assert!(w1 > 0.0 && w2 > 0.0 && w1 + w2 > 0.5 && w1 + w2 < 1.0, "{kappa} {i} {j}");
+                    let (w1, w2) = rule.weights(&turn(i as f64 * 0.078), &turn(j as f64 * 0.078));
+                    assert!(w1 > 0.0 && w2 > 0.0 && w1 + w2 > low && w1 + w2 < 1.0, "{kappa} {i} {j}");
                 }
             }
         }
@@ -135,7 +156,7 @@ mod tests {
 
     #[test]
     fn a_reversal_turn_has_a_finite_half_tangent_branch() {
-        let t = Turn::at(Point::new(-1.0, 0.0), Point::ZERO, Point::new(-1.0, 1e-9));
-        assert!(t.half_tan.is_finite() && t.half_tan > 1e8);
+        let t = RULE.turn(Point::new(-1.0, 0.0), Point::ZERO, Point::new(-1.0, 1e-9));
+        assert!(t.half_tan.is_finite() && t.half_tan > 1e8 && t.direction == 1);
     }
 }

@@ -6,6 +6,7 @@
 
 use crate::error::Error;
 use crate::frame::Frame;
+use crate::parallel::for_edges;
 use crate::tolerance::{VERTEX_SLOT_CENTROID, WEIGHT_SUM};
 use crate::{Padding, Point, Topology};
 
@@ -20,6 +21,9 @@ pub struct LinearScheme {
     rules: Vec<Vec<(i32, f64)>>,
     vertex_slots: usize,
     padding: Padding,
+    /// The masks as rows of weights over the window `P_{k−before} ..= P_{k+after}`, zeros included,
+    /// so that the kernel reads a fixed run of points with no indirection.
+    dense: Vec<f64>,
 }
 
 impl LinearScheme {
@@ -64,7 +68,14 @@ impl LinearScheme {
         let offsets = rules.iter().flatten().map(|&(o, _)| o);
         let (lo, hi) = offsets.fold((0, 0), |(lo, hi), o| (lo.min(o), hi.max(o)));
         let padding = Padding { before: (-lo) as usize, after: hi as usize };
-        Ok(LinearScheme { rules, vertex_slots, padding })
+        let window = padding.total() + 1;
+        let mut dense = vec![0.0; arity * window];
+        for (slot, mask) in rules.iter().enumerate() {
+            for &(offset, weight) in mask {
+                dense[slot * window + (offset - lo) as usize] += weight;
+            }
+        }
+        Ok(LinearScheme { rules, vertex_slots, padding, dense })
     }
 
     pub fn arity(&self) -> usize {
@@ -83,39 +94,61 @@ impl LinearScheme {
         self.padding
     }
 
-    /// One level: `ext[padding.before + i] = P_i` with the padding filled; `out` is exactly a level long.
-    pub(crate) fn refine(&self, ext: &[Point], n: usize, topology: Topology, out: &mut [Point], frame: Frame) {
-        let base = self.padding.before;
-        let apply = |mask: &[(i32, f64)], k: usize| {
-            frame.to_world(
-                mask.iter().fold(Point::ZERO, |acc, &(offset, w)| acc + ext[(base + k).wrapping_add_signed(offset as isize)] * w),
-            )
-        };
+    /// One level: `ext[padding.before + i] = P_i` with the padding filled; `out` is exactly a level
+    /// long (laid out as for the local rules).
+    pub(crate) fn refine(&self, ext: &[Point], n: usize, topology: Topology, out: &mut [Point], frame: Frame, parallel: bool) {
+        let (a, v) = (self.arity(), self.vertex_slots);
         let closed = topology.is_closed();
-        let cut_ends = topology.keep_ends() && self.vertex_slots == 0;
-        let mut o = 0;
-        if cut_ends {
-            out[0] = frame.to_world(ext[base]);
-            o = 1;
-        }
+        let cut_ends = topology.keep_ends() && v == 0;
         let n_edges = if closed { n } else { n - 1 };
-        for k in 0..n_edges {
-            for mask in &self.rules {
-                out[o] = apply(mask, k);
-                o += 1;
+        let head = usize::from(cut_ends);
+        let (edges, tail) = out[head..].split_at_mut(n_edges * a);
+        for_edges(n_edges, a, edges, parallel, |start, end, part| match self.padding.total() + 1 {
+            2 => self.apply::<2>(ext, start, end, a, part, frame),
+            3 => self.apply::<3>(ext, start, end, a, part, frame),
+            4 => self.apply::<4>(ext, start, end, a, part, frame),
+            _ => self.apply_any(ext, start, end, a, part, frame),
+        });
+        if !closed {
+            if v > 0 {
+                self.apply_any(ext, n - 1, n, v, &mut tail[..v], frame);
+            }
+            if topology.keep_ends() {
+                // The B-spline vertex rules reach the ends only up to rounding; keep them exactly.
+                let (first, last) = (ext[self.padding.before], ext[self.padding.before + n - 1]);
+                let end = out.len() - 1;
+                out[0] = frame.to_world(first);
+                out[end] = frame.to_world(last);
             }
         }
-        if !closed {
-            for mask in &self.rules[..self.vertex_slots] {
-                out[o] = apply(mask, n - 1);
-                o += 1;
+    }
+
+    /// Slots `0..slots` of positions `start..end`, for a window of `W` points known when compiling.
+    #[inline]
+    fn apply<const W: usize>(&self, ext: &[Point], start: usize, end: usize, slots: usize, out: &mut [Point], frame: Frame) {
+        for (k, chunk) in (start..end).zip(out.chunks_exact_mut(slots)) {
+            let window: &[Point; W] = match ext[k..k + W].try_into() {
+                Ok(window) => window,
+                Err(_) => return,
+            };
+            for (point, weights) in chunk.iter_mut().zip(self.dense.chunks_exact(W)) {
+                let (mut x, mut y) = (0.0, 0.0);
+                for j in 0..W {
+                    x += weights[j] * window[j].x;
+                    y += weights[j] * window[j].y;
+                }
+                *point = frame.to_world(Point::new(x, y));
             }
-            if cut_ends {
-                out[o] = frame.to_world(ext[base + n - 1]);
-            } else if topology.keep_ends() {
-                // The B-spline vertex rules reach the ends only up to rounding; keep them exactly.
-                out[0] = frame.to_world(ext[base]);
-                out[o - 1] = frame.to_world(ext[base + n - 1]);
+        }
+    }
+
+    fn apply_any(&self, ext: &[Point], start: usize, end: usize, slots: usize, out: &mut [Point], frame: Frame) {
+        let width = self.padding.total() + 1;
+        for (k, chunk) in (start..end).zip(out.chunks_exact_mut(slots)) {
+            let window = &ext[k..k + width];
+            for (point, weights) in chunk.iter_mut().zip(self.dense.chunks_exact(width)) {
+                let q = window.iter().zip(weights).fold(Point::ZERO, |acc, (&p, &w)| acc + p * w);
+                *point = frame.to_world(q);
             }
         }
     }

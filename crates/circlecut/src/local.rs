@@ -5,6 +5,7 @@
 //! new points depend on its two end points and their two vertex quantities — a 4-point rule.
 
 use crate::frame::Frame;
+use crate::parallel::for_edges;
 use crate::{Padding, Point, Topology};
 
 /// The neighbours a local rule reads beyond the polygon: `P₋₁` and `P_n`.
@@ -12,7 +13,7 @@ pub(crate) const LOCAL_PADDING: Padding = Padding { before: 1, after: 1 };
 
 pub(crate) trait LocalRule {
     /// What a rule needs to know about one vertex.
-    type Vertex: Copy;
+    type Vertex: Copy + Send + Sync;
     /// Points attached to each vertex, emitted before the points on its outgoing edge.
     const VERTEX_SLOTS: usize;
     /// Points put on each edge, nearest its first vertex first.
@@ -28,44 +29,46 @@ pub(crate) trait LocalRule {
 }
 
 /// One level of a local rule. `ext[i + 1] = P_i` for `i` in `-1 ..= n` (padding filled); `out` has
-/// exactly [`level_len`] points.
-pub(crate) fn refine_local<R: LocalRule>(
+/// exactly [`level_len`] points: the kept first point of a corner cutter, the points of every edge in
+/// order, those of the last vertex of an open polygon, its kept last point.
+pub(crate) fn refine_local<R: LocalRule + Sync>(
     rule: &R,
     ext: &[Point],
     n: usize,
     topology: Topology,
     out: &mut [Point],
     frame: Frame,
+    parallel: bool,
 ) {
     let (v, e) = (R::VERTEX_SLOTS, R::EDGE_SLOTS);
     let closed = topology.is_closed();
     let cut_ends = topology.keep_ends() && v == 0;
-    let mut o = 0;
-    if cut_ends {
-        out[0] = frame.to_world(ext[1]);
-        o = 1;
-    }
     let n_edges = if closed { n } else { n - 1 };
+    let head = usize::from(cut_ends);
     let first = rule.vertex(ext[0], ext[1], ext[2]);
-    let mut current = first;
-    for k in 0..n_edges {
-        // On a closed polygon the last edge ends at P₀, whose quantity is already known.
-        let next = if closed && k + 1 == n { first } else { rule.vertex(ext[k + 1], ext[k + 2], ext[k + 3]) };
-        rule.vertex_points(ext[k + 1], &current, &mut out[o..o + v]);
-        rule.edge_points(ext[k + 1], ext[k + 2], &current, &next, &mut out[o + v..o + v + e]);
-        to_world(frame, &mut out[o..o + v + e]);
-        o += v + e;
-        current = next;
-    }
+    let (edges, tail) = out[head..].split_at_mut(n_edges * (v + e));
+    for_edges(n_edges, v + e, edges, parallel, |start, end, part| {
+        // A chunk starts by working out its first vertex; every other quantity is computed once.
+        let mut current = if start == 0 { first } else { rule.vertex(ext[start], ext[start + 1], ext[start + 2]) };
+        let mut o = 0;
+        for k in start..end {
+            // On a closed polygon the last edge ends at P₀, whose quantity is already known.
+            let next = if closed && k + 1 == n { first } else { rule.vertex(ext[k + 1], ext[k + 2], ext[k + 3]) };
+            rule.vertex_points(ext[k + 1], &current, &mut part[o..o + v]);
+            rule.edge_points(ext[k + 1], ext[k + 2], &current, &next, &mut part[o + v..o + v + e]);
+            to_world(frame, &mut part[o..o + v + e]);
+            o += v + e;
+            current = next;
+        }
+    });
     if !closed {
-        rule.vertex_points(ext[n], &current, &mut out[o..o + v]);
-        to_world(frame, &mut out[o..o + v]);
-        o += v;
-        if cut_ends {
-            out[o] = frame.to_world(ext[n]);
-        } else if topology.keep_ends() {
+        let last = rule.vertex(ext[n - 1], ext[n], ext[n + 1]);
+        rule.vertex_points(ext[n], &last, &mut tail[..v]);
+        to_world(frame, &mut tail[..v]);
+        if topology.keep_ends() {
+            let end = out.len() - 1;
             out[0] = frame.to_world(ext[1]);
-            out[o - 1] = frame.to_world(ext[n]);
+            out[end] = frame.to_world(ext[n]);
         }
     }
 }

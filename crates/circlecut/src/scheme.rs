@@ -161,15 +161,15 @@ impl Scheme {
 
     /// One level from a padded polygon (`ext[padding.before + i] = P_i`, padding filled) into `out`,
     /// exactly `level_len(n)` points long, each mapped out of `frame` as it is stored.
-    pub(crate) fn refine(&self, ext: &[Point], n: usize, topology: Topology, out: &mut [Point], frame: Frame) {
+    pub(crate) fn refine(&self, ext: &[Point], n: usize, topology: Topology, out: &mut [Point], frame: Frame, parallel: bool) {
         match &self.kind {
-            Kind::Linear(rule) => rule.refine(ext, n, topology, out, frame),
-            Kind::Lian4(rule) => refine_local(rule, ext, n, topology, out, frame),
-            Kind::RatBez => refine_local(&RatBez, ext, n, topology, out, frame),
-            Kind::Nasri => refine_local(&Nasri, ext, n, topology, out, frame),
-            Kind::Lian3(rule) => refine_local(rule, ext, n, topology, out, frame),
-            Kind::Lian3b(rule) => refine_local(rule, ext, n, topology, out, frame),
-            Kind::SabinDodgson => refine_local(&SabinDodgson, ext, n, topology, out, frame),
+            Kind::Linear(rule) => rule.refine(ext, n, topology, out, frame, parallel),
+            Kind::Lian4(rule) => refine_local(rule, ext, n, topology, out, frame, parallel),
+            Kind::RatBez => refine_local(&RatBez, ext, n, topology, out, frame, parallel),
+            Kind::Nasri => refine_local(&Nasri, ext, n, topology, out, frame, parallel),
+            Kind::Lian3(rule) => refine_local(rule, ext, n, topology, out, frame, parallel),
+            Kind::Lian3b(rule) => refine_local(rule, ext, n, topology, out, frame, parallel),
+            Kind::SabinDodgson => refine_local(&SabinDodgson, ext, n, topology, out, frame, parallel),
         }
     }
 }

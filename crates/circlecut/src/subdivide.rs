@@ -1,9 +1,11 @@
 //! The level loop: check the input once, size every level before any work, then refine between two
-//! buffers reserved once, the last level straight into the returned vector.
+//! buffers allocated once, the last level straight into the returned vector.
 
 use crate::error::Error;
 use crate::frame::Frame;
-use crate::tolerance::MAX_LEVELS;
+use crate::parallel::Threads;
+use crate::point::zeroed;
+use crate::tolerance::{DEFAULT_MAX_POINTS, MAX_LEVELS};
 use crate::{fill_padding, Padding, Phantom, Point, Scheme, Topology};
 
 /// Applies `levels` levels of `scheme` to `points`.
@@ -25,13 +27,44 @@ pub fn subdivide(
     topology: Topology,
     max_points: usize,
 ) -> Result<Vec<Point>, Error> {
+    subdivide_with(points, scheme, levels, topology, &Options { max_points, ..Options::default() })
+}
+
+/// How a call may run: its point budget and its threads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Options {
+    pub max_points: usize,
+    pub threads: Threads,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { max_points: DEFAULT_MAX_POINTS, threads: Threads::Auto }
+    }
+}
+
+/// [`subdivide`] with [`Options`].
+pub fn subdivide_with(
+    points: &[Point],
+    scheme: &Scheme,
+    levels: usize,
+    topology: Topology,
+    options: &Options,
+) -> Result<Vec<Point>, Error> {
     check_points(points, topology)?;
-    let sizes = level_sizes(scheme, points.len(), levels, topology, max_points)?;
+    let sizes = level_sizes(scheme, points.len(), levels, topology, options.max_points)?;
     if levels == 0 {
         return Ok(points.to_vec());
     }
     let frame = Frame::around(points);
-    let mut out = refine_levels(points, scheme, &sizes, topology, frame);
+    let mut out = zeroed(sizes[levels]);
+    options.threads.install(|parallel| refine_levels(points, scheme, &sizes, topology, frame, &mut out, parallel));
+    finish(points, topology, frame, &mut out)?;
+    Ok(out)
+}
+
+/// The kept ends exactly as given, and a check that mapping back stayed in range.
+fn finish(points: &[Point], topology: Topology, frame: Frame, out: &mut [Point]) -> Result<(), Error> {
     if topology.keep_ends() {
         // Mapping back to the frame rounds: the kept ends are the input's own points.
         let last = out.len() - 1;
@@ -43,33 +76,39 @@ pub fn subdivide(
             return Err(Error::OutOfRange { index });
         }
     }
-    Ok(out)
+    Ok(())
 }
 
-/// Every level in the local frame, the last one mapped back as it is stored.
-fn refine_levels(points: &[Point], scheme: &Scheme, sizes: &[usize], topology: Topology, frame: Frame) -> Vec<Point> {
+/// Every level in the local frame between two buffers allocated once, the last one mapped back as
+/// it is stored into `out`.
+fn refine_levels(
+    points: &[Point],
+    scheme: &Scheme,
+    sizes: &[usize],
+    topology: Topology,
+    frame: Frame,
+    out: &mut [Point],
+    parallel: bool,
+) {
     let levels = sizes.len() - 1;
     let (pad, phantom) = (scheme.padding(), scheme.phantom());
     let largest_input = sizes[..levels].iter().copied().max().unwrap_or(0);
-    let mut ext = Vec::with_capacity(pad.total() + largest_input);
-    ext.resize(pad.total() + points.len(), Point::ZERO);
+    let mut ext = zeroed(pad.total() + largest_input);
     for (slot, &p) in ext[pad.before..].iter_mut().zip(points) {
         *slot = frame.to_local(p);
     }
-    fill_padding(&mut ext, points.len(), pad, topology, phantom);
-    let mut spare = Vec::with_capacity(if levels > 1 { pad.total() + largest_input } else { 0 });
+    fill_padding(&mut ext[..pad.total() + points.len()], points.len(), pad, topology, phantom);
+    let mut spare = if levels > 1 { zeroed(pad.total() + largest_input) } else { Vec::new() };
     let last = levels - 1;
     for level in 0..last {
         let (n, m) = (sizes[level], sizes[level + 1]);
-        spare.clear();
-        spare.resize(pad.total() + m, Point::ZERO);
-        scheme.refine(&ext, n, topology, &mut spare[pad.before..pad.before + m], Frame::IDENTITY);
-        fill_padding(&mut spare, m, pad, topology, phantom);
+        let output = &mut spare[..pad.total() + m];
+        scheme.refine(&ext[..pad.total() + n], n, topology, &mut output[pad.before..pad.before + m], Frame::IDENTITY, parallel);
+        fill_padding(output, m, pad, topology, phantom);
         std::mem::swap(&mut ext, &mut spare);
     }
-    let mut out = vec![Point::ZERO; sizes[levels]];
-    scheme.refine(&ext, sizes[last], topology, &mut out, frame);
-    out
+    drop(spare); // the level before last is not read by the last: free it before `out` fills
+    scheme.refine(&ext[..pad.total() + sizes[last]], sizes[last], topology, out, frame, parallel);
 }
 
 /// The point counts of levels `0 ..= levels`, refused when one is over the budget.
@@ -113,7 +152,7 @@ pub fn check_points(points: &[Point], topology: Topology) -> Result<(), Error> {
 /// For rules written outside the core (the Python layer's user-defined nonlinear rules).
 pub fn padded(points: &[Point], topology: Topology, pad: Padding, phantom: Phantom) -> Result<Vec<Point>, Error> {
     check_points(points, topology)?;
-    let mut ext = vec![Point::ZERO; pad.total() + points.len()];
+    let mut ext = zeroed(pad.total() + points.len());
     ext[pad.before..pad.before + points.len()].copy_from_slice(points);
     fill_padding(&mut ext, points.len(), pad, topology, phantom);
     Ok(ext)

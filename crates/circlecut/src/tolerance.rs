@@ -28,8 +28,8 @@ pub const MAX_LEVELS: usize = 64;
 /// its radius (used to find and draw incircles, not by any rule).
 pub const INCIRCLE_RESIDUAL: f64 = 1e-9;
 
-/// Edges shorter than this (2⁻⁵⁰⁰) count as zero length. The core first scales the coordinates by an
-/// exact power of two so that the largest lies within 2^±100, so this is below 2⁻⁴⁰⁰ of the polygon's
-/// size, far below the rounding of any of its coordinates; above it, squares of lengths are normal
-/// float64 numbers and unit vectors are exact to rounding.
-pub const ZERO_LENGTH: f64 = 3.054936363499605e-151;
+/// Edges shorter than this (2⁻²⁵⁰) count as zero length. The core first scales the coordinates by an
+/// exact power of two so that the largest lies within 2^±100, so this is below 2⁻¹⁵⁰ of the polygon's
+/// size, far below the rounding of any of its coordinates; above it, products of two squared lengths
+/// are normal float64 numbers.
+pub const ZERO_LENGTH: f64 = 5.527147875260444e-76;

@@ -151,3 +151,28 @@ fn reversal_gives_the_same_curve_except_for_nasri() {
         assert_eq!(same, name != "nasri", "{name}");
     }
 }
+
+#[test]
+fn threads_change_nothing_but_speed() {
+    use circlecut::{subdivide_with, Options, Threads, PARALLEL_MIN_POINTS};
+    let n = PARALLEL_MIN_POINTS / 2 + 123;
+    let p: Vec<Point> = (0..n)
+        .map(|k| {
+            let t = k as f64 / n as f64 * std::f64::consts::TAU;
+            Point::new(t.cos() * (1.0 + 0.2 * (7.0 * t).sin()), t.sin() * (1.0 + 0.2 * (5.0 * t).cos()))
+        })
+        .collect();
+    for name in SCHEMES {
+        let scheme = Scheme::by_name(name).unwrap();
+        for topology in [Topology::Closed, Topology::Open { keep_ends: true }, Topology::Open { keep_ends: false }] {
+            let run = |threads| {
+                subdivide_with(&p, &scheme, 2, topology, &Options { threads, ..Options::default() }).unwrap()
+            };
+            let one = run(Threads::Fixed(1));
+            assert!(one.len() > PARALLEL_MIN_POINTS);
+            assert_eq!(run(Threads::Fixed(2)), one, "{name}");
+            assert_eq!(run(Threads::Fixed(3)), one, "{name}");
+            assert_eq!(run(Threads::Auto), one, "{name}");
+        }
+    }
+}
