@@ -11,7 +11,7 @@ convex; the classic linear schemes and the other nonlinear schemes of the paper 
 """
 
 from ._native import InputError, __version__
-from ._api import scheme, schemes, subdivide
+from ._api import scheme, schemes, subdivide, subdivide_many
 from ._scheme import DEFAULT_MAX_POINTS, TOLERANCES, LinearScheme, NonlinearScheme, Scheme
 
 __all__ = [
@@ -25,4 +25,5 @@ __all__ = [
     "scheme",
     "schemes",
     "subdivide",
+    "subdivide_many",
 ]

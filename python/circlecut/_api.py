@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _native
+from ._checks import as_count, as_points
 from ._native import InputError
 from ._scheme import DEFAULT_MAX_POINTS, NonlinearScheme, Scheme
 
@@ -49,3 +50,61 @@ def subdivide(points, scheme: str | Scheme | NonlinearScheme = "lian4", levels: 
     else:
         raise InputError(f"scheme must be a name or a scheme object, got {scheme!r}")
     return chosen.subdivide(points, levels, closed=closed, keep_ends=keep_ends, max_points=max_points, threads=threads)
+
+
+def subdivide_many(coords, offsets=None, scheme: str | Scheme | NonlinearScheme = "lian4", levels: int = 1,
+                   closed=True, *, keep_ends: bool = True, max_points: int = DEFAULT_MAX_POINTS,
+                   threads: int | None = None, **params) -> tuple[np.ndarray, np.ndarray]:
+    """Subdivide many curves in one native call; returns ``(coords, offsets)`` of the results.
+
+    The curves are ragged arrays: ``coords`` ``(N, 2)`` holds them one after another and curve ``i``
+    is ``coords[offsets[i]:offsets[i + 1]]`` (``offsets`` has ``m + 1`` entries, from 0 to ``N``);
+    or ``coords`` is a list of ``(n_i, 2)`` arrays and ``offsets`` is left out. ``closed`` is one bool
+    or one per curve. A bad curve raises ``InputError`` naming its index.
+
+    >>> import circlecut
+    >>> out, offsets = circlecut.subdivide_many([[[0, 0], [2, 0], [1, 2]], [[0, 0], [1, 1]]], None, "chaikin", 2,
+    ...                                         closed=[True, False])
+    >>> offsets.tolist()
+    [0, 12, 20]
+    """
+    if offsets is None:
+        if not isinstance(coords, (list, tuple)):
+            raise InputError("without offsets, coords must be a list of (n, 2) arrays")
+        curves = [as_points(c, f"curve {i}") for i, c in enumerate(coords)]
+        offsets = np.concatenate([[0], np.cumsum([len(c) for c in curves])]).astype(np.int64)
+        coords = np.concatenate(curves) if curves else np.zeros((0, 2))
+    else:
+        coords = as_points(coords, "coords")
+        offsets = np.asarray(offsets)
+        if offsets.ndim != 1 or offsets.dtype.kind not in "iu":
+            raise InputError(f"offsets must be a 1-d array of whole numbers, got shape {offsets.shape}, dtype {offsets.dtype}")
+        offsets = np.ascontiguousarray(offsets, dtype=np.int64)
+    flags = np.asarray(closed)
+    if flags.dtype != np.bool_ or flags.ndim > 1:
+        raise InputError(f"closed must be a bool or a 1-d array of bools, got {closed!r}"[:120])
+    flags = np.ascontiguousarray(flags.reshape(-1))
+    if isinstance(scheme, str):
+        chosen = globals()["scheme"](scheme, **params)
+    elif isinstance(scheme, (Scheme, NonlinearScheme)):
+        chosen = scheme.with_params(**params) if params else scheme
+    else:
+        raise InputError(f"scheme must be a name or a scheme object, got {scheme!r}")
+    levels = as_count("levels", levels)
+    if isinstance(chosen, Scheme):
+        return chosen._native.subdivide_many(coords, offsets, flags, bool(keep_ends), levels,
+                                             as_count("max_points", max_points),
+                                             None if threads is None else as_count("threads", threads))
+    # A rule written in Python: one curve at a time.
+    if len(flags) not in (1, len(offsets) - 1):
+        raise InputError(f"offsets[0]: closed has {len(flags)} entries for {len(offsets) - 1} curves")
+    results = []
+    for i in range(len(offsets) - 1):
+        try:
+            results.append(chosen.subdivide(coords[offsets[i]:offsets[i + 1]], levels,
+                                            closed=bool(flags[0 if len(flags) == 1 else i]), keep_ends=keep_ends))
+        except InputError as exc:
+            raise InputError(f"curve {i}: {exc}") from None
+    lengths = [len(r) for r in results]
+    return (np.concatenate(results) if results else np.zeros((0, 2)),
+            np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64))

@@ -5,7 +5,7 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use circlecut::{Error, LinearScheme, Options, Padding, Phantom, Point, Scheme, SchemeInfo, Threads, Topology};
-use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -140,6 +140,36 @@ impl PyScheme {
         let options = Options { max_points, threads: threads.map_or(Threads::Auto, Threads::Fixed) };
         let out = run_native(py, || circlecut::subdivide_with(points, scheme, levels, topology(closed, keep_ends), &options))?;
         to_array(py, out)
+    }
+
+    /// Many curves at once: ragged `coords` cut by `offsets`, `closed` one entry or one per curve.
+    #[pyo3(signature = (coords, offsets, closed, keep_ends, levels, max_points, threads=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn subdivide_many<'py>(
+        &self,
+        py: Python<'py>,
+        coords: PyReadonlyArray2<'py, f64>,
+        offsets: PyReadonlyArray1<'py, i64>,
+        closed: PyReadonlyArray1<'py, bool>,
+        keep_ends: bool,
+        levels: usize,
+        max_points: usize,
+        threads: Option<usize>,
+    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<i64>>)> {
+        let coords = points_of(&coords)?;
+        let offsets = offsets.as_slice().map_err(|_| InputError::new_err("offsets must be a contiguous array"))?;
+        let offsets: Vec<usize> = offsets
+            .iter()
+            .enumerate()
+            .map(|(i, &o)| usize::try_from(o).map_err(|_| InputError::new_err(format!("offsets[{i}]: {o} is negative"))))
+            .collect::<PyResult<_>>()?;
+        let closed = closed.as_slice().map_err(|_| InputError::new_err("closed must be a contiguous array"))?;
+        let scheme = &self.inner;
+        let options = Options { max_points, threads: threads.map_or(Threads::Auto, Threads::Fixed) };
+        let (out, out_offsets) =
+            run_native(py, || circlecut::subdivide_many(coords, &offsets, closed, keep_ends, scheme, levels, &options))?;
+        let out_offsets: Vec<i64> = out_offsets.into_iter().map(|o| o as i64).collect();
+        Ok((to_array(py, out)?, out_offsets.into_pyarray(py)))
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {

@@ -21,6 +21,10 @@ pub enum Error {
     TooManyLevels { levels: usize, max: usize },
     /// The curve leaves the float64 range (input coordinates near the largest float).
     OutOfRange { index: usize },
+    /// One curve of a batch is bad: which, and why.
+    Curve { index: usize, error: Box<Error> },
+    /// The offsets of a batch do not cut its coordinates into curves.
+    BadOffsets { index: usize, reason: String },
     /// The output would exceed the point budget.
     TooManyPoints { size: Option<usize>, levels: usize, budget: usize },
 }
@@ -53,6 +57,8 @@ impl fmt::Display for Error {
             Error::OutOfRange { index } => {
                 write!(f, "output point {index} is beyond the float64 range: the input coordinates are too large")
             }
+            Error::Curve { index, error } => write!(f, "curve {index}: {error}"),
+            Error::BadOffsets { index, reason } => write!(f, "offsets[{index}]: {reason}"),
             Error::TooManyLevels { levels, max } => {
                 write!(f, "levels = {levels} is too many: at most {max} (a float64 curve stops changing long before)")
             }

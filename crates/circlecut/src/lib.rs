@@ -46,6 +46,6 @@ pub use point::{as_points, into_flat, Point};
 pub use registry::{lookup, registry, ParamInfo, Preserves, Range, SchemeInfo};
 pub use scheme::Scheme;
 pub use parallel::{Threads, PARALLEL_MIN_POINTS};
-pub use subdivide::{check_points, level_sizes, padded, subdivide, subdivide_with, Options};
+pub use subdivide::{check_points, level_sizes, padded, subdivide, subdivide_many, subdivide_with, Options};
 pub use tolerance::{DEFAULT_MAX_POINTS, MAX_LEVELS};
 pub use topology::{fill_padding, phantom_after, phantom_before, Padding, Phantom, Topology};

@@ -56,11 +56,128 @@ pub fn subdivide_with(
     if levels == 0 {
         return Ok(points.to_vec());
     }
-    let frame = Frame::around(points);
     let mut out = zeroed(sizes[levels]);
-    options.threads.install(|parallel| refine_levels(points, scheme, &sizes, topology, frame, &mut out, parallel));
-    finish(points, topology, frame, &mut out)?;
+    options.threads.install(|parallel| subdivide_into(points, scheme, &sizes, topology, &mut out, parallel, None))?;
     Ok(out)
+}
+
+/// One checked curve into its output slice (`sizes` from [`level_sizes`], at least one level).
+fn subdivide_into(
+    points: &[Point],
+    scheme: &Scheme,
+    sizes: &[usize],
+    topology: Topology,
+    out: &mut [Point],
+    parallel: bool,
+    scratch: Option<&mut Scratch>,
+) -> Result<(), Error> {
+    let frame = Frame::around(points);
+    match scratch {
+        Some(scratch) => refine_levels(points, scheme, sizes, topology, frame, out, parallel, scratch),
+        None => {
+            let levels = sizes.len() - 1;
+            let largest = sizes[..levels].iter().copied().max().unwrap_or(0);
+            let mut fresh = Scratch::fresh(scheme.padding().total() + largest, levels);
+            refine_levels(points, scheme, sizes, topology, frame, out, parallel, &mut fresh);
+        }
+    }
+    finish(points, topology, frame, out)
+}
+
+/// Many curves in one call. Curve `i` is `coords[offsets[i]..offsets[i + 1]]`, closed when
+/// `closed[i]` (or `closed[0]` for all, when `closed` has one entry); open curves keep their ends when
+/// `keep_ends`. Returns the curves one after another and their offsets. A bad curve is an
+/// [`Error::Curve`] naming it; the point budget applies to the whole output.
+///
+/// ```
+/// use circlecut::{subdivide_many, Options, Point, Scheme};
+/// let coords = [Point::new(0.0, 0.0), Point::new(2.0, 0.0), Point::new(1.0, 2.0), Point::new(5.0, 5.0), Point::new(6.0, 5.0)];
+/// let (out, offsets) = subdivide_many(&coords, &[0, 3, 5], &[true, false], true, &Scheme::by_name("chaikin")?, 2, &Options::default())?;
+/// assert_eq!(offsets, vec![0, 12, 20]);
+/// assert_eq!(out.len(), 20);
+/// # Ok::<(), circlecut::Error>(())
+/// ```
+pub fn subdivide_many(
+    coords: &[Point],
+    offsets: &[usize],
+    closed: &[bool],
+    keep_ends: bool,
+    scheme: &Scheme,
+    levels: usize,
+    options: &Options,
+) -> Result<(Vec<Point>, Vec<usize>), Error> {
+    let curves = check_offsets(offsets, coords.len())?;
+    if closed.len() != curves && closed.len() != 1 {
+        return Err(Error::BadOffsets {
+            index: 0,
+            reason: format!("closed has {} entries for {curves} curves (give one, or one per curve)", closed.len()),
+        });
+    }
+    let topology = |i: usize| {
+        if closed[if closed.len() == 1 { 0 } else { i }] {
+            Topology::Closed
+        } else {
+            Topology::Open { keep_ends }
+        }
+    };
+    let mut plans = Vec::with_capacity(curves * (levels + 1));
+    let mut out_offsets = Vec::with_capacity(curves + 1);
+    out_offsets.push(0usize);
+    for i in 0..curves {
+        let points = &coords[offsets[i]..offsets[i + 1]];
+        let in_curve = |error| Error::Curve { index: i, error: Box::new(error) };
+        check_points(points, topology(i)).map_err(in_curve)?;
+        let sizes = level_sizes(scheme, points.len(), levels, topology(i), usize::MAX).map_err(in_curve)?;
+        out_offsets.push(out_offsets[i].saturating_add(sizes[levels]));
+        plans.extend_from_slice(&sizes);
+    }
+    let total = out_offsets[curves];
+    if total > options.max_points {
+        let size = (total != usize::MAX).then_some(total);
+        return Err(Error::TooManyPoints { size, levels, budget: options.max_points });
+    }
+    let mut out = zeroed(out_offsets[curves]);
+    let mut slices = Vec::with_capacity(curves);
+    let mut rest = out.as_mut_slice();
+    for i in 0..curves {
+        let (head, tail) = rest.split_at_mut(out_offsets[i + 1] - out_offsets[i]);
+        slices.push(head);
+        rest = tail;
+    }
+    let one = |scratch: &mut Scratch, (i, slice): (usize, &mut [Point]), parallel: bool| -> Result<(), Error> {
+        let points = &coords[offsets[i]..offsets[i + 1]];
+        if levels == 0 {
+            slice.copy_from_slice(points);
+            return Ok(());
+        }
+        let sizes = &plans[i * (levels + 1)..(i + 1) * (levels + 1)];
+        subdivide_into(points, scheme, sizes, topology(i), slice, parallel, Some(scratch))
+            .map_err(|error| Error::Curve { index: i, error: Box::new(error) })
+    };
+    options.threads.install(|parallel| {
+        use rayon::prelude::*;
+        if parallel && curves >= 2 * rayon::current_num_threads() {
+            slices.into_par_iter().enumerate().try_for_each_init(Scratch::reused, |scratch, item| one(scratch, item, false))
+        } else {
+            let mut scratch = Scratch::reused();
+            slices.into_iter().enumerate().try_for_each(|item| one(&mut scratch, item, parallel))
+        }
+    })?;
+    Ok((out, out_offsets))
+}
+
+/// The number of curves `offsets` describes: it starts at 0, never decreases, ends at `len`.
+fn check_offsets(offsets: &[usize], len: usize) -> Result<usize, Error> {
+    let bad = |index, reason: String| Err(Error::BadOffsets { index, reason });
+    match offsets {
+        [] => bad(0, "offsets must hold at least one entry (0)".into()),
+        [first, ..] if *first != 0 => bad(0, format!("the first offset must be 0, got {first}")),
+        [.., last] if *last != len => bad(offsets.len() - 1, format!("the last offset must be {len} (the number of points), got {last}")),
+        _ => match offsets.windows(2).position(|w| w[1] < w[0]) {
+            Some(i) => bad(i + 1, format!("offsets must not decrease, got {} after {}", offsets[i + 1], offsets[i])),
+            None => Ok(offsets.len() - 1),
+        },
+    }
 }
 
 /// The kept ends exactly as given, and a check that mapping back stayed in range.
@@ -79,8 +196,36 @@ fn finish(points: &[Point], topology: Topology, frame: Frame, out: &mut [Point])
     Ok(())
 }
 
-/// Every level in the local frame between two buffers allocated once, the last one mapped back as
-/// it is stored into `out`.
+/// The two level buffers. A single curve allocates them fresh (zeroed, huge pages) and frees the
+/// spare one before its last level; a batch keeps one pair per thread for all of its curves.
+#[derive(Default)]
+struct Scratch {
+    ext: Vec<Point>,
+    spare: Vec<Point>,
+    reuse: bool,
+}
+
+impl Scratch {
+    fn fresh(len: usize, levels: usize) -> Scratch {
+        Scratch { ext: zeroed(len), spare: if levels > 1 { zeroed(len) } else { Vec::new() }, reuse: false }
+    }
+
+    fn reused() -> Scratch {
+        Scratch { reuse: true, ..Scratch::default() }
+    }
+
+    fn ensure(&mut self, len: usize) {
+        for buffer in [&mut self.ext, &mut self.spare] {
+            if buffer.len() < len {
+                buffer.resize(len, Point::ZERO);
+            }
+        }
+    }
+}
+
+/// Every level in the local frame between the two scratch buffers, the last one mapped back as it
+/// is stored into `out`.
+#[allow(clippy::too_many_arguments)]
 fn refine_levels(
     points: &[Point],
     scheme: &Scheme,
@@ -89,26 +234,31 @@ fn refine_levels(
     frame: Frame,
     out: &mut [Point],
     parallel: bool,
+    scratch: &mut Scratch,
 ) {
     let levels = sizes.len() - 1;
     let (pad, phantom) = (scheme.padding(), scheme.phantom());
     let largest_input = sizes[..levels].iter().copied().max().unwrap_or(0);
-    let mut ext = zeroed(pad.total() + largest_input);
-    for (slot, &p) in ext[pad.before..].iter_mut().zip(points) {
+    if scratch.reuse {
+        scratch.ensure(pad.total() + largest_input);
+    }
+    for (slot, &p) in scratch.ext[pad.before..].iter_mut().zip(points) {
         *slot = frame.to_local(p);
     }
-    fill_padding(&mut ext[..pad.total() + points.len()], points.len(), pad, topology, phantom);
-    let mut spare = if levels > 1 { zeroed(pad.total() + largest_input) } else { Vec::new() };
+    fill_padding(&mut scratch.ext[..pad.total() + points.len()], points.len(), pad, topology, phantom);
     let last = levels - 1;
     for level in 0..last {
         let (n, m) = (sizes[level], sizes[level + 1]);
-        let output = &mut spare[..pad.total() + m];
-        scheme.refine(&ext[..pad.total() + n], n, topology, &mut output[pad.before..pad.before + m], Frame::IDENTITY, parallel);
+        let output = &mut scratch.spare[..pad.total() + m];
+        let input = &scratch.ext[..pad.total() + n];
+        scheme.refine(input, n, topology, &mut output[pad.before..pad.before + m], Frame::IDENTITY, parallel);
         fill_padding(output, m, pad, topology, phantom);
-        std::mem::swap(&mut ext, &mut spare);
+        std::mem::swap(&mut scratch.ext, &mut scratch.spare);
     }
-    drop(spare); // the level before last is not read by the last: free it before `out` fills
-    scheme.refine(&ext[..pad.total() + sizes[last]], sizes[last], topology, out, frame, parallel);
+    if !scratch.reuse {
+        scratch.spare = Vec::new(); // the level before last is not read by the last: free it before `out` fills
+    }
+    scheme.refine(&scratch.ext[..pad.total() + sizes[last]], sizes[last], topology, out, frame, parallel);
 }
 
 /// The point counts of levels `0 ..= levels`, refused when one is over the budget.
