@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 export VIRTUAL_ENV := $(abspath $(VENV))
 
-.PHONY: demo test test-rust test-python install vectors findings clean
+.PHONY: demo test test-rust test-python install vectors findings bench clean
 
 $(BIN)/maturin:
 	$(PYTHON) -m venv $(VENV)
@@ -30,6 +30,10 @@ test-python: install
 # Regenerates tests/vectors/ from the core (review the diff before committing it).
 vectors: install
 	$(BIN)/python tools/make_vectors.py tests/vectors
+
+# Times circlecut beside the speed of light and numpy on this machine; writes bench/results.md.
+bench: install
+	$(BIN)/python bench/run.py
 
 # Rewrites docs/findings.md from measurements.
 findings: install

@@ -7,7 +7,8 @@
 //! cross the edge, which gives `ω = t·R / ((R + κ)(t_k + t_{k+1}))`, `R = √(t² + κ²)`: no angle, no
 //! trigonometric call, and `r` cancels.
 
-use crate::local::LocalRule;
+use crate::frame::Frame;
+use crate::local::{default_edges, LocalRule};
 use crate::tolerance::ZERO_LENGTH;
 use crate::Point;
 
@@ -74,10 +75,76 @@ impl Lian4 {
     }
 }
 
+/// Edges per block of the two-pass loop: its vertex arrays stay in the first-level cache.
+const BLOCK: usize = 256;
+
+/// Below this κ no square in [`Lian4::turn`] can overflow once `t` is capped, so the branch-free
+/// block loop computes exactly what `turn` does; above it the one-vertex-at-a-time loop runs.
+const BLOCK_KAPPA: f64 = 1e100;
+
+impl Lian4 {
+    /// [`Lian4::turn`] without branches, into three arrays, for a block of vertices whose neighbours
+    /// are `ext[j], ext[j + 1], ext[j + 2]`; written so that the compiler can run several lanes at
+    /// once. The same arithmetic as `turn`, with `t` capped at 1e150 where `R/(R + κ)` is 1 to rounding.
+    #[inline]
+    fn turns(&self, ext: &[Point], first: usize, count: usize, direction: &mut [f64], half_tan: &mut [f64], share: &mut [f64]) {
+        let (k, eps, floor) = (self.kappa, self.eps, ZERO_LENGTH * ZERO_LENGTH);
+        let vertices = ext[first..first + count + 2].windows(3);
+        for (i, w) in vertices.enumerate().take(count) {
+            let (u, v) = (w[1] - w[0], w[2] - w[1]);
+            let (uu, vv) = (u.length_squared(), v.length_squared());
+            let lengths = (uu * vv).sqrt();
+            let (c, d) = (u.cross(v), u.dot(v));
+            let turning = uu >= floor && vv >= floor && c.abs() > eps * lengths;
+            let t = if d >= 0.0 { c.abs() / (lengths + d) } else { (lengths - d) / c.abs() };
+            let capped = t.min(1e150);
+            let r = (capped * capped + k * k).sqrt();
+            direction[i] = if turning { c.signum() } else { 0.0 };
+            half_tan[i] = if turning { t } else { 0.0 };
+            share[i] = if turning { r / (r + k) } else { 0.0 };
+        }
+    }
+}
+
 impl LocalRule for Lian4 {
     type Vertex = Turn;
     const VERTEX_SLOTS: usize = 0;
     const EDGE_SLOTS: usize = 2;
+
+    /// Two passes over blocks of edges: every vertex's turn into arrays, then every edge's cut, each
+    /// a loop without data-dependent branches.
+    fn edges(&self, ext: &[Point], n: usize, closed: bool, first: &Turn, start: usize, end: usize,
+             part: &mut [Point], frame: Frame) {
+        if !(self.kappa <= BLOCK_KAPPA) {
+            return default_edges(self, ext, n, closed, first, start, end, part, frame);
+        }
+        let (mut direction, mut half_tan, mut share) = ([0.0; BLOCK + 1], [0.0; BLOCK + 1], [0.0; BLOCK + 1]);
+        let mut k0 = start;
+        while k0 < end {
+            let count = (end - k0).min(BLOCK);
+            // Vertices k0 ..= k0 + count: the last is P₀ again at the end of a closed polygon.
+            let wraps = closed && k0 + count == n;
+            let computed = if wraps { count } else { count + 1 };
+            self.turns(ext, k0, computed, &mut direction, &mut half_tan, &mut share);
+            if wraps {
+                direction[count] = f64::from(first.direction);
+                half_tan[count] = first.half_tan;
+                share[count] = first.share;
+            }
+            let points = &ext[k0 + 1..k0 + count + 2];
+            for (i, out) in part[2 * (k0 - start)..2 * (k0 - start + count)].chunks_exact_mut(2).enumerate() {
+                let (p, q) = (points[i], points[i + 1]);
+                let sum = half_tan[i] + half_tan[i + 1];
+                let lian = direction[i] == direction[i + 1] && direction[i] != 0.0 && sum.is_finite();
+                let inverse = 1.0 / sum;
+                let w1 = if lian { half_tan[i] * share[i] * inverse } else { 0.25 };
+                let w2 = if lian { half_tan[i + 1] * share[i + 1] * inverse } else { 0.25 };
+                out[0] = frame.to_world(p.lerp(q, w1));
+                out[1] = frame.to_world(q.lerp(p, w2));
+            }
+            k0 += count;
+        }
+    }
 
     #[inline]
     fn vertex(&self, prev: Point, p: Point, next: Point) -> Turn {
@@ -149,6 +216,36 @@ mod tests {
                 for j in 1..40 {
                     let (w1, w2) = rule.weights(&turn(i as f64 * 0.078), &turn(j as f64 * 0.078));
                     assert!(w1 > 0.0 && w2 > 0.0 && w1 + w2 > low && w1 + w2 < 1.0, "{kappa} {i} {j}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_block_loop_gives_the_one_vertex_loop_bit_for_bit() {
+        use crate::local::{default_edges, LocalRule};
+        // Integer-grid data: repeated, collinear, reflex and hairpin vertices among convex ones.
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 33) % 7) as f64 - 3.0
+        };
+        for &(n, kappa) in &[(3usize, 1.0), (700, 1.0), (1500, 0.5), (1025, 1.7)] {
+            let rule = Lian4 { kappa, eps: 1e-12 };
+            let mut ext: Vec<Point> = (0..n + 2).map(|_| Point::new(next(), next())).collect();
+            for closed in [true, false] {
+                if closed {
+                    ext[0] = ext[n];
+                    ext[n + 1] = ext[1];
+                }
+                let first = rule.vertex(ext[0], ext[1], ext[2]);
+                let edges = if closed { n } else { n - 1 };
+                for (start, end) in [(0, edges), (1, edges), (0, edges / 2 + 1)] {
+                    let mut block = vec![Point::ZERO; 2 * (end - start)];
+                    let mut plain = block.clone();
+                    rule.edges(&ext, n, closed, &first, start, end, &mut block, Frame::IDENTITY);
+                    default_edges(&rule, &ext, n, closed, &first, start, end, &mut plain, Frame::IDENTITY);
+                    assert_eq!(block, plain, "n {n} closed {closed} {start}..{end}");
                 }
             }
         }

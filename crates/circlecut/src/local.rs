@@ -26,6 +26,34 @@ pub(crate) trait LocalRule {
 
     /// Writes the `EDGE_SLOTS` points on the edge from `p` to `q`.
     fn edge_points(&self, p: Point, q: Point, vp: &Self::Vertex, vq: &Self::Vertex, out: &mut [Point]);
+
+    /// The points of edges `start..end` into `part`, mapped out of `frame`. The default takes one
+    /// vertex at a time, each quantity computed once; a rule may replace it with a faster loop that
+    /// gives the same results.
+    #[allow(clippy::too_many_arguments)]
+    fn edges(&self, ext: &[Point], n: usize, closed: bool, first: &Self::Vertex, start: usize, end: usize,
+             part: &mut [Point], frame: Frame) {
+        default_edges(self, ext, n, closed, first, start, end, part, frame);
+    }
+}
+
+/// [`LocalRule::edges`]' default loop.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn default_edges<R: LocalRule + ?Sized>(rule: &R, ext: &[Point], n: usize, closed: bool, first: &R::Vertex,
+                                                   start: usize, end: usize, part: &mut [Point], frame: Frame) {
+    let (v, e) = (R::VERTEX_SLOTS, R::EDGE_SLOTS);
+    // A chunk starts by working out its first vertex; every other quantity is computed once.
+    let mut current = if start == 0 { *first } else { rule.vertex(ext[start], ext[start + 1], ext[start + 2]) };
+    let mut o = 0;
+    for k in start..end {
+        // On a closed polygon the last edge ends at P₀, whose quantity is already known.
+        let next = if closed && k + 1 == n { *first } else { rule.vertex(ext[k + 1], ext[k + 2], ext[k + 3]) };
+        rule.vertex_points(ext[k + 1], &current, &mut part[o..o + v]);
+        rule.edge_points(ext[k + 1], ext[k + 2], &current, &next, &mut part[o + v..o + v + e]);
+        to_world(frame, &mut part[o..o + v + e]);
+        o += v + e;
+        current = next;
+    }
 }
 
 /// One level of a local rule. `ext[i + 1] = P_i` for `i` in `-1 ..= n` (padding filled); `out` has
@@ -48,18 +76,7 @@ pub(crate) fn refine_local<R: LocalRule + Sync>(
     let first = rule.vertex(ext[0], ext[1], ext[2]);
     let (edges, tail) = out[head..].split_at_mut(n_edges * (v + e));
     for_edges(n_edges, v + e, edges, parallel, |start, end, part| {
-        // A chunk starts by working out its first vertex; every other quantity is computed once.
-        let mut current = if start == 0 { first } else { rule.vertex(ext[start], ext[start + 1], ext[start + 2]) };
-        let mut o = 0;
-        for k in start..end {
-            // On a closed polygon the last edge ends at P₀, whose quantity is already known.
-            let next = if closed && k + 1 == n { first } else { rule.vertex(ext[k + 1], ext[k + 2], ext[k + 3]) };
-            rule.vertex_points(ext[k + 1], &current, &mut part[o..o + v]);
-            rule.edge_points(ext[k + 1], ext[k + 2], &current, &next, &mut part[o + v..o + v + e]);
-            to_world(frame, &mut part[o..o + v + e]);
-            o += v + e;
-            current = next;
-        }
+        rule.edges(ext, n, closed, &first, start, end, part, frame)
     });
     if !closed {
         let last = rule.vertex(ext[n - 1], ext[n], ext[n + 1]);

@@ -1,0 +1,216 @@
+"""circlecut's speed beside the speed of light and its peers, measured in one run on this machine.
+
+    make bench                  # full workloads, writes bench/results.md
+    python bench/run.py --smoke # tiny inputs: checks the harness (part of make test)
+
+Every figure is the median of several repetitions; ratios compare figures of the same run.
+Workloads: (a) one closed ring of 1M vertices, 1 and 5 levels; (b) 100k closed polygons of 8
+vertices, 3 levels; (c) 10k open polylines of 100 vertices, 4 levels.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ctypes
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+import circlecut
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def ring(n):
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    r = 1 + 0.1 * np.sin(7 * t)
+    return np.column_stack([r * np.cos(t), r * np.sin(t)])
+
+
+def polygons(m, k, rng):
+    t = np.linspace(0, 2 * np.pi, k, endpoint=False)
+    base = np.column_stack([np.cos(t), np.sin(t)])
+    return (base[None] * rng.uniform(0.5, 2, (m, 1, 1)) + rng.uniform(-100, 100, (m, 1, 2))).reshape(-1, 2)
+
+
+def polylines(m, k, rng):
+    steps = rng.normal(0, 1, (m, k, 2)).cumsum(axis=1) + rng.uniform(-100, 100, (m, 1, 2))
+    return steps.reshape(-1, 2)
+
+
+def median_time(fn, repeats):
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), result
+
+
+def numpy_chaikin(points, levels, closed=True, count=1):
+    """Vectorised Chaikin with np.roll over `count` equal closed curves (or open ones, ends kept)."""
+    p = points.reshape(count, -1, 2)
+    for _ in range(levels):
+        q = np.roll(p, -1, axis=1) if closed else p[:, 1:]
+        a = p if closed else p[:, :-1]
+        cut = np.stack([0.75 * a + 0.25 * q, 0.25 * a + 0.75 * q], axis=2).reshape(count, -1, 2)
+        p = cut if closed else np.concatenate([p[:, :1], cut, p[:, -1:]], axis=1)
+    return p.reshape(-1, 2)
+
+
+def sol_library(workdir):
+    """bench/sol.c compiled for this machine, or None without a C compiler."""
+    library = os.path.join(workdir, "libsol.so")
+    command = ["cc", "-O3", "-march=native", "-shared", "-fPIC", os.path.join(HERE, "sol.c"), "-o", library]
+    if subprocess.run(command, capture_output=True).returncode != 0:
+        return None
+    lib = ctypes.CDLL(library)
+    lib.sol_chaikin.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p, ctypes.c_int]
+    return lib
+
+
+def peak_memory(call: str, setup: str) -> float:
+    """Peak resident memory a call adds, in bytes, measured in a fresh interpreter: the high-water mark
+    is reset after the setup (Linux: /proc/self/clear_refs), so the input's own temporaries do not hide it."""
+    code = f"""
+import numpy as np, circlecut, sys
+sys.path.insert(0, {HERE!r})
+from run import *
+{setup}
+def status(key):
+    return next(int(line.split()[1]) for line in open('/proc/self/status') if line.startswith(key)) * 1024
+open('/proc/self/clear_refs', 'w').write('5')
+before = status('VmRSS:')
+out = {call}
+print(status('VmHWM:') - before)
+"""
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    try:
+        return float(result.stdout.strip())
+    except ValueError:
+        return float("nan")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--smoke", action="store_true", help="tiny inputs, no results file (tests the harness)")
+    parser.add_argument("--output", default=os.path.join(HERE, "results.md"))
+    args = parser.parse_args(argv)
+    scale = 1000 if args.smoke else 1
+    repeats = 2 if args.smoke else 5
+    rng = np.random.default_rng(1)
+    rows = []
+
+    def row(workload, contender, seconds, points, note=""):
+        rows.append({"workload": workload, "contender": contender, "seconds": seconds, "points": points,
+                     "rate": points / seconds, "note": note})
+
+    with tempfile.TemporaryDirectory() as workdir:
+        # Speed of light: one Chaikin level over a 1M-vertex ring, into a preallocated (touched) buffer
+        # and into a fresh one, as an API that returns new memory must.
+        n = 1_000_000 // scale
+        a = ring(n)
+        lib = sol_library(workdir)
+        if lib is not None:
+            for streaming in (0, 1):
+                kind = "streaming" if streaming else "normal"
+                out = np.empty((2 * n, 2))
+                out[:] = 0
+                t, _ = median_time(lambda: lib.sol_chaikin(a.ctypes.data, n, out.ctypes.data, streaming), repeats)
+                row("(a) 1 level", f"speed of light, {kind} stores, preallocated", t, 2 * n)
+
+                def fresh():
+                    o = np.empty((2 * n, 2))
+                    lib.sol_chaikin(a.ctypes.data, n, o.ctypes.data, streaming)
+                    return o
+                t, _ = median_time(fresh, repeats)
+                row("(a) 1 level", f"speed of light, {kind} stores, fresh output", t, 2 * n)
+        for levels in (1, 5):
+            label = f"(a) {levels} level{'s' if levels > 1 else ''}"
+            for name in ("chaikin", "lian4"):
+                for threads in (1, 2):
+                    t, out = median_time(lambda: circlecut.subdivide(a, name, levels, threads=threads), repeats)
+                    row(label, f"circlecut {name}, {threads} thread{'s' if threads > 1 else ''}", t, len(out))
+            t, out = median_time(lambda: numpy_chaikin(a, levels), repeats)
+            row(label, "numpy chaikin (np.roll)", t, len(out))
+        # (b) many small polygons, (c) many open polylines, through the batch API.
+        for label, coords, k, levels, closed in (
+                ("(b) 100k × 8, 3 levels", polygons(100_000 // scale, 8, rng), 8, 3, True),
+                ("(c) 10k × 100 open, 4 levels", polylines(max(10_000 // scale, 2), 100, rng), 100, 4, False)):
+            offsets = np.arange(0, len(coords) + 1, k)
+            for name in ("chaikin", "lian4"):
+                for threads in (1, 2):
+                    t, (out, _) = median_time(lambda: circlecut.subdivide_many(coords, offsets, name, levels,
+                                                                               closed=closed, threads=threads), repeats)
+                    row(label, f"circlecut {name}, batch, {threads} thread{'s' if threads > 1 else ''}", t, len(out))
+            t, out = median_time(lambda: numpy_chaikin(coords, levels, closed, len(offsets) - 1), repeats)
+            row(label, "numpy chaikin (np.roll, batched)", t, len(out))
+
+    memory = {}
+    if not args.smoke:
+        n = 1_000_000
+        for name in ("chaikin", "lian4"):
+            for levels in (1, 5):
+                used = peak_memory(f"circlecut.subdivide(a, {name!r}, {levels}, threads=1)", f"a = ring({n})")
+                out_bytes = circlecut.scheme(name).level_sizes(n, levels)[-1] * 16
+                memory[(name, levels)] = (used, (n * 16 + out_bytes))
+    scaling = []
+    if not args.smoke:
+        for name in ("chaikin", "lian4"):
+            for size in (10**3, 10**4, 10**5, 10**6, 10**7, 10**8):
+                levels = 4
+                t, out = median_time(lambda: circlecut.subdivide(ring(size // 16), name, levels, max_points=2 * 10**8,
+                                                                 threads=1), 3 if size < 10**8 else 1)
+                scaling.append((name, len(out), t))
+
+    text = report(rows, memory, scaling)
+    print(text)
+    if not args.smoke:
+        tmp = args.output + ".tmp"
+        with open(tmp, "w", encoding="utf-8") as handle:
+            handle.write(text)
+        os.replace(tmp, args.output)
+    return 0
+
+
+def report(rows, memory, scaling) -> str:
+    best_sol = max((r["rate"] for r in rows if r["contender"].startswith("speed of light") and "fresh" in r["contender"]),
+                   default=float("nan"))
+    best_sol_pre = max((r["rate"] for r in rows if r["contender"].startswith("speed of light") and "prealloc" in r["contender"]),
+                       default=float("nan"))
+    lines = ["# circlecut benchmarks", "",
+             f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+             f"numpy {np.__version__}, circlecut {circlecut.__version__}. Median of repetitions; "
+             "rates in millions of output points per second.", "",
+             "Speed of light (SOL): `bench/sol.c`, one Chaikin level over the 1M ring, the faster of normal and "
+             f"streaming stores: {best_sol_pre / 1e6:.0f} M/s into a preallocated buffer, {best_sol / 1e6:.0f} M/s into "
+             "fresh memory (which every call that returns new points pays for: first-touch page faults).", "",
+             "| workload | contender | median | M points/s | × SOL (fresh) | × SOL (prealloc) |",
+             "|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['workload']} | {r['contender']} | {r['seconds'] * 1e3:.2f} ms | {r['rate'] / 1e6:.1f} | "
+                     f"{r['rate'] / best_sol:.2f} | {r['rate'] / best_sol_pre:.2f} |")
+    if memory:
+        lines += ["", "Peak memory a call adds, against input + output bytes (1M ring, one thread):", "",
+                  "| scheme | levels | peak | input + output | ratio |", "|---|---|---|---|---|"]
+        for (name, levels), (used, needed) in memory.items():
+            lines.append(f"| {name} | {levels} | {used / 2**20:.0f} MiB | {needed / 2**20:.0f} MiB | {used / needed:.2f} |")
+    if scaling:
+        lines += ["", "Scaling, one thread, 4 levels: time against output size.", "",
+                  "| scheme | output points | time | ns per output point |", "|---|---|---|---|"]
+        for name, points, t in scaling:
+            lines.append(f"| {name} | {points:.0e} | {t * 1e3:.1f} ms | {t / points * 1e9:.2f} |")
+    lines += ["", "Not measured yet in this harness: PostGIS `ST_ChaikinSmoothing`, shapelysmooth, turf "
+              "`polygonSmooth`, and criterion benchmarks of the Rust API.", ""]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
