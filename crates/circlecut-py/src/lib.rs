@@ -46,6 +46,9 @@ fn to_array(py: Python<'_>, points: Vec<Point>) -> PyResult<Bound<'_, PyArray2<f
     circlecut::into_flat(points).into_pyarray(py).reshape([n, 2])
 }
 
+/// Curves and their offsets, as `subdivide_many` returns them.
+type Batch<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<i64>>);
+
 /// A subdivision scheme (immutable).
 #[pyclass(frozen, name = "Scheme", module = "circlecut._native")]
 struct PyScheme {
@@ -125,6 +128,7 @@ impl PyScheme {
     }
 
     #[pyo3(signature = (points, levels, closed, keep_ends, max_points, threads=None))]
+    #[allow(clippy::too_many_arguments)]
     fn subdivide<'py>(
         &self,
         py: Python<'py>,
@@ -136,10 +140,17 @@ impl PyScheme {
         threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let points = points_of(&points)?;
-        let scheme = &self.inner;
+        let (scheme, topology) = (&self.inner, topology(closed, keep_ends));
         let options = Options { max_points, threads: threads.map_or(Threads::Auto, Threads::Fixed) };
-        let out = run_native(py, || circlecut::subdivide_with(points, scheme, levels, topology(closed, keep_ends), &options))?;
-        to_array(py, out)
+        let sizes = circlecut::level_sizes(scheme, points.len(), levels, topology, max_points).map_err(input_error)?;
+        // numpy's own allocation: memory it reuses between calls, instead of fresh pages every time.
+        // SAFETY: the core writes every element of the buffer before anything reads it, or fails,
+        // in which case the array is dropped unread.
+        let array = unsafe { PyArray2::<f64>::new(py, [sizes[levels], 2], false) };
+        let flat = unsafe { array.as_slice_mut() }.map_err(|_| InputError::new_err("output array is not contiguous"))?;
+        let out = circlecut::as_points_mut(flat).ok_or_else(|| InputError::new_err("output array has an odd length"))?;
+        run_native(py, || circlecut::subdivide_into(points, scheme, levels, topology, &options, out))?;
+        Ok(array)
     }
 
     /// Many curves at once: ragged `coords` cut by `offsets`, `closed` one entry or one per curve.
@@ -155,7 +166,7 @@ impl PyScheme {
         levels: usize,
         max_points: usize,
         threads: Option<usize>,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<i64>>)> {
+    ) -> PyResult<Batch<'py>> {
         let coords = points_of(&coords)?;
         let offsets = offsets.as_slice().map_err(|_| InputError::new_err("offsets must be a contiguous array"))?;
         let offsets: Vec<usize> = offsets

@@ -25,6 +25,8 @@ pub enum Error {
     Curve { index: usize, error: Box<Error> },
     /// The offsets of a batch do not cut its coordinates into curves.
     BadOffsets { index: usize, reason: String },
+    /// A caller's output buffer of the wrong length.
+    BufferLength { expected: usize, got: usize },
     /// The output would exceed the point budget.
     TooManyPoints { size: Option<usize>, levels: usize, budget: usize },
 }
@@ -56,6 +58,9 @@ impl fmt::Display for Error {
             Error::BadRule { reason } => write!(f, "invalid linear rule: {reason}"),
             Error::OutOfRange { index } => {
                 write!(f, "output point {index} is beyond the float64 range: the input coordinates are too large")
+            }
+            Error::BufferLength { expected, got } => {
+                write!(f, "the output buffer holds {got} points, the result has {expected}")
             }
             Error::Curve { index, error } => write!(f, "curve {index}: {error}"),
             Error::BadOffsets { index, reason } => write!(f, "offsets[{index}]: {reason}"),

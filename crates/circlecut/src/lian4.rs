@@ -115,7 +115,7 @@ impl LocalRule for Lian4 {
     /// a loop without data-dependent branches.
     fn edges(&self, ext: &[Point], n: usize, closed: bool, first: &Turn, start: usize, end: usize,
              part: &mut [Point], frame: Frame) {
-        if !(self.kappa <= BLOCK_KAPPA) {
+        if self.kappa > BLOCK_KAPPA {
             return default_edges(self, ext, n, closed, first, start, end, part, frame);
         }
         let (mut direction, mut half_tan, mut share) = ([0.0; BLOCK + 1], [0.0; BLOCK + 1], [0.0; BLOCK + 1]);

@@ -42,10 +42,10 @@ mod topology;
 
 pub use error::Error;
 pub use linear::{LinearScheme, MAX_ARITY, MAX_OFFSET};
-pub use point::{as_points, into_flat, Point};
+pub use point::{as_points, as_points_mut, into_flat, Point};
 pub use registry::{lookup, registry, ParamInfo, Preserves, Range, SchemeInfo};
 pub use scheme::Scheme;
 pub use parallel::{Threads, PARALLEL_MIN_POINTS};
-pub use subdivide::{check_points, level_sizes, padded, subdivide, subdivide_many, subdivide_with, Options};
+pub use subdivide::{check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_with, Options};
 pub use tolerance::{DEFAULT_MAX_POINTS, MAX_LEVELS};
 pub use topology::{fill_padding, phantom_after, phantom_before, Padding, Phantom, Topology};

@@ -127,6 +127,15 @@ pub fn as_points(flat: &[f64]) -> Option<&[Point]> {
     Some(unsafe { std::slice::from_raw_parts(flat.as_ptr().cast::<Point>(), flat.len() / 2) })
 }
 
+/// Views a flat mutable `[x0, y0, x1, y1, …]` slice as points; `None` when its length is odd.
+pub fn as_points_mut(flat: &mut [f64]) -> Option<&mut [Point]> {
+    if flat.len() % 2 != 0 {
+        return None;
+    }
+    // SAFETY: as in `as_points`; the exclusive borrow of `flat` moves to the new slice.
+    Some(unsafe { std::slice::from_raw_parts_mut(flat.as_mut_ptr().cast::<Point>(), flat.len() / 2) })
+}
+
 /// Turns points into a flat `[x0, y0, x1, y1, …]` vector without copying.
 pub fn into_flat(points: Vec<Point>) -> Vec<f64> {
     let mut points = std::mem::ManuallyDrop::new(points);

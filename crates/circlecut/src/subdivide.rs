@@ -57,12 +57,12 @@ pub fn subdivide_with(
         return Ok(points.to_vec());
     }
     let mut out = zeroed(sizes[levels]);
-    options.threads.install(|parallel| subdivide_into(points, scheme, &sizes, topology, &mut out, parallel, None))?;
+    options.threads.install(|parallel| subdivide_one(points, scheme, &sizes, topology, &mut out, parallel, None))?;
     Ok(out)
 }
 
 /// One checked curve into its output slice (`sizes` from [`level_sizes`], at least one level).
-fn subdivide_into(
+fn subdivide_one(
     points: &[Point],
     scheme: &Scheme,
     sizes: &[usize],
@@ -151,7 +151,7 @@ pub fn subdivide_many(
             return Ok(());
         }
         let sizes = &plans[i * (levels + 1)..(i + 1) * (levels + 1)];
-        subdivide_into(points, scheme, sizes, topology(i), slice, parallel, Some(scratch))
+        subdivide_one(points, scheme, sizes, topology(i), slice, parallel, Some(scratch))
             .map_err(|error| Error::Curve { index: i, error: Box::new(error) })
     };
     options.threads.install(|parallel| {
@@ -178,6 +178,28 @@ fn check_offsets(offsets: &[usize], len: usize) -> Result<usize, Error> {
             None => Ok(offsets.len() - 1),
         },
     }
+}
+
+/// [`subdivide_with`] into the caller's buffer, which must hold exactly the result
+/// (`level_sizes(..)[levels]` points): for callers that own their memory, such as an array library.
+pub fn subdivide_into(
+    points: &[Point],
+    scheme: &Scheme,
+    levels: usize,
+    topology: Topology,
+    options: &Options,
+    out: &mut [Point],
+) -> Result<(), Error> {
+    check_points(points, topology)?;
+    let sizes = level_sizes(scheme, points.len(), levels, topology, options.max_points)?;
+    if out.len() != sizes[levels] {
+        return Err(Error::BufferLength { expected: sizes[levels], got: out.len() });
+    }
+    if levels == 0 {
+        out.copy_from_slice(points);
+        return Ok(());
+    }
+    options.threads.install(|parallel| subdivide_one(points, scheme, &sizes, topology, out, parallel, None))
 }
 
 /// The kept ends exactly as given, and a check that mapping back stayed in range.
