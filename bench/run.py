@@ -131,7 +131,7 @@ def main(argv=None):
                     lib.sol_chaikin(a.ctypes.data, n, o.ctypes.data, streaming)
                     return o
                 t, _ = median_time(fresh, repeats)
-                row("(a) 1 level", f"speed of light, {kind} stores, fresh output", t, 2 * n)
+                row("(a) 1 level", f"speed of light, {kind} stores, new numpy array per call", t, 2 * n)
         for levels in (1, 5):
             label = f"(a) {levels} level{'s' if levels > 1 else ''}"
             for name in ("chaikin", "lian4"):
@@ -181,22 +181,20 @@ def main(argv=None):
 
 
 def report(rows, memory, scaling) -> str:
-    best_sol = max((r["rate"] for r in rows if r["contender"].startswith("speed of light") and "fresh" in r["contender"]),
-                   default=float("nan"))
-    best_sol_pre = max((r["rate"] for r in rows if r["contender"].startswith("speed of light") and "prealloc" in r["contender"]),
-                       default=float("nan"))
+    sol = max((r["rate"] for r in rows if r["contender"].startswith("speed of light")), default=float("nan"))
     lines = ["# circlecut benchmarks", "",
              f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
              f"numpy {np.__version__}, circlecut {circlecut.__version__}. Median of repetitions; "
-             "rates in millions of output points per second.", "",
-             "Speed of light (SOL): `bench/sol.c`, one Chaikin level over the 1M ring, the faster of normal and "
-             f"streaming stores: {best_sol_pre / 1e6:.0f} M/s into a preallocated buffer, {best_sol / 1e6:.0f} M/s into "
-             "fresh memory (which every call that returns new points pays for: first-touch page faults).", "",
-             "| workload | contender | median | M points/s | × SOL (fresh) | × SOL (prealloc) |",
-             "|---|---|---|---|---|---|"]
+             "rates in millions of output points per second. Written by `make bench`.", "",
+             "Speed of light (SOL): `bench/sol.c`, one closed Chaikin level over the 1M ring (read n points, "
+             "write 2n), normal and streaming stores, into a buffer written before and into a new numpy array "
+             f"each call (which the allocator serves from memory it just freed); the fastest: {sol / 1e6:.0f} M/s. "
+             "circlecut's calls also pay for fresh memory the first time they write it.", "",
+             "| workload | contender | median | M points/s | × SOL |",
+             "|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['workload']} | {r['contender']} | {r['seconds'] * 1e3:.2f} ms | {r['rate'] / 1e6:.1f} | "
-                     f"{r['rate'] / best_sol:.2f} | {r['rate'] / best_sol_pre:.2f} |")
+                     f"{r['rate'] / sol:.2f} |")
     if memory:
         lines += ["", "Peak memory a call adds, against input + output bytes (1M ring, one thread):", "",
                   "| scheme | levels | peak | input + output | ratio |", "|---|---|---|---|---|"]
