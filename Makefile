@@ -31,8 +31,11 @@ test-python: install
 vectors: install
 	$(BIN)/python tools/make_vectors.py tests/vectors
 
-# Times circlecut beside the speed of light and numpy on this machine; writes bench/results.md.
+# Times circlecut beside the speed of light, numpy, shapelysmooth, turf and PostGIS (installed from
+# Debian's packages when missing, in a throwaway cluster); writes bench/results.md.
 bench: install
+	$(BIN)/python -m pip install --quiet shapely shapelysmooth
+	cd bench && npm install --no-audit --no-fund --silent
 	$(BIN)/python bench/run.py
 
 # Rewrites docs/findings.md from measurements.

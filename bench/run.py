@@ -15,6 +15,7 @@ import ctypes
 import json
 import os
 import platform
+import shutil
 import statistics
 import subprocess
 import sys
@@ -98,6 +99,103 @@ print(status('VmHWM:') - before)
         return float("nan")
 
 
+def split(coords, k):
+    return coords.reshape(-1, k, 2)
+
+
+def peers(row, a, workdir, rng, repeats):
+    """The other libraries' Chaikin on the same workloads, where they are installed (make bench
+    installs them): shapelysmooth one geometry at a time, as its users call it; turf in Node."""
+    workloads = [("(a) 1 level", [a], 1, True), ("(a) 5 levels", [a], 5, True),
+                 ("(b) 100k × 8, 3 levels", split(polygons(100_000, 8, rng), 8), 3, True),
+                 ("(c) 10k × 100 open, 4 levels", split(polylines(10_000, 100, rng), 100), 4, False)]
+    try:
+        import shapely
+        from shapelysmooth import chaikin_smooth
+    except ImportError:
+        chaikin_smooth = None
+    if chaikin_smooth is not None:
+        for label, curves, levels, closed in workloads:
+            geoms = [shapely.Polygon(c) if closed else shapely.LineString(c) for c in curves]
+            t, out = median_time(lambda: [chaikin_smooth(g, iters=levels) for g in geoms], min(repeats, 3))
+            count = sum(len(g.exterior.coords) - 1 if closed else len(g.coords) for g in out)
+            row(label, "shapelysmooth chaikin_smooth", t, count)
+    turf = os.path.join(HERE, "turf.mjs")
+    if shutil.which("node") and os.path.isdir(os.path.join(HERE, "node_modules", "@turf")):
+        for label, curves, levels, closed in workloads:
+            if not closed:
+                continue  # polygonSmooth smooths polygons only
+            data = os.path.join(workdir, "rings.json")
+            with open(data, "w") as handle:
+                json.dump([c.tolist() for c in curves], handle)
+            result = subprocess.run(["node", "--max-old-space-size=16000", turf, data, str(levels), "3"],
+                                    capture_output=True, text=True)
+            if result.returncode == 0:
+                measured = json.loads(result.stdout)
+                row(label, "turf polygonSmooth (Node)", measured["seconds"], measured["points"])
+    postgis(row, workloads, workdir)
+
+
+PG_BIN = "/usr/lib/postgresql/15/bin"
+PG_PORT = "54329"
+
+
+def postgis_available() -> bool:
+    control = "/usr/share/postgresql/15/extension/postgis.control"
+    if os.path.exists(os.path.join(PG_BIN, "initdb")) and os.path.exists(control):
+        return True
+    if os.geteuid() != 0:
+        return False
+    env = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
+    subprocess.run(["apt-get", "update", "-qq"], capture_output=True, env=env)
+    subprocess.run(["apt-get", "install", "-y", "-qq", "postgresql-15-postgis-3"], capture_output=True, env=env)
+    return os.path.exists(control)
+
+
+def postgis(row, workloads, workdir):
+    """PostGIS ST_ChaikinSmoothing in a throwaway cluster on a local socket (Debian's packages,
+    installed when missing and running as root), timed by the server itself (EXPLAIN ANALYZE), so
+    that no result travels to the client."""
+    if not postgis_available() or shutil.which("runuser") is None:
+        return
+    os.chmod(workdir, 0o777)
+    data, log = os.path.join(workdir, "pgdata"), os.path.join(workdir, "pg.log")
+    as_postgres = ["runuser", "-u", "postgres", "--"]
+    subprocess.run(as_postgres + [f"{PG_BIN}/initdb", "-D", data, "-A", "trust", "-U", "postgres"], capture_output=True, check=True)
+    options = f"-k {workdir} -p {PG_PORT} -c listen_addresses=''"
+    subprocess.run(as_postgres + [f"{PG_BIN}/pg_ctl", "-D", data, "-o", options, "-l", log, "-w", "start"],
+                   capture_output=True, check=True)
+    try:
+        def sql(statement):
+            command = as_postgres + [f"{PG_BIN}/psql", "-h", workdir, "-p", PG_PORT, "-d", "postgres", "-v",
+                                     "ON_ERROR_STOP=1", "-qAt", "-c", statement]
+            done = subprocess.run(command, capture_output=True, text=True)
+            if done.returncode != 0:
+                raise RuntimeError(f"PostGIS: {done.stderr.strip()}")
+            return done.stdout.strip()
+        sql("CREATE EXTENSION postgis")
+        for label, curves, levels, closed in workloads:
+            path = os.path.join(workdir, "geometries.wkt")
+            with open(path, "w") as handle:
+                for c in curves:
+                    ring = np.vstack([c, c[:1]]) if closed else c
+                    body = ",".join(f"{x!r} {y!r}" for x, y in ring.tolist())
+                    handle.write(f"POLYGON(({body}))\n" if closed else f"LINESTRING({body})\n")
+            os.chmod(path, 0o644)
+            sql("DROP TABLE IF EXISTS g; CREATE TABLE g (wkt text); "
+                f"COPY g FROM '{path}'; ALTER TABLE g ADD COLUMN geom geometry; UPDATE g SET geom = ST_GeomFromText(wkt)")
+            sql("VACUUM ANALYZE g")  # not inside the transaction of a multi-statement -c
+            query = f"SELECT sum(ST_NPoints(ST_ChaikinSmoothing(geom, {levels}))) FROM g"
+            times = []
+            for _ in range(3):
+                plan = json.loads(sql(f"EXPLAIN (ANALYZE, TIMING OFF, FORMAT JSON) {query}"))
+                times.append(plan[0]["Execution Time"] / 1e3)
+            points = int(sql(query)) - (len(curves) if closed else 0)  # a ring repeats its first vertex
+            row(label, "PostGIS ST_ChaikinSmoothing", statistics.median(times), points)
+    finally:
+        subprocess.run(as_postgres + [f"{PG_BIN}/pg_ctl", "-D", data, "-m", "fast", "-w", "stop"], capture_output=True)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--smoke", action="store_true", help="tiny inputs, no results file (tests the harness)")
@@ -153,6 +251,9 @@ def main(argv=None):
             t, out = median_time(lambda: numpy_chaikin(coords, levels, closed, len(offsets) - 1), repeats)
             row(label, "numpy chaikin (np.roll, batched)", t, len(out))
 
+        if not args.smoke:
+            peers(row, a, workdir, rng, repeats)
+
     memory = {}
     if not args.smoke:
         n = 1_000_000
@@ -205,8 +306,13 @@ def report(rows, memory, scaling) -> str:
                   "| scheme | output points | time | ns per output point |", "|---|---|---|---|"]
         for name, points, t in scaling:
             lines.append(f"| {name} | {points:.0e} | {t * 1e3:.1f} ms | {t / points * 1e9:.2f} |")
-    lines += ["", "Not measured yet in this harness: PostGIS `ST_ChaikinSmoothing`, shapelysmooth, turf "
-              "`polygonSmooth`, and criterion benchmarks of the Rust API.", ""]
+    peers_seen = {r["contender"] for r in rows}
+    missing = [name for name, key in (("PostGIS", "PostGIS ST_ChaikinSmoothing"), ("shapelysmooth", "shapelysmooth chaikin_smooth"),
+                                      ("turf", "turf polygonSmooth (Node)")) if key not in peers_seen]
+    if missing:
+        lines += ["", f"Not measured in this run: {', '.join(missing)} (not installed, or `--smoke`).", ""]
+    else:
+        lines += [""]
     return "\n".join(lines)
 
 
