@@ -28,6 +28,15 @@ def schemes() -> list[dict]:
     return _native.registry()
 
 
+def _resolve(chosen, params: dict) -> Scheme | NonlinearScheme:
+    """A scheme object from a name or an object, with ``params`` applied."""
+    if isinstance(chosen, str):
+        return scheme(chosen, **params)
+    if isinstance(chosen, (Scheme, NonlinearScheme)):
+        return chosen.with_params(**params) if params else chosen
+    raise InputError(f"scheme must be a name or a scheme object, got {chosen!r}")
+
+
 def subdivide(points, scheme: str | Scheme | NonlinearScheme = "lian4", levels: int = 1, closed: bool = True, *,
               keep_ends: bool = True, max_points: int = DEFAULT_MAX_POINTS, threads: int | None = None,
               **params) -> np.ndarray:
@@ -43,12 +52,7 @@ def subdivide(points, scheme: str | Scheme | NonlinearScheme = "lian4", levels: 
     >>> circlecut.subdivide([[1, 1], [-1, 1], [-1, -1], [1, -1]], "lian4", levels=3).shape
     (32, 2)
     """
-    if isinstance(scheme, str):
-        chosen = globals()["scheme"](scheme, **params)
-    elif isinstance(scheme, (Scheme, NonlinearScheme)):
-        chosen = scheme.with_params(**params) if params else scheme
-    else:
-        raise InputError(f"scheme must be a name or a scheme object, got {scheme!r}")
+    chosen = _resolve(scheme, params)
     return chosen.subdivide(points, levels, closed=closed, keep_ends=keep_ends, max_points=max_points, threads=threads)
 
 
@@ -84,12 +88,7 @@ def subdivide_many(coords, offsets=None, scheme: str | Scheme | NonlinearScheme 
     if flags.dtype != np.bool_ or flags.ndim > 1:
         raise InputError(f"closed must be a bool or a 1-d array of bools, got {closed!r}"[:120])
     flags = np.ascontiguousarray(flags.reshape(-1))
-    if isinstance(scheme, str):
-        chosen = globals()["scheme"](scheme, **params)
-    elif isinstance(scheme, (Scheme, NonlinearScheme)):
-        chosen = scheme.with_params(**params) if params else scheme
-    else:
-        raise InputError(f"scheme must be a name or a scheme object, got {scheme!r}")
+    chosen = _resolve(scheme, params)
     levels = as_count("levels", levels)
     if isinstance(chosen, Scheme):
         return chosen._native.subdivide_many(coords, offsets, flags, bool(keep_ends), levels,

@@ -14,13 +14,10 @@ use crate::tolerance::TURN_SINE;
 use crate::point::unit_turn;
 use crate::Point;
 
+/// Both schemes: `TERNARY` keeps every vertex between the two new points of its edges (`lian3`),
+/// otherwise the new points alone make the next level (`lian3b`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Lian3 {
-    pub w: f64,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Lian3b {
+pub(crate) struct Lian3<const TERNARY: bool> {
     pub w: f64,
 }
 
@@ -60,9 +57,9 @@ fn reach(w: f64, cosine: f64, ratio: f64) -> f64 {
     }
 }
 
-impl LocalRule for Lian3 {
+impl<const TERNARY: bool> LocalRule for Lian3<TERNARY> {
     type Vertex = ArcPoints;
-    const VERTEX_SLOTS: usize = 1;
+    const VERTEX_SLOTS: usize = TERNARY as usize;
     const EDGE_SLOTS: usize = 2;
 
     #[inline]
@@ -72,24 +69,9 @@ impl LocalRule for Lian3 {
 
     #[inline]
     fn vertex_points(&self, p: Point, _vp: &ArcPoints, out: &mut [Point]) {
-        out[0] = p;
-    }
-
-    #[inline]
-    fn edge_points(&self, _p: Point, _q: Point, vp: &ArcPoints, vq: &ArcPoints, out: &mut [Point]) {
-        out[0] = vp.right;
-        out[1] = vq.left;
-    }
-}
-
-impl LocalRule for Lian3b {
-    type Vertex = ArcPoints;
-    const VERTEX_SLOTS: usize = 0;
-    const EDGE_SLOTS: usize = 2;
-
-    #[inline]
-    fn vertex(&self, prev: Point, p: Point, next: Point) -> ArcPoints {
-        arc_points(self.w, prev, p, next)
+        if TERNARY {
+            out[0] = p;
+        }
     }
 
     #[inline]

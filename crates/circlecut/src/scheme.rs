@@ -2,7 +2,7 @@
 
 use crate::error::Error;
 use crate::frame::Frame;
-use crate::lian3::{Lian3, Lian3b};
+use crate::lian3::Lian3;
 use crate::lian4::Lian4;
 use crate::linear::{self, LinearScheme};
 use crate::local::{level_len, refine_local, LocalRule, LOCAL_PADDING};
@@ -37,8 +37,8 @@ enum Kind {
     Lian4(Lian4),
     RatBez,
     Nasri,
-    Lian3(Lian3),
-    Lian3b(Lian3b),
+    Lian3(Lian3<true>),
+    Lian3b(Lian3<false>),
     SabinDodgson,
 }
 
@@ -107,7 +107,7 @@ impl Scheme {
     pub fn vertex_slots(&self) -> usize {
         match &self.kind {
             Kind::Linear(rule) => rule.vertex_slots(),
-            Kind::Lian3(_) => Lian3::VERTEX_SLOTS,
+            Kind::Lian3(_) => Lian3::<true>::VERTEX_SLOTS,
             Kind::SabinDodgson => SabinDodgson::VERTEX_SLOTS,
             _ => 0,
         }
@@ -187,7 +187,7 @@ fn build(name: &str, params: &[(&'static str, f64)]) -> Result<Kind, Error> {
         "ratbez" => Ok(Kind::RatBez),
         "nasri" => Ok(Kind::Nasri),
         "lian3" => Ok(Kind::Lian3(Lian3 { w: get("w") })),
-        "lian3b" => Ok(Kind::Lian3b(Lian3b { w: get("w") })),
+        "lian3b" => Ok(Kind::Lian3b(Lian3 { w: get("w") })),
         "sabin_dodgson" => Ok(Kind::SabinDodgson),
         _ => Err(Error::UnknownScheme { name: name.to_string() }),
     }
