@@ -37,6 +37,7 @@ bench: install
 	$(BIN)/python -m pip install --quiet shapely shapelysmooth
 	cd bench && npm install --no-audit --no-fund --silent
 	$(BIN)/python bench/run.py
+	cargo bench -p circlecut --bench subdivide
 
 # Rewrites docs/findings.md from measurements.
 findings: install
