@@ -110,6 +110,9 @@ def write_csv(doc: Document) -> str:
 
 READERS = {"json": read_json, "csv": read_csv}
 WRITERS = {"json": write_json, "csv": write_csv}
+#: Formats whose documents keep their own structure (handled whole, not as a list of curves).
+DOCUMENTS = ("geojson",)
+FORMATS = tuple(READERS) + DOCUMENTS
 
 
 def format_of(path: str | None, given: str | None, fallback: str = "json") -> str:
@@ -118,9 +121,10 @@ def format_of(path: str | None, given: str | None, fallback: str = "json") -> st
         return given
     if path and path != "-":
         ext = os.path.splitext(path)[1].lower().lstrip(".")
-        if ext in READERS:
+        if ext in FORMATS:
             return ext
-        raise InputError(f"cannot tell the format of {path!r} from its extension (use .json or .csv, or --from/--to)")
+        raise InputError(f"cannot tell the format of {path!r} from its extension "
+                         f"(use {', '.join('.' + f for f in FORMATS)}, or --from/--to)")
     return fallback
 
 

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 
 from . import __version__
 from ._api import scheme as make_scheme, schemes
-from ._io import READERS, WRITERS, Document, format_of, write_atomic
+from ._io import DOCUMENTS, FORMATS, READERS, WRITERS, Document, format_of, write_atomic
 from ._native import InputError
 from ._scheme import DEFAULT_MAX_POINTS
 
@@ -16,6 +17,7 @@ EXAMPLES = """examples:
   circlecut smooth - --levels 4 < polygon.json > smooth.json
   circlecut smooth lines.csv -o lines.json --open --scheme chaikin --levels 3
   circlecut smooth square.json --scheme lian4 --kappa 0.9 --levels 5
+  circlecut smooth countries.geojson -o smooth.geojson --levels 4
 """
 
 
@@ -37,7 +39,7 @@ def _parser() -> argparse.ArgumentParser:
 
     smooth = sub.add_parser("smooth", help="subdivide curves from a file or stdin",
                             epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
-    smooth.add_argument("input", help="input file (.json or .csv), or - for stdin")
+    smooth.add_argument("input", help="input file (.json, .csv or .geojson), or - for stdin")
     smooth.add_argument("-o", "--output", help="output file (written atomically); stdout if absent")
     smooth.add_argument("--scheme", default="lian4", help="scheme name (default lian4; see 'circlecut schemes')")
     smooth.add_argument("--levels", type=int, default=1, help="levels of subdivision (default 1)")
@@ -49,8 +51,8 @@ def _parser() -> argparse.ArgumentParser:
     smooth.add_argument("--w", type=float, help="tension of dlg4, lian3, lian3b")
     smooth.add_argument("--max-points", type=int, default=DEFAULT_MAX_POINTS,
                         help=f"point budget per curve (default {DEFAULT_MAX_POINTS})")
-    smooth.add_argument("--from", dest="from_format", choices=sorted(READERS), help="input format")
-    smooth.add_argument("--to", dest="to_format", choices=sorted(WRITERS), help="output format")
+    smooth.add_argument("--from", dest="from_format", choices=FORMATS, help="input format")
+    smooth.add_argument("--to", dest="to_format", choices=FORMATS, help="output format")
 
     demo = sub.add_parser("demo", help="draw the bundled shapes with every classic scheme as SVG")
     demo.add_argument("outdir", nargs="?", default="out", help="folder to write into (default out)")
@@ -87,6 +89,15 @@ def _smooth(args) -> None:
                 text = handle.read()
         except (OSError, UnicodeDecodeError) as exc:
             raise InputError(f"cannot read {args.input}: {getattr(exc, 'strerror', None) or exc}") from None
+    if source in DOCUMENTS or target in DOCUMENTS:
+        if source != target:
+            raise InputError(f"{source} input cannot be written as {target} (GeoJSON in, GeoJSON out)")
+        from .geojson import smooth as smooth_geojson
+
+        result = json.dumps(smooth_geojson(text, chosen, args.levels, keep_ends=args.keep_ends,
+                                           max_points=args.max_points), separators=(",", ":"), allow_nan=False)
+        _emit(args.output, result + "\n")
+        return
     doc = READERS[source](text, default_closed=not args.open)
     many = len(doc.curves) > 1
     for i, curve in enumerate(doc.curves):
@@ -96,11 +107,14 @@ def _smooth(args) -> None:
         except InputError as exc:
             raise InputError(f"curve {i}: {exc}" if many else str(exc)) from None
         curve.points = out.tolist()
-    result = WRITERS[target](Document(doc.curves, doc.form))
-    if args.output:
-        write_atomic(args.output, result)
+    _emit(args.output, WRITERS[target](Document(doc.curves, doc.form)))
+
+
+def _emit(output: str | None, text: str) -> None:
+    if output:
+        write_atomic(output, text)
     else:
-        sys.stdout.write(result)
+        sys.stdout.write(text)
 
 
 def main(argv: list[str] | None = None) -> int:
