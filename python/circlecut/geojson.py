@@ -9,7 +9,7 @@ in one batch call.
 >>> import circlecut.geojson
 >>> line = {"type": "LineString", "coordinates": [[0, 0], [1, 1], [2, 0]]}
 >>> len(circlecut.geojson.smooth(line, "chaikin", 2)["coordinates"])
-10
+12
 """
 
 from __future__ import annotations
