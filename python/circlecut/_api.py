@@ -6,6 +6,7 @@ import numpy as np
 
 from . import _native
 from ._checks import as_count, as_points
+from ._levels import by_accuracy
 from ._native import InputError
 from ._scheme import DEFAULT_MAX_POINTS, NonlinearScheme, Scheme
 
@@ -37,8 +38,9 @@ def _resolve(chosen, params: dict) -> Scheme | NonlinearScheme:
     raise InputError(f"scheme must be a name or a scheme object, got {chosen!r}")
 
 
-def subdivide(points, scheme: str | Scheme | NonlinearScheme = "lian4", levels: int = 1, closed: bool = True, *,
-              keep_ends: bool = True, max_points: int = DEFAULT_MAX_POINTS, threads: int | None = None,
+def subdivide(points, scheme: str | Scheme | NonlinearScheme = "lian4", levels: int | None = None,
+              closed: bool = True, *, keep_ends: bool = True, max_points: int = DEFAULT_MAX_POINTS,
+              threads: int | None = None, tolerance: float | None = None, max_segment: float | None = None,
               **params) -> np.ndarray:
     """Subdivide a polygon ``levels`` times; returns an ``(N, 2)`` float64 array.
 
@@ -48,12 +50,22 @@ def subdivide(points, scheme: str | Scheme | NonlinearScheme = "lian4", levels: 
     ``circlecut.InputError`` naming the problem; so does an output over ``max_points`` points.
     ``threads`` caps the threads of large levels (default: every core; the result is the same).
 
+    Instead of ``levels`` (default 1), ``tolerance=T`` takes the fewest levels whose curve is within T
+    of the next level's (an upper bound of their Hausdorff distance, from the canonical order), and
+    ``max_segment=S`` levels until no edge is longer than S; both together satisfy both.
+
     >>> import circlecut
     >>> circlecut.subdivide([[1, 1], [-1, 1], [-1, -1], [1, -1]], "lian4", levels=3).shape
     (32, 2)
     """
     chosen = _resolve(scheme, params)
-    return chosen.subdivide(points, levels, closed=closed, keep_ends=keep_ends, max_points=max_points, threads=threads)
+    if tolerance is not None or max_segment is not None:
+        if levels is not None:
+            raise InputError("give levels, or tolerance/max_segment to choose them, not both")
+        return by_accuracy(chosen, as_points(points), bool(closed), bool(keep_ends), as_count("max_points", max_points),
+                           tolerance, max_segment)
+    return chosen.subdivide(points, 1 if levels is None else levels, closed=closed, keep_ends=keep_ends,
+                            max_points=max_points, threads=threads)
 
 
 def subdivide_many(coords, offsets=None, scheme: str | Scheme | NonlinearScheme = "lian4", levels: int = 1,

@@ -7,7 +7,7 @@ import json
 import sys
 
 from . import __version__
-from ._api import scheme as make_scheme, schemes
+from ._api import scheme as make_scheme, schemes, subdivide
 from ._io import DOCUMENTS, FORMATS, READERS, WRITERS, Document, format_of, write_atomic
 from ._native import InputError
 from ._scheme import DEFAULT_MAX_POINTS
@@ -42,7 +42,11 @@ def _parser() -> argparse.ArgumentParser:
     smooth.add_argument("input", help="input file (.json, .csv or .geojson), or - for stdin")
     smooth.add_argument("-o", "--output", help="output file (written atomically); stdout if absent")
     smooth.add_argument("--scheme", default="lian4", help="scheme name (default lian4; see 'circlecut schemes')")
-    smooth.add_argument("--levels", type=int, default=1, help="levels of subdivision (default 1)")
+    smooth.add_argument("--levels", type=int, help="levels of subdivision (default 1)")
+    smooth.add_argument("--tolerance", type=float,
+                        help="instead of --levels: the fewest levels within this distance of the next, e.g. 0.01")
+    smooth.add_argument("--max-segment", type=float,
+                        help="instead of --levels: level until no edge is longer than this, e.g. 0.5")
     smooth.add_argument("--open", action="store_true", help="curves without a \"closed\" member are open")
     smooth.add_argument("--no-keep-ends", dest="keep_ends", action="store_false",
                         help="let open curves' ends move (default: they stay fixed)")
@@ -94,7 +98,9 @@ def _smooth(args) -> None:
             raise InputError(f"{source} input cannot be written as {target} (GeoJSON in, GeoJSON out)")
         from .geojson import smooth as smooth_geojson
 
-        result = json.dumps(smooth_geojson(text, chosen, args.levels, keep_ends=args.keep_ends,
+        if args.tolerance is not None or args.max_segment is not None:
+            raise InputError("--tolerance and --max-segment do not apply to GeoJSON yet: give --levels")
+        result = json.dumps(smooth_geojson(text, chosen, 1 if args.levels is None else args.levels, keep_ends=args.keep_ends,
                                            max_points=args.max_points), separators=(",", ":"), allow_nan=False)
         _emit(args.output, result + "\n")
         return
@@ -102,8 +108,8 @@ def _smooth(args) -> None:
     many = len(doc.curves) > 1
     for i, curve in enumerate(doc.curves):
         try:
-            out = chosen.subdivide(curve.points, args.levels, closed=curve.closed, keep_ends=args.keep_ends,
-                                   max_points=args.max_points)
+            out = subdivide(curve.points, chosen, args.levels, curve.closed, keep_ends=args.keep_ends,
+                            max_points=args.max_points, tolerance=args.tolerance, max_segment=args.max_segment)
         except InputError as exc:
             raise InputError(f"curve {i}: {exc}" if many else str(exc)) from None
         curve.points = out.tolist()

@@ -1,0 +1,97 @@
+"""Levels chosen by accuracy: tolerance (distance to the next level) and max_segment (longest edge)."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+import circlecut
+from circlecut._levels import level_distance, longest_edge
+from support import SCHEMES
+
+QUAD = np.array([[0.0, 0.0], [4.0, 0.0], [5.0, 3.0], [1.0, 4.0]])
+
+
+def hausdorff(a, b, closed):
+    """Brute force, over every point and every segment both ways."""
+    def one_way(points, other):
+        ring = np.vstack([other, other[:1]]) if closed else other
+        p, q = ring[:-1], ring[1:]
+        d = q - p
+        dd = np.einsum("ij,ij->i", d, d)
+        along = np.einsum("mij,ij->mi", points[:, None, :] - p[None], d)
+        t = np.clip(np.divide(along, dd, out=np.zeros_like(along), where=dd > 0), 0, 1)
+        foot = p[None] + t[..., None] * d[None]
+        return np.hypot(*(points[:, None, :] - foot).transpose(2, 0, 1)).min(axis=1).max()
+    return max(one_way(a, b), one_way(b, a))
+
+
+@pytest.mark.parametrize("name", SCHEMES)
+@pytest.mark.parametrize("closed", [True, False])
+@settings(max_examples=10, deadline=None)
+@given(cells=st.lists(st.tuples(st.floats(-10, 10), st.floats(-10, 10)), min_size=3, max_size=7))
+def test_the_cheap_distance_is_never_below_the_true_one(name, closed, cells):
+    p = np.array(cells)
+    chosen = circlecut.scheme(name)
+    offset = 1 if (not closed and chosen.vertex_slots == 0) else 0
+    for _ in range(2):
+        q = chosen.step(p, closed)
+        assert level_distance(p, q, chosen.arity, closed, offset) >= hausdorff(p, q, closed) * (1 - 1e-12)
+        p = q
+
+
+@pytest.mark.parametrize("name", ["lian4", "chaikin", "quintic", "dlg4"])
+@pytest.mark.parametrize("closed", [True, False])
+def test_tolerance_takes_the_fewest_levels_that_reach_it(name, closed):
+    chosen = circlecut.scheme(name)
+    offset = 1 if (not closed and chosen.vertex_slots == 0) else 0
+    for tolerance in (0.5, 0.05, 0.005):
+        curve = circlecut.subdivide(QUAD, name, tolerance=tolerance, closed=closed)
+        levels = next(L for L in range(20) if len(circlecut.subdivide(QUAD, name, L, closed)) == len(curve))
+        np.testing.assert_array_equal(curve, circlecut.subdivide(QUAD, name, levels, closed))
+        finer = circlecut.subdivide(QUAD, name, levels + 1, closed)
+        assert level_distance(curve, finer, chosen.arity, closed, offset) <= tolerance
+        if levels > 0:
+            coarser = circlecut.subdivide(QUAD, name, levels - 1, closed)
+            assert level_distance(coarser, curve, chosen.arity, closed, offset) > tolerance
+
+
+def test_max_segment_levels_until_no_edge_is_longer():
+    for s in (2.0, 0.3, 0.05):
+        curve = circlecut.subdivide(QUAD, "lian4", max_segment=s)
+        assert longest_edge(curve, True) <= s
+        levels = int(np.log2(len(curve) / 4))
+        if levels:
+            assert longest_edge(circlecut.subdivide(QUAD, "lian4", levels - 1), True) > s
+    both = circlecut.subdivide(QUAD, "chaikin", tolerance=0.5, max_segment=0.05)
+    assert longest_edge(both, True) <= 0.05
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    ({"levels": 3, "tolerance": 0.1}, "give levels, or tolerance/max_segment to choose them, not both"),
+    ({"tolerance": 0}, "tolerance must be a finite number > 0"),
+    ({"max_segment": -1}, "max_segment must be a finite number > 0"),
+    ({"tolerance": float("nan")}, "tolerance must be a finite number > 0"),
+    ({"tolerance": 1e-12, "max_points": 1000}, "tolerance is not reached within the point budget: level 8 would have 1024"),
+    ({"max_segment": 1e-9}, "max_segment is not reached within the point budget"),
+])
+def test_bad_accuracy_requests(kwargs, message):
+    with pytest.raises(circlecut.InputError, match=message):
+        circlecut.subdivide(QUAD, "lian4", **kwargs)
+
+
+def test_cli_tolerance_and_max_segment():
+    exe = Path(sys.executable).with_name("circlecut")
+    for flag, value in (("--tolerance", "0.05"), ("--max-segment", "0.3")):
+        result = subprocess.run([str(exe), "smooth", "-", flag, value], input=json.dumps(QUAD.tolist()),
+                                capture_output=True, text=True)
+        assert result.returncode == 0, result.stderr
+        kwargs = {"tolerance": 0.05} if flag == "--tolerance" else {"max_segment": 0.3}
+        assert json.loads(result.stdout)["points"] == circlecut.subdivide(QUAD, "lian4", **kwargs).tolist()
+    both = subprocess.run([str(exe), "smooth", "-", "--levels", "2", "--tolerance", "0.1"], input="[[0,0],[1,0],[0,1]]",
+                          capture_output=True, text=True)
+    assert both.returncode == 2 and "not both" in both.stderr
