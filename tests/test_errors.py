@@ -40,10 +40,15 @@ def test_input_error_is_a_value_error():
     assert issubclass(circlecut.InputError, ValueError)
 
 
-@pytest.mark.parametrize("levels", [-1, 1.5, True, "3", None])
+@pytest.mark.parametrize("levels", [-1, 1.5, True, "3"])
 def test_bad_levels(levels):
     with pytest.raises(circlecut.InputError, match="levels must be a whole number >= 0"):
         circlecut.subdivide(SQUARE, "lian4", levels)
+
+
+def test_levels_left_out_means_one():
+    np.testing.assert_array_equal(circlecut.subdivide(SQUARE, "lian4"), circlecut.subdivide(SQUARE, "lian4", 1))
+    np.testing.assert_array_equal(circlecut.subdivide(SQUARE, "lian4", None), circlecut.subdivide(SQUARE, "lian4", 1))
 
 
 @pytest.mark.parametrize("scheme,params,message", [

@@ -175,7 +175,9 @@ def generic(p):
     size = np.abs(p).max() + 1
     edges = np.roll(p, -1, 0) - p
     lengths = np.linalg.norm(edges, axis=1)
-    if not (np.all(np.abs(turn_sines(p)) > 1e-6) and np.all(lengths > 1e-6 * size)):
+    # Edges of at least 1e-3 of the size: a kept end's straight stub is collinear only to the rounding of
+    # the curve's size, and on a much shorter first edge that noise reaches lian4's ε within two levels.
+    if not (np.all(np.abs(turn_sines(p)) > 1e-6) and np.all(lengths > 1e-3 * size)):
         return False
     cosines = np.einsum("ij,ij->i", edges, np.roll(edges, 1, 0)) / (lengths * np.roll(lengths, 1))
     return bool(np.all(np.abs(cosines) > 1e-6))
