@@ -180,7 +180,8 @@ def generic(p):
     if not (np.all(np.abs(turn_sines(p)) > 1e-6) and np.all(lengths > 1e-3 * size)):
         return False
     cosines = np.einsum("ij,ij->i", edges, np.roll(edges, 1, 0)) / (lengths * np.roll(lengths, 1))
-    return bool(np.all(np.abs(cosines) > 1e-6))
+    # No hairpins either: the cuts beside one make next-level turns near 0, whose sign rounding picks.
+    return bool(np.all(np.abs(cosines) > 1e-6) and np.all(cosines > -math.cos(0.01)))
 
 
 @pytest.mark.parametrize("name", NONLINEAR)
