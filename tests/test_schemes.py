@@ -175,9 +175,7 @@ def generic(p):
     size = np.abs(p).max() + 1
     edges = np.roll(p, -1, 0) - p
     lengths = np.linalg.norm(edges, axis=1)
-    # Edges of at least 1e-3 of the size: a kept end's straight stub is collinear only to the rounding of
-    # the curve's size, and on a much shorter first edge that noise reaches lian4's ε within two levels.
-    if not (np.all(np.abs(turn_sines(p)) > 1e-6) and np.all(lengths > 1e-3 * size)):
+    if not (np.all(np.abs(turn_sines(p)) > 1e-6) and np.all(lengths > 1e-6 * size)):
         return False
     cosines = np.einsum("ij,ij->i", edges, np.roll(edges, 1, 0)) / (lengths * np.roll(lengths, 1))
     # No hairpins either: the cuts beside one make next-level turns near 0, whose sign rounding picks.
@@ -283,3 +281,23 @@ def test_results_do_not_depend_on_where_the_curve_is(name, closed):
     here = circlecut.subdivide(p, name, 5, closed=closed)
     there = circlecut.subdivide(p + far, name, 5, closed=closed)
     assert np.abs(there - far - here).max() <= 4 * np.spacing(far).max()
+
+
+@pytest.mark.parametrize("name", ["lian4", "ratbez", "nasri"])
+def test_kept_ends_run_straight_whatever_the_rotation(name):
+    # The stub from a kept end along the first edge is straight by construction, so on a first edge of
+    # 1e-5 of the curve, whose stub rounding passes for a turn above lian4's ε, every angle takes the
+    # straight branch there. (Deeper levels of this curve meet lian4's own discontinuity: a tiny turn
+    # cuts two points nearly onto each other, whose next turn rounding decides.)
+    p = np.array([[0.0, 0.0], [0.0, 1e-5], [1.0, 1.0], [2.0, 0.3], [2.2, 1.5]])
+    here = circlecut.subdivide(p, name, 2, closed=False)
+    for angle in np.linspace(0.1, 6.2, 24):
+        m = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
+        there = circlecut.subdivide(p @ m.T, name, 2, closed=False) @ m
+        np.testing.assert_allclose(there, here, rtol=0, atol=1e-11)
+        deeper = circlecut.subdivide(p @ m.T, name, 3, closed=False)
+        stub = circlecut.subdivide(p @ m.T, name, 2, closed=False)[:5]
+        cuts = np.concatenate([[stub[0]], np.stack([0.75 * stub[:-1] + 0.25 * stub[1:],
+                                                    0.25 * stub[:-1] + 0.75 * stub[1:]], 1).reshape(-1, 2)])
+        # Chaikin's cuts wherever both ends are on the stub (the last cut leans on the junction vertex).
+        np.testing.assert_allclose(deeper[:8], cuts[:8], rtol=0, atol=1e-15)

@@ -151,6 +151,10 @@ impl LocalRule for Lian4 {
         self.turn(prev, p, next)
     }
 
+    fn flat(&self, _prev: Point, _p: Point, _next: Point) -> Turn {
+        Turn { direction: 0, half_tan: 0.0, share: 0.0 }
+    }
+
     #[inline]
     fn edge_points(&self, p: Point, q: Point, vp: &Turn, vq: &Turn, out: &mut [Point]) {
         let (w1, w2) = self.weights(vp, vq);

@@ -21,6 +21,13 @@ pub(crate) trait LocalRule {
 
     fn vertex(&self, prev: Point, p: Point, next: Point) -> Self::Vertex;
 
+    /// The quantity of a vertex known to be straight. A rule that cuts its points on the edges (lian4,
+    /// ratbez, nasri) makes the kept ends of an open curve run straight, a fact rounding would hide
+    /// from `vertex` (spec §5); the default, for rules whose points leave the edges, is `vertex`.
+    fn flat(&self, prev: Point, p: Point, next: Point) -> Self::Vertex {
+        self.vertex(prev, p, next)
+    }
+
     /// Writes the `VERTEX_SLOTS` points attached to vertex `p`.
     fn vertex_points(&self, _p: Point, _vp: &Self::Vertex, _out: &mut [Point]) {}
 
@@ -58,7 +65,9 @@ pub(crate) fn default_edges<R: LocalRule + ?Sized>(rule: &R, ext: &[Point], n: u
 
 /// One level of a local rule. `ext[i + 1] = P_i` for `i` in `-1 ..= n` (padding filled); `out` has
 /// exactly [`level_len`] points: the kept first point of a corner cutter, the points of every edge in
-/// order, those of the last vertex of an open polygon, its kept last point.
+/// order, those of the last vertex of an open polygon, its kept last point. `stubs`: how many points
+/// after the first (and before the last) of a kept-end curve lie on its straight end stubs (0: none
+/// known, as for the caller's own points).
 pub(crate) fn refine_local<R: LocalRule + Sync>(
     rule: &R,
     ext: &[Point],
@@ -67,6 +76,7 @@ pub(crate) fn refine_local<R: LocalRule + Sync>(
     out: &mut [Point],
     frame: Frame,
     parallel: bool,
+    stubs: usize,
 ) {
     let (v, e) = (R::VERTEX_SLOTS, R::EDGE_SLOTS);
     let closed = topology.is_closed();
@@ -75,9 +85,31 @@ pub(crate) fn refine_local<R: LocalRule + Sync>(
     let head = usize::from(cut_ends);
     let first = rule.vertex(ext[0], ext[1], ext[2]);
     let (edges, tail) = out[head..].split_at_mut(n_edges * (v + e));
-    for_edges(n_edges, v + e, edges, parallel, |start, end, part| {
-        rule.edges(ext, n, closed, &first, start, end, part, frame)
-    });
+    if stubs > 0 && cut_ends {
+        // Points 0 ..= stubs (and as many at the other end) lie on the straight stubs of the kept ends,
+        // so every vertex before the last of them is straight.
+        let quantity = |i: usize| {
+            if i < stubs || i + stubs >= n {
+                rule.flat(ext[i], ext[i + 1], ext[i + 2])
+            } else {
+                rule.vertex(ext[i], ext[i + 1], ext[i + 2])
+            }
+        };
+        let lo = n_edges.min(stubs);
+        let hi = n_edges.saturating_sub(stubs).max(lo);
+        for k in (0..lo).chain(hi..n_edges) {
+            let part = &mut edges[k * e..(k + 1) * e];
+            rule.edge_points(ext[k + 1], ext[k + 2], &quantity(k), &quantity(k + 1), part);
+            to_world(frame, part);
+        }
+        for_edges(hi - lo, e, &mut edges[lo * e..hi * e], parallel, |start, end, part| {
+            rule.edges(ext, n, closed, &first, lo + start, lo + end, part, frame)
+        });
+    } else {
+        for_edges(n_edges, v + e, edges, parallel, |start, end, part| {
+            rule.edges(ext, n, closed, &first, start, end, part, frame)
+        });
+    }
     if !closed {
         let last = rule.vertex(ext[n - 1], ext[n], ext[n + 1]);
         rule.vertex_points(ext[n], &last, &mut tail[..v]);
@@ -108,5 +140,15 @@ pub(crate) fn level_len(arity: usize, vertex_slots: usize, n: usize, topology: T
             let ends = if keep_ends && vertex_slots == 0 { 2 } else { 0 };
             vertex_slots.checked_mul(n)?.checked_add(edges)?.checked_add(ends)
         }
+    }
+}
+
+/// The stub length of the next level: a rule that cuts on the edges keeps the cuts of a straight run
+/// on it, so the first level makes a run of 2 points after the kept end and every further one doubles it.
+pub(crate) fn next_stubs(stubs: usize) -> usize {
+    if stubs == 0 {
+        2
+    } else {
+        stubs.saturating_mul(2)
     }
 }

@@ -25,6 +25,11 @@ impl LocalRule for Nasri {
         legs / (legs + (next - prev).length())
     }
 
+    /// Straight, the chord is the sum of the legs: τ = ½.
+    fn flat(&self, _prev: Point, _p: Point, _next: Point) -> f64 {
+        0.5
+    }
+
     #[inline]
     fn edge_points(&self, p: Point, q: Point, tp: &f64, tq: &f64, out: &mut [Point]) {
         out[0] = p.lerp(q, tp / 2.0);

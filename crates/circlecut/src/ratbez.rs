@@ -20,6 +20,11 @@ impl LocalRule for RatBez {
         half_sine / (1.0 + half_sine)
     }
 
+    /// β = π: sin(β/2) = 1.
+    fn flat(&self, _prev: Point, _p: Point, _next: Point) -> f64 {
+        0.5
+    }
+
     #[inline]
     fn edge_points(&self, p: Point, q: Point, sp: &f64, sq: &f64, out: &mut [Point]) {
         out[0] = p.lerp(q, (1.0 - sp) / 2.0);

@@ -160,16 +160,17 @@ impl Scheme {
     }
 
     /// One level from a padded polygon (`ext[padding.before + i] = P_i`, padding filled) into `out`,
-    /// exactly `level_len(n)` points long, each mapped out of `frame` as it is stored.
-    pub(crate) fn refine(&self, ext: &[Point], n: usize, topology: Topology, out: &mut [Point], frame: Frame, parallel: bool) {
+    /// exactly `level_len(n)` points long, each mapped out of `frame` as it is stored; `stubs` is the
+    /// length of the straight runs at the kept ends of the input (see `next_stubs`).
+    pub(crate) fn refine(&self, ext: &[Point], n: usize, topology: Topology, out: &mut [Point], frame: Frame, parallel: bool, stubs: usize) {
         match &self.kind {
             Kind::Linear(rule) => rule.refine(ext, n, topology, out, frame, parallel),
-            Kind::Lian4(rule) => refine_local(rule, ext, n, topology, out, frame, parallel),
-            Kind::RatBez => refine_local(&RatBez, ext, n, topology, out, frame, parallel),
-            Kind::Nasri => refine_local(&Nasri, ext, n, topology, out, frame, parallel),
-            Kind::Lian3(rule) => refine_local(rule, ext, n, topology, out, frame, parallel),
-            Kind::Lian3b(rule) => refine_local(rule, ext, n, topology, out, frame, parallel),
-            Kind::SabinDodgson => refine_local(&SabinDodgson, ext, n, topology, out, frame, parallel),
+            Kind::Lian4(rule) => refine_local(rule, ext, n, topology, out, frame, parallel, stubs),
+            Kind::RatBez => refine_local(&RatBez, ext, n, topology, out, frame, parallel, stubs),
+            Kind::Nasri => refine_local(&Nasri, ext, n, topology, out, frame, parallel, stubs),
+            Kind::Lian3(rule) => refine_local(rule, ext, n, topology, out, frame, parallel, stubs),
+            Kind::Lian3b(rule) => refine_local(rule, ext, n, topology, out, frame, parallel, stubs),
+            Kind::SabinDodgson => refine_local(&SabinDodgson, ext, n, topology, out, frame, parallel, stubs),
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use crate::error::Error;
 use crate::frame::Frame;
+use crate::local::next_stubs;
 use crate::parallel::Threads;
 use crate::point::zeroed;
 use crate::tolerance::{DEFAULT_MAX_POINTS, MAX_LEVELS};
@@ -269,18 +270,22 @@ fn refine_levels(
     }
     fill_padding(&mut scratch.ext[..pad.total() + points.len()], points.len(), pad, topology, phantom);
     let last = levels - 1;
+    // The straight runs at kept ends that the rules cut on (none in the caller's own points).
+    let cuts_ends = topology.keep_ends() && scheme.vertex_slots() == 0 && !scheme.is_linear();
+    let mut stubs = 0;
     for level in 0..last {
         let (n, m) = (sizes[level], sizes[level + 1]);
         let output = &mut scratch.spare[..pad.total() + m];
         let input = &scratch.ext[..pad.total() + n];
-        scheme.refine(input, n, topology, &mut output[pad.before..pad.before + m], Frame::IDENTITY, parallel);
+        scheme.refine(input, n, topology, &mut output[pad.before..pad.before + m], Frame::IDENTITY, parallel, stubs);
         fill_padding(output, m, pad, topology, phantom);
         std::mem::swap(&mut scratch.ext, &mut scratch.spare);
+        stubs = if cuts_ends { next_stubs(stubs) } else { 0 };
     }
     if !scratch.reuse {
         scratch.spare = Vec::new(); // the level before last is not read by the last: free it before `out` fills
     }
-    scheme.refine(&scratch.ext[..pad.total() + sizes[last]], sizes[last], topology, out, frame, parallel);
+    scheme.refine(&scratch.ext[..pad.total() + sizes[last]], sizes[last], topology, out, frame, parallel, stubs);
 }
 
 /// The point counts of levels `0 ..= levels`, refused when one is over the budget.
