@@ -6,9 +6,10 @@
 
 use crate::error::Error;
 use crate::frame::Frame;
+use crate::local::Level;
 use crate::parallel::for_edges;
 use crate::tolerance::{VERTEX_SLOT_CENTROID, WEIGHT_SUM};
-use crate::{Padding, Point, Topology};
+use crate::{Padding, Point};
 
 /// Largest arity and largest |offset| a user rule may have: enough for any published curve scheme,
 /// small enough that a typo cannot ask for a padding of millions of points.
@@ -96,7 +97,8 @@ impl LinearScheme {
 
     /// One level: `ext[padding.before + i] = P_i` with the padding filled; `out` is exactly a level
     /// long (laid out as for the local rules).
-    pub(crate) fn refine(&self, ext: &[Point], n: usize, topology: Topology, out: &mut [Point], frame: Frame, parallel: bool) {
+    pub(crate) fn refine(&self, level: &Level, out: &mut [Point]) {
+        let Level { ext, n, topology, frame, parallel, .. } = *level;
         let (a, v) = (self.arity(), self.vertex_slots);
         let closed = topology.is_closed();
         let cut_ends = topology.keep_ends() && v == 0;

@@ -68,16 +68,8 @@ pub(crate) fn default_edges<R: LocalRule + ?Sized>(rule: &R, ext: &[Point], n: u
 /// order, those of the last vertex of an open polygon, its kept last point. `stubs`: how many points
 /// after the first (and before the last) of a kept-end curve lie on its straight end stubs (0: none
 /// known, as for the caller's own points).
-pub(crate) fn refine_local<R: LocalRule + Sync>(
-    rule: &R,
-    ext: &[Point],
-    n: usize,
-    topology: Topology,
-    out: &mut [Point],
-    frame: Frame,
-    parallel: bool,
-    stubs: usize,
-) {
+pub(crate) fn refine_local<R: LocalRule + Sync>(rule: &R, level: &Level, out: &mut [Point]) {
+    let Level { ext, n, topology, frame, parallel, stubs } = *level;
     let (v, e) = (R::VERTEX_SLOTS, R::EDGE_SLOTS);
     let closed = topology.is_closed();
     let cut_ends = topology.keep_ends() && v == 0;
@@ -128,6 +120,19 @@ pub(crate) fn to_world(frame: Frame, points: &mut [Point]) {
     for p in points {
         *p = frame.to_world(*p);
     }
+}
+
+/// One level's input: the padded polygon (`ext[padding.before + i] = P_i`, padding filled) of `n`
+/// points, its topology, the frame its output is mapped out of, whether threads may share the work,
+/// and the length of the straight runs at its kept ends (see [`next_stubs`]).
+#[derive(Clone, Copy)]
+pub(crate) struct Level<'a> {
+    pub ext: &'a [Point],
+    pub n: usize,
+    pub topology: Topology,
+    pub frame: Frame,
+    pub parallel: bool,
+    pub stubs: usize,
 }
 
 /// The size of one level's output: `a·n` closed; open, `v` points per vertex and `a − v` per edge,

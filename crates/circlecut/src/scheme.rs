@@ -1,11 +1,10 @@
 //! [`Scheme`]: an immutable, named subdivision scheme with its parameter values.
 
 use crate::error::Error;
-use crate::frame::Frame;
 use crate::lian3::Lian3;
 use crate::lian4::Lian4;
 use crate::linear::{self, LinearScheme};
-use crate::local::{level_len, refine_local, LocalRule, LOCAL_PADDING};
+use crate::local::{level_len, refine_local, Level, LocalRule, LOCAL_PADDING};
 use crate::nasri::Nasri;
 use crate::ratbez::RatBez;
 use crate::registry::{lookup, Preserves, SchemeInfo};
@@ -159,18 +158,17 @@ impl Scheme {
         level_len(self.arity(), self.vertex_slots(), n, topology)
     }
 
-    /// One level from a padded polygon (`ext[padding.before + i] = P_i`, padding filled) into `out`,
-    /// exactly `level_len(n)` points long, each mapped out of `frame` as it is stored; `stubs` is the
-    /// length of the straight runs at the kept ends of the input (see `next_stubs`).
-    pub(crate) fn refine(&self, ext: &[Point], n: usize, topology: Topology, out: &mut [Point], frame: Frame, parallel: bool, stubs: usize) {
+    /// One level into `out`, exactly `level_len(n)` points long, each mapped out of the level's frame
+    /// as it is stored.
+    pub(crate) fn refine(&self, level: &Level, out: &mut [Point]) {
         match &self.kind {
-            Kind::Linear(rule) => rule.refine(ext, n, topology, out, frame, parallel),
-            Kind::Lian4(rule) => refine_local(rule, ext, n, topology, out, frame, parallel, stubs),
-            Kind::RatBez => refine_local(&RatBez, ext, n, topology, out, frame, parallel, stubs),
-            Kind::Nasri => refine_local(&Nasri, ext, n, topology, out, frame, parallel, stubs),
-            Kind::Lian3(rule) => refine_local(rule, ext, n, topology, out, frame, parallel, stubs),
-            Kind::Lian3b(rule) => refine_local(rule, ext, n, topology, out, frame, parallel, stubs),
-            Kind::SabinDodgson => refine_local(&SabinDodgson, ext, n, topology, out, frame, parallel, stubs),
+            Kind::Linear(rule) => rule.refine(level, out),
+            Kind::Lian4(rule) => refine_local(rule, level, out),
+            Kind::RatBez => refine_local(&RatBez, level, out),
+            Kind::Nasri => refine_local(&Nasri, level, out),
+            Kind::Lian3(rule) => refine_local(rule, level, out),
+            Kind::Lian3b(rule) => refine_local(rule, level, out),
+            Kind::SabinDodgson => refine_local(&SabinDodgson, level, out),
         }
     }
 }

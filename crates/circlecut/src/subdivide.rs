@@ -3,7 +3,7 @@
 
 use crate::error::Error;
 use crate::frame::Frame;
-use crate::local::next_stubs;
+use crate::local::{next_stubs, Level};
 use crate::parallel::Threads;
 use crate::point::zeroed;
 use crate::tolerance::{DEFAULT_MAX_POINTS, MAX_LEVELS};
@@ -277,7 +277,8 @@ fn refine_levels(
         let (n, m) = (sizes[level], sizes[level + 1]);
         let output = &mut scratch.spare[..pad.total() + m];
         let input = &scratch.ext[..pad.total() + n];
-        scheme.refine(input, n, topology, &mut output[pad.before..pad.before + m], Frame::IDENTITY, parallel, stubs);
+        let level = Level { ext: input, n, topology, frame: Frame::IDENTITY, parallel, stubs };
+        scheme.refine(&level, &mut output[pad.before..pad.before + m]);
         fill_padding(output, m, pad, topology, phantom);
         std::mem::swap(&mut scratch.ext, &mut scratch.spare);
         stubs = if cuts_ends { next_stubs(stubs) } else { 0 };
@@ -285,7 +286,8 @@ fn refine_levels(
     if !scratch.reuse {
         scratch.spare = Vec::new(); // the level before last is not read by the last: free it before `out` fills
     }
-    scheme.refine(&scratch.ext[..pad.total() + sizes[last]], sizes[last], topology, out, frame, parallel, stubs);
+    let n = sizes[last];
+    scheme.refine(&Level { ext: &scratch.ext[..pad.total() + n], n, topology, frame, parallel, stubs }, out);
 }
 
 /// The point counts of levels `0 ..= levels`, refused when one is over the budget.
