@@ -9,7 +9,8 @@ export VIRTUAL_ENV := $(abspath $(VENV))
 $(BIN)/maturin:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet "maturin>=1.5,<2" "numpy>=1.24" "pytest>=7" "hypothesis>=6.80" "matplotlib>=3.7"
+	$(BIN)/python -m pip install --quiet "maturin>=1.5,<2" "numpy>=1.24" "pytest>=7" "hypothesis>=6.80" \
+		"matplotlib>=3.7" "shapely>=2" "geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1"
 
 install: $(BIN)/maturin
 	$(BIN)/maturin develop --release --quiet

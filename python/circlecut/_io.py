@@ -15,9 +15,10 @@ from ._native import InputError
 
 @dataclass
 class Curve:
-    points: list
+    points: list  # or an (n, 2) array
     closed: bool
     extra: dict = field(default_factory=dict)  # other members of a JSON curve object, kept as they are
+    where: str | None = None  # how errors name it ("feature 3: Polygon ring 1"); None: "curve i"
 
 
 @dataclass
@@ -110,9 +111,73 @@ def write_csv(doc: Document) -> str:
 
 READERS = {"json": read_json, "csv": read_csv}
 WRITERS = {"json": write_json, "csv": write_csv}
-#: Formats whose documents keep their own structure (handled whole, not as a list of curves).
-DOCUMENTS = ("geojson",)
-FORMATS = tuple(READERS) + DOCUMENTS
+FORMATS = ("json", "csv", "geojson", "svg", "dxf")
+#: Formats whose documents keep their own structure when written back in the same format.
+DOCUMENTS = ("geojson", "svg")
+
+
+class _Plain:
+    """A JSON or CSV document: its curves, written back in the same form."""
+
+    def __init__(self, doc: Document, writer):
+        self.curves, self._doc, self._writer = doc.curves, doc, writer
+
+    def text(self) -> str:
+        for curve in self.curves:
+            curve.points = [list(map(float, p)) for p in curve.points]
+        return self._writer(self._doc)
+
+
+class _Drawing:
+    """A DXF drawing read for its polylines (written back as a new drawing of them)."""
+
+    def __init__(self, curves):
+        self.curves = curves
+
+    def text(self) -> str:
+        from .dxf import write
+
+        return write(self.curves)
+
+
+def load(fmt: str, text: str, default_closed: bool = True, flatten_tolerance: float | None = None):
+    """The document in ``text``: an object with ``curves`` (``Curve`` objects to smooth in place) and
+    ``text()``, the document written back in its own format with their current points."""
+    if fmt in READERS:
+        return _Plain(READERS[fmt](text, default_closed), WRITERS[fmt])
+    if fmt == "geojson":
+        from .geojson import GeoDocument
+
+        return GeoDocument(text)
+    if fmt == "svg":
+        from .svgdoc import SvgDocument
+
+        return SvgDocument(text, flatten_tolerance)
+    if fmt == "dxf":
+        from .dxf import read
+
+        return _Drawing(read(text))
+    raise InputError(f"unknown format {fmt!r} (known: {', '.join(FORMATS)})")
+
+
+def render(fmt: str, curves) -> str:
+    """The curves as a new document of format ``fmt``."""
+    if fmt in WRITERS:
+        plain = [Curve([list(map(float, p)) for p in c.points], c.closed, c.extra) for c in curves]
+        return WRITERS[fmt](Document(plain, "list" if len(plain) != 1 or fmt == "csv" else "object"))
+    if fmt == "geojson":
+        from .geojson import fresh
+
+        return fresh(curves)
+    if fmt == "svg":
+        from .svgdoc import fresh
+
+        return fresh(curves)
+    if fmt == "dxf":
+        from .dxf import write
+
+        return write(curves)
+    raise InputError(f"unknown format {fmt!r} (known: {', '.join(FORMATS)})")
 
 
 def format_of(path: str | None, given: str | None, fallback: str = "json") -> str:

@@ -32,6 +32,12 @@ class _Subdivision:
         return self._run(as_points(points), as_count("levels", levels), bool(closed), bool(keep_ends),
                          as_count("max_points", max_points), threads)
 
+    def level_sizes(self, n: int, levels: int, *, closed: bool = True, keep_ends: bool = True,
+                    max_points: int = DEFAULT_MAX_POINTS) -> list[int]:
+        """Point counts of levels 0..levels for an ``n``-point polygon (InputError over the budget)."""
+        return self._layout.level_sizes(as_count("n", n), as_count("levels", levels), bool(closed),
+                                        bool(keep_ends), as_count("max_points", max_points))
+
     def step(self, points, closed: bool = True, *, keep_ends: bool = True) -> np.ndarray:
         """One level."""
         return self.subdivide(points, 1, closed=closed, keep_ends=keep_ends)
@@ -55,6 +61,7 @@ class Scheme(_Subdivision):
     def __init__(self, native: _native.Scheme):
         object.__setattr__(self, "_native", native)
 
+    _layout = property(lambda self: self._native)
     name = property(lambda self: self._native.name)
     arity = property(lambda self: self._native.arity)
     vertex_slots = property(lambda self: self._native.vertex_slots, doc="points attached to each vertex")
@@ -78,12 +85,6 @@ class Scheme(_Subdivision):
             entry = next(d for d in _native.registry() if d["name"] == self.name)
             return {**entry, "values": self.params}
         return {**super().info(), "rules": self.rules}
-
-    def level_sizes(self, n: int, levels: int, *, closed: bool = True, keep_ends: bool = True,
-                    max_points: int = DEFAULT_MAX_POINTS) -> list[int]:
-        """Point counts of levels 0..levels for an ``n``-point polygon (InputError over the budget)."""
-        return self._native.level_sizes(as_count("n", n), as_count("levels", levels), bool(closed),
-                                        bool(keep_ends), as_count("max_points", max_points))
 
     def _run(self, points, levels, closed, keep_ends, max_points, threads=None):
         return self._native.subdivide(points, levels, closed, keep_ends, max_points, threads)
@@ -156,6 +157,7 @@ class NonlinearScheme(_Subdivision):
             object.__setattr__(self, key, value)
 
     params = property(lambda self: dict(self._params))
+    _layout = property(lambda self: self._sizes)
 
     def with_params(self, **params) -> NonlinearScheme:
         unknown = sorted(set(params) - set(self._params))

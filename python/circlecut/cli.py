@@ -1,14 +1,15 @@
-"""The ``circlecut`` command: ``schemes``, ``smooth``, ``demo``, ``gallery``, ``findings``."""
+"""The ``circlecut`` command: ``schemes``, ``smooth``, ``info``, ``demo``, ``gallery``, ``findings``."""
 
 from __future__ import annotations
 
 import argparse
-import json
 import sys
+import time
 
 from . import __version__
-from ._api import scheme as make_scheme, schemes, subdivide
-from ._io import DOCUMENTS, FORMATS, READERS, WRITERS, Document, format_of, write_atomic
+from ._api import scheme as make_scheme, schemes, smooth_curves
+from ._checks import as_count
+from ._io import FORMATS, format_of, load, render, write_atomic
 from ._native import InputError
 from ._scheme import DEFAULT_MAX_POINTS
 
@@ -16,8 +17,10 @@ EXAMPLES = """examples:
   circlecut smooth square.json -o round.json --scheme lian4 --levels 6
   circlecut smooth - --levels 4 < polygon.json > smooth.json
   circlecut smooth lines.csv -o lines.json --open --scheme chaikin --levels 3
-  circlecut smooth square.json --scheme lian4 --kappa 0.9 --levels 5
-  circlecut smooth countries.geojson -o smooth.geojson --levels 4
+  circlecut smooth countries.geojson -o smooth.geojson --tolerance 0.001 --keep-corners 100
+  circlecut smooth drawing.svg -o smooth.svg --levels 5 --keep-corners 60
+  circlecut smooth outline.json -o outline.dxf --max-segment 0.5
+  circlecut info countries.geojson --scheme lian4 --levels 8
 """
 
 
@@ -29,6 +32,13 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
+def _indices(text: str) -> list[int]:
+    try:
+        return [int(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected vertex indices like 0,4,9, got {text!r}") from None
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="circlecut", description="Curves by subdivision: circles from polygons.",
                      epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -36,27 +46,50 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     sub.add_parser("schemes", help="list the schemes and their parameters")
+    extensions = ", ".join("." + f for f in FORMATS)
 
-    smooth = sub.add_parser("smooth", help="subdivide curves from a file or stdin",
+    smooth = sub.add_parser("smooth", help="subdivide the curves of a file or of stdin",
                             epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
-    smooth.add_argument("input", help="input file (.json, .csv or .geojson), or - for stdin")
-    smooth.add_argument("-o", "--output", help="output file (written atomically); stdout if absent")
-    smooth.add_argument("--scheme", default="lian4", help="scheme name (default lian4; see 'circlecut schemes')")
-    smooth.add_argument("--levels", type=int, help="levels of subdivision (default 1)")
+    smooth.add_argument("input", help=f"input file ({extensions}), or - for stdin; e.g. shapes.geojson")
+    smooth.add_argument("-o", "--output", help="output file, written atomically; stdout if absent; "
+                        "e.g. -o smooth.svg")
+    smooth.add_argument("--scheme", default="lian4", help="scheme name (default lian4; see 'circlecut schemes'); "
+                        "e.g. --scheme chaikin")
+    _scheme_options(smooth)
+    smooth.add_argument("--levels", type=int, help="levels of subdivision (default 1); e.g. --levels 6")
     smooth.add_argument("--tolerance", type=float,
-                        help="instead of --levels: the fewest levels within this distance of the next, e.g. 0.01")
+                        help="instead of --levels: the fewest levels within this distance of the next; "
+                        "e.g. --tolerance 0.01")
     smooth.add_argument("--max-segment", type=float,
-                        help="instead of --levels: level until no edge is longer than this, e.g. 0.5")
-    smooth.add_argument("--open", action="store_true", help="curves without a \"closed\" member are open")
+                        help="instead of --levels: level until no edge is longer than this; e.g. --max-segment 0.5")
+    smooth.add_argument("--keep-corners", type=float, metavar="DEGREES",
+                        help="keep vertices turning by at least this angle sharp; e.g. --keep-corners 60")
+    smooth.add_argument("--corners", type=_indices, metavar="I,J,...",
+                        help="keep these vertices of every curve sharp; e.g. --corners 0,4")
+    smooth.add_argument("--open", action="store_true",
+                        help="JSON/CSV curves without a \"closed\" member are open; e.g. --open")
     smooth.add_argument("--no-keep-ends", dest="keep_ends", action="store_false",
-                        help="let open curves' ends move (default: they stay fixed)")
-    smooth.add_argument("--kappa", type=float, help="lian4 radius factor (default 1)")
-    smooth.add_argument("--eps", type=float, help="lian4 turn threshold (default 1e-12)")
-    smooth.add_argument("--w", type=float, help="tension of dlg4, lian3, lian3b")
+                        help="let open curves' ends move (default: they stay fixed); e.g. --no-keep-ends")
+    smooth.add_argument("--flatten-tolerance", type=float,
+                        help="SVG: flatten curved path segments to within this distance (default: their end "
+                        "points only); e.g. --flatten-tolerance 0.1")
     smooth.add_argument("--max-points", type=int, default=DEFAULT_MAX_POINTS,
-                        help=f"point budget per curve (default {DEFAULT_MAX_POINTS})")
-    smooth.add_argument("--from", dest="from_format", choices=FORMATS, help="input format")
-    smooth.add_argument("--to", dest="to_format", choices=FORMATS, help="output format")
+                        help=f"point budget per curve (default {DEFAULT_MAX_POINTS}); e.g. --max-points 1000000")
+    smooth.add_argument("--from", dest="from_format", choices=FORMATS, help="input format when the extension does "
+                        "not tell (stdin); e.g. --from geojson")
+    smooth.add_argument("--to", dest="to_format", choices=FORMATS, help="output format when the extension does "
+                        "not tell (stdout); e.g. --to svg")
+    smooth.add_argument("-q", "--quiet", action="store_true", help="no progress bar on stderr; e.g. -q")
+
+    info = sub.add_parser("info", help="count the curves and vertices of a file and the points per level")
+    info.add_argument("input", help=f"input file ({extensions}), or - for stdin; e.g. shapes.svg")
+    info.add_argument("--scheme", default="lian4", help="scheme for the point counts (default lian4); "
+                      "e.g. --scheme quintic")
+    info.add_argument("--levels", type=int, default=8, help="levels to count (default 8); e.g. --levels 10")
+    info.add_argument("--open", action="store_true", help="JSON/CSV curves without \"closed\" are open")
+    info.add_argument("--no-keep-ends", dest="keep_ends", action="store_false", help="count open curves with free ends")
+    info.add_argument("--flatten-tolerance", type=float, help="SVG: flatten curved segments to this distance")
+    info.add_argument("--from", dest="from_format", choices=FORMATS, help="input format; e.g. --from csv")
 
     demo = sub.add_parser("demo", help="draw the bundled shapes with every classic scheme as SVG")
     demo.add_argument("outdir", nargs="?", default="out", help="folder to write into (default out)")
@@ -70,6 +103,12 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _scheme_options(parser) -> None:
+    parser.add_argument("--kappa", type=float, help="lian4 radius factor (default 1); e.g. --kappa 0.9")
+    parser.add_argument("--eps", type=float, help="lian4 turn threshold (default 1e-12); e.g. --eps 1e-9")
+    parser.add_argument("--w", type=float, help="tension of dlg4, lian3, lian3b; e.g. --w 0.0625")
+
+
 def _schemes_table() -> str:
     rows = [("name", "arity", "kind", "interpolating", "preserves", "equations", "parameters")]
     for info in schemes():
@@ -80,11 +119,9 @@ def _schemes_table() -> str:
     return "\n".join("  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows) + "\n"
 
 
-def _smooth(args) -> None:
-    params = {k: v for k, v in (("kappa", args.kappa), ("eps", args.eps), ("w", args.w)) if v is not None}
-    chosen = make_scheme(args.scheme, **params)
+def _read(args):
+    """The input document, its format and the output format."""
     source = format_of(args.input, args.from_format)
-    target = format_of(args.output, args.to_format, fallback=source)
     if args.input == "-":
         text = sys.stdin.read()
     else:
@@ -93,27 +130,66 @@ def _smooth(args) -> None:
                 text = handle.read()
         except (OSError, UnicodeDecodeError) as exc:
             raise InputError(f"cannot read {args.input}: {getattr(exc, 'strerror', None) or exc}") from None
-    if source in DOCUMENTS or target in DOCUMENTS:
-        if source != target:
-            raise InputError(f"{source} input cannot be written as {target} (GeoJSON in, GeoJSON out)")
-        from .geojson import smooth as smooth_geojson
+    return load(source, text, default_closed=not args.open, flatten_tolerance=args.flatten_tolerance), source
 
-        if args.tolerance is not None or args.max_segment is not None:
-            raise InputError("--tolerance and --max-segment do not apply to GeoJSON yet: give --levels")
-        result = json.dumps(smooth_geojson(text, chosen, 1 if args.levels is None else args.levels, keep_ends=args.keep_ends,
-                                           max_points=args.max_points), separators=(",", ":"), allow_nan=False)
-        _emit(args.output, result + "\n")
-        return
-    doc = READERS[source](text, default_closed=not args.open)
-    many = len(doc.curves) > 1
-    for i, curve in enumerate(doc.curves):
-        try:
-            out = subdivide(curve.points, chosen, args.levels, curve.closed, keep_ends=args.keep_ends,
-                            max_points=args.max_points, tolerance=args.tolerance, max_segment=args.max_segment)
-        except InputError as exc:
-            raise InputError(f"curve {i}: {exc}" if many else str(exc)) from None
-        curve.points = out.tolist()
-    _emit(args.output, WRITERS[target](Document(doc.curves, doc.form)))
+
+def _smooth(args) -> None:
+    params = {k: v for k, v in (("kappa", args.kappa), ("eps", args.eps), ("w", args.w)) if v is not None}
+    chosen = make_scheme(args.scheme, **params)
+    document, source = _read(args)
+    target = format_of(args.output, args.to_format, fallback=source)
+    curves = document.curves
+    progress = Progress(sum(len(c.points) for c in curves), quiet=args.quiet)
+    smooth_curves(curves, chosen, args.levels, keep_ends=args.keep_ends, max_points=args.max_points,
+                  tolerance=args.tolerance, max_segment=args.max_segment, keep_corners=args.keep_corners,
+                  corners=args.corners, progress=progress.update)
+    progress.close()
+    _emit(args.output, document.text() if target == source else render(target, curves))
+
+
+def _info(args) -> str:
+    chosen = make_scheme(args.scheme)
+    document, source = _read(args)
+    curves = document.curves
+    levels = as_count("levels", args.levels)
+    closed = sum(c.closed for c in curves)
+    sizes = [len(c.points) for c in curves]
+    totals = [0] * (levels + 1)
+    for curve, n in zip(curves, sizes):
+        counts = chosen.level_sizes(n, levels, closed=curve.closed, keep_ends=args.keep_ends, max_points=2**62)
+        totals = [t + c for t, c in zip(totals, counts)]
+    lines = [f"{args.input}: {source}, {len(curves)} curves ({closed} closed, {len(curves) - closed} open), "
+             f"{sum(sizes)} vertices" + (f" ({min(sizes)} to {max(sizes)} per curve)" if sizes else "")]
+    lines.append(f"points per level with {chosen.name}:")
+    lines.extend(f"  level {level:2d}: {total:>14,d}" for level, total in enumerate(totals))
+    return "\n".join(lines) + "\n"
+
+
+class Progress:
+    """A progress bar on stderr for runs longer than about a second: none when stderr is not a terminal
+    or with --quiet."""
+
+    DELAY = 1.0
+
+    def __init__(self, total_points: int, quiet: bool = False, stream=None, clock=time.monotonic):
+        self.stream = stream or sys.stderr
+        self.enabled = not quiet and hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.clock, self.start, self.shown = clock, clock(), False
+        self.total_points = total_points
+
+    def update(self, done: int, total: int) -> None:
+        if not self.enabled or self.clock() - self.start < self.DELAY:
+            return
+        width = 30
+        filled = width * done // max(total, 1)
+        self.stream.write(f"\rsmoothing [{'#' * filled}{'.' * (width - filled)}] {done}/{total} curves")
+        self.stream.flush()
+        self.shown = True
+
+    def close(self) -> None:
+        if self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
 
 
 def _emit(output: str | None, text: str) -> None:
@@ -130,6 +206,8 @@ def main(argv: list[str] | None = None) -> int:
             sys.stdout.write(_schemes_table())
         elif args.command == "smooth":
             _smooth(args)
+        elif args.command == "info":
+            sys.stdout.write(_info(args))
         elif args.command == "demo":
             from .demo import write_demo
 

@@ -20,7 +20,8 @@ import numbers
 
 import numpy as np
 
-from ._api import _resolve, subdivide_many
+from ._api import _resolve, smooth_curves
+from ._io import Curve
 from ._native import InputError
 from ._scheme import DEFAULT_MAX_POINTS
 
@@ -32,6 +33,9 @@ class _Batch:
 
     def __init__(self):
         self.curves, self.closed, self.slots = [], [], []
+
+    def labelled(self) -> list[Curve]:
+        return [Curve(points, closed, where=slot[3]) for points, closed, slot in zip(self.curves, self.closed, self.slots)]
 
     def add(self, positions, closed: bool, where: str, container: list, key: int):
         if not isinstance(positions, list):
@@ -139,30 +143,51 @@ def _unwrap(value):
     return value
 
 
-def smooth(document, scheme="lian4", levels: int = 1, *, keep_ends: bool = True,
-           max_points: int = DEFAULT_MAX_POINTS, threads: int | None = None, **params) -> dict:
+class GeoDocument:
+    """A parsed GeoJSON document: its ``curves`` (to be smoothed in place) and ``result()``, the
+    document with the curves' current points put back."""
+
+    def __init__(self, document):
+        if isinstance(document, (str, bytes)):
+            try:
+                document = json.loads(document)
+            except json.JSONDecodeError as exc:
+                raise InputError(f"GeoJSON: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
+        self._batch = _Batch()
+        self._skeleton = _document(document, self._batch)
+        self.curves = self._batch.labelled()
+
+    def result(self) -> dict:
+        # The slots point into the skeleton: fill them there, hand out a copy.
+        for curve, (container, key, closed, _) in zip(self.curves, self._batch.slots):
+            points = np.asarray(curve.points).tolist()
+            container[key] = points + points[:1] if closed else points
+        return _unwrap(copy.deepcopy(self._skeleton))
+
+    def text(self) -> str:
+        return json.dumps(self.result(), separators=(",", ":"), allow_nan=False) + "\n"
+
+
+def fresh(curves) -> str:
+    """A FeatureCollection of the curves: closed ones as Polygons, open ones as LineStrings."""
+    features = []
+    for curve in curves:
+        points = np.asarray(curve.points).tolist()
+        geometry = ({"type": "Polygon", "coordinates": [points + points[:1]]} if curve.closed
+                    else {"type": "LineString", "coordinates": points})
+        features.append({"type": "Feature", "properties": {}, "geometry": geometry})
+    return json.dumps({"type": "FeatureCollection", "features": features}, separators=(",", ":"),
+                      allow_nan=False) + "\n"
+
+
+def smooth(document, scheme="lian4", levels: int | None = None, *, keep_ends: bool = True,
+           max_points: int = DEFAULT_MAX_POINTS, threads: int | None = None, tolerance: float | None = None,
+           max_segment: float | None = None, keep_corners: float | None = None, **params) -> dict:
     """The document with every curve subdivided (a new object; the input is not changed). ``document``
-    is a GeoJSON object or its text. Bad GeoJSON raises ``InputError`` naming the feature and the problem."""
-    if isinstance(document, (str, bytes)):
-        try:
-            document = json.loads(document)
-        except json.JSONDecodeError as exc:
-            raise InputError(f"GeoJSON: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
+    is a GeoJSON object or its text; the options are those of ``circlecut.subdivide_many``. Bad GeoJSON
+    raises ``InputError`` naming the feature and the problem."""
     chosen = _resolve(scheme, params)
-    batch = _Batch()
-    out = _document(document, batch)
-    if batch.curves:
-        try:
-            coords, offsets = subdivide_many(batch.curves, None, chosen, levels, closed=np.array(batch.closed),
-                                             keep_ends=keep_ends, max_points=max_points, threads=threads)
-        except InputError as exc:
-            message = str(exc)
-            if message.startswith("curve "):
-                index, _, rest = message[len("curve "):].partition(": ")
-                if index.isdigit():
-                    message = f"{batch.slots[int(index)][3]}: {rest}"
-            raise InputError(message) from None
-        for i, (container, key, closed, _) in enumerate(batch.slots):
-            result = coords[offsets[i]:offsets[i + 1]].tolist()
-            container[key] = result + result[:1] if closed else result
-    return _unwrap(out)
+    parsed = GeoDocument(document)
+    smooth_curves(parsed.curves, chosen, levels, keep_ends=keep_ends, max_points=max_points, threads=threads,
+                  tolerance=tolerance, max_segment=max_segment, keep_corners=keep_corners)
+    return parsed.result()

@@ -1,0 +1,252 @@
+"""SVG and DXF in and out, conversions between every pair of formats, `circlecut info`, the progress
+bar and the CLI's help."""
+
+import io
+import json
+import math
+import os
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import circlecut
+from circlecut import cli
+from circlecut._api import smooth_curves
+from circlecut._io import FORMATS, Curve, load, render
+from circlecut.svgdoc import SvgDocument
+
+EXE = Path(sys.executable).with_name("circlecut")
+NS = {"svg": "http://www.w3.org/2000/svg"}
+
+# A drawing with nested transforms, every kind of shape, and elements that must be left alone.
+DRAWING = """<?xml version="1.0" encoding="UTF-8"?>
+<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape"
+     width="400" height="300" viewBox="0 0 400 300">
+  <title>shapes</title>
+  <style>.leaf { fill: green }</style>
+  <defs><path id="marker-shape" d="M0,0 L4,2 L0,4 Z"/></defs>
+  <g id="layer" transform="translate(100 50) scale(2)" inkscape:label="Layer 1">
+    <polygon id="tri" class="leaf" points="0,0 40,0 0,30"/>
+    <g transform="rotate(30)">
+      <rect id="box" x="10" y="10" width="30" height="20" stroke="black" fill="none"/>
+    </g>
+  </g>
+  <polyline id="zigzag" points="10,250 40,220 70,250 100,220" transform="matrix(1 0 0.5 1 0 0)" fill="none"/>
+  <path id="two" d="M300,50 L350,50 C360,80 330,100 300,90 Z m10,100 l20,0 l0,20" stroke="red"/>
+  <circle cx="20" cy="20" r="10"/>
+  <text x="5" y="295">kept as it is</text>
+</svg>
+"""
+
+
+def world(points, *matrices):
+    """Points mapped by SVG matrices (a, b, c, d, e, f), innermost first."""
+    p = np.asarray(points, dtype=float)
+    for a, b, c, d, e, f in matrices:
+        p = np.column_stack([a * p[:, 0] + c * p[:, 1] + e, b * p[:, 0] + d * p[:, 1] + f])
+    return p
+
+
+def rotation(degrees):
+    t = math.radians(degrees)
+    return (math.cos(t), math.sin(t), -math.sin(t), math.cos(t), 0, 0)
+
+
+LAYER = (2, 0, 0, 2, 100, 50)
+
+
+def test_svg_shapes_become_curves_in_the_coordinates_they_are_drawn_in():
+    doc = SvgDocument(DRAWING)
+    by_name = {c.where: c for c in doc.curves}
+    assert sorted(by_name) == ["path#two subpath 0", "path#two subpath 1", "polygon#tri", "polyline#zigzag", "rect#box"]
+    assert np.allclose(by_name["polygon#tri"].points, world([[0, 0], [40, 0], [0, 30]], LAYER), atol=1e-12)
+    box = world([[10, 10], [40, 10], [40, 30], [10, 30]], rotation(30), LAYER)
+    assert np.allclose(by_name["rect#box"].points, box, atol=1e-12) and by_name["rect#box"].closed
+    zigzag = world([[10, 250], [40, 220], [70, 250], [100, 220]], (1, 0, 0.5, 1, 0, 0))
+    assert np.allclose(by_name["polyline#zigzag"].points, zigzag) and not by_name["polyline#zigzag"].closed
+    # A cubic segment counts by its end point; the relative subpath continues from the first's start.
+    assert by_name["path#two subpath 0"].points.tolist() == [[300, 50], [350, 50], [300, 90]]
+    assert by_name["path#two subpath 0"].closed and not by_name["path#two subpath 1"].closed
+    assert by_name["path#two subpath 1"].points.tolist() == [[310, 150], [330, 150], [330, 170]]
+
+
+def test_smoothed_svg_keeps_the_document_and_draws_each_curve_where_it_was():
+    doc = SvgDocument(DRAWING)
+    originals = [c.points.copy() for c in doc.curves]
+    closed = [c.closed for c in doc.curves]
+    smooth_curves(doc.curves, "lian4", 3)
+    text = doc.text()
+    root = ET.fromstring(text)
+    assert root.find("svg:title", NS).text == "shapes" and root.find("svg:circle", NS) is not None
+    assert root.find("svg:defs/svg:path", NS).get("d") == "M0,0 L4,2 L0,4 Z"  # defs untouched
+    assert root.find("svg:text", NS).text == "kept as it is" and root.find("svg:style", NS) is not None
+    assert "inkscape:label" in text and "ns0:" not in text
+    tri = root.find(".//svg:path[@id='tri']", NS)
+    assert tri.get("class") == "leaf" and tri.get("points") is None
+    assert root.find(".//svg:path[@id='zigzag']", NS).get("transform") == "matrix(1 0 0.5 1 0 0)"
+    assert root.find(".//svg:g[@id='layer']", NS).get("transform") == "translate(100 50) scale(2)"
+    assert not root.findall(".//svg:polygon", NS) and not root.findall(".//svg:rect", NS)
+    # Read back with its transforms, each curve is what the core makes of the original.
+    again = SvgDocument(text)
+    assert len(again.curves) == len(originals)
+    for curve, original, is_closed in zip(again.curves, originals, closed):
+        expected = circlecut.subdivide(original, "lian4", 3, closed=is_closed)
+        assert curve.closed == is_closed
+        assert np.abs(curve.points - expected).max() <= 1e-12 * np.abs(expected).max()
+
+
+def test_curved_segments_flatten_to_the_tolerance():
+    arc = '<svg xmlns="http://www.w3.org/2000/svg"><path d="M10,0 A10,10 0 0 1 0,10"/></svg>'
+    assert SvgDocument(arc).curves[0].points.tolist() == [[10, 0], [0, 10]]
+    for tolerance in (0.5, 0.01):
+        points = SvgDocument(arc, flatten_tolerance=tolerance).curves[0].points
+        assert np.allclose(np.hypot(*points.T), 10, atol=1e-9)  # on the arc
+        chords = (points[:-1] + points[1:]) / 2
+        assert (10 - np.hypot(*chords.T)).max() <= tolerance  # the pieces stay within the tolerance
+    assert len(SvgDocument(arc, flatten_tolerance=0.01).curves[0].points) > len(SvgDocument(arc, 0.5).curves[0].points)
+
+
+CURVES = [Curve(np.array([[0.0, 0.0], [4.0, 0.0], [1.0, 3.0]]), True),
+          Curve(np.array([[0.5, 0.25], [1.0, 1.0], [2.0, 0.5], [3.0, 1.5]]), False)]
+
+
+@pytest.mark.parametrize("fmt", FORMATS)
+def test_every_format_round_trips_curves(fmt):
+    text = render(fmt, CURVES)
+    back = load(fmt, text).curves
+    assert [c.closed for c in back] == [c.closed for c in CURVES] or fmt == "csv"
+    for curve, original in zip(back, CURVES):
+        assert np.array_equal(np.asarray(curve.points, dtype=float), original.points)
+
+
+@pytest.mark.parametrize("source", FORMATS)
+@pytest.mark.parametrize("target", FORMATS)
+def test_the_cli_converts_between_every_pair_of_formats(tmp_path, source, target):
+    (tmp_path / f"in.{source}").write_text(render(source, CURVES))
+    out = tmp_path / f"out.{target}"
+    result = subprocess.run([str(EXE), "smooth", str(tmp_path / f"in.{source}"), "-o", str(out), "--levels", "2",
+                             "--scheme", "chaikin"], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    back = load(target, out.read_text()).curves
+    closed = [True, True] if source == "csv" else [True, False]  # CSV has no closed flag: closed by default
+    for curve, original, is_closed in zip(back, CURVES, closed):
+        expected = circlecut.subdivide(original.points, "chaikin", 2, closed=is_closed)
+        assert np.abs(np.asarray(curve.points, dtype=float) - expected).max() <= 1e-12
+
+
+MALFORMED = {
+    "json": '[{"points": [[0, 0], [1, "x"]]}]',
+    "csv": "0,0\n1,one\n",
+    "geojson": '{"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [0, 1]]]}',
+    "svg": '<svg xmlns="http://www.w3.org/2000/svg"><polygon points="0,0 1,0',
+    "dxf": "0\nSECTION\n2\nNOT A DRAWING\n",
+}
+
+
+@pytest.mark.parametrize("fmt", FORMATS)
+def test_malformed_input_of_every_format_exits_2_and_writes_nothing(tmp_path, fmt):
+    source = tmp_path / f"bad.{fmt}"
+    source.write_text(MALFORMED[fmt])
+    result = subprocess.run([str(EXE), "smooth", str(source), "-o", str(tmp_path / f"out.{fmt}")],
+                            capture_output=True, text=True)
+    assert result.returncode == 2 and result.stderr.startswith("circlecut: error: ")
+    assert "Traceback" not in result.stderr and len(result.stderr.splitlines()) == 1
+    assert os.listdir(tmp_path) == [f"bad.{fmt}"]
+
+
+@pytest.mark.parametrize("svg, message", [
+    ('<svg xmlns="http://www.w3.org/2000/svg"><rect id="r" width="0" height="3"/></svg>', "rect#r: a rect needs"),
+    ('<svg xmlns="http://www.w3.org/2000/svg"><polygon points="0,0 1,zero 1,1"/></svg>', "polygon 0: points"),
+    ('<svg xmlns="http://www.w3.org/2000/svg"><g transform="scale(0)"><polygon points="0,0 1,0 1,1"/></g></svg>',
+     "not invertible"),
+    ('<svg xmlns="http://www.w3.org/2000/svg"><rect x="1" y="1" width="50%" height="3"/></svg>', "not an absolute"),
+    ("<html/>", "not <svg>"),
+])
+def test_bad_svg_names_the_element(svg, message):
+    with pytest.raises(circlecut.InputError, match=message):
+        SvgDocument(svg)
+
+
+def test_a_fresh_svg_fits_its_view_box_around_the_curves():
+    root = ET.fromstring(render("svg", CURVES))
+    x, y, w, h = map(float, root.get("viewBox").split())
+    every = np.vstack([c.points for c in CURVES])
+    assert x < every[:, 0].min() and y < every[:, 1].min()
+    assert x + w > every[:, 0].max() and y + h > every[:, 1].max()
+    assert w < 1.2 * np.ptp(every[:, 0]) + 1 and [p.get("d").endswith("Z") for p in root.findall("svg:path", NS)] == [True, False]
+
+
+def test_dxf_polylines_carry_the_closed_flag():
+    import ezdxf
+
+    doc = ezdxf.read(io.StringIO(render("dxf", CURVES)))
+    lines = list(doc.modelspace().query("LWPOLYLINE"))
+    assert [e.closed for e in lines] == [True, False]
+    assert [len(e) for e in lines] == [3, 4]
+
+
+def test_info_counts_curves_vertices_and_points_per_level(tmp_path):
+    source = tmp_path / "shapes.json"
+    source.write_text(render("json", CURVES))
+    result = subprocess.run([str(EXE), "info", str(source), "--scheme", "chaikin", "--levels", "3"],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert "2 curves (1 closed, 1 open), 7 vertices" in result.stdout
+    expected = [3 + 4, 6 + 8, 12 + 16, 24 + 32]  # closed doubles; open with kept ends: 2n, then 2(2n) - 2 …
+    sizes = [sum(circlecut.scheme("chaikin").level_sizes(len(c.points), 3, closed=c.closed)[k] for c in CURVES)
+             for k in range(4)]
+    assert sizes[0] == expected[0] and sizes[1] == 6 + len(circlecut.subdivide(CURVES[1].points, "chaikin", 1,
+                                                                               closed=False))
+    for level, total in enumerate(sizes):
+        assert f"level {level:2d}: {total:>14,d}" in result.stdout
+
+
+class FakeTerminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_the_progress_bar_shows_after_a_second_on_a_terminal_only():
+    now = [0.0]
+    terminal = FakeTerminal()
+    bar = cli.Progress(100, stream=terminal, clock=lambda: now[0])
+    bar.update(1, 4)
+    assert terminal.getvalue() == ""  # fast runs show nothing
+    now[0] = 1.5
+    bar.update(2, 4)
+    bar.close()
+    assert "2/4 curves" in terminal.getvalue() and terminal.getvalue().endswith("\n")
+    quiet = FakeTerminal()
+    muted = cli.Progress(100, quiet=True, stream=quiet, clock=lambda: now[0] + 5)
+    muted.update(3, 4)
+    assert quiet.getvalue() == ""
+    pipe = io.StringIO()
+    cli.Progress(100, stream=pipe, clock=lambda: now[0] + 5).update(3, 4)
+    assert pipe.getvalue() == ""
+
+
+def test_every_smooth_option_has_an_example_in_its_help():
+    parser = cli._parser()
+    smooth = next(a for a in parser._subparsers._group_actions[0].choices.items() if a[0] == "smooth")[1]
+    for action in smooth._actions:
+        if action.dest != "help":
+            assert "e.g." in (action.help or ""), action.dest
+
+
+def test_corners_and_tolerance_from_the_cli(tmp_path):
+    source = tmp_path / "l.json"
+    source.write_text(json.dumps({"points": [[0, 0], [3, 0], [3, 3]], "closed": False}))
+    result = subprocess.run([str(EXE), "smooth", str(source), "--keep-corners", "60", "--max-segment", "0.2"],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    points = json.loads(result.stdout)["points"]
+    assert [3.0, 0.0] in points and all(p[1] == 0 or p[0] == 3 for p in points)
+    result = subprocess.run([str(EXE), "smooth", str(source), "--corners", "1", "--levels", "2"],
+                            capture_output=True, text=True)
+    assert result.returncode == 0 and [3.0, 0.0] in json.loads(result.stdout)["points"]
+    result = subprocess.run([str(EXE), "smooth", str(source), "--corners", "5"], capture_output=True, text=True)
+    assert result.returncode == 2 and "curve 0: corners: entry 0 is 5" in result.stderr
