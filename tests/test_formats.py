@@ -250,3 +250,20 @@ def test_corners_and_tolerance_from_the_cli(tmp_path):
     assert result.returncode == 0 and [3.0, 0.0] in json.loads(result.stdout)["points"]
     result = subprocess.run([str(EXE), "smooth", str(source), "--corners", "5"], capture_output=True, text=True)
     assert result.returncode == 2 and "curve 0: corners: entry 0 is 5" in result.stderr
+
+
+def test_an_svg_drawing_in_one_command_with_corners_kept_and_levels_by_tolerance(tmp_path):
+    source, target = tmp_path / "drawing.svg", tmp_path / "smooth.svg"
+    source.write_text(DRAWING)
+    result = subprocess.run([str(EXE), "smooth", str(source), "-o", str(target), "--tolerance", "0.05",
+                             "--keep-corners", "80"], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    before, after = SvgDocument(DRAWING).curves, SvgDocument(target.read_text()).curves
+    for curve, original in zip(after, before):
+        expected = circlecut.subdivide(original.points, "lian4", closed=original.closed, tolerance=0.05,
+                                       keep_corners=80)
+        assert np.abs(curve.points - expected).max() <= 1e-12 * np.abs(expected).max()
+    box = next(c for c in after if c.where == "path#box")  # the rect is a path now
+    corners = world([[10, 10], [40, 10], [40, 30], [10, 30]], rotation(30), LAYER)
+    for corner in corners:  # the rectangle's right angles stay sharp
+        assert np.hypot(*(box.points - corner).T).min() <= 1e-12 * 300

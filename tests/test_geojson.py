@@ -121,3 +121,16 @@ def test_cli_smooths_a_feature_collection_file_and_refuses_bad_ones(tmp_path):
     assert result.returncode == 2 and "feature: Polygon ring 0" in result.stderr
     assert not (tmp_path / "out.geojson").exists()
     assert sorted(os.listdir(tmp_path)) == ["bad.geojson", "countries.geojson", "smooth.geojson"]
+
+
+def test_a_feature_collection_with_corners_kept_and_levels_by_tolerance():
+    out = G.smooth(COUNTRY, "lian4", tolerance=0.01, keep_corners=100)
+    for smoothed, original in zip(out["features"][0]["geometry"]["coordinates"],
+                                  COUNTRY["features"][0]["geometry"]["coordinates"]):
+        expected = circlecut.subdivide(original[:-1], "lian4", tolerance=0.01, keep_corners=100)
+        assert smoothed[:-1] == expected.tolist() and smoothed[0] == smoothed[-1]
+    river = out["features"][2]["geometry"]["coordinates"][0]
+    assert river == circlecut.subdivide([[0, 0], [3, 1], [5, 4], [9, 5]], "lian4", closed=False, tolerance=0.01,
+                                        keep_corners=100).tolist()
+    with pytest.raises(circlecut.InputError, match="not both"):
+        G.smooth(COUNTRY, "lian4", 3, tolerance=0.01)
