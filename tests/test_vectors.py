@@ -9,6 +9,8 @@ import pytest
 import circlecut
 from support import GOLDEN, SCHEMES
 
+ROOT = Path(__file__).parents[1]
+
 VECTORS = Path(__file__).with_name("vectors")
 SCHEMA = json.loads((VECTORS / "schema.json").read_text())
 
@@ -59,3 +61,14 @@ def test_schema_checker_rejects_what_it_should():
     bad_point = json.loads(json.dumps(good))
     bad_point["cases"][0]["output"][0] = [1.0]
     assert not conforms(bad_point, SCHEMA)
+
+
+def test_the_web_port_reads_the_current_registry_and_presets():
+    """web/src/registry.json and presets.json are written by `make vectors`; they must not go stale."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_vectors", ROOT / "tools" / "make_vectors.py")
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    assert json.loads((ROOT / "web" / "src" / "registry.json").read_text()) == json.loads(json.dumps(tool.web_registry()))
+    assert json.loads((ROOT / "web" / "src" / "presets.json").read_text()) == json.loads(json.dumps(tool.web_presets()))

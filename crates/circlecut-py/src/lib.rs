@@ -254,6 +254,7 @@ fn tolerances(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("DEFAULT_MAX_POINTS", DEFAULT_MAX_POINTS)?;
     d.set_item("MAX_LEVELS", MAX_LEVELS)?;
     d.set_item("INCIRCLE_RESIDUAL", INCIRCLE_RESIDUAL)?;
+    d.set_item("ZERO_LENGTH", ZERO_LENGTH)?;
     Ok(d)
 }
 

@@ -1,0 +1,124 @@
+/** What the editor draws, as SVG markup from a drawing and a view: pure functions, so that the page
+ * and the exported file draw the same thing. */
+import { curvature, incircle, levelSizes, Scheme, subdivide, type Point } from "../index";
+import type { Drawing } from "./state";
+
+export interface Layers {
+  control: boolean;
+  levels: boolean;
+  curve: boolean;
+  vertices: boolean;
+  comb: boolean;
+  incircle: boolean;
+}
+
+export const DEFAULT_LAYERS: Layers = { control: true, levels: false, curve: true, vertices: false, comb: false, incircle: true };
+
+/** World (y up) to screen pixels (y down): `scale` pixels per unit about `centre`. */
+export interface View {
+  centre: Point;
+  scale: number;
+  width: number;
+  height: number;
+}
+
+export const toScreen = (v: View, p: Point): Point => [v.width / 2 + (p[0] - v.centre[0]) * v.scale, v.height / 2 - (p[1] - v.centre[1]) * v.scale];
+export const toWorld = (v: View, s: Point): Point => [v.centre[0] + (s[0] - v.width / 2) / v.scale, v.centre[1] - (s[1] - v.height / 2) / v.scale];
+
+/** The view that shows these points with a margin. */
+export function fitView(points: Point[], width: number, height: number): View {
+  if (points.length === 0) return { centre: [0, 0], scale: Math.min(width, height) / 10, width, height };
+  const xs = points.map((p) => p[0]);
+  const ys = points.map((p) => p[1]);
+  const [x0, x1, y0, y1] = [Math.min(...xs), Math.max(...xs), Math.min(...ys), Math.max(...ys)];
+  const span = Math.max(x1 - x0, y1 - y0, 1e-9);
+  return { centre: [(x0 + x1) / 2, (y0 + y1) / 2], scale: (0.8 * Math.min(width, height)) / span, width, height };
+}
+
+/** The curves of a drawing: every level up to the chosen one (level 0 is the control polygon). */
+export interface Result {
+  levels: Point[][];
+  error: string | null;
+  count: number | null;
+}
+
+export function compute(d: Drawing, withLevels: boolean): Result {
+  try {
+    const scheme = Scheme.named(d.scheme, d.params);
+    const options = { closed: d.closed };
+    const count = levelSizes(scheme, d.points.length, d.levels, options)[d.levels];
+    const levels = [d.points];
+    for (let l = 1; l <= d.levels; l++) {
+      if (withLevels || l === d.levels) levels.push(subdivide(d.points, scheme, l, options));
+      else levels.push([]);
+    }
+    return { levels, error: null, count };
+  } catch (error) {
+    return { levels: [d.points], error: (error as Error).message, count: null };
+  }
+}
+
+const fmt = (v: number): string => (Math.round(v * 100) / 100).toString();
+
+function pathData(points: Point[], closed: boolean, view: View): string {
+  if (points.length === 0) return "";
+  const s = points.map((p) => toScreen(view, p));
+  return "M" + s.map(([x, y]) => `${fmt(x)},${fmt(y)}`).join("L") + (closed && points.length > 2 ? "Z" : "");
+}
+
+/** The layers below the handles, as SVG markup. */
+export function drawingMarkup(d: Drawing, result: Result, layers: Layers, view: View): string {
+  const parts: string[] = [];
+  const final = result.error === null ? result.levels[d.levels] : [];
+  if (layers.incircle && d.closed) {
+    const circle = incircle(d.points);
+    if (circle) {
+      const [cx, cy] = toScreen(view, circle.centre);
+      parts.push(`<circle class="incircle" data-layer="incircle" cx="${fmt(cx)}" cy="${fmt(cy)}" r="${fmt(circle.radius * view.scale)}"/>`);
+    }
+  }
+  if (layers.levels && result.error === null) {
+    for (let l = 1; l < d.levels; l++) {
+      parts.push(`<path class="level" data-layer="levels" data-level="${l}" d="${pathData(result.levels[l], d.closed, view)}"/>`);
+    }
+  }
+  if (layers.control) {
+    parts.push(`<path class="control" data-layer="control" d="${pathData(d.points, d.closed, view)}"/>`);
+  }
+  if (layers.comb && final.length > 2) {
+    const { kappa, normal } = curvature(final, d.closed);
+    const largest = Math.max(...kappa.map(Math.abs), 1e-300);
+    const reach = (0.12 * Math.min(view.width, view.height)) / view.scale / largest;
+    let teeth = "";
+    final.forEach((p, i) => {
+      const tip: Point = [p[0] - normal[i][0] * kappa[i] * reach, p[1] - normal[i][1] * kappa[i] * reach];
+      const [a, b] = [toScreen(view, p), toScreen(view, tip)];
+      teeth += `M${fmt(a[0])},${fmt(a[1])}L${fmt(b[0])},${fmt(b[1])}`;
+    });
+    parts.push(`<path class="comb" data-layer="comb" d="${teeth}"/>`);
+  }
+  if (layers.curve && final.length > 0) {
+    parts.push(`<path class="curve" data-layer="curve" d="${pathData(final, d.closed, view)}"/>`);
+  }
+  if (layers.vertices && final.length > 0) {
+    const dots = final.map((p) => toScreen(view, p)).map(([x, y]) => `M${fmt(x - 1.5)},${fmt(y)}a1.5,1.5 0 1,0 3,0a1.5,1.5 0 1,0 -3,0`);
+    parts.push(`<path class="curve-vertex" data-layer="vertices" d="${dots.join("")}"/>`);
+  }
+  return parts.join("");
+}
+
+/** A standalone SVG file of the drawing, fitted to its own viewBox, in world coordinates mirrored to SVG's y-down. */
+export function exportSvg(d: Drawing, result: Result, layers: Layers): string {
+  const every = result.levels.flat();
+  const view = fitView(every.length ? every : d.points, 800, 800);
+  const body = drawingMarkup(d, result, { ...layers, levels: false, vertices: false }, view);
+  const style = ".control{fill:none;stroke:#8a93a3;stroke-width:1.2;stroke-dasharray:5 4}.curve{fill:none;stroke:#1f5fbf;stroke-width:2.2;stroke-linejoin:round}.comb{fill:none;stroke:#d9822b;stroke-width:.8}.incircle{fill:none;stroke:#c2185b;stroke-width:1.2;stroke-dasharray:3 3}";
+  return `<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 800 800" width="800" height="800"><title>circlecut ${d.scheme}, ${d.levels} levels</title><style>${style}</style><rect width="800" height="800" fill="white"/>${body}</svg>\n`;
+}
+
+/** The CLI's JSON curve object, with the control polygon and the settings as extra members (which the
+ * CLI keeps and the editor reads back). */
+export function exportJson(d: Drawing, result: Result): string {
+  const points = result.error === null ? result.levels[d.levels] : d.points;
+  return JSON.stringify({ points, closed: d.closed, control: d.points, scheme: d.scheme, params: d.params, levels: d.levels }) + "\n";
+}

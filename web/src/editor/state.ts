@@ -1,0 +1,123 @@
+/** The editor's document (what undo, the address and the files carry) and its history. Pure: no DOM. */
+import { InputError, Scheme, type Point } from "../index";
+
+export interface Drawing {
+  points: Point[];
+  closed: boolean;
+  scheme: string;
+  params: Record<string, number>;
+  levels: number;
+}
+
+export const MAX_LEVELS = 10;
+
+export const DEFAULT_DRAWING: Drawing = {
+  points: [[0, 0], [4, 0], [1, 3]],
+  closed: true,
+  scheme: "lian4",
+  params: {},
+  levels: 6,
+};
+
+/** The drawing checked as a whole: known scheme, parameters in range, levels 0–10, finite points. */
+export function checked(drawing: Drawing): Drawing {
+  const scheme = Scheme.named(drawing.scheme, drawing.params); // throws InputError naming the problem
+  if (!Number.isInteger(drawing.levels) || drawing.levels < 0 || drawing.levels > MAX_LEVELS) {
+    throw new InputError(`levels must be a whole number from 0 to ${MAX_LEVELS}, got ${drawing.levels}`);
+  }
+  drawing.points.forEach((p, i) => {
+    if (!Array.isArray(p) || p.length !== 2 || !p.every((c) => typeof c === "number" && Number.isFinite(c))) {
+      throw new InputError(`point ${i} must be [x, y] with two finite numbers, got ${JSON.stringify(p)}`);
+    }
+  });
+  if (typeof drawing.closed !== "boolean") throw new InputError(`closed must be true or false, got ${drawing.closed}`);
+  return { ...drawing, params: { ...scheme.params }, points: drawing.points.map((p) => [p[0], p[1]]) };
+}
+
+/** The drawing as the address's fragment, and back. */
+export function toHash(d: Drawing): string {
+  return "#" + encodeURIComponent(JSON.stringify({ p: d.points, c: d.closed, s: d.scheme, k: d.params, l: d.levels }));
+}
+
+export function fromHash(hash: string): Drawing | null {
+  if (!hash || hash === "#") return null;
+  const data = JSON.parse(decodeURIComponent(hash.replace(/^#/, "")));
+  return checked({ points: data.p, closed: data.c, scheme: data.s, params: data.k ?? {}, levels: data.l });
+}
+
+/** Reads the CLI's JSON: a list of [x, y], a curve object, or a list of curve objects (the first one).
+ * A file the editor exported carries its control polygon and settings, and gets them back. */
+export function fromJson(text: string, current: Drawing): Drawing {
+  let data: unknown;
+  try {
+    data = JSON.parse(text);
+  } catch (error) {
+    throw new InputError(`JSON: ${(error as Error).message}`);
+  }
+  if (Array.isArray(data) && data.length > 0 && data.every((c) => c !== null && typeof c === "object" && !Array.isArray(c))) {
+    data = data[0];
+  }
+  if (Array.isArray(data)) return checked({ ...current, points: data as Point[] });
+  if (data === null || typeof data !== "object" || !("points" in data)) {
+    throw new InputError('JSON: expected a list of [x, y], a curve object with "points", or a list of them');
+  }
+  const curve = data as Record<string, unknown>;
+  const closed = typeof curve.closed === "boolean" ? curve.closed : current.closed;
+  if (Array.isArray(curve.control)) {
+    return checked({
+      points: curve.control as Point[],
+      closed,
+      scheme: typeof curve.scheme === "string" ? curve.scheme : current.scheme,
+      params: (curve.params as Record<string, number>) ?? {},
+      levels: typeof curve.levels === "number" ? curve.levels : current.levels,
+    });
+  }
+  return checked({ ...current, points: curve.points as Point[], closed });
+}
+
+/** Undo and redo over snapshots of the drawing. */
+export class History {
+  private past: Drawing[] = [];
+  private future: Drawing[] = [];
+
+  constructor(private current: Drawing) {}
+
+  get now(): Drawing {
+    return this.current;
+  }
+
+  get canUndo(): boolean {
+    return this.past.length > 0;
+  }
+
+  get canRedo(): boolean {
+    return this.future.length > 0;
+  }
+
+  /** A new state; a change that alters nothing is not recorded. */
+  commit(next: Drawing): void {
+    if (JSON.stringify(next) === JSON.stringify(this.current)) return;
+    this.past.push(this.current);
+    if (this.past.length > 500) this.past.shift();
+    this.future = [];
+    this.current = next;
+  }
+
+  undo(): Drawing {
+    const previous = this.past.pop();
+    if (previous) {
+      this.future.push(this.current);
+      this.current = previous;
+    }
+    return this.current;
+  }
+
+  redo(): Drawing {
+    const next = this.future.pop();
+    if (next) {
+      this.past.push(this.current);
+      this.current = next;
+    }
+    return this.current;
+  }
+}

@@ -1,0 +1,60 @@
+/** Linear schemes as data: per output slot a mask of (offset, weight) pairs, run as dense windows. */
+import type { Point } from "./vec";
+import type { Padding } from "./topology";
+import { InputError } from "./errors";
+import { WEIGHT_SUM } from "./tolerance";
+
+export type Mask = [number, number][];
+
+export class LinearRule {
+  readonly padding: Padding;
+  private readonly dense: number[][];
+
+  constructor(readonly rules: Mask[], readonly vertexSlots: number) {
+    if (rules.length < 2) throw new InputError(`a linear rule needs at least 2 slots, got ${rules.length}`);
+    rules.forEach((mask, slot) => {
+      const sum = mask.reduce((s, [, w]) => s + w, 0);
+      if (!(Math.abs(sum - 1) <= WEIGHT_SUM)) throw new InputError(`slot ${slot}: weights sum to ${sum}, not 1`);
+    });
+    const offsets = rules.flat().map(([o]) => o);
+    const lo = Math.min(0, ...offsets);
+    const hi = Math.max(0, ...offsets);
+    this.padding = { before: -lo, after: hi };
+    const width = hi - lo + 1;
+    this.dense = rules.map((mask) => {
+      const row = new Array<number>(width).fill(0);
+      for (const [o, w] of mask) row[o - lo] += w;
+      return row;
+    });
+  }
+
+  get arity(): number {
+    return this.rules.length;
+  }
+
+  /** The points of slots `0 .. slots` for the window starting at `ext[k]`, summed in the core's order. */
+  apply(ext: Point[], k: number, slots: number, out: Point[]): void {
+    for (let s = 0; s < slots; s++) {
+      const weights = this.dense[s];
+      let x = 0;
+      let y = 0;
+      for (let j = 0; j < weights.length; j++) {
+        x += weights[j] * ext[k + j][0];
+        y += weights[j] * ext[k + j][1];
+      }
+      out.push([x, y]);
+    }
+  }
+}
+
+export const chaikin = (): Mask[] => [[[0, 0.75], [1, 0.25]], [[0, 0.25], [1, 0.75]]];
+export const dlg4 = (w: number): Mask[] => [[[0, 1]], [[-1, -w], [0, 0.5 + w], [1, 0.5 + w], [2, -w]]];
+export const quintic = (): Mask[] => [
+  [[-1, 3 / 16], [0, 5 / 8], [1, 3 / 16]],
+  [[-1, 1 / 32], [0, 15 / 32], [1, 15 / 32], [2, 1 / 32]],
+];
+export const quartic3 = (): Mask[] => [
+  [[-1, 5 / 27], [0, 17 / 27], [1, 5 / 27]],
+  [[-1, 5 / 81], [0, 5 / 9], [1, 10 / 27], [2, 1 / 81]],
+  [[-1, 1 / 81], [0, 10 / 27], [1, 5 / 9], [2, 5 / 81]],
+];

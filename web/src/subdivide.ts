@@ -1,0 +1,133 @@
+/** The level loop: validation once at the boundary, every level in the local frame, the last one
+ * mapped back, the kept ends the input's own points. The same contract as the core (spec §§1, 5, 6). */
+import type { Point } from "./vec";
+import { InputError } from "./errors";
+import { DEFAULT_MAX_POINTS, MAX_LEVELS } from "./tolerance";
+import { type Frame, frameAround, toLocal, toWorld } from "./frame";
+import { padded } from "./topology";
+import type { LinearRule } from "./linear";
+import type { LocalRule } from "./local";
+import { type Params, Scheme } from "./scheme";
+
+export interface Options {
+  closed?: boolean;
+  /** Open curves start and end at their first and last points (default true). */
+  keepEnds?: boolean;
+  /** Largest output accepted, in points (default 50 million). */
+  maxPoints?: number;
+}
+
+/** Point counts of levels `0 ..= levels` for an `n`-point polygon; an error over the budget. */
+export function levelSizes(scheme: Scheme, n: number, levels: number, options: Options = {}): number[] {
+  const { closed = true, keepEnds = true, maxPoints = DEFAULT_MAX_POINTS } = options;
+  const a = scheme.arity;
+  const v = scheme.vertexSlots;
+  const sizes = [n];
+  for (let level = 1; level <= levels; level++) {
+    const m = sizes[level - 1];
+    const size = closed ? a * m : v * m + (a - v) * (m - 1) + (keepEnds && v === 0 ? 2 : 0);
+    if (size > maxPoints) {
+      throw new InputError(`the output would have ${size} points after ${level} levels, over the budget of ${maxPoints} points`);
+    }
+    sizes.push(size);
+  }
+  return sizes;
+}
+
+function checkPoints(points: unknown, closed: boolean): Point[] {
+  if (!Array.isArray(points)) throw new InputError("points must be an array of [x, y]");
+  points.forEach((p, i) => {
+    if (!Array.isArray(p) || p.length !== 2 || typeof p[0] !== "number" || typeof p[1] !== "number") {
+      throw new InputError(`point ${i} must be [x, y] with two numbers, got ${JSON.stringify(p)}`);
+    }
+    if (!Number.isFinite(p[0]) || !Number.isFinite(p[1])) {
+      throw new InputError(`point ${i} has a non-finite coordinate (${p[0]}, ${p[1]})`);
+    }
+  });
+  const needed = closed ? 3 : 2;
+  if (points.length < needed) {
+    throw new InputError(`${closed ? "a closed" : "an open"} polygon needs at least ${needed} points, got ${points.length}`);
+  }
+  return points as Point[];
+}
+
+/** `levels` levels of `scheme` (a name or a Scheme) over `points`; returns a new array of points. */
+export function subdivide(points: Point[], scheme: string | Scheme = "lian4", levels = 1, options: Options = {}, params: Params = {}): Point[] {
+  const chosen = typeof scheme === "string" ? Scheme.named(scheme, params) : Object.keys(params).length ? scheme.withParams(params) : scheme;
+  const { closed = true, keepEnds = true } = options;
+  const input = checkPoints(points, closed);
+  if (!Number.isInteger(levels) || levels < 0) throw new InputError(`levels must be a whole number >= 0, got ${levels}`);
+  if (levels > MAX_LEVELS) throw new InputError(`levels = ${levels} is too many: at most ${MAX_LEVELS}`);
+  levelSizes(chosen, input.length, levels, options);
+  if (levels === 0) return input.map((p) => [p[0], p[1]]);
+  const frame = frameAround(input);
+  const ends = !closed && keepEnds;
+  const cutsEnds = ends && chosen.vertexSlots === 0 && !chosen.linear;
+  let current = input.map((p) => toLocal(frame, p));
+  let stubs = 0;
+  for (let level = 0; level < levels; level++) {
+    current = chosen.rule.kind === "linear"
+      ? refineLinear(chosen.rule.rule, current, closed, keepEnds)
+      : refineLocal(chosen.rule.rule, current, closed, keepEnds, stubs);
+    stubs = cutsEnds ? (stubs === 0 ? 2 : stubs * 2) : 0;
+  }
+  const out = current.map((q) => toWorld(frame, q));
+  if (ends) {
+    out[0] = [input[0][0], input[0][1]];
+    out[out.length - 1] = [input[input.length - 1][0], input[input.length - 1][1]];
+  }
+  const bad = out.findIndex((p) => !Number.isFinite(p[0]) || !Number.isFinite(p[1]));
+  if (bad >= 0) throw new InputError(`output point ${bad} is beyond the float64 range: the input coordinates are too large`);
+  return out;
+}
+
+function refineLinear(rule: LinearRule, points: Point[], closed: boolean, keepEnds: boolean): Point[] {
+  const n = points.length;
+  const pad = rule.padding;
+  const ext = padded(points, closed, pad, "straight");
+  const a = rule.arity;
+  const v = rule.vertexSlots;
+  const out: Point[] = [];
+  const cutEnds = !closed && keepEnds && v === 0;
+  if (cutEnds) out.push(points[0]);
+  for (let k = 0; k < (closed ? n : n - 1); k++) rule.apply(ext, k, a, out);
+  if (!closed) {
+    if (v > 0) rule.apply(ext, n - 1, v, out);
+    if (cutEnds) out.push(points[n - 1]);
+    if (keepEnds) {
+      out[0] = points[0];
+      out[out.length - 1] = points[n - 1];
+    }
+  }
+  return out;
+}
+
+function refineLocal<V>(rule: LocalRule<V>, points: Point[], closed: boolean, keepEnds: boolean, stubs: number): Point[] {
+  const n = points.length;
+  const ext = padded(points, closed, { before: 1, after: 1 }, "mirror");
+  if (closed) ext.push(points[1 % n]); // P_{n+1}: the far neighbour of the closing edge
+  const cutEnds = !closed && keepEnds && rule.vertexSlots === 0;
+  const quantity = (i: number): V => {
+    if (stubs > 0 && cutEnds && (i < stubs || i + stubs >= n) && rule.flat) return rule.flat(ext[i], ext[i + 1], ext[i + 2]);
+    return rule.vertex(ext[i], ext[i + 1], ext[i + 2]);
+  };
+  const out: Point[] = [];
+  if (cutEnds) out.push(points[0]);
+  const edges = closed ? n : n - 1;
+  let current = quantity(0);
+  for (let k = 0; k < edges; k++) {
+    const next = quantity(k + 1);
+    rule.vertexPoints(ext[k + 1], current, out);
+    rule.edgePoints(ext[k + 1], ext[k + 2], current, next, out);
+    current = next;
+  }
+  if (!closed) {
+    rule.vertexPoints(ext[n], rule.vertex(ext[n - 1], ext[n], ext[n + 1]), out);
+    if (cutEnds) out.push(points[n - 1]);
+    if (keepEnds) {
+      out[0] = points[0];
+      out[out.length - 1] = points[n - 1];
+    }
+  }
+  return out;
+}
