@@ -200,6 +200,13 @@ describe("the editor in chromium", () => {
     await page.uncheck('#layers input[data-layer="levels"]');
     await page.screenshot({ path: join(OUT, "editor-desktop.png") });
 
+    // The README's picture (docs/editor.png is this file): a tangential pentagon, its incircle and levels.
+    await page.selectOption("#preset", "tangential_pentagon");
+    await page.locator("#levels").fill("5");
+    await page.check('#layers input[data-layer="levels"]');
+    await page.uncheck('#layers input[data-layer="comb"]');
+    await page.screenshot({ path: join(OUT, "editor-readme.png") });
+
     const phone = await browser.newPage({ viewport: { width: 390, height: 844 }, isMobile: true, hasTouch: true });
     await phone.goto(page.url());
     await phone.waitForSelector("#canvas circle.handle");
@@ -223,17 +230,23 @@ describe("the editor in chromium", () => {
     for (const layer of ["levels", "comb"]) await page.check(`#layers input[data-layer="${layer}"]`);
     expect(await page.textContent("#count")).toBe("5,120 points at level 8");
     await page.locator('circle[data-index="0"]').focus();
-    const times: number[] = [];
-    for (let i = 0; i < 40; i++) {
+    const samples: { total: number; compute: number; markup: number; dom: number }[] = [];
+    for (let i = 0; i < 60; i++) {
       await page.keyboard.press(i % 2 ? "ArrowLeft" : "ArrowRight");
-      times.push(await page.evaluate(() => (window as unknown as { circlecut: Probe }).circlecut.redrawMs));
+      samples.push(await page.evaluate(() => {
+        const probe = (window as unknown as { circlecut: Probe & { phases: { compute: number; markup: number; dom: number } } }).circlecut;
+        return { total: probe.redrawMs, ...probe.phases };
+      }));
     }
-    times.sort((a, b) => a - b);
-    const median = times[times.length >> 1];
-    const report = { controlPoints: 20, levels: 8, outputPoints: 5120, layers: "all", medianMs: median, maxMs: times[times.length - 1] };
+    const median = (key: keyof (typeof samples)[number]) => samples.map((s) => s[key]).sort((a, b) => a - b)[samples.length >> 1];
+    const report = {
+      controlPoints: 20, levels: 8, outputPoints: 5120, layers: "control, intermediate levels, curve, comb",
+      redraws: samples.length, medianMs: median("total"), maxMs: Math.max(...samples.map((s) => s.total)),
+      medianComputeMs: median("compute"), medianMarkupMs: median("markup"), medianDomMs: median("dom"),
+    };
     writeFileSync(join(OUT, "editor-redraw.json"), JSON.stringify(report, null, 1) + "\n");
-    console.log(`redraw, 20 control points at 8 levels, every layer: median ${median.toFixed(2)} ms, max ${times[times.length - 1].toFixed(2)} ms`);
-    expect(Number.isFinite(median)).toBe(true);
+    console.log(`redraw, 20 control points at 8 levels: ${JSON.stringify(report)}`);
+    expect(Number.isFinite(report.medianMs)).toBe(true);
     await page.close();
   }, 60_000);
 });

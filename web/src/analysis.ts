@@ -1,7 +1,7 @@
 /** What the editor draws beside the curve: the incircle of a control polygon that has one, and the
  * discrete curvature of a curve (for its comb). */
-import { type Point, cross, length, sub } from "./vec";
-import { TOLERANCES } from "./tolerance";
+import { type Point, cross, length, sub } from "./vec.js";
+import { TOLERANCES } from "./tolerance.js";
 
 export interface Circle {
   centre: Point;

@@ -1,7 +1,7 @@
 /** The local frame the rules compute in: relative to the bounding-box centre, scaled by an exact power
  * of two only near the ends of the float64 range — so that a curve's decisions (is this turn above ε?)
  * do not depend on where it is, exactly as in the core. */
-import type { Point } from "./vec";
+import type { Point } from "./vec.js";
 
 const RANGE_EXPONENT = 100;
 

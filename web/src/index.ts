@@ -1,7 +1,7 @@
 /** circlecut for the browser and Node: every scheme of the core, held to the same golden vectors. */
-export { type Point } from "./vec";
-export { InputError } from "./errors";
-export { TOLERANCES } from "./tolerance";
-export { Scheme, schemes, type SchemeInfo, type Params } from "./scheme";
-export { subdivide, levelSizes, type Options } from "./subdivide";
-export { incircle, curvature, type Circle } from "./analysis";
+export { type Point } from "./vec.js";
+export { InputError } from "./errors.js";
+export { TOLERANCES } from "./tolerance.js";
+export { Scheme, schemes, type SchemeInfo, type Params } from "./scheme.js";
+export { subdivide, subdivideLevels, levelSizes, type Options } from "./subdivide.js";
+export { incircle, curvature, type Circle } from "./analysis.js";

@@ -1,8 +1,8 @@
 /** `lian3` (ternary, interpolating) and `lian3b` (binary): Lian–Wang–Yang's points lifted onto the
  * circle through three consecutive vertices (22)–(23), in a chord form without circumcentres. */
-import { type Point, add, lerp, scale, sub, unitTurn } from "./vec";
-import type { LocalRule } from "./local";
-import { TURN_SINE, ZERO_LENGTH } from "./tolerance";
+import { type Point, add, lerp, scale, sub, unitTurn } from "./vec.js";
+import type { LocalRule } from "./local.js";
+import { TURN_SINE, ZERO_LENGTH } from "./tolerance.js";
 
 interface ArcPoints {
   left: Point;

@@ -1,8 +1,8 @@
 /** `lian4`: Lian's circular-invariant 4-point corner cutting (the paper's (25)–(29)), κ read as in the
  * spec, with the adaptive Chaikin fallback. No trigonometry: `ω = tR/((R + κ)(t_k + t_{k+1}))`. */
-import { type Point, cross, dot, lengthSquared, lerp, sub } from "./vec";
-import type { LocalRule } from "./local";
-import { ZERO_LENGTH } from "./tolerance";
+import { type Point, cross, dot, lengthSquared, lerp, sub } from "./vec.js";
+import type { LocalRule } from "./local.js";
+import { ZERO_LENGTH } from "./tolerance.js";
 
 interface Turn {
   direction: number;

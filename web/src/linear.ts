@@ -1,8 +1,8 @@
 /** Linear schemes as data: per output slot a mask of (offset, weight) pairs, run as dense windows. */
-import type { Point } from "./vec";
-import type { Padding } from "./topology";
-import { InputError } from "./errors";
-import { WEIGHT_SUM } from "./tolerance";
+import type { Point } from "./vec.js";
+import type { Padding } from "./topology.js";
+import { InputError } from "./errors.js";
+import { WEIGHT_SUM } from "./tolerance.js";
 
 export type Mask = [number, number][];
 

@@ -1,6 +1,6 @@
 /** A nonlinear rule: a quantity per vertex from its three-point neighbourhood, computed once and
  * shared by both edges, then the new points of each edge from its two ends and their quantities. */
-import type { Point } from "./vec";
+import type { Point } from "./vec.js";
 
 export interface LocalRule<V> {
   readonly vertexSlots: number;

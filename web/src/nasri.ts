@@ -1,6 +1,6 @@
 /** `nasri`: the biarc scheme of Nasri et al. as printed in (19)–(21) — asymmetric, as printed. */
-import { type Point, length, lerp, sub } from "./vec";
-import type { LocalRule } from "./local";
+import { type Point, length, lerp, sub } from "./vec.js";
+import type { LocalRule } from "./local.js";
 
 export class Nasri implements LocalRule<number> {
   readonly vertexSlots = 0;

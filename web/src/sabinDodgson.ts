@@ -1,8 +1,8 @@
 /** `sabin_dodgson`: the circle-preserving 4-point interpolating scheme (Sabin & Dodgson 2005); the
  * linear 4-point rule where no circle through the edge has the blended curvature (spec §4). */
-import { type Point, add, length, rightNormal, scale, sub, unitTurn } from "./vec";
-import type { LocalRule } from "./local";
-import { ZERO_LENGTH } from "./tolerance";
+import { type Point, add, length, rightNormal, scale, sub, unitTurn } from "./vec.js";
+import type { LocalRule } from "./local.js";
+import { ZERO_LENGTH } from "./tolerance.js";
 
 interface Bend {
   curvature: number;

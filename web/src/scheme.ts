@@ -1,15 +1,15 @@
 /** Scheme objects: a registry name with immutable parameter values; `withParams` returns a new one.
  * The names, parameters, defaults and ranges come from the core's registry (registry.json). */
-import registry from "./registry.json";
-import { InputError } from "./errors";
-import { LinearRule, chaikin, dlg4, quartic3, quintic } from "./linear";
-import type { LocalRule } from "./local";
-import { Lian4 } from "./lian4";
-import { RatBez } from "./ratbez";
-import { Nasri } from "./nasri";
-import { Lian3 } from "./lian3";
-import { SabinDodgson } from "./sabinDodgson";
-import { TOLERANCES } from "./tolerance";
+import registry from "./registry.json" with { type: "json" };
+import { InputError } from "./errors.js";
+import { LinearRule, chaikin, dlg4, quartic3, quintic } from "./linear.js";
+import type { LocalRule } from "./local.js";
+import { Lian4 } from "./lian4.js";
+import { RatBez } from "./ratbez.js";
+import { Nasri } from "./nasri.js";
+import { Lian3 } from "./lian3.js";
+import { SabinDodgson } from "./sabinDodgson.js";
+import { TOLERANCES } from "./tolerance.js";
 
 export type SchemeInfo = (typeof registry.schemes)[number];
 export type Params = Record<string, number>;

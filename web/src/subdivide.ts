@@ -1,13 +1,13 @@
 /** The level loop: validation once at the boundary, every level in the local frame, the last one
  * mapped back, the kept ends the input's own points. The same contract as the core (spec §§1, 5, 6). */
-import type { Point } from "./vec";
-import { InputError } from "./errors";
-import { DEFAULT_MAX_POINTS, MAX_LEVELS } from "./tolerance";
-import { type Frame, frameAround, toLocal, toWorld } from "./frame";
-import { padded } from "./topology";
-import type { LinearRule } from "./linear";
-import type { LocalRule } from "./local";
-import { type Params, Scheme } from "./scheme";
+import type { Point } from "./vec.js";
+import { InputError } from "./errors.js";
+import { DEFAULT_MAX_POINTS, MAX_LEVELS } from "./tolerance.js";
+import { type Frame, frameAround, toLocal, toWorld } from "./frame.js";
+import { padded } from "./topology.js";
+import type { LinearRule } from "./linear.js";
+import type { LocalRule } from "./local.js";
+import { type Params, Scheme } from "./scheme.js";
 
 export interface Options {
   closed?: boolean;
@@ -53,25 +53,42 @@ function checkPoints(points: unknown, closed: boolean): Point[] {
 
 /** `levels` levels of `scheme` (a name or a Scheme) over `points`; returns a new array of points. */
 export function subdivide(points: Point[], scheme: string | Scheme = "lian4", levels = 1, options: Options = {}, params: Params = {}): Point[] {
+  return run(points, scheme, levels, options, params, false).pop()!;
+}
+
+/** Every level `0 ..= levels` at once, each one exactly `subdivide(points, scheme, level)`. */
+export function subdivideLevels(points: Point[], scheme: string | Scheme = "lian4", levels = 1, options: Options = {}, params: Params = {}): Point[][] {
+  return run(points, scheme, levels, options, params, true);
+}
+
+function run(points: Point[], scheme: string | Scheme, levels: number, options: Options, params: Params, every: boolean): Point[][] {
   const chosen = typeof scheme === "string" ? Scheme.named(scheme, params) : Object.keys(params).length ? scheme.withParams(params) : scheme;
   const { closed = true, keepEnds = true } = options;
   const input = checkPoints(points, closed);
   if (!Number.isInteger(levels) || levels < 0) throw new InputError(`levels must be a whole number >= 0, got ${levels}`);
   if (levels > MAX_LEVELS) throw new InputError(`levels = ${levels} is too many: at most ${MAX_LEVELS}`);
   levelSizes(chosen, input.length, levels, options);
-  if (levels === 0) return input.map((p) => [p[0], p[1]]);
+  const copy = input.map((p): Point => [p[0], p[1]]);
+  if (levels === 0) return [copy];
   const frame = frameAround(input);
   const ends = !closed && keepEnds;
   const cutsEnds = ends && chosen.vertexSlots === 0 && !chosen.linear;
+  const results: Point[][] = every ? [copy] : [];
   let current = input.map((p) => toLocal(frame, p));
   let stubs = 0;
-  for (let level = 0; level < levels; level++) {
+  for (let level = 1; level <= levels; level++) {
     current = chosen.rule.kind === "linear"
       ? refineLinear(chosen.rule.rule, current, closed, keepEnds)
       : refineLocal(chosen.rule.rule, current, closed, keepEnds, stubs);
     stubs = cutsEnds ? (stubs === 0 ? 2 : stubs * 2) : 0;
+    if (every || level === levels) results.push(finish(current, input, frame, ends));
   }
-  const out = current.map((q) => toWorld(frame, q));
+  return results;
+}
+
+/** A level mapped out of the frame, with the kept ends the input's own points. */
+function finish(local: Point[], input: Point[], frame: Frame, ends: boolean): Point[] {
+  const out = local.map((q) => toWorld(frame, q));
   if (ends) {
     out[0] = [input[0][0], input[0][1]];
     out[out.length - 1] = [input[input.length - 1][0], input[input.length - 1][1]];

@@ -1,6 +1,6 @@
 /** Closed and open polygons, and the phantom vertices beyond an open polygon's ends (spec §5). */
-import { type Point, dot, length, lengthSquared, scale, sub, add } from "./vec";
-import { ZERO_LENGTH } from "./tolerance";
+import { type Point, dot, length, lengthSquared, scale, sub, add } from "./vec.js";
+import { ZERO_LENGTH } from "./tolerance.js";
 
 export type Phantom = "straight" | "mirror";
 export interface Padding {

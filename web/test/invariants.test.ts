@@ -1,7 +1,7 @@
 // Cheap invariants of the port: lian4 keeps regular polygons tangent to their incircle, reversal,
 // cyclic shift, and bad input named as the core names it.
 import { describe, expect, it } from "vitest";
-import { InputError, Scheme, schemes, subdivide, levelSizes, type Point } from "../src";
+import { InputError, Scheme, schemes, subdivide, subdivideLevels, levelSizes, type Point } from "../src/index.js";
 
 const regular = (n: number, radius = 1, phase = 0.3): Point[] =>
   Array.from({ length: n }, (_, k) => {
@@ -98,5 +98,18 @@ describe("bad input", () => {
     expect(() => {
       (base as unknown as { params: object }).params = {};
     }).toThrow();
+  });
+});
+
+describe("subdivideLevels", () => {
+  it("gives every level exactly as subdivide does, open and closed", () => {
+    const polygon: Point[] = [[0, 0], [4, 0], [5, 3], [1, 4], [-1, 2]];
+    for (const { name } of schemes()) {
+      for (const closed of [true, false]) {
+        const all = subdivideLevels(polygon, name, 5, { closed });
+        expect(all.length).toBe(6);
+        all.forEach((level, l) => expect(level).toEqual(subdivide(polygon, name, l, { closed })));
+      }
+    }
   });
 });

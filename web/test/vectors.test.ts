@@ -2,7 +2,7 @@
 import { readFileSync, readdirSync } from "node:fs";
 import { join } from "node:path";
 import { describe, expect, it } from "vitest";
-import { Scheme, schemes, subdivide, type Point } from "../src";
+import { Scheme, schemes, subdivide, type Point } from "../src/index.js";
 
 const DIR = join(__dirname, "..", "..", "tests", "vectors");
 const files = readdirSync(DIR).filter((f) => f.endsWith(".json") && f !== "schema.json");

@@ -1,7 +1,7 @@
 /** What the editor draws, as SVG markup from a drawing and a view: pure functions, so that the page
  * and the exported file draw the same thing. */
-import { curvature, incircle, levelSizes, Scheme, subdivide, type Point } from "../index";
-import type { Drawing } from "./state";
+import { curvature, incircle, levelSizes, Scheme, subdivide, subdivideLevels, type Point } from "../index.js";
+import type { Drawing } from "./state.js";
 
 export interface Layers {
   control: boolean;
@@ -35,8 +35,10 @@ export function fitView(points: Point[], width: number, height: number): View {
   return { centre: [(x0 + x1) / 2, (y0 + y1) / 2], scale: (0.8 * Math.min(width, height)) / span, width, height };
 }
 
-/** The curves of a drawing: every level up to the chosen one (level 0 is the control polygon). */
+/** The curves of a drawing: the final one, and (when asked) every level before it (level 0 is the
+ * control polygon); or the error that keeps the scheme from running (too few points, say). */
 export interface Result {
+  final: Point[];
   levels: Point[][];
   error: string | null;
   count: number | null;
@@ -47,37 +49,47 @@ export function compute(d: Drawing, withLevels: boolean): Result {
     const scheme = Scheme.named(d.scheme, d.params);
     const options = { closed: d.closed };
     const count = levelSizes(scheme, d.points.length, d.levels, options)[d.levels];
-    const levels = [d.points];
-    for (let l = 1; l <= d.levels; l++) {
-      if (withLevels || l === d.levels) levels.push(subdivide(d.points, scheme, l, options));
-      else levels.push([]);
+    if (withLevels) {
+      const levels = subdivideLevels(d.points, scheme, d.levels, options);
+      return { final: levels[d.levels], levels, error: null, count };
     }
-    return { levels, error: null, count };
+    return { final: subdivide(d.points, scheme, d.levels, options), levels: [d.points], error: null, count };
   } catch (error) {
-    return { levels: [d.points], error: (error as Error).message, count: null };
+    return { final: [], levels: [d.points], error: (error as Error).message, count: null };
   }
 }
 
-const fmt = (v: number): string => (Math.round(v * 100) / 100).toString();
+/** Paths are written in tenths of a pixel as whole numbers (inside a group scaled by 1/10): the curve
+ * of 20 points at 8 levels has 5,120 points and is redrawn on every move, and whole numbers are the
+ * cheapest to print and to parse. */
+const UNIT = 10;
 
 function pathData(points: Point[], closed: boolean, view: View): string {
   if (points.length === 0) return "";
-  const s = points.map((p) => toScreen(view, p));
-  return "M" + s.map(([x, y]) => `${fmt(x)},${fmt(y)}`).join("L") + (closed && points.length > 2 ? "Z" : "");
+  const k = view.scale * UNIT;
+  const ox = (view.width / 2) * UNIT - view.centre[0] * k;
+  const oy = (view.height / 2) * UNIT + view.centre[1] * k;
+  let d = "M";
+  for (let i = 0; i < points.length; i++) {
+    const p = points[i];
+    d += (i ? "L" : "") + Math.round(ox + p[0] * k) + "," + Math.round(oy - p[1] * k);
+  }
+  return closed && points.length > 2 ? d + "Z" : d;
 }
 
 /** The layers below the handles, as SVG markup. */
 export function drawingMarkup(d: Drawing, result: Result, layers: Layers, view: View): string {
   const parts: string[] = [];
-  const final = result.error === null ? result.levels[d.levels] : [];
+  const final = result.final;
   if (layers.incircle && d.closed) {
     const circle = incircle(d.points);
     if (circle) {
       const [cx, cy] = toScreen(view, circle.centre);
-      parts.push(`<circle class="incircle" data-layer="incircle" cx="${fmt(cx)}" cy="${fmt(cy)}" r="${fmt(circle.radius * view.scale)}"/>`);
+      const at = (v: number) => Math.round(v * UNIT);
+      parts.push(`<circle class="incircle" data-layer="incircle" cx="${at(cx)}" cy="${at(cy)}" r="${at(circle.radius * view.scale)}"/>`);
     }
   }
-  if (layers.levels && result.error === null) {
+  if (layers.levels && result.levels.length > d.levels) {
     for (let l = 1; l < d.levels; l++) {
       parts.push(`<path class="level" data-layer="levels" data-level="${l}" d="${pathData(result.levels[l], d.closed, view)}"/>`);
     }
@@ -89,36 +101,41 @@ export function drawingMarkup(d: Drawing, result: Result, layers: Layers, view: 
     const { kappa, normal } = curvature(final, d.closed);
     const largest = Math.max(...kappa.map(Math.abs), 1e-300);
     const reach = (0.12 * Math.min(view.width, view.height)) / view.scale / largest;
+    const k = view.scale * UNIT;
+    const ox = (view.width / 2) * UNIT - view.centre[0] * k;
+    const oy = (view.height / 2) * UNIT + view.centre[1] * k;
     let teeth = "";
-    final.forEach((p, i) => {
-      const tip: Point = [p[0] - normal[i][0] * kappa[i] * reach, p[1] - normal[i][1] * kappa[i] * reach];
-      const [a, b] = [toScreen(view, p), toScreen(view, tip)];
-      teeth += `M${fmt(a[0])},${fmt(a[1])}L${fmt(b[0])},${fmt(b[1])}`;
-    });
+    for (let i = 0; i < final.length; i++) {
+      const p = final[i];
+      const [x, y] = [ox + p[0] * k, oy - p[1] * k];
+      const [dx, dy] = [-normal[i][0] * kappa[i] * reach * k, normal[i][1] * kappa[i] * reach * k];
+      teeth += "M" + Math.round(x) + "," + Math.round(y) + "l" + Math.round(dx) + "," + Math.round(dy);
+    }
     parts.push(`<path class="comb" data-layer="comb" d="${teeth}"/>`);
   }
   if (layers.curve && final.length > 0) {
     parts.push(`<path class="curve" data-layer="curve" d="${pathData(final, d.closed, view)}"/>`);
   }
   if (layers.vertices && final.length > 0) {
-    const dots = final.map((p) => toScreen(view, p)).map(([x, y]) => `M${fmt(x - 1.5)},${fmt(y)}a1.5,1.5 0 1,0 3,0a1.5,1.5 0 1,0 -3,0`);
-    parts.push(`<path class="curve-vertex" data-layer="vertices" d="${dots.join("")}"/>`);
+    // Each vertex a dot: a zero-length segment with a round cap.
+    const dots = pathData(final, false, view).replace(/L/g, "l0,0M") + "l0,0";
+    parts.push(`<path class="curve-vertex" data-layer="vertices" d="${dots}"/>`);
   }
-  return parts.join("");
+  return `<g transform="scale(${1 / UNIT})">${parts.join("")}</g>`;
 }
 
 /** A standalone SVG file of the drawing, fitted to its own viewBox, in world coordinates mirrored to SVG's y-down. */
 export function exportSvg(d: Drawing, result: Result, layers: Layers): string {
-  const every = result.levels.flat();
-  const view = fitView(every.length ? every : d.points, 800, 800);
+  const every = [...d.points, ...result.final];
+  const view = fitView(every, 800, 800);
   const body = drawingMarkup(d, result, { ...layers, levels: false, vertices: false }, view);
-  const style = ".control{fill:none;stroke:#8a93a3;stroke-width:1.2;stroke-dasharray:5 4}.curve{fill:none;stroke:#1f5fbf;stroke-width:2.2;stroke-linejoin:round}.comb{fill:none;stroke:#d9822b;stroke-width:.8}.incircle{fill:none;stroke:#c2185b;stroke-width:1.2;stroke-dasharray:3 3}";
+  const style = ".control{fill:none;stroke:#8a93a3;stroke-width:1.2;stroke-dasharray:5 4}.curve{fill:none;stroke:#1f5fbf;stroke-width:2.2;stroke-linejoin:round}.comb{fill:none;stroke:#d9822b;stroke-width:.8}.incircle{fill:none;stroke:#c2185b;stroke-width:1.2;stroke-dasharray:3 3}path,circle{vector-effect:non-scaling-stroke}";
   return `<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 800 800" width="800" height="800"><title>circlecut ${d.scheme}, ${d.levels} levels</title><style>${style}</style><rect width="800" height="800" fill="white"/>${body}</svg>\n`;
 }
 
 /** The CLI's JSON curve object, with the control polygon and the settings as extra members (which the
  * CLI keeps and the editor reads back). */
 export function exportJson(d: Drawing, result: Result): string {
-  const points = result.error === null ? result.levels[d.levels] : d.points;
+  const points = result.error === null ? result.final : d.points;
   return JSON.stringify({ points, closed: d.closed, control: d.points, scheme: d.scheme, params: d.params, levels: d.levels }) + "\n";
 }

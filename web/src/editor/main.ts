@@ -1,8 +1,8 @@
 /** The editor page: control polygon editing, scheme controls, layers, presets, files, the address. */
-import { schemes, type Point } from "../index";
-import presets from "../presets.json";
-import { DEFAULT_LAYERS, compute, drawingMarkup, exportJson, exportSvg, fitView, toScreen, toWorld, type Layers, type View } from "./draw";
-import { DEFAULT_DRAWING, History, MAX_LEVELS, checked, fromHash, fromJson, toHash, type Drawing } from "./state";
+import { schemes, type Point } from "../index.js";
+import presets from "../presets.json" with { type: "json" };
+import { DEFAULT_LAYERS, compute, drawingMarkup, exportJson, exportSvg, fitView, toScreen, toWorld, type Layers, type View } from "./draw.js";
+import { DEFAULT_DRAWING, History, MAX_LEVELS, checked, fromHash, fromJson, toHash, type Drawing } from "./state.js";
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 const canvas = $("canvas") as unknown as SVGSVGElement;
@@ -22,7 +22,14 @@ let live: Drawing;
 let message: { text: string; error: boolean } | null = null;
 
 /** For the browser tests and the curious: the last redraw's duration and the current state. */
-const probe = { redrawMs: 0, redraws: 0, drawing: () => live, view: () => view, toScreen: (p: Point) => toScreen(view, p) };
+const probe = {
+  redrawMs: 0,
+  redraws: 0,
+  phases: { compute: 0, markup: 0, dom: 0 },
+  drawing: () => live,
+  view: () => view,
+  toScreen: (p: Point) => toScreen(view, p),
+};
 (window as unknown as { circlecut: typeof probe }).circlecut = probe;
 
 function say(text: string, error = false): void {
@@ -30,9 +37,9 @@ function say(text: string, error = false): void {
 }
 
 function load(): void {
-  let initial = DEFAULT_DRAWING;
+  let initial = checked(DEFAULT_DRAWING);
   try {
-    initial = fromHash(location.hash) ?? DEFAULT_DRAWING;
+    initial = fromHash(location.hash) ?? initial;
   } catch (error) {
     say(`The address holds no valid drawing (${(error as Error).message}); starting afresh.`, true);
   }
@@ -55,7 +62,7 @@ function resize(fit: boolean): void {
 
 /** Commits a new drawing: history, address, controls, picture. */
 function commit(next: Drawing): void {
-  history.commit(next);
+  history.commit(checked(next));
   live = history.now;
   window.history.replaceState(null, "", toHash(live));
   render();
@@ -97,23 +104,56 @@ function syncControls(): void {
   $<HTMLButtonElement>("insert").disabled = selected === null;
 }
 
+const SVG = "http://www.w3.org/2000/svg";
+const picture = document.createElementNS(SVG, "g");
+const edgeLayer = document.createElementNS(SVG, "g");
+const handleLayer = document.createElementNS(SVG, "g");
+canvas.append(picture, edgeLayer, handleLayer);
+
+/** Keeps `layer` holding `count` elements of this tag, reusing them (and so focus) between redraws. */
+function pool(layer: SVGGElement, count: number, tag: string, init: (e: SVGElement, i: number) => void): SVGElement[] {
+  while (layer.childElementCount > count) layer.lastElementChild!.remove();
+  while (layer.childElementCount < count) {
+    const element = document.createElementNS(SVG, tag);
+    init(element, layer.childElementCount);
+    layer.append(element);
+  }
+  return Array.from(layer.children) as SVGElement[];
+}
+
 function render(): void {
   const start = performance.now();
   const result = compute(live, layers.levels);
-  const handles = live.points.map((p, i) => {
-    const [x, y] = toScreen(view, p);
-    const cls = i === selected ? "handle selected" : "handle";
-    return `<circle class="${cls}" data-index="${i}" cx="${x}" cy="${y}" r="6" tabindex="0" role="button" aria-label="point ${i} at (${p[0].toPrecision(4)}, ${p[1].toPrecision(4)})"/>`;
+  const computed = performance.now();
+  const markup = drawingMarkup(live, result, layers, view);
+  const built = performance.now();
+  picture.innerHTML = markup;
+  const n = live.points.length;
+  const screen = live.points.map((p) => toScreen(view, p));
+  const edgeCount = n < 2 ? 0 : live.closed ? n : n - 1;
+  pool(edgeLayer, edgeCount, "line", (e, i) => {
+    e.setAttribute("class", "edge-hit");
+    e.setAttribute("data-edge", String(i));
+  }).forEach((e, i) => {
+    const [a, b] = [screen[i], screen[(i + 1) % n]];
+    e.setAttribute("x1", String(a[0]));
+    e.setAttribute("y1", String(a[1]));
+    e.setAttribute("x2", String(b[0]));
+    e.setAttribute("y2", String(b[1]));
   });
-  const edges = live.points.map((p, i) => {
-    if (!live.closed && i === live.points.length - 1) return "";
-    const q = live.points[(i + 1) % live.points.length];
-    const [a, b] = [toScreen(view, p), toScreen(view, q)];
-    return `<line class="edge-hit" data-edge="${i}" x1="${a[0]}" y1="${a[1]}" x2="${b[0]}" y2="${b[1]}"/>`;
+  pool(handleLayer, n, "circle", (e, i) => {
+    e.setAttribute("data-index", String(i));
+    e.setAttribute("r", "6");
+    e.setAttribute("tabindex", "0");
+    e.setAttribute("role", "button");
+  }).forEach((e, i) => {
+    const p = live.points[i];
+    e.setAttribute("class", i === selected ? "handle selected" : "handle");
+    e.setAttribute("cx", String(screen[i][0]));
+    e.setAttribute("cy", String(screen[i][1]));
+    e.setAttribute("aria-label", `point ${i} at (${p[0].toPrecision(4)}, ${p[1].toPrecision(4)})`);
   });
-  const focused = (document.activeElement as Element | null)?.getAttribute?.("data-index");
-  canvas.innerHTML = drawingMarkup(live, result, layers, view) + (live.points.length > 1 ? edges.join("") : "") + handles.join("");
-  if (focused !== null && focused !== undefined) canvas.querySelector<SVGElement>(`[data-index="${focused}"]`)?.focus();
+  probe.phases = { compute: computed - start, markup: built - computed, dom: performance.now() - built };
   syncControls();
   const count = result.count === null ? "" : `${result.count.toLocaleString("en")} points at level ${live.levels}`;
   $("count").textContent = count;

@@ -1,5 +1,5 @@
 /** The editor's document (what undo, the address and the files carry) and its history. Pure: no DOM. */
-import { InputError, Scheme, type Point } from "../index";
+import { InputError, Scheme, type Point } from "../index.js";
 
 export interface Drawing {
   points: Point[];
