@@ -9,6 +9,7 @@
 
 use crate::frame::Frame;
 use crate::local::{default_edges, LocalRule};
+use crate::store::{Cached, Store, Streaming};
 use crate::tolerance::ZERO_LENGTH;
 use crate::Point;
 
@@ -106,18 +107,12 @@ impl Lian4 {
     }
 }
 
-impl LocalRule for Lian4 {
-    type Vertex = Turn;
-    const VERTEX_SLOTS: usize = 0;
-    const EDGE_SLOTS: usize = 2;
-
-    /// Two passes over blocks of edges: every vertex's turn into arrays, then every edge's cut, each
-    /// a loop without data-dependent branches.
-    fn edges(&self, ext: &[Point], n: usize, closed: bool, first: &Turn, start: usize, end: usize,
-             part: &mut [Point], frame: Frame) {
-        if self.kappa > BLOCK_KAPPA {
-            return default_edges(self, ext, n, closed, first, start, end, part, frame);
-        }
+impl Lian4 {
+    /// The block loop of [`LocalRule::edges`], storing through `S`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn blocks<S: Store>(&self, ext: &[Point], n: usize, closed: bool, first: &Turn, start: usize, end: usize,
+                        part: &mut [Point], frame: Frame) {
         let (mut direction, mut half_tan, mut share) = ([0.0; BLOCK + 1], [0.0; BLOCK + 1], [0.0; BLOCK + 1]);
         let mut k0 = start;
         while k0 < end {
@@ -139,10 +134,30 @@ impl LocalRule for Lian4 {
                 let inverse = 1.0 / sum;
                 let w1 = if lian { half_tan[i] * share[i] * inverse } else { 0.25 };
                 let w2 = if lian { half_tan[i + 1] * share[i + 1] * inverse } else { 0.25 };
-                out[0] = frame.to_world(p.lerp(q, w1));
-                out[1] = frame.to_world(q.lerp(p, w2));
+                S::put(&mut out[0], frame.to_world(p.lerp(q, w1)));
+                S::put(&mut out[1], frame.to_world(q.lerp(p, w2)));
             }
             k0 += count;
+        }
+    }
+}
+
+impl LocalRule for Lian4 {
+    type Vertex = Turn;
+    const VERTEX_SLOTS: usize = 0;
+    const EDGE_SLOTS: usize = 2;
+
+    /// Two passes over blocks of edges: every vertex's turn into arrays, then every edge's cut, each
+    /// a loop without data-dependent branches.
+    fn edges(&self, ext: &[Point], n: usize, closed: bool, first: &Turn, start: usize, end: usize,
+             part: &mut [Point], frame: Frame, stream: bool) {
+        if self.kappa > BLOCK_KAPPA {
+            return default_edges(self, ext, n, closed, first, start, end, part, frame);
+        }
+        if stream {
+            self.blocks::<Streaming>(ext, n, closed, first, start, end, part, frame)
+        } else {
+            self.blocks::<Cached>(ext, n, closed, first, start, end, part, frame)
         }
     }
 
@@ -245,11 +260,16 @@ mod tests {
                 let first = rule.vertex(ext[0], ext[1], ext[2]);
                 let edges = if closed { n } else { n - 1 };
                 for (start, end) in [(0, edges), (1, edges), (0, edges / 2 + 1)] {
-                    let mut block = vec![Point::ZERO; 2 * (end - start)];
-                    let mut plain = block.clone();
-                    rule.edges(&ext, n, closed, &first, start, end, &mut block, Frame::IDENTITY);
+                    let mut plain = vec![Point::ZERO; 2 * (end - start)];
                     default_edges(&rule, &ext, n, closed, &first, start, end, &mut plain, Frame::IDENTITY);
-                    assert_eq!(block, plain, "n {n} closed {closed} {start}..{end}");
+                    for stream in [false, true] {
+                        // Streaming stores need 16-byte aligned points: the system allocator's blocks are.
+                        let mut block = crate::point::zeroed(2 * (end - start));
+                        assert_eq!(block.as_ptr() as usize % 16, 0);
+                        rule.edges(&ext, n, closed, &first, start, end, &mut block, Frame::IDENTITY, stream);
+                        crate::store::fence();
+                        assert_eq!(block, plain, "n {n} closed {closed} {start}..{end} stream {stream}");
+                    }
                 }
             }
         }

@@ -35,6 +35,7 @@ mod point;
 mod ratbez;
 mod registry;
 mod sabin_dodgson;
+mod store;
 mod scheme;
 mod subdivide;
 pub mod tolerance;

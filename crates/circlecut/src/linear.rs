@@ -8,6 +8,7 @@ use crate::error::Error;
 use crate::frame::Frame;
 use crate::local::Level;
 use crate::parallel::for_edges;
+use crate::store::{Cached, Store, Streaming};
 use crate::tolerance::{VERTEX_SLOT_CENTROID, WEIGHT_SUM};
 use crate::{Padding, Point};
 
@@ -98,17 +99,20 @@ impl LinearScheme {
     /// One level: `ext[padding.before + i] = P_i` with the padding filled; `out` is exactly a level
     /// long (laid out as for the local rules).
     pub(crate) fn refine(&self, level: &Level, out: &mut [Point]) {
-        let Level { ext, n, topology, frame, parallel, .. } = *level;
+        let Level { ext, n, topology, frame, parallel, stream, .. } = *level;
         let (a, v) = (self.arity(), self.vertex_slots);
         let closed = topology.is_closed();
         let cut_ends = topology.keep_ends() && v == 0;
         let n_edges = if closed { n } else { n - 1 };
         let head = usize::from(cut_ends);
         let (edges, tail) = out[head..].split_at_mut(n_edges * a);
-        for_edges(n_edges, a, edges, parallel, |start, end, part| match self.padding.total() + 1 {
-            2 => self.apply::<2>(ext, start, end, a, part, frame),
-            3 => self.apply::<3>(ext, start, end, a, part, frame),
-            4 => self.apply::<4>(ext, start, end, a, part, frame),
+        for_edges(n_edges, a, edges, parallel, stream, |start, end, part| match (self.padding.total() + 1, stream) {
+            (2, false) => self.apply::<2, Cached>(ext, start, end, a, part, frame),
+            (2, true) => self.apply::<2, Streaming>(ext, start, end, a, part, frame),
+            (3, false) => self.apply::<3, Cached>(ext, start, end, a, part, frame),
+            (3, true) => self.apply::<3, Streaming>(ext, start, end, a, part, frame),
+            (4, false) => self.apply::<4, Cached>(ext, start, end, a, part, frame),
+            (4, true) => self.apply::<4, Streaming>(ext, start, end, a, part, frame),
             _ => self.apply_any(ext, start, end, a, part, frame),
         });
         if !closed {
@@ -127,7 +131,8 @@ impl LinearScheme {
 
     /// Slots `0..slots` of positions `start..end`, for a window of `W` points known when compiling.
     #[inline]
-    fn apply<const W: usize>(&self, ext: &[Point], start: usize, end: usize, slots: usize, out: &mut [Point], frame: Frame) {
+    fn apply<const W: usize, S: Store>(&self, ext: &[Point], start: usize, end: usize, slots: usize, out: &mut [Point],
+                                       frame: Frame) {
         for (k, chunk) in (start..end).zip(out.chunks_exact_mut(slots)) {
             let window: &[Point; W] = match ext[k..k + W].try_into() {
                 Ok(window) => window,
@@ -139,7 +144,7 @@ impl LinearScheme {
                     x += weights[j] * window[j].x;
                     y += weights[j] * window[j].y;
                 }
-                *point = frame.to_world(Point::new(x, y));
+                S::put(point, frame.to_world(Point::new(x, y)));
             }
         }
     }

@@ -38,8 +38,11 @@ pub(crate) trait LocalRule {
     /// vertex at a time, each quantity computed once; a rule may replace it with a faster loop that
     /// gives the same results.
     #[allow(clippy::too_many_arguments)]
+    /// `stream`: the level is large enough for streaming stores ([`crate::store`]); a rule may ignore it.
+    #[allow(clippy::too_many_arguments)]
     fn edges(&self, ext: &[Point], n: usize, closed: bool, first: &Self::Vertex, start: usize, end: usize,
-             part: &mut [Point], frame: Frame) {
+             part: &mut [Point], frame: Frame, stream: bool) {
+        let _ = stream;
         default_edges(self, ext, n, closed, first, start, end, part, frame);
     }
 }
@@ -69,7 +72,7 @@ pub(crate) fn default_edges<R: LocalRule + ?Sized>(rule: &R, ext: &[Point], n: u
 /// after the first (and before the last) of a kept-end curve lie on its straight end stubs (0: none
 /// known, as for the caller's own points).
 pub(crate) fn refine_local<R: LocalRule + Sync>(rule: &R, level: &Level, out: &mut [Point]) {
-    let Level { ext, n, topology, frame, parallel, stubs } = *level;
+    let Level { ext, n, topology, frame, parallel, stubs, stream } = *level;
     let (v, e) = (R::VERTEX_SLOTS, R::EDGE_SLOTS);
     let closed = topology.is_closed();
     let cut_ends = topology.keep_ends() && v == 0;
@@ -94,12 +97,12 @@ pub(crate) fn refine_local<R: LocalRule + Sync>(rule: &R, level: &Level, out: &m
             rule.edge_points(ext[k + 1], ext[k + 2], &quantity(k), &quantity(k + 1), part);
             to_world(frame, part);
         }
-        for_edges(hi - lo, e, &mut edges[lo * e..hi * e], parallel, |start, end, part| {
-            rule.edges(ext, n, closed, &first, lo + start, lo + end, part, frame)
+        for_edges(hi - lo, e, &mut edges[lo * e..hi * e], parallel, stream, |start, end, part| {
+            rule.edges(ext, n, closed, &first, lo + start, lo + end, part, frame, stream)
         });
     } else {
-        for_edges(n_edges, v + e, edges, parallel, |start, end, part| {
-            rule.edges(ext, n, closed, &first, start, end, part, frame)
+        for_edges(n_edges, v + e, edges, parallel, stream, |start, end, part| {
+            rule.edges(ext, n, closed, &first, start, end, part, frame, stream)
         });
     }
     if !closed {
@@ -124,7 +127,8 @@ pub(crate) fn to_world(frame: Frame, points: &mut [Point]) {
 
 /// One level's input: the padded polygon (`ext[padding.before + i] = P_i`, padding filled) of `n`
 /// points, its topology, the frame its output is mapped out of, whether threads may share the work,
-/// and the length of the straight runs at its kept ends (see [`next_stubs`]).
+/// the length of the straight runs at its kept ends (see [`next_stubs`]), and whether it streams its
+/// output past the caches ([`crate::store`]).
 #[derive(Clone, Copy)]
 pub(crate) struct Level<'a> {
     pub ext: &'a [Point],
@@ -133,6 +137,7 @@ pub(crate) struct Level<'a> {
     pub frame: Frame,
     pub parallel: bool,
     pub stubs: usize,
+    pub stream: bool,
 }
 
 /// The size of one level's output: `a·n` closed; open, `v` points per vertex and `a − v` per edge,

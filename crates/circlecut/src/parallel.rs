@@ -7,6 +7,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use rayon::prelude::*;
 
+use crate::store::fence;
 use crate::Point;
 
 /// Levels with fewer output points than this run on one thread: below it, handing work to other
@@ -49,18 +50,24 @@ fn pool(threads: usize) -> Option<Arc<rayon::ThreadPool>> {
 
 /// Calls `body(first_edge, end_edge, out)` over edges `0..n_edges`, each owning `per_edge` points of
 /// `out`, split across threads when `parallel` and the level is large.
-pub(crate) fn for_edges<F>(n_edges: usize, per_edge: usize, out: &mut [Point], parallel: bool, body: F)
+pub(crate) fn for_edges<F>(n_edges: usize, per_edge: usize, out: &mut [Point], parallel: bool, fenced: bool, body: F)
 where
     F: Fn(usize, usize, &mut [Point]) + Sync,
 {
     let threads = rayon::current_num_threads();
     if !parallel || threads < 2 || n_edges * per_edge < PARALLEL_MIN_POINTS {
         body(0, n_edges, out);
+        if fenced {
+            fence();
+        }
         return;
     }
     let chunk = (n_edges / (4 * threads)).max(4096);
     out.par_chunks_mut(chunk * per_edge).enumerate().for_each(|(c, part)| {
         let start = c * chunk;
         body(start, start + part.len() / per_edge, part);
+        if fenced {
+            fence(); // a chunk's streaming stores land before the join hands its part back
+        }
     });
 }

@@ -4,6 +4,7 @@
 use crate::error::Error;
 use crate::frame::Frame;
 use crate::local::{next_stubs, Level};
+use crate::store::should_stream;
 use crate::parallel::Threads;
 use crate::point::zeroed;
 use crate::tolerance::{DEFAULT_MAX_POINTS, MAX_LEVELS};
@@ -277,7 +278,8 @@ fn refine_levels(
         let (n, m) = (sizes[level], sizes[level + 1]);
         let output = &mut scratch.spare[..pad.total() + m];
         let input = &scratch.ext[..pad.total() + n];
-        let level = Level { ext: input, n, topology, frame: Frame::IDENTITY, parallel, stubs };
+        let stream = !scratch.reuse && should_stream(&output[pad.before..pad.before + m]);
+        let level = Level { ext: input, n, topology, frame: Frame::IDENTITY, parallel, stubs, stream };
         scheme.refine(&level, &mut output[pad.before..pad.before + m]);
         fill_padding(output, m, pad, topology, phantom);
         std::mem::swap(&mut scratch.ext, &mut scratch.spare);
@@ -287,7 +289,8 @@ fn refine_levels(
         scratch.spare = Vec::new(); // the level before last is not read by the last: free it before `out` fills
     }
     let n = sizes[last];
-    scheme.refine(&Level { ext: &scratch.ext[..pad.total() + n], n, topology, frame, parallel, stubs }, out);
+    let stream = !scratch.reuse && should_stream(out); // a batch's curves are small: see store.rs
+    scheme.refine(&Level { ext: &scratch.ext[..pad.total() + n], n, topology, frame, parallel, stubs, stream }, out);
 }
 
 /// The point counts of levels `0 ..= levels`, refused when one is over the budget.
@@ -335,4 +338,34 @@ pub fn padded(points: &[Point], topology: Topology, pad: Padding, phantom: Phant
     ext[pad.before..pad.before + points.len()].copy_from_slice(points);
     fill_padding(&mut ext, points.len(), pad, topology, phantom);
     Ok(ext)
+}
+
+#[cfg(test)]
+mod streaming_tests {
+    use super::*;
+
+    /// Levels large enough to stream store exactly what cached stores store, with and without threads.
+    #[test]
+    fn streamed_levels_equal_cached_ones() {
+        let n = 600_000; // one level makes 1.2M points, 19 MB: over the streaming threshold
+        let ring: Vec<Point> = (0..n)
+            .map(|i| {
+                let t = i as f64 / n as f64 * std::f64::consts::TAU;
+                Point::new(t.cos() * (1.0 + 0.1 * (7.0 * t).sin()), t.sin())
+            })
+            .collect();
+        for name in ["chaikin", "quintic", "lian4", "ratbez"] {
+            let scheme = Scheme::by_name(name).unwrap();
+            let ext = padded(&ring, Topology::Closed, scheme.padding(), scheme.phantom()).unwrap();
+            let mut results = Vec::new();
+            for (stream, parallel) in [(false, false), (true, false), (true, true)] {
+                let mut out = zeroed(2 * n);
+                assert!(!stream || should_stream(&out));
+                let level = Level { ext: &ext, n, topology: Topology::Closed, frame: Frame::IDENTITY, parallel, stubs: 0, stream };
+                scheme.refine(&level, &mut out);
+                results.push(out);
+            }
+            assert!(results[1] == results[0] && results[2] == results[0], "{name}");
+        }
+    }
 }
