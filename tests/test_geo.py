@@ -101,3 +101,14 @@ def test_tolerance_and_max_segment_choose_the_levels_per_curve():
 def test_bad_geometries_are_named(obj, message):
     with pytest.raises(circlecut.InputError, match=message):
         geo.smooth(obj, "lian4", 2)
+
+
+def test_a_geodataframe_in_one_call_with_corners_kept_and_levels_by_tolerance():
+    frame = geopandas.GeoDataFrame({"name": ["country", "islands", "river"]}, geometry=[COUNTRY, ISLANDS, RIVER],
+                                   crs="EPSG:3857")
+    out = geo.smooth(frame, "lian4", tolerance=0.01, keep_corners=100)
+    assert out.crs == frame.crs and out["name"].tolist() == ["country", "islands", "river"]
+    expected = circlecut.subdivide(OUTER, "lian4", tolerance=0.01, keep_corners=100)
+    assert np.array_equal(ring_coords(out.geometry.iloc[0].exterior), expected)
+    line = circlecut.subdivide(RIVER.coords, "lian4", closed=False, tolerance=0.01, keep_corners=100)
+    assert np.array_equal(np.asarray(out.geometry.iloc[2].coords), line)

@@ -8,9 +8,10 @@
 
 use crate::Point;
 
-/// Outputs of at least this many bytes are streamed; smaller ones stay in the cache for whoever reads
-/// them next (the next level, or the caller). A batch's many small curves are not streamed: measured
-/// with `make bench`'s workload (b), streaming them was no faster for chaikin and 10% slower for lian4.
+/// A call's final level is streamed when it has at least this many bytes; smaller ones stay in the
+/// cache for the caller. Intermediate levels are not streamed (the next level reads them at once, from
+/// a cache that may hold them), nor are a batch's many small curves: measured with `make bench`'s
+/// workload (b), streaming them was no faster for chaikin and 10% slower for lian4.
 pub(crate) const STREAM_MIN_BYTES: usize = 8 << 20;
 
 /// Where a kernel's points go.

@@ -278,8 +278,8 @@ fn refine_levels(
         let (n, m) = (sizes[level], sizes[level + 1]);
         let output = &mut scratch.spare[..pad.total() + m];
         let input = &scratch.ext[..pad.total() + n];
-        let stream = !scratch.reuse && should_stream(&output[pad.before..pad.before + m]);
-        let level = Level { ext: input, n, topology, frame: Frame::IDENTITY, parallel, stubs, stream };
+        // Kept in the cache: the next level reads it at once.
+        let level = Level { ext: input, n, topology, frame: Frame::IDENTITY, parallel, stubs, stream: false };
         scheme.refine(&level, &mut output[pad.before..pad.before + m]);
         fill_padding(output, m, pad, topology, phantom);
         std::mem::swap(&mut scratch.ext, &mut scratch.spare);
@@ -289,7 +289,9 @@ fn refine_levels(
         scratch.spare = Vec::new(); // the level before last is not read by the last: free it before `out` fills
     }
     let n = sizes[last];
-    let stream = !scratch.reuse && should_stream(out); // a batch's curves are small: see store.rs
+    // Streamed when large: the caller's new array is read by nobody here (not for a batch's small curves:
+    // see store.rs).
+    let stream = !scratch.reuse && should_stream(out);
     scheme.refine(&Level { ext: &scratch.ext[..pad.total() + n], n, topology, frame, parallel, stubs, stream }, out);
 }
 
