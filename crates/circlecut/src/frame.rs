@@ -24,9 +24,44 @@ impl Frame {
 
     /// The frame centred on the bounding box of `points` (not empty, all finite).
     pub fn around(points: &[Point]) -> Frame {
-        let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| {
-            (Point::new(lo.x.min(p.x), lo.y.min(p.y)), Point::new(hi.x.max(p.x), hi.y.max(p.y)))
-        });
+        Frame::surveyed(points).unwrap_or(Frame::IDENTITY)
+    }
+
+    /// [`Frame::around`] and the check that every point is finite, in one pass over `points` (not
+    /// empty): `None` if one is not.
+    pub fn surveyed(points: &[Point]) -> Option<Frame> {
+        // Independent lanes (even ones x, odd ones y), so that the loop runs several at once instead
+        // of waiting on one running minimum: this pass reads the whole input before any level.
+        const LANES: usize = 8;
+        // SAFETY: Point is repr(C) with two f64 fields (see `as_points`): `points` is 2·len f64.
+        let flat = unsafe { std::slice::from_raw_parts(points.as_ptr().cast::<f64>(), 2 * points.len()) };
+        let (mut lo, mut hi, mut nan) = ([f64::INFINITY; LANES], [f64::NEG_INFINITY; LANES], [0.0f64; LANES]);
+        let chunks = flat.chunks_exact(LANES);
+        let rest = chunks.remainder();
+        for chunk in chunks {
+            for j in 0..LANES {
+                lo[j] = lo[j].min(chunk[j]);
+                hi[j] = hi[j].max(chunk[j]);
+                nan[j] += chunk[j] * 0.0; // stays 0 unless a value is infinite or NaN
+            }
+        }
+        for (j, &v) in rest.iter().enumerate() {
+            lo[j] = lo[j].min(v);
+            hi[j] = hi[j].max(v);
+            nan[j] += v * 0.0;
+        }
+        if nan.iter().any(|&v| v != 0.0) {
+            return None;
+        }
+        let fold = |lanes: &[f64; LANES], first: usize, pick: fn(f64, f64) -> f64| {
+            lanes.iter().skip(first).step_by(2).copied().fold(lanes[first], pick)
+        };
+        let low = Point::new(fold(&lo, 0, f64::min), fold(&lo, 1, f64::min));
+        let high = Point::new(fold(&hi, 0, f64::max), fold(&hi, 1, f64::max));
+        Some(Frame::of_box(low, high))
+    }
+
+    fn of_box(lo: Point, hi: Point) -> Frame {
         let origin = lo * 0.5 + hi * 0.5;
         let half = (hi.x - origin.x).max(origin.x - lo.x).max(hi.y - origin.y).max(origin.y - lo.y);
         if half == 0.0 || (half < RANGE_EXPONENT.exp2() && half > (-RANGE_EXPONENT).exp2()) {
@@ -65,6 +100,23 @@ mod tests {
         assert!(huge.rescales() && huge.to_local(Point::new(1e300, 0.0)).x.abs() < 2.0);
         let tiny = Frame::around(&[Point::new(0.0, 0.0), Point::new(1e-300, 0.0)]);
         assert!(tiny.rescales() && tiny.to_local(Point::new(1e-300, 0.0)).x > 0.5);
+    }
+
+    #[test]
+    fn the_survey_finds_the_box_and_every_non_finite_point() {
+        for n in [1usize, 3, 4, 5, 9, 100] {
+            let points: Vec<Point> = (0..n).map(|i| Point::new(i as f64 - 3.0, 10.0 - (i * i) as f64)).collect();
+            let frame = Frame::surveyed(&points).unwrap();
+            let (lo, hi) = (Point::new(-3.0, 10.0 - ((n - 1) * (n - 1)) as f64), Point::new(n as f64 - 4.0, 10.0));
+            assert_eq!(frame.to_local(lo * 0.5 + hi * 0.5), Point::ZERO, "n {n}");
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for at in 0..n {
+                    let mut broken = points.clone();
+                    broken[at].y = bad;
+                    assert!(Frame::surveyed(&broken).is_none(), "n {n} at {at} {bad}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -10,7 +10,7 @@ use crate::local::Level;
 use crate::parallel::for_edges;
 use crate::store::{Cached, Store, Streaming};
 use crate::tolerance::{VERTEX_SLOT_CENTROID, WEIGHT_SUM};
-use crate::{Padding, Point};
+use crate::{fill_padding, Padding, Phantom, Point, Topology};
 
 /// Largest arity and largest |offset| a user rule may have: enough for any published curve scheme,
 /// small enough that a typo cannot ask for a padding of millions of points.
@@ -130,6 +130,76 @@ impl LinearScheme {
     }
 
     /// Slots `0..slots` of positions `start..end`, for a window of `W` points known when compiling.
+    /// One level read straight from the caller's points, in their own frame: the windows inside the
+    /// polygon come from `points` itself, the few that reach past an end from a small padded copy of
+    /// that end — the padded copy of the whole input that [`LinearScheme::refine`] reads would cost a
+    /// pass over it. The same arithmetic, window by window, as `refine` on the padded polygon.
+    pub(crate) fn refine_points(&self, points: &[Point], topology: Topology, phantom: Phantom, parallel: bool,
+                                stream: bool, out: &mut [Point]) {
+        let pad = self.padding;
+        let (n, a, v) = (points.len(), self.arity(), self.vertex_slots);
+        // Each end copy holds this many of the polygon's points: every window that leaves the polygon
+        // lies inside it.
+        let reach = 2 * (pad.total() + 1);
+        let closed = topology.is_closed();
+        if n < 4 * reach {
+            let mut ext = vec![Point::ZERO; pad.total() + n];
+            ext[pad.before..pad.before + n].copy_from_slice(points);
+            fill_padding(&mut ext, n, pad, topology, phantom);
+            let level = Level { ext: &ext, n, topology, frame: Frame::IDENTITY, parallel, stubs: 0, stream };
+            return self.refine(&level, out);
+        }
+        // ext index i holds P_{i - before}; edge k reads ext[k .. k + width]. `head` holds ext indices
+        // 0 .. before + reach, `tail` holds before + n - reach .. before + n + after.
+        let end_copy = |from: usize| {
+            let mut small = vec![Point::ZERO; pad.total() + reach];
+            small[pad.before..pad.before + reach].copy_from_slice(&points[from..from + reach]);
+            if closed {
+                for j in 0..pad.before {
+                    small[j] = points[(from + n - pad.before + j) % n];
+                }
+                for j in 0..pad.after {
+                    small[pad.before + reach + j] = points[(from + reach + j) % n];
+                }
+            } else {
+                // The phantoms at a copy's own ends are the polygon's where the copy starts or ends it.
+                fill_padding(&mut small, reach, pad, topology, phantom);
+            }
+            small
+        };
+        let head = end_copy(0);
+        let tail_base = pad.before + n - reach;
+        let tail = end_copy(n - reach);
+        let tail = &tail[pad.before..];
+        let n_edges = if closed { n } else { n - 1 };
+        let first_kept = usize::from(topology.keep_ends() && v == 0);
+        let (lo, hi) = (pad.before, (n - pad.after).min(n_edges));
+        let (edges, rest) = out[first_kept..].split_at_mut(n_edges * a);
+        let width = pad.total() + 1;
+        self.apply_any(&head, 0, lo, a, &mut edges[..lo * a], Frame::IDENTITY);
+        let inner = &points[lo - pad.before..];
+        for_edges(hi - lo, a, &mut edges[lo * a..hi * a], parallel, stream, |start, end, part| match (width, stream) {
+            (2, false) => self.apply::<2, Cached>(inner, start, end, a, part, Frame::IDENTITY),
+            (2, true) => self.apply::<2, Streaming>(inner, start, end, a, part, Frame::IDENTITY),
+            (3, false) => self.apply::<3, Cached>(inner, start, end, a, part, Frame::IDENTITY),
+            (3, true) => self.apply::<3, Streaming>(inner, start, end, a, part, Frame::IDENTITY),
+            (4, false) => self.apply::<4, Cached>(inner, start, end, a, part, Frame::IDENTITY),
+            (4, true) => self.apply::<4, Streaming>(inner, start, end, a, part, Frame::IDENTITY),
+            _ => self.apply_any(inner, start, end, a, part, Frame::IDENTITY),
+        });
+        self.apply_any(tail, hi - tail_base, n_edges - tail_base, a, &mut edges[hi * a..], Frame::IDENTITY);
+        if !closed {
+            if v > 0 {
+                self.apply_any(tail, n - 1 - tail_base, n - tail_base, v, &mut rest[..v], Frame::IDENTITY);
+            }
+            if topology.keep_ends() {
+                let end = out.len() - 1;
+                out[0] = points[0];
+                out[end] = points[n - 1];
+            }
+        }
+    }
+
     #[inline]
     fn apply<const W: usize, S: Store>(&self, ext: &[Point], start: usize, end: usize, slots: usize, out: &mut [Point],
                                        frame: Frame) {
@@ -191,6 +261,40 @@ pub(crate) fn quartic3() -> Vec<Vec<(i32, f64)>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The first level read from the caller's points equals the level of the padded copy, bit for
+    /// bit, for every built-in linear rule, closed and open, with and without kept ends, on polygons
+    /// long enough to take the direct path and short enough not to.
+    #[test]
+    fn reading_the_points_directly_equals_reading_the_padded_copy() {
+        use crate::{padded, Phantom, Topology};
+        let mut seed = 99u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 10.0 - 5.0
+        };
+        let rules = [("chaikin", chaikin()), ("dlg4", dlg4(0.0625)), ("quintic", quintic()), ("quartic3", quartic3())];
+        for (name, masks) in rules {
+            let rule = LinearScheme::new(masks.len(), masks, None).unwrap();
+            for n in [2usize, 3, 7, 40, 41, 1000] {
+                let points: Vec<Point> = (0..n).map(|_| Point::new(next(), next())).collect();
+                for topology in [Topology::Closed, Topology::Open { keep_ends: true }, Topology::Open { keep_ends: false }] {
+                    if n < topology.min_points() {
+                        continue;
+                    }
+                    let len = crate::local::level_len(rule.arity(), rule.vertex_slots(), n, topology).unwrap();
+                    let ext = padded(&points, topology, rule.padding(), Phantom::Straight).unwrap();
+                    let mut expected = vec![Point::ZERO; len];
+                    let level = Level { ext: &ext, n, topology, frame: Frame::IDENTITY, parallel: false, stubs: 0, stream: false };
+                    rule.refine(&level, &mut expected);
+                    let mut direct = vec![Point::ZERO; len];
+                    rule.refine_points(&points, topology, Phantom::Straight, false, false, &mut direct);
+                    assert_eq!(direct, expected, "{name} n {n} {topology:?}");
+                }
+            }
+        }
+    }
+
 
     #[test]
     fn builtin_masks_are_valid_and_find_their_vertex_slots() {

@@ -53,33 +53,53 @@ pub fn subdivide_with(
     topology: Topology,
     options: &Options,
 ) -> Result<Vec<Point>, Error> {
-    check_points(points, topology)?;
+    let frame = survey(points, topology)?;
     let sizes = level_sizes(scheme, points.len(), levels, topology, options.max_points)?;
     if levels == 0 {
         return Ok(points.to_vec());
     }
     let mut out = zeroed(sizes[levels]);
-    options.threads.install(|parallel| subdivide_one(points, scheme, &sizes, topology, &mut out, parallel, None))?;
+    options.threads.install(|parallel| subdivide_one(points, scheme, &sizes, topology, frame, &mut out, parallel, None))?;
     Ok(out)
 }
 
-/// One checked curve into its output slice (`sizes` from [`level_sizes`], at least one level).
+/// The point count checked and the frame of a single curve, in one pass over it ([`check_points`]'s
+/// errors).
+fn survey(points: &[Point], topology: Topology) -> Result<Frame, Error> {
+    let needed = topology.min_points();
+    if points.len() < needed {
+        return Err(Error::TooFewPoints { needed, got: points.len(), closed: topology.is_closed() });
+    }
+    Frame::surveyed(points).ok_or_else(|| check_points(points, topology).unwrap_err())
+}
+
+/// One checked curve into its output slice (`sizes` from [`level_sizes`], at least one level), in
+/// `frame` (its [`Frame::around`]).
+#[allow(clippy::too_many_arguments)]
 fn subdivide_one(
     points: &[Point],
     scheme: &Scheme,
     sizes: &[usize],
     topology: Topology,
+    frame: Frame,
     out: &mut [Point],
     parallel: bool,
     scratch: Option<&mut Scratch>,
 ) -> Result<(), Error> {
-    let frame = Frame::around(points);
+    // Linear rules take no decisions: they need a frame only to keep coordinates near the ends of the
+    // float64 range inside it.
+    let frame = if scheme.is_linear() && !frame.rescales() { Frame::IDENTITY } else { frame };
     match scratch {
         Some(scratch) => refine_levels(points, scheme, sizes, topology, frame, out, parallel, scratch),
         None => {
+            // Levels that the buffers hold: all but the last, less the caller's own points when a
+            // linear rule reads them directly (see refine_levels).
             let levels = sizes.len() - 1;
-            let largest = sizes[..levels].iter().copied().max().unwrap_or(0);
-            let mut fresh = Scratch::fresh(scheme.padding().total() + largest, levels);
+            let held = if reads_points_directly(scheme, frame, points.len()) { &sizes[1..levels] } else { &sizes[..levels] };
+            let mut fresh = match held.iter().copied().max() {
+                Some(largest) => Scratch::fresh(scheme.padding().total() + largest, held.len()),
+                None => Scratch::default(),
+            };
             refine_levels(points, scheme, sizes, topology, frame, out, parallel, &mut fresh);
         }
     }
@@ -153,7 +173,7 @@ pub fn subdivide_many(
             return Ok(());
         }
         let sizes = &plans[i * (levels + 1)..(i + 1) * (levels + 1)];
-        subdivide_one(points, scheme, sizes, topology(i), slice, parallel, Some(scratch))
+        subdivide_one(points, scheme, sizes, topology(i), Frame::around(points), slice, parallel, Some(scratch))
             .map_err(|error| Error::Curve { index: i, error: Box::new(error) })
     };
     options.threads.install(|parallel| {
@@ -192,7 +212,7 @@ pub fn subdivide_into(
     options: &Options,
     out: &mut [Point],
 ) -> Result<(), Error> {
-    check_points(points, topology)?;
+    let frame = survey(points, topology)?;
     let sizes = level_sizes(scheme, points.len(), levels, topology, options.max_points)?;
     if out.len() != sizes[levels] {
         return Err(Error::BufferLength { expected: sizes[levels], got: out.len() });
@@ -201,7 +221,7 @@ pub fn subdivide_into(
         out.copy_from_slice(points);
         return Ok(());
     }
-    options.threads.install(|parallel| subdivide_one(points, scheme, &sizes, topology, out, parallel, None))
+    options.threads.install(|parallel| subdivide_one(points, scheme, &sizes, topology, frame, out, parallel, None))
 }
 
 /// The kept ends exactly as given, and a check that mapping back stayed in range.
@@ -266,15 +286,33 @@ fn refine_levels(
     if scratch.reuse {
         scratch.ensure(pad.total() + largest_input);
     }
-    for (slot, &p) in scratch.ext[pad.before..].iter_mut().zip(points) {
-        *slot = frame.to_local(p);
-    }
-    fill_padding(&mut scratch.ext[..pad.total() + points.len()], points.len(), pad, topology, phantom);
     let last = levels - 1;
+    // Streamed when large: the caller's new array is read by nobody here (not for a batch's small curves:
+    // see store.rs).
+    let stream_out = !scratch.reuse && should_stream(out);
+    let mut first = 0;
+    match scheme.linear_rule() {
+        // A linear rule's first level reads the caller's points as they are: no frame, no copy.
+        Some(rule) if reads_points_directly(scheme, frame, points.len()) => {
+            if levels == 1 {
+                return rule.refine_points(points, topology, phantom, parallel, stream_out, out);
+            }
+            let m = sizes[1];
+            rule.refine_points(points, topology, phantom, parallel, false, &mut scratch.ext[pad.before..pad.before + m]);
+            fill_padding(&mut scratch.ext[..pad.total() + m], m, pad, topology, phantom);
+            first = 1;
+        }
+        _ => {
+            for (slot, &p) in scratch.ext[pad.before..].iter_mut().zip(points) {
+                *slot = frame.to_local(p);
+            }
+            fill_padding(&mut scratch.ext[..pad.total() + points.len()], points.len(), pad, topology, phantom);
+        }
+    }
     // The straight runs at kept ends that the rules cut on (none in the caller's own points).
     let cuts_ends = topology.keep_ends() && scheme.vertex_slots() == 0 && !scheme.is_linear();
     let mut stubs = 0;
-    for level in 0..last {
+    for level in first..last {
         let (n, m) = (sizes[level], sizes[level + 1]);
         let output = &mut scratch.spare[..pad.total() + m];
         let input = &scratch.ext[..pad.total() + n];
@@ -289,10 +327,15 @@ fn refine_levels(
         scratch.spare = Vec::new(); // the level before last is not read by the last: free it before `out` fills
     }
     let n = sizes[last];
-    // Streamed when large: the caller's new array is read by nobody here (not for a batch's small curves:
-    // see store.rs).
-    let stream = !scratch.reuse && should_stream(out);
-    scheme.refine(&Level { ext: &scratch.ext[..pad.total() + n], n, topology, frame, parallel, stubs, stream }, out);
+    scheme.refine(&Level { ext: &scratch.ext[..pad.total() + n], n, topology, frame, parallel, stubs, stream: stream_out }, out);
+}
+
+/// Whether the first level reads the caller's points where they are: a linear rule, in their own
+/// frame, on a curve long enough for the copy to matter (a batch's small curves copy into buffers
+/// they reuse).
+fn reads_points_directly(scheme: &Scheme, frame: Frame, n: usize) -> bool {
+    const DIRECT_MIN_POINTS: usize = 4096;
+    scheme.is_linear() && frame == Frame::IDENTITY && n >= DIRECT_MIN_POINTS
 }
 
 /// The point counts of levels `0 ..= levels`, refused when one is over the budget.
