@@ -76,6 +76,13 @@ impl Frame {
         self.factor != 1.0
     }
 
+    /// Whether the points themselves are moderate numbers (every coordinate below `2^(RANGE_EXPONENT + 1)`
+    /// in size, and the curve not tiny): then a rule that takes no decisions may compute in their own
+    /// frame without leaving the float64 range.
+    pub fn is_moderate(self) -> bool {
+        !self.rescales() && self.origin.x.abs().max(self.origin.y.abs()) < RANGE_EXPONENT.exp2()
+    }
+
     #[inline]
     pub fn to_local(self, p: Point) -> Point {
         (p - self.origin) * self.factor

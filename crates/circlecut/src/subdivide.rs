@@ -88,7 +88,7 @@ fn subdivide_one(
 ) -> Result<(), Error> {
     // Linear rules take no decisions: they need a frame only to keep coordinates near the ends of the
     // float64 range inside it.
-    let frame = if scheme.is_linear() && !frame.rescales() { Frame::IDENTITY } else { frame };
+    let frame = if scheme.is_linear() && frame.is_moderate() { Frame::IDENTITY } else { frame };
     match scratch {
         Some(scratch) => refine_levels(points, scheme, sizes, topology, frame, out, parallel, scratch),
         None => {
