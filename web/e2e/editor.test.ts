@@ -230,11 +230,11 @@ describe("the editor in chromium", () => {
     for (const layer of ["levels", "comb"]) await page.check(`#layers input[data-layer="${layer}"]`);
     expect(await page.textContent("#count")).toBe("5,120 points at level 8");
     await page.locator('circle[data-index="0"]').focus();
-    const samples: { total: number; compute: number; markup: number; dom: number }[] = [];
+    const samples: { total: number; compute: number; markup: number; dom: number; controls: number }[] = [];
     for (let i = 0; i < 60; i++) {
       await page.keyboard.press(i % 2 ? "ArrowLeft" : "ArrowRight");
       samples.push(await page.evaluate(() => {
-        const probe = (window as unknown as { circlecut: Probe & { phases: { compute: number; markup: number; dom: number } } }).circlecut;
+        const probe = (window as unknown as { circlecut: Probe & { phases: { compute: number; markup: number; dom: number; controls: number } } }).circlecut;
         return { total: probe.redrawMs, ...probe.phases };
       }));
     }
@@ -243,6 +243,7 @@ describe("the editor in chromium", () => {
       controlPoints: 20, levels: 8, outputPoints: 5120, layers: "control, intermediate levels, curve, comb",
       redraws: samples.length, medianMs: median("total"), maxMs: Math.max(...samples.map((s) => s.total)),
       medianComputeMs: median("compute"), medianMarkupMs: median("markup"), medianDomMs: median("dom"),
+      medianControlsMs: median("controls"),
     };
     writeFileSync(join(OUT, "editor-redraw.json"), JSON.stringify(report, null, 1) + "\n");
     console.log(`redraw, 20 control points at 8 levels: ${JSON.stringify(report)}`);

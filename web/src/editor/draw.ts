@@ -63,6 +63,7 @@ export function compute(d: Drawing, withLevels: boolean): Result {
  * of 20 points at 8 levels has 5,120 points and is redrawn on every move, and whole numbers are the
  * cheapest to print and to parse. */
 const UNIT = 10;
+const MAX_TEETH = 1024;
 
 function pathData(points: Point[], closed: boolean, view: View): string {
   if (points.length === 0) return "";
@@ -104,8 +105,10 @@ export function drawingMarkup(d: Drawing, result: Result, layers: Layers, view: 
     const k = view.scale * UNIT;
     const ox = (view.width / 2) * UNIT - view.centre[0] * k;
     const oy = (view.height / 2) * UNIT + view.centre[1] * k;
+    // At most MAX_TEETH teeth: more are closer together than a pixel, and cost a redraw its frame.
+    const stride = Math.ceil(final.length / MAX_TEETH);
     let teeth = "";
-    for (let i = 0; i < final.length; i++) {
+    for (let i = 0; i < final.length; i += stride) {
       const p = final[i];
       const [x, y] = [ox + p[0] * k, oy - p[1] * k];
       const [dx, dy] = [-normal[i][0] * kappa[i] * reach * k, normal[i][1] * kappa[i] * reach * k];

@@ -11,6 +11,9 @@ const schemeSelect = $<HTMLSelectElement>("scheme");
 const paramsBox = $("params");
 const levelsInput = $<HTMLInputElement>("levels");
 const closedInput = $<HTMLInputElement>("closed");
+const countOutput = $("count");
+/** One formatter for every redraw: `toLocaleString` builds a new one each call. */
+const THOUSANDS = new Intl.NumberFormat("en");
 
 let history: History;
 let layers: Layers = { ...DEFAULT_LAYERS };
@@ -25,7 +28,7 @@ let message: { text: string; error: boolean } | null = null;
 const probe = {
   redrawMs: 0,
   redraws: 0,
-  phases: { compute: 0, markup: 0, dom: 0 },
+  phases: { compute: 0, markup: 0, dom: 0, controls: 0 },
   drawing: () => live,
   view: () => view,
   toScreen: (p: Point) => toScreen(view, p),
@@ -153,11 +156,13 @@ function render(): void {
     e.setAttribute("cy", String(screen[i][1]));
     e.setAttribute("aria-label", `point ${i} at (${p[0].toPrecision(4)}, ${p[1].toPrecision(4)})`);
   });
-  probe.phases = { compute: computed - start, markup: built - computed, dom: performance.now() - built };
+  const drawn = performance.now();
   syncControls();
-  const count = result.count === null ? "" : `${result.count.toLocaleString("en")} points at level ${live.levels}`;
-  $("count").textContent = count;
-  probe.redrawMs = performance.now() - start;
+  const count = result.count === null ? "" : `${THOUSANDS.format(result.count)} points at level ${live.levels}`;
+  if (countOutput.textContent !== count) countOutput.textContent = count;
+  const end = performance.now();
+  probe.phases = { compute: computed - start, markup: built - computed, dom: drawn - built, controls: end - drawn };
+  probe.redrawMs = end - start;
   probe.redraws += 1;
   if (message) {
     status.textContent = message.text;
