@@ -1,4 +1,5 @@
-"""Curves in and out of the CLI's formats (JSON and CSV), and atomic file writes."""
+"""Curves in and out of the CLI's formats (JSON and CSV here; GeoJSON, SVG and DXF in their own
+modules, loaded when used), and atomic file writes."""
 
 from __future__ import annotations
 
@@ -112,8 +113,6 @@ def write_csv(doc: Document) -> str:
 READERS = {"json": read_json, "csv": read_csv}
 WRITERS = {"json": write_json, "csv": write_csv}
 FORMATS = ("json", "csv", "geojson", "svg", "dxf")
-#: Formats whose documents keep their own structure when written back in the same format.
-DOCUMENTS = ("geojson", "svg")
 
 
 class _Plain:

@@ -12,7 +12,7 @@ from . import __version__
 from . import examples as ex
 from ._api import scheme as make_scheme, schemes, subdivide
 from ._io import write_atomic
-from .analysis import (curvature, fit_circle, incircle, radial_deviation, smoothness, tangency_error,
+from .analysis import (fit_circle, incircle, radial_deviation, smoothness, tangency_error,
                        turning_angles)
 
 NAMES = [info["name"] for info in schemes()]

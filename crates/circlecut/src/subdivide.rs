@@ -268,7 +268,8 @@ impl Scratch {
 }
 
 /// Every level in the local frame between the two scratch buffers, the last one mapped back as it
-/// is stored into `out`.
+/// is stored into `out`. A linear rule's first level reads `points` where they are instead of a
+/// framed copy of them.
 #[allow(clippy::too_many_arguments)]
 fn refine_levels(
     points: &[Point],
