@@ -28,11 +28,41 @@ impl Frame {
     }
 
     /// [`Frame::around`] and the check that every point is finite, in one pass over `points` (not
-    /// empty): `None` if one is not.
+    /// empty): `None` if one is not. On the widest vectors the CPU has: this pass reads the whole
+    /// input before any level (perf: a quarter of a lian4 level over a 4,096-point ring on baseline
+    /// x86-64 vectors).
     pub fn surveyed(points: &[Point]) -> Option<Frame> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU has AVX-512F, checked just above.
+                return unsafe { Frame::surveyed_avx512(points) };
+            }
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2, checked just above.
+                return unsafe { Frame::surveyed_avx2(points) };
+            }
+        }
+        Frame::survey(points)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    unsafe fn surveyed_avx512(points: &[Point]) -> Option<Frame> {
+        Frame::survey(points)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn surveyed_avx2(points: &[Point]) -> Option<Frame> {
+        Frame::survey(points)
+    }
+
+    #[inline(always)]
+    fn survey(points: &[Point]) -> Option<Frame> {
         // Independent lanes (even ones x, odd ones y), so that the loop runs several at once instead
-        // of waiting on one running minimum: this pass reads the whole input before any level.
-        const LANES: usize = 8;
+        // of waiting on one running minimum.
+        const LANES: usize = 16;
         // SAFETY: Point is repr(C) with two f64 fields (see `as_points`): `points` is 2·len f64.
         let flat = unsafe { std::slice::from_raw_parts(points.as_ptr().cast::<f64>(), 2 * points.len()) };
         let (mut lo, mut hi, mut nan) = ([f64::INFINITY; LANES], [f64::NEG_INFINITY; LANES], [0.0f64; LANES]);

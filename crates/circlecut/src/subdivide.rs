@@ -95,10 +95,12 @@ fn subdivide_one(
             // Levels that the buffers hold: all but the last, less the caller's own points when a
             // linear rule reads them directly (see refine_levels).
             let levels = sizes.len() - 1;
-            let held = if reads_points_directly(scheme, frame, points.len()) { &sizes[1..levels] } else { &sizes[..levels] };
+            let direct = reads_points_directly(scheme, frame, points.len());
+            let held = if direct { &sizes[1..levels] } else { &sizes[..levels] };
+            // A lone framed copy of the input is built as it is copied, not zeroed first.
             let mut fresh = match held.iter().copied().max() {
-                Some(largest) => Scratch::fresh(scheme.padding().total() + largest, held.len()),
-                None => Scratch::default(),
+                Some(largest) if direct || held.len() > 1 => Scratch::fresh(scheme.padding().total() + largest, held.len()),
+                _ => Scratch::default(),
             };
             refine_levels(points, scheme, sizes, topology, frame, out, parallel, &mut fresh);
         }
@@ -304,10 +306,17 @@ fn refine_levels(
             first = 1;
         }
         _ => {
-            for (slot, &p) in scratch.ext[pad.before..].iter_mut().zip(points) {
-                *slot = frame.to_local(p);
+            let len = pad.total() + points.len();
+            if scratch.ext.len() < len {
+                let zeros = |count| std::iter::repeat_n(Point::ZERO, count);
+                let framed = points.iter().map(|&p| frame.to_local(p));
+                scratch.ext = zeros(pad.before).chain(framed).chain(zeros(pad.after)).collect();
+            } else {
+                for (slot, &p) in scratch.ext[pad.before..].iter_mut().zip(points) {
+                    *slot = frame.to_local(p);
+                }
             }
-            fill_padding(&mut scratch.ext[..pad.total() + points.len()], points.len(), pad, topology, phantom);
+            fill_padding(&mut scratch.ext[..len], points.len(), pad, topology, phantom);
         }
     }
     // The straight runs at kept ends that the rules cut on (none in the caller's own points).
@@ -389,6 +398,30 @@ pub fn padded(points: &[Point], topology: Topology, pad: Padding, phantom: Phant
 #[cfg(test)]
 mod streaming_tests {
     use super::*;
+
+    /// Several levels of a long curve, whose first level reads the points directly, are the levels
+    /// one at a time, bit for bit, for every linear rule and topology.
+    #[test]
+    fn levels_of_long_curves_compose() {
+        let n = 5000;
+        let curve: Vec<Point> = (0..n)
+            .map(|i| {
+                let t = i as f64 / n as f64 * 5.0;
+                Point::new(t.cos() * (1.0 + t), t.sin() * (1.0 + 0.5 * (9.0 * t).sin()))
+            })
+            .collect();
+        for name in ["chaikin", "dlg4", "quintic", "quartic3"] {
+            let scheme = Scheme::by_name(name).unwrap();
+            for topology in [Topology::Closed, Topology::Open { keep_ends: true }, Topology::Open { keep_ends: false }] {
+                let mut stepwise = curve.clone();
+                for levels in 1..=3 {
+                    stepwise = subdivide(&stepwise, &scheme, 1, topology, usize::MAX).unwrap();
+                    let at_once = subdivide(&curve, &scheme, levels, topology, usize::MAX).unwrap();
+                    assert!(at_once == stepwise, "{name} {topology:?} {levels}");
+                }
+            }
+        }
+    }
 
     /// Levels large enough to stream store exactly what cached stores store, with and without threads.
     #[test]
