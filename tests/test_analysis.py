@@ -9,7 +9,7 @@ import pytest
 
 import circlecut
 from circlecut import analysis as A
-from circlecut.examples import QUADRILATERAL, SCALENE_TRIANGLE, SQUARE, TANGENTIAL_PENTAGON
+from circlecut.paper.shapes import QUADRILATERAL, SCALENE_TRIANGLE, SQUARE, TANGENTIAL_PENTAGON
 from support import regular
 
 

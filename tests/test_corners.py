@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 import circlecut
-from circlecut._corners import corner_indices, turning_degrees
+from circlecut.corners import corner_indices, turning_degrees
 
 SCHEMES = [info["name"] for info in circlecut.schemes()]
 # An L-shape on the axes: three collinear vertices on each leg and the corner at (3, 0).

@@ -15,9 +15,19 @@ import pytest
 
 import circlecut
 from circlecut import cli
-from circlecut._api import smooth_curves
-from circlecut._io import FORMATS, Curve, load, render
-from circlecut.svgdoc import SvgDocument
+from circlecut import formats, smooth_curves
+from circlecut.document import Curve
+from circlecut.formats.svg import SvgDocument
+
+FORMATS = tuple(formats.FORMATS)
+
+
+def load(fmt, text):
+    return formats.read(text, fmt)
+
+
+def render(fmt, curves):
+    return formats.FORMATS[fmt].fresh(curves)
 
 EXE = Path(sys.executable).with_name("circlecut")
 NS = {"svg": "http://www.w3.org/2000/svg"}
@@ -79,7 +89,7 @@ def test_smoothed_svg_keeps_the_document_and_draws_each_curve_where_it_was():
     originals = [c.points.copy() for c in doc.curves]
     closed = [c.closed for c in doc.curves]
     smooth_curves(doc.curves, "lian4", 3)
-    text = doc.text()
+    text = doc.write()
     root = ET.fromstring(text)
     assert root.find("svg:title", NS).text == "shapes" and root.find("svg:circle", NS) is not None
     assert root.find("svg:defs/svg:path", NS).get("d") == "M0,0 L4,2 L0,4 Z"  # defs untouched

@@ -4,7 +4,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from circlecut.gallery import FIGURES, write_gallery
+from circlecut.paper.gallery import FIGURES, write_gallery
 
 pytest.importorskip("matplotlib")
 PAPER_FIGURES = ["fig01", "fig05", "fig07", "fig10", "fig11", "fig12", "fig13", "fig14", "fig15", "fig16", "fig17"]
@@ -46,7 +46,7 @@ def test_index_shows_every_figure_with_its_caption(gallery):
 
 
 def test_findings_fill_every_section(tmp_path):
-    from circlecut.findings import write_findings
+    from circlecut.paper.findings import write_findings
 
     text = (tmp_path / "f.md").read_text() if write_findings(str(tmp_path / "f.md")) else ""
     for heading in ("## Circles", "## Smoothness and curvature", "## The paper's claims", "## What surprised us"):

@@ -9,7 +9,7 @@ geopandas = pytest.importorskip("geopandas")
 shapely = pytest.importorskip("shapely")
 
 import circlecut  # noqa: E402
-import circlecut.geo as geo  # noqa: E402
+from circlecut.integrations import shapely as geo  # noqa: E402
 from shapely import (GeometryCollection, LinearRing, LineString, MultiLineString, MultiPolygon, Point,  # noqa: E402
                      Polygon)
 
@@ -74,13 +74,13 @@ def test_geoseries_and_geodataframes_keep_index_crs_name_and_columns():
 
 def test_one_batch_call_per_kind_whatever_the_number_of_geometries(monkeypatch):
     calls = []
-    real = geo.subdivide_many
+    real = geo.smooth_arrays
 
     def counting(*args, **kwargs):
-        calls.append(len(args[1]) - 1)
+        calls.append(len(args[1]))
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(geo, "subdivide_many", counting)
+    monkeypatch.setattr(geo, "smooth_arrays", counting)
     geoms = [COUNTRY] * 500 + [RIVER] * 300 + [ISLANDS] * 200
     geo.smooth(geoms, "lian4", 2)
     assert sorted(calls) == [300, 500 * 2 + 200 * 2]  # lines; rings (country: 2, islands: 2)

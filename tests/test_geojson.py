@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import circlecut
-import circlecut.geojson as G
+from circlecut import smooth as geojson_smooth
 
 
 def ring(centre, radius, n, clockwise=False, wobble=0.15):
@@ -46,7 +46,7 @@ COUNTRY = {
 
 def test_every_ring_and_line_is_smoothed_as_the_core_would():
     before = copy.deepcopy(COUNTRY)
-    out = G.smooth(COUNTRY, "lian4", 3)
+    out = geojson_smooth(COUNTRY, "lian4", 3)
     assert COUNTRY == before  # the input is not changed
     polygon = out["features"][0]["geometry"]["coordinates"]
     for smoothed, original in zip(polygon, COUNTRY["features"][0]["geometry"]["coordinates"]):
@@ -62,7 +62,7 @@ def test_every_ring_and_line_is_smoothed_as_the_core_would():
 
 
 def test_everything_else_of_the_document_is_kept():
-    out = G.smooth(COUNTRY, "chaikin", 1)
+    out = geojson_smooth(COUNTRY, "chaikin", 1)
     assert out["name"] == "countries" and out["crs_note"] == COUNTRY["crs_note"]
     for a, b in zip(out["features"], COUNTRY["features"]):
         assert {k: v for k, v in a.items() if k != "geometry"} == {k: v for k, v in b.items() if k != "geometry"}
@@ -73,10 +73,10 @@ def test_everything_else_of_the_document_is_kept():
 
 def test_single_geometries_and_text_and_collections():
     line = {"type": "LineString", "coordinates": [[0, 0], [1, 1], [2, 0]]}
-    assert G.smooth(json.dumps(line), "chaikin", 1)["coordinates"] == [[0, 0], [0.25, 0.25], [0.75, 0.75],
+    assert geojson_smooth(json.dumps(line), "chaikin", 1)["coordinates"] == [[0, 0], [0.25, 0.25], [0.75, 0.75],
                                                                        [1.25, 0.75], [1.75, 0.25], [2, 0]]
     collection = {"type": "GeometryCollection", "geometries": [line, {"type": "Point", "coordinates": [5, 5]}]}
-    out = G.smooth(collection, "chaikin", 1)
+    out = geojson_smooth(collection, "chaikin", 1)
     assert len(out["geometries"][0]["coordinates"]) == 6 and out["geometries"][1]["coordinates"] == [5, 5]
 
 
@@ -100,7 +100,7 @@ def test_single_geometries_and_text_and_collections():
 ])
 def test_bad_geojson_names_the_feature_and_the_problem(document, message):
     with pytest.raises(circlecut.InputError, match=message.replace("[", r"\[").replace("(", r"\(").replace(")", r"\)")):
-        G.smooth(document, "lian4", 2)
+        geojson_smooth(document, "lian4", 2)
 
 
 EXE = Path(sys.executable).with_name("circlecut")
@@ -113,7 +113,7 @@ def test_cli_smooths_a_feature_collection_file_and_refuses_bad_ones(tmp_path):
     result = subprocess.run([str(EXE), "smooth", str(source), "-o", str(target), "--levels", "2"],
                             capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
-    assert json.loads(target.read_text()) == G.smooth(COUNTRY, "lian4", 2)
+    assert json.loads(target.read_text()) == geojson_smooth(COUNTRY, "lian4", 2)
     bad = tmp_path / "bad.geojson"
     bad.write_text(json.dumps({"type": "Feature", "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [1, 0]]]}}))
     result = subprocess.run([str(EXE), "smooth", str(bad), "-o", str(tmp_path / "out.geojson")], capture_output=True,
@@ -124,7 +124,7 @@ def test_cli_smooths_a_feature_collection_file_and_refuses_bad_ones(tmp_path):
 
 
 def test_a_feature_collection_with_corners_kept_and_levels_by_tolerance():
-    out = G.smooth(COUNTRY, "lian4", tolerance=0.01, keep_corners=100)
+    out = geojson_smooth(COUNTRY, "lian4", tolerance=0.01, keep_corners=100)
     for smoothed, original in zip(out["features"][0]["geometry"]["coordinates"],
                                   COUNTRY["features"][0]["geometry"]["coordinates"]):
         expected = circlecut.subdivide(original[:-1], "lian4", tolerance=0.01, keep_corners=100)
@@ -133,4 +133,4 @@ def test_a_feature_collection_with_corners_kept_and_levels_by_tolerance():
     assert river == circlecut.subdivide([[0, 0], [3, 1], [5, 4], [9, 5]], "lian4", closed=False, tolerance=0.01,
                                         keep_corners=100).tolist()
     with pytest.raises(circlecut.InputError, match="not both"):
-        G.smooth(COUNTRY, "lian4", 3, tolerance=0.01)
+        geojson_smooth(COUNTRY, "lian4", 3, tolerance=0.01)

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import circlecut
-from circlecut._levels import level_distance, longest_edge
+from circlecut.accuracy import level_distance, longest_edge
 from support import SCHEMES
 
 QUAD = np.array([[0.0, 0.0], [4.0, 0.0], [5.0, 3.0], [1.0, 4.0]])

@@ -1,26 +1,35 @@
-"""Writes the golden vectors tests/vectors/<scheme>.json from the core, through the Python bindings.
+"""Writes, from the core's registry through the Python bindings, every file the other languages read:
 
     make vectors        # or: .venv/bin/python tools/make_vectors.py tests/vectors
 
-Every scheme, closed and open, on a few shapes (convex, non-convex, with repeated vertices, an open
-spiral, a two-point segment), 3 levels, full precision (the shortest text that reads back to the same
-float64); and web/src/registry.json and web/src/presets.json, the registry, tolerances and the paper's
-shapes for the TypeScript port and the editor. The Rust, Python and TypeScript suites all check these
-files; regenerate them only when a rule changes on purpose, and review the diff.
+- ``tests/vectors/<scheme>.json``: golden vectors of every scheme, closed and open, on a few shapes
+  (convex, non-convex, with repeated vertices, an open spiral, a two-point segment), 3 levels, full
+  precision (the shortest text that reads back to the same float64). The Rust, Python and TypeScript
+  suites check them; regenerate them only when a rule changes on purpose, and review the diff.
+- ``web/src/registry.ts``: the registry, tolerances, error messages and version as a typed module;
+- ``web/src/rules/index.ts``: each nonlinear scheme's TypeScript rule, by name;
+- ``web/src/presets.json``: the paper's shapes for the editor;
+- the ``version`` of ``web/package.json``: the one version, the crate's.
+
+``--check`` writes nothing and exits 1 if any of these files differs from what it would write.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import sys
+from typing import Any
 
 import numpy as np
 
 import circlecut
-import circlecut.examples as E
-from circlecut.examples import NONCONVEX_PENTAGON, SCALENE_TRIANGLE, SPIRAL_OPEN, SQUARE, T_SHAPE
+import circlecut.paper.shapes as E
+from circlecut import _native
+from circlecut.paper.shapes import NONCONVEX_PENTAGON, SCALENE_TRIANGLE, SPIRAL_OPEN, SQUARE, T_SHAPE
 
+ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), ".."))
 LEVELS = 3
 SEGMENT = np.array([[0.0, 0.0], [3.0, 1.0]])
 
@@ -39,27 +48,7 @@ CASES = [
 VARIANTS = {"lian4": [{"kappa": 0.5}, {"kappa": 1.1}], "dlg4": [{"w": 0.1}], "lian3": [{"w": 0.25}],
             "lian3b": [{"w": 0.3}]}
 
-
-def vectors_for(info: dict) -> dict:
-    cases = []
-    for params in [{}] + VARIANTS.get(info["name"], []):
-        chosen = circlecut.scheme(info["name"], **params)
-        for name, points, closed, keep_ends in CASES:
-            out = chosen.subdivide(points, LEVELS, closed=closed, keep_ends=keep_ends)
-            suffix = "".join(f"_{k}_{v:g}" for k, v in params.items())
-            cases.append({"name": name + suffix, "closed": closed, "keep_ends": keep_ends, "levels": LEVELS,
-                          "params": params, "input": points.tolist(), "output": out.tolist()})
-    defaults = {p["name"]: p["default"] for p in info["params"]}
-    return {"scheme": info["name"], "defaults": defaults, "version": circlecut.__version__,
-            "generator": "tools/make_vectors.py", "cases": cases}
-
-
-#: The registry and tolerances as the web port reads them (one source: the core's registry).
-WEB_REGISTRY = os.path.join(os.path.dirname(__file__), "..", "web", "src", "registry.json")
-
-
-#: The editor's presets: the paper's shapes, from circlecut.examples (one source for every language).
-WEB_PRESETS = os.path.join(os.path.dirname(__file__), "..", "web", "src", "presets.json")
+#: The editor's presets: the paper's shapes, from circlecut.paper.shapes (one source for every language).
 PRESETS = [
     ("square", "Square", E.SQUARE, True),
     ("scalene_triangle", "Scalene triangle", E.SCALENE_TRIANGLE, True),
@@ -75,38 +64,179 @@ PRESETS = [
     ("impulse_two", "Impulse, two points (open)", E.IMPULSE_TWO, False),
 ]
 
-
-def web_registry() -> dict:
-    return {"generator": "tools/make_vectors.py", "version": circlecut.__version__,
-            "tolerances": circlecut.TOLERANCES, "schemes": circlecut.schemes()}
+GENERATED = "Written by tools/make_vectors.py (make vectors) from the core's registry: do not edit."
 
 
-def web_presets() -> dict:
+def vectors_for(info: dict[str, Any]) -> dict[str, Any]:
+    cases = []
+    for params in [{}] + VARIANTS.get(info["name"], []):
+        chosen = circlecut.scheme(info["name"], **params)
+        for name, points, closed, keep_ends in CASES:
+            out = chosen.subdivide(points, LEVELS, closed=closed, keep_ends=keep_ends)
+            suffix = "".join(f"_{k}_{v:g}" for k, v in params.items())
+            cases.append({"name": name + suffix, "closed": closed, "keep_ends": keep_ends, "levels": LEVELS,
+                          "params": params, "input": points.tolist(), "output": out.tolist()})
+    defaults = {p["name"]: p["default"] for p in info["params"]}
+    return {"scheme": info["name"], "defaults": defaults, "generator": "tools/make_vectors.py", "cases": cases}
+
+
+def _camel(key: str) -> str:
+    head, *rest = key.split("_")
+    return head + "".join(part.title() for part in rest)
+
+
+def _ts(value: Any, indent: int = 0, camel: bool = False) -> str:
+    """A TypeScript literal: JSON with Infinity, keys in camelCase when ``camel``."""
+    pad = "  " * indent
+    if isinstance(value, dict):
+        if not value:
+            return "{}"
+        items = [f"{pad}  {_camel(k) if camel else k}: {_ts(v, indent + 1, camel)}," for k, v in value.items()]
+        return "{\n" + "\n".join(items) + f"\n{pad}}}"
+    if isinstance(value, (list, tuple)):
+        if not value:
+            return "[]"
+        if all(not isinstance(v, (dict, list, tuple)) for v in value):
+            return "[" + ", ".join(_ts(v) for v in value) + "]"
+        return "[\n" + "\n".join(f"{pad}  {_ts(v, indent + 1, camel)}," for v in value) + f"\n{pad}]"
+    if isinstance(value, float) and value == float("inf"):
+        return "Infinity"
+    return json.dumps(value, ensure_ascii=False)
+
+
+def web_registry() -> str:
+    """web/src/registry.ts: the registry as typed data (no imports, so every module may read it)."""
+    schemes = circlecut.schemes()
+    templates = dict(_native.error_templates())
+    return f"""// {GENERATED}
+/** The core's registry of built-in schemes, its tolerances and its error messages. */
+
+export type Preserves = "incircle" | "circumcircle" | "none";
+
+/** The values a parameter may take: an interval, each end open or closed, whole numbers when `integer`. */
+export interface ParamRange {{
+  readonly low: number;
+  readonly high: number;
+  readonly lowOpen: boolean;
+  readonly highOpen: boolean;
+  readonly integer: boolean;
+  readonly text: string;
+}}
+
+export interface ParamInfo {{
+  readonly name: string;
+  readonly default: number;
+  readonly range: ParamRange;
+  readonly doc: string;
+}}
+
+/** One weight of a linear mask: `weight + slope · w` at `offset` from vertex P_k (`w`: the scheme's parameter). */
+export type Tap = readonly [offset: number, weight: number, slope: number];
+
+export interface SchemeInfo {{
+  readonly name: string;
+  readonly summary: string;
+  readonly arity: number;
+  readonly vertexSlots: number;
+  readonly linear: boolean;
+  readonly interpolating: boolean;
+  readonly preserves: Preserves;
+  readonly equations: string;
+  readonly caveats: readonly string[];
+  readonly masks: readonly (readonly Tap[])[] | null;
+  readonly params: readonly ParamInfo[];
+}}
+
+export const VERSION = {json.dumps(circlecut.__version__)};
+
+export const SCHEMES: readonly SchemeInfo[] = {_ts(schemes, camel=True)};
+
+export const TOLERANCES = {_ts(circlecut.TOLERANCES)} as const;
+
+/** Every error kind of the core and its message: `{{field}}` stands for the field's text. */
+export const MESSAGES = {_ts(templates)} as const;
+
+export type ErrorKind = keyof typeof MESSAGES;
+"""
+
+
+def web_rules() -> str:
+    """web/src/rules/index.ts: every nonlinear scheme's rule (web/src/rules/<name>.ts), by name."""
+    names = [s["name"] for s in circlecut.schemes() if not s["linear"]]
+    imports = "\n".join(f'import {{ rule as {_camel(n)} }} from "./{n}.js";' for n in names)
+    table = "\n".join(f"  {n}: {_camel(n)}," for n in names)
+    return f"""// {GENERATED}
+import type {{ LocalRule }} from "../local.js";
+{imports}
+
+export type Params = Readonly<Record<string, number>>;
+
+/** The rule of each nonlinear scheme for (checked) parameter values. */
+export const RULES: Readonly<Record<string, (params: Params) => LocalRule<unknown>>> = {{
+{table}
+}};
+"""
+
+
+def web_presets() -> dict[str, Any]:
     return {"generator": "tools/make_vectors.py",
             "presets": [{"name": name, "label": label, "points": points.tolist(), "closed": closed}
                         for name, label, points, closed in PRESETS]}
 
 
-def _write_json(path: str, data: dict) -> None:
-    with open(path + ".tmp", "w", encoding="utf-8") as handle:
-        json.dump(data, handle, indent=1, allow_nan=False)
-        handle.write("\n")
-    os.replace(path + ".tmp", path)
-    print(os.path.normpath(path))
+def package_json(text: str) -> str:
+    """web/package.json with the crate's version."""
+    return re.sub(r'"version": "[^"]*"', f'"version": "{circlecut.__version__}"', text, count=1)
 
 
-def main(outdir: str) -> None:
-    _write_json(WEB_REGISTRY, web_registry())
-    _write_json(WEB_PRESETS, web_presets())
+def _json(data: Any) -> str:
+    return json.dumps(data, indent=1, allow_nan=False) + "\n"
+
+
+def outputs(outdir: str) -> dict[str, str]:
+    """Every file this writes, by path, with its text."""
+    files = {os.path.join(outdir, f"{info['name']}.json"): _json(vectors_for(info)) for info in circlecut.schemes()}
+    web = os.path.join(ROOT, "web")
+    files[os.path.join(web, "src", "registry.ts")] = web_registry()
+    files[os.path.join(web, "src", "rules", "index.ts")] = web_rules()
+    files[os.path.join(web, "src", "presets.json")] = _json(web_presets())
+    package = os.path.join(web, "package.json")
+    with open(package, encoding="utf-8") as handle:
+        files[package] = package_json(handle.read())
+    return files
+
+
+def stale(outdir: str) -> list[str]:
+    """The files that differ from what ``main`` would write."""
+    different = []
+    for path, text in outputs(outdir).items():
+        try:
+            with open(path, encoding="utf-8") as handle:
+                current = handle.read()
+        except FileNotFoundError:
+            current = None
+        if current != text:
+            different.append(os.path.relpath(path, ROOT))
+    return different
+
+
+def main(argv: list[str]) -> int:
+    check = "--check" in argv
+    args = [a for a in argv if a != "--check"]
+    outdir = args[0] if args else os.path.join(ROOT, "tests", "vectors")
+    if check:
+        different = stale(outdir)
+        for path in different:
+            print(f"stale: {path} (run make vectors)")
+        return 1 if different else 0
     os.makedirs(outdir, exist_ok=True)
-    for info in circlecut.schemes():
-        path = os.path.join(outdir, f"{info['name']}.json")
+    for path, text in outputs(outdir).items():
         with open(path + ".tmp", "w", encoding="utf-8") as handle:
-            json.dump(vectors_for(info), handle, indent=1, allow_nan=False)
-            handle.write("\n")
+            handle.write(text)
         os.replace(path + ".tmp", path)
-        print(path)
+        print(os.path.relpath(path, ROOT))
+    return 0
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "tests/vectors")
+    sys.exit(main(sys.argv[1:]))

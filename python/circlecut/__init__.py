@@ -8,22 +8,27 @@ convex; the classic linear schemes and the other nonlinear schemes of the paper 
 >>> curve = circlecut.subdivide([[0, 0], [4, 0], [1, 3]], "lian4", levels=6)
 >>> curve.shape
 (192, 2)
+
+The package, bottom to top: ``errors``; the native core (``_native``); ``options``, ``schemes``,
+``pipeline`` and ``api`` (arrays in, arrays out); ``document``, ``formats`` and ``integrations``
+(files and other libraries' data); ``smoothing`` and ``cli``; ``analysis`` and ``paper`` (measuring
+curves, the paper's figures).
 """
 
-from ._native import InputError, __version__
-from ._api import scheme, schemes, subdivide, subdivide_many
-from ._scheme import DEFAULT_MAX_POINTS, TOLERANCES, LinearScheme, NonlinearScheme, Scheme
+from ._native import __version__
+from .api import subdivide, subdivide_many, smooth_curves
+from .errors import (AllocationError, BadOffsetsError, BadParameterError, BadRuleError, BufferLengthError,
+                     FormatError, InputError, InternalError, MissingDependencyError, NonFiniteError, OutOfRangeError,
+                     TooFewPointsError, TooManyLevelsError, TooManyPointsError, UnknownParameterError,
+                     UnknownSchemeError)
+from .options import DEFAULT_MAX_POINTS, Options
+from .schemes import TOLERANCES, LinearScheme, NonlinearScheme, Scheme, registry, scheme, schemes
+from .smoothing import smooth
 
 __all__ = [
-    "DEFAULT_MAX_POINTS",
-    "InputError",
-    "LinearScheme",
-    "NonlinearScheme",
-    "Scheme",
-    "TOLERANCES",
-    "__version__",
-    "scheme",
-    "schemes",
-    "subdivide",
-    "subdivide_many",
+    "AllocationError", "BadOffsetsError", "BadParameterError", "BadRuleError", "BufferLengthError",
+    "DEFAULT_MAX_POINTS", "FormatError", "InputError", "InternalError", "LinearScheme", "MissingDependencyError",
+    "NonFiniteError", "NonlinearScheme", "Options", "OutOfRangeError", "Scheme", "TOLERANCES", "TooFewPointsError",
+    "TooManyLevelsError", "TooManyPointsError", "UnknownParameterError", "UnknownSchemeError", "__version__",
+    "registry", "scheme", "schemes", "smooth", "smooth_curves", "subdivide", "subdivide_many",
 ]

@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 import numbers
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
-from ._native import InputError
+from .errors import InputError, NonFiniteError
+
+#: The largest count the native core takes (a usize): larger budgets mean "no limit".
+NATIVE_MAX = 2**64 - 1
 
 
-def as_points(points, what: str = "points") -> np.ndarray:
+def as_points(points: Any, what: str = "points") -> NDArray[np.float64]:
     """An ``(n, 2)`` C-contiguous float64 copy-or-view of an array-like of real numbers."""
     try:
         array = np.asarray(points)
@@ -21,7 +26,10 @@ def as_points(points, what: str = "points") -> np.ndarray:
             if isinstance(value, bool) or not isinstance(value, numbers.Real):
                 where = f"point {index // 2}" if array.ndim == 2 and array.shape[-1] == 2 else f"entry {index}"
                 raise InputError(f"{what} must be an (n, 2) array of real numbers: {where} has {value!r}")
-        array = array.astype(np.float64)
+        try:
+            array = array.astype(np.float64)
+        except OverflowError:
+            raise InputError(f"{what}: a coordinate is too large for a float64") from None
     if array.dtype.kind not in "iuf":
         raise InputError(f"{what} must be an (n, 2) array of real numbers, got dtype {array.dtype}")
     if array.ndim != 2 or array.shape[1] != 2:
@@ -29,27 +37,45 @@ def as_points(points, what: str = "points") -> np.ndarray:
     return np.ascontiguousarray(array, dtype=np.float64)
 
 
-def as_count(name: str, value) -> int:
-    """A whole number >= 0 (``levels``, ``max_points``)."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+def as_count(name: str, value: Any) -> int:
+    """A whole number >= 0 (``levels``, ``max_points``, ``threads``); numpy integers too."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
         raise InputError(f"{name} must be a whole number >= 0, got {value!r}")
     if value < 0:
         raise InputError(f"{name} must be a whole number >= 0, got {value}")
     return int(value)
 
 
-def as_real(scheme: str, name: str, value) -> float:
+def native_count(value: int) -> int:
+    """A count as the core takes it: above its largest, the largest (which no output reaches)."""
+    return min(value, NATIVE_MAX)
+
+
+def as_positive(name: str, value: Any) -> float:
+    """A finite real number > 0 (``tolerance``, ``max_segment``); numpy scalars too."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise InputError(f"{name} must be a finite number > 0, got {value!r}")
+    number = float(value)
+    if not (number > 0 and np.isfinite(number)):
+        raise InputError(f"{name} must be a finite number > 0, got {value!r}")
+    return number
+
+
+def as_real(scheme: str, name: str, value: Any) -> float:
     """A real parameter value; its range is checked by the core."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise InputError(f"{scheme}: parameter {name} must be a real number, got {value!r}")
-    return float(value)
+    try:
+        return float(value)
+    except OverflowError:
+        raise InputError(f"{scheme}: parameter {name} = {value} is too large for a float64") from None
 
 
-def as_finite_points(points, what: str = "points") -> np.ndarray:
+def as_finite_points(points: Any, what: str = "points") -> NDArray[np.float64]:
     """``as_points``, and every coordinate finite (the analysis functions measure, they do not guess)."""
     array = as_points(points, what)
     bad = np.flatnonzero(~np.isfinite(array).all(axis=1))
     if bad.size:
         x, y = array[bad[0]]
-        raise InputError(f"{what}: point {bad[0]} has a non-finite coordinate ({x}, {y})")
+        raise NonFiniteError(f"{what}: point {bad[0]} has a non-finite coordinate ({x}, {y})", index=int(bad[0]))
     return array

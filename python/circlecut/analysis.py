@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._checks import as_finite_points as as_points
-from ._native import InputError
-from ._scheme import TOLERANCES
+from .errors import InputError
+from .schemes import TOLERANCES, scheme as make_scheme
 
 __all__ = ["Smoothness", "arc_length", "compare", "curvature", "curvature_comb", "fit_circle", "incircle",
            "radial_deviation", "smoothness", "tangency_error", "turn_sines", "turning_angles"]
@@ -177,8 +177,6 @@ def smoothness(scheme, polygon, levels: int = 7, closed: bool = True, orders=(1,
                **params) -> Smoothness:
     """Subdivide level by level and measure how the curve settles (see ``Smoothness``). Open curves
     are measured away from their ends (the middle 80%), where the end rules do not reach."""
-    from ._api import scheme as make_scheme
-
     chosen = make_scheme(scheme, **params) if isinstance(scheme, str) else scheme.with_params(**params)
     if levels < 2:
         raise InputError(f"smoothness needs at least 2 levels, got {levels}")
@@ -219,8 +217,6 @@ def compare(schemes, polygon, levels: int = 6, closed: bool = True) -> dict[str,
     error (tangency to the polygon's incircle for an incircle scheme, else the radial deviation from
     the best-fitting circle), the smoothness exponent, the last turning-angle decay and the
     curvature's range and whether it stays bounded."""
-    from ._api import scheme as make_scheme
-
     columns = {k: [] for k in ("scheme", "points", "circle", "circle_error", "exponent", "angle_decay",
                                "curvature_min", "curvature_max", "curvature_bounded")}
     circle = incircle(polygon) if closed else None

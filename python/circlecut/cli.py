@@ -1,17 +1,23 @@
-"""The ``circlecut`` command: ``schemes``, ``smooth``, ``info``, ``demo``, ``gallery``, ``findings``."""
+"""The ``circlecut`` command: ``schemes``, ``smooth``, ``info``, ``demo``, ``gallery``, ``findings``.
+
+Every error reaches the user as one line on stderr: bad input (a file, an option, a value) exits 2,
+an internal error exits 1 and asks for a report, Ctrl-C exits 130; no traceback is printed.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 import time
+from typing import Any, NoReturn, Sequence, TextIO
 
 from . import __version__
-from ._api import scheme as make_scheme, schemes, smooth_curves
-from ._checks import as_count
-from ._io import FORMATS, format_of, load, render, write_atomic
-from ._native import InputError
-from ._scheme import DEFAULT_MAX_POINTS
+from .api import smooth_curves
+from .errors import InputError, InternalError, MissingDependencyError
+from .formats import FORMATS, ReadSettings, convert, format_of, read
+from .formats.files import read_text, write_atomic
+from .options import DEFAULT_MAX_POINTS, Options
+from .schemes import registry, scheme as make_scheme
 
 EXAMPLES = """examples:
   circlecut smooth square.json -o round.json --scheme lian4 --levels 6
@@ -27,7 +33,7 @@ EXAMPLES = """examples:
 class _Parser(argparse.ArgumentParser):
     """Usage errors as one line on stderr, exit status 2."""
 
-    def error(self, message):
+    def error(self, message: str) -> NoReturn:
         sys.stderr.write(f"{self.prog}: error: {message} (see {self.prog} --help)\n")
         sys.exit(2)
 
@@ -45,13 +51,14 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"circlecut {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    sub.add_parser("schemes", help="list the schemes and their parameters")
-    extensions = ", ".join("." + f for f in FORMATS)
+    sub.add_parser("schemes", help="list the schemes, their parameters and caveats")
+    extensions = ", ".join(e for f in FORMATS.values() for e in f.extensions)
+    formats = tuple(FORMATS)
 
     smooth = sub.add_parser("smooth", help="subdivide the curves of a file or of stdin",
                             epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
     smooth.add_argument("input", help=f"input file ({extensions}), or - for stdin; e.g. shapes.geojson")
-    smooth.add_argument("-o", "--output", help="output file, written atomically; stdout if absent; "
+    smooth.add_argument("-o", "--output", help="output file, written atomically, or - for stdout (the default); "
                         "e.g. -o smooth.svg")
     smooth.add_argument("--scheme", default="lian4", help="scheme name (default lian4; see 'circlecut schemes'); "
                         "e.g. --scheme chaikin")
@@ -74,10 +81,11 @@ def _parser() -> argparse.ArgumentParser:
                         help="SVG: flatten curved path segments to within this distance (default: their end "
                         "points only); e.g. --flatten-tolerance 0.1")
     smooth.add_argument("--max-points", type=int, default=DEFAULT_MAX_POINTS,
-                        help=f"point budget per curve (default {DEFAULT_MAX_POINTS}); e.g. --max-points 1000000")
-    smooth.add_argument("--from", dest="from_format", choices=FORMATS, help="input format when the extension does "
-                        "not tell (stdin); e.g. --from geojson")
-    smooth.add_argument("--to", dest="to_format", choices=FORMATS, help="output format when the extension does "
+                        help=f"point budget of the whole output, checked before any work (default "
+                        f"{DEFAULT_MAX_POINTS}); e.g. --max-points 1000000")
+    smooth.add_argument("--from", dest="from_format", choices=formats, help="input format when the extension does "
+                        "not tell (stdin: GeoJSON, SVG and DXF are recognised); e.g. --from geojson")
+    smooth.add_argument("--to", dest="to_format", choices=formats, help="output format when the extension does "
                         "not tell (stdout); e.g. --to svg")
     smooth.add_argument("-q", "--quiet", action="store_true", help="no progress bar on stderr; e.g. -q")
 
@@ -89,7 +97,7 @@ def _parser() -> argparse.ArgumentParser:
     info.add_argument("--open", action="store_true", help="JSON/CSV curves without \"closed\" are open")
     info.add_argument("--no-keep-ends", dest="keep_ends", action="store_false", help="count open curves with free ends")
     info.add_argument("--flatten-tolerance", type=float, help="SVG: flatten curved segments to this distance")
-    info.add_argument("--from", dest="from_format", choices=FORMATS, help="input format; e.g. --from csv")
+    info.add_argument("--from", dest="from_format", choices=formats, help="input format; e.g. --from csv")
 
     demo = sub.add_parser("demo", help="draw the bundled shapes with every classic scheme as SVG")
     demo.add_argument("outdir", nargs="?", default="out", help="folder to write into (default out)")
@@ -99,60 +107,80 @@ def _parser() -> argparse.ArgumentParser:
     gallery.add_argument("--editor", help="link the index page to the curve editor at this address")
 
     findings = sub.add_parser("findings", help="measure every scheme and write the findings as Markdown")
-    findings.add_argument("output", nargs="?", default="docs/findings.md", help="file to write (default docs/findings.md)")
+    findings.add_argument("output", help="file to write, e.g. findings.md")
     return parser
 
 
-def _scheme_options(parser) -> None:
-    parser.add_argument("--kappa", type=float, help="lian4 radius factor (default 1); e.g. --kappa 0.9")
-    parser.add_argument("--eps", type=float, help="lian4 turn threshold (default 1e-12); e.g. --eps 1e-9")
-    parser.add_argument("--w", type=float, help="tension of dlg4, lian3, lian3b; e.g. --w 0.0625")
+def _scheme_options(parser: argparse.ArgumentParser) -> None:
+    """One option per parameter name of the registry, its help from the registry's docs."""
+    seen: dict[str, list[dict[str, Any]]] = {}
+    for info in registry():
+        for param in info["params"]:
+            seen.setdefault(param["name"], []).append({**param, "scheme": info["name"]})
+    for name, uses in seen.items():
+        takers = ", ".join(f"{u['scheme']} (default {u['default']:g})" for u in uses)
+        example = uses[0]["default"]
+        parser.add_argument(f"--{name}", type=float, dest=f"param_{name}",
+                            help=f"{uses[0]['doc']}; {uses[0]['range']['text']}; for {takers}; e.g. --{name} {example:g}")
 
 
 def _schemes_table() -> str:
-    rows = [("name", "arity", "kind", "interpolating", "preserves", "equations", "parameters")]
-    for info in schemes():
+    rows = [("name", "arity", "kind", "interpolating", "preserves", "equations", "parameters", "caveats")]
+    for info in registry():
         params = ", ".join(f"{p['name']}={p['default']:g}" for p in info["params"]) or "-"
         rows.append((info["name"], str(info["arity"]), "linear" if info["linear"] else "nonlinear",
-                     "yes" if info["interpolating"] else "no", info["preserves"], info["equations"], params))
+                     "yes" if info["interpolating"] else "no", info["preserves"], info["equations"], params,
+                     "; ".join(info["caveats"])))
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     return "\n".join("  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows) + "\n"
 
 
-def _read(args):
-    """The input document, its format and the output format."""
-    source = format_of(args.input, args.from_format)
-    if args.input == "-":
-        text = sys.stdin.read()
-    else:
-        try:
-            with open(args.input, encoding="utf-8") as handle:
-                text = handle.read()
-        except (OSError, UnicodeDecodeError) as exc:
-            raise InputError(f"cannot read {args.input}: {getattr(exc, 'strerror', None) or exc}") from None
-    return load(source, text, default_closed=not args.open, flatten_tolerance=args.flatten_tolerance), source
+def sniff(text: str) -> str:
+    """The format of text from standard input: SVG, DXF or GeoJSON by their look, else JSON, else CSV."""
+    head = text.lstrip()[:4096]
+    if head.startswith("<"):
+        return "svg"
+    if head.startswith("0") and "SECTION" in head[:200]:
+        return "dxf"
+    if head.startswith("{") and '"type"' in head and '"points"' not in head:
+        return "geojson"
+    if head.startswith(("[", "{")):
+        return "json"
+    return "csv"
 
 
-def _smooth(args) -> None:
-    params = {k: v for k, v in (("kappa", args.kappa), ("eps", args.eps), ("w", args.w)) if v is not None}
-    chosen = make_scheme(args.scheme, **params)
+def _read(args: argparse.Namespace) -> tuple[Any, str]:
+    """The input document and its format."""
+    known = args.from_format or (None if args.input == "-" else format_of(args.input))
+    text = read_text(args.input)
+    source = known or sniff(text)
+    settings = ReadSettings(default_closed=not args.open, flatten_tolerance=args.flatten_tolerance)
+    return read(text, source, settings), source
+
+
+def _params(args: argparse.Namespace) -> dict[str, float]:
+    return {k[len("param_"):]: v for k, v in vars(args).items() if k.startswith("param_") and v is not None}
+
+
+def _smooth(args: argparse.Namespace) -> None:
+    chosen = make_scheme(args.scheme, **_params(args))
+    options = Options(levels=args.levels, tolerance=args.tolerance, max_segment=args.max_segment,
+                      keep_ends=args.keep_ends, keep_corners=args.keep_corners,
+                      corners=tuple(args.corners) if args.corners is not None else None, max_points=args.max_points)
     document, source = _read(args)
     target = format_of(args.output, args.to_format, fallback=source)
-    curves = document.curves
-    progress = Progress(sum(len(c.points) for c in curves), quiet=args.quiet)
-    smooth_curves(curves, chosen, args.levels, keep_ends=args.keep_ends, max_points=args.max_points,
-                  tolerance=args.tolerance, max_segment=args.max_segment, keep_corners=args.keep_corners,
-                  corners=args.corners, progress=progress.update)
+    progress = Progress(sum(len(c.points) for c in document.curves), quiet=args.quiet)
+    smooth_curves(document.curves, chosen, options=options, progress=progress.update)
     progress.close()
-    _emit(args.output, document.text() if target == source else render(target, curves))
+    write_atomic(args.output or "-", convert(document, target))
 
 
-def _info(args) -> str:
+def _info(args: argparse.Namespace) -> str:
     chosen = make_scheme(args.scheme)
     document, source = _read(args)
     curves = document.curves
-    levels = as_count("levels", args.levels)
-    closed = sum(c.closed for c in curves)
+    levels = args.levels
+    closed = sum(bool(c.closed) for c in curves)
     sizes = [len(c.points) for c in curves]
     totals = [0] * (levels + 1)
     for curve, n in zip(curves, sizes):
@@ -171,7 +199,8 @@ class Progress:
 
     DELAY = 1.0
 
-    def __init__(self, total_points: int, quiet: bool = False, stream=None, clock=time.monotonic):
+    def __init__(self, total_points: int, quiet: bool = False, stream: TextIO | None = None,
+                 clock: Any = time.monotonic):
         self.stream = stream or sys.stderr
         self.enabled = not quiet and hasattr(self.stream, "isatty") and self.stream.isatty()
         self.clock, self.start, self.shown = clock, clock(), False
@@ -192,40 +221,57 @@ class Progress:
             self.stream.flush()
 
 
-def _emit(output: str | None, text: str) -> None:
-    if output:
-        write_atomic(output, text)
-    else:
-        sys.stdout.write(text)
+def _run(args: argparse.Namespace) -> None:
+    if args.command == "schemes":
+        sys.stdout.write(_schemes_table())
+    elif args.command == "smooth":
+        _smooth(args)
+    elif args.command == "info":
+        sys.stdout.write(_info(args))
+    elif args.command == "demo":
+        from .paper.demo import write_demo
+
+        for path in write_demo(args.outdir):
+            print(path)
+    elif args.command == "gallery":
+        from .paper.gallery import write_gallery
+
+        paths = write_gallery(args.outdir, editor=args.editor)
+        print(f"{len(paths)} files in {args.outdir}, open {paths[-1]}")
+    elif args.command == "findings":
+        from .paper.findings import write_findings
+
+        print(write_findings(args.output))
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+def main(argv: Sequence[str] | None = None) -> int:
+    """The command; returns its exit status (0 done, 1 internal error, 2 bad input, 130 interrupted)."""
     try:
-        if args.command == "schemes":
-            sys.stdout.write(_schemes_table())
-        elif args.command == "smooth":
-            _smooth(args)
-        elif args.command == "info":
-            sys.stdout.write(_info(args))
-        elif args.command == "demo":
-            from .demo import write_demo
-
-            for path in write_demo(args.outdir):
-                print(path)
-        elif args.command == "gallery":
-            from .gallery import write_gallery
-
-            paths = write_gallery(args.outdir, editor=args.editor)
-            print(f"{len(paths)} files in {args.outdir}, open {paths[-1]}")
-        elif args.command == "findings":
-            from .findings import write_findings
-
-            print(write_findings(args.output))
-    except InputError as exc:
-        sys.stderr.write(f"circlecut: error: {exc}\n")
-        return 2
+        args = _parser().parse_args(argv)
+        _run(args)
+    except (InputError, MissingDependencyError) as exc:
+        return _fail(f"error: {exc}", 2)
+    except BrokenPipeError:
+        return 0
+    except OSError as exc:
+        return _fail(f"error: {exc.strerror if exc.filename is None and exc.strerror else exc}", 2)
+    except MemoryError as exc:
+        return _fail(f"error: out of memory ({exc or 'the result does not fit'})", 2)
+    except KeyboardInterrupt:
+        return _fail("interrupted", 130)
+    except (InternalError, Exception) as exc:  # a bug: one line, and a request for a report
+        return _fail(f"internal error: {type(exc).__name__}: {exc} (a bug: please report it with the input)", 1)
     return 0
+
+
+def _fail(message: str, status: int) -> int:
+    text = " ".join(str(message).split())
+    try:
+        sys.stderr.write(f"circlecut: {text}\n")
+        sys.stderr.flush()
+    except OSError:
+        pass
+    return status
 
 
 if __name__ == "__main__":

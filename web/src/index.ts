@@ -2,6 +2,7 @@
 export { type Point } from "./vec.js";
 export { InputError } from "./errors.js";
 export { TOLERANCES } from "./tolerance.js";
-export { Scheme, schemes, type SchemeInfo, type Params } from "./scheme.js";
+export { VERSION, type ParamInfo, type ParamRange, type Preserves } from "./registry.js";
+export { Scheme, inRange, schemes, type SchemeInfo, type Params } from "./scheme.js";
 export { subdivide, subdivideLevels, levelSizes, type Options } from "./subdivide.js";
 export { incircle, curvature, type Circle } from "./analysis.js";

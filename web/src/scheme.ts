@@ -1,48 +1,32 @@
 /** Scheme objects: a registry name with immutable parameter values; `withParams` returns a new one.
- * The names, parameters, defaults and ranges come from the core's registry (registry.json). */
-import registry from "./registry.json" with { type: "json" };
-import { InputError } from "./errors.js";
-import { LinearRule, chaikin, dlg4, quartic3, quintic } from "./linear.js";
+ * The names, arities, masks, parameters, defaults and ranges come from the core's registry
+ * (registry.ts, generated), and each nonlinear scheme's rule from rules/. */
+import { type ParamRange, SCHEMES, type SchemeInfo } from "./registry.js";
+import { fail } from "./errors.js";
+import { LinearRule, type Mask } from "./linear.js";
 import type { LocalRule } from "./local.js";
-import { Lian4 } from "./lian4.js";
-import { RatBez } from "./ratbez.js";
-import { Nasri } from "./nasri.js";
-import { Lian3 } from "./lian3.js";
-import { SabinDodgson } from "./sabinDodgson.js";
-import { TOLERANCES } from "./tolerance.js";
+import { RULES, type Params } from "./rules/index.js";
 
-export type SchemeInfo = (typeof registry.schemes)[number];
-export type Params = Record<string, number>;
+export type { Params, SchemeInfo };
 export type Rule = { kind: "linear"; rule: LinearRule } | { kind: "local"; rule: LocalRule<unknown> };
 
 /** The registry of built-in schemes, as the core and the CLI list it. */
-export const schemes = (): SchemeInfo[] => registry.schemes;
+export const schemes = (): readonly SchemeInfo[] => SCHEMES;
 
-const RANGES: Record<string, (x: number) => boolean> = {
-  "a finite number > 0": (x) => x > 0 && Number.isFinite(x),
-  "a number in (0, 1)": (x) => x > 0 && x < 1,
-  "a number in [0, 1)": (x) => x >= 0 && x < 1,
-};
+/** Whether `x` lies in `range`. */
+export function inRange(range: ParamRange, x: number): boolean {
+  const above = range.lowOpen ? x > range.low : x >= range.low;
+  const below = range.highOpen ? x < range.high : x <= range.high;
+  return above && below && Number.isFinite(x) && (!range.integer || Number.isInteger(x));
+}
 
-function build(name: string, p: Params): Rule {
-  const linear = (masks: [number, number][][]) => {
-    const vertexSlots = masks.slice(0, masks.length - 1).findIndex((m) => Math.abs(m.reduce((s, [o, w]) => s + o * w, 0)) > TOLERANCES.VERTEX_SLOT_CENTROID);
-    return { kind: "linear" as const, rule: new LinearRule(masks, vertexSlots < 0 ? masks.length - 1 : vertexSlots) };
-  };
-  const local = (rule: LocalRule<any>) => ({ kind: "local" as const, rule });
-  switch (name) {
-    case "chaikin": return linear(chaikin());
-    case "dlg4": return linear(dlg4(p.w));
-    case "quintic": return linear(quintic());
-    case "quartic3": return linear(quartic3());
-    case "lian4": return local(new Lian4(p.kappa, p.eps));
-    case "ratbez": return local(new RatBez());
-    case "nasri": return local(new Nasri());
-    case "lian3": return local(new Lian3(p.w, true));
-    case "lian3b": return local(new Lian3(p.w, false));
-    case "sabin_dodgson": return local(new SabinDodgson());
+function build(info: SchemeInfo, params: Params): Rule {
+  if (info.masks) {
+    const w = info.params.length ? params[info.params[0].name] : 0;
+    const masks: Mask[] = info.masks.map((mask) => mask.map(([offset, weight, slope]) => [offset, weight + slope * w]));
+    return { kind: "linear", rule: new LinearRule(masks, info.vertexSlots) };
   }
-  throw new InputError(`unknown scheme ${JSON.stringify(name)}`);
+  return { kind: "local", rule: RULES[info.name](params) };
 }
 
 export class Scheme {
@@ -53,31 +37,28 @@ export class Scheme {
   private constructor(info: SchemeInfo, params: Params) {
     this.info = info;
     this.params = Object.freeze({ ...params });
-    this.rule = build(info.name, params);
+    this.rule = build(info, params);
     Object.freeze(this);
   }
 
   static named(name: string, params: Params = {}): Scheme {
-    const info = registry.schemes.find((s) => s.name === name);
-    if (!info) {
-      const known = registry.schemes.map((s) => s.name).join(", ");
-      throw new InputError(`unknown scheme ${JSON.stringify(name)} (known: ${known})`);
-    }
+    const info = SCHEMES.find((s) => s.name === name);
+    if (!info) throw fail("unknown_scheme", { name, known: SCHEMES.map((s) => s.name).join(", ") });
     const defaults = Object.fromEntries(info.params.map((q) => [q.name, q.default]));
     return new Scheme(info, defaults).withParams(params);
   }
 
   /** A copy with these parameters changed, each checked against its range. */
   withParams(params: Params): Scheme {
-    const next = { ...this.params };
+    const next: Record<string, number> = { ...this.params };
     for (const [key, value] of Object.entries(params)) {
       const spec = this.info.params.find((q) => q.name === key);
       if (!spec) {
         const known = this.info.params.map((q) => q.name);
-        throw new InputError(`${this.name} has no parameter ${JSON.stringify(key)} (${known.length ? `it takes: ${known.join(", ")}` : "it takes no parameters"})`);
+        throw fail("unknown_parameter", { scheme: this.name, name: key, known: known.length ? `it takes: ${known.join(", ")}` : "it takes no parameters" });
       }
-      if (typeof value !== "number" || !RANGES[spec.range](value)) {
-        throw new InputError(`${this.name}: parameter ${key} = ${value} is out of range, expected ${spec.range}`);
+      if (typeof value !== "number" || !inRange(spec.range, value)) {
+        throw fail("bad_parameter", { scheme: this.name, name: key, value, expected: spec.range.text });
       }
       next[key] = value;
     }
@@ -98,6 +79,6 @@ export class Scheme {
 
   /** Points attached to each vertex (emitted before the points on its outgoing edge). */
   get vertexSlots(): number {
-    return this.rule.kind === "linear" ? this.rule.rule.vertexSlots : this.rule.rule.vertexSlots;
+    return this.info.vertexSlots;
   }
 }

@@ -1,7 +1,7 @@
 /** The level loop: validation once at the boundary, every level in the local frame, the last one
- * mapped back, the kept ends the input's own points. The same contract as the core (spec §§1, 5, 6). */
+ * mapped back, the kept ends the input's own points. The same contract as the core (docs/schemes.md). */
 import type { Point } from "./vec.js";
-import { InputError } from "./errors.js";
+import { InputError, fail } from "./errors.js";
 import { DEFAULT_MAX_POINTS, MAX_LEVELS } from "./tolerance.js";
 import { type Frame, frameAround, toLocal, toWorld } from "./frame.js";
 import { padded } from "./topology.js";
@@ -27,7 +27,7 @@ export function levelSizes(scheme: Scheme, n: number, levels: number, options: O
     const m = sizes[level - 1];
     const size = closed ? a * m : v * m + (a - v) * (m - 1) + (keepEnds && v === 0 ? 2 : 0);
     if (size > maxPoints) {
-      throw new InputError(`the output would have ${size} points after ${level} levels, over the budget of ${maxPoints} points`);
+      throw fail("too_many_points", { size, levels: level, budget: maxPoints });
     }
     sizes.push(size);
   }
@@ -41,12 +41,12 @@ function checkPoints(points: unknown, closed: boolean): Point[] {
       throw new InputError(`point ${i} must be [x, y] with two numbers, got ${JSON.stringify(p)}`);
     }
     if (!Number.isFinite(p[0]) || !Number.isFinite(p[1])) {
-      throw new InputError(`point ${i} has a non-finite coordinate (${p[0]}, ${p[1]})`);
+      throw fail("non_finite", { index: i, x: p[0], y: p[1] });
     }
   });
   const needed = closed ? 3 : 2;
   if (points.length < needed) {
-    throw new InputError(`${closed ? "a closed" : "an open"} polygon needs at least ${needed} points, got ${points.length}`);
+    throw fail("too_few_points", { topology: closed ? "a closed" : "an open", needed, got: points.length });
   }
   return points as Point[];
 }
@@ -66,7 +66,7 @@ function run(points: Point[], scheme: string | Scheme, levels: number, options: 
   const { closed = true, keepEnds = true } = options;
   const input = checkPoints(points, closed);
   if (!Number.isInteger(levels) || levels < 0) throw new InputError(`levels must be a whole number >= 0, got ${levels}`);
-  if (levels > MAX_LEVELS) throw new InputError(`levels = ${levels} is too many: at most ${MAX_LEVELS}`);
+  if (levels > MAX_LEVELS) throw fail("too_many_levels", { levels, max: MAX_LEVELS });
   levelSizes(chosen, input.length, levels, options);
   const copy = input.map((p): Point => [p[0], p[1]]);
   if (levels === 0) return [copy];
@@ -94,7 +94,7 @@ function finish(local: Point[], input: Point[], frame: Frame, ends: boolean): Po
     out[out.length - 1] = [input[input.length - 1][0], input[input.length - 1][1]];
   }
   const bad = out.findIndex((p) => !Number.isFinite(p[0]) || !Number.isFinite(p[1]));
-  if (bad >= 0) throw new InputError(`output point ${bad} is beyond the float64 range: the input coordinates are too large`);
+  if (bad >= 0) throw fail("out_of_range", { index: bad });
   return out;
 }
 

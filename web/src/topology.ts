@@ -1,4 +1,4 @@
-/** Closed and open polygons, and the phantom vertices beyond an open polygon's ends (spec §5). */
+/** Closed and open polygons, and the phantom vertices beyond an open polygon's ends (docs/schemes.md). */
 import { type Point, dot, length, lengthSquared, scale, sub, add } from "./vec.js";
 import { ZERO_LENGTH } from "./tolerance.js";
 

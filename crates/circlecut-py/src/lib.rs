@@ -1,28 +1,114 @@
-//! `circlecut._native`: the Python bindings. Arrays in, arrays out; every core error becomes
-//! `circlecut.InputError`; native work runs with the interpreter released. The Python package checks
-//! shapes and types before calling here, so these functions take only C-contiguous float64 arrays.
+//! `circlecut._native`: the Python bindings. Arrays in, arrays out; native work runs with the
+//! interpreter released. The Python package checks shapes and types before calling here, so these
+//! functions take only C-contiguous float64 arrays.
+//!
+//! Every entry point runs under [`guard`]: a core error becomes the exception class of its kind
+//! (`circlecut.errors`, with `.kind`, `.index` and `.curve` from the error itself), a refused
+//! allocation a `MemoryError`, and a panic — a bug — `circlecut.errors.InternalError`. Nothing
+//! that happens here can end the interpreter.
 
+use std::cell::RefCell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Once;
 
 use circlecut::{Error, LinearScheme, Options, Padding, Phantom, Point, Scheme, SchemeInfo, Threads, Topology};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::create_exception;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-create_exception!(circlecut, InputError, PyValueError, "Bad input: the message names the problem and the index.");
-
-fn input_error(err: Error) -> PyErr {
-    InputError::new_err(err.to_string())
+thread_local! {
+    /// The message of the last panic on this thread, kept by the panic hook instead of printed.
+    static PANIC: RefCell<Option<String>> = const { RefCell::new(None) };
 }
 
-/// Runs native work without the interpreter, turning a panic (a bug) into a RuntimeError.
-fn run_native<T: Send>(py: Python<'_>, work: impl FnOnce() -> Result<T, Error> + Send) -> PyResult<T> {
-    match py.detach(|| catch_unwind(AssertUnwindSafe(work))) {
-        Ok(result) => result.map_err(input_error),
-        Err(_) => Err(PyRuntimeError::new_err("circlecut internal error (a bug: please report it with the input)")),
+/// A panic is reported once, as an exception: the hook keeps its message and location for it
+/// instead of printing them on the user's terminal.
+fn quiet_panics() {
+    static HOOK: Once = Once::new();
+    HOOK.call_once(|| {
+        std::panic::set_hook(Box::new(|info| {
+            let place = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
+            let text = info
+                .payload()
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| info.payload().downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "a panic".to_string());
+            PANIC.with(|p| *p.borrow_mut() = Some(format!("{text}{place}")));
+        }))
+    });
+}
+
+/// The exception of `circlecut.errors` for a core error, with its structured fields.
+fn core_error(py: Python<'_>, error: &Error) -> PyErr {
+    let made = (|| -> PyResult<PyErr> {
+        let errors = py.import("circlecut.errors")?;
+        let value = errors.call_method1("from_core", (error.kind(), error.to_string(), error.index(), error.curve()))?;
+        Ok(PyErr::from_value(value))
+    })();
+    made.unwrap_or_else(|e| e)
+}
+
+fn internal_error(py: Python<'_>, message: String) -> PyErr {
+    let made = (|| -> PyResult<PyErr> {
+        let errors = py.import("circlecut.errors")?;
+        let value = errors.getattr("InternalError")?.call1((message.clone(),))?;
+        Ok(PyErr::from_value(value))
+    })();
+    made.unwrap_or_else(|_| PyRuntimeError::new_err(message))
+}
+
+/// Why a guarded call failed.
+enum Failure {
+    Core(Error),
+    Python(PyErr),
+}
+
+impl From<Error> for Failure {
+    fn from(error: Error) -> Self {
+        Failure::Core(error)
     }
+}
+
+impl From<PyErr> for Failure {
+    fn from(error: PyErr) -> Self {
+        Failure::Python(error)
+    }
+}
+
+/// Runs `work` holding the interpreter, turning its failures and panics into exceptions.
+fn guard<T>(py: Python<'_>, work: impl FnOnce() -> Result<T, Failure>) -> PyResult<T> {
+    quiet_panics();
+    match catch_unwind(AssertUnwindSafe(work)) {
+        Ok(Ok(value)) => Ok(value),
+        Ok(Err(Failure::Core(error))) => Err(core_error(py, &error)),
+        Ok(Err(Failure::Python(error))) => Err(error),
+        Err(_) => Err(panicked(py)),
+    }
+}
+
+/// Runs native `work` without the interpreter, under the same guard.
+fn detached<T: Send>(py: Python<'_>, work: impl FnOnce() -> Result<T, Error> + Send) -> PyResult<T> {
+    quiet_panics();
+    match py.detach(|| catch_unwind(AssertUnwindSafe(work))) {
+        Ok(Ok(value)) => Ok(value),
+        Ok(Err(error)) => Err(core_error(py, &error)),
+        Err(_) => Err(panicked(py)),
+    }
+}
+
+fn panicked(py: Python<'_>) -> PyErr {
+    let what = PANIC.with(|p| p.borrow_mut().take()).unwrap_or_else(|| "a panic".to_string());
+    internal_error(py, format!("circlecut internal error ({what}); please report it with the input"))
+}
+
+fn input_error(py: Python<'_>, message: String) -> Failure {
+    let made = (|| -> PyResult<PyErr> {
+        let value = py.import("circlecut.errors")?.getattr("InputError")?.call1((message,))?;
+        Ok(PyErr::from_value(value))
+    })();
+    Failure::Python(made.unwrap_or_else(|e| e))
 }
 
 fn topology(closed: bool, keep_ends: bool) -> Topology {
@@ -33,11 +119,11 @@ fn topology(closed: bool, keep_ends: bool) -> Topology {
     }
 }
 
-fn points_of<'a>(array: &'a PyReadonlyArray2<'_, f64>) -> PyResult<&'a [Point]> {
-    let flat = array.as_slice().map_err(|_| InputError::new_err("points must be a C-contiguous array"))?;
+fn points_of<'a>(py: Python<'_>, array: &'a PyReadonlyArray2<'_, f64>) -> Result<&'a [Point], Failure> {
+    let flat = array.as_slice().map_err(|_| input_error(py, "points must be a C-contiguous array".into()))?;
     match (array.shape()[1], circlecut::as_points(flat)) {
         (2, Some(points)) => Ok(points),
-        _ => Err(InputError::new_err(format!("points must have shape (n, 2), got {:?}", array.shape()))),
+        _ => Err(input_error(py, format!("points must have shape (n, 2), got {:?}", array.shape()))),
     }
 }
 
@@ -49,6 +135,33 @@ fn to_array(py: Python<'_>, points: Vec<Point>) -> PyResult<Bound<'_, PyArray2<f
 /// Curves and their offsets, as `subdivide_many` returns them.
 type Batch<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<i64>>);
 
+/// How a call runs: the point budget, the threads (None: every core), whether open curves keep
+/// their ends. Built once by the Python layer's options.
+#[pyclass(frozen, name = "Run", module = "circlecut._native")]
+struct PyRun {
+    #[pyo3(get)]
+    max_points: usize,
+    #[pyo3(get)]
+    threads: Option<usize>,
+    #[pyo3(get)]
+    keep_ends: bool,
+}
+
+#[pymethods]
+impl PyRun {
+    #[new]
+    #[pyo3(signature = (max_points, threads=None, keep_ends=true))]
+    fn new(max_points: usize, threads: Option<usize>, keep_ends: bool) -> Self {
+        PyRun { max_points, threads, keep_ends }
+    }
+}
+
+impl PyRun {
+    fn options(&self) -> Options {
+        Options { max_points: self.max_points, threads: self.threads.map_or(Threads::Auto, Threads::Fixed) }
+    }
+}
+
 /// A subdivision scheme (immutable).
 #[pyclass(frozen, name = "Scheme", module = "circlecut._native")]
 struct PyScheme {
@@ -59,20 +172,19 @@ struct PyScheme {
 impl PyScheme {
     /// The built-in scheme with its default parameters.
     #[staticmethod]
-    fn named(name: &str) -> PyResult<Self> {
-        Scheme::by_name(name).map(|inner| PyScheme { inner }).map_err(input_error)
+    fn named(py: Python<'_>, name: &str) -> PyResult<Self> {
+        guard(py, || Ok(PyScheme { inner: Scheme::by_name(name)? }))
     }
 
     /// A user-defined linear scheme: per slot a list of (offset, weight).
     #[staticmethod]
     #[pyo3(signature = (name, arity, rules, vertex_slots=None))]
-    fn from_rules(name: &str, arity: usize, rules: Vec<Vec<(i32, f64)>>, vertex_slots: Option<usize>) -> PyResult<Self> {
-        let rule = LinearScheme::new(arity, rules, vertex_slots).map_err(input_error)?;
-        Ok(PyScheme { inner: Scheme::linear(name, rule) })
+    fn from_rules(py: Python<'_>, name: &str, arity: usize, rules: Vec<Vec<(i32, f64)>>, vertex_slots: Option<usize>) -> PyResult<Self> {
+        guard(py, || Ok(PyScheme { inner: Scheme::linear(name, LinearScheme::new(arity, rules, vertex_slots)?) }))
     }
 
-    fn with_param(&self, name: &str, value: f64) -> PyResult<Self> {
-        self.inner.with_param(name, value).map(|inner| PyScheme { inner }).map_err(input_error)
+    fn with_param(&self, py: Python<'_>, name: &str, value: f64) -> PyResult<Self> {
+        guard(py, || Ok(PyScheme { inner: self.inner.with_param(name, value)? }))
     }
 
     #[getter]
@@ -122,63 +234,56 @@ impl PyScheme {
         self.inner.linear_rule().map(|r| r.rules().to_vec())
     }
 
-    /// Point counts of levels 0..=levels; InputError over the budget.
-    fn level_sizes(&self, n: usize, levels: usize, closed: bool, keep_ends: bool, max_points: usize) -> PyResult<Vec<usize>> {
-        circlecut::level_sizes(&self.inner, n, levels, topology(closed, keep_ends), max_points).map_err(input_error)
+    /// Point counts of levels 0..=levels; the budget's error over it.
+    fn level_sizes(&self, py: Python<'_>, n: usize, levels: usize, closed: bool, run: &PyRun) -> PyResult<Vec<usize>> {
+        guard(py, || Ok(circlecut::level_sizes(&self.inner, n, levels, topology(closed, run.keep_ends), run.max_points)?))
     }
 
-    #[pyo3(signature = (points, levels, closed, keep_ends, max_points, threads=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn subdivide<'py>(
-        &self,
-        py: Python<'py>,
-        points: PyReadonlyArray2<'py, f64>,
-        levels: usize,
-        closed: bool,
-        keep_ends: bool,
-        max_points: usize,
-        threads: Option<usize>,
-    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let points = points_of(&points)?;
-        let (scheme, topology) = (&self.inner, topology(closed, keep_ends));
-        let options = Options { max_points, threads: threads.map_or(Threads::Auto, Threads::Fixed) };
-        let sizes = circlecut::level_sizes(scheme, points.len(), levels, topology, max_points).map_err(input_error)?;
-        // numpy's own allocation: memory it reuses between calls, instead of fresh pages every time.
-        // SAFETY: the core writes every element of the buffer before anything reads it, or fails,
-        // in which case the array is dropped unread.
-        let array = unsafe { PyArray2::<f64>::new(py, [sizes[levels], 2], false) };
-        let flat = unsafe { array.as_slice_mut() }.map_err(|_| InputError::new_err("output array is not contiguous"))?;
-        let out = circlecut::as_points_mut(flat).ok_or_else(|| InputError::new_err("output array has an odd length"))?;
-        run_native(py, || circlecut::subdivide_into(points, scheme, levels, topology, &options, out))?;
+    /// `levels` levels of one curve, into an array numpy allocates.
+    fn subdivide<'py>(&self, py: Python<'py>, points: PyReadonlyArray2<'py, f64>, levels: usize, closed: bool, run: &PyRun) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (scheme, topology, options) = (&self.inner, topology(closed, run.keep_ends), run.options());
+        let (points, array) = guard(py, || {
+            let points = points_of(py, &points)?;
+            let sizes = circlecut::level_sizes(scheme, points.len(), levels, topology, options.max_points)?;
+            // numpy's own allocation: memory it reuses between calls, instead of fresh pages every
+            // time; it raises MemoryError itself when refused.
+            // SAFETY: the core writes every element of the buffer before anything reads it, or fails,
+            // in which case the array is dropped unread.
+            let array = unsafe { PyArray2::<f64>::new(py, [sizes[levels], 2], false) };
+            Ok((points, array))
+        })?;
+        // SAFETY: the array is new and not shared with Python code while the core fills it.
+        let flat = unsafe { array.as_slice_mut() }.map_err(|_| PyRuntimeError::new_err("output array is not contiguous"))?;
+        let out = circlecut::as_points_mut(flat).ok_or_else(|| PyRuntimeError::new_err("output array has an odd length"))?;
+        detached(py, || circlecut::subdivide_into(points, scheme, levels, topology, &options, out))?;
         Ok(array)
     }
 
     /// Many curves at once: ragged `coords` cut by `offsets`, `closed` one entry or one per curve.
-    #[pyo3(signature = (coords, offsets, closed, keep_ends, levels, max_points, threads=None))]
-    #[allow(clippy::too_many_arguments)]
     fn subdivide_many<'py>(
         &self,
         py: Python<'py>,
         coords: PyReadonlyArray2<'py, f64>,
         offsets: PyReadonlyArray1<'py, i64>,
         closed: PyReadonlyArray1<'py, bool>,
-        keep_ends: bool,
         levels: usize,
-        max_points: usize,
-        threads: Option<usize>,
+        run: &PyRun,
     ) -> PyResult<Batch<'py>> {
-        let coords = points_of(&coords)?;
-        let offsets = offsets.as_slice().map_err(|_| InputError::new_err("offsets must be a contiguous array"))?;
-        let offsets: Vec<usize> = offsets
-            .iter()
-            .enumerate()
-            .map(|(i, &o)| usize::try_from(o).map_err(|_| InputError::new_err(format!("offsets[{i}]: {o} is negative"))))
-            .collect::<PyResult<_>>()?;
-        let closed = closed.as_slice().map_err(|_| InputError::new_err("closed must be a contiguous array"))?;
-        let scheme = &self.inner;
-        let options = Options { max_points, threads: threads.map_or(Threads::Auto, Threads::Fixed) };
+        let (coords, offsets, closed) = guard(py, || {
+            let coords = points_of(py, &coords)?;
+            let offsets = offsets.as_slice().map_err(|_| input_error(py, "offsets must be a contiguous array".into()))?;
+            let offsets = offsets
+                .iter()
+                .enumerate()
+                .map(|(i, &o)| usize::try_from(o).map_err(|_| input_error(py, format!("offsets[{i}]: {o} is negative"))))
+                .collect::<Result<Vec<usize>, Failure>>()?;
+            let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
+            Ok((coords, offsets, closed))
+        })?;
+        let (scheme, options) = (&self.inner, run.options());
+        let keep_ends = run.keep_ends;
         let (out, out_offsets) =
-            run_native(py, || circlecut::subdivide_many(coords, &offsets, closed, keep_ends, scheme, levels, &options))?;
+            detached(py, || circlecut::subdivide_many(coords, &offsets, closed, keep_ends, scheme, levels, &options))?;
         let out_offsets: Vec<i64> = out_offsets.into_iter().map(|o| o as i64).collect();
         Ok((to_array(py, out)?, out_offsets.into_pyarray(py)))
     }
@@ -204,16 +309,29 @@ fn info_dict<'py>(py: Python<'py>, info: &SchemeInfo) -> PyResult<Bound<'py, PyD
     d.set_item("name", info.name)?;
     d.set_item("summary", info.summary)?;
     d.set_item("arity", info.arity)?;
-    d.set_item("linear", info.linear)?;
+    d.set_item("vertex_slots", info.vertex_slots)?;
+    d.set_item("linear", info.is_linear())?;
     d.set_item("interpolating", info.interpolating)?;
     d.set_item("preserves", info.preserves.as_str())?;
     d.set_item("equations", info.equations)?;
+    d.set_item("caveats", info.caveats.to_vec())?;
+    let masks = info.masks().map(|masks| {
+        masks.iter().map(|m| m.iter().map(|t| (t.offset, t.weight, t.slope)).collect::<Vec<_>>()).collect::<Vec<_>>()
+    });
+    d.set_item("masks", masks)?;
     let params = PyList::empty(py);
     for p in info.params {
         let pd = PyDict::new(py);
         pd.set_item("name", p.name)?;
         pd.set_item("default", p.default)?;
-        pd.set_item("range", p.range.as_str())?;
+        let range = PyDict::new(py);
+        range.set_item("low", p.range.low)?;
+        range.set_item("high", p.range.high)?;
+        range.set_item("low_open", p.range.low_open)?;
+        range.set_item("high_open", p.range.high_open)?;
+        range.set_item("integer", p.range.integer)?;
+        range.set_item("text", p.range.text)?;
+        pd.set_item("range", range)?;
         pd.set_item("doc", p.doc)?;
         params.append(pd)?;
     }
@@ -224,22 +342,21 @@ fn info_dict<'py>(py: Python<'py>, info: &SchemeInfo) -> PyResult<Bound<'py, PyD
 /// The registry: one dict per built-in scheme.
 #[pyfunction]
 fn registry(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
-    circlecut::registry().iter().map(|info| info_dict(py, info)).collect()
+    guard(py, || Ok(circlecut::registry().iter().map(|info| info_dict(py, info)).collect::<PyResult<Vec<_>>>()?))
+}
+
+/// Every kind of core error and its message template.
+#[pyfunction]
+fn error_templates() -> Vec<(&'static str, &'static str)> {
+    circlecut::TEMPLATES.to_vec()
 }
 
 /// The polygon with `before`/`after` neighbours: wrapped when closed, phantoms when open.
 #[pyfunction]
-fn padded<'py>(
-    py: Python<'py>,
-    points: PyReadonlyArray2<'py, f64>,
-    closed: bool,
-    before: usize,
-    after: usize,
-    mirror: bool,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let points = points_of(&points)?;
+fn padded<'py>(py: Python<'py>, points: PyReadonlyArray2<'py, f64>, closed: bool, before: usize, after: usize, mirror: bool) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let points = guard(py, || points_of(py, &points))?;
     let phantom = if mirror { Phantom::Mirror } else { Phantom::Straight };
-    let out = run_native(py, || circlecut::padded(points, topology(closed, true), Padding { before, after }, phantom))?;
+    let out = detached(py, || circlecut::padded(points, topology(closed, true), Padding { before, after }, phantom))?;
     to_array(py, out)
 }
 
@@ -258,13 +375,21 @@ fn tolerances(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     Ok(d)
 }
 
+/// Panics on purpose, so that tests can see a panic become `InternalError` (nothing else calls it).
+#[pyfunction]
+fn _panic_for_test(py: Python<'_>) -> PyResult<()> {
+    detached(py, || -> Result<(), Error> { panic!("a test of the panic guard") })
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("InputError", m.py().get_type::<InputError>())?;
     m.add_class::<PyScheme>()?;
+    m.add_class::<PyRun>()?;
     m.add_function(wrap_pyfunction!(registry, m)?)?;
+    m.add_function(wrap_pyfunction!(error_templates, m)?)?;
     m.add_function(wrap_pyfunction!(padded, m)?)?;
     m.add_function(wrap_pyfunction!(tolerances, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     Ok(())
 }

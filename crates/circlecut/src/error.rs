@@ -1,9 +1,15 @@
 //! The one error type of circlecut: every message names the problem, and the index where there is one.
+//!
+//! Each variant has a stable [`Error::kind`] name and a message template ([`TEMPLATES`]) that the
+//! bindings and the TypeScript port read, so that every language reports a problem in the same words
+//! and with the same structured fields ([`Error::index`], [`Error::curve`]).
 
 use std::fmt;
 
-/// Why a call was refused. Every variant is bad input; the core never fails on good input.
+/// Why a call was refused. Every variant but [`Error::Allocation`] is bad input; the core never
+/// fails on good input that fits in memory.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Error {
     /// A coordinate is NaN or infinite.
     NonFinite { index: usize, x: f64, y: f64 },
@@ -27,57 +33,199 @@ pub enum Error {
     BadOffsets { index: usize, reason: String },
     /// A caller's output buffer of the wrong length.
     BufferLength { expected: usize, got: usize },
-    /// The output would exceed the point budget.
+    /// The output would exceed the point budget (`size` is `None` when it does not fit a `usize`).
     TooManyPoints { size: Option<usize>, levels: usize, budget: usize },
+    /// The system refused memory for this many points (the call did no harm; nothing is returned).
+    Allocation { points: usize },
+}
+
+/// Every error kind and its message template: `{field}` is replaced by the field's text.
+pub const TEMPLATES: &[(&str, &str)] = &[
+    ("non_finite", "point {index} has a non-finite coordinate ({x}, {y})"),
+    ("too_few_points", "{topology} polygon needs at least {needed} points, got {got}"),
+    ("bad_parameter", "{scheme}: parameter {name} = {value} is out of range, expected {expected}"),
+    ("unknown_parameter", "{scheme} has no parameter \"{name}\" ({known})"),
+    ("unknown_scheme", "unknown scheme \"{name}\" (known: {known})"),
+    ("bad_rule", "invalid linear rule: {reason}"),
+    ("too_many_levels", "levels = {levels} is too many: at most {max} (a float64 curve stops changing long before)"),
+    ("out_of_range", "output point {index} is beyond the float64 range: the input coordinates are too large"),
+    ("curve", "curve {index}: {error}"),
+    ("bad_offsets", "offsets[{index}]: {reason}"),
+    ("buffer_length", "the output buffer holds {got} points, the result has {expected}"),
+    ("too_many_points", "the output would have {size} points after {levels} levels, over the budget of {budget} points"),
+    ("allocation", "cannot allocate memory for {points} points ({bytes} bytes)"),
+];
+
+impl Error {
+    /// The stable name of this kind of error (a key of [`TEMPLATES`]); a batch's [`Error::Curve`]
+    /// reports the kind of the error inside it.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Error::NonFinite { .. } => "non_finite",
+            Error::TooFewPoints { .. } => "too_few_points",
+            Error::BadParameter { .. } => "bad_parameter",
+            Error::UnknownParameter { .. } => "unknown_parameter",
+            Error::UnknownScheme { .. } => "unknown_scheme",
+            Error::BadRule { .. } => "bad_rule",
+            Error::TooManyLevels { .. } => "too_many_levels",
+            Error::OutOfRange { .. } => "out_of_range",
+            Error::Curve { error, .. } => error.kind(),
+            Error::BadOffsets { .. } => "bad_offsets",
+            Error::BufferLength { .. } => "buffer_length",
+            Error::TooManyPoints { .. } => "too_many_points",
+            Error::Allocation { .. } => "allocation",
+        }
+    }
+
+    /// The point (or offset) the error is about, where there is one.
+    pub fn index(&self) -> Option<usize> {
+        match self {
+            Error::NonFinite { index, .. } | Error::OutOfRange { index } | Error::BadOffsets { index, .. } => Some(*index),
+            Error::Curve { error, .. } => error.index(),
+            _ => None,
+        }
+    }
+
+    /// The curve of a batch the error is about.
+    pub fn curve(&self) -> Option<usize> {
+        match self {
+            Error::Curve { index, .. } => Some(*index),
+            _ => None,
+        }
+    }
+
+    /// The error without the batch's curve around it.
+    pub fn innermost(&self) -> &Error {
+        match self {
+            Error::Curve { error, .. } => error.innermost(),
+            other => other,
+        }
+    }
+
+    /// The fields the template of this kind names, as text.
+    fn fields(&self) -> Vec<(&'static str, String)> {
+        match self {
+            Error::NonFinite { index, x, y } => vec![("index", index.to_string()), ("x", x.to_string()), ("y", y.to_string())],
+            Error::TooFewPoints { needed, got, closed } => vec![
+                ("topology", (if *closed { "a closed" } else { "an open" }).to_string()),
+                ("needed", needed.to_string()),
+                ("got", got.to_string()),
+            ],
+            Error::BadParameter { scheme, name, value, expected } => vec![
+                ("scheme", scheme.clone()),
+                ("name", name.clone()),
+                ("value", value.to_string()),
+                ("expected", expected.to_string()),
+            ],
+            Error::UnknownParameter { scheme, name, known } => {
+                let known = if known.is_empty() {
+                    "it takes no parameters".to_string()
+                } else {
+                    format!("it takes: {}", known.join(", "))
+                };
+                vec![("scheme", scheme.clone()), ("name", name.clone()), ("known", known)]
+            }
+            Error::UnknownScheme { name } => {
+                let names: Vec<&str> = crate::registry().iter().map(|i| i.name).collect();
+                vec![("name", name.clone()), ("known", names.join(", "))]
+            }
+            Error::BadRule { reason } => vec![("reason", reason.clone())],
+            Error::TooManyLevels { levels, max } => vec![("levels", levels.to_string()), ("max", max.to_string())],
+            Error::OutOfRange { index } => vec![("index", index.to_string())],
+            Error::Curve { index, error } => vec![("index", index.to_string()), ("error", error.to_string())],
+            Error::BadOffsets { index, reason } => vec![("index", index.to_string()), ("reason", reason.clone())],
+            Error::BufferLength { expected, got } => vec![("expected", expected.to_string()), ("got", got.to_string())],
+            Error::TooManyPoints { size, levels, budget } => vec![
+                ("size", size.map_or_else(|| format!("more than {}", usize::MAX), |s| s.to_string())),
+                ("levels", levels.to_string()),
+                ("budget", budget.to_string()),
+            ],
+            Error::Allocation { points } => vec![
+                ("points", points.to_string()),
+                ("bytes", points.saturating_mul(std::mem::size_of::<crate::Point>()).to_string()),
+            ],
+        }
+    }
+
+    fn template(&self) -> &'static str {
+        let kind = match self {
+            Error::Curve { .. } => "curve",
+            other => other.kind(),
+        };
+        TEMPLATES.iter().find(|(k, _)| *k == kind).map_or("{error}", |(_, t)| t)
+    }
+}
+
+/// `template` with every `{field}` replaced by its text.
+fn render(template: &str, fields: &[(&str, String)]) -> String {
+    let mut out = String::with_capacity(template.len() + 32);
+    let mut rest = template;
+    while let Some(open) = rest.find('{') {
+        out.push_str(&rest[..open]);
+        let after = &rest[open + 1..];
+        match after.find('}') {
+            Some(close) => {
+                let key = &after[..close];
+                match fields.iter().find(|(k, _)| *k == key) {
+                    Some((_, value)) => out.push_str(value),
+                    None => out.push_str(&rest[open..open + close + 2]),
+                }
+                rest = &after[close + 1..];
+            }
+            None => {
+                out.push_str(&rest[open..]);
+                rest = "";
+            }
+        }
+    }
+    out.push_str(rest);
+    out
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::NonFinite { index, x, y } => {
-                write!(f, "point {index} has a non-finite coordinate ({x}, {y})")
-            }
-            Error::TooFewPoints { needed, got, closed } => {
-                let kind = if *closed { "a closed" } else { "an open" };
-                write!(f, "{kind} polygon needs at least {needed} points, got {got}")
-            }
-            Error::BadParameter { scheme, name, value, expected } => {
-                write!(f, "{scheme}: parameter {name} = {value} is out of range, expected {expected}")
-            }
-            Error::UnknownParameter { scheme, name, known } => {
-                if known.is_empty() {
-                    write!(f, "{scheme} has no parameter {name:?} (it takes no parameters)")
-                } else {
-                    write!(f, "{scheme} has no parameter {name:?} (it takes: {})", known.join(", "))
-                }
-            }
-            Error::UnknownScheme { name } => {
-                let names: Vec<&str> = crate::registry().iter().map(|i| i.name).collect();
-                write!(f, "unknown scheme {name:?} (known: {})", names.join(", "))
-            }
-            Error::BadRule { reason } => write!(f, "invalid linear rule: {reason}"),
-            Error::OutOfRange { index } => {
-                write!(f, "output point {index} is beyond the float64 range: the input coordinates are too large")
-            }
-            Error::BufferLength { expected, got } => {
-                write!(f, "the output buffer holds {got} points, the result has {expected}")
-            }
-            Error::Curve { index, error } => write!(f, "curve {index}: {error}"),
-            Error::BadOffsets { index, reason } => write!(f, "offsets[{index}]: {reason}"),
-            Error::TooManyLevels { levels, max } => {
-                write!(f, "levels = {levels} is too many: at most {max} (a float64 curve stops changing long before)")
-            }
-            Error::TooManyPoints { size: Some(size), levels, budget } => write!(
-                f,
-                "the output would have {size} points after {levels} levels, over the budget of {budget} points"
-            ),
-            Error::TooManyPoints { size: None, levels, budget } => write!(
-                f,
-                "the output would have more than {} points after {levels} levels, over the budget of {budget} points",
-                usize::MAX
-            ),
-        }
+        f.write_str(&render(self.template(), &self.fields()))
     }
 }
 
 impl std::error::Error for Error {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_kind_has_a_template_and_every_field_is_filled() {
+        let errors = [
+            Error::NonFinite { index: 3, x: f64::NAN, y: 1.0 },
+            Error::TooFewPoints { needed: 3, got: 2, closed: true },
+            Error::BadParameter { scheme: "lian4".into(), name: "kappa".into(), value: 0.0, expected: "a finite number > 0" },
+            Error::UnknownParameter { scheme: "chaikin".into(), name: "w".into(), known: vec![] },
+            Error::UnknownScheme { name: "nope".into() },
+            Error::BadRule { reason: "slot 1 has no pair".into() },
+            Error::TooManyLevels { levels: 99, max: 64 },
+            Error::OutOfRange { index: 7 },
+            Error::BadOffsets { index: 2, reason: "offsets must not decrease".into() },
+            Error::BufferLength { expected: 8, got: 4 },
+            Error::TooManyPoints { size: None, levels: 70, budget: 10 },
+            Error::Allocation { points: 1 << 40 },
+        ];
+        for error in errors {
+            let text = error.to_string();
+            assert!(!text.contains('{') && !text.is_empty(), "{text}");
+            assert!(TEMPLATES.iter().any(|(k, _)| *k == error.kind()), "{}", error.kind());
+            let wrapped = Error::Curve { index: 5, error: Box::new(error.clone()) };
+            assert_eq!(wrapped.to_string(), format!("curve 5: {text}"));
+            assert_eq!((wrapped.kind(), wrapped.curve(), wrapped.index()), (error.kind(), Some(5), error.index()));
+        }
+        assert_eq!(
+            Error::TooFewPoints { needed: 2, got: 1, closed: false }.to_string(),
+            "an open polygon needs at least 2 points, got 1"
+        );
+    }
+
+    #[test]
+    fn render_leaves_unknown_and_unclosed_braces_as_they_are() {
+        assert_eq!(render("a {x} {y} {", &[("x", "1".into())]), "a 1 {y} {");
+    }
+}

@@ -7,6 +7,7 @@
 //! the noise is relative to the curve itself. The power of two keeps products of lengths inside the
 //! float64 range for coordinates near its ends, and changes nothing else: every rule is homogeneous.
 
+use crate::kernel::with_widest_vectors;
 use crate::Point;
 
 /// Beyond `2^±RANGE_EXPONENT` the rules' fourth powers of lengths could leave the float64 range.
@@ -19,46 +20,7 @@ pub(crate) struct Frame {
     back: f64,
 }
 
-impl Frame {
-    pub const IDENTITY: Frame = Frame { origin: Point::ZERO, factor: 1.0, back: 1.0 };
-
-    /// The frame centred on the bounding box of `points` (not empty, all finite).
-    pub fn around(points: &[Point]) -> Frame {
-        Frame::surveyed(points).unwrap_or(Frame::IDENTITY)
-    }
-
-    /// [`Frame::around`] and the check that every point is finite, in one pass over `points` (not
-    /// empty): `None` if one is not. On the widest vectors the CPU has: this pass reads the whole
-    /// input before any level (perf: a quarter of a lian4 level over a 4,096-point ring on baseline
-    /// x86-64 vectors).
-    pub fn surveyed(points: &[Point]) -> Option<Frame> {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU has AVX-512F, checked just above.
-                return unsafe { Frame::surveyed_avx512(points) };
-            }
-            if std::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU has AVX2, checked just above.
-                return unsafe { Frame::surveyed_avx2(points) };
-            }
-        }
-        Frame::survey(points)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
-    unsafe fn surveyed_avx512(points: &[Point]) -> Option<Frame> {
-        Frame::survey(points)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn surveyed_avx2(points: &[Point]) -> Option<Frame> {
-        Frame::survey(points)
-    }
-
-    #[inline(always)]
+with_widest_vectors! {
     fn survey(points: &[Point]) -> Option<Frame> {
         // Independent lanes (even ones x, odd ones y), so that the loop runs several at once instead
         // of waiting on one running minimum.
@@ -89,6 +51,23 @@ impl Frame {
         let low = Point::new(fold(&lo, 0, f64::min), fold(&lo, 1, f64::min));
         let high = Point::new(fold(&hi, 0, f64::max), fold(&hi, 1, f64::max));
         Some(Frame::of_box(low, high))
+    }
+}
+
+impl Frame {
+    pub const IDENTITY: Frame = Frame { origin: Point::ZERO, factor: 1.0, back: 1.0 };
+
+    /// The frame centred on the bounding box of `points` (not empty, all finite).
+    pub fn around(points: &[Point]) -> Frame {
+        Frame::surveyed(points).unwrap_or(Frame::IDENTITY)
+    }
+
+    /// [`Frame::around`] and the check that every point is finite, in one pass over `points` (not
+    /// empty): `None` if one is not. This pass reads the whole input before any level, so it runs
+    /// on the widest vectors the CPU has (perf: a quarter of a lian4 level over a 4,096-point ring
+    /// on baseline x86-64 vectors).
+    pub fn surveyed(points: &[Point]) -> Option<Frame> {
+        survey(points)
     }
 
     fn of_box(lo: Point, hi: Point) -> Frame {

@@ -4,9 +4,15 @@
 //! 4-point corner-cutting scheme (2012): every polygon with an incircle — every triangle, every
 //! regular polygon, every tangential polygon — converges to exactly that circle, and the rule falls
 //! back to Chaikin's where the data is not locally convex. Around it: the classic linear schemes and
-//! the other nonlinear schemes the paper compares, all to one contract (`spec/schemes.md`).
+//! the other nonlinear schemes the paper compares, all to one contract: `docs/schemes.md` in the
+//! repository, which states every rule, output order, open end and degenerate case.
 //!
-//! The core is pure computation: no I/O, no allocation per level beyond two buffers.
+//! The core is pure computation: no I/O, no allocation per level beyond two buffers, and no
+//! allocation that can abort the process (a refused one is [`Error::Allocation`]).
+//!
+//! - [`registry`]: every built-in scheme and its metadata; [`Scheme`]: one with parameter values;
+//! - [`subdivide`], [`subdivide_with`], [`subdivide_into`], [`subdivide_many`]: the level engine;
+//! - [`tolerance`]: every numerical tolerance, in one place.
 //!
 //! ```
 //! use circlecut::{subdivide, Point, Scheme, Topology, DEFAULT_MAX_POINTS};
@@ -23,30 +29,23 @@
 //! # Ok::<(), circlecut::Error>(())
 //! ```
 
+mod engine;
 mod error;
 mod frame;
-mod lian3;
-mod lian4;
-mod linear;
-mod local;
-mod nasri;
-mod parallel;
+mod kernel;
 mod point;
-mod ratbez;
 mod registry;
-mod sabin_dodgson;
-mod store;
+mod rules;
 mod scheme;
-mod subdivide;
 pub mod tolerance;
 mod topology;
 
-pub use error::Error;
-pub use linear::{LinearScheme, MAX_ARITY, MAX_OFFSET};
+pub use engine::{check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_with, Options};
+pub use error::{Error, TEMPLATES};
+pub use kernel::threads::{Threads, PARALLEL_MIN_POINTS};
 pub use point::{as_points, as_points_mut, into_flat, Point};
-pub use registry::{lookup, registry, ParamInfo, Preserves, Range, SchemeInfo};
+pub use registry::{lookup, registry, ParamInfo, Preserves, Range, SchemeInfo, Tap};
+pub use rules::linear::{LinearScheme, MAX_ARITY, MAX_OFFSET};
 pub use scheme::Scheme;
-pub use parallel::{Threads, PARALLEL_MIN_POINTS};
-pub use subdivide::{check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_with, Options};
 pub use tolerance::{DEFAULT_MAX_POINTS, MAX_LEVELS};
 pub use topology::{fill_padding, phantom_after, phantom_before, Padding, Phantom, Topology};

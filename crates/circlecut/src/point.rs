@@ -145,45 +145,6 @@ pub fn into_flat(points: Vec<Point>) -> Vec<f64> {
     unsafe { Vec::from_raw_parts(ptr.cast::<f64>(), 2 * len, 2 * cap) }
 }
 
-/// `n` zero points from freshly zeroed memory: large buffers come straight from the system's zero
-/// pages, so nothing is written until the kernels write it.
-pub(crate) fn zeroed(n: usize) -> Vec<Point> {
-    let flat = vec![0.0f64; 2 * n];
-    huge_pages(&flat);
-    let mut flat = std::mem::ManuallyDrop::new(flat);
-    let (ptr, len, cap) = (flat.as_mut_ptr(), flat.len(), flat.capacity());
-    // SAFETY: the inverse of `into_flat`: `2n` f64 (capacity even: `vec![x; 2n]` allocates exactly
-    // that) are `n` Points of the same size and alignment; ownership moves to the new Vec.
-    unsafe { Vec::from_raw_parts(ptr.cast::<Point>(), len / 2, cap / 2) }
-}
-
-/// Asks Linux to back a large fresh buffer with 2 MiB pages (transparent huge pages, which this
-/// kernel grants on request). The first write to fresh memory faults page by page, and with 4 KiB
-/// pages those faults, not the arithmetic, bound a level: measured here, first touch runs at about
-/// 1.9 GB/s with 4 KiB pages and 4 GB/s with huge pages. Advice only: if refused, nothing changes.
-#[cfg(target_os = "linux")]
-fn huge_pages(buffer: &[f64]) {
-    const MADV_HUGEPAGE: i32 = 14;
-    const PAGE: usize = 4096;
-    extern "C" {
-        fn madvise(addr: *mut std::ffi::c_void, len: usize, advice: i32) -> i32;
-    }
-    let bytes = std::mem::size_of_val(buffer);
-    if bytes < 4 << 20 {
-        return;
-    }
-    let start = (buffer.as_ptr() as usize).div_ceil(PAGE) * PAGE;
-    let end = (buffer.as_ptr() as usize + bytes) / PAGE * PAGE;
-    // SAFETY: madvise only advises the kernel about pages inside this buffer, which we own; with
-    // MADV_HUGEPAGE it changes neither their contents nor their validity, and its result is not needed.
-    unsafe {
-        madvise(start as *mut std::ffi::c_void, end - start, MADV_HUGEPAGE);
-    }
-}
-
-#[cfg(not(target_os = "linux"))]
-fn huge_pages(_buffer: &[f64]) {}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -201,13 +162,6 @@ mod tests {
     fn cross_sign_is_left_turn_positive() {
         assert!(Point::new(1.0, 0.0).cross(Point::new(0.0, 1.0)) > 0.0);
         assert_eq!(Point::new(1.0, 0.0).right_normal(), Point::new(0.0, -1.0));
-    }
-
-    #[test]
-    fn zeroed_points_are_zero() {
-        let z = zeroed(1000);
-        assert_eq!(z.len(), 1000);
-        assert!(z.iter().all(|&p| p == Point::ZERO));
     }
 
     #[test]

@@ -1,4 +1,10 @@
-//! The one list of built-in schemes, with the metadata the API, the CLI and the web page show.
+//! What a built-in scheme is: the metadata the API, the CLI, the TypeScript port and the editor show,
+//! and the rule it runs. The table itself is [`crate::rules`]' `REGISTRY`, beside the rules: one
+//! entry per scheme, the only place a scheme's name, arity, masks, parameters and caveats are written.
+
+use std::sync::Arc;
+
+use crate::rules::Refine;
 
 /// The circle a scheme reproduces exactly, if any.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -20,32 +26,37 @@ impl Preserves {
     }
 }
 
-/// The values a parameter may take.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Range {
-    /// `(0, ∞)`, finite.
-    Positive,
-    /// `(0, 1)`.
-    OpenUnit,
-    /// `[0, 1)`.
-    ZeroToOne,
+/// The values a parameter may take: an interval, each end open or closed, whole numbers only when
+/// `integer`; `text` says it in words (the messages quote it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    pub low: f64,
+    pub high: f64,
+    pub low_open: bool,
+    pub high_open: bool,
+    pub integer: bool,
+    pub text: &'static str,
 }
 
 impl Range {
+    /// `(0, ∞)`, finite.
+    pub const POSITIVE: Range =
+        Range { low: 0.0, high: f64::INFINITY, low_open: true, high_open: true, integer: false, text: "a finite number > 0" };
+    /// `(0, 1)`.
+    pub const OPEN_UNIT: Range =
+        Range { low: 0.0, high: 1.0, low_open: true, high_open: true, integer: false, text: "a number in (0, 1)" };
+    /// `[0, 1)`.
+    pub const ZERO_TO_ONE: Range =
+        Range { low: 0.0, high: 1.0, low_open: false, high_open: true, integer: false, text: "a number in [0, 1)" };
+
     pub fn contains(self, x: f64) -> bool {
-        match self {
-            Range::Positive => x > 0.0 && x.is_finite(),
-            Range::OpenUnit => x > 0.0 && x < 1.0,
-            Range::ZeroToOne => (0.0..1.0).contains(&x),
-        }
+        let above = if self.low_open { x > self.low } else { x >= self.low };
+        let below = if self.high_open { x < self.high } else { x <= self.high };
+        above && below && x.is_finite() && (!self.integer || x.fract() == 0.0)
     }
 
     pub const fn as_str(self) -> &'static str {
-        match self {
-            Range::Positive => "a finite number > 0",
-            Range::OpenUnit => "a number in (0, 1)",
-            Range::ZeroToOne => "a number in [0, 1)",
-        }
+        self.text
     }
 }
 
@@ -57,148 +68,86 @@ pub struct ParamInfo {
     pub doc: &'static str,
 }
 
-/// What a built-in scheme is.
+/// One weight of a linear mask: `weight + slope · w`, `w` the scheme's one parameter (if it has
+/// one), at `offset` from vertex `P_k`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tap {
+    pub offset: i32,
+    pub weight: f64,
+    pub slope: f64,
+}
+
+/// Builds a nonlinear rule from checked parameter values, in the registry's order.
+pub(crate) type Build = fn(&[f64]) -> Arc<dyn Refine>;
+
+/// What a built-in scheme runs.
+#[derive(Clone, Copy)]
+pub(crate) enum RuleSpec {
+    /// Masks, one per output slot, in canonical order; the first `vertex_slots` attach to the vertex.
+    Linear(&'static [&'static [Tap]]),
+    /// A nonlinear rule of [`crate::rules`].
+    Local(Build),
+}
+
+/// A built-in scheme.
+#[derive(Clone, Copy)]
 pub struct SchemeInfo {
     pub name: &'static str,
     pub summary: &'static str,
     /// Points made per input point of a closed polygon: 2 binary, 3 ternary.
     pub arity: usize,
-    pub linear: bool,
+    /// Output points attached to each vertex, before the points on its outgoing edge (0: corner cutting).
+    pub vertex_slots: usize,
     /// The input points are among the output points.
     pub interpolating: bool,
     pub preserves: Preserves,
     /// The seed paper's equations this scheme implements (or its source, when not in the paper).
     pub equations: &'static str,
     pub params: &'static [ParamInfo],
+    /// What the scheme does badly, measured (`docs/findings.md`): which data it does not suit.
+    pub caveats: &'static [&'static str],
+    pub(crate) rule: RuleSpec,
 }
 
-const KAPPA: ParamInfo = ParamInfo {
-    name: "kappa",
-    default: 1.0,
-    range: Range::Positive,
-    doc: "radius factor κ of eq. (28): the scaled circle stays tangent at the same foot point",
-};
-const EPS: ParamInfo = ParamInfo {
-    name: "eps",
-    default: crate::tolerance::TURN_SINE,
-    range: Range::ZeroToOne,
-    doc: "a vertex turns only when |sin θ| > eps; edges without two same-way turns take Chaikin's rule",
-};
+impl SchemeInfo {
+    pub fn is_linear(&self) -> bool {
+        matches!(self.rule, RuleSpec::Linear(_))
+    }
 
-const fn tension(default: f64, doc: &'static str) -> ParamInfo {
-    ParamInfo { name: "w", default, range: Range::OpenUnit, doc }
+    /// The masks of a linear scheme, as `(offset, weight, slope)` per slot (see [`Tap`]).
+    pub fn masks(&self) -> Option<&'static [&'static [Tap]]> {
+        match self.rule {
+            RuleSpec::Linear(masks) => Some(masks),
+            RuleSpec::Local(_) => None,
+        }
+    }
+
+    /// The masks with the parameter values `params` (the registry's order) put in.
+    pub fn masks_with(&self, params: &[f64]) -> Option<Vec<Vec<(i32, f64)>>> {
+        let w = params.first().copied().unwrap_or(0.0);
+        let masks = self.masks()?;
+        Some(masks.iter().map(|m| m.iter().map(|t| (t.offset, t.weight + t.slope * w)).collect()).collect())
+    }
 }
 
-static REGISTRY: [SchemeInfo; 10] = [
-    SchemeInfo {
-        name: "chaikin",
-        summary: "Chaikin's corner cutting: the quadratic B-spline, C1",
-        arity: 2,
-        linear: true,
-        interpolating: false,
-        preserves: Preserves::Nothing,
-        equations: "(1)-(2)",
-        params: &[],
-    },
-    SchemeInfo {
-        name: "dlg4",
-        summary: "Dyn-Levin-Gregory 4-point interpolating scheme, C1",
-        arity: 2,
-        linear: true,
-        interpolating: true,
-        preserves: Preserves::Nothing,
-        equations: "(3)-(4)",
-        params: &[tension(1.0 / 16.0, "tension w of the 4-point rule")],
-    },
-    SchemeInfo {
-        name: "quintic",
-        summary: "binary scheme of the quintic B-spline N6, C4",
-        arity: 2,
-        linear: true,
-        interpolating: false,
-        preserves: Preserves::Nothing,
-        equations: "(5)-(6)",
-        params: &[],
-    },
-    SchemeInfo {
-        name: "quartic3",
-        summary: "ternary scheme of the quartic B-spline N5, C3",
-        arity: 3,
-        linear: true,
-        interpolating: false,
-        preserves: Preserves::Nothing,
-        equations: "(7)-(9)",
-        params: &[],
-    },
-    SchemeInfo {
-        name: "lian4",
-        summary: "Lian's circular-invariant 4-point corner cutting, Chaikin where not locally convex",
-        arity: 2,
-        linear: false,
-        interpolating: false,
-        preserves: Preserves::Incircle,
-        equations: "(25)-(29)",
-        params: &[KAPPA, EPS],
-    },
-    SchemeInfo {
-        name: "ratbez",
-        summary: "corner cutting induced by the rational quadratic Bezier circle arc",
-        arity: 2,
-        linear: false,
-        interpolating: false,
-        preserves: Preserves::Nothing,
-        equations: "(16)-(18)",
-        params: &[],
-    },
-    SchemeInfo {
-        name: "nasri",
-        summary: "biarc corner cutting of Nasri et al., as printed (asymmetric)",
-        arity: 2,
-        linear: false,
-        interpolating: false,
-        preserves: Preserves::Nothing,
-        equations: "(19)-(21)",
-        params: &[],
-    },
-    SchemeInfo {
-        name: "lian3",
-        summary: "Lian-Wang-Yang 3-point ternary interpolating scheme on circles through three vertices",
-        arity: 3,
-        linear: false,
-        interpolating: true,
-        preserves: Preserves::Circumcircle,
-        equations: "(22)",
-        params: &[tension(1.0 / 3.0, "tension w: where the parallel lines start on each edge")],
-    },
-    SchemeInfo {
-        name: "lian3b",
-        summary: "Lian-Wang-Yang 3-point binary corner cutting on circles through three vertices",
-        arity: 2,
-        linear: false,
-        interpolating: false,
-        preserves: Preserves::Circumcircle,
-        equations: "(23)",
-        params: &[tension(0.2, "tension w: where the parallel lines start on each edge")],
-    },
-    SchemeInfo {
-        name: "sabin_dodgson",
-        summary: "Sabin-Dodgson circle-preserving 4-point interpolating scheme",
-        arity: 2,
-        linear: false,
-        interpolating: true,
-        preserves: Preserves::Circumcircle,
-        equations: "Sabin & Dodgson 2005 (not in the paper)",
-        params: &[],
-    },
-];
+impl std::fmt::Debug for SchemeInfo {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SchemeInfo").field("name", &self.name).field("arity", &self.arity).finish_non_exhaustive()
+    }
+}
+
+impl PartialEq for SchemeInfo {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+    }
+}
 
 /// Every built-in scheme, in the order the paper introduces them.
 pub fn registry() -> &'static [SchemeInfo] {
-    &REGISTRY
+    &crate::rules::REGISTRY
 }
 
 /// The built-in scheme of that name.
 pub fn lookup(name: &str) -> Option<&'static SchemeInfo> {
-    REGISTRY.iter().find(|info| info.name == name)
+    registry().iter().find(|info| info.name == name)
 }

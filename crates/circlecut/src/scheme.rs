@@ -1,14 +1,11 @@
 //! [`Scheme`]: an immutable, named subdivision scheme with its parameter values.
 
+use std::sync::Arc;
+
 use crate::error::Error;
-use crate::lian3::Lian3;
-use crate::lian4::Lian4;
-use crate::linear::{self, LinearScheme};
-use crate::local::{level_len, refine_local, Level, LocalRule, LOCAL_PADDING};
-use crate::nasri::Nasri;
-use crate::ratbez::RatBez;
-use crate::registry::{lookup, Preserves, SchemeInfo};
-use crate::sabin_dodgson::SabinDodgson;
+use crate::registry::{lookup, Preserves, RuleSpec, SchemeInfo};
+use crate::rules::linear::LinearScheme;
+use crate::rules::{Level, Refine, LOCAL_PADDING};
 use crate::{Padding, Phantom, Point, Topology};
 
 /// A subdivision scheme: a built-in one from the registry with parameter values, or a user's linear
@@ -21,24 +18,19 @@ use crate::{Padding, Phantom, Point, Topology};
 /// assert!(Scheme::by_name("lian4")?.with_param("kappa", 0.0).is_err());
 /// # Ok::<(), circlecut::Error>(())
 /// ```
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone)]
 pub struct Scheme {
     name: String,
     /// The registry entry of a built-in scheme.
     builtin: Option<&'static SchemeInfo>,
     params: Vec<(&'static str, f64)>,
-    kind: Kind,
+    rule: Rule,
 }
 
-#[derive(Clone, Debug, PartialEq)]
-enum Kind {
+#[derive(Clone)]
+enum Rule {
     Linear(LinearScheme),
-    Lian4(Lian4),
-    RatBez,
-    Nasri,
-    Lian3(Lian3<true>),
-    Lian3b(Lian3<false>),
-    SabinDodgson,
+    Local(Arc<dyn Refine>),
 }
 
 impl Scheme {
@@ -46,12 +38,12 @@ impl Scheme {
     pub fn by_name(name: &str) -> Result<Scheme, Error> {
         let info = lookup(name).ok_or_else(|| Error::UnknownScheme { name: name.to_string() })?;
         let params: Vec<_> = info.params.iter().map(|p| (p.name, p.default)).collect();
-        Ok(Scheme { name: info.name.to_string(), builtin: Some(info), kind: build(info.name, &params)?, params })
+        Ok(Scheme { name: info.name.to_string(), builtin: Some(info), rule: build(info, &params)?, params })
     }
 
     /// A user-defined linear scheme.
     pub fn linear(name: &str, rule: LinearScheme) -> Scheme {
-        Scheme { name: name.to_string(), builtin: None, params: Vec::new(), kind: Kind::Linear(rule) }
+        Scheme { name: name.to_string(), builtin: None, params: Vec::new(), rule: Rule::Linear(rule) }
     }
 
     /// The same scheme with one parameter changed; the value is checked against its range.
@@ -73,7 +65,11 @@ impl Scheme {
         for entry in params.iter_mut().filter(|(n, _)| *n == name) {
             entry.1 = value;
         }
-        Ok(Scheme { name: self.name.clone(), builtin: self.builtin, kind: build(&self.name, &params)?, params })
+        let rule = match info {
+            Some(info) => build(info, &params)?,
+            None => self.rule.clone(),
+        };
+        Ok(Scheme { name: self.name.clone(), builtin: self.builtin, rule, params })
     }
 
     pub fn name(&self) -> &str {
@@ -95,32 +91,30 @@ impl Scheme {
     }
 
     pub fn arity(&self) -> usize {
-        match &self.kind {
-            Kind::Linear(rule) => rule.arity(),
-            Kind::Lian3(_) => 3,
-            _ => 2,
+        match (&self.rule, self.builtin) {
+            (Rule::Linear(rule), _) => rule.arity(),
+            (Rule::Local(_), Some(info)) => info.arity,
+            (Rule::Local(rule), None) => rule.slots().0 + rule.slots().1,
         }
     }
 
     /// Output points attached to each vertex (before the edge points): 0 for corner cutting.
     pub fn vertex_slots(&self) -> usize {
-        match &self.kind {
-            Kind::Linear(rule) => rule.vertex_slots(),
-            Kind::Lian3(_) => Lian3::<true>::VERTEX_SLOTS,
-            Kind::SabinDodgson => SabinDodgson::VERTEX_SLOTS,
-            _ => 0,
+        match &self.rule {
+            Rule::Linear(rule) => rule.vertex_slots(),
+            Rule::Local(rule) => rule.slots().0,
         }
     }
 
     pub fn is_linear(&self) -> bool {
-        matches!(self.kind, Kind::Linear(_))
+        matches!(self.rule, Rule::Linear(_))
     }
 
     /// The input points are among the output points.
     pub fn is_interpolating(&self) -> bool {
-        match (&self.kind, self.info()) {
+        match (&self.rule, self.info()) {
             (_, Some(info)) => info.interpolating,
-            (Kind::Linear(rule), None) => rule.vertex_slots() > 0 && rule.rules()[0] == [(0, 1.0)],
+            (Rule::Linear(rule), None) => rule.vertex_slots() > 0 && rule.rules()[0] == [(0, 1.0)],
             _ => false,
         }
     }
@@ -131,13 +125,13 @@ impl Scheme {
 
     /// The linear masks, for a linear scheme.
     pub fn linear_rule(&self) -> Option<&LinearScheme> {
-        match &self.kind {
-            Kind::Linear(rule) => Some(rule),
-            _ => None,
+        match &self.rule {
+            Rule::Linear(rule) => Some(rule),
+            Rule::Local(_) => None,
         }
     }
 
-    /// How an open polygon's missing neighbours are made up (spec §5).
+    /// How an open polygon's missing neighbours are made up (docs/schemes.md, open polygons).
     pub fn phantom(&self) -> Phantom {
         if self.is_linear() {
             Phantom::Straight
@@ -147,47 +141,52 @@ impl Scheme {
     }
 
     pub fn padding(&self) -> Padding {
-        match &self.kind {
-            Kind::Linear(rule) => rule.padding(),
-            _ => LOCAL_PADDING,
+        match &self.rule {
+            Rule::Linear(rule) => rule.padding(),
+            Rule::Local(_) => LOCAL_PADDING,
         }
     }
 
     /// Points one level makes from `n`; `None` on overflow.
     pub fn level_len(&self, n: usize, topology: Topology) -> Option<usize> {
-        level_len(self.arity(), self.vertex_slots(), n, topology)
+        crate::engine::level_len(self.arity(), self.vertex_slots(), n, topology)
     }
 
     /// One level into `out`, exactly `level_len(n)` points long, each mapped out of the level's frame
     /// as it is stored.
     pub(crate) fn refine(&self, level: &Level, out: &mut [Point]) {
-        match &self.kind {
-            Kind::Linear(rule) => rule.refine(level, out),
-            Kind::Lian4(rule) => refine_local(rule, level, out),
-            Kind::RatBez => refine_local(&RatBez, level, out),
-            Kind::Nasri => refine_local(&Nasri, level, out),
-            Kind::Lian3(rule) => refine_local(rule, level, out),
-            Kind::Lian3b(rule) => refine_local(rule, level, out),
-            Kind::SabinDodgson => refine_local(&SabinDodgson, level, out),
+        match &self.rule {
+            Rule::Linear(rule) => rule.refine(level, out),
+            Rule::Local(rule) => rule.refine(level, out),
         }
     }
 }
 
-/// The rule of built-in scheme `name` for these (already checked) parameter values.
-fn build(name: &str, params: &[(&'static str, f64)]) -> Result<Kind, Error> {
-    let get = |key: &str| params.iter().find(|(n, _)| *n == key).map(|&(_, v)| v).unwrap_or(f64::NAN);
-    let linear = |rules: Vec<Vec<(i32, f64)>>| LinearScheme::new(rules.len(), rules, None).map(Kind::Linear);
-    match name {
-        "chaikin" => linear(linear::chaikin()),
-        "dlg4" => linear(linear::dlg4(get("w"))),
-        "quintic" => linear(linear::quintic()),
-        "quartic3" => linear(linear::quartic3()),
-        "lian4" => Ok(Kind::Lian4(Lian4 { kappa: get("kappa"), eps: get("eps") })),
-        "ratbez" => Ok(Kind::RatBez),
-        "nasri" => Ok(Kind::Nasri),
-        "lian3" => Ok(Kind::Lian3(Lian3 { w: get("w") })),
-        "lian3b" => Ok(Kind::Lian3b(Lian3 { w: get("w") })),
-        "sabin_dodgson" => Ok(Kind::SabinDodgson),
-        _ => Err(Error::UnknownScheme { name: name.to_string() }),
+/// Two schemes are equal when they are the same built-in scheme with the same parameter values,
+/// or user linear schemes with the same name and masks.
+impl PartialEq for Scheme {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+            && self.builtin == other.builtin
+            && self.params == other.params
+            && self.linear_rule() == other.linear_rule()
+    }
+}
+
+impl std::fmt::Debug for Scheme {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Scheme").field("name", &self.name).field("params", &self.params).finish_non_exhaustive()
+    }
+}
+
+/// The rule of built-in scheme `info` for these (already checked) parameter values.
+fn build(info: &SchemeInfo, params: &[(&'static str, f64)]) -> Result<Rule, Error> {
+    let values: Vec<f64> = params.iter().map(|&(_, v)| v).collect();
+    match info.rule {
+        RuleSpec::Linear(_) => {
+            let masks = info.masks_with(&values).unwrap_or_default();
+            LinearScheme::new(info.arity, masks, Some(info.vertex_slots)).map(Rule::Linear)
+        }
+        RuleSpec::Local(make) => Ok(Rule::Local(make(&values))),
     }
 }

@@ -94,7 +94,7 @@ function syncControls(): void {
         const value = Number(input.value);
         tryCommit({ ...live, params: { ...live.params, [p.name]: value } });
       });
-      label.append(`${p.name === "kappa" ? "κ (kappa)" : p.name === "eps" ? "ε (eps)" : p.name} — ${p.range}`, input);
+      label.append(`${p.name === "kappa" ? "κ (kappa)" : p.name === "eps" ? "ε (eps)" : p.name} — ${p.range.text}`, input);
       return label;
     }));
   }

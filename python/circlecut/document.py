@@ -1,0 +1,43 @@
+"""The one model every format reads into and writes from: a ``Document`` holds ``Curve`` objects,
+each a polygon to smooth (closed or open) with the label errors call it by. A format's document
+also remembers everything else of the file, so that ``write()`` gives the file back with the
+curves' current points in place."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+
+@dataclass
+class Curve:
+    """A polygon of a document: ``points`` (an ``(n, 2)`` array or a list of ``[x, y]``), ``closed``,
+    other members of its JSON object kept as they are (``extra``), and how errors name it
+    (``where``: ``"feature 3: Polygon ring 1"``; None: ``curve i``)."""
+
+    points: Any
+    closed: bool
+    extra: dict[str, Any] = field(default_factory=dict)
+    where: str | None = None
+
+    def array(self) -> NDArray[np.float64]:
+        return np.asarray(self.points, dtype=np.float64).reshape(-1, 2)
+
+
+class Document:
+    """A document of some format: its ``curves`` (smoothed in place by ``circlecut.smooth``) and
+    ``write()``, the document in its own format with the curves' current points."""
+
+    format: str = ""
+
+    def __init__(self, curves: list[Curve]):
+        self.curves = curves
+
+    def write(self) -> str:
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        return f"<{type(self).__name__}: {len(self.curves)} curves>"

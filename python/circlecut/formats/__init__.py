@@ -1,0 +1,103 @@
+"""The file formats: one registry of readers and writers over one model (``circlecut.document``).
+Each format only converts: ``read`` turns text into a ``Document`` of ``Curve`` objects, the
+document's ``write()`` gives it back with the curves' current points, and ``fresh(curves)`` writes
+the curves as a new document of that format. Smoothing is elsewhere (``circlecut.smooth``).
+
+>>> from circlecut import formats
+>>> doc = formats.read("[[0, 0], [4, 0], [1, 3]]", "json")
+>>> formats.convert(doc, "csv")
+'0.0,0.0\\n4.0,0.0\\n1.0,3.0\\n'
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from typing import Callable
+
+from ..document import Curve, Document
+from ..errors import FormatError
+from . import csvpoints, dxf, geojson, jsonpoints, svg
+from .files import read_text, write_atomic
+
+
+@dataclass(frozen=True)
+class ReadSettings:
+    """What a reader may need beyond the text: whether JSON and CSV curves without a closed flag
+    are closed, and how finely SVG curved segments are flattened (None: their end points)."""
+
+    default_closed: bool = True
+    flatten_tolerance: float | None = None
+
+
+@dataclass(frozen=True)
+class Format:
+    name: str
+    extensions: tuple[str, ...]
+    summary: str
+    read: Callable[[str, ReadSettings], Document]
+    fresh: Callable[[list[Curve]], str]
+
+
+FORMATS: dict[str, Format] = {f.name: f for f in (
+    Format("json", (".json",), "a list of [x, y], a curve object or a list of them",
+           lambda text, s: jsonpoints.read(text, s.default_closed), jsonpoints.fresh),
+    Format("csv", (".csv",), "x,y rows, a blank line between curves",
+           lambda text, s: csvpoints.read(text, s.default_closed), csvpoints.fresh),
+    Format("geojson", (".geojson",), "GeoJSON: lines open, polygon rings closed",
+           lambda text, s: geojson.read(text), geojson.fresh),
+    Format("svg", (".svg",), "SVG: polylines, polygons, rects and paths (needs circlecut[svg])",
+           lambda text, s: svg.read(text, s.flatten_tolerance), svg.fresh),
+    Format("dxf", (".dxf",), "DXF: LWPOLYLINE and 2-D POLYLINE (needs circlecut[dxf])",
+           lambda text, s: dxf.read(text), dxf.fresh),
+)}
+
+
+def _known() -> str:
+    return ", ".join(FORMATS)
+
+
+def format_of(path: str | None, given: str | None = None, fallback: str = "json") -> str:
+    """The format named by ``given``, else by the file's extension, else ``fallback`` (stdin/stdout)."""
+    if given:
+        if given not in FORMATS:
+            raise FormatError(f"unknown format {given!r} (known: {_known()})")
+        return given
+    if path and path != "-":
+        ext = os.path.splitext(path)[1].lower()
+        for fmt in FORMATS.values():
+            if ext in fmt.extensions:
+                return fmt.name
+        extensions = ", ".join(e for f in FORMATS.values() for e in f.extensions)
+        raise FormatError(f"cannot tell the format of {path!r} from its extension (use {extensions}, or --from/--to)")
+    return fallback
+
+
+def read(text: str, fmt: str, settings: ReadSettings | None = None) -> Document:
+    """The document in ``text``, of format ``fmt``."""
+    if fmt not in FORMATS:
+        raise FormatError(f"unknown format {fmt!r} (known: {_known()})")
+    return FORMATS[fmt].read(text, settings or ReadSettings())
+
+
+def read_file(path: str, fmt: str | None = None, settings: ReadSettings | None = None) -> Document:
+    """The document at ``path`` (``-``: standard input), its format from ``fmt`` or the extension."""
+    return read(read_text(path), format_of(path, fmt), settings)
+
+
+def convert(document: Document, fmt: str) -> str:
+    """The document as text of format ``fmt``: written back in its own format, or the curves as a
+    new document of another."""
+    if fmt not in FORMATS:
+        raise FormatError(f"unknown format {fmt!r} (known: {_known()})")
+    return document.write() if document.format == fmt else FORMATS[fmt].fresh(document.curves)
+
+
+def write_file(document: Document, path: str, fmt: str | None = None) -> None:
+    """The document written atomically to ``path`` (``-``: standard output), in ``fmt`` or the
+    format its extension names (its own format for standard output)."""
+    write_atomic(path, convert(document, format_of(path, fmt, fallback=document.format)))
+
+
+__all__ = ["FORMATS", "Format", "ReadSettings", "convert", "format_of", "read", "read_file", "write_atomic",
+           "write_file"]

@@ -1,0 +1,165 @@
+"""Reading and writing files: text in (from a path or standard input), text out through a
+temporary file and a rename, so that a reader never sees a partial file and a failure leaves any
+existing file untouched."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import stat
+import sys
+import tempfile
+from typing import Any
+
+from ..errors import FormatError, InputError
+
+#: circlecut's temporary files are ``.circlecut-<pid>-<random>.tmp`` beside the output: a later
+#: write into the same folder removes those whose process no longer runs (killed by SIGKILL, say).
+TEMP_PREFIX = ".circlecut-"
+TEMP_SUFFIX = ".tmp"
+
+
+def parse_json(text: str | bytes, what: str) -> Any:
+    """JSON text as Python objects; malformed, too deeply nested or oversized numbers are a
+    ``FormatError`` naming ``what`` and the place."""
+    def constant(name: str) -> Any:
+        raise FormatError(f"{what}: {name} is not a number circlecut accepts")
+
+    try:
+        return json.loads(text, parse_constant=constant)
+    except json.JSONDecodeError as exc:
+        raise FormatError(f"{what}: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
+    except RecursionError:
+        raise FormatError(f"{what}: nested too deeply to read") from None
+    except ValueError as exc:  # e.g. an integer of more digits than Python converts
+        raise FormatError(f"{what}: {exc}"[:200]) from None
+
+
+def read_text(path: str) -> str:
+    """The text of ``path`` (``-``: standard input), as UTF-8."""
+    if path == "-":
+        data = sys.stdin.buffer.read()
+    else:
+        try:
+            with open(path, "rb") as handle:
+                data = handle.read()
+        except OSError as exc:
+            raise OSError(exc.errno, f"cannot read {path}: {exc.strerror}") from None
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise FormatError(f"cannot read {path}: not UTF-8 text (byte {exc.start})") from None
+
+
+def write_atomic(path: str, text: str) -> None:
+    """Writes ``text`` to ``path`` (``-``: standard output) through a temporary file in the same
+    folder and a rename. A symbolic link is written through to its target; a path that is neither
+    absent nor a regular file (a folder, a device, a FIFO) is refused. The temporary file is removed
+    when the write fails or the process is stopped by SIGINT or SIGTERM."""
+    if path == "-":
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return
+    target = os.path.realpath(path)
+    try:
+        mode = os.stat(target).st_mode
+    except FileNotFoundError:
+        mode = None
+    except OSError as exc:
+        raise OSError(exc.errno, f"cannot write {path}: {exc.strerror}") from None
+    if mode is not None and not stat.S_ISREG(mode):
+        kind = "a folder" if stat.S_ISDIR(mode) else "not a regular file"
+        raise InputError(f"cannot write {path}: it is {kind}, and circlecut only replaces regular files")
+    folder = os.path.dirname(target)
+    remove_stale_temporaries(folder)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f"{TEMP_PREFIX}{os.getpid()}-", suffix=TEMP_SUFFIX, dir=folder)
+    except OSError as exc:
+        raise OSError(exc.errno, f"cannot write {path}: {exc.strerror}") from None
+    with _removed_when_stopped(tmp):
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8", newline="") as handle:
+                handle.write(text)
+                handle.flush()
+                os.fsync(handle.fileno())
+            os.chmod(tmp, mode & 0o777 if mode is not None else _default_mode())
+            os.replace(tmp, target)
+        except BaseException as exc:
+            _remove(tmp)
+            if isinstance(exc, OSError):
+                raise OSError(exc.errno, f"cannot write {path}: {exc.strerror}") from None
+            raise
+
+
+class _removed_when_stopped:
+    """Removes ``path`` if SIGINT or SIGTERM arrives while the block runs (then stops as the signal
+    would have); the handlers before it are put back after."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self, path: str):
+        self.path, self.before = path, {}
+
+    def _stop(self, signum: int, frame: Any) -> None:
+        _remove(self.path)
+        previous = self.before.get(signum)
+        if callable(previous):
+            previous(signum, frame)
+        elif signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        else:
+            raise SystemExit(128 + signum)
+
+    def __enter__(self) -> _removed_when_stopped:
+        try:
+            for sig in self.SIGNALS:
+                self.before[sig] = signal.signal(sig, self._stop)
+        except ValueError:  # not the main thread: signals cannot be caught here
+            self.before = {}
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for sig, handler in self.before.items():
+            signal.signal(sig, handler)
+
+
+def remove_stale_temporaries(folder: str) -> list[str]:
+    """Removes the temporary files of circlecut processes that no longer run; returns their names."""
+    removed = []
+    try:
+        names = os.listdir(folder)
+    except OSError:
+        return removed
+    for name in names:
+        if not (name.startswith(TEMP_PREFIX) and name.endswith(TEMP_SUFFIX)):
+            continue
+        pid_text = name[len(TEMP_PREFIX):].split("-", 1)[0]
+        if not pid_text.isdigit() or _running(int(pid_text)):
+            continue
+        _remove(os.path.join(folder, name))
+        removed.append(name)
+    return removed
+
+
+def _running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):
+        return True
+    return True
+
+
+def _remove(path: str) -> None:
+    try:
+        os.unlink(path)
+    except FileNotFoundError:
+        pass
+
+
+def _default_mode() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask

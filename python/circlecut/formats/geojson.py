@@ -1,0 +1,188 @@
+"""GeoJSON (RFC 7946) in and out, with the standard library's json only.
+
+LineString and MultiLineString are open curves; the rings of Polygon and MultiPolygon (holes too) are
+closed ones: their repeated closing position is dropped when read and restored when written, so
+every ring stays closed and keeps its orientation. Everything else of the document (properties, ids,
+bbox, foreign members) is kept as it is; Points pass through. Nothing of circlecut's is written into
+the document.
+
+>>> doc = read({"type": "LineString", "coordinates": [[0, 0], [1, 1], [2, 0]]})
+>>> doc.curves[0].closed, doc.curves[0].where
+(False, 'geometry: LineString')
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import numbers
+from typing import Any
+
+import numpy as np
+
+from ..document import Curve, Document
+from ..errors import FormatError
+from .files import parse_json
+
+_CURVES = {"LineString": (1, False), "MultiLineString": (2, False), "Polygon": (2, True), "MultiPolygon": (3, True)}
+_PASSED = ("Point", "MultiPoint")
+
+
+class _Slot:
+    """Where a curve's positions go back into the document."""
+
+    __slots__ = ("index",)
+
+    def __init__(self, index: int):
+        self.index = index
+
+
+class GeoDocument(Document):
+    """A GeoJSON document: its ``curves`` and ``result()``, the document (a new object) with the
+    curves' current points; ``write()`` its text."""
+
+    format = "geojson"
+
+    def __init__(self, data: Any):
+        owned = isinstance(data, (str, bytes))
+        if owned:
+            data = parse_json(data, "GeoJSON")
+        curves: list[Curve] = []
+        try:
+            self._skeleton = _document(data, curves, owned)
+        except RecursionError:
+            raise FormatError("GeoJSON: nested too deeply to read") from None
+        super().__init__(curves)
+
+    def _positions(self, index: int) -> list[list[float]]:
+        curve = self.curves[index]
+        points = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
+        if not np.isfinite(points).all():
+            raise FormatError(f"{curve.where}: a point is not finite, and GeoJSON has no number for it")
+        positions = points.tolist()
+        return positions + positions[:1] if curve.closed else positions
+
+    def result(self) -> Any:
+        """The document as Python objects, the curves' current points in place."""
+        return _filled(self._skeleton, self._positions)
+
+    def write(self) -> str:
+        def fill(value: Any) -> Any:
+            if isinstance(value, _Slot):
+                return self._positions(value.index)
+            raise TypeError(f"{type(value).__name__} is not JSON")
+
+        return json.dumps(self._skeleton, default=fill, separators=(",", ":"), allow_nan=False) + "\n"
+
+
+def _filled(value: Any, positions: Any) -> Any:
+    """A copy of the skeleton with every slot filled: containers copied, everything else shared
+    (the skeleton's own values are already copies of the caller's)."""
+    if isinstance(value, _Slot):
+        return positions(value.index)
+    if isinstance(value, dict):
+        return {k: _filled(v, positions) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_filled(v, positions) for v in value]
+    return value
+
+
+def read(data: Any) -> GeoDocument:
+    """A GeoJSON document (text, or the parsed object, which is not changed)."""
+    return GeoDocument(data)
+
+
+def _document(document: Any, curves: list[Curve], owned: bool) -> Any:
+    if not isinstance(document, dict) or not isinstance(document.get("type"), str):
+        raise FormatError("GeoJSON: the document must be an object with a \"type\" string")
+    kind = document["type"]
+    if kind == "FeatureCollection":
+        features = document.get("features")
+        if not isinstance(features, list):
+            raise FormatError("GeoJSON: a FeatureCollection needs \"features\"")
+        rest = _kept({k: v for k, v in document.items() if k != "features"}, owned)
+        return {**rest, "features": [_feature(f, curves, f"feature {i}", owned) for i, f in enumerate(features)]}
+    if kind == "Feature":
+        return _feature(document, curves, "feature", owned)
+    return _geometry(document, curves, "geometry", owned)
+
+
+def _kept(value: Any, owned: bool) -> Any:
+    """The caller's own values are copied once, so that results never share them with the input."""
+    return value if owned else copy.deepcopy(value)
+
+
+def _feature(feature: Any, curves: list[Curve], where: str, owned: bool) -> Any:
+    if not isinstance(feature, dict) or feature.get("type") != "Feature":
+        raise FormatError(f"{where}: expected an object of type \"Feature\"")
+    out = _kept({k: v for k, v in feature.items() if k != "geometry"}, owned)
+    out["geometry"] = _geometry(feature.get("geometry"), curves, where, owned)
+    return out
+
+
+def _geometry(geometry: Any, curves: list[Curve], where: str, owned: bool) -> Any:
+    if geometry is None:
+        return None
+    if not isinstance(geometry, dict) or not isinstance(geometry.get("type"), str):
+        raise FormatError(f"{where}: a geometry must be an object with a \"type\" string")
+    kind = geometry["type"]
+    if kind in _PASSED:
+        return _kept(geometry, owned)
+    out = _kept({k: v for k, v in geometry.items() if k not in ("coordinates", "geometries")}, owned)
+    if kind == "GeometryCollection":
+        parts = geometry.get("geometries")
+        if not isinstance(parts, list):
+            raise FormatError(f"{where}: a GeometryCollection needs \"geometries\"")
+        out["geometries"] = [_geometry(g, curves, f"{where}: geometry {i}", owned) for i, g in enumerate(parts)]
+        return out
+    if kind not in _CURVES:
+        raise FormatError(f"{where}: unknown geometry type {json.dumps(kind)[:40]}")
+    depth, closed = _CURVES[kind]
+    label = f"{where}: {kind}"
+
+    def walk(value: Any, level: int, label: str) -> Any:
+        if not isinstance(value, list):
+            raise FormatError(f"{label}: coordinates must be nested arrays")
+        if level == 1:
+            return _curve(value, closed, label, curves)
+        part = {2: "ring" if closed else "line", 3: "polygon"}[level]
+        return [walk(v, level - 1, f"{label} {part} {i}") for i, v in enumerate(value)]
+
+    out["coordinates"] = walk(geometry.get("coordinates"), depth, label)
+    return out
+
+
+def _curve(positions: list[Any], closed: bool, where: str, curves: list[Curve]) -> _Slot:
+    for i, p in enumerate(positions):
+        if not (isinstance(p, list) and all(isinstance(c, numbers.Real) and not isinstance(c, bool) for c in p)):
+            raise FormatError(f"{where}: position {i} must be an array of numbers, got {json.dumps(p)[:40]}")
+        if len(p) != 2:
+            raise FormatError(f"{where}: position {i} has {len(p)} coordinates; circlecut smooths 2-D curves "
+                              "(drop the elevation first)")
+    if closed:
+        if len(positions) < 4:
+            raise FormatError(f"{where}: a ring needs at least 4 positions (the last repeating the first), "
+                              f"got {len(positions)}")
+        if positions[0] != positions[-1]:
+            raise FormatError(f"{where}: a ring must end at its first position")
+        positions = positions[:-1]
+    elif len(positions) < 2:
+        raise FormatError(f"{where}: a line needs at least 2 positions, got {len(positions)}")
+    try:
+        points = np.array(positions, dtype=np.float64)
+    except OverflowError:
+        raise FormatError(f"{where}: a coordinate is too large for a float64") from None
+    curves.append(Curve(points, closed, where=where))
+    return _Slot(len(curves) - 1)
+
+
+def fresh(curves: list[Curve]) -> str:
+    """A FeatureCollection of the curves: closed ones as Polygons, open ones as LineStrings."""
+    features = []
+    for curve in curves:
+        points = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2).tolist()
+        geometry = ({"type": "Polygon", "coordinates": [points + points[:1]]} if curve.closed
+                    else {"type": "LineString", "coordinates": points})
+        features.append({"type": "Feature", "properties": {}, "geometry": geometry})
+    return json.dumps({"type": "FeatureCollection", "features": features}, separators=(",", ":"),
+                      allow_nan=False) + "\n"

@@ -1,0 +1,89 @@
+"""JSON curves: a list of ``[x, y]`` (one curve), a curve object ``{"points": [...], "closed": true,
+...}`` (other members kept), or a list of curve objects; written back in the same shape.
+
+>>> doc = read('{"points": [[0, 0], [4, 0], [1, 3]], "name": "tri"}')
+>>> doc.curves[0].closed, doc.curves[0].extra
+(True, {'name': 'tri'})
+"""
+
+from __future__ import annotations
+
+import json
+import numbers
+from typing import Any
+
+import numpy as np
+
+from ..document import Curve, Document
+from ..errors import FormatError
+from .files import parse_json
+
+
+class JsonDocument(Document):
+    format = "json"
+
+    def __init__(self, curves: list[Curve], form: str):
+        super().__init__(curves)
+        self.form = form  # "points" (a bare list), "object" (one curve object) or "list" (many)
+
+    def write(self) -> str:
+        return _dump(self.curves, self.form)
+
+
+def _point(value: Any, where: str) -> list[float]:
+    if (isinstance(value, list) and len(value) == 2
+            and all(isinstance(c, numbers.Real) and not isinstance(c, bool) for c in value)):
+        try:
+            point = [float(value[0]), float(value[1])]
+        except OverflowError:
+            raise FormatError(f"{where}: a coordinate is too large for a float64") from None
+        return point
+    raise FormatError(f"{where} must be [x, y] with two numbers, got {json.dumps(value)[:60]}")
+
+
+def _points(value: Any, where: str) -> list[list[float]]:
+    if not isinstance(value, list):
+        raise FormatError(f"{where}: points must be a list of [x, y], got {type(value).__name__}")
+    return [_point(p, f"{where}: point {i}") for i, p in enumerate(value)]
+
+
+def _curve(obj: Any, where: str, default_closed: bool) -> Curve:
+    if not isinstance(obj, dict) or "points" not in obj:
+        raise FormatError(f"{where} must be an object with \"points\"")
+    closed = obj.get("closed", default_closed)
+    if not isinstance(closed, bool):
+        raise FormatError(f"{where}: \"closed\" must be true or false, got {json.dumps(closed)[:40]}")
+    extra = {k: v for k, v in obj.items() if k not in ("points", "closed")}
+    return Curve(_points(obj["points"], where), closed, extra)
+
+
+def read(text: str, default_closed: bool = True) -> JsonDocument:
+    data = parse_json(text, "JSON")
+    if isinstance(data, dict):
+        return JsonDocument([_curve(data, "curve", default_closed)], "object")
+    if isinstance(data, list) and data and all(isinstance(item, dict) for item in data):
+        return JsonDocument([_curve(c, f"curve {i}", default_closed) for i, c in enumerate(data)], "list")
+    if isinstance(data, list):
+        return JsonDocument([Curve(_points(data, "curve"), default_closed)], "points")
+    raise FormatError(f"JSON: expected a list of [x, y], a curve object or a list of them, got {type(data).__name__}")
+
+
+def _coordinates(points: Any) -> list[list[float]]:
+    array = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if not np.isfinite(array).all():
+        raise FormatError("JSON: a point is not finite, and JSON has no number for it")
+    return array.tolist()
+
+
+def _dump(curves: list[Curve], form: str) -> str:
+    objects = [{"points": _coordinates(c.points), "closed": c.closed, **c.extra} for c in curves]
+    body: Any = objects if form == "list" else objects[0]
+    # repr(float) is the shortest text that reads back to the same float.
+    return json.dumps(body, separators=(",", ":"), allow_nan=False) + "\n"
+
+
+def fresh(curves: list[Curve]) -> str:
+    """The curves as JSON: one curve object, or a list of them."""
+    return _dump(curves, "list" if len(curves) != 1 else "object")
+
+

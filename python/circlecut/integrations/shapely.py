@@ -1,0 +1,145 @@
+"""Shapely 2 and GeoPandas (optional extra ``circlecut[geo]``).
+
+``smooth(obj, scheme, levels, ...)`` takes a shapely geometry, an array or list of them, a GeoSeries or
+a GeoDataFrame and returns the same kind: a GeoSeries keeps its index, name and CRS, a GeoDataFrame
+its other columns. Lines (LineString, MultiLineString) are open curves, polygon rings (holes too)
+closed ones, as in GeoJSON; points, empty and missing geometries pass through. The
+geometries go to the native core as ragged arrays (``shapely.to_ragged_array``) in one batch call per
+kind, not in a Python loop per geometry.
+
+>>> import shapely
+>>> from circlecut.integrations import shapely as cs
+>>> square = shapely.Polygon([(0, 0), (2, 0), (2, 2), (0, 2)])
+>>> round(cs.smooth(square, "lian4", 6).area, 5)  # 256 sides tangent to the unit circle
+3.14175
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..api import resolve_scheme
+from ..errors import InputError, MissingDependencyError
+from ..options import Options
+from ..pipeline import smooth_arrays
+
+
+def _shapely() -> Any:
+    try:
+        import shapely
+    except ImportError:
+        raise MissingDependencyError("circlecut.integrations.shapely needs the optional extra: "
+                                     "pip install 'circlecut[geo]' (shapely, geopandas)") from None
+    return shapely
+
+
+def is_geometry(obj: Any) -> bool:
+    """Whether ``obj`` is something ``smooth`` takes: a shapely geometry, a GeoSeries or a
+    GeoDataFrame (without importing shapely or geopandas when the caller has not)."""
+    shapely, geopandas = sys.modules.get("shapely"), sys.modules.get("geopandas")
+    return ((shapely is not None and isinstance(obj, shapely.Geometry))
+            or (geopandas is not None and isinstance(obj, (geopandas.GeoSeries, geopandas.GeoDataFrame))))
+
+
+def smooth(obj: Any, scheme: Any = "lian4", levels: int | None = None, *, options: Options | None = None,
+           **settings: Any) -> Any:
+    """``obj`` with every line and ring subdivided; ``levels`` and the settings are those of
+    ``circlecut.Options`` (and the scheme's parameters). A bad geometry raises ``InputError``
+    naming its index (its label in a GeoSeries)."""
+    shapely = _shapely()
+    chosen, opts = resolve_scheme(scheme, levels, options, settings)
+    how = (chosen, opts)
+    geopandas = sys.modules.get("geopandas")
+    if geopandas is not None and isinstance(obj, geopandas.GeoDataFrame):
+        out = obj.copy()
+        column = obj.geometry.name
+        out[column] = smooth(obj.geometry, chosen, options=opts)
+        return out
+    if geopandas is not None and isinstance(obj, geopandas.GeoSeries):
+        values = _smooth_array(np.asarray(obj.array, dtype=object), how, labels=obj.index)
+        return geopandas.GeoSeries(values, index=obj.index, crs=obj.crs, name=obj.name)
+    if isinstance(obj, shapely.Geometry):
+        return _smooth_array(np.array([obj], dtype=object), how)[0]
+    try:
+        array = np.asarray(obj, dtype=object)
+    except (TypeError, ValueError):
+        array = None
+    if array is None or array.ndim != 1 or not all(g is None or isinstance(g, shapely.Geometry) for g in array):
+        raise InputError(f"expected a shapely geometry, a 1-d array or list of them, a GeoSeries or a GeoDataFrame, "
+                         f"got {type(obj).__name__}")
+    return _smooth_array(array, how)
+
+
+_LINES = ("LineString", "MultiLineString")
+_POLYGONS = ("Polygon", "MultiPolygon")
+
+
+def _smooth_array(geoms: NDArray[Any], how: tuple[Any, Options], labels: Any = None) -> NDArray[Any]:
+    shapely = _shapely()
+    out = geoms.copy()
+    present = np.array([g is not None for g in geoms], dtype=bool)
+    kinds = np.full(len(geoms), "", dtype=object)
+    kinds[present] = shapely.get_type_id(geoms[present].astype(object))
+    names = {0: "Point", 1: "LineString", 2: "LinearRing", 3: "Polygon", 4: "MultiPoint", 5: "MultiLineString",
+             6: "MultiPolygon", 7: "GeometryCollection"}
+    kinds[present] = [names[int(k)] for k in kinds[present]]
+    live = present.copy()
+    live[present] = ~shapely.is_empty(geoms[present].astype(object))
+    label = (lambda i: repr(labels[i])) if labels is not None else str
+    with_z = np.flatnonzero(live & np.array([g is not None and shapely.has_z(g) for g in geoms]))
+    if with_z.size:
+        raise InputError(f"geometry {label(with_z[0])}: has z coordinates; circlecut smooths 2-D curves "
+                         "(drop them first, e.g. shapely.force_2d)")
+    for family, closed in ((_LINES, False), (_POLYGONS, True)):
+        chosen = np.flatnonzero(live & np.isin(kinds, family))
+        if chosen.size:
+            out[chosen] = _smooth_family(geoms[chosen], closed, how, [label(i) for i in chosen])
+            singles = chosen[kinds[chosen] == family[0]]
+            if singles.size:  # to_ragged_array answers a mix of single and multi with multis
+                out[singles] = shapely.get_geometry(out[singles].astype(object), 0)
+    for i in np.flatnonzero(live & (kinds == "GeometryCollection")):
+        parts = shapely.get_parts(geoms[i])
+        out[i] = shapely.geometrycollections(list(_smooth_array(parts, how, labels=[f"{label(i)} part {k}"
+                                                                                          for k in range(len(parts))])))
+    for i in np.flatnonzero(live & (kinds == "LinearRing")):
+        ring = _smooth_family(np.array([shapely.Polygon(geoms[i])]), True, how, [label(i)])[0]
+        out[i] = shapely.get_exterior_ring(ring)
+    return out
+
+
+def _smooth_family(geoms: NDArray[Any], closed: bool, how: tuple[Any, Options],
+                   labels: list[str]) -> NDArray[Any]:
+    """Lines or polygons of one family through the smoothing path, rebuilt with their parts' structure."""
+    shapely = _shapely()
+    chosen, opts = how
+    kind, coords, offsets = shapely.to_ragged_array(geoms)
+    curve_offsets = np.asarray(offsets[0], dtype=np.int64)
+    if closed:
+        # Rings repeat their first position at the end: drop it before, restore it after.
+        keep = np.ones(len(coords), dtype=bool)
+        keep[curve_offsets[1:] - 1] = False
+        coords = coords[keep]
+        curve_offsets = curve_offsets - np.arange(len(curve_offsets))
+    coords = np.ascontiguousarray(coords, dtype=np.float64)
+    curves = [coords[curve_offsets[i]:curve_offsets[i + 1]] for i in range(len(curve_offsets) - 1)]
+    smoothed, new_offsets = smooth_arrays(chosen, curves, np.full(len(curves), closed), opts,
+                                          labels=_curve_labels(offsets, labels))
+    if closed:
+        firsts = smoothed[new_offsets[:-1]]
+        smoothed = np.insert(smoothed, new_offsets[1:], firsts, axis=0)
+        new_offsets = new_offsets + np.arange(len(new_offsets))
+    rebuilt = (new_offsets.astype(offsets[0].dtype),) + tuple(offsets[1:])
+    return shapely.from_ragged_array(kind, smoothed, rebuilt)
+
+
+def _curve_labels(offsets: tuple[Any, ...], labels: list[str]) -> list[str]:
+    """'geometry <label>' of the geometry each curve of the ragged array belongs to."""
+    curves = len(offsets[0]) - 1
+    owner = np.arange(curves)
+    for level in offsets[1:]:  # curves → parts → geometries
+        owner = np.searchsorted(np.asarray(level), owner, side="right") - 1
+    return [f"geometry {labels[g]}" for g in owner.tolist()]

@@ -1,0 +1,128 @@
+"""``Options``: how a curve is smoothed, beside the scheme: levels (or the accuracy that chooses
+them), ends, corners, point budget and threads. One frozen object, checked once, shared by every
+function that smooths (``subdivide``, ``subdivide_many``, ``smooth`` and the CLI).
+
+>>> from circlecut import Options
+>>> Options(tolerance=1e-3, keep_corners=60)
+Options(tolerance=0.001, keep_corners=60.0)
+>>> Options(levels=3).with_(keep_ends=False).keep_ends
+False
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import numbers
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _native
+from ._checks import as_count, as_positive, native_count
+from .errors import InputError
+
+DEFAULT_MAX_POINTS: int = _native.tolerances()["DEFAULT_MAX_POINTS"]
+
+
+@dataclass(frozen=True, repr=False)
+class Options:
+    """How to smooth. Every field is checked when the object is made.
+
+    - ``levels``: levels of subdivision (default 1 when nothing else chooses them);
+    - ``tolerance``: instead of ``levels``, the fewest levels whose curve is within this distance of
+      the next level's (an upper bound of their Hausdorff distance);
+    - ``max_segment``: instead of ``levels``, levels until no edge is longer than this (with
+      ``tolerance``, both hold);
+    - ``keep_ends``: open curves start and end at their first and last points (default True);
+    - ``keep_corners``: vertices turning by at least this many degrees stay sharp: the curve is cut
+      there into open pieces that keep their ends;
+    - ``corners``: vertex indices that stay sharp, likewise;
+    - ``max_points``: the point budget of a call (default 50 million): a larger output is refused
+      before any work;
+    - ``threads``: threads a large level may use (default every core; the result is the same).
+    """
+
+    levels: int | None = None
+    tolerance: float | None = None
+    max_segment: float | None = None
+    keep_ends: bool = True
+    keep_corners: float | None = None
+    corners: tuple[int, ...] | None = field(default=None)
+    max_points: int = DEFAULT_MAX_POINTS
+    threads: int | None = None
+
+    def __post_init__(self) -> None:
+        checked: dict[str, Any] = {
+            "levels": None if self.levels is None else as_count("levels", self.levels),
+            "tolerance": None if self.tolerance is None else as_positive("tolerance", self.tolerance),
+            "max_segment": None if self.max_segment is None else as_positive("max_segment", self.max_segment),
+            "keep_ends": _as_bool("keep_ends", self.keep_ends),
+            "keep_corners": None if self.keep_corners is None else _as_angle(self.keep_corners),
+            "corners": None if self.corners is None else _as_indices(self.corners),
+            "max_points": as_count("max_points", self.max_points),
+            "threads": None if self.threads is None else as_count("threads", self.threads),
+        }
+        if checked["levels"] is not None and (checked["tolerance"] is not None or checked["max_segment"] is not None):
+            raise InputError("give levels, or tolerance/max_segment to choose them, not both")
+        for name, value in checked.items():
+            object.__setattr__(self, name, value)
+
+    @classmethod
+    def split(cls, settings: dict[str, Any], options: Options | None = None) -> tuple[Options, dict[str, Any]]:
+        """``settings`` as options (on top of ``options``) and the rest, the scheme's parameters."""
+        names = {f.name for f in dataclasses.fields(cls)}
+        mine = {k: v for k, v in settings.items() if k in names}
+        rest = {k: v for k, v in settings.items() if k not in names}
+        base = options if options is not None else cls()
+        if not isinstance(base, Options):
+            raise InputError(f"options must be a circlecut.Options, got {type(base).__name__}")
+        return (base.with_(**mine) if mine else base), rest
+
+    def with_(self, **changes: Any) -> Options:
+        """A copy with these fields changed (checked again)."""
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def by_accuracy(self) -> bool:
+        """Levels chosen by ``tolerance`` or ``max_segment``, curve by curve."""
+        return self.tolerance is not None or self.max_segment is not None
+
+    @property
+    def cuts_corners(self) -> bool:
+        return self.keep_corners is not None or self.corners is not None
+
+    @property
+    def level_count(self) -> int:
+        """The fixed number of levels (1 when none is given)."""
+        return 1 if self.levels is None else self.levels
+
+    def run(self, keep_ends: bool | None = None) -> _native.Run:
+        """The budget, threads and ends as the native core takes them."""
+        ends = self.keep_ends if keep_ends is None else keep_ends
+        return _native.Run(native_count(self.max_points), None if self.threads is None else native_count(self.threads),
+                           ends)
+
+    def __repr__(self) -> str:
+        changed = [f"{f.name}={getattr(self, f.name)!r}" for f in dataclasses.fields(self)
+                   if getattr(self, f.name) != f.default]
+        return f"Options({', '.join(changed)})"
+
+
+def _as_bool(name: str, value: Any) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise InputError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
+def _as_angle(value: Any) -> float:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real) or not 0 < value <= 180:
+        raise InputError(f"keep_corners must be an angle in degrees in (0, 180], got {value!r}")
+    return float(value)
+
+
+def _as_indices(value: Any) -> tuple[int, ...]:
+    listed = np.asarray(value)
+    if listed.ndim != 1 or (listed.size and listed.dtype.kind not in "iu"):
+        raise InputError(f"corners must be a list of vertex indices, got {value!r}"[:120])
+    return tuple(int(i) for i in listed.tolist())

@@ -1,0 +1,231 @@
+"""``docs/findings.md``: every figure measured by ``circlecut.analysis``, each paper claim beside what
+was measured. Written by ``circlecut findings docs/findings.md`` (``make findings``); every number in
+it comes from the run that wrote it."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import __version__
+from ..api import subdivide
+from ..formats.files import write_atomic
+from ..schemes import scheme as make_scheme, schemes
+from . import shapes as ex
+from ..analysis import (fit_circle, incircle, radial_deviation, smoothness, tangency_error,
+                       turning_angles)
+
+NAMES = [info["name"] for info in schemes()]
+CIRCLE_LEVELS = 6
+REGULAR = range(3, 9)
+ISOSCELES = np.array([[0.0, 0.0], [4.0, 0.0], [2.0, 3.0]])
+
+
+def _e(x: float) -> str:
+    return "0" if x == 0 else f"{x:.1e}"
+
+
+def _levels(name: str, binary: int) -> int:
+    return binary - 2 if make_scheme(name).arity == 3 else binary
+
+
+def _circumcircle(points):
+    return fit_circle(points)  # exact for points on one circle
+
+
+def circle_table() -> tuple[list[str], dict]:
+    rows, worst = [], {}
+    tri_in, tri_out = incircle(ex.SCALENE_TRIANGLE), _circumcircle(ex.SCALENE_TRIANGLE)
+    for name in NAMES:
+        levels = _levels(name, CIRCLE_LEVELS)
+        tangency, radial = [], []
+        for n in REGULAR:
+            p = ex.regular(n, 2.0, 0.3) + [0.4, -0.7]
+            curve = subdivide(p, name, levels)
+            tangency.append(tangency_error(curve, [0.4, -0.7], 2.0 * math.cos(math.pi / n)))
+            radial.append(radial_deviation(curve, [0.4, -0.7], 2.0))
+        curve = subdivide(ex.SCALENE_TRIANGLE, name, levels)
+        t_tri, r_tri = tangency_error(curve, *tri_in), radial_deviation(curve, *tri_out)
+        worst[name] = (max(tangency), t_tri, max(radial), r_tri)
+        rows.append(f"| {name} | {make_scheme(name).preserves} | {levels} | {_e(max(tangency))} | {_e(t_tri)} | "
+                    f"{_e(max(radial))} | {_e(r_tri)} |")
+    return rows, worst
+
+
+def smoothness_table(polygon, label: str) -> tuple[list[str], dict]:
+    rows, figures = [], {}
+    for name in NAMES:
+        levels = _levels(name, 8)
+        f = smoothness(name, polygon, levels)
+        figures[name] = f
+        k = f.curvature_max
+        rows.append(f"| {name} | {levels} | {f.exponent:.2f} | {f.rates[1][-1]:.2f} / {f.rates[2][-1]:.2f} / "
+                    f"{f.rates[3][-1]:.2f} | {f.angle_decay:.3f} | {k[-3]:.3g}, {k[-2]:.3g}, {k[-1]:.3g} | "
+                    f"{'yes' if f.curvature_bounded else 'no'} |")
+    return rows, figures
+
+
+def theorem1_bounds(samples: int = 4000, seed: int = 7) -> tuple[float, float]:
+    """min and max of 1 − ω₁ − ω₂ over random locally convex quadruples (turns in (0.05, π − 0.05))."""
+    rng = np.random.default_rng(seed)
+    lo, hi = 1.0, 0.0
+    for _ in range(samples):
+        t1, t2 = rng.uniform(0.05, math.pi - 0.05, 2)
+        lengths, heading = rng.uniform(0.2, 5, 3), rng.uniform(0, 2 * math.pi)
+        pts, d = [np.zeros(2)], heading
+        for turn, length in zip((0.0, t1, t2), lengths):
+            d += turn
+            pts.append(pts[-1] + length * np.array([math.cos(d), math.sin(d)]))
+        q = np.array(pts)
+        out = subdivide(q, "lian4", 1, closed=False, keep_ends=False)
+        e = q[2] - q[1]
+        w1 = (out[2] - q[1]) @ e / (e @ e)
+        w2 = (q[2] - out[3]) @ e / (e @ e)
+        lo, hi = min(lo, 1 - w1 - w2), max(hi, 1 - w1 - w2)
+    return lo, hi
+
+
+def winding_number(curve, centre) -> float:
+    a = np.unwrap(np.arctan2(*(np.vstack([curve, curve[:1]]) - centre).T[::-1]))
+    return (a[-1] - a[0]) / (2 * math.pi)
+
+
+def build() -> str:
+    circle_rows, circle = circle_table()
+    quad_rows, quad = smoothness_table(ex.QUADRILATERAL, "quadrilateral")
+    tri_rows, tri = smoothness_table(ex.SCALENE_TRIANGLE, "triangle")
+    lo, hi = theorem1_bounds()
+    square6 = {n: radial_deviation(c, *fit_circle(c)) for n in ("chaikin", "dlg4", "quintic", "quartic3")
+               for c in [subdivide(ex.SQUARE, n, _levels(n, 6))]}
+    iso = {n: radial_deviation(c, *fit_circle(c)) for n in ("ratbez", "nasri") for c in [subdivide(ISOSCELES, n, 5)]}
+    sca = {n: radial_deviation(c, *fit_circle(c)) for n in ("ratbez", "nasri") for c in [subdivide(ex.SCALENE_TRIANGLE, n, 5)]}
+    kappa_diag = {k: float(np.max(subdivide(ex.SQUARE, "lian4", 5, kappa=k) @ np.array([1, 1]) / math.sqrt(2)))
+                  for k in (0.5, 0.9, 1.0, 1.1)}
+    star_curve = subdivide(ex.IRREGULAR_STAR, "lian4", 6)
+    winding = winding_number(star_curve, ex.IRREGULAR_STAR.mean(axis=0))
+    t6 = subdivide(ex.T_SHAPE, "lian4", 6)
+    merged = t6[np.any(t6 != np.roll(t6, 1, 0), axis=1)]  # a repeated vertex hides its corner in a zero-length edge
+    t_corner = math.degrees(turning_angles(merged).max())
+    ratbez_regular = max(tangency_error(subdivide(ex.regular(n), "ratbez", 6), [0, 0], math.cos(math.pi / n))
+                         for n in REGULAR)
+    cross_angles = [turning_angles(subdivide(ex.CROSS, "lian4", L)).max() for L in (5, 6)]
+    # lian3: the fold, and the collinear rule against its limit.
+    pent = subdivide(ex.regular(5), "lian3", 3)
+    fold = bool(np.any(np.diff(np.unwrap(np.arctan2(pent[:, 1], pent[:, 0]))) < 0))
+    lian3_w = {w: max(radial_deviation(subdivide(ex.regular(n, 2.0, 0.3) + [0.4, -0.7], "lian3", 6, w=w), [0.4, -0.7], 2.0)
+                      for n in range(3, 13)) for w in (0.2, 1 / 3)}
+    bend = subdivide([[-1, 0], [0, 0], [math.cos(1e-9), math.sin(1e-9)]], "lian3", 1, closed=False, keep_ends=False)[2, 0]
+    straight = subdivide([[-1, 0], [0, 0], [1, 0]], "lian3", 1, closed=False, keep_ends=False)[2, 0]
+    hexagon = subdivide(ex.regular(6), "lian3", 1)
+    arc = np.arctan2(hexagon[1, 1], hexagon[1, 0]) / (2 * math.pi / 6)
+    nasri_cut = subdivide(ex.SQUARE, "nasri", 1)
+    lian4_k = quad["lian4"].curvature_max
+    right = subdivide(np.array([[0.0, 3.0], [0.0, 0.0], [1.0, 3.0]]), "sabin_dodgson", 1)
+
+    lines = [
+        "# Findings",
+        "",
+        f"Measured by `circlecut.analysis` (circlecut {__version__}); rerun with `make findings` "
+        "(`circlecut findings docs/findings.md`). Shapes are those of `circlecut.paper.shapes`; where the paper "
+        "gives no coordinates they are chosen there.",
+        "",
+        "## Circles",
+        "",
+        f"After {CIRCLE_LEVELS} levels ({CIRCLE_LEVELS - 2} for the ternary schemes): the largest relative "
+        "distance of an edge line from the incircle (tangency) and of a vertex from the circumcircle (radial), "
+        "over regular polygons with 3 to 8 sides and on the scalene triangle.",
+        "",
+        "| scheme | preserves | levels | tangency, regular | tangency, triangle | radial, regular | radial, triangle |",
+        "|---|---|---|---|---|---|---|",
+        *circle_rows,
+        "",
+        "## Smoothness and curvature",
+        "",
+        "`exponent`: decay of the 6th differences as a power of the arity, the Hölder-type regularity of "
+        "the points as a sequence (2 for a quadratic B-spline, 5 for a quintic); the rates of the 1st, "
+        "2nd, 3rd differences at the last level; the last ratio of the largest turning angle (½ per binary "
+        "level on a C¹ limit); the largest discrete curvature at the last three levels and whether it "
+        "settles. 8 levels (6 for the ternary schemes).",
+        "",
+        "Irregular quadrilateral (0, 0), (4, 0), (5, 3), (1, 4):",
+        "",
+        "| scheme | levels | exponent | rates Δ1 / Δ2 / Δ3 | angle decay | largest curvature | bounded |",
+        "|---|---|---|---|---|---|---|",
+        *quad_rows,
+        "",
+        "Scalene triangle (0, 0), (4, 0), (1, 3):",
+        "",
+        "| scheme | levels | exponent | rates Δ1 / Δ2 / Δ3 | angle decay | largest curvature | bounded |",
+        "|---|---|---|---|---|---|---|",
+        *tri_rows,
+        "",
+        "## The paper's claims beside the measurements",
+        "",
+        "| claim | where | measured |",
+        "|---|---|---|",
+        "| Linear schemes are not circular-invariant: the square does not become a circle | §1.1, Fig. 1, App. A | "
+        "radial deviation from the best-fitting circle after 6 levels: " +
+        ", ".join(f"{n} {_e(v)}" for n, v in square6.items()) + " |",
+        "| The rational-Bézier and Nasri schemes are not circular-invariant on isosceles and scalene triangles | "
+        "§1.2–1.3, Fig. 5 | radial deviation from the best-fitting circle, 5 levels: isosceles " +
+        ", ".join(f"{n} {_e(v)}" for n, v in iso.items()) + "; scalene " +
+        ", ".join(f"{n} {_e(v)}" for n, v in sca.items()) + " |",
+        "| The 3-point schemes are circular-invariant | §1.4, Fig. 7 | distance from the triangle's circumcircle "
+        f"after 6 levels: lian3 {_e(circle['lian3'][3])}, lian3b {_e(circle['lian3b'][3])}; from the circle of "
+        f"regular polygons: lian3 {_e(circle['lian3'][2])}, lian3b {_e(circle['lian3b'][2])} |",
+        "| lian4 is circular-invariant: polygons with an incircle converge to it | §2, Figs. 10, 13 | tangency "
+        f"after 6 levels: regular polygons {_e(circle['lian4'][0])}, scalene triangle {_e(circle['lian4'][1])} |",
+        "| Theorem 1: 0 < 1 − ω₁ − ω₂ < ½ for locally convex data, hence convergence | §3, eq. (31) | "
+        f"over 4000 random locally convex quadruples: {lo:.4f} ≤ 1 − ω₁ − ω₂ ≤ {hi:.4f} |",
+        "| κ changes the radius; the curves are nested | §2, eq. (28), Fig. 11 | reach along the diagonal of the "
+        "square after 5 levels: " + ", ".join(f"κ = {k:g}: {v:.4f}" for k, v in kappa_diag.items()) +
+        " (every curve through the edge midpoints) |",
+        f"| An irregular star polygon gives a self-intersecting double loop | Fig. 10(c) | winding number of the "
+        f"6-level curve about the centroid: {winding:.3f} |",
+        f"| The repeated vertices of the T shape make sharp corners | Fig. 16(d) | largest turning angle after "
+        f"6 levels, repeated points merged: {t_corner:.1f}° (a smooth curve's would be near 0) |",
+        "| The adaptive rule handles non-convex data | §2, Figs. 15–16 | cross: largest turning angle at levels "
+        f"5 and 6: {math.degrees(cross_angles[0]):.2f}°, {math.degrees(cross_angles[1]):.2f}° |",
+        "",
+        "## What surprised us",
+        "",
+        f"1. **lian4 is circular but not curvature-continuous on general data.** On the irregular quadrilateral "
+        f"its largest curvature grows by a near-constant step per level ({lian4_k[-4]:.3f}, {lian4_k[-3]:.3f}, "
+        f"{lian4_k[-2]:.3f}, {lian4_k[-1]:.3f} at levels 5–8): spikes where the corners' circles meet "
+        "(see the gallery's curvature picture). Its turning angles halve per level, so the limit is G¹. As a "
+        f"sequence its points have regularity {quad['lian4'].exponent:.2f} only: the cut ratios differ from "
+        "corner to corner, so the spacing never evens out.",
+        f"2. **lian3 at the default w = 1/3 folds, even on regular polygons.** An edge between two much shorter "
+        "ones gets its new points at √w of it from each end, so they cross when w ≥ ¼, and level 1 of lian3 "
+        f"makes such edges: on a hexagon its new points sit at {arc:.3f} and {1 - arc:.3f} of each arc, not at the "
+        f"thirds. {'A regular pentagon is already folded at level 3 (its points out of order along the circle)' if fold else 'A regular pentagon does not fold by level 3'}; over regular polygons with "
+        f"3–12 sides the distance from the circle after 6 levels is {_e(lian3_w[1 / 3])} with w = 1/3 and "
+        f"{_e(lian3_w[0.2])} with w = 1/5.",
+        f"3. **lian3's collinear rule is not the limit of its circle rule.** For the triple (−1, 0), (0, 0), "
+        f"(1, 0) bent by 10⁻⁹ rad the left point is at x = {bend:.4f}; exactly straight, the rule ξ = η = 0 puts it "
+        f"at {straight:.4f}. The quadratic of the construction has a finite limit there, so the jump is the rule's.",
+        f"4. **Sabin–Dodgson's guard s ≥ 1 only meets s = 1.** Every circle through B and C has a radius of at "
+        "least |BC|/2, so s ≤ 1 always; s = 1 exactly when BC is a diameter, i.e. at a right angle opposite the "
+        "edge, and there the last bit of rounding picks the circle point or the 4-point rule, O(|BC|) apart. "
+        f"On the right triangle (0, 3), (0, 0), (1, 3) the edge from (0, 0) to (1, 3) gets "
+        f"({right[3, 0]:.4f}, {right[3, 1]:.4f}), the 4-point rule's point, on this machine.",
+        f"5. **Nasri's scheme as printed is asymmetric**: on the square its cuts are "
+        f"{(1 - nasri_cut[0, 0]) / 2:.4f} and {(1 + nasri_cut[1, 0]) / 2:.4f} of an edge on the two sides of a corner, "
+        "so it is not reversal symmetric.",
+        f"6. **The nonlinear corner cutters' curvature grows too**: lian3b (w = 1/5) "
+        f"{quad['lian3b'].curvature_max[-1]:.3g} and Sabin–Dodgson {quad['sabin_dodgson'].curvature_max[-1]:.3g} at "
+        "level 8 on the quadrilateral, still rising; DLG's rises as its C¹-only limit predicts "
+        f"({quad['dlg4'].curvature_max[-1]:.3g}).",
+        f"7. **The rational-Bézier scheme keeps the incircle of regular polygons** (tangency "
+        f"{_e(ratbez_regular)} after 6 levels, 3–8 sides): with equal turns its cut (1 − s)/2 = 1/(2(1 + cos θ/2)) "
+        "is exactly lian4's. It fails only where the turns differ, as Fig. 5 shows on triangles.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def write_findings(path: str) -> str:
+    text = build()
+    write_atomic(path, text)
+    return path

@@ -1,0 +1,303 @@
+"""Scheme objects: immutable, named, with parameter values; built-in, linear user rules, or Python
+nonlinear rules. ``scheme.with_params(...)`` returns a new scheme. ``scheme(name)`` and
+``schemes()`` read the core's registry, the one list of built-in schemes."""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _native
+from ._checks import as_count, as_points, as_real
+from .errors import InputError, NonFiniteError, relabel
+from .options import DEFAULT_MAX_POINTS, Options
+from .pipeline import smooth_arrays
+
+#: Every tolerance and limit of the core (documented in crates/circlecut/src/tolerance.rs).
+TOLERANCES: dict[str, float] = _native.tolerances()
+
+__all__ = ["DEFAULT_MAX_POINTS", "LinearScheme", "NonlinearScheme", "Scheme", "TOLERANCES", "registry", "scheme",
+           "schemes"]
+
+
+def registry() -> list[dict[str, Any]]:
+    """The core's registry: per built-in scheme its name, summary, arity, vertex slots, whether it
+    is linear and interpolating, the circle it preserves ('incircle', 'circumcircle' or 'none'), the
+    seed equations, its caveats (the data it does not suit), its masks (linear schemes) and its
+    parameters with their defaults, ranges and docs."""
+    return _native.registry()
+
+
+def schemes() -> list[dict[str, Any]]:
+    """The registry (``registry()``), the same list the CLI, the TypeScript port and the editor show."""
+    return registry()
+
+
+def scheme(name: str, **params: float) -> Scheme:
+    """The built-in scheme ``name`` (see ``schemes()``) with these parameters changed.
+
+    >>> import circlecut
+    >>> circlecut.scheme("lian4", kappa=0.9)
+    Scheme('lian4', kappa=0.9, eps=1e-12)
+    """
+    if not isinstance(name, str):
+        raise InputError(f"scheme name must be a string, got {name!r}")
+    return Scheme(_native.Scheme.named(name)).with_params(**params)
+
+
+def resolve_scheme(chosen: Any, levels: int | None, options: Options | None,
+                   settings: dict[str, Any]) -> tuple[Scheme | NonlinearScheme, Options]:
+    """The scheme object (a name or an object, with the settings' parameters applied) and the options
+    (``options`` with the settings' options and ``levels`` on top)."""
+    opts, params = Options.split({**settings, **({} if levels is None else {"levels": levels})}, options)
+    if isinstance(chosen, str):
+        return scheme(chosen, **params), opts
+    if isinstance(chosen, (Scheme, NonlinearScheme)):
+        return (chosen.with_params(**params) if params else chosen), opts
+    raise InputError(f"scheme must be a name or a scheme object, got {chosen!r}")
+
+
+class _Subdivision:
+    """What every scheme object offers; subclasses define ``_run``, ``_batch`` and the metadata."""
+
+    __slots__ = ()
+    name: str
+    arity: int
+    vertex_slots: int
+    linear: bool
+    interpolating: bool
+    preserves: str
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"{type(self).__name__} is immutable: use with_params(...) for a changed copy")
+
+    @property
+    def params(self) -> dict[str, float]:
+        raise NotImplementedError
+
+    def with_params(self, **params: float) -> _Subdivision:
+        raise NotImplementedError
+
+    def subdivide(self, points: ArrayLike, levels: int | None = None, closed: bool = True, *,
+                  options: Options | None = None, **settings: Any) -> NDArray[np.float64]:
+        """This scheme over one polygon: an ``(N, 2)`` float64 array. ``levels`` (default 1) and every
+        other setting of ``circlecut.Options`` (``tolerance``, ``keep_corners``, ``keep_ends``,
+        ``max_points``, ``threads`` …) mean what they mean for ``circlecut.subdivide``."""
+        chosen, opts = resolve_scheme(self, levels, options, settings)
+        coords, _ = smooth_arrays(chosen, [as_points(points)], np.array([bool(closed)]), opts, single=True)
+        return coords
+
+    def level_sizes(self, n: int, levels: int, *, closed: bool = True, keep_ends: bool = True,
+                    max_points: int = DEFAULT_MAX_POINTS) -> list[int]:
+        """Point counts of levels 0..levels for an ``n``-point polygon (over the budget: an error)."""
+        run = Options(keep_ends=keep_ends, max_points=max_points).run()
+        return self._layout.level_sizes(as_count("n", n), as_count("levels", levels), bool(closed), run)
+
+    def step(self, points: ArrayLike, closed: bool = True, *, keep_ends: bool = True) -> NDArray[np.float64]:
+        """One level."""
+        return self._run(as_points(points), 1, bool(closed), Options(keep_ends=keep_ends).run())
+
+    def info(self) -> dict[str, Any]:
+        """Name, arity, linear, interpolating, preserves and parameter values."""
+        return {"name": self.name, "arity": self.arity, "vertex_slots": self.vertex_slots, "linear": self.linear,
+                "interpolating": self.interpolating, "preserves": self.preserves, "params": self.params}
+
+    @property
+    def _layout(self) -> Any:
+        raise NotImplementedError
+
+    def _run(self, points: NDArray[np.float64], levels: int, closed: bool, run: _native.Run) -> NDArray[np.float64]:
+        raise NotImplementedError
+
+    def _batch(self, coords: NDArray[np.float64], offsets: NDArray[np.int64], closed: NDArray[np.bool_],
+               levels: int, run: _native.Run) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        """Many curves at fixed levels (one native call for a native scheme)."""
+        results = []
+        for i in range(len(offsets) - 1):
+            flag = bool(closed[0 if len(closed) == 1 else i])
+            try:
+                results.append(self._run(coords[offsets[i]:offsets[i + 1]], levels, flag, run))
+            except InputError as exc:
+                raise relabel(exc, f"curve {i}", curve=i) from None
+        lengths = [len(r) for r in results]
+        return (np.concatenate(results) if results else np.zeros((0, 2)),
+                np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64))
+
+    def __repr__(self) -> str:
+        args = "".join(f", {k}={v!r}" for k, v in self.params.items())
+        return f"{type(self).__name__}({self.name!r}{args})"
+
+
+class Scheme(_Subdivision):
+    """A scheme run by the native core: a built-in one (``circlecut.scheme(name)``) or a linear rule
+    of the user's (``circlecut.LinearScheme``)."""
+
+    __slots__ = ("_native",)
+    _native: _native.Scheme
+
+    def __init__(self, native: _native.Scheme):
+        object.__setattr__(self, "_native", native)
+
+    @property
+    def _layout(self) -> _native.Scheme:
+        return self._native
+
+    name = property(lambda self: self._native.name)
+    arity = property(lambda self: self._native.arity)
+    vertex_slots = property(lambda self: self._native.vertex_slots, doc="points attached to each vertex")
+    linear = property(lambda self: self._native.linear)
+    interpolating = property(lambda self: self._native.interpolating)
+    preserves = property(lambda self: self._native.preserves, doc="'incircle', 'circumcircle' or 'none'")
+    rules = property(lambda self: self._native.rules, doc="masks [(offset, weight), ...] per slot, or None")
+
+    @property
+    def params(self) -> dict[str, float]:
+        return dict(self._native.params)
+
+    def with_params(self, **params: float) -> Scheme:
+        """A copy with these parameters changed; each is checked against its range."""
+        native = self._native
+        for key, value in params.items():
+            native = native.with_param(key, as_real(self.name, key, value))
+        return Scheme(native)
+
+    def info(self) -> dict[str, Any]:
+        """The registry entry of a built-in scheme (summary, equations, caveats, parameter ranges and
+        docs) with this scheme's values; the same fields, as far as known, for a user's linear scheme."""
+        if self._native.builtin:
+            entry = next(d for d in _native.registry() if d["name"] == self.name)
+            return {**entry, "values": self.params}
+        return {**super().info(), "rules": self.rules, "caveats": []}
+
+    def _run(self, points: NDArray[np.float64], levels: int, closed: bool, run: _native.Run) -> NDArray[np.float64]:
+        return self._native.subdivide(points, levels, closed, run)
+
+    def _batch(self, coords: NDArray[np.float64], offsets: NDArray[np.int64], closed: NDArray[np.bool_],
+               levels: int, run: _native.Run) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        return self._native.subdivide_many(coords, offsets, closed, levels, run)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Scheme) and self._native == other._native
+
+    def __hash__(self) -> int:
+        return hash(self._native)
+
+
+def LinearScheme(arity: int, rules: Any, *, vertex_slots: int | None = None, name: str = "linear") -> Scheme:
+    """A linear scheme from data, run by the native kernel.
+
+    ``rules`` has one mask per output slot, a list of ``(offset, weight)`` with offsets relative to
+    vertex ``P_k``. The first ``vertex_slots`` slots are attached to the vertex, the rest lie on edge
+    ``E_k`` in order; ``None`` counts the leading slots centred on the vertex. Each mask's weights
+    must sum to 1.
+
+    >>> import circlecut
+    >>> chaikin = circlecut.LinearScheme(2, [[(0, 0.75), (1, 0.25)], [(0, 0.25), (1, 0.75)]])
+    >>> chaikin.subdivide([[0, 0], [4, 0], [4, 4]]).tolist()[:2]
+    [[1.0, 0.0], [3.0, 0.0]]
+    """
+    try:
+        masks = [[(int(offset), float(weight)) for offset, weight in mask] for mask in rules]
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise InputError(f"invalid linear rule: rules must be lists of (offset, weight) pairs ({exc})") from None
+    for slot, mask in enumerate(masks):
+        for offset, _ in mask:
+            if not -2**31 <= offset < 2**31:
+                raise InputError(f"invalid linear rule: slot {slot}: offset {offset} is beyond ±32")
+    if vertex_slots is not None:
+        vertex_slots = as_count("vertex_slots", vertex_slots)
+    return Scheme(_native.Scheme.from_rules(str(name), as_count("arity", arity), masks, vertex_slots))
+
+
+class NonlinearScheme(_Subdivision):
+    """A nonlinear rule written in Python, vectorised over every neighbourhood of a level.
+
+    ``rule(prev, p, q, following, **params)`` gets four ``(m, 2)`` arrays, row ``k`` being
+    ``P_{k-1}, P_k, P_{k+1}, P_{k+2}`` around edge ``E_k``, and returns an ``(m, arity, 2)`` array:
+    per row the ``vertex_slots`` points attached to ``P_k``, then the points on ``E_k``. Open
+    polygons get mirror phantom ends as the built-in nonlinear schemes do; the last vertex's points
+    come from a row whose ``q`` and ``following`` are phantoms.
+
+    >>> import numpy as np, circlecut
+    >>> midpoints = circlecut.NonlinearScheme("mid", 2, lambda a, p, q, b: np.stack([p, (p + q) / 2], 1),
+    ...                                       vertex_slots=1)
+    >>> midpoints.subdivide([[0, 0], [2, 0], [2, 2]]).tolist()[:2]
+    [[0.0, 0.0], [1.0, 0.0]]
+    """
+
+    __slots__ = ("name", "arity", "vertex_slots", "interpolating", "preserves", "_rule", "_params", "_sizes")
+    _rule: Callable[..., Any]
+    _params: dict[str, float]
+    _sizes: _native.Scheme
+
+    linear = False
+
+    def __init__(self, name: str, arity: int, rule: Callable[..., Any], *, vertex_slots: int = 0,
+                 params: dict[str, float] | None = None, interpolating: bool = False, preserves: str = "none"):
+        arity, vertex_slots = as_count("arity", arity), as_count("vertex_slots", vertex_slots)
+        if arity < 2 or vertex_slots >= arity:
+            raise InputError(f"{name}: need arity >= 2 and vertex_slots < arity, got {arity} and {vertex_slots}")
+        if not callable(rule):
+            raise InputError(f"{name}: rule must be callable, got {rule!r}")
+        fields = {
+            "name": str(name), "arity": arity, "vertex_slots": vertex_slots,
+            "interpolating": bool(interpolating), "preserves": str(preserves), "_rule": rule,
+            "_params": {k: as_real(name, k, v) for k, v in (params or {}).items()},
+            # Level sizes follow from arity and vertex slots alone: a native stand-in with the same
+            # layout computes them, and the budget check, exactly as for the built-in schemes.
+            "_sizes": _native.Scheme.from_rules(str(name), arity, [[(0, 1.0)]] * arity, vertex_slots),
+        }
+        for key, value in fields.items():
+            object.__setattr__(self, key, value)
+
+    @property
+    def params(self) -> dict[str, float]:
+        return dict(self._params)
+
+    @property
+    def _layout(self) -> _native.Scheme:
+        return self._sizes
+
+    def with_params(self, **params: float) -> NonlinearScheme:
+        unknown = sorted(set(params) - set(self._params))
+        if unknown:
+            known = ", ".join(self._params) or "no parameters"
+            raise InputError(f"{self.name} has no parameter {unknown[0]!r} (it takes: {known})")
+        return NonlinearScheme(self.name, self.arity, self._rule, vertex_slots=self.vertex_slots,
+                               params={**self._params, **params}, interpolating=self.interpolating,
+                               preserves=self.preserves)
+
+    def _run(self, points: NDArray[np.float64], levels: int, closed: bool, run: _native.Run) -> NDArray[np.float64]:
+        self._sizes.level_sizes(len(points), levels, closed, run)
+        for level in range(levels):
+            points = self._level(points, closed, run, level)
+        return points.copy() if levels == 0 else points
+
+    def _level(self, points: NDArray[np.float64], closed: bool, run: _native.Run, level: int) -> NDArray[np.float64]:
+        n, v = len(points), self.vertex_slots
+        ext = _native.padded(points, closed, 1, 2, True)  # ext[i + 1] = P_i, i = -1 .. n + 1
+        rows = n if closed else n - 1
+        new = self._apply(ext, rows, level)
+        if closed:
+            return new
+        last = self._apply(ext[n - 1:], 1, level).reshape(1, self.arity, 2)[:, :v].reshape(-1, 2)
+        out = np.concatenate([new, last])
+        keep_ends = run.keep_ends
+        if keep_ends and v == 0:
+            out = np.concatenate([points[:1], out, points[-1:]])
+        elif keep_ends:
+            out[0], out[-1] = points[0], points[-1]
+        return out
+
+    def _apply(self, ext: NDArray[np.float64], rows: int, level: int) -> NDArray[np.float64]:
+        windows = [np.ascontiguousarray(ext[j:j + rows]) for j in range(4)]
+        new = np.asarray(self._rule(*windows, **self._params), dtype=np.float64)
+        if new.shape != (rows, self.arity, 2):
+            raise InputError(f"{self.name}: the rule returned shape {new.shape}, expected ({rows}, {self.arity}, 2)")
+        bad = np.flatnonzero(~np.isfinite(new).all(axis=2).ravel())
+        if bad.size:
+            raise NonFiniteError(f"{self.name}: the rule returned a non-finite point at level {level}, "
+                                 f"output index {bad[0]}", index=int(bad[0]))
+        return new.reshape(-1, 2)

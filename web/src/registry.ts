@@ -1,0 +1,320 @@
+// Written by tools/make_vectors.py (make vectors) from the core's registry: do not edit.
+/** The core's registry of built-in schemes, its tolerances and its error messages. */
+
+export type Preserves = "incircle" | "circumcircle" | "none";
+
+/** The values a parameter may take: an interval, each end open or closed, whole numbers when `integer`. */
+export interface ParamRange {
+  readonly low: number;
+  readonly high: number;
+  readonly lowOpen: boolean;
+  readonly highOpen: boolean;
+  readonly integer: boolean;
+  readonly text: string;
+}
+
+export interface ParamInfo {
+  readonly name: string;
+  readonly default: number;
+  readonly range: ParamRange;
+  readonly doc: string;
+}
+
+/** One weight of a linear mask: `weight + slope · w` at `offset` from vertex P_k (`w`: the scheme's parameter). */
+export type Tap = readonly [offset: number, weight: number, slope: number];
+
+export interface SchemeInfo {
+  readonly name: string;
+  readonly summary: string;
+  readonly arity: number;
+  readonly vertexSlots: number;
+  readonly linear: boolean;
+  readonly interpolating: boolean;
+  readonly preserves: Preserves;
+  readonly equations: string;
+  readonly caveats: readonly string[];
+  readonly masks: readonly (readonly Tap[])[] | null;
+  readonly params: readonly ParamInfo[];
+}
+
+export const VERSION = "0.1.0";
+
+export const SCHEMES: readonly SchemeInfo[] = [
+  {
+    name: "chaikin",
+    summary: "Chaikin's corner cutting: the quadratic B-spline, C1",
+    arity: 2,
+    vertexSlots: 0,
+    linear: true,
+    interpolating: false,
+    preserves: "none",
+    equations: "(1)-(2)",
+    caveats: ["reproduces no circle: a regular polygon's curve is not round"],
+    masks: [
+      [
+        [0, 0.75, 0.0],
+        [1, 0.25, 0.0],
+      ],
+      [
+        [0, 0.25, 0.0],
+        [1, 0.75, 0.0],
+      ],
+    ],
+    params: [],
+  },
+  {
+    name: "dlg4",
+    summary: "Dyn-Levin-Gregory 4-point interpolating scheme, C1",
+    arity: 2,
+    vertexSlots: 1,
+    linear: true,
+    interpolating: true,
+    preserves: "none",
+    equations: "(3)-(4)",
+    caveats: ["overshoots: near sharp corners and on non-convex data the curve bulges past the control polygon"],
+    masks: [
+      [
+        [0, 1.0, 0.0],
+      ],
+      [
+        [-1, 0.0, -1.0],
+        [0, 0.5, 1.0],
+        [1, 0.5, 1.0],
+        [2, 0.0, -1.0],
+      ],
+    ],
+    params: [
+      {
+        name: "w",
+        default: 0.0625,
+        range: {
+          low: 0.0,
+          high: 1.0,
+          lowOpen: true,
+          highOpen: true,
+          integer: false,
+          text: "a number in (0, 1)",
+        },
+        doc: "tension w of the 4-point rule",
+      },
+    ],
+  },
+  {
+    name: "quintic",
+    summary: "binary scheme of the quintic B-spline N6, C4",
+    arity: 2,
+    vertexSlots: 1,
+    linear: true,
+    interpolating: false,
+    preserves: "none",
+    equations: "(5)-(6)",
+    caveats: ["shrinks most: the curve stays far from the control polygon's corners"],
+    masks: [
+      [
+        [-1, 0.1875, 0.0],
+        [0, 0.625, 0.0],
+        [1, 0.1875, 0.0],
+      ],
+      [
+        [-1, 0.03125, 0.0],
+        [0, 0.46875, 0.0],
+        [1, 0.46875, 0.0],
+        [2, 0.03125, 0.0],
+      ],
+    ],
+    params: [],
+  },
+  {
+    name: "quartic3",
+    summary: "ternary scheme of the quartic B-spline N5, C3",
+    arity: 3,
+    vertexSlots: 1,
+    linear: true,
+    interpolating: false,
+    preserves: "none",
+    equations: "(7)-(9)",
+    caveats: ["shrinks: the curve stays away from the control polygon's corners"],
+    masks: [
+      [
+        [-1, 0.18518518518518517, 0.0],
+        [0, 0.6296296296296297, 0.0],
+        [1, 0.18518518518518517, 0.0],
+      ],
+      [
+        [-1, 0.06172839506172839, 0.0],
+        [0, 0.5555555555555556, 0.0],
+        [1, 0.37037037037037035, 0.0],
+        [2, 0.012345679012345678, 0.0],
+      ],
+      [
+        [-1, 0.012345679012345678, 0.0],
+        [0, 0.37037037037037035, 0.0],
+        [1, 0.5555555555555556, 0.0],
+        [2, 0.06172839506172839, 0.0],
+      ],
+    ],
+    params: [],
+  },
+  {
+    name: "lian4",
+    summary: "Lian's circular-invariant 4-point corner cutting, Chaikin where not locally convex",
+    arity: 2,
+    vertexSlots: 0,
+    linear: false,
+    interpolating: false,
+    preserves: "incircle",
+    equations: "(25)-(29)",
+    caveats: ["G1 only on general data: the curvature jumps where neighbouring corners' circles meet"],
+    masks: null,
+    params: [
+      {
+        name: "kappa",
+        default: 1.0,
+        range: {
+          low: 0.0,
+          high: Infinity,
+          lowOpen: true,
+          highOpen: true,
+          integer: false,
+          text: "a finite number > 0",
+        },
+        doc: "radius factor κ of eq. (28): the scaled circle stays tangent at the same foot point",
+      },
+      {
+        name: "eps",
+        default: 1e-12,
+        range: {
+          low: 0.0,
+          high: 1.0,
+          lowOpen: false,
+          highOpen: true,
+          integer: false,
+          text: "a number in [0, 1)",
+        },
+        doc: "a vertex turns only when |sin θ| > eps; edges without two same-way turns take Chaikin's rule",
+      },
+    ],
+  },
+  {
+    name: "ratbez",
+    summary: "corner cutting induced by the rational quadratic Bezier circle arc",
+    arity: 2,
+    vertexSlots: 0,
+    linear: false,
+    interpolating: false,
+    preserves: "none",
+    equations: "(16)-(18)",
+    caveats: ["not circular-invariant: a regular polygon's curve leaves its incircle"],
+    masks: null,
+    params: [],
+  },
+  {
+    name: "nasri",
+    summary: "biarc corner cutting of Nasri et al., as printed (asymmetric)",
+    arity: 2,
+    vertexSlots: 0,
+    linear: false,
+    interpolating: false,
+    preserves: "none",
+    equations: "(19)-(21)",
+    caveats: ["asymmetric as printed: the reversed polygon gives another curve"],
+    masks: null,
+    params: [],
+  },
+  {
+    name: "lian3",
+    summary: "Lian-Wang-Yang 3-point ternary interpolating scheme on circles through three vertices",
+    arity: 3,
+    vertexSlots: 1,
+    linear: false,
+    interpolating: true,
+    preserves: "circumcircle",
+    equations: "(22)",
+    caveats: ["folds at w >= 1/4: an edge between two much shorter ones gets new points that cross", "overshoots on non-convex data"],
+    masks: null,
+    params: [
+      {
+        name: "w",
+        default: 0.3333333333333333,
+        range: {
+          low: 0.0,
+          high: 1.0,
+          lowOpen: true,
+          highOpen: true,
+          integer: false,
+          text: "a number in (0, 1)",
+        },
+        doc: "tension w: where the parallel lines start on each edge",
+      },
+    ],
+  },
+  {
+    name: "lian3b",
+    summary: "Lian-Wang-Yang 3-point binary corner cutting on circles through three vertices",
+    arity: 2,
+    vertexSlots: 0,
+    linear: false,
+    interpolating: false,
+    preserves: "circumcircle",
+    equations: "(23)",
+    caveats: ["overshoots on non-convex data"],
+    masks: null,
+    params: [
+      {
+        name: "w",
+        default: 0.2,
+        range: {
+          low: 0.0,
+          high: 1.0,
+          lowOpen: true,
+          highOpen: true,
+          integer: false,
+          text: "a number in (0, 1)",
+        },
+        doc: "tension w: where the parallel lines start on each edge",
+      },
+    ],
+  },
+  {
+    name: "sabin_dodgson",
+    summary: "Sabin-Dodgson circle-preserving 4-point interpolating scheme",
+    arity: 2,
+    vertexSlots: 1,
+    linear: false,
+    interpolating: true,
+    preserves: "circumcircle",
+    equations: "Sabin & Dodgson 2005 (not in the paper)",
+    caveats: ["keeps samples of a circle on it only where consecutive samples are less than 180 degrees apart"],
+    masks: null,
+    params: [],
+  },
+];
+
+export const TOLERANCES = {
+  TURN_SINE: 1e-12,
+  WEIGHT_SUM: 1e-12,
+  VERTEX_SLOT_CENTROID: 1e-12,
+  DEFAULT_MAX_POINTS: 50000000,
+  MAX_LEVELS: 64,
+  INCIRCLE_RESIDUAL: 1e-09,
+  ZERO_LENGTH: 5.527147875260444e-76,
+} as const;
+
+/** Every error kind of the core and its message: `{field}` stands for the field's text. */
+export const MESSAGES = {
+  non_finite: "point {index} has a non-finite coordinate ({x}, {y})",
+  too_few_points: "{topology} polygon needs at least {needed} points, got {got}",
+  bad_parameter: "{scheme}: parameter {name} = {value} is out of range, expected {expected}",
+  unknown_parameter: "{scheme} has no parameter \"{name}\" ({known})",
+  unknown_scheme: "unknown scheme \"{name}\" (known: {known})",
+  bad_rule: "invalid linear rule: {reason}",
+  too_many_levels: "levels = {levels} is too many: at most {max} (a float64 curve stops changing long before)",
+  out_of_range: "output point {index} is beyond the float64 range: the input coordinates are too large",
+  curve: "curve {index}: {error}",
+  bad_offsets: "offsets[{index}]: {reason}",
+  buffer_length: "the output buffer holds {got} points, the result has {expected}",
+  too_many_points: "the output would have {size} points after {levels} levels, over the budget of {budget} points",
+  allocation: "cannot allocate memory for {points} points ({bytes} bytes)",
+} as const;
+
+export type ErrorKind = keyof typeof MESSAGES;
