@@ -64,12 +64,12 @@ def test_schema_checker_rejects_what_it_should():
 
 
 def test_the_web_port_reads_the_current_registry_and_presets():
-    """web/src/registry.ts, rules/index.ts, presets.json and the npm version are written by
-    `make vectors`; they must not go stale."""
+    """The golden vectors, web/src/registry.ts, rules/index.ts, presets.json and the npm version are
+    written by `make vectors`; they must not go stale."""
     import importlib.util
 
     spec = importlib.util.spec_from_file_location("make_vectors", ROOT / "tools" / "make_vectors.py")
     tool = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(tool)
-    stale = [p for p in tool.stale(str(VECTORS)) if p.startswith("web")]
+    stale = tool.stale(str(VECTORS))
     assert stale == [], f"run make vectors: {stale}"
