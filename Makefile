@@ -4,16 +4,27 @@ VENV := .venv
 BIN := $(VENV)/bin
 export VIRTUAL_ENV := $(abspath $(VENV))
 
-.PHONY: demo test test-rust test-python test-web web install vectors findings bench serve clean
+# The Python tools, pinned where their output is checked (formatting, types).
+PYTHON_TOOLS := "maturin>=1.5,<2" "numpy>=1.24" "pytest>=7" "hypothesis>=6.80" "matplotlib>=3.7" "shapely>=2" \
+	"geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1" "ruff==0.17.7" "mypy==2.4.1" "build>=1.2" "twine>=5"
+# What the extension is built from: it is rebuilt only when one of these changes.
+NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
+PY_DIRS := python tests tools bench
+
+.PHONY: demo test test-rust test-python test-web web install vectors findings bench serve clean \
+	lint lint-rust lint-python lint-web fmt package
 
 $(BIN)/maturin:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet "maturin>=1.5,<2" "numpy>=1.24" "pytest>=7" "hypothesis>=6.80" \
-		"matplotlib>=3.7" "shapely>=2" "geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1"
+	$(BIN)/python -m pip install --quiet $(PYTHON_TOOLS)
 
-install: $(BIN)/maturin
-	$(BIN)/maturin develop --release --quiet
+# The extension, built in place (its log is shown only when the build fails).
+$(VENV)/.native: $(BIN)/maturin $(NATIVE_SOURCES)
+	@$(BIN)/maturin develop --release --quiet > $(VENV)/native.log 2>&1 || { cat $(VENV)/native.log; exit 1; }
+	@touch $@
+
+install: $(VENV)/.native
 
 demo: install web
 	$(BIN)/circlecut demo out
@@ -24,7 +35,7 @@ demo: install web
 test: test-rust test-python test-web
 
 test-rust:
-	cargo test -p circlecut
+	cargo test -p circlecut --quiet
 
 test-python: install
 	$(BIN)/python -m pytest
@@ -45,14 +56,48 @@ test-web: web install /usr/bin/chromium
 	cd web && npx tsc --noEmit && npx tsc -p tsconfig.lib.json && npx vitest run
 	cd web && CIRCLECUT_PYTHON=$(abspath $(BIN))/python npx vitest run --config vitest.e2e.config.ts
 
+# Every habit CI holds the code to: formatting, lints, types, docs, and generated files that are current.
+lint: lint-rust lint-python lint-web
+
+lint-rust:
+	cargo fmt --all --check
+	cargo clippy --workspace --all-targets --quiet -- -D warnings
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p circlecut --quiet
+
+lint-python: install
+	$(BIN)/ruff check $(PY_DIRS)
+	$(BIN)/ruff format --check $(PY_DIRS)
+	$(BIN)/mypy
+	$(BIN)/python tools/make_vectors.py --check
+
+lint-web: web/node_modules/.package-lock.json
+	cd web && npx biome ci . && npx tsc --noEmit
+
+# Rewrites what the linters would have: Rust, Python and TypeScript formatting and safe fixes.
+fmt: $(BIN)/maturin web/node_modules/.package-lock.json
+	cargo fmt --all
+	$(BIN)/ruff check --fix --quiet $(PY_DIRS)
+	$(BIN)/ruff format --quiet $(PY_DIRS)
+	cd web && npx biome check --write .
+
+# The three packages as they would be published, checked without publishing: the crate
+# (cargo publish --dry-run), the Python sdist and wheel (twine check), the npm tarball (with its types).
+package: install web
+	cargo publish --dry-run -p circlecut --quiet --allow-dirty
+	rm -rf out/dist && mkdir -p out && $(BIN)/python -m build --outdir out/dist > out/build.log 2>&1 || { cat out/build.log; exit 1; }
+	$(BIN)/twine check --strict out/dist/*
+	mkdir -p out && cd web && npx tsc -p tsconfig.lib.json && npm pack --dry-run --json --loglevel=error > ../out/npm-pack.json
+	$(BIN)/python tools/check_packages.py out
+
+# Regenerates tests/vectors/, web/src/registry.ts, web/src/rules/index.ts, presets and the npm
+# version from the core (review the diff before committing it).
+vectors: install
+	$(BIN)/python tools/make_vectors.py tests/vectors
+
 # Builds the editor and serves it on localhost.
 serve: web
 	@echo "circlecut editor at http://127.0.0.1:5178/ (Ctrl+C stops)"
 	cd web && npx vite preview --port 5178 --strictPort
-
-# Regenerates tests/vectors/ from the core (review the diff before committing it).
-vectors: install
-	$(BIN)/python tools/make_vectors.py tests/vectors
 
 # Times circlecut beside the speed of light, numpy, shapelysmooth, turf and PostGIS (installed from
 # Debian's packages when missing, in a throwaway cluster); writes bench/results.md.
@@ -67,4 +112,4 @@ findings: install
 	$(BIN)/circlecut findings docs/findings.md
 
 clean:
-	rm -rf $(VENV) target out web/node_modules web/dist
+	rm -rf $(VENV) target out web/node_modules web/dist web/lib

@@ -106,9 +106,12 @@ def split(coords, k):
 def peers(row, a, workdir, rng, repeats):
     """The other libraries' Chaikin on the same workloads, where they are installed (make bench
     installs them): shapelysmooth one geometry at a time, as its users call it; turf in Node."""
-    workloads = [("(a) 1 level", [a], 1, True), ("(a) 5 levels", [a], 5, True),
-                 ("(b) 100k × 8, 3 levels", split(polygons(100_000, 8, rng), 8), 3, True),
-                 ("(c) 10k × 100 open, 4 levels", split(polylines(10_000, 100, rng), 100), 4, False)]
+    workloads = [
+        ("(a) 1 level", [a], 1, True),
+        ("(a) 5 levels", [a], 5, True),
+        ("(b) 100k × 8, 3 levels", split(polygons(100_000, 8, rng), 8), 3, True),
+        ("(c) 10k × 100 open, 4 levels", split(polylines(10_000, 100, rng), 100), 4, False),
+    ]
     try:
         import shapely
         from shapelysmooth import chaikin_smooth
@@ -128,8 +131,9 @@ def peers(row, a, workdir, rng, repeats):
             data = os.path.join(workdir, "rings.json")
             with open(data, "w") as handle:
                 json.dump([c.tolist() for c in curves], handle)
-            result = subprocess.run(["node", "--max-old-space-size=16000", turf, data, str(levels), "3"],
-                                    capture_output=True, text=True)
+            result = subprocess.run(
+                ["node", "--max-old-space-size=16000", turf, data, str(levels), "3"], capture_output=True, text=True
+            )
             if result.returncode == 0:
                 measured = json.loads(result.stdout)
                 row(label, "turf polygonSmooth (Node)", measured["seconds"], measured["points"])
@@ -161,18 +165,37 @@ def postgis(row, workloads, workdir):
     os.chmod(workdir, 0o777)
     data, log = os.path.join(workdir, "pgdata"), os.path.join(workdir, "pg.log")
     as_postgres = ["runuser", "-u", "postgres", "--"]
-    subprocess.run(as_postgres + [f"{PG_BIN}/initdb", "-D", data, "-A", "trust", "-U", "postgres"], capture_output=True, check=True)
+    subprocess.run(
+        as_postgres + [f"{PG_BIN}/initdb", "-D", data, "-A", "trust", "-U", "postgres"], capture_output=True, check=True
+    )
     options = f"-k {workdir} -p {PG_PORT} -c listen_addresses=''"
-    subprocess.run(as_postgres + [f"{PG_BIN}/pg_ctl", "-D", data, "-o", options, "-l", log, "-w", "start"],
-                   capture_output=True, check=True)
+    subprocess.run(
+        as_postgres + [f"{PG_BIN}/pg_ctl", "-D", data, "-o", options, "-l", log, "-w", "start"],
+        capture_output=True,
+        check=True,
+    )
     try:
+
         def sql(statement):
-            command = as_postgres + [f"{PG_BIN}/psql", "-h", workdir, "-p", PG_PORT, "-d", "postgres", "-v",
-                                     "ON_ERROR_STOP=1", "-qAt", "-c", statement]
+            command = as_postgres + [
+                f"{PG_BIN}/psql",
+                "-h",
+                workdir,
+                "-p",
+                PG_PORT,
+                "-d",
+                "postgres",
+                "-v",
+                "ON_ERROR_STOP=1",
+                "-qAt",
+                "-c",
+                statement,
+            ]
             done = subprocess.run(command, capture_output=True, text=True)
             if done.returncode != 0:
                 raise RuntimeError(f"PostGIS: {done.stderr.strip()}")
             return done.stdout.strip()
+
         sql("CREATE EXTENSION postgis")
         for label, curves, levels, closed in workloads:
             path = os.path.join(workdir, "geometries.wkt")
@@ -182,8 +205,11 @@ def postgis(row, workloads, workdir):
                     body = ",".join(f"{x!r} {y!r}" for x, y in ring.tolist())
                     handle.write(f"POLYGON(({body}))\n" if closed else f"LINESTRING({body})\n")
             os.chmod(path, 0o644)
-            sql("DROP TABLE IF EXISTS g; CREATE TABLE g (wkt text); "
-                f"COPY g FROM '{path}'; ALTER TABLE g ADD COLUMN geom geometry; UPDATE g SET geom = ST_GeomFromText(wkt)")
+            sql(
+                "DROP TABLE IF EXISTS g; CREATE TABLE g (wkt text); "
+                f"COPY g FROM '{path}'; ALTER TABLE g ADD COLUMN geom geometry; "
+                "UPDATE g SET geom = ST_GeomFromText(wkt)"
+            )
             sql("VACUUM ANALYZE g")  # not inside the transaction of a multi-statement -c
             query = f"SELECT sum(ST_NPoints(ST_ChaikinSmoothing(geom, {levels}))) FROM g"
             times = []
@@ -207,8 +233,16 @@ def main(argv=None):
     rows = []
 
     def row(workload, contender, seconds, points, note=""):
-        rows.append({"workload": workload, "contender": contender, "seconds": seconds, "points": points,
-                     "rate": points / seconds, "note": note})
+        rows.append(
+            {
+                "workload": workload,
+                "contender": contender,
+                "seconds": seconds,
+                "points": points,
+                "rate": points / seconds,
+                "note": note,
+            }
+        )
 
     with tempfile.TemporaryDirectory() as workdir:
         # Speed of light: one Chaikin level over a 1M-vertex ring, into a preallocated (touched) buffer
@@ -228,6 +262,7 @@ def main(argv=None):
                     o = np.empty((2 * n, 2))
                     lib.sol_chaikin(a.ctypes.data, n, o.ctypes.data, streaming)
                     return o
+
                 t, _ = median_time(fresh, repeats)
                 row("(a) 1 level", f"speed of light, {kind} stores, new numpy array per call", t, 2 * n)
         for levels in (1, 5):
@@ -240,13 +275,16 @@ def main(argv=None):
             row(label, "numpy chaikin (np.roll)", t, len(out))
         # (b) many small polygons, (c) many open polylines, through the batch API.
         for label, coords, k, levels, closed in (
-                ("(b) 100k × 8, 3 levels", polygons(100_000 // scale, 8, rng), 8, 3, True),
-                ("(c) 10k × 100 open, 4 levels", polylines(max(10_000 // scale, 2), 100, rng), 100, 4, False)):
+            ("(b) 100k × 8, 3 levels", polygons(100_000 // scale, 8, rng), 8, 3, True),
+            ("(c) 10k × 100 open, 4 levels", polylines(max(10_000 // scale, 2), 100, rng), 100, 4, False),
+        ):
             offsets = np.arange(0, len(coords) + 1, k)
             for name in ("chaikin", "lian4"):
                 for threads in (1, 2):
-                    t, (out, _) = median_time(lambda: circlecut.subdivide_many(coords, offsets, name, levels,
-                                                                               closed=closed, threads=threads), repeats)
+                    t, (out, _) = median_time(
+                        lambda: circlecut.subdivide_many(coords, offsets, name, levels, closed=closed, threads=threads),
+                        repeats,
+                    )
                     row(label, f"circlecut {name}, batch, {threads} thread{'s' if threads > 1 else ''}", t, len(out))
             t, out = median_time(lambda: numpy_chaikin(coords, levels, closed, len(offsets) - 1), repeats)
             row(label, "numpy chaikin (np.roll, batched)", t, len(out))
@@ -267,8 +305,10 @@ def main(argv=None):
         for name in ("chaikin", "lian4"):
             for size in (10**3, 10**4, 10**5, 10**6, 10**7, 10**8):
                 levels = 4
-                t, out = median_time(lambda: circlecut.subdivide(ring(size // 16), name, levels, max_points=2 * 10**8,
-                                                                 threads=1), 3 if size < 10**8 else 1)
+                t, out = median_time(
+                    lambda: circlecut.subdivide(ring(size // 16), name, levels, max_points=2 * 10**8, threads=1),
+                    3 if size < 10**8 else 1,
+                )
                 scaling.append((name, len(out), t))
 
     text = report(rows, memory, scaling)
@@ -283,32 +323,58 @@ def main(argv=None):
 
 def report(rows, memory, scaling) -> str:
     sol = max((r["rate"] for r in rows if r["contender"].startswith("speed of light")), default=float("nan"))
-    lines = ["# circlecut benchmarks", "",
-             f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
-             f"numpy {np.__version__}, circlecut {circlecut.__version__}. Median of repetitions; "
-             "rates in millions of output points per second. Written by `make bench`.", "",
-             "Speed of light (SOL): `bench/sol.c`, one closed Chaikin level over the 1M ring (read n points, "
-             "write 2n), normal and streaming stores, into a buffer written before and into a new numpy array "
-             f"each call (which the allocator serves from memory it just freed); the fastest: {sol / 1e6:.0f} M/s. "
-             "circlecut's calls also pay for fresh memory the first time they write it.", "",
-             "| workload | contender | median | M points/s | × SOL |",
-             "|---|---|---|---|---|"]
+    lines = [
+        "# circlecut benchmarks",
+        "",
+        f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+        f"numpy {np.__version__}, circlecut {circlecut.__version__}. Median of repetitions; "
+        "rates in millions of output points per second. Written by `make bench`.",
+        "",
+        "Speed of light (SOL): `bench/sol.c`, one closed Chaikin level over the 1M ring (read n points, "
+        "write 2n), normal and streaming stores, into a buffer written before and into a new numpy array "
+        f"each call (which the allocator serves from memory it just freed); the fastest: {sol / 1e6:.0f} M/s. "
+        "circlecut's calls also pay for fresh memory the first time they write it.",
+        "",
+        "| workload | contender | median | M points/s | × SOL |",
+        "|---|---|---|---|---|",
+    ]
     for r in rows:
-        lines.append(f"| {r['workload']} | {r['contender']} | {r['seconds'] * 1e3:.2f} ms | {r['rate'] / 1e6:.1f} | "
-                     f"{r['rate'] / sol:.2f} |")
+        lines.append(
+            f"| {r['workload']} | {r['contender']} | {r['seconds'] * 1e3:.2f} ms | {r['rate'] / 1e6:.1f} | "
+            f"{r['rate'] / sol:.2f} |"
+        )
     if memory:
-        lines += ["", "Peak memory a call adds, against input + output bytes (1M ring, one thread):", "",
-                  "| scheme | levels | peak | input + output | ratio |", "|---|---|---|---|---|"]
+        lines += [
+            "",
+            "Peak memory a call adds, against input + output bytes (1M ring, one thread):",
+            "",
+            "| scheme | levels | peak | input + output | ratio |",
+            "|---|---|---|---|---|",
+        ]
         for (name, levels), (used, needed) in memory.items():
-            lines.append(f"| {name} | {levels} | {used / 2**20:.0f} MiB | {needed / 2**20:.0f} MiB | {used / needed:.2f} |")
+            lines.append(
+                f"| {name} | {levels} | {used / 2**20:.0f} MiB | {needed / 2**20:.0f} MiB | {used / needed:.2f} |"
+            )
     if scaling:
-        lines += ["", "Scaling, one thread, 4 levels: time against output size.", "",
-                  "| scheme | output points | time | ns per output point |", "|---|---|---|---|"]
+        lines += [
+            "",
+            "Scaling, one thread, 4 levels: time against output size.",
+            "",
+            "| scheme | output points | time | ns per output point |",
+            "|---|---|---|---|",
+        ]
         for name, points, t in scaling:
             lines.append(f"| {name} | {points:.0e} | {t * 1e3:.1f} ms | {t / points * 1e9:.2f} |")
     peers_seen = {r["contender"] for r in rows}
-    missing = [name for name, key in (("PostGIS", "PostGIS ST_ChaikinSmoothing"), ("shapelysmooth", "shapelysmooth chaikin_smooth"),
-                                      ("turf", "turf polygonSmooth (Node)")) if key not in peers_seen]
+    missing = [
+        name
+        for name, key in (
+            ("PostGIS", "PostGIS ST_ChaikinSmoothing"),
+            ("shapelysmooth", "shapelysmooth chaikin_smooth"),
+            ("turf", "turf polygonSmooth (Node)"),
+        )
+        if key not in peers_seen
+    ]
     if missing:
         lines += ["", f"Not measured in this run: {', '.join(missing)} (not installed, or `--smoke`).", ""]
     else:

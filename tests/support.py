@@ -1,4 +1,4 @@
-"""Helpers for the Python tests, written from the spec and the paper, independently of circlecut's
+"""Helpers for the Python tests, written from docs/schemes.md and the paper, independently of circlecut's
 own code: reference geometry, reference rules, and the tests' tolerances (all here, one place)."""
 
 from __future__ import annotations
@@ -7,9 +7,9 @@ import math
 
 import numpy as np
 
-#: Edge-to-incircle tangency, relative to the radius, for lian4 (spec §3: ≤ 1e-13 after 12 levels).
+#: Edge-to-incircle tangency, relative to the radius, for lian4 (docs/schemes.md §3: ≤ 1e-13 after 12 levels).
 TANGENCY = 1e-13
-#: Points of one circle staying on it, relative to the radius (spec §3, §4: ≤ 1e-13 after 6 levels).
+#: Points of one circle staying on it, relative to the radius (docs/schemes.md §4.3, §5: ≤ 1e-13 after 6 levels).
 ON_CIRCLE = 1e-13
 #: lian4's formula against the literal construction, relative to the quadruple's size.
 CONSTRUCTION = 1e-12
@@ -18,11 +18,10 @@ GOLDEN = 1e-12
 #: Two computations of one curve that differ only in rounding (transformed data, other masks).
 ROUNDING = 1e-10
 
-SCHEMES = ["chaikin", "dlg4", "quintic", "quartic3", "lian4", "ratbez", "nasri", "lian3", "lian3b",
-           "sabin_dodgson"]
+SCHEMES = ["chaikin", "dlg4", "quintic", "quartic3", "lian4", "ratbez", "nasri", "lian3", "lian3b", "sabin_dodgson"]
 LINEAR = ["chaikin", "dlg4", "quintic", "quartic3"]
 NONLINEAR = [s for s in SCHEMES if s not in LINEAR]
-#: Slots attached to each vertex, per scheme (spec §2–§4).
+#: Slots attached to each vertex, per scheme (docs/schemes.md §2–§5).
 VERTEX_SLOTS = {"dlg4": 1, "quintic": 1, "quartic3": 1, "lian3": 1, "sabin_dodgson": 1}
 ARITY = {"quartic3": 3, "lian3": 3}
 
@@ -76,12 +75,15 @@ def turn_sines(p, closed=True):
 
 
 def lian4_weights_paper(prev, p, q, nxt):
-    """(ω₁, ω₂) of edge p→q from the paper's eq. (29) with trigonometry, or None where the spec's
+    """(ω₁, ω₂) of edge p→q from the paper's eq. (29) with trigonometry, or None where the contract's
     fallback applies."""
+
     def angle(a, b, c):
         u, v = b - a, c - b
         return math.atan2(abs(float(cross(u, v))), float(np.dot(u, v))), float(cross(u, v)) / (
-            np.linalg.norm(u) * np.linalg.norm(v) or 1)
+            np.linalg.norm(u) * np.linalg.norm(v) or 1
+        )
+
     (t1, s1), (t2, s2) = angle(prev, p, q), angle(p, q, nxt)
     if not (s1 * s2 > 0 and abs(s1) > 1e-12 and abs(s2) > 1e-12):
         return None
@@ -120,23 +122,31 @@ def literal_construction(prev, p, q, nxt):
     return cut(p, e).astype(float), cut(q, -e).astype(float)
 
 
-#: The linear masks as the spec's table writes them: (vertex slots, [slot masks as {offset: weight}]).
+#: The linear masks as docs/schemes.md §2 writes them: (vertex slots, [slot masks as {offset: weight}]).
 SPEC_MASKS = {
     "chaikin": (0, [{0: 3 / 4, 1: 1 / 4}, {0: 1 / 4, 1: 3 / 4}]),
     "dlg4": (1, [{0: 1.0}, {-1: -1 / 16, 0: 9 / 16, 1: 9 / 16, 2: -1 / 16}]),
     "quintic": (1, [{-1: 3 / 16, 0: 5 / 8, 1: 3 / 16}, {-1: 1 / 32, 0: 15 / 32, 1: 15 / 32, 2: 1 / 32}]),
-    "quartic3": (1, [{-1: 5 / 27, 0: 17 / 27, 1: 5 / 27}, {-1: 5 / 81, 0: 5 / 9, 1: 10 / 27, 2: 1 / 81},
-                     {-1: 1 / 81, 0: 10 / 27, 1: 5 / 9, 2: 5 / 81}]),
+    "quartic3": (
+        1,
+        [
+            {-1: 5 / 27, 0: 17 / 27, 1: 5 / 27},
+            {-1: 5 / 81, 0: 5 / 9, 1: 10 / 27, 2: 1 / 81},
+            {-1: 1 / 81, 0: 10 / 27, 1: 5 / 9, 2: 5 / 81},
+        ],
+    ),
 }
 
 
 def convolve(points, vertex_slots, masks, closed=True, keep_ends=True):
-    """One level of a linear scheme by direct mask convolution (spec §1, §2, §5)."""
+    """One level of a linear scheme by direct mask convolution (docs/schemes.md §1, §2, §6)."""
     p = np.asarray(points, dtype=float)
     n = len(p)
     if closed:
+
         def at(i):
             return p[i % n]
+
         rows = [sum(w * at(k + o) for o, w in m.items()) for k in range(n) for m in masks]
         return np.array(rows)
     reach = max(abs(o) for m in masks for o in m) + 1
@@ -147,6 +157,7 @@ def convolve(points, vertex_slots, masks, closed=True, keep_ends=True):
         if i >= n:
             return p[-1] + (i - n + 1) * (p[-1] - p[-2])
         return p[i]
+
     assert reach < n + 8
     rows = [sum(w * at(k + o) for o, w in m.items()) for k in range(n - 1) for m in masks]
     rows += [sum(w * at(n - 1 + o) for o, w in m.items()) for m in masks[:vertex_slots]]

@@ -73,7 +73,9 @@ def test_turning_angles_and_arc_length():
 
 
 @pytest.mark.parametrize("name,expected", [("chaikin", 2.0), ("quintic", 5.0), ("quartic3", 4.0)])
-@pytest.mark.parametrize("polygon", [QUADRILATERAL, SCALENE_TRIANGLE, np.array([[0, 0], [3, 1], [4, 4], [1, 5], [-1, 2]])])
+@pytest.mark.parametrize(
+    "polygon", [QUADRILATERAL, SCALENE_TRIANGLE, np.array([[0, 0], [3, 1], [4, 4], [1, 5], [-1, 2]])]
+)
 def test_smoothness_of_the_bspline_schemes_matches_their_bsplines(name, expected, polygon):
     figures = A.smoothness(name, polygon, 6 if name == "quartic3" else 8)
     assert abs(figures.exponent - expected) <= 0.15
@@ -90,22 +92,25 @@ def test_smoothness_sees_the_dlg_curvature_blow_up():
 
 def test_compare_is_a_table_of_columns():
     table = A.compare(["lian4", "chaikin", circlecut.scheme("lian4", kappa=0.9)], TANGENTIAL_PENTAGON, 5)
-    assert set(len(column) for column in table.values()) == {3}
+    assert {len(column) for column in table.values()} == {3}
     assert table["scheme"] == ["lian4", "chaikin", "lian4"]
     assert table["circle"][0] == "incircle tangency" and table["circle_error"][0] < 1e-13
     assert table["circle"][1] == "best-fit radial" and table["circle_error"][1] > 1e-3
     assert table["points"] == [5 * 32] * 3
 
 
-@pytest.mark.parametrize("call", [
-    lambda: A.curvature([[0, 0], [1, float("nan")], [2, 0]]),
-    lambda: A.fit_circle([[0, 0], [1, 1]]),
-    lambda: A.fit_circle(np.zeros((0, 2))),
-    lambda: A.tangency_error([[0, 0, 0]], (0, 0), 1),
-    lambda: A.incircle("square"),
-    lambda: A.smoothness("lian4", SQUARE, 1),
-    lambda: A.smoothness("nope", SQUARE, 3),
-])
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: A.curvature([[0, 0], [1, float("nan")], [2, 0]]),
+        lambda: A.fit_circle([[0, 0], [1, 1]]),
+        lambda: A.fit_circle(np.zeros((0, 2))),
+        lambda: A.tangency_error([[0, 0, 0]], (0, 0), 1),
+        lambda: A.incircle("square"),
+        lambda: A.smoothness("lian4", SQUARE, 1),
+        lambda: A.smoothness("nope", SQUARE, 3),
+    ],
+)
 def test_bad_input_is_an_input_error(call):
     with pytest.raises(circlecut.InputError):
         call()

@@ -2,25 +2,27 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import circlecut
 from support import SCHEMES
 
-curves = st.lists(st.lists(st.tuples(st.floats(-50, 50), st.floats(-50, 50)), min_size=3, max_size=9), min_size=1,
-                  max_size=12)
+curves = st.lists(
+    st.lists(st.tuples(st.floats(-50, 50), st.floats(-50, 50)), min_size=3, max_size=9), min_size=1, max_size=12
+)
 
 
 @pytest.mark.parametrize("name", SCHEMES)
 @settings(max_examples=15, deadline=None)
 @given(parts=curves, flags=st.lists(st.booleans(), min_size=12, max_size=12), keep_ends=st.booleans())
 def test_a_batch_equals_one_call_per_curve(name, parts, flags, keep_ends):
-    closed = flags[:len(parts)]
+    closed = flags[: len(parts)]
     out, offsets = circlecut.subdivide_many(parts, None, name, 2, closed=closed, keep_ends=keep_ends)
     assert offsets[0] == 0 and offsets[-1] == len(out) and len(offsets) == len(parts) + 1
     for i, (part, c) in enumerate(zip(parts, closed)):
         alone = circlecut.subdivide(part, name, 2, closed=c, keep_ends=keep_ends)
-        np.testing.assert_array_equal(out[offsets[i]:offsets[i + 1]], alone)
+        np.testing.assert_array_equal(out[offsets[i] : offsets[i + 1]], alone)
 
 
 def test_arrays_and_offsets_one_closed_flag_for_all_and_threads():
@@ -28,10 +30,10 @@ def test_arrays_and_offsets_one_closed_flag_for_all_and_threads():
     coords = rng.uniform(-10, 10, (8 * 500, 2))
     offsets = np.arange(0, 8 * 500 + 1, 8)
     one, off1 = circlecut.subdivide_many(coords, offsets, "lian4", 3, threads=1)
-    two, off2 = circlecut.subdivide_many(coords, offsets, "lian4", 3, threads=2)
+    two, _ = circlecut.subdivide_many(coords, offsets, "lian4", 3, threads=2)
     np.testing.assert_array_equal(one, two)
     np.testing.assert_array_equal(off1, np.arange(0, 64 * 500 + 1, 64))
-    np.testing.assert_array_equal(one[64 * 7:64 * 8], circlecut.subdivide(coords[56:64], "lian4", 3))
+    np.testing.assert_array_equal(one[64 * 7 : 64 * 8], circlecut.subdivide(coords[56:64], "lian4", 3))
 
 
 def test_levels_zero_copies_and_a_python_rule_runs_curve_by_curve():
@@ -39,24 +41,33 @@ def test_levels_zero_copies_and_a_python_rule_runs_curve_by_curve():
     out, offsets = circlecut.subdivide_many(parts, None, "chaikin", 0)
     np.testing.assert_array_equal(out, np.concatenate(parts)) and offsets.tolist() == [0, 3, 7]
     mine = circlecut.LinearScheme(2, [[(0, 0.75), (1, 0.25)], [(0, 0.25), (1, 0.75)]])
-    rule = circlecut.NonlinearScheme("chaikin_py", 2, lambda a, p, q, b: np.stack([0.75 * p + 0.25 * q, 0.25 * p + 0.75 * q], 1))
+    rule = circlecut.NonlinearScheme(
+        "chaikin_py", 2, lambda a, p, q, b: np.stack([0.75 * p + 0.25 * q, 0.25 * p + 0.75 * q], 1)
+    )
     native, _ = circlecut.subdivide_many(parts, None, mine, 2)
     python, offsets = circlecut.subdivide_many(parts, None, rule, 2)
     np.testing.assert_allclose(python, native, atol=1e-15) and offsets.tolist() == [0, 12, 28]
 
 
-@pytest.mark.parametrize("coords,offsets,closed,message", [
-    (np.zeros((6, 2)), [0, 3, 5], True, r"offsets\[2\]: the last offset must be 6"),
-    (np.zeros((6, 2)), [1, 3, 6], True, r"offsets\[0\]: the first offset must be 0"),
-    (np.zeros((6, 2)), [0, 4, 3, 6], True, r"offsets\[2\]: offsets must not decrease"),
-    (np.zeros((6, 2)), [0, -3, 6], True, r"offsets\[1\]: -3 is negative"),
-    (np.zeros((6, 2)), [0, 3, 6], [True, False, True], "closed has 3 entries for 2 curves"),
-    (np.zeros((6, 2)), [0, 3, 6], "yes", "closed must be a bool"),
-    (np.zeros((6, 2)), [0.0, 3.0, 6.0], True, "offsets must be a 1-d array of whole numbers"),
-    (np.zeros((6, 2)), [0, 2, 6], True, "curve 0: a closed polygon needs at least 3 points, got 2"),
-    (np.array([[0, 0], [1, 0], [0, 1], [0, 0], [np.nan, 0], [0, 1]]), [0, 3, 6], True,
-     "curve 1: point 1 has a non-finite coordinate"),
-])
+@pytest.mark.parametrize(
+    "coords,offsets,closed,message",
+    [
+        (np.zeros((6, 2)), [0, 3, 5], True, r"offsets\[2\]: the last offset must be 6"),
+        (np.zeros((6, 2)), [1, 3, 6], True, r"offsets\[0\]: the first offset must be 0"),
+        (np.zeros((6, 2)), [0, 4, 3, 6], True, r"offsets\[2\]: offsets must not decrease"),
+        (np.zeros((6, 2)), [0, -3, 6], True, r"offsets\[1\]: -3 is negative"),
+        (np.zeros((6, 2)), [0, 3, 6], [True, False, True], "closed has 3 entries for 2 curves"),
+        (np.zeros((6, 2)), [0, 3, 6], "yes", "closed must be a bool"),
+        (np.zeros((6, 2)), [0.0, 3.0, 6.0], True, "offsets must be a 1-d array of whole numbers"),
+        (np.zeros((6, 2)), [0, 2, 6], True, "curve 0: a closed polygon needs at least 3 points, got 2"),
+        (
+            np.array([[0, 0], [1, 0], [0, 1], [0, 0], [np.nan, 0], [0, 1]]),
+            [0, 3, 6],
+            True,
+            "curve 1: point 1 has a non-finite coordinate",
+        ),
+    ],
+)
 def test_bad_batches_name_the_curve_or_offset(coords, offsets, closed, message):
     with pytest.raises(circlecut.InputError, match=message):
         circlecut.subdivide_many(coords, offsets, "lian4", 2, closed=closed)

@@ -50,8 +50,11 @@ def test_numbers_round_trip_exactly(tmp_path):
 
 
 def test_many_curves_keep_their_shape_and_topology(tmp_path):
-    curves = [{"points": TRIANGLE, "closed": True}, {"points": [[0, 0], [1, 1], [2, 0]], "closed": False},
-              {"points": [[0, 0], [3, 0], [3, 3], [0, 3]]}]
+    curves = [
+        {"points": TRIANGLE, "closed": True},
+        {"points": [[0, 0], [1, 1], [2, 0]], "closed": False},
+        {"points": [[0, 0], [3, 0], [3, 3], [0, 3]]},
+    ]
     source = tmp_path / "many.json"
     source.write_text(json.dumps(curves))
     result = run("smooth", source, "--open", "--scheme", "chaikin", "--levels", "1")
@@ -78,27 +81,31 @@ def test_parameters_reach_the_scheme():
     tight = json.loads(run("smooth", "-", "--levels", "2", "--kappa", "0.5", stdin=json.dumps(TRIANGLE)).stdout)
     np.testing.assert_array_equal(tight["points"], circlecut.subdivide(TRIANGLE, "lian4", 2, kappa=0.5))
     assert tight["points"] != plain
-    ends = json.loads(run("smooth", "-", "--open", "--no-keep-ends", "--scheme", "chaikin",
-                          stdin=json.dumps(TRIANGLE)).stdout)["points"]
+    ends = json.loads(
+        run("smooth", "-", "--open", "--no-keep-ends", "--scheme", "chaikin", stdin=json.dumps(TRIANGLE)).stdout
+    )["points"]
     assert ends[0] == [1.0, 0.0]
 
 
-@pytest.mark.parametrize("stdin,args,message", [
-    ('[[0,0],[1,0],[NaN,1]]', [], "NaN is not a number circlecut accepts"),
-    ('[[0,0],[1,0],[1e999,1]]', [], "point 2 has a non-finite coordinate"),
-    ('[[0,0],[1,0]]', [], "closed polygon needs at least 3 points, got 2"),
-    ('[[0,0],[1,"a"],[2,2]]', [], "point 1 must be [x, y] with two numbers"),
-    ('{"points": [[0,0],[1,0],[1,1]], "closed": "yes"}', [], '"closed" must be true or false'),
-    ('[[0,0],[1,0],[1,1]', [], "JSON: Expecting"),
-    ('[{"points": [[0,0],[1,0],[1,1]]}, {"points": [[0,0]]}]', [], "curve 1: a closed polygon needs"),
-    ('[[0,0],[1,0],[1,1]]', ["--levels", "-1"], "levels must be a whole number >= 0, got -1"),
-    ('[[0,0],[1,0],[1,1]]', ["--kappa", "0"], "kappa = 0 is out of range"),
-    ('[[0,0],[1,0],[1,1]]', ["--w", "1.5", "--scheme", "lian3"], "w = 1.5 is out of range"),
-    ('[[0,0],[1,0],[1,1]]', ["--scheme", "nope"], 'unknown scheme "nope"'),
-    ('[[0,0],[1,0],[1,1]]', ["--levels", "30"], "over the budget of 50000000 points"),
-    ('[[0,0],[1,0],[1,1]]', ["--levels", "x"], "invalid int value: 'x'"),
-    ('[[0,0],[1,0],[1,1]]', ["--bogus"], "unrecognized arguments: --bogus"),
-])
+@pytest.mark.parametrize(
+    "stdin,args,message",
+    [
+        ("[[0,0],[1,0],[NaN,1]]", [], "NaN is not a number circlecut accepts"),
+        ("[[0,0],[1,0],[1e999,1]]", [], "point 2 has a non-finite coordinate"),
+        ("[[0,0],[1,0]]", [], "closed polygon needs at least 3 points, got 2"),
+        ('[[0,0],[1,"a"],[2,2]]', [], "point 1 must be [x, y] with two numbers"),
+        ('{"points": [[0,0],[1,0],[1,1]], "closed": "yes"}', [], '"closed" must be true or false'),
+        ("[[0,0],[1,0],[1,1]", [], "JSON: Expecting"),
+        ('[{"points": [[0,0],[1,0],[1,1]]}, {"points": [[0,0]]}]', [], "curve 1: a closed polygon needs"),
+        ("[[0,0],[1,0],[1,1]]", ["--levels", "-1"], "levels must be a whole number >= 0, got -1"),
+        ("[[0,0],[1,0],[1,1]]", ["--kappa", "0"], "kappa = 0 is out of range"),
+        ("[[0,0],[1,0],[1,1]]", ["--w", "1.5", "--scheme", "lian3"], "w = 1.5 is out of range"),
+        ("[[0,0],[1,0],[1,1]]", ["--scheme", "nope"], 'unknown scheme "nope"'),
+        ("[[0,0],[1,0],[1,1]]", ["--levels", "30"], "over the budget of 50000000 points"),
+        ("[[0,0],[1,0],[1,1]]", ["--levels", "x"], "invalid int value: 'x'"),
+        ("[[0,0],[1,0],[1,1]]", ["--bogus"], "unrecognized arguments: --bogus"),
+    ],
+)
 def test_bad_input_exits_2_with_one_line_and_leaves_no_file(tmp_path, stdin, args, message):
     target = tmp_path / "out.json"
     result = run("smooth", "-", "-o", target, *args, stdin=stdin)
@@ -130,4 +137,4 @@ def test_demo_writes_drawings(tmp_path):
     written = sorted(p.name for p in (tmp_path / "demo").iterdir())
     assert "index.html" in written and "square.svg" in written and len(written) >= 9
     svg = (tmp_path / "demo" / "scalene_triangle.svg").read_text()
-    assert svg.startswith("<svg") and svg.rstrip().endswith("</svg>") and "stroke-dasharray=\"4 3\"" in svg
+    assert svg.startswith("<svg") and svg.rstrip().endswith("</svg>") and 'stroke-dasharray="4 3"' in svg

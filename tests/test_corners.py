@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 import circlecut
 from circlecut.corners import corner_indices, turning_degrees
@@ -64,13 +65,14 @@ def test_a_closed_curve_with_corners_starts_at_its_first_corner_and_closes_on_it
     assert out[0].tolist() == [2.0, 0.0] and [0.0, 2.0] in out.tolist()
     assert not np.array_equal(out[0], out[-1])
     half = circlecut.subdivide([[2, 0], [2, 2], [0, 2]], "lian4", 2, closed=False)
-    assert np.array_equal(out[:len(half)], half)
+    assert np.array_equal(out[: len(half)], half)
 
 
 def test_corners_that_no_vertex_reaches_change_nothing():
     pentagon = np.array([[math.cos(t), math.sin(t)] for t in np.arange(5) * 2 * math.pi / 5])
-    assert np.array_equal(circlecut.subdivide(pentagon, "lian4", 4, keep_corners=80),
-                          circlecut.subdivide(pentagon, "lian4", 4))
+    assert np.array_equal(
+        circlecut.subdivide(pentagon, "lian4", 4, keep_corners=80), circlecut.subdivide(pentagon, "lian4", 4)
+    )
 
 
 def test_a_corner_on_repeated_points_is_kept_without_zero_length_pieces():
@@ -87,7 +89,7 @@ def test_the_batch_cuts_every_curve_as_the_single_call_does():
     coords, offsets = circlecut.subdivide_many(curves, None, "lian4", 3, closed=flags, keep_corners=75)
     for i, curve in enumerate(curves):
         single = circlecut.subdivide(curve, "lian4", 3, closed=bool(flags[i]), keep_corners=75)
-        assert np.array_equal(coords[offsets[i]:offsets[i + 1]], single)
+        assert np.array_equal(coords[offsets[i] : offsets[i + 1]], single)
 
 
 def test_corners_with_levels_chosen_by_accuracy():
@@ -96,14 +98,17 @@ def test_corners_with_levels_chosen_by_accuracy():
     assert np.hypot(*np.diff(out, axis=0).T).max() <= 0.05
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    ({"corners": [9]}, "entry 0 is 9"),
-    ({"corners": [1.5]}, "vertex indices"),
-    ({"keep_corners": 0}, "(0, 180]"),
-    ({"keep_corners": 200}, "(0, 180]"),
-    ({"keep_corners": True}, "(0, 180]"),
-    ({"keep_corners": 30, "keep_ends": False}, "keep_ends=False"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"corners": [9]}, "entry 0 is 9"),
+        ({"corners": [1.5]}, "vertex indices"),
+        ({"keep_corners": 0}, "(0, 180]"),
+        ({"keep_corners": 200}, "(0, 180]"),
+        ({"keep_corners": True}, "(0, 180]"),
+        ({"keep_corners": 30, "keep_ends": False}, "keep_ends=False"),
+    ],
+)
 def test_bad_corner_arguments_are_named(kwargs, message):
     with pytest.raises(circlecut.InputError, match=message.replace("(", r"\(").replace("]", r"\]").replace("[", r"\[")):
         circlecut.subdivide(L_SHAPE, "lian4", 2, closed=False, **kwargs)
@@ -114,8 +119,11 @@ def test_a_bad_curve_in_a_batch_with_corners_is_named_by_index():
         circlecut.subdivide_many([L_SHAPE, [[0, 0], [1, float("nan")], [2, 2]]], None, "lian4", 2, keep_corners=30)
 
 
-@given(st.lists(st.tuples(st.integers(-20, 20), st.integers(-20, 20)), min_size=3, max_size=12),
-       st.floats(10, 170), st.booleans())
+@given(
+    st.lists(st.tuples(st.integers(-20, 20), st.integers(-20, 20)), min_size=3, max_size=12),
+    st.floats(10, 170),
+    st.booleans(),
+)
 def test_every_corner_found_is_in_the_output(raw, degrees, closed):
     points = np.array(raw, dtype=float)
     out = circlecut.subdivide(points, "chaikin", 3, closed=closed, keep_corners=degrees)

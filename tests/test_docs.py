@@ -19,10 +19,10 @@ def test_readme_python_blocks_run():
 
 
 def test_readme_cli_example_runs():
-    line = next(l for l in README.splitlines() if l.startswith("echo ") and "circlecut smooth -" in l)
+    line = next(t for t in README.splitlines() if t.startswith("echo ") and "circlecut smooth -" in t)
     data, command = line.split(" | ")
     args = command.split(">")[0].split()[1:]
     exe = Path(sys.executable).with_name("circlecut")
-    result = subprocess.run([str(exe), *args], input=data[len("echo '"):-1], capture_output=True, text=True)
+    result = subprocess.run([str(exe), *args], input=data[len("echo '") : -1], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
-    assert len(json.loads(result.stdout)["points"]) == 3 * 2 ** 5
+    assert len(json.loads(result.stdout)["points"]) == 3 * 2**5

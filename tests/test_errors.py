@@ -1,8 +1,9 @@
-"""Bad input (spec §6) from Python: a typed error that names the problem, never a crash or NaN."""
+"""Bad input (docs/schemes.md §9) from Python: a typed error that names the problem, never a crash or NaN."""
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import circlecut
 from support import SCHEMES
@@ -10,22 +11,25 @@ from support import SCHEMES
 SQUARE = [[1, 1], [-1, 1], [-1, -1], [1, -1]]
 
 
-@pytest.mark.parametrize("points,message", [
-    ([[0, 0], [1, 0], [float("nan"), 1]], "point 2 has a non-finite coordinate"),
-    ([[0, 0], [float("inf"), 0], [1, 1]], "point 1 has a non-finite coordinate"),
-    ([[0, 0], [1, 0]], "closed polygon needs at least 3 points, got 2"),
-    ([], r"shape \(n, 2\), got shape \(0,\)"),
-    (np.zeros((0, 2)), "needs at least 3 points, got 0"),
-    ([[0, 0, 0], [1, 0, 0], [0, 1, 0]], r"shape \(n, 2\), got shape \(3, 3\)"),
-    ([0, 1, 2, 3], r"shape \(n, 2\), got shape \(4,\)"),
-    (np.zeros((2, 3, 2)), r"shape \(n, 2\)"),
-    ([[0, 0], [1], [2, 2]], r"array of real numbers"),
-    ([["a", "b"], ["c", "d"], ["e", "f"]], "real numbers"),
-    ([[1j, 0], [1, 0], [0, 1]], "real numbers, got dtype complex"),
-    ([[0, 0], [1, None], [0, 1]], "real numbers: point 1 has None"),
-    ([[True, False], [False, True], [True, True]], "real numbers, got dtype bool"),
-    ("0,0 1,0 0,1", "real numbers"),
-])
+@pytest.mark.parametrize(
+    "points,message",
+    [
+        ([[0, 0], [1, 0], [float("nan"), 1]], "point 2 has a non-finite coordinate"),
+        ([[0, 0], [float("inf"), 0], [1, 1]], "point 1 has a non-finite coordinate"),
+        ([[0, 0], [1, 0]], "closed polygon needs at least 3 points, got 2"),
+        ([], r"shape \(n, 2\), got shape \(0,\)"),
+        (np.zeros((0, 2)), "needs at least 3 points, got 0"),
+        ([[0, 0, 0], [1, 0, 0], [0, 1, 0]], r"shape \(n, 2\), got shape \(3, 3\)"),
+        ([0, 1, 2, 3], r"shape \(n, 2\), got shape \(4,\)"),
+        (np.zeros((2, 3, 2)), r"shape \(n, 2\)"),
+        ([[0, 0], [1], [2, 2]], r"array of real numbers"),
+        ([["a", "b"], ["c", "d"], ["e", "f"]], "real numbers"),
+        ([[1j, 0], [1, 0], [0, 1]], "real numbers, got dtype complex"),
+        ([[0, 0], [1, None], [0, 1]], "real numbers: point 1 has None"),
+        ([[True, False], [False, True], [True, True]], "real numbers, got dtype bool"),
+        ("0,0 1,0 0,1", "real numbers"),
+    ],
+)
 def test_bad_points(points, message):
     with pytest.raises(circlecut.InputError, match=message):
         circlecut.subdivide(points, "lian4", 2)
@@ -51,18 +55,21 @@ def test_levels_left_out_means_one():
     np.testing.assert_array_equal(circlecut.subdivide(SQUARE, "lian4", None), circlecut.subdivide(SQUARE, "lian4", 1))
 
 
-@pytest.mark.parametrize("scheme,params,message", [
-    ("lian4", {"kappa": 0}, "kappa = 0 is out of range"),
-    ("lian4", {"kappa": -2.5}, "kappa = -2.5 is out of range"),
-    ("lian4", {"kappa": "big"}, "kappa must be a real number"),
-    ("lian4", {"eps": -1e-3}, "eps = -0.001 is out of range"),
-    ("dlg4", {"w": 0}, r"w = 0 is out of range, expected a number in \(0, 1\)"),
-    ("lian3", {"w": 1}, "w = 1 is out of range"),
-    ("lian3b", {"w": 1.5}, "w = 1.5 is out of range"),
-    ("lian3b", {"w": float("nan")}, "w = NaN is out of range"),
-    ("chaikin", {"kappa": 1}, 'chaikin has no parameter "kappa"'),
-    ("lian4", {"w": 0.5}, 'lian4 has no parameter "w" \\(it takes: kappa, eps\\)'),
-])
+@pytest.mark.parametrize(
+    "scheme,params,message",
+    [
+        ("lian4", {"kappa": 0}, "kappa = 0 is out of range"),
+        ("lian4", {"kappa": -2.5}, "kappa = -2.5 is out of range"),
+        ("lian4", {"kappa": "big"}, "kappa must be a real number"),
+        ("lian4", {"eps": -1e-3}, "eps = -0.001 is out of range"),
+        ("dlg4", {"w": 0}, r"w = 0 is out of range, expected a number in \(0, 1\)"),
+        ("lian3", {"w": 1}, "w = 1 is out of range"),
+        ("lian3b", {"w": 1.5}, "w = 1.5 is out of range"),
+        ("lian3b", {"w": float("nan")}, "w = NaN is out of range"),
+        ("chaikin", {"kappa": 1}, 'chaikin has no parameter "kappa"'),
+        ("lian4", {"w": 0.5}, 'lian4 has no parameter "w" \\(it takes: kappa, eps\\)'),
+    ],
+)
 def test_bad_parameters(scheme, params, message):
     with pytest.raises(circlecut.InputError, match=message):
         circlecut.subdivide(SQUARE, scheme, 1, **params)
@@ -76,7 +83,9 @@ def test_unknown_scheme_lists_the_known_ones():
 
 
 def test_point_budget_is_checked_before_any_work():
-    with pytest.raises(circlecut.InputError, match="would have 4194304 points after 20 levels, over the budget of 1000000"):
+    with pytest.raises(
+        circlecut.InputError, match="would have 4194304 points after 20 levels, over the budget of 1000000"
+    ):
         circlecut.subdivide(SQUARE, "lian4", 20, max_points=1_000_000)
     with pytest.raises(circlecut.InputError, match="over the budget of 50000000 points"):
         circlecut.subdivide(SQUARE, "lian4", 24)
@@ -86,7 +95,7 @@ def test_point_budget_is_checked_before_any_work():
 
 
 def test_bad_linear_rules():
-    with pytest.raises(circlecut.InputError, match="slot 1: weights sum to 0.9, not 1"):
+    with pytest.raises(circlecut.InputError, match=r"slot 1: weights sum to 0\.9, not 1"):
         circlecut.LinearScheme(2, [[(0, 1.0)], [(0, 0.5), (1, 0.4)]])
     with pytest.raises(circlecut.InputError, match="arity 3 needs 3 slots, got 2"):
         circlecut.LinearScheme(3, [[(0, 1.0)], [(1, 1.0)]])
@@ -99,9 +108,11 @@ def test_bad_user_nonlinear_rules():
     with pytest.raises(circlecut.InputError, match=r"bad: the rule returned shape \(4, 2\), expected \(4, 2, 2\)"):
         wrong_shape.subdivide(SQUARE)
     nan_rule = circlecut.NonlinearScheme("nan", 2, lambda a, p, q, b: np.stack([p, p / 0.0], 1))
-    with pytest.raises(circlecut.InputError, match="nan: the rule returned a non-finite point at level 0"):
-        with np.errstate(all="ignore"):
-            nan_rule.subdivide([[0, 0], [1, 0], [1, 1]])
+    with (
+        pytest.raises(circlecut.InputError, match="nan: the rule returned a non-finite point at level 0"),
+        np.errstate(all="ignore"),
+    ):
+        nan_rule.subdivide([[0, 0], [1, 0], [1, 1]])
     with pytest.raises(circlecut.InputError, match="rule must be callable"):
         circlecut.NonlinearScheme("x", 2, None)
 
@@ -110,8 +121,12 @@ values = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.sampled_fr
 
 
 @settings(max_examples=150, deadline=None)
-@given(st.lists(st.tuples(values, values), min_size=0, max_size=8), st.integers(0, 4), st.booleans(),
-       st.sampled_from(SCHEMES))
+@given(
+    st.lists(st.tuples(values, values), min_size=0, max_size=8),
+    st.integers(0, 4),
+    st.booleans(),
+    st.sampled_from(SCHEMES),
+)
 def test_any_input_gives_an_input_error_or_finite_points(cells, levels, closed, name):
     try:
         out = circlecut.subdivide(np.array(cells, dtype=float).reshape(-1, 2), name, levels, closed=closed)

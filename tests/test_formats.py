@@ -14,8 +14,7 @@ import numpy as np
 import pytest
 
 import circlecut
-from circlecut import cli
-from circlecut import formats, smooth_curves
+from circlecut import cli, formats, smooth_curves
 from circlecut.document import Curve
 from circlecut.formats.svg import SvgDocument
 
@@ -28,6 +27,7 @@ def load(fmt, text):
 
 def render(fmt, curves):
     return formats.FORMATS[fmt].fresh(curves)
+
 
 EXE = Path(sys.executable).with_name("circlecut")
 NS = {"svg": "http://www.w3.org/2000/svg"}
@@ -120,8 +120,10 @@ def test_curved_segments_flatten_to_the_tolerance():
     assert len(SvgDocument(arc, flatten_tolerance=0.01).curves[0].points) > len(SvgDocument(arc, 0.5).curves[0].points)
 
 
-CURVES = [Curve(np.array([[0.0, 0.0], [4.0, 0.0], [1.0, 3.0]]), True),
-          Curve(np.array([[0.5, 0.25], [1.0, 1.0], [2.0, 0.5], [3.0, 1.5]]), False)]
+CURVES = [
+    Curve(np.array([[0.0, 0.0], [4.0, 0.0], [1.0, 3.0]]), True),
+    Curve(np.array([[0.5, 0.25], [1.0, 1.0], [2.0, 0.5], [3.0, 1.5]]), False),
+]
 
 
 @pytest.mark.parametrize("fmt", FORMATS)
@@ -138,8 +140,11 @@ def test_every_format_round_trips_curves(fmt):
 def test_the_cli_converts_between_every_pair_of_formats(tmp_path, source, target):
     (tmp_path / f"in.{source}").write_text(render(source, CURVES))
     out = tmp_path / f"out.{target}"
-    result = subprocess.run([str(EXE), "smooth", str(tmp_path / f"in.{source}"), "-o", str(out), "--levels", "2",
-                             "--scheme", "chaikin"], capture_output=True, text=True)
+    result = subprocess.run(
+        [str(EXE), "smooth", str(tmp_path / f"in.{source}"), "-o", str(out), "--levels", "2", "--scheme", "chaikin"],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 0, result.stderr
     back = load(target, out.read_text()).curves
     closed = [True, True] if source == "csv" else [True, False]  # CSV has no closed flag: closed by default
@@ -161,21 +166,27 @@ MALFORMED = {
 def test_malformed_input_of_every_format_exits_2_and_writes_nothing(tmp_path, fmt):
     source = tmp_path / f"bad.{fmt}"
     source.write_text(MALFORMED[fmt])
-    result = subprocess.run([str(EXE), "smooth", str(source), "-o", str(tmp_path / f"out.{fmt}")],
-                            capture_output=True, text=True)
+    result = subprocess.run(
+        [str(EXE), "smooth", str(source), "-o", str(tmp_path / f"out.{fmt}")], capture_output=True, text=True
+    )
     assert result.returncode == 2 and result.stderr.startswith("circlecut: error: ")
     assert "Traceback" not in result.stderr and len(result.stderr.splitlines()) == 1
     assert os.listdir(tmp_path) == [f"bad.{fmt}"]
 
 
-@pytest.mark.parametrize("svg, message", [
-    ('<svg xmlns="http://www.w3.org/2000/svg"><rect id="r" width="0" height="3"/></svg>', "rect#r: a rect needs"),
-    ('<svg xmlns="http://www.w3.org/2000/svg"><polygon points="0,0 1,zero 1,1"/></svg>', "polygon 0: points"),
-    ('<svg xmlns="http://www.w3.org/2000/svg"><g transform="scale(0)"><polygon points="0,0 1,0 1,1"/></g></svg>',
-     "not invertible"),
-    ('<svg xmlns="http://www.w3.org/2000/svg"><rect x="1" y="1" width="50%" height="3"/></svg>', "not an absolute"),
-    ("<html/>", "not <svg>"),
-])
+@pytest.mark.parametrize(
+    "svg, message",
+    [
+        ('<svg xmlns="http://www.w3.org/2000/svg"><rect id="r" width="0" height="3"/></svg>', "rect#r: a rect needs"),
+        ('<svg xmlns="http://www.w3.org/2000/svg"><polygon points="0,0 1,zero 1,1"/></svg>', "polygon 0: points"),
+        (
+            '<svg xmlns="http://www.w3.org/2000/svg"><g transform="scale(0)"><polygon points="0,0 1,0 1,1"/></g></svg>',
+            "not invertible",
+        ),
+        ('<svg xmlns="http://www.w3.org/2000/svg"><rect x="1" y="1" width="50%" height="3"/></svg>', "not an absolute"),
+        ("<html/>", "not <svg>"),
+    ],
+)
 def test_bad_svg_names_the_element(svg, message):
     with pytest.raises(circlecut.InputError, match=message):
         SvgDocument(svg)
@@ -187,7 +198,10 @@ def test_a_fresh_svg_fits_its_view_box_around_the_curves():
     every = np.vstack([c.points for c in CURVES])
     assert x < every[:, 0].min() and y < every[:, 1].min()
     assert x + w > every[:, 0].max() and y + h > every[:, 1].max()
-    assert w < 1.2 * np.ptp(every[:, 0]) + 1 and [p.get("d").endswith("Z") for p in root.findall("svg:path", NS)] == [True, False]
+    assert w < 1.2 * np.ptp(every[:, 0]) + 1 and [p.get("d").endswith("Z") for p in root.findall("svg:path", NS)] == [
+        True,
+        False,
+    ]
 
 
 def test_dxf_polylines_carry_the_closed_flag():
@@ -202,15 +216,19 @@ def test_dxf_polylines_carry_the_closed_flag():
 def test_info_counts_curves_vertices_and_points_per_level(tmp_path):
     source = tmp_path / "shapes.json"
     source.write_text(render("json", CURVES))
-    result = subprocess.run([str(EXE), "info", str(source), "--scheme", "chaikin", "--levels", "3"],
-                            capture_output=True, text=True)
+    result = subprocess.run(
+        [str(EXE), "info", str(source), "--scheme", "chaikin", "--levels", "3"], capture_output=True, text=True
+    )
     assert result.returncode == 0, result.stderr
     assert "2 curves (1 closed, 1 open), 7 vertices" in result.stdout
     expected = [3 + 4, 6 + 8, 12 + 16, 24 + 32]  # closed doubles; open with kept ends: 2n, then 2(2n) - 2 …
-    sizes = [sum(circlecut.scheme("chaikin").level_sizes(len(c.points), 3, closed=c.closed)[k] for c in CURVES)
-             for k in range(4)]
-    assert sizes[0] == expected[0] and sizes[1] == 6 + len(circlecut.subdivide(CURVES[1].points, "chaikin", 1,
-                                                                               closed=False))
+    sizes = [
+        sum(circlecut.scheme("chaikin").level_sizes(len(c.points), 3, closed=c.closed)[k] for c in CURVES)
+        for k in range(4)
+    ]
+    assert sizes[0] == expected[0] and sizes[1] == 6 + len(
+        circlecut.subdivide(CURVES[1].points, "chaikin", 1, closed=False)
+    )
     for level, total in enumerate(sizes):
         assert f"level {level:2d}: {total:>14,d}" in result.stdout
 
@@ -250,13 +268,17 @@ def test_every_smooth_option_has_an_example_in_its_help():
 def test_corners_and_tolerance_from_the_cli(tmp_path):
     source = tmp_path / "l.json"
     source.write_text(json.dumps({"points": [[0, 0], [3, 0], [3, 3]], "closed": False}))
-    result = subprocess.run([str(EXE), "smooth", str(source), "--keep-corners", "60", "--max-segment", "0.2"],
-                            capture_output=True, text=True)
+    result = subprocess.run(
+        [str(EXE), "smooth", str(source), "--keep-corners", "60", "--max-segment", "0.2"],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 0, result.stderr
     points = json.loads(result.stdout)["points"]
     assert [3.0, 0.0] in points and all(p[1] == 0 or p[0] == 3 for p in points)
-    result = subprocess.run([str(EXE), "smooth", str(source), "--corners", "1", "--levels", "2"],
-                            capture_output=True, text=True)
+    result = subprocess.run(
+        [str(EXE), "smooth", str(source), "--corners", "1", "--levels", "2"], capture_output=True, text=True
+    )
     assert result.returncode == 0 and [3.0, 0.0] in json.loads(result.stdout)["points"]
     result = subprocess.run([str(EXE), "smooth", str(source), "--corners", "5"], capture_output=True, text=True)
     assert result.returncode == 2 and "curve 0: corners: entry 0 is 5" in result.stderr
@@ -265,13 +287,17 @@ def test_corners_and_tolerance_from_the_cli(tmp_path):
 def test_an_svg_drawing_in_one_command_with_corners_kept_and_levels_by_tolerance(tmp_path):
     source, target = tmp_path / "drawing.svg", tmp_path / "smooth.svg"
     source.write_text(DRAWING)
-    result = subprocess.run([str(EXE), "smooth", str(source), "-o", str(target), "--tolerance", "0.05",
-                             "--keep-corners", "80"], capture_output=True, text=True)
+    result = subprocess.run(
+        [str(EXE), "smooth", str(source), "-o", str(target), "--tolerance", "0.05", "--keep-corners", "80"],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 0, result.stderr
     before, after = SvgDocument(DRAWING).curves, SvgDocument(target.read_text()).curves
     for curve, original in zip(after, before):
-        expected = circlecut.subdivide(original.points, "lian4", closed=original.closed, tolerance=0.05,
-                                       keep_corners=80)
+        expected = circlecut.subdivide(
+            original.points, "lian4", closed=original.closed, tolerance=0.05, keep_corners=80
+        )
         assert np.abs(curve.points - expected).max() <= 1e-12 * np.abs(expected).max()
     box = next(c for c in after if c.where == "path#box")  # the rect is a path now
     corners = world([[10, 10], [40, 10], [40, 30], [10, 30]], rotation(30), LAYER)

@@ -18,7 +18,7 @@ def gallery(tmp_path_factory):
 
 def test_every_figure_of_the_paper_is_listed():
     names = [f.name for f in FIGURES]
-    assert names[:len(PAPER_FIGURES)] == PAPER_FIGURES and "lian4_vs_sabin_dodgson" in names
+    assert names[: len(PAPER_FIGURES)] == PAPER_FIGURES and "lian4_vs_sabin_dodgson" in names
     assert all(f.caption.startswith("Fig.") for f in FIGURES if f.name in PAPER_FIGURES)
 
 

@@ -8,10 +8,18 @@ import pytest
 geopandas = pytest.importorskip("geopandas")
 shapely = pytest.importorskip("shapely")
 
-import circlecut  # noqa: E402
-from circlecut.integrations import shapely as geo  # noqa: E402
-from shapely import (GeometryCollection, LinearRing, LineString, MultiLineString, MultiPolygon, Point,  # noqa: E402
-                     Polygon)
+from shapely import (
+    GeometryCollection,
+    LinearRing,
+    LineString,
+    MultiLineString,
+    MultiPolygon,
+    Point,
+    Polygon,
+)
+
+import circlecut
+from circlecut.integrations import shapely as geo
 
 OUTER = [(0, 0), (10, 0), (12, 6), (5, 9), (-1, 5)]
 HOLE = [(3, 3), (3, 5), (6, 5), (6, 3)]  # clockwise
@@ -47,8 +55,17 @@ def test_lian4_keeps_a_square_tangent_to_its_incircle():
 
 
 def test_mixed_arrays_keep_every_kind_and_pass_the_rest_through():
-    geoms = [COUNTRY, ISLANDS, RIVER, MultiLineString([RIVER, [(0, 0), (1, 1)]]), Point(1, 2), None, Polygon(),
-             GeometryCollection([Point(0, 0), RIVER]), LinearRing(HOLE)]
+    geoms = [
+        COUNTRY,
+        ISLANDS,
+        RIVER,
+        MultiLineString([RIVER, [(0, 0), (1, 1)]]),
+        Point(1, 2),
+        None,
+        Polygon(),
+        GeometryCollection([Point(0, 0), RIVER]),
+        LinearRing(HOLE),
+    ]
     out = geo.smooth(geoms, "chaikin", 2)
     assert isinstance(out, np.ndarray) and len(out) == len(geoms)
     assert [None if g is None else g.geom_type for g in out] == [None if g is None else g.geom_type for g in geoms]
@@ -91,21 +108,27 @@ def test_tolerance_and_max_segment_choose_the_levels_per_curve():
     assert np.hypot(*np.diff(np.asarray(out.coords), axis=0).T).max() <= 0.5
 
 
-@pytest.mark.parametrize("obj, message", [
-    (LineString([(0, 0, 1), (1, 1, 1)]), "geometry 0: has z coordinates"),
-    (geopandas.GeoSeries([COUNTRY, NAN_LINE], index=["ok", "bad"]),
-     "geometry 'bad': point 1 has a non-finite coordinate"),
-    ([COUNTRY, "not a geometry"], "expected a shapely geometry"),
-    (42, "expected a shapely geometry"),
-])
+@pytest.mark.parametrize(
+    "obj, message",
+    [
+        (LineString([(0, 0, 1), (1, 1, 1)]), "geometry 0: has z coordinates"),
+        (
+            geopandas.GeoSeries([COUNTRY, NAN_LINE], index=["ok", "bad"]),
+            "geometry 'bad': point 1 has a non-finite coordinate",
+        ),
+        ([COUNTRY, "not a geometry"], "expected a shapely geometry"),
+        (42, "expected a shapely geometry"),
+    ],
+)
 def test_bad_geometries_are_named(obj, message):
     with pytest.raises(circlecut.InputError, match=message):
         geo.smooth(obj, "lian4", 2)
 
 
 def test_a_geodataframe_in_one_call_with_corners_kept_and_levels_by_tolerance():
-    frame = geopandas.GeoDataFrame({"name": ["country", "islands", "river"]}, geometry=[COUNTRY, ISLANDS, RIVER],
-                                   crs="EPSG:3857")
+    frame = geopandas.GeoDataFrame(
+        {"name": ["country", "islands", "river"]}, geometry=[COUNTRY, ISLANDS, RIVER], crs="EPSG:3857"
+    )
     out = geo.smooth(frame, "lian4", tolerance=0.01, keep_corners=100)
     assert out.crs == frame.crs and out["name"].tolist() == ["country", "islands", "river"]
     expected = circlecut.subdivide(OUTER, "lian4", tolerance=0.01, keep_corners=100)

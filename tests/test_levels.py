@@ -7,7 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import circlecut
 from circlecut.accuracy import level_distance, longest_edge
@@ -18,6 +19,7 @@ QUAD = np.array([[0.0, 0.0], [4.0, 0.0], [5.0, 3.0], [1.0, 4.0]])
 
 def hausdorff(a, b, closed):
     """Brute force, over every point and every segment both ways."""
+
     def one_way(points, other):
         ring = np.vstack([other, other[:1]]) if closed else other
         p, q = ring[:-1], ring[1:]
@@ -27,6 +29,7 @@ def hausdorff(a, b, closed):
         t = np.clip(np.divide(along, dd, out=np.zeros_like(along), where=dd > 0), 0, 1)
         foot = p[None] + t[..., None] * d[None]
         return np.hypot(*(points[:, None, :] - foot).transpose(2, 0, 1)).min(axis=1).max()
+
     return max(one_way(a, b), one_way(b, a))
 
 
@@ -71,14 +74,20 @@ def test_max_segment_levels_until_no_edge_is_longer():
     assert longest_edge(both, True) <= 0.05
 
 
-@pytest.mark.parametrize("kwargs,message", [
-    ({"levels": 3, "tolerance": 0.1}, "give levels, or tolerance/max_segment to choose them, not both"),
-    ({"tolerance": 0}, "tolerance must be a finite number > 0"),
-    ({"max_segment": -1}, "max_segment must be a finite number > 0"),
-    ({"tolerance": float("nan")}, "tolerance must be a finite number > 0"),
-    ({"tolerance": 1e-12, "max_points": 1000}, "tolerance is not reached within the point budget: level 8 would have 1024"),
-    ({"max_segment": 1e-9}, "max_segment is not reached within the point budget"),
-])
+@pytest.mark.parametrize(
+    "kwargs,message",
+    [
+        ({"levels": 3, "tolerance": 0.1}, "give levels, or tolerance/max_segment to choose them, not both"),
+        ({"tolerance": 0}, "tolerance must be a finite number > 0"),
+        ({"max_segment": -1}, "max_segment must be a finite number > 0"),
+        ({"tolerance": float("nan")}, "tolerance must be a finite number > 0"),
+        (
+            {"tolerance": 1e-12, "max_points": 1000},
+            "tolerance is not reached within the point budget: level 8 would have 1024",
+        ),
+        ({"max_segment": 1e-9}, "max_segment is not reached within the point budget"),
+    ],
+)
 def test_bad_accuracy_requests(kwargs, message):
     with pytest.raises(circlecut.InputError, match=message):
         circlecut.subdivide(QUAD, "lian4", **kwargs)
@@ -87,11 +96,16 @@ def test_bad_accuracy_requests(kwargs, message):
 def test_cli_tolerance_and_max_segment():
     exe = Path(sys.executable).with_name("circlecut")
     for flag, value in (("--tolerance", "0.05"), ("--max-segment", "0.3")):
-        result = subprocess.run([str(exe), "smooth", "-", flag, value], input=json.dumps(QUAD.tolist()),
-                                capture_output=True, text=True)
+        result = subprocess.run(
+            [str(exe), "smooth", "-", flag, value], input=json.dumps(QUAD.tolist()), capture_output=True, text=True
+        )
         assert result.returncode == 0, result.stderr
         kwargs = {"tolerance": 0.05} if flag == "--tolerance" else {"max_segment": 0.3}
         assert json.loads(result.stdout)["points"] == circlecut.subdivide(QUAD, "lian4", **kwargs).tolist()
-    both = subprocess.run([str(exe), "smooth", "-", "--levels", "2", "--tolerance", "0.1"], input="[[0,0],[1,0],[0,1]]",
-                          capture_output=True, text=True)
+    both = subprocess.run(
+        [str(exe), "smooth", "-", "--levels", "2", "--tolerance", "0.1"],
+        input="[[0,0],[1,0],[0,1]]",
+        capture_output=True,
+        text=True,
+    )
     assert both.returncode == 2 and "not both" in both.stderr

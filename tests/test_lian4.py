@@ -4,11 +4,22 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import circlecut
-from support import (CONSTRUCTION, cross, TANGENCY, lian4_weights_paper, literal_construction, regular, tangency,
-                     tangent_polygon, triangle_incircle, turn_sines)
+from support import (
+    CONSTRUCTION,
+    TANGENCY,
+    cross,
+    lian4_weights_paper,
+    literal_construction,
+    regular,
+    tangency,
+    tangent_polygon,
+    triangle_incircle,
+    turn_sines,
+)
 
 
 def worst_tangency(points, centre, r, levels=12, **kw):
@@ -117,7 +128,9 @@ def test_named_degenerate_shapes_take_chaikin_on_the_edges_worked_out_by_hand():
     out = circlecut.subdivide(p, "lian4", 1)
     for k in range(len(p)):
         a, b = p[k], p[(k + 1) % len(p)]
-        is_chaikin = np.array_equal(out[2 * k], 0.75 * a + 0.25 * b) and np.array_equal(out[2 * k + 1], 0.25 * a + 0.75 * b)
+        is_chaikin = np.array_equal(out[2 * k], 0.75 * a + 0.25 * b) and np.array_equal(
+            out[2 * k + 1], 0.25 * a + 0.75 * b
+        )
         assert is_chaikin == (k in fallback), k
 
 
@@ -185,4 +198,4 @@ def test_open_arcs_of_regular_polygons_stay_tangent():
     free = worst_tangency(arc, (0, 0), r, levels=10, closed=False, keep_ends=False)
     assert free <= TANGENCY
     kept = worst_tangency(arc, (0, 0), r, levels=10, closed=False, keep_ends=True)
-    assert kept <= 1e-4  # the straight stubs at the kept ends meet the arc only approximately (spec §5)
+    assert kept <= 1e-4  # the straight stubs at the kept ends meet the arc only approximately (docs/schemes.md §6)

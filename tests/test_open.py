@@ -1,8 +1,9 @@
-"""Open polygons (spec §5): kept ends, phantom vertices, sizes, two points."""
+"""Open polygons (docs/schemes.md §6): kept ends, phantom vertices, sizes, two points."""
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import circlecut
 from support import ARITY, SCHEMES, VERTEX_SLOTS
@@ -61,6 +62,7 @@ def test_mirror_phantom_gives_the_end_edge_the_turn_of_its_neighbour():
     t = np.pi / 4 * np.arange(3)
     arc = np.column_stack([np.cos(t), np.sin(t)])
     out = circlecut.subdivide(arc, "lian4", 1, closed=False, keep_ends=False)
-    closed = circlecut.subdivide(np.column_stack([np.cos(np.pi / 4 * np.arange(8)), np.sin(np.pi / 4 * np.arange(8))]),
-                                 "lian4", 1)
+    closed = circlecut.subdivide(
+        np.column_stack([np.cos(np.pi / 4 * np.arange(8)), np.sin(np.pi / 4 * np.arange(8))]), "lian4", 1
+    )
     np.testing.assert_allclose(out, closed[:4], atol=1e-15, rtol=0)

@@ -4,11 +4,24 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 import circlecut
-from support import (ARITY, LINEAR, NONLINEAR, ON_CIRCLE, ROUNDING, SCHEMES, SPEC_MASKS, VERTEX_SLOTS,
-                     convolve, lian4_weights_paper, regular, turn_sines)
+from support import (
+    ARITY,
+    LINEAR,
+    NONLINEAR,
+    ON_CIRCLE,
+    ROUNDING,
+    SCHEMES,
+    SPEC_MASKS,
+    VERTEX_SLOTS,
+    convolve,
+    lian4_weights_paper,
+    regular,
+    turn_sines,
+)
 
 coordinate = st.floats(-20, 20, allow_nan=False)
 polygons = st.lists(st.tuples(coordinate, coordinate), min_size=3, max_size=9).map(np.array)
@@ -47,7 +60,9 @@ def test_user_linear_chaikin_equals_the_builtin():
     mine = circlecut.LinearScheme(2, [[(0, 0.75), (1, 0.25)], [(0, 0.25), (1, 0.75)]])
     p = regular(5)
     for closed in (True, False):
-        np.testing.assert_array_equal(mine.subdivide(p, 4, closed=closed), circlecut.subdivide(p, "chaikin", 4, closed=closed))
+        np.testing.assert_array_equal(
+            mine.subdivide(p, 4, closed=closed), circlecut.subdivide(p, "chaikin", 4, closed=closed)
+        )
 
 
 def paper_lian4(prev, p, q, following):
@@ -66,16 +81,19 @@ def paper_lian4(prev, p, q, following):
 def test_a_user_nonlinear_rule_reproduces_native_lian4(closed):
     mine = circlecut.NonlinearScheme("paper_lian4", 2, paper_lian4)
     p = np.array([[0, 0], [4, 0], [5, 3], [3, 2.5], [1, 4], [1, 4]])
-    np.testing.assert_allclose(mine.subdivide(p, 4, closed=closed), circlecut.subdivide(p, "lian4", 4, closed=closed),
-                               rtol=0, atol=1e-12)
+    np.testing.assert_allclose(
+        mine.subdivide(p, 4, closed=closed), circlecut.subdivide(p, "lian4", 4, closed=closed), rtol=0, atol=1e-12
+    )
 
 
 EVEN = np.linspace(0, 2 * np.pi, 6, endpoint=False)
 UNEVEN = np.array([0.0, 0.3, 1.4, 1.9, 3.5, 4.1, 5.6])
 
 
-@pytest.mark.parametrize("name,angles", [("lian3", EVEN), ("lian3b", EVEN), ("lian3b", UNEVEN),
-                                         ("sabin_dodgson", EVEN), ("sabin_dodgson", UNEVEN)])
+@pytest.mark.parametrize(
+    "name,angles",
+    [("lian3", EVEN), ("lian3b", EVEN), ("lian3b", UNEVEN), ("sabin_dodgson", EVEN), ("sabin_dodgson", UNEVEN)],
+)
 def test_circle_schemes_keep_points_of_one_circle_on_it(name, angles):
     centre, radius = np.array([0.3, -0.2]), 2.5
     p = centre + radius * np.column_stack([np.cos(angles), np.sin(angles)])
@@ -162,7 +180,7 @@ def test_cyclic_shift_shifts_the_output(name, p, shift):
 
 def off_grid(p):
     """``p`` moved by a fixed irregular pattern of 10⁻³: no exact right angles are left in it. For
-    sabin_dodgson, where the spec's guard s >= 1 sits on every right angle opposite an edge (BC a
+    sabin_dodgson, where the former guard s >= 1 sits on every right angle opposite an edge (BC a
     diameter, s = 1 exactly) and rounding picks the circle point or the 4-point rule, O(|BC|) apart."""
     p = np.asarray(p, dtype=float)
     return p + 1e-3 * np.sin(1.7 * np.arange(p.size).reshape(p.shape) + 0.3)
@@ -184,8 +202,13 @@ def generic(p):
 
 @pytest.mark.parametrize("name", NONLINEAR)
 @settings(max_examples=20, deadline=None)
-@given(p=polygons, angle=st.floats(0, 2 * math.pi), scale=st.floats(1e-3, 1e3), mirror=st.booleans(),
-       shift=st.tuples(st.floats(-1e3, 1e3), st.floats(-1e3, 1e3)))
+@given(
+    p=polygons,
+    angle=st.floats(0, 2 * math.pi),
+    scale=st.floats(1e-3, 1e3),
+    mirror=st.booleans(),
+    shift=st.tuples(st.floats(-1e3, 1e3), st.floats(-1e3, 1e3)),
+)
 def test_nonlinear_schemes_commute_with_similarities(name, p, angle, scale, mirror, shift):
     p = off_grid(p) if name == "sabin_dodgson" else p
     assume(generic(p))
@@ -195,6 +218,7 @@ def test_nonlinear_schemes_commute_with_similarities(name, p, angle, scale, mirr
 
     def apply(x):
         return x @ m.T + np.asarray(shift)
+
     for closed in (True, False):
         got = circlecut.subdivide(apply(p), name, 2, closed=closed)
         expected = apply(circlecut.subdivide(p, name, 2, closed=closed))
@@ -203,20 +227,25 @@ def test_nonlinear_schemes_commute_with_similarities(name, p, angle, scale, mirr
 
 @pytest.mark.parametrize("name", [n for n in NONLINEAR if n != "sabin_dodgson"])
 @settings(max_examples=30, deadline=None)
-@given(cells=st.lists(st.tuples(st.integers(-3, 3), st.integers(-3, 3)), min_size=3, max_size=9),
-       quarter_turns=st.integers(0, 3), mirror=st.booleans(), power=st.integers(-3, 3),
-       shift=st.tuples(st.integers(-5, 5), st.integers(-5, 5)))
+@given(
+    cells=st.lists(st.tuples(st.integers(-3, 3), st.integers(-3, 3)), min_size=3, max_size=9),
+    quarter_turns=st.integers(0, 3),
+    mirror=st.booleans(),
+    power=st.integers(-3, 3),
+    shift=st.tuples(st.integers(-5, 5), st.integers(-5, 5)),
+)
 def test_degenerate_input_commutes_with_exact_similarities(name, cells, quarter_turns, mirror, power, shift):
     # Repeated, collinear and reflex vertices take the same branches when the map is exact in float64.
-    # Not sabin_dodgson: grid data is full of right angles, where its s = 1 exactly and the spec's
+    # Not sabin_dodgson: grid data is full of right angles, where its s = 1 exactly and the former
     # guard s >= 1 picks the circle point or the 4-point rule by the last bit of rounding.
     p = np.array(cells, dtype=float)
-    m = np.linalg.matrix_power(np.array([[0.0, -1.0], [1.0, 0.0]]), quarter_turns) * 2.0 ** power
+    m = np.linalg.matrix_power(np.array([[0.0, -1.0], [1.0, 0.0]]), quarter_turns) * 2.0**power
     if mirror:
         m = m @ np.diag([1.0, -1.0])
 
     def apply(x):
         return x @ m.T + np.asarray(shift, dtype=float)
+
     for closed in (True, False):
         got = circlecut.subdivide(apply(p), name, 2, closed=closed)
         expected = apply(circlecut.subdivide(p, name, 2, closed=closed))
@@ -261,7 +290,9 @@ def test_schemes_are_immutable_and_with_params_makes_a_new_one():
     assert tight == circlecut.scheme("lian4", kappa=0.9) and hash(tight) == hash(circlecut.scheme("lian4", kappa=0.9))
     with pytest.raises(AttributeError):
         base.name = "other"
-    np.testing.assert_array_equal(circlecut.subdivide(regular(4), tight, 3), circlecut.subdivide(regular(4), "lian4", 3, kappa=0.9))
+    np.testing.assert_array_equal(
+        circlecut.subdivide(regular(4), tight, 3), circlecut.subdivide(regular(4), "lian4", 3, kappa=0.9)
+    )
 
 
 def test_levels_zero_returns_a_copy_and_step_is_one_level():
@@ -297,7 +328,11 @@ def test_kept_ends_run_straight_whatever_the_rotation(name):
         np.testing.assert_allclose(there, here, rtol=0, atol=1e-11)
         deeper = circlecut.subdivide(p @ m.T, name, 3, closed=False)
         stub = circlecut.subdivide(p @ m.T, name, 2, closed=False)[:5]
-        cuts = np.concatenate([[stub[0]], np.stack([0.75 * stub[:-1] + 0.25 * stub[1:],
-                                                    0.25 * stub[:-1] + 0.75 * stub[1:]], 1).reshape(-1, 2)])
+        cuts = np.concatenate(
+            [
+                [stub[0]],
+                np.stack([0.75 * stub[:-1] + 0.25 * stub[1:], 0.25 * stub[:-1] + 0.75 * stub[1:]], 1).reshape(-1, 2),
+            ]
+        )
         # Chaikin's cuts wherever both ends are on the stub (the last cut leans on the junction vertex).
         np.testing.assert_allclose(deeper[:8], cuts[:8], rtol=0, atol=1e-15)

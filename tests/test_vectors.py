@@ -35,9 +35,7 @@ def conforms(value, schema, root=SCHEMA):
         if len(value) < schema.get("minItems", 0) or len(value) > schema.get("maxItems", len(value)):
             return False
         return all(conforms(item, schema.get("items", {}), root) for item in value)
-    if kind == "integer" and value < schema.get("minimum", value):
-        return False
-    return True
+    return not (kind == "integer" and value < schema.get("minimum", value))
 
 
 @pytest.mark.parametrize("name", SCHEMES)
@@ -46,8 +44,9 @@ def test_golden_vectors(name):
     assert conforms(data, SCHEMA) and data["scheme"] == name
     assert {c["closed"] for c in data["cases"]} == {True, False}
     for case in data["cases"]:
-        got = circlecut.subdivide(case["input"], name, case["levels"], closed=case["closed"],
-                                  keep_ends=case["keep_ends"], **case["params"])
+        got = circlecut.subdivide(
+            case["input"], name, case["levels"], closed=case["closed"], keep_ends=case["keep_ends"], **case["params"]
+        )
         expected = np.array(case["output"])
         assert got.shape == expected.shape, case["name"]
         scale = max(1.0, np.abs(case["input"]).max())

@@ -45,8 +45,12 @@ CASES = [
 ]
 
 #: Extra parameter values checked for some schemes, beside the defaults.
-VARIANTS = {"lian4": [{"kappa": 0.5}, {"kappa": 1.1}], "dlg4": [{"w": 0.1}], "lian3": [{"w": 0.25}],
-            "lian3b": [{"w": 0.3}]}
+VARIANTS = {
+    "lian4": [{"kappa": 0.5}, {"kappa": 1.1}],
+    "dlg4": [{"w": 0.1}],
+    "lian3": [{"w": 0.25}],
+    "lian3b": [{"w": 0.3}],
+}
 
 #: The editor's presets: the paper's shapes, from circlecut.paper.shapes (one source for every language).
 PRESETS = [
@@ -74,8 +78,17 @@ def vectors_for(info: dict[str, Any]) -> dict[str, Any]:
         for name, points, closed, keep_ends in CASES:
             out = chosen.subdivide(points, LEVELS, closed=closed, keep_ends=keep_ends)
             suffix = "".join(f"_{k}_{v:g}" for k, v in params.items())
-            cases.append({"name": name + suffix, "closed": closed, "keep_ends": keep_ends, "levels": LEVELS,
-                          "params": params, "input": points.tolist(), "output": out.tolist()})
+            cases.append(
+                {
+                    "name": name + suffix,
+                    "closed": closed,
+                    "keep_ends": keep_ends,
+                    "levels": LEVELS,
+                    "params": params,
+                    "input": points.tolist(),
+                    "output": out.tolist(),
+                }
+            )
     defaults = {p["name"]: p["default"] for p in info["params"]}
     return {"scheme": info["name"], "defaults": defaults, "generator": "tools/make_vectors.py", "cases": cases}
 
@@ -179,9 +192,13 @@ export const RULES: Readonly<Record<string, (params: Params) => LocalRule<unknow
 
 
 def web_presets() -> dict[str, Any]:
-    return {"generator": "tools/make_vectors.py",
-            "presets": [{"name": name, "label": label, "points": points.tolist(), "closed": closed}
-                        for name, label, points, closed in PRESETS]}
+    return {
+        "generator": "tools/make_vectors.py",
+        "presets": [
+            {"name": name, "label": label, "points": points.tolist(), "closed": closed}
+            for name, label, points, closed in PRESETS
+        ],
+    }
 
 
 def package_json(text: str) -> str:

@@ -16,19 +16,58 @@ curves, the paper's figures).
 """
 
 from ._native import __version__
-from .api import subdivide, subdivide_many, smooth_curves
-from .errors import (AllocationError, BadOffsetsError, BadParameterError, BadRuleError, BufferLengthError,
-                     FormatError, InputError, InternalError, MissingDependencyError, NonFiniteError, OutOfRangeError,
-                     TooFewPointsError, TooManyLevelsError, TooManyPointsError, UnknownParameterError,
-                     UnknownSchemeError)
+from .api import smooth_curves, subdivide, subdivide_many
+from .errors import (
+    AllocationError,
+    BadOffsetsError,
+    BadParameterError,
+    BadRuleError,
+    BufferLengthError,
+    FormatError,
+    InputError,
+    InternalError,
+    MissingDependencyError,
+    NonFiniteError,
+    OutOfRangeError,
+    TooFewPointsError,
+    TooManyLevelsError,
+    TooManyPointsError,
+    UnknownParameterError,
+    UnknownSchemeError,
+)
 from .options import DEFAULT_MAX_POINTS, Options
 from .schemes import TOLERANCES, LinearScheme, NonlinearScheme, Scheme, registry, scheme, schemes
 from .smoothing import smooth
 
 __all__ = [
-    "AllocationError", "BadOffsetsError", "BadParameterError", "BadRuleError", "BufferLengthError",
-    "DEFAULT_MAX_POINTS", "FormatError", "InputError", "InternalError", "LinearScheme", "MissingDependencyError",
-    "NonFiniteError", "NonlinearScheme", "Options", "OutOfRangeError", "Scheme", "TOLERANCES", "TooFewPointsError",
-    "TooManyLevelsError", "TooManyPointsError", "UnknownParameterError", "UnknownSchemeError", "__version__",
-    "registry", "scheme", "schemes", "smooth", "smooth_curves", "subdivide", "subdivide_many",
+    "DEFAULT_MAX_POINTS",
+    "TOLERANCES",
+    "AllocationError",
+    "BadOffsetsError",
+    "BadParameterError",
+    "BadRuleError",
+    "BufferLengthError",
+    "FormatError",
+    "InputError",
+    "InternalError",
+    "LinearScheme",
+    "MissingDependencyError",
+    "NonFiniteError",
+    "NonlinearScheme",
+    "Options",
+    "OutOfRangeError",
+    "Scheme",
+    "TooFewPointsError",
+    "TooManyLevelsError",
+    "TooManyPointsError",
+    "UnknownParameterError",
+    "UnknownSchemeError",
+    "__version__",
+    "registry",
+    "scheme",
+    "schemes",
+    "smooth",
+    "smooth_curves",
+    "subdivide",
+    "subdivide_many",
 ]

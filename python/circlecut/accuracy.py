@@ -14,7 +14,9 @@ from .errors import InputError, TooManyPointsError
 MAX_LEVELS: int = int(_native.tolerances()["MAX_LEVELS"])
 
 
-def _segment_distance(points: NDArray[np.float64], a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+def _segment_distance(
+    points: NDArray[np.float64], a: NDArray[np.float64], b: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """Distance from each of ``points`` to the segment from ``a`` to ``b`` (row by row)."""
     d = b - a
     dd = np.einsum("ij,ij->i", d, d)
@@ -23,8 +25,9 @@ def _segment_distance(points: NDArray[np.float64], a: NDArray[np.float64], b: ND
     return np.hypot(*(points - foot).T)
 
 
-def level_distance(coarse: NDArray[np.float64], fine: NDArray[np.float64], arity: int, closed: bool,
-                   offset: int = 0) -> float:
+def level_distance(
+    coarse: NDArray[np.float64], fine: NDArray[np.float64], arity: int, closed: bool, offset: int = 0
+) -> float:
     """An upper bound of the Hausdorff distance between a level and the next, from their canonical
     order: a point of the next level is measured against the three edges of the level it came from,
     and a vertex of the level against the next level's edges around its own points. Every minimum is
@@ -54,8 +57,14 @@ def longest_edge(points: NDArray[np.float64], closed: bool) -> float:
     return float(np.hypot(*np.diff(p, axis=0).T).max())
 
 
-def by_accuracy(chosen: Any, points: NDArray[np.float64], closed: bool, run: _native.Run, tolerance: float | None,
-                max_segment: float | None) -> NDArray[np.float64]:
+def by_accuracy(
+    chosen: Any,
+    points: NDArray[np.float64],
+    closed: bool,
+    run: _native.Run,
+    tolerance: float | None,
+    max_segment: float | None,
+) -> NDArray[np.float64]:
     """Subdivide until the curve is within ``tolerance`` of its next level and no edge is longer than
     ``max_segment`` (either may be None); the curve at that level. ``chosen`` is a scheme object;
     ``run`` its budget and ends."""
@@ -68,11 +77,14 @@ def by_accuracy(chosen: Any, points: NDArray[np.float64], closed: bool, run: _na
         size = chosen._layout.level_sizes(len(curve), 1, closed, unlimited)[-1]
         if size > max_points:
             what = "max_segment" if long_edges else "tolerance"
-            raise TooManyPointsError(f"{what} is not reached within the point budget: level {level + 1} would have "
-                                     f"{size} points, over the budget of {max_points}")
+            raise TooManyPointsError(
+                f"{what} is not reached within the point budget: level {level + 1} would have "
+                f"{size} points, over the budget of {max_points}"
+            )
         finer = chosen._run(curve, 1, closed, unlimited)
-        if not long_edges and (tolerance is None
-                               or level_distance(curve, finer, chosen.arity, closed, offset) <= tolerance):
+        if not long_edges and (
+            tolerance is None or level_distance(curve, finer, chosen.arity, closed, offset) <= tolerance
+        ):
             # The same curve as asking for these levels directly (one frame for all of them).
             return chosen._run(points, level, closed, run)
         curve = finer

@@ -8,29 +8,44 @@ schemes can be compared on the same footing (``compare``) and the paper's claims
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._checks import as_finite_points as as_points
 from .errors import InputError
-from .schemes import TOLERANCES, scheme as make_scheme
+from .schemes import TOLERANCES
+from .schemes import scheme as make_scheme
 
-__all__ = ["Smoothness", "arc_length", "compare", "curvature", "curvature_comb", "fit_circle", "incircle",
-           "radial_deviation", "smoothness", "tangency_error", "turn_sines", "turning_angles"]
+__all__ = [
+    "Smoothness",
+    "arc_length",
+    "compare",
+    "curvature",
+    "curvature_comb",
+    "fit_circle",
+    "incircle",
+    "radial_deviation",
+    "smoothness",
+    "tangency_error",
+    "turn_sines",
+    "turning_angles",
+]
 
 
-def _neighbours(p: np.ndarray, closed: bool):
+def _neighbours(p: np.ndarray, closed: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(previous, vertex, next) for every vertex that has both neighbours."""
     if closed:
         return np.roll(p, 1, 0), p, np.roll(p, -1, 0)
     return p[:-2], p[1:-1], p[2:]
 
 
-def _cross(u, v):
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
 
 
-def turn_sines(points, closed: bool = True) -> np.ndarray:
+def turn_sines(points: ArrayLike, closed: bool = True) -> np.ndarray:
     """Signed sine of the turn at each vertex (interior vertices of an open polygon); 0 next to a
     zero-length edge."""
     prev, mid, nxt = _neighbours(as_points(points), closed)
@@ -39,20 +54,20 @@ def turn_sines(points, closed: bool = True) -> np.ndarray:
     return np.divide(_cross(u, v), lengths, out=np.zeros(len(mid)), where=lengths > 0)
 
 
-def turning_angles(points, closed: bool = True) -> np.ndarray:
+def turning_angles(points: ArrayLike, closed: bool = True) -> np.ndarray:
     """Unsigned turning angle θ ∈ [0, π] at each vertex (interior vertices of an open polygon)."""
     prev, mid, nxt = _neighbours(as_points(points), closed)
     u, v = mid - prev, nxt - mid
     return np.arctan2(np.abs(_cross(u, v)), np.einsum("ij,ij->i", u, v))
 
 
-def arc_length(points, closed: bool = True) -> np.ndarray:
+def arc_length(points: ArrayLike, closed: bool = True) -> np.ndarray:
     """Cumulative length at each vertex, starting at 0 (closed: the closing edge is not included)."""
     p = as_points(points)
     return np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(p, axis=0).T))])
 
 
-def curvature(points, closed: bool = True) -> np.ndarray:
+def curvature(points: ArrayLike, closed: bool = True) -> np.ndarray:
     """Signed discrete curvature at each vertex: 1/radius of the circle through it and its two
     neighbours, positive for a left turn; 0 where two of the three coincide."""
     prev, mid, nxt = _neighbours(as_points(points), closed)
@@ -61,7 +76,7 @@ def curvature(points, closed: bool = True) -> np.ndarray:
     return np.divide(2 * _cross(mid - prev, nxt - mid), den, out=np.zeros(len(mid)), where=den > 0)
 
 
-def curvature_comb(points, scale: float = 1.0, closed: bool = True) -> tuple[np.ndarray, np.ndarray]:
+def curvature_comb(points: ArrayLike, scale: float = 1.0, closed: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """The curvature comb: ``(bases, tips)``, each tip the vertex moved by ``-scale · κ`` along its
     left normal (outward on a convex left-turning curve), the normal being that of the chord from the
     previous to the next vertex."""
@@ -69,12 +84,16 @@ def curvature_comb(points, scale: float = 1.0, closed: bool = True) -> tuple[np.
     prev, mid, nxt = _neighbours(p, closed)
     chord = nxt - prev
     length = np.hypot(*chord.T)
-    normal = np.divide(np.column_stack([-chord[:, 1], chord[:, 0]]), length[:, None],
-                       out=np.zeros_like(chord), where=length[:, None] > 0)
+    normal = np.divide(
+        np.column_stack([-chord[:, 1], chord[:, 0]]),
+        length[:, None],
+        out=np.zeros_like(chord),
+        where=length[:, None] > 0,
+    )
     return mid, mid - scale * curvature(p, closed)[:, None] * normal
 
 
-def fit_circle(points) -> tuple[np.ndarray, float]:
+def fit_circle(points: ArrayLike) -> tuple[np.ndarray, float]:
     """Best circle through the points: the algebraic (Kåsa) fit, refined by Gauss–Newton on the
     geometric distances ``|p − c| − r``. Returns ``(centre, radius)``."""
     p = as_points(points)
@@ -83,7 +102,7 @@ def fit_circle(points) -> tuple[np.ndarray, float]:
     origin = p.mean(axis=0)
     q = p - origin
     system = np.column_stack([q, np.ones(len(q))])
-    (d, e, f), *_ = np.linalg.lstsq(system, -(q ** 2).sum(axis=1), rcond=None)
+    (d, e, f), *_ = np.linalg.lstsq(system, -(q**2).sum(axis=1), rcond=None)
     centre = np.array([-d / 2, -e / 2])
     radius = np.sqrt(max(centre @ centre - f, 0.0))
     for _ in range(20):
@@ -99,13 +118,13 @@ def fit_circle(points) -> tuple[np.ndarray, float]:
     return centre + origin, float(abs(radius))
 
 
-def radial_deviation(points, center, radius: float) -> float:
+def radial_deviation(points: ArrayLike, center: ArrayLike, radius: float) -> float:
     """Largest ``| |p − c| − r | / r`` over the points."""
     p = as_points(points)
     return float(np.max(np.abs(np.hypot(*(p - np.asarray(center, dtype=float)).T) - radius)) / radius)
 
 
-def tangency_error(points, center, radius: float, closed: bool = True) -> float:
+def tangency_error(points: ArrayLike, center: ArrayLike, radius: float, closed: bool = True) -> float:
     """Largest ``|distance(centre, edge line) − r| / r`` over the edges."""
     p = as_points(points)
     q = np.roll(p, -1, 0) if closed else p[1:]
@@ -115,7 +134,7 @@ def tangency_error(points, center, radius: float, closed: bool = True) -> float:
     return float(np.max(np.abs(distance - radius)) / radius)
 
 
-def incircle(points) -> tuple[np.ndarray, float] | None:
+def incircle(points: ArrayLike) -> tuple[np.ndarray, float] | None:
     """``(centre, radius)`` of the circle tangent to every edge of a closed polygon whose vertices all
     turn the same way (a convex or star polygon), or ``None`` when it has none."""
     p = as_points(points)
@@ -152,10 +171,11 @@ class Smoothness:
     s measures s: ``exponent`` is that of the highest order at ``exponent_level``, the last level whose
     differences stand clear of rounding (2 for Chaikin's quadratic B-spline, 5 for the quintic one).
     For a nonlinear scheme it is the regularity of the points as a sequence, which uneven spacing
-    limits; the turning angles and curvature speak of the curve's shape. ``max_turning_angle[L]`` halves per binary level on a
-    C¹ limit; ``angle_decay`` is its last ratio. ``curvature_max``/``curvature_min`` are the largest
-    and smallest discrete curvature; ``curvature_bounded`` says whether the largest settles: its last
-    change is at most 60% of the one before (geometric convergence) or negligible.
+    limits; the turning angles and curvature speak of the curve's shape. ``max_turning_angle[L]``
+    halves per binary level on a C¹ limit; ``angle_decay`` is its last ratio.
+    ``curvature_max``/``curvature_min`` are the largest and smallest discrete curvature;
+    ``curvature_bounded`` says whether the largest settles: its last change is at most 60% of the
+    one before (geometric convergence) or negligible.
     """
 
     scheme: str
@@ -173,8 +193,9 @@ class Smoothness:
     params: dict = field(default_factory=dict)
 
 
-def smoothness(scheme, polygon, levels: int = 7, closed: bool = True, orders=(1, 2, 3, 4, 5, 6),
-               **params) -> Smoothness:
+def smoothness(
+    scheme, polygon, levels: int = 7, closed: bool = True, orders=(1, 2, 3, 4, 5, 6), **params
+) -> Smoothness:
     """Subdivide level by level and measure how the curve settles (see ``Smoothness``). Open curves
     are measured away from their ends (the middle 80%), where the end rules do not reach."""
     chosen = make_scheme(scheme, **params) if isinstance(scheme, str) else scheme.with_params(**params)
@@ -188,7 +209,8 @@ def smoothness(scheme, polygon, levels: int = 7, closed: bool = True, orders=(1,
         if closed:
             return p
         cut = len(p) // 10
-        return p[cut:len(p) - cut]
+        return p[cut : len(p) - cut]
+
     diffs = {k: np.array([np.hypot(*_differences(inner(p), k, closed).T).max() for p in curves]) for k in orders}
     a = chosen.arity
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -204,21 +226,45 @@ def smoothness(scheme, polygon, levels: int = 7, closed: bool = True, orders=(1,
     top = max(orders)
     # Rounding puts a floor under the differences, ~2^k ε times the curve's size: measure above it.
     extent = float(np.ptp(curves[0], axis=0).max()) or 1.0
-    floor = 100 * 2.0 ** top * np.finfo(float).eps * extent
+    floor = 100 * 2.0**top * np.finfo(float).eps * extent
     usable = [L for L in range(1, levels + 1) if diffs[top][L] >= floor]
     at = usable[-1] if usable else levels
-    return Smoothness(chosen.name, a, np.arange(levels + 1), diffs, rates, float(rates[top][at]), at,
-                      angles, float(angles[-1] / angles[-2]) if angles[-2] > 0 else float("nan"),
-                      kmax, kmin, bounded, dict(chosen.params))
+    return Smoothness(
+        chosen.name,
+        a,
+        np.arange(levels + 1),
+        diffs,
+        rates,
+        float(rates[top][at]),
+        at,
+        angles,
+        float(angles[-1] / angles[-2]) if angles[-2] > 0 else float("nan"),
+        kmax,
+        kmin,
+        bounded,
+        dict(chosen.params),
+    )
 
 
-def compare(schemes, polygon, levels: int = 6, closed: bool = True) -> dict[str, list]:
+def compare(schemes: Any, polygon: ArrayLike, levels: int = 6, closed: bool = True) -> dict[str, list[Any]]:
     """A table (dict of equal-length columns) of the figures above, one row per scheme: the circle
     error (tangency to the polygon's incircle for an incircle scheme, else the radial deviation from
     the best-fitting circle), the smoothness exponent, the last turning-angle decay and the
     curvature's range and whether it stays bounded."""
-    columns = {k: [] for k in ("scheme", "points", "circle", "circle_error", "exponent", "angle_decay",
-                               "curvature_min", "curvature_max", "curvature_bounded")}
+    columns: dict[str, list[Any]] = {
+        k: []
+        for k in (
+            "scheme",
+            "points",
+            "circle",
+            "circle_error",
+            "exponent",
+            "angle_decay",
+            "curvature_min",
+            "curvature_max",
+            "curvature_bounded",
+        )
+    }
     circle = incircle(polygon) if closed else None
     for item in schemes:
         chosen = make_scheme(item) if isinstance(item, str) else item
@@ -228,10 +274,16 @@ def compare(schemes, polygon, levels: int = 6, closed: bool = True) -> dict[str,
             kind, error = "incircle tangency", tangency_error(curve, *circle, closed=closed)
         else:
             kind, error = "best-fit radial", radial_deviation(curve, *fit_circle(curve))
-        for key, value in (("scheme", chosen.name), ("points", len(curve)), ("circle", kind), ("circle_error", error),
-                           ("exponent", figures.exponent), ("angle_decay", figures.angle_decay),
-                           ("curvature_min", float(figures.curvature_min[-1])),
-                           ("curvature_max", float(figures.curvature_max[-1])),
-                           ("curvature_bounded", figures.curvature_bounded)):
+        for key, value in (
+            ("scheme", chosen.name),
+            ("points", len(curve)),
+            ("circle", kind),
+            ("circle_error", error),
+            ("exponent", figures.exponent),
+            ("angle_decay", figures.angle_decay),
+            ("curvature_min", float(figures.curvature_min[-1])),
+            ("curvature_max", float(figures.curvature_max[-1])),
+            ("curvature_bounded", figures.curvature_bounded),
+        ):
             columns[key].append(value)
     return columns

@@ -4,7 +4,8 @@
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -19,8 +20,15 @@ from .schemes import NonlinearScheme, Scheme, resolve_scheme
 SchemeLike = str | Scheme | NonlinearScheme
 
 
-def subdivide(points: ArrayLike, scheme: SchemeLike = "lian4", levels: int | None = None, closed: bool = True, *,
-              options: Options | None = None, **settings: Any) -> NDArray[np.float64]:
+def subdivide(
+    points: ArrayLike,
+    scheme: SchemeLike = "lian4",
+    levels: int | None = None,
+    closed: bool = True,
+    *,
+    options: Options | None = None,
+    **settings: Any,
+) -> NDArray[np.float64]:
     """Subdivide one polygon; returns an ``(N, 2)`` float64 array.
 
     ``points`` is any ``(n, 2)`` array-like of real numbers; ``scheme`` a name (see ``schemes()``) or
@@ -41,9 +49,16 @@ def subdivide(points: ArrayLike, scheme: SchemeLike = "lian4", levels: int | Non
     return coords
 
 
-def subdivide_many(coords: Any, offsets: ArrayLike | None = None, scheme: SchemeLike = "lian4",
-                   levels: int | None = None, closed: Any = True, *, options: Options | None = None,
-                   **settings: Any) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+def subdivide_many(
+    coords: Any,
+    offsets: ArrayLike | None = None,
+    scheme: SchemeLike = "lian4",
+    levels: int | None = None,
+    closed: Any = True,
+    *,
+    options: Options | None = None,
+    **settings: Any,
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """Subdivide many curves; returns ``(coords, offsets)`` of the results.
 
     The curves are ragged arrays: ``coords`` ``(N, 2)`` holds them one after another and curve ``i``
@@ -66,8 +81,10 @@ def subdivide_many(coords: Any, offsets: ArrayLike | None = None, scheme: Scheme
         raise InputError(f"closed must be a bool or a 1-d array of bools, got {closed!r}"[:120])
     flags = flags.reshape(-1)
     if len(flags) not in (1, len(curves)):
-        raise BadOffsetsError(f"offsets[0]: closed has {len(flags)} entries for {len(curves)} curves "
-                              "(give one, or one per curve)", index=0)
+        raise BadOffsetsError(
+            f"offsets[0]: closed has {len(flags)} entries for {len(curves)} curves (give one, or one per curve)",
+            index=0,
+        )
     return smooth_arrays(chosen, curves, np.broadcast_to(flags, len(curves)), opts)
 
 
@@ -80,8 +97,9 @@ def _curves(coords: Any, offsets: ArrayLike | None) -> list[NDArray[np.float64]]
     points = as_points(coords, "coords")
     cuts = np.asarray(offsets)
     if cuts.ndim != 1 or cuts.dtype.kind not in "iu":
-        raise BadOffsetsError(f"offsets must be a 1-d array of whole numbers, got shape {cuts.shape}, "
-                              f"dtype {cuts.dtype}", index=0)
+        raise BadOffsetsError(
+            f"offsets must be a 1-d array of whole numbers, got shape {cuts.shape}, dtype {cuts.dtype}", index=0
+        )
     negative = np.flatnonzero(cuts < 0)
     if negative.size:
         i = int(negative[0])
@@ -89,17 +107,26 @@ def _curves(coords: Any, offsets: ArrayLike | None) -> list[NDArray[np.float64]]
     if len(cuts) == 0 or cuts[0] != 0:
         raise BadOffsetsError("offsets[0]: the first offset must be 0", index=0)
     if cuts[-1] != len(points):
-        raise BadOffsetsError(f"offsets[{len(cuts) - 1}]: the last offset must be {len(points)} (the number of "
-                              f"points), got {cuts[-1]}", index=len(cuts) - 1)
+        raise BadOffsetsError(
+            f"offsets[{len(cuts) - 1}]: the last offset must be {len(points)} (the number of points), got {cuts[-1]}",
+            index=len(cuts) - 1,
+        )
     falls = np.flatnonzero(np.diff(cuts) < 0)
     if falls.size:
         i = int(falls[0]) + 1
         raise BadOffsetsError(f"offsets[{i}]: offsets must not decrease, got {cuts[i]} after {cuts[i - 1]}", index=i)
-    return [points[cuts[i]:cuts[i + 1]] for i in range(len(cuts) - 1)]
+    return [points[cuts[i] : cuts[i + 1]] for i in range(len(cuts) - 1)]
 
 
-def smooth_curves(curves: Sequence[Curve], scheme: SchemeLike = "lian4", levels: int | None = None, *,
-                  options: Options | None = None, progress: Progress | None = None, **settings: Any) -> None:
+def smooth_curves(
+    curves: Sequence[Curve],
+    scheme: SchemeLike = "lian4",
+    levels: int | None = None,
+    *,
+    options: Options | None = None,
+    progress: Progress | None = None,
+    **settings: Any,
+) -> None:
     """Smooth a document's ``Curve`` objects in place (each gets its new points); errors name a
     curve by its ``where`` label; ``progress(done, total)`` is called as the work goes."""
     chosen, opts = resolve_scheme(scheme, levels, options, settings)
@@ -112,4 +139,4 @@ def smooth_curves(curves: Sequence[Curve], scheme: SchemeLike = "lian4", levels:
     flags = np.array([bool(c.closed) for c in curves], dtype=bool)
     coords, offsets = smooth_arrays(chosen, arrays, flags, opts, labels=[c.where for c in curves], progress=progress)
     for k, curve in enumerate(curves):
-        curve.points = coords[offsets[k]:offsets[k + 1]]
+        curve.points = coords[offsets[k] : offsets[k + 1]]

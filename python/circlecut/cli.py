@@ -9,15 +9,17 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from typing import Any, NoReturn, Sequence, TextIO
+from collections.abc import Sequence
+from typing import Any, NoReturn, TextIO
 
-from . import __version__
+from ._native import __version__
 from .api import smooth_curves
 from .errors import InputError, InternalError, MissingDependencyError
 from .formats import FORMATS, ReadSettings, convert, format_of, read
 from .formats.files import read_text, write_atomic
 from .options import DEFAULT_MAX_POINTS, Options
-from .schemes import registry, scheme as make_scheme
+from .schemes import registry
+from .schemes import scheme as make_scheme
 
 EXAMPLES = """examples:
   circlecut smooth square.json -o round.json --scheme lian4 --levels 6
@@ -46,8 +48,12 @@ def _indices(text: str) -> list[int]:
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="circlecut", description="Curves by subdivision: circles from polygons.",
-                     epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = _Parser(
+        prog="circlecut",
+        description="Curves by subdivision: circles from polygons.",
+        epilog=EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     parser.add_argument("--version", action="version", version=f"circlecut {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -55,46 +61,87 @@ def _parser() -> argparse.ArgumentParser:
     extensions = ", ".join(e for f in FORMATS.values() for e in f.extensions)
     formats = tuple(FORMATS)
 
-    smooth = sub.add_parser("smooth", help="subdivide the curves of a file or of stdin",
-                            epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
+    smooth = sub.add_parser(
+        "smooth",
+        help="subdivide the curves of a file or of stdin",
+        epilog=EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     smooth.add_argument("input", help=f"input file ({extensions}), or - for stdin; e.g. shapes.geojson")
-    smooth.add_argument("-o", "--output", help="output file, written atomically, or - for stdout (the default); "
-                        "e.g. -o smooth.svg")
-    smooth.add_argument("--scheme", default="lian4", help="scheme name (default lian4; see 'circlecut schemes'); "
-                        "e.g. --scheme chaikin")
+    smooth.add_argument(
+        "-o", "--output", help="output file, written atomically, or - for stdout (the default); e.g. -o smooth.svg"
+    )
+    smooth.add_argument(
+        "--scheme", default="lian4", help="scheme name (default lian4; see 'circlecut schemes'); e.g. --scheme chaikin"
+    )
     _scheme_options(smooth)
     smooth.add_argument("--levels", type=int, help="levels of subdivision (default 1); e.g. --levels 6")
-    smooth.add_argument("--tolerance", type=float,
-                        help="instead of --levels: the fewest levels within this distance of the next; "
-                        "e.g. --tolerance 0.01")
-    smooth.add_argument("--max-segment", type=float,
-                        help="instead of --levels: level until no edge is longer than this; e.g. --max-segment 0.5")
-    smooth.add_argument("--keep-corners", type=float, metavar="DEGREES",
-                        help="keep vertices turning by at least this angle sharp; e.g. --keep-corners 60")
-    smooth.add_argument("--corners", type=_indices, metavar="I,J,...",
-                        help="keep these vertices of every curve sharp; e.g. --corners 0,4")
-    smooth.add_argument("--open", action="store_true",
-                        help="JSON/CSV curves without a \"closed\" member are open; e.g. --open")
-    smooth.add_argument("--no-keep-ends", dest="keep_ends", action="store_false",
-                        help="let open curves' ends move (default: they stay fixed); e.g. --no-keep-ends")
-    smooth.add_argument("--flatten-tolerance", type=float,
-                        help="SVG: flatten curved path segments to within this distance (default: their end "
-                        "points only); e.g. --flatten-tolerance 0.1")
-    smooth.add_argument("--max-points", type=int, default=DEFAULT_MAX_POINTS,
-                        help=f"point budget of the whole output, checked before any work (default "
-                        f"{DEFAULT_MAX_POINTS}); e.g. --max-points 1000000")
-    smooth.add_argument("--from", dest="from_format", choices=formats, help="input format when the extension does "
-                        "not tell (stdin: GeoJSON, SVG and DXF are recognised); e.g. --from geojson")
-    smooth.add_argument("--to", dest="to_format", choices=formats, help="output format when the extension does "
-                        "not tell (stdout); e.g. --to svg")
+    smooth.add_argument(
+        "--tolerance",
+        type=float,
+        help="instead of --levels: the fewest levels within this distance of the next; e.g. --tolerance 0.01",
+    )
+    smooth.add_argument(
+        "--max-segment",
+        type=float,
+        help="instead of --levels: level until no edge is longer than this; e.g. --max-segment 0.5",
+    )
+    smooth.add_argument(
+        "--keep-corners",
+        type=float,
+        metavar="DEGREES",
+        help="keep vertices turning by at least this angle sharp; e.g. --keep-corners 60",
+    )
+    smooth.add_argument(
+        "--corners",
+        type=_indices,
+        metavar="I,J,...",
+        help="keep these vertices of every curve sharp; e.g. --corners 0,4",
+    )
+    smooth.add_argument(
+        "--open", action="store_true", help='JSON/CSV curves without a "closed" member are open; e.g. --open'
+    )
+    smooth.add_argument(
+        "--no-keep-ends",
+        dest="keep_ends",
+        action="store_false",
+        help="let open curves' ends move (default: they stay fixed); e.g. --no-keep-ends",
+    )
+    smooth.add_argument(
+        "--flatten-tolerance",
+        type=float,
+        help="SVG: flatten curved path segments to within this distance (default: their end "
+        "points only); e.g. --flatten-tolerance 0.1",
+    )
+    smooth.add_argument(
+        "--max-points",
+        type=int,
+        default=DEFAULT_MAX_POINTS,
+        help=f"point budget of the whole output, checked before any work (default "
+        f"{DEFAULT_MAX_POINTS}); e.g. --max-points 1000000",
+    )
+    smooth.add_argument(
+        "--from",
+        dest="from_format",
+        choices=formats,
+        help="input format when the extension does "
+        "not tell (stdin: GeoJSON, SVG and DXF are recognised); e.g. --from geojson",
+    )
+    smooth.add_argument(
+        "--to",
+        dest="to_format",
+        choices=formats,
+        help="output format when the extension does not tell (stdout); e.g. --to svg",
+    )
     smooth.add_argument("-q", "--quiet", action="store_true", help="no progress bar on stderr; e.g. -q")
 
     info = sub.add_parser("info", help="count the curves and vertices of a file and the points per level")
     info.add_argument("input", help=f"input file ({extensions}), or - for stdin; e.g. shapes.svg")
-    info.add_argument("--scheme", default="lian4", help="scheme for the point counts (default lian4); "
-                      "e.g. --scheme quintic")
+    info.add_argument(
+        "--scheme", default="lian4", help="scheme for the point counts (default lian4); e.g. --scheme quintic"
+    )
     info.add_argument("--levels", type=int, default=8, help="levels to count (default 8); e.g. --levels 10")
-    info.add_argument("--open", action="store_true", help="JSON/CSV curves without \"closed\" are open")
+    info.add_argument("--open", action="store_true", help='JSON/CSV curves without "closed" are open')
     info.add_argument("--no-keep-ends", dest="keep_ends", action="store_false", help="count open curves with free ends")
     info.add_argument("--flatten-tolerance", type=float, help="SVG: flatten curved segments to this distance")
     info.add_argument("--from", dest="from_format", choices=formats, help="input format; e.g. --from csv")
@@ -120,17 +167,30 @@ def _scheme_options(parser: argparse.ArgumentParser) -> None:
     for name, uses in seen.items():
         takers = ", ".join(f"{u['scheme']} (default {u['default']:g})" for u in uses)
         example = uses[0]["default"]
-        parser.add_argument(f"--{name}", type=float, dest=f"param_{name}",
-                            help=f"{uses[0]['doc']}; {uses[0]['range']['text']}; for {takers}; e.g. --{name} {example:g}")
+        parser.add_argument(
+            f"--{name}",
+            type=float,
+            dest=f"param_{name}",
+            help=f"{uses[0]['doc']}; {uses[0]['range']['text']}; for {takers}; e.g. --{name} {example:g}",
+        )
 
 
 def _schemes_table() -> str:
     rows = [("name", "arity", "kind", "interpolating", "preserves", "equations", "parameters", "caveats")]
     for info in registry():
         params = ", ".join(f"{p['name']}={p['default']:g}" for p in info["params"]) or "-"
-        rows.append((info["name"], str(info["arity"]), "linear" if info["linear"] else "nonlinear",
-                     "yes" if info["interpolating"] else "no", info["preserves"], info["equations"], params,
-                     "; ".join(info["caveats"])))
+        rows.append(
+            (
+                info["name"],
+                str(info["arity"]),
+                "linear" if info["linear"] else "nonlinear",
+                "yes" if info["interpolating"] else "no",
+                info["preserves"],
+                info["equations"],
+                params,
+                "; ".join(info["caveats"]),
+            )
+        )
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     return "\n".join("  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows) + "\n"
 
@@ -159,14 +219,20 @@ def _read(args: argparse.Namespace) -> tuple[Any, str]:
 
 
 def _params(args: argparse.Namespace) -> dict[str, float]:
-    return {k[len("param_"):]: v for k, v in vars(args).items() if k.startswith("param_") and v is not None}
+    return {k[len("param_") :]: v for k, v in vars(args).items() if k.startswith("param_") and v is not None}
 
 
 def _smooth(args: argparse.Namespace) -> None:
     chosen = make_scheme(args.scheme, **_params(args))
-    options = Options(levels=args.levels, tolerance=args.tolerance, max_segment=args.max_segment,
-                      keep_ends=args.keep_ends, keep_corners=args.keep_corners,
-                      corners=tuple(args.corners) if args.corners is not None else None, max_points=args.max_points)
+    options = Options(
+        levels=args.levels,
+        tolerance=args.tolerance,
+        max_segment=args.max_segment,
+        keep_ends=args.keep_ends,
+        keep_corners=args.keep_corners,
+        corners=tuple(args.corners) if args.corners is not None else None,
+        max_points=args.max_points,
+    )
     document, source = _read(args)
     target = format_of(args.output, args.to_format, fallback=source)
     progress = Progress(sum(len(c.points) for c in document.curves), quiet=args.quiet)
@@ -186,8 +252,10 @@ def _info(args: argparse.Namespace) -> str:
     for curve, n in zip(curves, sizes):
         counts = chosen.level_sizes(n, levels, closed=curve.closed, keep_ends=args.keep_ends, max_points=2**62)
         totals = [t + c for t, c in zip(totals, counts)]
-    lines = [f"{args.input}: {source}, {len(curves)} curves ({closed} closed, {len(curves) - closed} open), "
-             f"{sum(sizes)} vertices" + (f" ({min(sizes)} to {max(sizes)} per curve)" if sizes else "")]
+    lines = [
+        f"{args.input}: {source}, {len(curves)} curves ({closed} closed, {len(curves) - closed} open), "
+        f"{sum(sizes)} vertices" + (f" ({min(sizes)} to {max(sizes)} per curve)" if sizes else "")
+    ]
     lines.append(f"points per level with {chosen.name}:")
     lines.extend(f"  level {level:2d}: {total:>14,d}" for level, total in enumerate(totals))
     return "\n".join(lines) + "\n"
@@ -199,8 +267,9 @@ class Progress:
 
     DELAY = 1.0
 
-    def __init__(self, total_points: int, quiet: bool = False, stream: TextIO | None = None,
-                 clock: Any = time.monotonic):
+    def __init__(
+        self, total_points: int, quiet: bool = False, stream: TextIO | None = None, clock: Any = time.monotonic
+    ):
         self.stream = stream or sys.stderr
         self.enabled = not quiet and hasattr(self.stream, "isatty") and self.stream.isatty()
         self.clock, self.start, self.shown = clock, clock(), False

@@ -9,7 +9,7 @@ of an open curve are corners already (they are kept).
 
 from __future__ import annotations
 
-import numbers
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -39,15 +39,16 @@ def turning_degrees(points: np.ndarray, closed: bool) -> np.ndarray:
     return angles
 
 
-def corner_indices(points: np.ndarray, closed: bool, keep_corners=None, corners=None) -> np.ndarray:
+def corner_indices(
+    points: np.ndarray, closed: bool, keep_corners: float | None = None, corners: Sequence[int] | None = None
+) -> np.ndarray:
     """The sorted indices of the vertices that stay sharp: those turning by at least ``keep_corners``
     degrees and those listed in ``corners``. A corner inside a run of repeated points marks the whole
     run, so that no piece starts or ends on a zero-length edge."""
     n = len(points)
     marked = np.zeros(n, dtype=bool)
     if keep_corners is not None:
-        if (isinstance(keep_corners, bool) or not isinstance(keep_corners, numbers.Real)
-                or not 0 < keep_corners <= 180):
+        if isinstance(keep_corners, bool) or not isinstance(keep_corners, (int, float)) or not 0 < keep_corners <= 180:
             raise InputError(f"keep_corners must be an angle in degrees in (0, 180], got {keep_corners!r}")
         marked |= turning_degrees(points, closed) >= keep_corners
     if corners is not None:
@@ -76,10 +77,10 @@ def pieces(points: np.ndarray, closed: bool, corners: np.ndarray) -> list[np.nda
     if closed:
         if len(corners) == 0:
             raise ValueError("a closed curve without corners is not cut")
-        ring = np.vstack([points, points[:corners[0] + 1]])
+        ring = np.vstack([points, points[: corners[0] + 1]])
         ends = np.append(corners, corners[0] + len(points))
-        return [ring[a:b + 1] for a, b in zip(ends[:-1], ends[1:])]
-    return [points[a:b + 1] for a, b in zip(corners[:-1], corners[1:])]
+        return [ring[a : b + 1] for a, b in zip(ends[:-1], ends[1:])]
+    return [points[a : b + 1] for a, b in zip(corners[:-1], corners[1:])]
 
 
 def is_still(piece: np.ndarray) -> bool:

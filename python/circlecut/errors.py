@@ -18,17 +18,25 @@ This module imports nothing of circlecut's, so that the native module can raise 
 from __future__ import annotations
 
 
-class InputError(ValueError):
-    """Bad input: the message names the problem and, where there is one, the index."""
+class Located(Exception):
+    """What every error of circlecut's carries: ``kind``, and where it is (``index``, ``curve``,
+    ``label``; each None when unknown)."""
 
-    kind: str = "input"
+    kind: str = "error"
 
-    def __init__(self, message: str = "", *, index: int | None = None, curve: int | None = None,
-                 label: str | None = None):
+    def __init__(
+        self, message: str = "", *, index: int | None = None, curve: int | None = None, label: str | None = None
+    ):
         super().__init__(message)
         self.index = index
         self.curve = curve
         self.label = label
+
+
+class InputError(Located, ValueError):
+    """Bad input: the message names the problem and, where there is one, the index."""
+
+    kind = "input"
 
 
 class NonFiniteError(InputError):
@@ -109,15 +117,10 @@ class MissingDependencyError(ImportError):
     kind = "missing_dependency"
 
 
-class AllocationError(MemoryError):
+class AllocationError(Located, MemoryError):
     """The system refused the memory a result needs (the message says how much)."""
 
     kind = "allocation"
-
-    def __init__(self, message: str = "", *, index: int | None = None, curve: int | None = None,
-                 label: str | None = None):
-        super().__init__(message)
-        self.index, self.curve, self.label = index, curve, label
 
 
 class InternalError(Exception):
@@ -128,27 +131,55 @@ class InternalError(Exception):
 
 #: The core's error kinds and their classes; every kind of ``circlecut._native.error_templates()``
 #: has one (a test checks it).
-KINDS: dict[str, type[Exception]] = {cls.kind: cls for cls in (
-    NonFiniteError, TooFewPointsError, BadParameterError, UnknownParameterError, UnknownSchemeError, BadRuleError,
-    TooManyLevelsError, OutOfRangeError, BadOffsetsError, BufferLengthError, TooManyPointsError, AllocationError)}
+KINDS: dict[str, type[Located]] = {
+    cls.kind: cls
+    for cls in (
+        NonFiniteError,
+        TooFewPointsError,
+        BadParameterError,
+        UnknownParameterError,
+        UnknownSchemeError,
+        BadRuleError,
+        TooManyLevelsError,
+        OutOfRangeError,
+        BadOffsetsError,
+        BufferLengthError,
+        TooManyPointsError,
+        AllocationError,
+    )
+}
 
 
-def relabel(error: Exception, label: str, curve: int | None = None) -> Exception:
+def relabel(error: Located, label: str, curve: int | None = None) -> Located:
     """The same error about the curve a caller calls ``label`` (``curve`` its index there): the
     batch's ``curve N: `` prefix, if any, gives way to the label."""
-    message, inner = str(error), getattr(error, "curve", None)
+    message, inner = str(error), error.curve
     if inner is not None and message.startswith(f"curve {inner}: "):
-        message = message[len(f"curve {inner}: "):]
-    new = type(error)(f"{label}: {message}", index=getattr(error, "index", None), curve=curve, label=label)
-    return new
+        message = message[len(f"curve {inner}: ") :]
+    return type(error)(f"{label}: {message}", index=error.index, curve=curve, label=label)
 
 
-def from_core(kind: str, message: str, index: int | None, curve: int | None) -> Exception:
+def from_core(kind: str, message: str, index: int | None, curve: int | None) -> Located:
     """The exception for an error of the core (called by the native module)."""
     cls = KINDS.get(kind, InputError)
     return cls(message, index=index, curve=curve)
 
 
-__all__ = ["AllocationError", "BadOffsetsError", "BadParameterError", "BadRuleError", "BufferLengthError",
-           "FormatError", "InputError", "InternalError", "MissingDependencyError", "NonFiniteError", "OutOfRangeError", "TooFewPointsError",
-           "TooManyLevelsError", "TooManyPointsError", "UnknownParameterError", "UnknownSchemeError"]
+__all__ = [
+    "AllocationError",
+    "BadOffsetsError",
+    "BadParameterError",
+    "BadRuleError",
+    "BufferLengthError",
+    "FormatError",
+    "InputError",
+    "InternalError",
+    "MissingDependencyError",
+    "NonFiniteError",
+    "OutOfRangeError",
+    "TooFewPointsError",
+    "TooManyLevelsError",
+    "TooManyPointsError",
+    "UnknownParameterError",
+    "UnknownSchemeError",
+]

@@ -100,12 +100,16 @@ class Options:
     def run(self, keep_ends: bool | None = None) -> _native.Run:
         """The budget, threads and ends as the native core takes them."""
         ends = self.keep_ends if keep_ends is None else keep_ends
-        return _native.Run(native_count(self.max_points), None if self.threads is None else native_count(self.threads),
-                           ends)
+        return _native.Run(
+            native_count(self.max_points), None if self.threads is None else native_count(self.threads), ends
+        )
 
     def __repr__(self) -> str:
-        changed = [f"{f.name}={getattr(self, f.name)!r}" for f in dataclasses.fields(self)
-                   if getattr(self, f.name) != f.default]
+        changed = [
+            f"{f.name}={getattr(self, f.name)!r}"
+            for f in dataclasses.fields(self)
+            if getattr(self, f.name) != f.default
+        ]
         return f"Options({', '.join(changed)})"
 
 
@@ -116,7 +120,7 @@ def _as_bool(name: str, value: Any) -> bool:
 
 
 def _as_angle(value: Any) -> float:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real) or not 0 < value <= 180:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real) or not 0 < float(value) <= 180:
         raise InputError(f"keep_corners must be an angle in degrees in (0, 180], got {value!r}")
     return float(value)
 

@@ -13,7 +13,8 @@ The scheme is any circlecut scheme object (it brings its own ``_run``, ``_batch`
 
 from __future__ import annotations
 
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,7 +22,7 @@ from numpy.typing import NDArray
 from ._checks import NATIVE_MAX
 from .accuracy import by_accuracy
 from .corners import corner_indices, is_still, join, pieces
-from .errors import InputError, TooManyPointsError, relabel
+from .errors import InputError, Located, TooManyPointsError, relabel
 from .options import Options
 
 #: Input points per native batch call of a document, so that progress can be shown between calls.
@@ -34,15 +35,22 @@ Progress = Callable[[int, int], None]
 class _Job:
     """A curve, or a piece of one, to smooth: its points, closure, ends and the caller's curve."""
 
-    __slots__ = ("points", "closed", "keep_ends", "owner")
+    __slots__ = ("closed", "keep_ends", "owner", "points")
 
     def __init__(self, points: Points, closed: bool, keep_ends: bool, owner: int):
         self.points, self.closed, self.keep_ends, self.owner = points, closed, keep_ends, owner
 
 
-def smooth_arrays(chosen: Any, curves: Sequence[Points], closed: NDArray[np.bool_], options: Options, *,
-                  labels: Sequence[str | None] | None = None, single: bool = False,
-                  progress: Progress | None = None) -> tuple[Points, NDArray[np.int64]]:
+def smooth_arrays(
+    chosen: Any,
+    curves: Sequence[Points],
+    closed: NDArray[np.bool_],
+    options: Options,
+    *,
+    labels: Sequence[str | None] | None = None,
+    single: bool = False,
+    progress: Progress | None = None,
+) -> tuple[Points, NDArray[np.int64]]:
     """Every curve smoothed by ``chosen`` with ``options``: the results as ragged arrays
     ``(coords, offsets)``. ``closed`` has one flag per curve; ``labels`` name the curves in errors
     (``None``: ``curve i``; ``single``: no name at all)."""
@@ -55,7 +63,7 @@ def smooth_arrays(chosen: Any, curves: Sequence[Points], closed: NDArray[np.bool
 
     def blame(error: Exception, i: int) -> Exception:
         label = name(i)
-        return error if label is None else relabel(error, label, curve=i)
+        return relabel(error, label, curve=i) if label is not None and isinstance(error, Located) else error
 
     jobs, plans = _plan(curves, closed, options, blame)
     if options.by_accuracy:
@@ -64,14 +72,18 @@ def smooth_arrays(chosen: Any, curves: Sequence[Points], closed: NDArray[np.bool
         results = _fixed_levels(chosen, jobs, options, blame, progress)
     joined = []
     for i, plan in enumerate(plans):
-        curve = results[plan] if isinstance(plan, int) else join(
-            [results[p] if isinstance(p, int) else p for p in plan], bool(closed[i]))
+        curve = (
+            results[plan]
+            if isinstance(plan, int)
+            else join([results[p] if isinstance(p, int) else p for p in plan], bool(closed[i]))
+        )
         joined.append(np.ascontiguousarray(curve, dtype=np.float64))
     return _ragged(joined)
 
 
-def _plan(curves: Sequence[Points], closed: NDArray[np.bool_], options: Options,
-          blame: Callable[[Exception, int], Exception]) -> tuple[list[_Job], list[Any]]:
+def _plan(
+    curves: Sequence[Points], closed: NDArray[np.bool_], options: Options, blame: Callable[[Exception, int], Exception]
+) -> tuple[list[_Job], list[Any]]:
     """The jobs, and per curve its job or its pieces (a job index, or a still piece passed through)."""
     jobs: list[_Job] = []
     plans: list[Any] = []
@@ -81,10 +93,15 @@ def _plan(curves: Sequence[Points], closed: NDArray[np.bool_], options: Options,
         if options.cuts_corners:
             try:
                 if not is_closed and not options.keep_ends:
-                    raise InputError("corners cut a curve into pieces that keep their ends: "
-                                     "keep_ends=False does not go with keep_corners or corners")
-                found = (corner_indices(points, is_closed, options.keep_corners, options.corners)
-                         if len(points) else np.zeros(0, int))
+                    raise InputError(
+                        "corners cut a curve into pieces that keep their ends: "
+                        "keep_ends=False does not go with keep_corners or corners"
+                    )
+                found = (
+                    corner_indices(points, is_closed, options.keep_corners, options.corners)
+                    if len(points)
+                    else np.zeros(0, int)
+                )
             except InputError as exc:
                 raise blame(exc, i) from None
             if len(found) and len(points) >= 2:
@@ -104,8 +121,13 @@ def _plan(curves: Sequence[Points], closed: NDArray[np.bool_], options: Options,
     return jobs, plans
 
 
-def _fixed_levels(chosen: Any, jobs: list[_Job], options: Options, blame: Callable[[Exception, int], Exception],
-                  progress: Progress | None) -> list[Points]:
+def _fixed_levels(
+    chosen: Any,
+    jobs: list[_Job],
+    options: Options,
+    blame: Callable[[Exception, int], Exception],
+    progress: Progress | None,
+) -> list[Points]:
     """Every job at ``options.levels``, the budget checked for all of them first, in batch calls of
     about ``CHUNK_POINTS`` input points (one kind of ends per call); a lone curve in one call of its
     own (it may stream its levels and share them among threads)."""
@@ -132,7 +154,7 @@ def _fixed_levels(chosen: Any, jobs: list[_Job], options: Options, blame: Callab
                     flags = np.array([jobs[j].closed for j in chunk], dtype=bool)
                     out, out_offsets = chosen._batch(coords, offsets, flags, levels, run)
                     for k, j in enumerate(chunk):
-                        results[j] = out[out_offsets[k]:out_offsets[k + 1]]
+                        results[j] = out[out_offsets[k] : out_offsets[k + 1]]
             except (InputError, MemoryError) as exc:
                 inner = getattr(exc, "curve", None)
                 owner = jobs[chunk[inner if inner is not None and len(chunk) > 1 else 0]].owner
@@ -153,8 +175,9 @@ def _check_budget(chosen: Any, jobs: list[_Job], levels: int, max_points: int) -
         key = (len(job.points), job.closed, job.keep_ends)
         if key not in sizes:
             try:
-                sizes[key] = chosen.level_sizes(key[0], levels, closed=key[1], keep_ends=key[2],
-                                                max_points=NATIVE_MAX)[-1]
+                sizes[key] = chosen.level_sizes(key[0], levels, closed=key[1], keep_ends=key[2], max_points=NATIVE_MAX)[
+                    -1
+                ]
             except TooManyPointsError:
                 sizes[key] = NATIVE_MAX + 1
             except InputError:
@@ -162,19 +185,31 @@ def _check_budget(chosen: Any, jobs: list[_Job], levels: int, max_points: int) -
         total += sizes[key]
     if total > max_points:
         size = "more than 2**64" if total > NATIVE_MAX else str(total)
-        raise TooManyPointsError(f"the output would have {size} points after {levels} levels, over the budget of "
-                                 f"{max_points} points")
+        raise TooManyPointsError(
+            f"the output would have {size} points after {levels} levels, over the budget of {max_points} points"
+        )
 
 
-def _by_accuracy(chosen: Any, jobs: list[_Job], options: Options, blame: Callable[[Exception, int], Exception],
-                 progress: Progress | None) -> list[Points]:
+def _by_accuracy(
+    chosen: Any,
+    jobs: list[_Job],
+    options: Options,
+    blame: Callable[[Exception, int], Exception],
+    progress: Progress | None,
+) -> list[Points]:
     """Every job at the levels its accuracy chooses, with one budget for all of them."""
     results = []
     left = options.max_points
     for k, job in enumerate(jobs):
         try:
-            curve = by_accuracy(chosen, job.points, job.closed, options.with_(max_points=left).run(job.keep_ends),
-                                options.tolerance, options.max_segment)
+            curve = by_accuracy(
+                chosen,
+                job.points,
+                job.closed,
+                options.with_(max_points=left).run(job.keep_ends),
+                options.tolerance,
+                options.max_segment,
+            )
         except (InputError, MemoryError) as exc:
             raise blame(exc, job.owner) from None
         left -= len(curve)
@@ -186,5 +221,7 @@ def _by_accuracy(chosen: Any, jobs: list[_Job], options: Options, blame: Callabl
 
 def _ragged(arrays: Sequence[Points]) -> tuple[Points, NDArray[np.int64]]:
     lengths = [len(a) for a in arrays]
-    return (np.concatenate(arrays) if len(arrays) else np.zeros((0, 2)),
-            np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64))
+    return (
+        np.concatenate(arrays) if len(arrays) else np.zeros((0, 2)),
+        np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
+    )

@@ -4,7 +4,8 @@ nonlinear rules. ``scheme.with_params(...)`` returns a new scheme. ``scheme(name
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -18,8 +19,16 @@ from .pipeline import smooth_arrays
 #: Every tolerance and limit of the core (documented in crates/circlecut/src/tolerance.rs).
 TOLERANCES: dict[str, float] = _native.tolerances()
 
-__all__ = ["DEFAULT_MAX_POINTS", "LinearScheme", "NonlinearScheme", "Scheme", "TOLERANCES", "registry", "scheme",
-           "schemes"]
+__all__ = [
+    "DEFAULT_MAX_POINTS",
+    "TOLERANCES",
+    "LinearScheme",
+    "NonlinearScheme",
+    "Scheme",
+    "registry",
+    "scheme",
+    "schemes",
+]
 
 
 def registry() -> list[dict[str, Any]]:
@@ -47,8 +56,9 @@ def scheme(name: str, **params: float) -> Scheme:
     return Scheme(_native.Scheme.named(name)).with_params(**params)
 
 
-def resolve_scheme(chosen: Any, levels: int | None, options: Options | None,
-                   settings: dict[str, Any]) -> tuple[Scheme | NonlinearScheme, Options]:
+def resolve_scheme(
+    chosen: Any, levels: int | None, options: Options | None, settings: dict[str, Any]
+) -> tuple[Scheme | NonlinearScheme, Options]:
     """The scheme object (a name or an object, with the settings' parameters applied) and the options
     (``options`` with the settings' options and ``levels`` on top)."""
     opts, params = Options.split({**settings, **({} if levels is None else {"levels": levels})}, options)
@@ -80,8 +90,15 @@ class _Subdivision:
     def with_params(self, **params: float) -> _Subdivision:
         raise NotImplementedError
 
-    def subdivide(self, points: ArrayLike, levels: int | None = None, closed: bool = True, *,
-                  options: Options | None = None, **settings: Any) -> NDArray[np.float64]:
+    def subdivide(
+        self,
+        points: ArrayLike,
+        levels: int | None = None,
+        closed: bool = True,
+        *,
+        options: Options | None = None,
+        **settings: Any,
+    ) -> NDArray[np.float64]:
         """This scheme over one polygon: an ``(N, 2)`` float64 array. ``levels`` (default 1) and every
         other setting of ``circlecut.Options`` (``tolerance``, ``keep_corners``, ``keep_ends``,
         ``max_points``, ``threads`` …) mean what they mean for ``circlecut.subdivide``."""
@@ -89,8 +106,9 @@ class _Subdivision:
         coords, _ = smooth_arrays(chosen, [as_points(points)], np.array([bool(closed)]), opts, single=True)
         return coords
 
-    def level_sizes(self, n: int, levels: int, *, closed: bool = True, keep_ends: bool = True,
-                    max_points: int = DEFAULT_MAX_POINTS) -> list[int]:
+    def level_sizes(
+        self, n: int, levels: int, *, closed: bool = True, keep_ends: bool = True, max_points: int = DEFAULT_MAX_POINTS
+    ) -> list[int]:
         """Point counts of levels 0..levels for an ``n``-point polygon (over the budget: an error)."""
         run = Options(keep_ends=keep_ends, max_points=max_points).run()
         return self._layout.level_sizes(as_count("n", n), as_count("levels", levels), bool(closed), run)
@@ -101,8 +119,15 @@ class _Subdivision:
 
     def info(self) -> dict[str, Any]:
         """Name, arity, linear, interpolating, preserves and parameter values."""
-        return {"name": self.name, "arity": self.arity, "vertex_slots": self.vertex_slots, "linear": self.linear,
-                "interpolating": self.interpolating, "preserves": self.preserves, "params": self.params}
+        return {
+            "name": self.name,
+            "arity": self.arity,
+            "vertex_slots": self.vertex_slots,
+            "linear": self.linear,
+            "interpolating": self.interpolating,
+            "preserves": self.preserves,
+            "params": self.params,
+        }
 
     @property
     def _layout(self) -> Any:
@@ -111,19 +136,27 @@ class _Subdivision:
     def _run(self, points: NDArray[np.float64], levels: int, closed: bool, run: _native.Run) -> NDArray[np.float64]:
         raise NotImplementedError
 
-    def _batch(self, coords: NDArray[np.float64], offsets: NDArray[np.int64], closed: NDArray[np.bool_],
-               levels: int, run: _native.Run) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    def _batch(
+        self,
+        coords: NDArray[np.float64],
+        offsets: NDArray[np.int64],
+        closed: NDArray[np.bool_],
+        levels: int,
+        run: _native.Run,
+    ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
         """Many curves at fixed levels (one native call for a native scheme)."""
         results = []
         for i in range(len(offsets) - 1):
             flag = bool(closed[0 if len(closed) == 1 else i])
             try:
-                results.append(self._run(coords[offsets[i]:offsets[i + 1]], levels, flag, run))
+                results.append(self._run(coords[offsets[i] : offsets[i + 1]], levels, flag, run))
             except InputError as exc:
                 raise relabel(exc, f"curve {i}", curve=i) from None
         lengths = [len(r) for r in results]
-        return (np.concatenate(results) if results else np.zeros((0, 2)),
-                np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64))
+        return (
+            np.concatenate(results) if results else np.zeros((0, 2)),
+            np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
+        )
 
     def __repr__(self) -> str:
         args = "".join(f", {k}={v!r}" for k, v in self.params.items())
@@ -134,31 +167,31 @@ class Scheme(_Subdivision):
     """A scheme run by the native core: a built-in one (``circlecut.scheme(name)``) or a linear rule
     of the user's (``circlecut.LinearScheme``)."""
 
-    __slots__ = ("_native",)
-    _native: _native.Scheme
+    __slots__ = ("_core",)
+    _core: _native.Scheme
 
     def __init__(self, native: _native.Scheme):
-        object.__setattr__(self, "_native", native)
+        object.__setattr__(self, "_core", native)
 
     @property
     def _layout(self) -> _native.Scheme:
-        return self._native
+        return self._core
 
-    name = property(lambda self: self._native.name)
-    arity = property(lambda self: self._native.arity)
-    vertex_slots = property(lambda self: self._native.vertex_slots, doc="points attached to each vertex")
-    linear = property(lambda self: self._native.linear)
-    interpolating = property(lambda self: self._native.interpolating)
-    preserves = property(lambda self: self._native.preserves, doc="'incircle', 'circumcircle' or 'none'")
-    rules = property(lambda self: self._native.rules, doc="masks [(offset, weight), ...] per slot, or None")
+    name = property(lambda self: self._core.name)
+    arity = property(lambda self: self._core.arity)
+    vertex_slots = property(lambda self: self._core.vertex_slots, doc="points attached to each vertex")
+    linear = property(lambda self: self._core.linear)
+    interpolating = property(lambda self: self._core.interpolating)
+    preserves = property(lambda self: self._core.preserves, doc="'incircle', 'circumcircle' or 'none'")
+    rules = property(lambda self: self._core.rules, doc="masks [(offset, weight), ...] per slot, or None")
 
     @property
     def params(self) -> dict[str, float]:
-        return dict(self._native.params)
+        return dict(self._core.params)
 
     def with_params(self, **params: float) -> Scheme:
         """A copy with these parameters changed; each is checked against its range."""
-        native = self._native
+        native = self._core
         for key, value in params.items():
             native = native.with_param(key, as_real(self.name, key, value))
         return Scheme(native)
@@ -166,23 +199,29 @@ class Scheme(_Subdivision):
     def info(self) -> dict[str, Any]:
         """The registry entry of a built-in scheme (summary, equations, caveats, parameter ranges and
         docs) with this scheme's values; the same fields, as far as known, for a user's linear scheme."""
-        if self._native.builtin:
+        if self._core.builtin:
             entry = next(d for d in _native.registry() if d["name"] == self.name)
             return {**entry, "values": self.params}
         return {**super().info(), "rules": self.rules, "caveats": []}
 
     def _run(self, points: NDArray[np.float64], levels: int, closed: bool, run: _native.Run) -> NDArray[np.float64]:
-        return self._native.subdivide(points, levels, closed, run)
+        return self._core.subdivide(points, levels, closed, run)
 
-    def _batch(self, coords: NDArray[np.float64], offsets: NDArray[np.int64], closed: NDArray[np.bool_],
-               levels: int, run: _native.Run) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-        return self._native.subdivide_many(coords, offsets, closed, levels, run)
+    def _batch(
+        self,
+        coords: NDArray[np.float64],
+        offsets: NDArray[np.int64],
+        closed: NDArray[np.bool_],
+        levels: int,
+        run: _native.Run,
+    ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        return self._core.subdivide_many(coords, offsets, closed, levels, run)
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, Scheme) and self._native == other._native
+        return isinstance(other, Scheme) and self._core == other._core
 
     def __hash__(self) -> int:
-        return hash(self._native)
+        return hash(self._core)
 
 
 def LinearScheme(arity: int, rules: Any, *, vertex_slots: int | None = None, name: str = "linear") -> Scheme:
@@ -204,7 +243,7 @@ def LinearScheme(arity: int, rules: Any, *, vertex_slots: int | None = None, nam
         raise InputError(f"invalid linear rule: rules must be lists of (offset, weight) pairs ({exc})") from None
     for slot, mask in enumerate(masks):
         for offset, _ in mask:
-            if not -2**31 <= offset < 2**31:
+            if not -(2**31) <= offset < 2**31:
                 raise InputError(f"invalid linear rule: slot {slot}: offset {offset} is beyond ±32")
     if vertex_slots is not None:
         vertex_slots = as_count("vertex_slots", vertex_slots)
@@ -227,23 +266,36 @@ class NonlinearScheme(_Subdivision):
     [[0.0, 0.0], [1.0, 0.0]]
     """
 
-    __slots__ = ("name", "arity", "vertex_slots", "interpolating", "preserves", "_rule", "_params", "_sizes")
+    __slots__ = ("_params", "_rule", "_sizes", "arity", "interpolating", "name", "preserves", "vertex_slots")
     _rule: Callable[..., Any]
     _params: dict[str, float]
     _sizes: _native.Scheme
 
     linear = False
 
-    def __init__(self, name: str, arity: int, rule: Callable[..., Any], *, vertex_slots: int = 0,
-                 params: dict[str, float] | None = None, interpolating: bool = False, preserves: str = "none"):
+    def __init__(
+        self,
+        name: str,
+        arity: int,
+        rule: Callable[..., Any],
+        *,
+        vertex_slots: int = 0,
+        params: dict[str, float] | None = None,
+        interpolating: bool = False,
+        preserves: str = "none",
+    ):
         arity, vertex_slots = as_count("arity", arity), as_count("vertex_slots", vertex_slots)
         if arity < 2 or vertex_slots >= arity:
             raise InputError(f"{name}: need arity >= 2 and vertex_slots < arity, got {arity} and {vertex_slots}")
         if not callable(rule):
             raise InputError(f"{name}: rule must be callable, got {rule!r}")
         fields = {
-            "name": str(name), "arity": arity, "vertex_slots": vertex_slots,
-            "interpolating": bool(interpolating), "preserves": str(preserves), "_rule": rule,
+            "name": str(name),
+            "arity": arity,
+            "vertex_slots": vertex_slots,
+            "interpolating": bool(interpolating),
+            "preserves": str(preserves),
+            "_rule": rule,
             "_params": {k: as_real(name, k, v) for k, v in (params or {}).items()},
             # Level sizes follow from arity and vertex slots alone: a native stand-in with the same
             # layout computes them, and the budget check, exactly as for the built-in schemes.
@@ -265,9 +317,15 @@ class NonlinearScheme(_Subdivision):
         if unknown:
             known = ", ".join(self._params) or "no parameters"
             raise InputError(f"{self.name} has no parameter {unknown[0]!r} (it takes: {known})")
-        return NonlinearScheme(self.name, self.arity, self._rule, vertex_slots=self.vertex_slots,
-                               params={**self._params, **params}, interpolating=self.interpolating,
-                               preserves=self.preserves)
+        return NonlinearScheme(
+            self.name,
+            self.arity,
+            self._rule,
+            vertex_slots=self.vertex_slots,
+            params={**self._params, **params},
+            interpolating=self.interpolating,
+            preserves=self.preserves,
+        )
 
     def _run(self, points: NDArray[np.float64], levels: int, closed: bool, run: _native.Run) -> NDArray[np.float64]:
         self._sizes.level_sizes(len(points), levels, closed, run)
@@ -282,7 +340,7 @@ class NonlinearScheme(_Subdivision):
         new = self._apply(ext, rows, level)
         if closed:
             return new
-        last = self._apply(ext[n - 1:], 1, level).reshape(1, self.arity, 2)[:, :v].reshape(-1, 2)
+        last = self._apply(ext[n - 1 :], 1, level).reshape(1, self.arity, 2)[:, :v].reshape(-1, 2)
         out = np.concatenate([new, last])
         keep_ends = run.keep_ends
         if keep_ends and v == 0:
@@ -292,12 +350,14 @@ class NonlinearScheme(_Subdivision):
         return out
 
     def _apply(self, ext: NDArray[np.float64], rows: int, level: int) -> NDArray[np.float64]:
-        windows = [np.ascontiguousarray(ext[j:j + rows]) for j in range(4)]
+        windows = [np.ascontiguousarray(ext[j : j + rows]) for j in range(4)]
         new = np.asarray(self._rule(*windows, **self._params), dtype=np.float64)
         if new.shape != (rows, self.arity, 2):
             raise InputError(f"{self.name}: the rule returned shape {new.shape}, expected ({rows}, {self.arity}, 2)")
         bad = np.flatnonzero(~np.isfinite(new).all(axis=2).ravel())
         if bad.size:
-            raise NonFiniteError(f"{self.name}: the rule returned a non-finite point at level {level}, "
-                                 f"output index {bad[0]}", index=int(bad[0]))
+            raise NonFiniteError(
+                f"{self.name}: the rule returned a non-finite point at level {level}, output index {bad[0]}",
+                index=int(bad[0]),
+            )
         return new.reshape(-1, 2)

@@ -16,8 +16,15 @@ from .options import Options
 from .pipeline import Progress
 
 
-def smooth(data: Any, scheme: SchemeLike = "lian4", levels: int | None = None, *, options: Options | None = None,
-           progress: Progress | None = None, **settings: Any) -> Any:
+def smooth(
+    data: Any,
+    scheme: SchemeLike = "lian4",
+    levels: int | None = None,
+    *,
+    options: Options | None = None,
+    progress: Progress | None = None,
+    **settings: Any,
+) -> Any:
     """Every curve of ``data`` smoothed; the settings are those of ``circlecut.Options`` and the
     scheme's parameters.
 
@@ -40,6 +47,6 @@ def _geometries(data: Any) -> bool:
     """A Shapely geometry, GeoSeries or GeoDataFrame, or a list or object array of geometries."""
     if shapely_integration.is_geometry(data):
         return True
-    if isinstance(data, np.ndarray) and data.dtype == object or isinstance(data, (list, tuple)):
+    if (isinstance(data, np.ndarray) and data.dtype == object) or isinstance(data, (list, tuple)):
         return any(shapely_integration.is_geometry(g) for g in data)
     return False

@@ -1,11 +1,12 @@
 // The built editor in a real browser: Debian's chromium driven by playwright-core, the page served
 // from web/dist on localhost. Run by `make test` (after `vite build`); screenshots go to out/.
 import { execFileSync } from "node:child_process";
-import { existsSync, mkdirSync, readFileSync, writeFileSync } from "node:fs";
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { createServer, type Server } from "node:http";
+import { tmpdir } from "node:os";
 import { extname, join, normalize } from "node:path";
+import { type Browser, chromium, type Page } from "playwright-core";
 import { afterAll, beforeAll, describe, expect, it } from "vitest";
-import { chromium, type Browser, type Page } from "playwright-core";
 
 const ROOT = join(__dirname, "..", "..");
 const DIST = join(__dirname, "..", "dist");
@@ -13,6 +14,9 @@ const OUT = join(ROOT, "out");
 const PYTHON = process.env.CIRCLECUT_PYTHON ?? join(ROOT, ".venv", "bin", "python");
 const CHROMIUM = process.env.CHROMIUM ?? "/usr/bin/chromium";
 const TYPES: Record<string, string> = { ".html": "text/html", ".js": "text/javascript", ".css": "text/css", ".json": "application/json" };
+
+// The browser's temporary profile goes in a folder of the suite's own, removed when it ends.
+const PROFILES = mkdtempSync(join(tmpdir(), "circlecut-e2e-"));
 
 let server: Server;
 let base = "";
@@ -32,17 +36,30 @@ beforeAll(async () => {
   await new Promise<void>((resolve) => server.listen(0, "127.0.0.1", resolve));
   const address = server.address();
   base = `http://127.0.0.1:${typeof address === "object" && address ? address.port : 0}/`;
+  const systemTmp = process.env.TMPDIR;
+  process.env.TMPDIR = PROFILES; // playwright makes the profile under os.tmpdir()
   browser = await chromium.launch({
     executablePath: CHROMIUM,
-    args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-      "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+    args: [
+      "--headless",
+      "--no-sandbox",
+      "--disable-gpu",
+      "--disable-quic",
+      "--no-first-run",
+      "--disable-background-networking",
+      "--disable-component-update",
+      "--disable-sync",
+    ],
   });
+  if (systemTmp === undefined) delete process.env.TMPDIR;
+  else process.env.TMPDIR = systemTmp;
   mkdirSync(OUT, { recursive: true });
 }, 60_000);
 
 afterAll(async () => {
   await browser?.close();
   server?.close();
+  rmSync(PROFILES, { recursive: true, force: true });
 });
 
 interface Probe {
@@ -62,7 +79,8 @@ async function open(page: Page, hash = ""): Promise<void> {
 
 /** The Python core's output for the same drawing. */
 function pythonCurve(d: Awaited<ReturnType<typeof drawing>>): [number, number][] {
-  const script = "import json, sys, circlecut; d = json.load(sys.stdin); " +
+  const script =
+    "import json, sys, circlecut; d = json.load(sys.stdin); " +
     "print(json.dumps(circlecut.subdivide(d['points'], d['scheme'], d['levels'], d['closed'], **d['params']).tolist()))";
   return JSON.parse(execFileSync(PYTHON, ["-c", script], { input: JSON.stringify(d) }).toString());
 }
@@ -78,7 +96,13 @@ describe("the editor in chromium", () => {
     await open(page);
     await page.click("#clear");
     expect(await count(page)).toBe(0);
-    for (const [x, y] of [[200, 150], [500, 160], [520, 420], [230, 440]]) await clickAt(page, x, y);
+    for (const [x, y] of [
+      [200, 150],
+      [500, 160],
+      [520, 420],
+      [230, 440],
+    ])
+      await clickAt(page, x, y);
     expect(await count(page)).toBe(4);
 
     // Drag point 0 by (+40, −30) pixels: it moves by that much in world units (y up).
@@ -117,7 +141,24 @@ describe("the editor in chromium", () => {
 
   it("inserts on an edge, deletes by key and by context menu, moves by keyboard", async () => {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-    await open(page, "#" + encodeURIComponent(JSON.stringify({ p: [[0, 0], [4, 0], [4, 3], [0, 3]], c: true, s: "lian4", k: {}, l: 4 })));
+    await open(
+      page,
+      "#" +
+        encodeURIComponent(
+          JSON.stringify({
+            p: [
+              [0, 0],
+              [4, 0],
+              [4, 3],
+              [0, 3],
+            ],
+            c: true,
+            s: "lian4",
+            k: {},
+            l: 4,
+          }),
+        ),
+    );
     const a = await page.evaluate(() => (window as unknown as { circlecut: Probe }).circlecut.toScreen([2, 0]));
     await clickAt(page, a[0], a[1]);
     const points = (await drawing(page)).points;
@@ -152,7 +193,9 @@ describe("the editor in chromium", () => {
     const reference = pythonCurve(state);
     expect(exported.points.length).toBe(reference.length);
     const size = Math.max(...reference.flat().map(Math.abs));
-    const worst = Math.max(...exported.points.map((p: number[], i: number) => Math.max(Math.abs(p[0] - reference[i][0]), Math.abs(p[1] - reference[i][1]))));
+    const worst = Math.max(
+      ...exported.points.map((p: number[], i: number) => Math.max(Math.abs(p[0] - reference[i][0]), Math.abs(p[1] - reference[i][1]))),
+    );
     expect(worst / size).toBeLessThanOrEqual(1e-12);
     expect(exported.closed).toBe(true);
 
@@ -226,26 +269,37 @@ describe("the editor in chromium", () => {
       const r = 3 + (k % 3) * 0.4;
       return [r * Math.cos(t), r * Math.sin(t)];
     });
-    await open(page, "#" + encodeURIComponent(JSON.stringify({ p: ring, c: true, s: "lian4", k: {}, l: 8 })));
+    await open(page, `#${encodeURIComponent(JSON.stringify({ p: ring, c: true, s: "lian4", k: {}, l: 8 }))}`);
     for (const layer of ["levels", "comb"]) await page.check(`#layers input[data-layer="${layer}"]`);
     expect(await page.textContent("#count")).toBe("5,120 points at level 8");
     await page.locator('circle[data-index="0"]').focus();
     const samples: { total: number; compute: number; markup: number; dom: number; controls: number }[] = [];
     for (let i = 0; i < 60; i++) {
       await page.keyboard.press(i % 2 ? "ArrowLeft" : "ArrowRight");
-      samples.push(await page.evaluate(() => {
-        const probe = (window as unknown as { circlecut: Probe & { phases: { compute: number; markup: number; dom: number; controls: number } } }).circlecut;
-        return { total: probe.redrawMs, ...probe.phases };
-      }));
+      samples.push(
+        await page.evaluate(() => {
+          const probe = (
+            window as unknown as { circlecut: Probe & { phases: { compute: number; markup: number; dom: number; controls: number } } }
+          ).circlecut;
+          return { total: probe.redrawMs, ...probe.phases };
+        }),
+      );
     }
     const median = (key: keyof (typeof samples)[number]) => samples.map((s) => s[key]).sort((a, b) => a - b)[samples.length >> 1];
     const report = {
-      controlPoints: 20, levels: 8, outputPoints: 5120, layers: "control, intermediate levels, curve, comb",
-      redraws: samples.length, medianMs: median("total"), maxMs: Math.max(...samples.map((s) => s.total)),
-      medianComputeMs: median("compute"), medianMarkupMs: median("markup"), medianDomMs: median("dom"),
+      controlPoints: 20,
+      levels: 8,
+      outputPoints: 5120,
+      layers: "control, intermediate levels, curve, comb",
+      redraws: samples.length,
+      medianMs: median("total"),
+      maxMs: Math.max(...samples.map((s) => s.total)),
+      medianComputeMs: median("compute"),
+      medianMarkupMs: median("markup"),
+      medianDomMs: median("dom"),
       medianControlsMs: median("controls"),
     };
-    writeFileSync(join(OUT, "editor-redraw.json"), JSON.stringify(report, null, 1) + "\n");
+    writeFileSync(join(OUT, "editor-redraw.json"), `${JSON.stringify(report, null, 1)}\n`);
     console.log(`redraw, 20 control points at 8 levels: ${JSON.stringify(report)}`);
     expect(Number.isFinite(report.medianMs)).toBe(true);
     await page.close();

@@ -1,7 +1,8 @@
 /** What the editor draws beside the curve: the incircle of a control polygon that has one, and the
  * discrete curvature of a curve (for its comb). */
-import { type Point, cross, length, sub } from "./vec.js";
+
 import { TOLERANCES } from "./tolerance.js";
+import { cross, length, type Point, sub } from "./vec.js";
 
 export interface Circle {
   centre: Point;

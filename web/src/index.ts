@@ -1,8 +1,9 @@
 /** circlecut for the browser and Node: every scheme of the core, held to the same golden vectors. */
-export { type Point } from "./vec.js";
+
+export { type Circle, curvature, incircle } from "./analysis.js";
 export { InputError } from "./errors.js";
+export { type ParamInfo, type ParamRange, type Preserves, VERSION } from "./registry.js";
+export { inRange, type Params, Scheme, type SchemeInfo, schemes } from "./scheme.js";
+export { levelSizes, type Options, subdivide, subdivideLevels } from "./subdivide.js";
 export { TOLERANCES } from "./tolerance.js";
-export { VERSION, type ParamInfo, type ParamRange, type Preserves } from "./registry.js";
-export { Scheme, inRange, schemes, type SchemeInfo, type Params } from "./scheme.js";
-export { subdivide, subdivideLevels, levelSizes, type Options } from "./subdivide.js";
-export { incircle, curvature, type Circle } from "./analysis.js";
+export type { Point } from "./vec.js";

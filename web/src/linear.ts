@@ -1,8 +1,9 @@
 /** Linear schemes as data: per output slot a mask of (offset, weight) pairs, run as dense windows. */
-import type { Point } from "./vec.js";
-import type { Padding } from "./topology.js";
+
 import { InputError } from "./errors.js";
 import { WEIGHT_SUM } from "./tolerance.js";
+import type { Padding } from "./topology.js";
+import type { Point } from "./vec.js";
 
 export type Mask = [number, number][];
 
@@ -10,7 +11,10 @@ export class LinearRule {
   readonly padding: Padding;
   private readonly dense: number[][];
 
-  constructor(readonly rules: Mask[], readonly vertexSlots: number) {
+  constructor(
+    readonly rules: Mask[],
+    readonly vertexSlots: number,
+  ) {
     if (rules.length < 2) throw new InputError(`a linear rule needs at least 2 slots, got ${rules.length}`);
     rules.forEach((mask, slot) => {
       const sum = mask.reduce((s, [, w]) => s + w, 0);

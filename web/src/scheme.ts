@@ -1,11 +1,12 @@
 /** Scheme objects: a registry name with immutable parameter values; `withParams` returns a new one.
  * The names, arities, masks, parameters, defaults and ranges come from the core's registry
  * (registry.ts, generated), and each nonlinear scheme's rule from rules/. */
-import { type ParamRange, SCHEMES, type SchemeInfo } from "./registry.js";
+
 import { fail } from "./errors.js";
 import { LinearRule, type Mask } from "./linear.js";
 import type { LocalRule } from "./local.js";
-import { RULES, type Params } from "./rules/index.js";
+import { type ParamRange, SCHEMES, type SchemeInfo } from "./registry.js";
+import { type Params, RULES } from "./rules/index.js";
 
 export type { Params, SchemeInfo };
 export type Rule = { kind: "linear"; rule: LinearRule } | { kind: "local"; rule: LocalRule<unknown> };
@@ -55,7 +56,11 @@ export class Scheme {
       const spec = this.info.params.find((q) => q.name === key);
       if (!spec) {
         const known = this.info.params.map((q) => q.name);
-        throw fail("unknown_parameter", { scheme: this.name, name: key, known: known.length ? `it takes: ${known.join(", ")}` : "it takes no parameters" });
+        throw fail("unknown_parameter", {
+          scheme: this.name,
+          name: key,
+          known: known.length ? `it takes: ${known.join(", ")}` : "it takes no parameters",
+        });
       }
       if (typeof value !== "number" || !inRange(spec.range, value)) {
         throw fail("bad_parameter", { scheme: this.name, name: key, value, expected: spec.range.text });

@@ -1,13 +1,14 @@
 /** The level loop: validation once at the boundary, every level in the local frame, the last one
  * mapped back, the kept ends the input's own points. The same contract as the core (docs/schemes.md). */
-import type { Point } from "./vec.js";
-import { InputError, fail } from "./errors.js";
-import { DEFAULT_MAX_POINTS, MAX_LEVELS } from "./tolerance.js";
+
+import { fail, InputError } from "./errors.js";
 import { type Frame, frameAround, toLocal, toWorld } from "./frame.js";
-import { padded } from "./topology.js";
 import type { LinearRule } from "./linear.js";
 import type { LocalRule } from "./local.js";
 import { type Params, Scheme } from "./scheme.js";
+import { DEFAULT_MAX_POINTS, MAX_LEVELS } from "./tolerance.js";
+import { padded } from "./topology.js";
+import type { Point } from "./vec.js";
 
 export interface Options {
   closed?: boolean;
@@ -52,17 +53,30 @@ function checkPoints(points: unknown, closed: boolean): Point[] {
 }
 
 /** `levels` levels of `scheme` (a name or a Scheme) over `points`; returns a new array of points. */
-export function subdivide(points: Point[], scheme: string | Scheme = "lian4", levels = 1, options: Options = {}, params: Params = {}): Point[] {
+export function subdivide(
+  points: Point[],
+  scheme: string | Scheme = "lian4",
+  levels = 1,
+  options: Options = {},
+  params: Params = {},
+): Point[] {
   return run(points, scheme, levels, options, params, false).pop()!;
 }
 
 /** Every level `0 ..= levels` at once, each one exactly `subdivide(points, scheme, level)`. */
-export function subdivideLevels(points: Point[], scheme: string | Scheme = "lian4", levels = 1, options: Options = {}, params: Params = {}): Point[][] {
+export function subdivideLevels(
+  points: Point[],
+  scheme: string | Scheme = "lian4",
+  levels = 1,
+  options: Options = {},
+  params: Params = {},
+): Point[][] {
   return run(points, scheme, levels, options, params, true);
 }
 
 function run(points: Point[], scheme: string | Scheme, levels: number, options: Options, params: Params, every: boolean): Point[][] {
-  const chosen = typeof scheme === "string" ? Scheme.named(scheme, params) : Object.keys(params).length ? scheme.withParams(params) : scheme;
+  const chosen =
+    typeof scheme === "string" ? Scheme.named(scheme, params) : Object.keys(params).length ? scheme.withParams(params) : scheme;
   const { closed = true, keepEnds = true } = options;
   const input = checkPoints(points, closed);
   if (!Number.isInteger(levels) || levels < 0) throw new InputError(`levels must be a whole number >= 0, got ${levels}`);
@@ -77,9 +91,10 @@ function run(points: Point[], scheme: string | Scheme, levels: number, options: 
   let current = input.map((p) => toLocal(frame, p));
   let stubs = 0;
   for (let level = 1; level <= levels; level++) {
-    current = chosen.rule.kind === "linear"
-      ? refineLinear(chosen.rule.rule, current, closed, keepEnds)
-      : refineLocal(chosen.rule.rule, current, closed, keepEnds, stubs);
+    current =
+      chosen.rule.kind === "linear"
+        ? refineLinear(chosen.rule.rule, current, closed, keepEnds)
+        : refineLocal(chosen.rule.rule, current, closed, keepEnds, stubs);
     stubs = cutsEnds ? (stubs === 0 ? 2 : stubs * 2) : 0;
     if (every || level === levels) results.push(finish(current, input, frame, ends));
   }

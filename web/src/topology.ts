@@ -1,6 +1,7 @@
 /** Closed and open polygons, and the phantom vertices beyond an open polygon's ends (docs/schemes.md). */
-import { type Point, dot, length, lengthSquared, scale, sub, add } from "./vec.js";
+
 import { ZERO_LENGTH } from "./tolerance.js";
+import { add, dot, length, lengthSquared, type Point, scale, sub } from "./vec.js";
 
 export type Phantom = "straight" | "mirror";
 export interface Padding {
@@ -35,7 +36,10 @@ export function padded(points: Point[], closed: boolean, pad: Padding, phantom: 
     before.push(...ext);
   }
   if (pad.after > 0) {
-    const last = phantom === "mirror" && n >= 3 ? reflectInBisector(points[n - 3], points[n - 1], points[n - 2]) : straight(points[n - 1], points[n - 2]);
+    const last =
+      phantom === "mirror" && n >= 3
+        ? reflectInBisector(points[n - 3], points[n - 1], points[n - 2])
+        : straight(points[n - 1], points[n - 2]);
     after.push(last);
     for (let j = 1; j < pad.after; j++) after.push(straight(after[j - 1], j === 1 ? points[n - 1] : after[j - 2]));
   }

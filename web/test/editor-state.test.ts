@@ -1,23 +1,43 @@
 // The editor's document without a browser: the address, the JSON files it reads, undo and redo.
 import { describe, expect, it } from "vitest";
-import { History, checked, fromHash, fromJson, toHash, type Drawing } from "../src/editor/state.js";
-import { compute, exportJson, exportSvg, DEFAULT_LAYERS } from "../src/editor/draw.js";
+import { compute, DEFAULT_LAYERS, exportJson, exportSvg } from "../src/editor/draw.js";
+import { checked, type Drawing, fromHash, fromJson, History, toHash } from "../src/editor/state.js";
 import { subdivide } from "../src/index.js";
 
-const drawing: Drawing = checked({ points: [[0, 0], [4, 0], [1, 3]], closed: true, scheme: "lian4", params: { kappa: 0.9 }, levels: 4 });
+const drawing: Drawing = checked({
+  points: [
+    [0, 0],
+    [4, 0],
+    [1, 3],
+  ],
+  closed: true,
+  scheme: "lian4",
+  params: { kappa: 0.9 },
+  levels: 4,
+});
 
 describe("the editor's document", () => {
   it("fills in default parameters and refuses bad drawings by name", () => {
     expect(drawing.params).toEqual({ kappa: 0.9, eps: 1e-12 });
     expect(() => checked({ ...drawing, levels: 11 })).toThrow(/levels must be a whole number from 0 to 10/);
     expect(() => checked({ ...drawing, scheme: "nope" })).toThrow(/unknown scheme "nope"/);
-    expect(() => checked({ ...drawing, points: [[0, 0], [1, Infinity]] })).toThrow(/point 1 must be \[x, y\]/);
+    expect(() =>
+      checked({
+        ...drawing,
+        points: [
+          [0, 0],
+          [1, Infinity],
+        ],
+      }),
+    ).toThrow(/point 1 must be \[x, y\]/);
   });
 
   it("round-trips through the address", () => {
     expect(fromHash(toHash(drawing))).toEqual(drawing);
     expect(fromHash("")).toBeNull();
-    expect(() => fromHash("#" + encodeURIComponent('{"p": [[0, 0]], "c": true, "s": "lian4", "k": {"kappa": -1}, "l": 2}'))).toThrow(/kappa = -1/);
+    expect(() => fromHash(`#${encodeURIComponent('{"p": [[0, 0]], "c": true, "s": "lian4", "k": {"kappa": -1}, "l": 2}')}`)).toThrow(
+      /kappa = -1/,
+    );
   });
 
   it("exports the CLI's JSON with the curve, and reads it back as the same drawing", () => {
@@ -29,7 +49,11 @@ describe("the editor's document", () => {
   });
 
   it("reads the CLI's other JSON shapes as control polygons", () => {
-    expect(fromJson("[[0, 0], [1, 0], [0, 1]]", drawing).points).toEqual([[0, 0], [1, 0], [0, 1]]);
+    expect(fromJson("[[0, 0], [1, 0], [0, 1]]", drawing).points).toEqual([
+      [0, 0],
+      [1, 0],
+      [0, 1],
+    ]);
     expect(fromJson('{"points": [[0, 0], [2, 0]], "closed": false}', drawing)).toMatchObject({ closed: false, scheme: "lian4" });
     expect(fromJson('[{"points": [[5, 5], [6, 5], [5, 6]]}, {"points": [[0, 0], [1, 1]]}]', drawing).points[0]).toEqual([5, 5]);
     expect(() => fromJson("{", drawing)).toThrow(/^JSON: /);
@@ -55,7 +79,13 @@ describe("the editor's document", () => {
     expect(svg).toMatch(/^<svg xmlns="http:\/\/www.w3.org\/2000\/svg"/);
     expect(svg).toContain('class="curve"');
     expect(svg).toContain('class="incircle"'); // every triangle has one
-    const two = { ...drawing, points: [[0, 0], [1, 0]] as [number, number][] };
+    const two = {
+      ...drawing,
+      points: [
+        [0, 0],
+        [1, 0],
+      ] as [number, number][],
+    };
     const result = compute(two, false);
     expect(result.error).toMatch(/a closed polygon needs at least 3 points, got 2/);
     expect(exportSvg(two, result, DEFAULT_LAYERS)).not.toContain('class="curve"');

@@ -1,7 +1,7 @@
 // Cheap invariants of the port: lian4 keeps regular polygons tangent to their incircle, reversal,
 // cyclic shift, and bad input named as the core names it.
 import { describe, expect, it } from "vitest";
-import { InputError, Scheme, schemes, subdivide, subdivideLevels, levelSizes, type Point } from "../src/index.js";
+import { InputError, levelSizes, type Point, Scheme, schemes, subdivide, subdivideLevels } from "../src/index.js";
 
 const regular = (n: number, radius = 1, phase = 0.3): Point[] =>
   Array.from({ length: n }, (_, k) => {
@@ -44,19 +44,27 @@ describe("lian4", () => {
 });
 
 describe("every scheme", () => {
-  const polygon: Point[] = [[0, 0], [4, 0], [5, 3], [1, 4], [-1, 2]];
+  const polygon: Point[] = [
+    [0, 0],
+    [4, 0],
+    [5, 3],
+    [1, 4],
+    [-1, 2],
+  ];
   for (const { name } of schemes()) {
-    // nasri is asymmetric as printed in the paper (spec §3): reversal does not hold for it.
+    // nasri is asymmetric as printed in the paper (docs/schemes.md §4.2): reversal does not hold for it.
     it.skipIf(name === "nasri")(`${name}: reversing the input reverses the output (closed, up to a cyclic shift)`, () => {
       const forward = subdivide(polygon, name, 3);
       const backward = subdivide([...polygon].reverse(), name, 3).reverse();
       // The reversed canonical order starts elsewhere: find the shift that matches the first point.
       const shift = backward.findIndex((p) => Math.hypot(p[0] - forward[0][0], p[1] - forward[0][1]) < 1e-9);
       expect(shift).toBeGreaterThanOrEqual(0);
-      const worst = Math.max(...forward.map((p, i) => {
-        const q = backward[(i + shift) % backward.length];
-        return Math.hypot(p[0] - q[0], p[1] - q[1]);
-      }));
+      const worst = Math.max(
+        ...forward.map((p, i) => {
+          const q = backward[(i + shift) % backward.length];
+          return Math.hypot(p[0] - q[0], p[1] - q[1]);
+        }),
+      );
       expect(worst).toBeLessThan(1e-12);
     });
 
@@ -71,17 +79,97 @@ describe("every scheme", () => {
 
 describe("bad input", () => {
   const cases: [() => unknown, RegExp][] = [
-    [() => subdivide([[0, 0], [1, NaN], [2, 2]], "lian4"), /point 1 has a non-finite coordinate/],
-    [() => subdivide([[0, 0], [1, 1]], "lian4"), /a closed polygon needs at least 3 points, got 2/],
+    [
+      () =>
+        subdivide(
+          [
+            [0, 0],
+            [1, NaN],
+            [2, 2],
+          ],
+          "lian4",
+        ),
+      /point 1 has a non-finite coordinate/,
+    ],
+    [
+      () =>
+        subdivide(
+          [
+            [0, 0],
+            [1, 1],
+          ],
+          "lian4",
+        ),
+      /a closed polygon needs at least 3 points, got 2/,
+    ],
     [() => subdivide([[0, 0]], "chaikin", 1, { closed: false }), /an open polygon needs at least 2 points/],
-    [() => subdivide([[0, 0], [1, 0], [0, 1]], "lian4", -1), /levels must be a whole number/],
-    [() => subdivide([[0, 0], [1, 0], [0, 1]], "lian4", 65), /at most 64/],
-    [() => subdivide([[0, 0], [1, 0], [0, 1]], "hexagonal"), /unknown scheme "hexagonal" \(known: chaikin/],
+    [
+      () =>
+        subdivide(
+          [
+            [0, 0],
+            [1, 0],
+            [0, 1],
+          ],
+          "lian4",
+          -1,
+        ),
+      /levels must be a whole number/,
+    ],
+    [
+      () =>
+        subdivide(
+          [
+            [0, 0],
+            [1, 0],
+            [0, 1],
+          ],
+          "lian4",
+          65,
+        ),
+      /at most 64/,
+    ],
+    [
+      () =>
+        subdivide(
+          [
+            [0, 0],
+            [1, 0],
+            [0, 1],
+          ],
+          "hexagonal",
+        ),
+      /unknown scheme "hexagonal" \(known: chaikin/,
+    ],
     [() => Scheme.named("lian4", { kappa: 0 }), /kappa = 0 is out of range, expected a finite number > 0/],
     [() => Scheme.named("dlg4", { w: 1 }), /w = 1 is out of range/],
     [() => Scheme.named("chaikin", { w: 0.1 }), /chaikin has no parameter "w" \(it takes no parameters\)/],
-    [() => subdivide([[0, 0], [1, 0], [0, 1]], "chaikin", 30, { maxPoints: 1000 }), /over the budget of 1000 points/],
-    [() => subdivide([[0, 0], [1, "x"], [0, 1]] as unknown as Point[], "lian4"), /point 1 must be \[x, y\]/],
+    [
+      () =>
+        subdivide(
+          [
+            [0, 0],
+            [1, 0],
+            [0, 1],
+          ],
+          "chaikin",
+          30,
+          { maxPoints: 1000 },
+        ),
+      /over the budget of 1000 points/,
+    ],
+    [
+      () =>
+        subdivide(
+          [
+            [0, 0],
+            [1, "x"],
+            [0, 1],
+          ] as unknown as Point[],
+          "lian4",
+        ),
+      /point 1 must be \[x, y\]/,
+    ],
   ];
   for (const [call, message] of cases) {
     it(String(message), () => {
@@ -103,12 +191,18 @@ describe("bad input", () => {
 
 describe("subdivideLevels", () => {
   it("gives every level exactly as subdivide does, open and closed", () => {
-    const polygon: Point[] = [[0, 0], [4, 0], [5, 3], [1, 4], [-1, 2]];
+    const polygon: Point[] = [
+      [0, 0],
+      [4, 0],
+      [5, 3],
+      [1, 4],
+      [-1, 2],
+    ];
     for (const { name } of schemes()) {
       for (const closed of [true, false]) {
         const all = subdivideLevels(polygon, name, 5, { closed });
         expect(all.length).toBe(6);
-        all.forEach((level, l) => expect(level).toEqual(subdivide(polygon, name, l, { closed })));
+        for (const [l, level] of all.entries()) expect(level).toEqual(subdivide(polygon, name, l, { closed }));
       }
     }
   });

@@ -13,7 +13,11 @@ describe("the built package", () => {
     expect(existsSync(LIB.replace(/\.js$/, ".d.ts"))).toBe(true);
     const built = await import(LIB);
     expect(Object.keys(built).sort()).toEqual(Object.keys(source).sort());
-    const triangle: [number, number][] = [[0, 0], [4, 0], [1, 3]];
+    const triangle: [number, number][] = [
+      [0, 0],
+      [4, 0],
+      [1, 3],
+    ];
     for (const { name } of source.schemes()) {
       expect(built.subdivide(triangle, name, 3)).toEqual(source.subdivide(triangle, name, 3));
     }

@@ -12,7 +12,7 @@ it("every ts block of the README runs", async () => {
     for (const [i, block] of blocks.entries()) {
       const file = join(folder, `block${i}.ts`);
       const source = block.replace(/from "circlecut"/g, `from ${JSON.stringify(join(__dirname, "..", "src", "index.js"))}`);
-      writeFileSync(file, source + "\nexport const ran = true;\n");
+      writeFileSync(file, `${source}\nexport const ran = true;\n`);
       expect((await import(file)).ran).toBe(true);
     }
   } finally {

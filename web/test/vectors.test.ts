@@ -1,15 +1,19 @@
 // Every golden vector of tests/vectors (written by the core through `make vectors`), to 1e-12 relative.
-import { readFileSync, readdirSync } from "node:fs";
+import { readdirSync, readFileSync } from "node:fs";
 import { join } from "node:path";
 import { describe, expect, it } from "vitest";
-import { Scheme, schemes, subdivide, type Point } from "../src/index.js";
+import { type Point, Scheme, schemes, subdivide } from "../src/index.js";
 
 const DIR = join(__dirname, "..", "..", "tests", "vectors");
 const files = readdirSync(DIR).filter((f) => f.endsWith(".json") && f !== "schema.json");
 
 describe("golden vectors", () => {
   it("cover every scheme of the registry", () => {
-    expect(files.map((f) => f.replace(".json", "")).sort()).toEqual(schemes().map((s) => s.name).sort());
+    expect(files.map((f) => f.replace(".json", "")).sort()).toEqual(
+      schemes()
+        .map((s) => s.name)
+        .sort(),
+    );
   });
 
   for (const file of files) {

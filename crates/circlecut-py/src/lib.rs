@@ -12,7 +12,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::Once;
 
 use circlecut::{Error, LinearScheme, Options, Padding, Phantom, Point, Scheme, SchemeInfo, Threads, Topology};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -44,7 +46,8 @@ fn quiet_panics() {
 fn core_error(py: Python<'_>, error: &Error) -> PyErr {
     let made = (|| -> PyResult<PyErr> {
         let errors = py.import("circlecut.errors")?;
-        let value = errors.call_method1("from_core", (error.kind(), error.to_string(), error.index(), error.curve()))?;
+        let value =
+            errors.call_method1("from_core", (error.kind(), error.to_string(), error.index(), error.curve()))?;
         Ok(PyErr::from_value(value))
     })();
     made.unwrap_or_else(|e| e)
@@ -179,7 +182,13 @@ impl PyScheme {
     /// A user-defined linear scheme: per slot a list of (offset, weight).
     #[staticmethod]
     #[pyo3(signature = (name, arity, rules, vertex_slots=None))]
-    fn from_rules(py: Python<'_>, name: &str, arity: usize, rules: Vec<Vec<(i32, f64)>>, vertex_slots: Option<usize>) -> PyResult<Self> {
+    fn from_rules(
+        py: Python<'_>,
+        name: &str,
+        arity: usize,
+        rules: Vec<Vec<(i32, f64)>>,
+        vertex_slots: Option<usize>,
+    ) -> PyResult<Self> {
         guard(py, || Ok(PyScheme { inner: Scheme::linear(name, LinearScheme::new(arity, rules, vertex_slots)?) }))
     }
 
@@ -236,11 +245,20 @@ impl PyScheme {
 
     /// Point counts of levels 0..=levels; the budget's error over it.
     fn level_sizes(&self, py: Python<'_>, n: usize, levels: usize, closed: bool, run: &PyRun) -> PyResult<Vec<usize>> {
-        guard(py, || Ok(circlecut::level_sizes(&self.inner, n, levels, topology(closed, run.keep_ends), run.max_points)?))
+        guard(py, || {
+            Ok(circlecut::level_sizes(&self.inner, n, levels, topology(closed, run.keep_ends), run.max_points)?)
+        })
     }
 
     /// `levels` levels of one curve, into an array numpy allocates.
-    fn subdivide<'py>(&self, py: Python<'py>, points: PyReadonlyArray2<'py, f64>, levels: usize, closed: bool, run: &PyRun) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn subdivide<'py>(
+        &self,
+        py: Python<'py>,
+        points: PyReadonlyArray2<'py, f64>,
+        levels: usize,
+        closed: bool,
+        run: &PyRun,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (scheme, topology, options) = (&self.inner, topology(closed, run.keep_ends), run.options());
         let (points, array) = guard(py, || {
             let points = points_of(py, &points)?;
@@ -253,8 +271,10 @@ impl PyScheme {
             Ok((points, array))
         })?;
         // SAFETY: the array is new and not shared with Python code while the core fills it.
-        let flat = unsafe { array.as_slice_mut() }.map_err(|_| PyRuntimeError::new_err("output array is not contiguous"))?;
-        let out = circlecut::as_points_mut(flat).ok_or_else(|| PyRuntimeError::new_err("output array has an odd length"))?;
+        let flat =
+            unsafe { array.as_slice_mut() }.map_err(|_| PyRuntimeError::new_err("output array is not contiguous"))?;
+        let out =
+            circlecut::as_points_mut(flat).ok_or_else(|| PyRuntimeError::new_err("output array has an odd length"))?;
         detached(py, || circlecut::subdivide_into(points, scheme, levels, topology, &options, out))?;
         Ok(array)
     }
@@ -271,11 +291,14 @@ impl PyScheme {
     ) -> PyResult<Batch<'py>> {
         let (coords, offsets, closed) = guard(py, || {
             let coords = points_of(py, &coords)?;
-            let offsets = offsets.as_slice().map_err(|_| input_error(py, "offsets must be a contiguous array".into()))?;
+            let offsets =
+                offsets.as_slice().map_err(|_| input_error(py, "offsets must be a contiguous array".into()))?;
             let offsets = offsets
                 .iter()
                 .enumerate()
-                .map(|(i, &o)| usize::try_from(o).map_err(|_| input_error(py, format!("offsets[{i}]: {o} is negative"))))
+                .map(|(i, &o)| {
+                    usize::try_from(o).map_err(|_| input_error(py, format!("offsets[{i}]: {o} is negative")))
+                })
                 .collect::<Result<Vec<usize>, Failure>>()?;
             let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
             Ok((coords, offsets, closed))
@@ -353,7 +376,14 @@ fn error_templates() -> Vec<(&'static str, &'static str)> {
 
 /// The polygon with `before`/`after` neighbours: wrapped when closed, phantoms when open.
 #[pyfunction]
-fn padded<'py>(py: Python<'py>, points: PyReadonlyArray2<'py, f64>, closed: bool, before: usize, after: usize, mirror: bool) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn padded<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'py, f64>,
+    closed: bool,
+    before: usize,
+    after: usize,
+    mirror: bool,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let points = guard(py, || points_of(py, &points))?;
     let phantom = if mirror { Phantom::Mirror } else { Phantom::Straight };
     let out = detached(py, || circlecut::padded(points, topology(closed, true), Padding { before, after }, phantom))?;

@@ -52,7 +52,10 @@ pub const TEMPLATES: &[(&str, &str)] = &[
     ("curve", "curve {index}: {error}"),
     ("bad_offsets", "offsets[{index}]: {reason}"),
     ("buffer_length", "the output buffer holds {got} points, the result has {expected}"),
-    ("too_many_points", "the output would have {size} points after {levels} levels, over the budget of {budget} points"),
+    (
+        "too_many_points",
+        "the output would have {size} points after {levels} levels, over the budget of {budget} points",
+    ),
     ("allocation", "cannot allocate memory for {points} points ({bytes} bytes)"),
 ];
 
@@ -80,7 +83,9 @@ impl Error {
     /// The point (or offset) the error is about, where there is one.
     pub fn index(&self) -> Option<usize> {
         match self {
-            Error::NonFinite { index, .. } | Error::OutOfRange { index } | Error::BadOffsets { index, .. } => Some(*index),
+            Error::NonFinite { index, .. } | Error::OutOfRange { index } | Error::BadOffsets { index, .. } => {
+                Some(*index)
+            }
             Error::Curve { error, .. } => error.index(),
             _ => None,
         }
@@ -105,7 +110,9 @@ impl Error {
     /// The fields the template of this kind names, as text.
     fn fields(&self) -> Vec<(&'static str, String)> {
         match self {
-            Error::NonFinite { index, x, y } => vec![("index", index.to_string()), ("x", x.to_string()), ("y", y.to_string())],
+            Error::NonFinite { index, x, y } => {
+                vec![("index", index.to_string()), ("x", x.to_string()), ("y", y.to_string())]
+            }
             Error::TooFewPoints { needed, got, closed } => vec![
                 ("topology", (if *closed { "a closed" } else { "an open" }).to_string()),
                 ("needed", needed.to_string()),
@@ -199,7 +206,12 @@ mod tests {
         let errors = [
             Error::NonFinite { index: 3, x: f64::NAN, y: 1.0 },
             Error::TooFewPoints { needed: 3, got: 2, closed: true },
-            Error::BadParameter { scheme: "lian4".into(), name: "kappa".into(), value: 0.0, expected: "a finite number > 0" },
+            Error::BadParameter {
+                scheme: "lian4".into(),
+                name: "kappa".into(),
+                value: 0.0,
+                expected: "a finite number > 0",
+            },
             Error::UnknownParameter { scheme: "chaikin".into(), name: "w".into(), known: vec![] },
             Error::UnknownScheme { name: "nope".into() },
             Error::BadRule { reason: "slot 1 has no pair".into() },

@@ -29,6 +29,11 @@
 //! # Ok::<(), circlecut::Error>(())
 //! ```
 
+/// The crate's README, whose examples run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
 mod engine;
 mod error;
 mod frame;
@@ -40,7 +45,9 @@ mod scheme;
 pub mod tolerance;
 mod topology;
 
-pub use engine::{check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_with, Options};
+pub use engine::{
+    check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_with, Options,
+};
 pub use error::{Error, TEMPLATES};
 pub use kernel::threads::{Threads, PARALLEL_MIN_POINTS};
 pub use point::{as_points, as_points_mut, into_flat, Point};

@@ -40,8 +40,14 @@ pub struct Range {
 
 impl Range {
     /// `(0, ∞)`, finite.
-    pub const POSITIVE: Range =
-        Range { low: 0.0, high: f64::INFINITY, low_open: true, high_open: true, integer: false, text: "a finite number > 0" };
+    pub const POSITIVE: Range = Range {
+        low: 0.0,
+        high: f64::INFINITY,
+        low_open: true,
+        high_open: true,
+        integer: false,
+        text: "a finite number > 0",
+    };
     /// `(0, 1)`.
     pub const OPEN_UNIT: Range =
         Range { low: 0.0, high: 1.0, low_open: true, high_open: true, integer: false, text: "a number in (0, 1)" };

@@ -4,7 +4,7 @@
 //! (nearly) degenerate data. They are scale-free: each compares a sine or a ratio, never a length.
 
 /// Default `ε` of `lian4`: a vertex counts as turning only when `|sin θ| > ε`, where `θ` is its
-/// turning angle. Below it the edge takes Chaikin's rule (spec §3, step 1). Also the sine below which
+/// turning angle. Below it the edge takes Chaikin's rule (docs/schemes.md §3, step 1). Also the sine below which
 /// a triple counts as collinear for `lian3`/`lian3b`, whose circle is then a line.
 pub const TURN_SINE: f64 = 1e-12;
 
@@ -16,7 +16,7 @@ pub const WEIGHT_SUM: f64 = 1e-12;
 /// (used only when the user does not say how many vertex slots a rule has).
 pub const VERTEX_SLOT_CENTROID: f64 = 1e-12;
 
-/// Default point budget: the largest output a call may produce (spec §6).
+/// Default point budget: the largest output a call may produce (docs/schemes.md §9).
 pub const DEFAULT_MAX_POINTS: usize = 50_000_000;
 
 /// Most levels one call may ask for. Every scheme at least doubles a closed polygon per level, so the

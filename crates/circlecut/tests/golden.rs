@@ -8,12 +8,7 @@ use std::path::Path;
 const RELATIVE: f64 = 1e-12;
 
 fn points(value: &Value) -> Vec<Point> {
-    value
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| Point::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
-        .collect()
+    value.as_array().unwrap().iter().map(|p| Point::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap())).collect()
 }
 
 #[test]
@@ -42,7 +37,12 @@ fn every_scheme_reproduces_its_golden_vectors() {
             assert_eq!(got.len(), expected.len(), "{} {}", info.name, case["name"]);
             let scale = input.iter().fold(1.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
             for (i, (g, e)) in got.iter().zip(&expected).enumerate() {
-                assert!((*g - *e).length() <= RELATIVE * scale, "{} {} point {i}: {g:?} vs {e:?}", info.name, case["name"]);
+                assert!(
+                    (*g - *e).length() <= RELATIVE * scale,
+                    "{} {} point {i}: {g:?} vs {e:?}",
+                    info.name,
+                    case["name"]
+                );
             }
             checked += 1;
         }

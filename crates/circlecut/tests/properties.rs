@@ -1,4 +1,4 @@
-//! Property tests of the invariants every scheme promises (spec §3–§5).
+//! Property tests of the invariants every scheme promises (docs/schemes.md §3–§6).
 
 use circlecut::{subdivide, Point, Scheme, Topology, DEFAULT_MAX_POINTS};
 use proptest::prelude::*;
@@ -139,7 +139,8 @@ fn regular_polygons_stay_tangent_for_twelve_levels() {
 
 #[test]
 fn reversal_gives_the_same_curve_except_for_nasri() {
-    let p = [Point::new(0.0, 0.0), Point::new(4.0, 0.5), Point::new(5.0, 3.0), Point::new(2.0, 2.0), Point::new(0.5, 4.0)];
+    let p =
+        [Point::new(0.0, 0.0), Point::new(4.0, 0.5), Point::new(5.0, 3.0), Point::new(2.0, 2.0), Point::new(0.5, 4.0)];
     let reversed: Vec<Point> = p.iter().rev().copied().collect();
     for name in SCHEMES {
         let scheme = Scheme::by_name(name).unwrap();
@@ -165,9 +166,8 @@ fn threads_change_nothing_but_speed() {
     for name in SCHEMES {
         let scheme = Scheme::by_name(name).unwrap();
         for topology in [Topology::Closed, Topology::Open { keep_ends: true }, Topology::Open { keep_ends: false }] {
-            let run = |threads| {
-                subdivide_with(&p, &scheme, 2, topology, &Options { threads, ..Options::default() }).unwrap()
-            };
+            let run =
+                |threads| subdivide_with(&p, &scheme, 2, topology, &Options { threads, ..Options::default() }).unwrap();
             let one = run(Threads::Fixed(1));
             assert!(one.len() > PARALLEL_MIN_POINTS);
             assert_eq!(run(Threads::Fixed(2)), one, "{name}");

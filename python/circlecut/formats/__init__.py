@@ -12,8 +12,8 @@ the curves as a new document of that format. Smoothing is elsewhere (``circlecut
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 from ..document import Curve, Document
 from ..errors import FormatError
@@ -39,18 +39,46 @@ class Format:
     fresh: Callable[[list[Curve]], str]
 
 
-FORMATS: dict[str, Format] = {f.name: f for f in (
-    Format("json", (".json",), "a list of [x, y], a curve object or a list of them",
-           lambda text, s: jsonpoints.read(text, s.default_closed), jsonpoints.fresh),
-    Format("csv", (".csv",), "x,y rows, a blank line between curves",
-           lambda text, s: csvpoints.read(text, s.default_closed), csvpoints.fresh),
-    Format("geojson", (".geojson",), "GeoJSON: lines open, polygon rings closed",
-           lambda text, s: geojson.read(text), geojson.fresh),
-    Format("svg", (".svg",), "SVG: polylines, polygons, rects and paths (needs circlecut[svg])",
-           lambda text, s: svg.read(text, s.flatten_tolerance), svg.fresh),
-    Format("dxf", (".dxf",), "DXF: LWPOLYLINE and 2-D POLYLINE (needs circlecut[dxf])",
-           lambda text, s: dxf.read(text), dxf.fresh),
-)}
+FORMATS: dict[str, Format] = {
+    f.name: f
+    for f in (
+        Format(
+            "json",
+            (".json",),
+            "a list of [x, y], a curve object or a list of them",
+            lambda text, s: jsonpoints.read(text, s.default_closed),
+            jsonpoints.fresh,
+        ),
+        Format(
+            "csv",
+            (".csv",),
+            "x,y rows, a blank line between curves",
+            lambda text, s: csvpoints.read(text, s.default_closed),
+            csvpoints.fresh,
+        ),
+        Format(
+            "geojson",
+            (".geojson",),
+            "GeoJSON: lines open, polygon rings closed",
+            lambda text, s: geojson.read(text),
+            geojson.fresh,
+        ),
+        Format(
+            "svg",
+            (".svg",),
+            "SVG: polylines, polygons, rects and paths (needs circlecut[svg])",
+            lambda text, s: svg.read(text, s.flatten_tolerance),
+            svg.fresh,
+        ),
+        Format(
+            "dxf",
+            (".dxf",),
+            "DXF: LWPOLYLINE and 2-D POLYLINE (needs circlecut[dxf])",
+            lambda text, s: dxf.read(text),
+            dxf.fresh,
+        ),
+    )
+}
 
 
 def _known() -> str:
@@ -99,5 +127,14 @@ def write_file(document: Document, path: str, fmt: str | None = None) -> None:
     write_atomic(path, convert(document, format_of(path, fmt, fallback=document.format)))
 
 
-__all__ = ["FORMATS", "Format", "ReadSettings", "convert", "format_of", "read", "read_file", "write_atomic",
-           "write_file"]
+__all__ = [
+    "FORMATS",
+    "Format",
+    "ReadSettings",
+    "convert",
+    "format_of",
+    "read",
+    "read_file",
+    "write_atomic",
+    "write_file",
+]

@@ -6,6 +6,7 @@ POLYLINEs; their bulges (arc segments) count by their end points, as curved SVG 
 from __future__ import annotations
 
 import io
+from typing import Any
 
 import numpy as np
 
@@ -13,7 +14,7 @@ from ..document import Curve, Document
 from ..errors import FormatError, MissingDependencyError
 
 
-def _ezdxf():
+def _ezdxf() -> Any:
     try:
         import ezdxf
     except ImportError:
@@ -38,7 +39,7 @@ def read(text: str) -> DxfDocument:
     except Exception as exc:  # ezdxf raises DXFStructureError, DXFVersionError, ValueError …
         raise FormatError(f"DXF: cannot read the drawing ({type(exc).__name__}: {exc})"[:200]) from None
     curves = []
-    for k, entity in enumerate(doc.modelspace().query("LWPOLYLINE POLYLINE")):
+    for entity in doc.modelspace().query("LWPOLYLINE POLYLINE"):
         handle = entity.dxf.handle
         if entity.dxftype() == "LWPOLYLINE":
             points = [list(p) for p in entity.get_points("xy")]
@@ -49,8 +50,9 @@ def read(text: str) -> DxfDocument:
         closed = bool(entity.closed)
         if closed and len(points) > 1 and points[0] == points[-1]:
             points.pop()
-        curves.append(Curve(np.array(points, dtype=np.float64).reshape(-1, 2), closed,
-                            where=f"{entity.dxftype()} {handle}"))
+        curves.append(
+            Curve(np.array(points, dtype=np.float64).reshape(-1, 2), closed, where=f"{entity.dxftype()} {handle}")
+        )
     if not curves:
         raise FormatError("DXF: no LWPOLYLINE or POLYLINE in the model space")
     return DxfDocument(curves)

@@ -4,6 +4,7 @@ existing file untouched."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -23,6 +24,7 @@ TEMP_SUFFIX = ".tmp"
 def parse_json(text: str | bytes, what: str) -> Any:
     """JSON text as Python objects; malformed, too deeply nested or oversized numbers are a
     ``FormatError`` naming ``what`` and the place."""
+
     def constant(name: str) -> Any:
         raise FormatError(f"{what}: {name} is not a number circlecut accepts")
 
@@ -99,7 +101,8 @@ class _removed_when_stopped:
     SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
     def __init__(self, path: str):
-        self.path, self.before = path, {}
+        self.path = path
+        self.before: dict[int, Any] = {}
 
     def _stop(self, signum: int, frame: Any) -> None:
         _remove(self.path)
@@ -126,7 +129,7 @@ class _removed_when_stopped:
 
 def remove_stale_temporaries(folder: str) -> list[str]:
     """Removes the temporary files of circlecut processes that no longer run; returns their names."""
-    removed = []
+    removed: list[str] = []
     try:
         names = os.listdir(folder)
     except OSError:
@@ -134,7 +137,7 @@ def remove_stale_temporaries(folder: str) -> list[str]:
     for name in names:
         if not (name.startswith(TEMP_PREFIX) and name.endswith(TEMP_SUFFIX)):
             continue
-        pid_text = name[len(TEMP_PREFIX):].split("-", 1)[0]
+        pid_text = name[len(TEMP_PREFIX) :].split("-", 1)[0]
         if not pid_text.isdigit() or _running(int(pid_text)):
             continue
         _remove(os.path.join(folder, name))
@@ -153,10 +156,8 @@ def _running(pid: int) -> bool:
 
 
 def _remove(path: str) -> None:
-    try:
+    with contextlib.suppress(FileNotFoundError):
         os.unlink(path)
-    except FileNotFoundError:
-        pass
 
 
 def _default_mode() -> int:

@@ -94,12 +94,12 @@ def read(data: Any) -> GeoDocument:
 
 def _document(document: Any, curves: list[Curve], owned: bool) -> Any:
     if not isinstance(document, dict) or not isinstance(document.get("type"), str):
-        raise FormatError("GeoJSON: the document must be an object with a \"type\" string")
+        raise FormatError('GeoJSON: the document must be an object with a "type" string')
     kind = document["type"]
     if kind == "FeatureCollection":
         features = document.get("features")
         if not isinstance(features, list):
-            raise FormatError("GeoJSON: a FeatureCollection needs \"features\"")
+            raise FormatError('GeoJSON: a FeatureCollection needs "features"')
         rest = _kept({k: v for k, v in document.items() if k != "features"}, owned)
         return {**rest, "features": [_feature(f, curves, f"feature {i}", owned) for i, f in enumerate(features)]}
     if kind == "Feature":
@@ -114,7 +114,7 @@ def _kept(value: Any, owned: bool) -> Any:
 
 def _feature(feature: Any, curves: list[Curve], where: str, owned: bool) -> Any:
     if not isinstance(feature, dict) or feature.get("type") != "Feature":
-        raise FormatError(f"{where}: expected an object of type \"Feature\"")
+        raise FormatError(f'{where}: expected an object of type "Feature"')
     out = _kept({k: v for k, v in feature.items() if k != "geometry"}, owned)
     out["geometry"] = _geometry(feature.get("geometry"), curves, where, owned)
     return out
@@ -124,7 +124,7 @@ def _geometry(geometry: Any, curves: list[Curve], where: str, owned: bool) -> An
     if geometry is None:
         return None
     if not isinstance(geometry, dict) or not isinstance(geometry.get("type"), str):
-        raise FormatError(f"{where}: a geometry must be an object with a \"type\" string")
+        raise FormatError(f'{where}: a geometry must be an object with a "type" string')
     kind = geometry["type"]
     if kind in _PASSED:
         return _kept(geometry, owned)
@@ -132,7 +132,7 @@ def _geometry(geometry: Any, curves: list[Curve], where: str, owned: bool) -> An
     if kind == "GeometryCollection":
         parts = geometry.get("geometries")
         if not isinstance(parts, list):
-            raise FormatError(f"{where}: a GeometryCollection needs \"geometries\"")
+            raise FormatError(f'{where}: a GeometryCollection needs "geometries"')
         out["geometries"] = [_geometry(g, curves, f"{where}: geometry {i}", owned) for i, g in enumerate(parts)]
         return out
     if kind not in _CURVES:
@@ -157,12 +157,15 @@ def _curve(positions: list[Any], closed: bool, where: str, curves: list[Curve]) 
         if not (isinstance(p, list) and all(isinstance(c, numbers.Real) and not isinstance(c, bool) for c in p)):
             raise FormatError(f"{where}: position {i} must be an array of numbers, got {json.dumps(p)[:40]}")
         if len(p) != 2:
-            raise FormatError(f"{where}: position {i} has {len(p)} coordinates; circlecut smooths 2-D curves "
-                              "(drop the elevation first)")
+            raise FormatError(
+                f"{where}: position {i} has {len(p)} coordinates; circlecut smooths 2-D curves "
+                "(drop the elevation first)"
+            )
     if closed:
         if len(positions) < 4:
-            raise FormatError(f"{where}: a ring needs at least 4 positions (the last repeating the first), "
-                              f"got {len(positions)}")
+            raise FormatError(
+                f"{where}: a ring needs at least 4 positions (the last repeating the first), got {len(positions)}"
+            )
         if positions[0] != positions[-1]:
             raise FormatError(f"{where}: a ring must end at its first position")
         positions = positions[:-1]
@@ -181,8 +184,12 @@ def fresh(curves: list[Curve]) -> str:
     features = []
     for curve in curves:
         points = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2).tolist()
-        geometry = ({"type": "Polygon", "coordinates": [points + points[:1]]} if curve.closed
-                    else {"type": "LineString", "coordinates": points})
+        geometry = (
+            {"type": "Polygon", "coordinates": [points + points[:1]]}
+            if curve.closed
+            else {"type": "LineString", "coordinates": points}
+        )
         features.append({"type": "Feature", "properties": {}, "geometry": geometry})
-    return json.dumps({"type": "FeatureCollection", "features": features}, separators=(",", ":"),
-                      allow_nan=False) + "\n"
+    return (
+        json.dumps({"type": "FeatureCollection", "features": features}, separators=(",", ":"), allow_nan=False) + "\n"
+    )

@@ -31,8 +31,11 @@ class JsonDocument(Document):
 
 
 def _point(value: Any, where: str) -> list[float]:
-    if (isinstance(value, list) and len(value) == 2
-            and all(isinstance(c, numbers.Real) and not isinstance(c, bool) for c in value)):
+    if (
+        isinstance(value, list)
+        and len(value) == 2
+        and all(isinstance(c, numbers.Real) and not isinstance(c, bool) for c in value)
+    ):
         try:
             point = [float(value[0]), float(value[1])]
         except OverflowError:
@@ -49,10 +52,10 @@ def _points(value: Any, where: str) -> list[list[float]]:
 
 def _curve(obj: Any, where: str, default_closed: bool) -> Curve:
     if not isinstance(obj, dict) or "points" not in obj:
-        raise FormatError(f"{where} must be an object with \"points\"")
+        raise FormatError(f'{where} must be an object with "points"')
     closed = obj.get("closed", default_closed)
     if not isinstance(closed, bool):
-        raise FormatError(f"{where}: \"closed\" must be true or false, got {json.dumps(closed)[:40]}")
+        raise FormatError(f'{where}: "closed" must be true or false, got {json.dumps(closed)[:40]}')
     extra = {k: v for k, v in obj.items() if k not in ("points", "closed")}
     return Curve(_points(obj["points"], where), closed, extra)
 
@@ -85,5 +88,3 @@ def _dump(curves: list[Curve], form: str) -> str:
 def fresh(curves: list[Curve]) -> str:
     """The curves as JSON: one curve object, or a list of them."""
     return _dump(curves, "list" if len(curves) != 1 else "object")
-
-

@@ -17,10 +17,12 @@ its own coordinates. Everything else of the document is kept. Shapes inside ``<d
 
 from __future__ import annotations
 
+import contextlib
 import io
 import math
 import re
 import xml.etree.ElementTree as ET
+from typing import Any
 
 import numpy as np
 
@@ -35,11 +37,13 @@ GEOMETRY = ("points", "x", "y", "width", "height", "rx", "ry", "d", "pathLength"
 MAX_FLATTEN_PIECES = 1 << 12
 
 
-def _svgelements():
+def _svgelements() -> Any:
     try:
         import svgelements
     except ImportError:
-        raise MissingDependencyError("SVG needs the optional extra: pip install 'circlecut[svg]' (svgelements)") from None
+        raise MissingDependencyError(
+            "SVG needs the optional extra: pip install 'circlecut[svg]' (svgelements)"
+        ) from None
     return svgelements
 
 
@@ -67,23 +71,22 @@ class SvgDocument(Document):
         try:
             # Keep the document's own prefixes (inkscape:, sodipodi: …) instead of ns0:, ns1:.
             for _, (prefix, uri) in ET.iterparse(io.StringIO(text), events=("start-ns",)):
-                try:
+                # A reserved ns<digits> prefix is refused: ElementTree picks its own.
+                with contextlib.suppress(ValueError):
                     ET.register_namespace(prefix, uri)
-                except ValueError:  # a reserved ns<digits> prefix: ElementTree picks its own
-                    pass
             self._root = ET.fromstring(text)
         except ET.ParseError as exc:
             raise FormatError(f"SVG: {exc}") from None
         if _local(self._root.tag) != "svg":
             raise FormatError(f"SVG: the document element is <{_local(self._root.tag)}>, not <svg>")
-        self._ns = self._root.tag[:self._root.tag.index("}") + 1] if self._root.tag.startswith("{") else ""
+        self._ns = self._root.tag[: self._root.tag.index("}") + 1] if self._root.tag.startswith("{") else ""
         self.curves: list[Curve] = []
-        self._shapes = []  # (element, parent, matrix, [(curve index or fixed point, closed)])
+        self._shapes: list[Any] = []  # (element, parent, matrix, [(curve index or fixed point, closed)])
         self._counts: dict[str, int] = {}
         self._replaced: set[int] = set()  # shapes already turned into <path> by an earlier text()
         self._walk(self._root, None, self._s.Matrix())
 
-    def _walk(self, element, parent, matrix):
+    def _walk(self, element: ET.Element, parent: ET.Element | None, matrix: Any) -> None:
         tag = _local(element.tag)
         if tag in HIDDEN:
             return
@@ -97,22 +100,25 @@ class SvgDocument(Document):
         for child in list(element):
             self._walk(child, element, matrix)
 
-    def _shape(self, element, parent, matrix, label):
+    def _shape(self, element: ET.Element, parent: ET.Element, matrix: Any, label: str) -> None:
         s = self._s
         try:
             if _local(element.tag) == "path":
                 path = s.Path(element.get("d", ""))
             elif _local(element.tag) == "rect":
-                values = {k: self._length(element, k, label) for k in ("x", "y", "width", "height", "rx", "ry")
-                          if element.get(k) is not None}
+                values = {
+                    k: self._length(element, k, label)
+                    for k in ("x", "y", "width", "height", "rx", "ry")
+                    if element.get(k) is not None
+                }
                 if values.get("width", 0) <= 0 or values.get("height", 0) <= 0:
                     raise FormatError(f"{label}: a rect needs a width and a height > 0")
                 path = s.Path(s.Rect(**values))
             else:
-                points = element.get("points", "")
-                if not re.fullmatch(r"[\s,0-9eE.+\-]*", points):
-                    raise FormatError(f"{label}: points must be numbers, got {points[:40]!r}")
-                shape = s.Polygon(points) if _local(element.tag) == "polygon" else s.Polyline(points)
+                listed = element.get("points", "")
+                if not re.fullmatch(r"[\s,0-9eE.+\-]*", listed):
+                    raise FormatError(f"{label}: points must be numbers, got {listed[:40]!r}")
+                shape = s.Polygon(listed) if _local(element.tag) == "polygon" else s.Polyline(listed)
                 path = s.Path(shape)
             path = path * matrix
             path.reify()
@@ -123,7 +129,8 @@ class SvgDocument(Document):
         if abs(matrix.a * matrix.d - matrix.b * matrix.c) == 0:
             raise FormatError(f"{label}: its transform is not invertible, so the result cannot be drawn in place")
         closed_shape = _local(element.tag) in ("polygon", "rect")
-        parts, subpaths = [], list(path.as_subpaths())
+        parts: list[tuple[Any, bool]] = []
+        subpaths = list(path.as_subpaths())
         for k, sub in enumerate(subpaths):
             points, closed = self._points(list(sub), f"{label} subpath {k}")
             closed = closed or closed_shape
@@ -140,15 +147,15 @@ class SvgDocument(Document):
         if parts:
             self._shapes.append((element, parent, matrix, parts))
 
-    def _length(self, element, name, label):
-        value = element.get(name).strip()
+    def _length(self, element: ET.Element, name: str, label: str) -> float:
+        value = (element.get(name) or "").strip()
         if re.fullmatch(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?(px|mm|cm|in|pt|pc)?", value):
             length = self._s.Length(value).value(ppi=96.0)
             if isinstance(length, float) and math.isfinite(length):
                 return length
         raise FormatError(f"{label}: {name}={value!r} is not an absolute length (a number, px, mm, cm, in, pt or pc)")
 
-    def _points(self, segments, label):
+    def _points(self, segments: list[Any], label: str) -> tuple[list[list[float]], bool]:
         s = self._s
         points, closed = [], False
         for seg in segments:
@@ -157,13 +164,13 @@ class SvgDocument(Document):
                 continue
             if seg.end is None:
                 continue
-            if isinstance(seg, s.Move) or isinstance(seg, s.Line) or self._flatten is None:
+            if isinstance(seg, (s.Move, s.Line)) or self._flatten is None:
                 points.append([float(seg.end.x), float(seg.end.y)])
             else:
                 points.extend(self._flattened(seg, label))
         return points, closed
 
-    def _flattened(self, seg, label):
+    def _flattened(self, seg: Any, label: str) -> list[list[float]]:
         """Points along a curved segment (its start excluded), each piece within the tolerance of
         the curve at its midpoint."""
         pieces = 1
@@ -185,8 +192,12 @@ class SvgDocument(Document):
                 points = self.curves[part].points if isinstance(part, int) else part
                 points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
                 if len(points):
-                    local = np.column_stack([back.a * points[:, 0] + back.c * points[:, 1] + back.e,
-                                             back.b * points[:, 0] + back.d * points[:, 1] + back.f])
+                    local = np.column_stack(
+                        [
+                            back.a * points[:, 0] + back.c * points[:, 1] + back.e,
+                            back.b * points[:, 0] + back.d * points[:, 1] + back.f,
+                        ]
+                    )
                     commands.append(_path_data(local, closed))
             if k not in self._replaced:
                 path = ET.Element(f"{self._ns}path", {a: v for a, v in element.attrib.items() if a not in GEOMETRY})
@@ -211,7 +222,7 @@ def _path_data(points: np.ndarray, closed: bool) -> str:
     return "M" + coords[0] + ("L" + " ".join(coords[1:]) if len(coords) > 1 else "") + ("Z" if closed else "")
 
 
-def fresh(curves) -> str:
+def fresh(curves: list[Curve]) -> str:
     """A new drawing of the curves, coordinates as they are (SVG's y axis points down), in a viewBox
     fitted around them with a margin."""
     arrays = [np.asarray(c.points, dtype=np.float64).reshape(-1, 2) for c in curves]
@@ -223,7 +234,9 @@ def fresh(curves) -> str:
     parts = [f'<svg xmlns="{SVG_NS}" viewBox="{" ".join(_number(v) for v in box)}">']
     for curve, points in zip(curves, arrays):
         if len(points):
-            parts.append(f'<path d="{_path_data(points, curve.closed)}" fill="none" stroke="#1f5fbf" '
-                         'stroke-width="1.5" vector-effect="non-scaling-stroke" stroke-linejoin="round"/>')
+            parts.append(
+                f'<path d="{_path_data(points, curve.closed)}" fill="none" stroke="#1f5fbf" '
+                'stroke-width="1.5" vector-effect="non-scaling-stroke" stroke-linejoin="round"/>'
+            )
     parts.append("</svg>")
     return "\n".join(parts) + "\n"

@@ -32,8 +32,9 @@ def _shapely() -> Any:
     try:
         import shapely
     except ImportError:
-        raise MissingDependencyError("circlecut.integrations.shapely needs the optional extra: "
-                                     "pip install 'circlecut[geo]' (shapely, geopandas)") from None
+        raise MissingDependencyError(
+            "circlecut.integrations.shapely needs the optional extra: pip install 'circlecut[geo]' (shapely, geopandas)"
+        ) from None
     return shapely
 
 
@@ -41,12 +42,14 @@ def is_geometry(obj: Any) -> bool:
     """Whether ``obj`` is something ``smooth`` takes: a shapely geometry, a GeoSeries or a
     GeoDataFrame (without importing shapely or geopandas when the caller has not)."""
     shapely, geopandas = sys.modules.get("shapely"), sys.modules.get("geopandas")
-    return ((shapely is not None and isinstance(obj, shapely.Geometry))
-            or (geopandas is not None and isinstance(obj, (geopandas.GeoSeries, geopandas.GeoDataFrame))))
+    return (shapely is not None and isinstance(obj, shapely.Geometry)) or (
+        geopandas is not None and isinstance(obj, (geopandas.GeoSeries, geopandas.GeoDataFrame))
+    )
 
 
-def smooth(obj: Any, scheme: Any = "lian4", levels: int | None = None, *, options: Options | None = None,
-           **settings: Any) -> Any:
+def smooth(
+    obj: Any, scheme: Any = "lian4", levels: int | None = None, *, options: Options | None = None, **settings: Any
+) -> Any:
     """``obj`` with every line and ring subdivided; ``levels`` and the settings are those of
     ``circlecut.Options`` (and the scheme's parameters). A bad geometry raises ``InputError``
     naming its index (its label in a GeoSeries)."""
@@ -69,8 +72,10 @@ def smooth(obj: Any, scheme: Any = "lian4", levels: int | None = None, *, option
     except (TypeError, ValueError):
         array = None
     if array is None or array.ndim != 1 or not all(g is None or isinstance(g, shapely.Geometry) for g in array):
-        raise InputError(f"expected a shapely geometry, a 1-d array or list of them, a GeoSeries or a GeoDataFrame, "
-                         f"got {type(obj).__name__}")
+        raise InputError(
+            f"expected a shapely geometry, a 1-d array or list of them, a GeoSeries or a GeoDataFrame, "
+            f"got {type(obj).__name__}"
+        )
     return _smooth_array(array, how)
 
 
@@ -84,16 +89,26 @@ def _smooth_array(geoms: NDArray[Any], how: tuple[Any, Options], labels: Any = N
     present = np.array([g is not None for g in geoms], dtype=bool)
     kinds = np.full(len(geoms), "", dtype=object)
     kinds[present] = shapely.get_type_id(geoms[present].astype(object))
-    names = {0: "Point", 1: "LineString", 2: "LinearRing", 3: "Polygon", 4: "MultiPoint", 5: "MultiLineString",
-             6: "MultiPolygon", 7: "GeometryCollection"}
+    names = {
+        0: "Point",
+        1: "LineString",
+        2: "LinearRing",
+        3: "Polygon",
+        4: "MultiPoint",
+        5: "MultiLineString",
+        6: "MultiPolygon",
+        7: "GeometryCollection",
+    }
     kinds[present] = [names[int(k)] for k in kinds[present]]
     live = present.copy()
     live[present] = ~shapely.is_empty(geoms[present].astype(object))
     label = (lambda i: repr(labels[i])) if labels is not None else str
     with_z = np.flatnonzero(live & np.array([g is not None and shapely.has_z(g) for g in geoms]))
     if with_z.size:
-        raise InputError(f"geometry {label(with_z[0])}: has z coordinates; circlecut smooths 2-D curves "
-                         "(drop them first, e.g. shapely.force_2d)")
+        raise InputError(
+            f"geometry {label(with_z[0])}: has z coordinates; circlecut smooths 2-D curves "
+            "(drop them first, e.g. shapely.force_2d)"
+        )
     for family, closed in ((_LINES, False), (_POLYGONS, True)):
         chosen = np.flatnonzero(live & np.isin(kinds, family))
         if chosen.size:
@@ -103,16 +118,16 @@ def _smooth_array(geoms: NDArray[Any], how: tuple[Any, Options], labels: Any = N
                 out[singles] = shapely.get_geometry(out[singles].astype(object), 0)
     for i in np.flatnonzero(live & (kinds == "GeometryCollection")):
         parts = shapely.get_parts(geoms[i])
-        out[i] = shapely.geometrycollections(list(_smooth_array(parts, how, labels=[f"{label(i)} part {k}"
-                                                                                          for k in range(len(parts))])))
+        out[i] = shapely.geometrycollections(
+            list(_smooth_array(parts, how, labels=[f"{label(i)} part {k}" for k in range(len(parts))]))
+        )
     for i in np.flatnonzero(live & (kinds == "LinearRing")):
         ring = _smooth_family(np.array([shapely.Polygon(geoms[i])]), True, how, [label(i)])[0]
         out[i] = shapely.get_exterior_ring(ring)
     return out
 
 
-def _smooth_family(geoms: NDArray[Any], closed: bool, how: tuple[Any, Options],
-                   labels: list[str]) -> NDArray[Any]:
+def _smooth_family(geoms: NDArray[Any], closed: bool, how: tuple[Any, Options], labels: list[str]) -> NDArray[Any]:
     """Lines or polygons of one family through the smoothing path, rebuilt with their parts' structure."""
     shapely = _shapely()
     chosen, opts = how
@@ -125,9 +140,10 @@ def _smooth_family(geoms: NDArray[Any], closed: bool, how: tuple[Any, Options],
         coords = coords[keep]
         curve_offsets = curve_offsets - np.arange(len(curve_offsets))
     coords = np.ascontiguousarray(coords, dtype=np.float64)
-    curves = [coords[curve_offsets[i]:curve_offsets[i + 1]] for i in range(len(curve_offsets) - 1)]
-    smoothed, new_offsets = smooth_arrays(chosen, curves, np.full(len(curves), closed), opts,
-                                          labels=_curve_labels(offsets, labels))
+    curves = [coords[curve_offsets[i] : curve_offsets[i + 1]] for i in range(len(curve_offsets) - 1)]
+    smoothed, new_offsets = smooth_arrays(
+        chosen, curves, np.full(len(curves), closed), opts, labels=_curve_labels(offsets, labels)
+    )
     if closed:
         firsts = smoothed[new_offsets[:-1]]
         smoothed = np.insert(smoothed, new_offsets[1:], firsts, axis=0)

@@ -26,20 +26,29 @@ def write_demo(outdir: str) -> list[str]:
         panels = []
         for name, levels in DEMO_SCHEMES:
             curve = subdivide(points, name, levels, closed=closed)
-            panels.append(Panel(
-                f"{name}, {levels} levels",
-                [Layer(points, closed, stroke="#999", width=1.0, dash="3 3", dots=True),
-                 Layer(curve, closed, stroke="#1f5fbf" if name == "lian4" else "#2a2a2a")],
-                [circle] if circle else []))
+            panels.append(
+                Panel(
+                    f"{name}, {levels} levels",
+                    [
+                        Layer(points, closed, stroke="#999", width=1.0, dash="3 3", dots=True),
+                        Layer(curve, closed, stroke="#1f5fbf" if name == "lian4" else "#2a2a2a"),
+                    ],
+                    [circle] if circle else [],
+                )
+            )
         path = os.path.join(outdir, f"{shape}.svg")
         write_atomic(path, figure(panels, columns=3, title=shape.replace("_", " ")))
         written.append(path)
-    items = "\n".join(f'<figure><img src="{escape(os.path.basename(p))}" alt="{escape(os.path.basename(p))}">'
-                      f"<figcaption>{escape(os.path.basename(p)[:-4].replace('_', ' '))}</figcaption></figure>"
-                      for p in written)
+    items = "\n".join(
+        f'<figure><img src="{escape(os.path.basename(p))}" alt="{escape(os.path.basename(p))}">'
+        f"<figcaption>{escape(os.path.basename(p)[:-4].replace('_', ' '))}</figcaption></figure>"
+        for p in written
+    )
     summary = escape(scheme("lian4").info()["name"])
     index = os.path.join(outdir, "index.html")
-    write_atomic(index, f"""<!doctype html>
+    write_atomic(
+        index,
+        f"""<!doctype html>
 <html lang="en"><meta charset="utf-8"><title>circlecut demo</title>
 <style>body{{font-family:sans-serif;max-width:900px;margin:auto}}img{{max-width:100%}}</style>
 <h1>circlecut demo</h1>
@@ -47,5 +56,6 @@ def write_demo(outdir: str) -> list[str]:
 the control polygon's incircle where it has one: {summary} keeps every edge of every level tangent to it.</p>
 {items}
 </html>
-""")
+""",
+    )
     return written + [index]

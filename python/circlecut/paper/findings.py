@@ -8,13 +8,13 @@ import math
 
 import numpy as np
 
-from .. import __version__
+from .._native import __version__
+from ..analysis import fit_circle, incircle, radial_deviation, smoothness, tangency_error, turning_angles
 from ..api import subdivide
 from ..formats.files import write_atomic
-from ..schemes import scheme as make_scheme, schemes
+from ..schemes import scheme as make_scheme
+from ..schemes import schemes
 from . import shapes as ex
-from ..analysis import (fit_circle, incircle, radial_deviation, smoothness, tangency_error,
-                       turning_angles)
 
 NAMES = [info["name"] for info in schemes()]
 CIRCLE_LEVELS = 6
@@ -37,6 +37,7 @@ def _circumcircle(points):
 def circle_table() -> tuple[list[str], dict]:
     rows, worst = [], {}
     tri_in, tri_out = incircle(ex.SCALENE_TRIANGLE), _circumcircle(ex.SCALENE_TRIANGLE)
+    assert tri_in is not None  # every triangle has an incircle
     for name in NAMES:
         levels = _levels(name, CIRCLE_LEVELS)
         tangency, radial = [], []
@@ -48,8 +49,10 @@ def circle_table() -> tuple[list[str], dict]:
         curve = subdivide(ex.SCALENE_TRIANGLE, name, levels)
         t_tri, r_tri = tangency_error(curve, *tri_in), radial_deviation(curve, *tri_out)
         worst[name] = (max(tangency), t_tri, max(radial), r_tri)
-        rows.append(f"| {name} | {make_scheme(name).preserves} | {levels} | {_e(max(tangency))} | {_e(t_tri)} | "
-                    f"{_e(max(radial))} | {_e(r_tri)} |")
+        rows.append(
+            f"| {name} | {make_scheme(name).preserves} | {levels} | {_e(max(tangency))} | {_e(t_tri)} | "
+            f"{_e(max(radial))} | {_e(r_tri)} |"
+        )
     return rows, worst
 
 
@@ -60,9 +63,11 @@ def smoothness_table(polygon, label: str) -> tuple[list[str], dict]:
         f = smoothness(name, polygon, levels)
         figures[name] = f
         k = f.curvature_max
-        rows.append(f"| {name} | {levels} | {f.exponent:.2f} | {f.rates[1][-1]:.2f} / {f.rates[2][-1]:.2f} / "
-                    f"{f.rates[3][-1]:.2f} | {f.angle_decay:.3f} | {k[-3]:.3g}, {k[-2]:.3g}, {k[-1]:.3g} | "
-                    f"{'yes' if f.curvature_bounded else 'no'} |")
+        rows.append(
+            f"| {name} | {levels} | {f.exponent:.2f} | {f.rates[1][-1]:.2f} / {f.rates[2][-1]:.2f} / "
+            f"{f.rates[3][-1]:.2f} | {f.angle_decay:.3f} | {k[-3]:.3g}, {k[-2]:.3g}, {k[-1]:.3g} | "
+            f"{'yes' if f.curvature_bounded else 'no'} |"
+        )
     return rows, figures
 
 
@@ -94,28 +99,44 @@ def winding_number(curve, centre) -> float:
 def build() -> str:
     circle_rows, circle = circle_table()
     quad_rows, quad = smoothness_table(ex.QUADRILATERAL, "quadrilateral")
-    tri_rows, tri = smoothness_table(ex.SCALENE_TRIANGLE, "triangle")
+    tri_rows, _ = smoothness_table(ex.SCALENE_TRIANGLE, "triangle")
     lo, hi = theorem1_bounds()
-    square6 = {n: radial_deviation(c, *fit_circle(c)) for n in ("chaikin", "dlg4", "quintic", "quartic3")
-               for c in [subdivide(ex.SQUARE, n, _levels(n, 6))]}
+    square6 = {
+        n: radial_deviation(c, *fit_circle(c))
+        for n in ("chaikin", "dlg4", "quintic", "quartic3")
+        for c in [subdivide(ex.SQUARE, n, _levels(n, 6))]
+    }
     iso = {n: radial_deviation(c, *fit_circle(c)) for n in ("ratbez", "nasri") for c in [subdivide(ISOSCELES, n, 5)]}
-    sca = {n: radial_deviation(c, *fit_circle(c)) for n in ("ratbez", "nasri") for c in [subdivide(ex.SCALENE_TRIANGLE, n, 5)]}
-    kappa_diag = {k: float(np.max(subdivide(ex.SQUARE, "lian4", 5, kappa=k) @ np.array([1, 1]) / math.sqrt(2)))
-                  for k in (0.5, 0.9, 1.0, 1.1)}
+    sca = {
+        n: radial_deviation(c, *fit_circle(c))
+        for n in ("ratbez", "nasri")
+        for c in [subdivide(ex.SCALENE_TRIANGLE, n, 5)]
+    }
+    kappa_diag = {
+        k: float(np.max(subdivide(ex.SQUARE, "lian4", 5, kappa=k) @ np.array([1, 1]) / math.sqrt(2)))
+        for k in (0.5, 0.9, 1.0, 1.1)
+    }
     star_curve = subdivide(ex.IRREGULAR_STAR, "lian4", 6)
     winding = winding_number(star_curve, ex.IRREGULAR_STAR.mean(axis=0))
     t6 = subdivide(ex.T_SHAPE, "lian4", 6)
     merged = t6[np.any(t6 != np.roll(t6, 1, 0), axis=1)]  # a repeated vertex hides its corner in a zero-length edge
     t_corner = math.degrees(turning_angles(merged).max())
-    ratbez_regular = max(tangency_error(subdivide(ex.regular(n), "ratbez", 6), [0, 0], math.cos(math.pi / n))
-                         for n in REGULAR)
+    ratbez_regular = max(
+        tangency_error(subdivide(ex.regular(n), "ratbez", 6), [0, 0], math.cos(math.pi / n)) for n in REGULAR
+    )
     cross_angles = [turning_angles(subdivide(ex.CROSS, "lian4", L)).max() for L in (5, 6)]
     # lian3: the fold, and the collinear rule against its limit.
     pent = subdivide(ex.regular(5), "lian3", 3)
     fold = bool(np.any(np.diff(np.unwrap(np.arctan2(pent[:, 1], pent[:, 0]))) < 0))
-    lian3_w = {w: max(radial_deviation(subdivide(ex.regular(n, 2.0, 0.3) + [0.4, -0.7], "lian3", 6, w=w), [0.4, -0.7], 2.0)
-                      for n in range(3, 13)) for w in (0.2, 1 / 3)}
-    bend = subdivide([[-1, 0], [0, 0], [math.cos(1e-9), math.sin(1e-9)]], "lian3", 1, closed=False, keep_ends=False)[2, 0]
+    lian3_w = {
+        w: max(
+            radial_deviation(subdivide(ex.regular(n, 2.0, 0.3) + [0.4, -0.7], "lian3", 6, w=w), [0.4, -0.7], 2.0)
+            for n in range(3, 13)
+        )
+        for w in (0.2, 1 / 3)
+    }
+    bent = np.array([[-1, 0], [0, 0], [math.cos(1e-9), math.sin(1e-9)]])
+    bend = subdivide(bent, "lian3", 1, closed=False, keep_ends=False)[2, 0]
     straight = subdivide([[-1, 0], [0, 0], [1, 0]], "lian3", 1, closed=False, keep_ends=False)[2, 0]
     hexagon = subdivide(ex.regular(6), "lian3", 1)
     arc = np.arctan2(hexagon[1, 1], hexagon[1, 0]) / (2 * math.pi / 6)
@@ -123,6 +144,11 @@ def build() -> str:
     lian4_k = quad["lian4"].curvature_max
     right = subdivide(np.array([[0.0, 3.0], [0.0, 0.0], [1.0, 3.0]]), "sabin_dodgson", 1)
 
+    folded = (
+        "A regular pentagon is already folded at level 3 (its points out of order along the circle)"
+        if fold
+        else "A regular pentagon does not fold by level 3"
+    )
     lines = [
         "# Findings",
         "",
@@ -165,12 +191,15 @@ def build() -> str:
         "| claim | where | measured |",
         "|---|---|---|",
         "| Linear schemes are not circular-invariant: the square does not become a circle | §1.1, Fig. 1, App. A | "
-        "radial deviation from the best-fitting circle after 6 levels: " +
-        ", ".join(f"{n} {_e(v)}" for n, v in square6.items()) + " |",
+        "radial deviation from the best-fitting circle after 6 levels: "
+        + ", ".join(f"{n} {_e(v)}" for n, v in square6.items())
+        + " |",
         "| The rational-Bézier and Nasri schemes are not circular-invariant on isosceles and scalene triangles | "
-        "§1.2–1.3, Fig. 5 | radial deviation from the best-fitting circle, 5 levels: isosceles " +
-        ", ".join(f"{n} {_e(v)}" for n, v in iso.items()) + "; scalene " +
-        ", ".join(f"{n} {_e(v)}" for n, v in sca.items()) + " |",
+        "§1.2–1.3, Fig. 5 | radial deviation from the best-fitting circle, 5 levels: isosceles "
+        + ", ".join(f"{n} {_e(v)}" for n, v in iso.items())
+        + "; scalene "
+        + ", ".join(f"{n} {_e(v)}" for n, v in sca.items())
+        + " |",
         "| The 3-point schemes are circular-invariant | §1.4, Fig. 7 | distance from the triangle's circumcircle "
         f"after 6 levels: lian3 {_e(circle['lian3'][3])}, lian3b {_e(circle['lian3b'][3])}; from the circle of "
         f"regular polygons: lian3 {_e(circle['lian3'][2])}, lian3b {_e(circle['lian3b'][2])} |",
@@ -179,8 +208,9 @@ def build() -> str:
         "| Theorem 1: 0 < 1 − ω₁ − ω₂ < ½ for locally convex data, hence convergence | §3, eq. (31) | "
         f"over 4000 random locally convex quadruples: {lo:.4f} ≤ 1 − ω₁ − ω₂ ≤ {hi:.4f} |",
         "| κ changes the radius; the curves are nested | §2, eq. (28), Fig. 11 | reach along the diagonal of the "
-        "square after 5 levels: " + ", ".join(f"κ = {k:g}: {v:.4f}" for k, v in kappa_diag.items()) +
-        " (every curve through the edge midpoints) |",
+        "square after 5 levels: "
+        + ", ".join(f"κ = {k:g}: {v:.4f}" for k, v in kappa_diag.items())
+        + " (every curve through the edge midpoints) |",
         f"| An irregular star polygon gives a self-intersecting double loop | Fig. 10(c) | winding number of the "
         f"6-level curve about the centroid: {winding:.3f} |",
         f"| The repeated vertices of the T shape make sharp corners | Fig. 16(d) | largest turning angle after "
@@ -199,7 +229,7 @@ def build() -> str:
         f"2. **lian3 at the default w = 1/3 folds, even on regular polygons.** An edge between two much shorter "
         "ones gets its new points at √w of it from each end, so they cross when w ≥ ¼, and level 1 of lian3 "
         f"makes such edges: on a hexagon its new points sit at {arc:.3f} and {1 - arc:.3f} of each arc, not at the "
-        f"thirds. {'A regular pentagon is already folded at level 3 (its points out of order along the circle)' if fold else 'A regular pentagon does not fold by level 3'}; over regular polygons with "
+        f"thirds. {folded}; over regular polygons with "
         f"3–12 sides the distance from the circle after 6 levels is {_e(lian3_w[1 / 3])} with w = 1/3 and "
         f"{_e(lian3_w[0.2])} with w = 1/5.",
         f"3. **lian3's collinear rule is not the limit of its circle rule.** For the triple (−1, 0), (0, 0), "

@@ -13,11 +13,11 @@ from html import escape
 
 import numpy as np
 
+from ..analysis import arc_length, curvature, curvature_comb, incircle
 from ..errors import MissingDependencyError
 from ..formats.files import write_atomic
 from ..schemes import scheme as make_scheme
 from . import shapes as ex
-from ..analysis import arc_length, curvature, curvature_comb, incircle
 
 
 @dataclass(frozen=True)
@@ -46,67 +46,142 @@ def _p(title, points, scheme, *levels, **kw):
 
 T, Q = ex.SCALENE_TRIANGLE, ex.QUADRILATERAL
 FIGURES: tuple[Figure, ...] = (
-    Figure("fig01", "Fig. 1: a square after 6 levels of the four linear schemes: (a) Chaikin, (b) DLG 4-point, "
-           "(c) quintic B-spline N6, (d) ternary quartic B-spline N5. Round-looking, none of them a circle.",
-           (_p("(a) chaikin", ex.SQUARE, "chaikin", 6), _p("(b) dlg4", ex.SQUARE, "dlg4", 6),
-            _p("(c) quintic", ex.SQUARE, "quintic", 6), _p("(d) quartic3", ex.SQUARE, "quartic3", 6))),
-    Figure("fig05", "Fig. 5: a scalene triangle after 1 and 5 levels of the rational-Bézier scheme (16)-(18) "
-           "(a, b) and of Nasri's biarc scheme as printed (19)-(21) (c, d); neither ends on a circle. "
-           "The triangle's coordinates are chosen here (the paper gives none).",
-           (_p("(a) ratbez, 1 level", T, "ratbez", 1), _p("(b) ratbez, 5 levels", T, "ratbez", 5),
-            _p("(c) nasri, 1 level", T, "nasri", 1), _p("(d) nasri, 5 levels", T, "nasri", 5))),
-    Figure("fig07", "Fig. 7: the same triangle under the 3-point circular-invariant schemes of Lian, Wang and "
-           "Yang: ternary interpolating (22) after 1 and 5 levels (a, b), binary corner cutting (23) (c, d). "
-           "Both stay on the triangle's circumcircle.",
-           (_p("(a) lian3, 1 level", T, "lian3", 1), _p("(b) lian3, 5 levels", T, "lian3", 5),
-            _p("(c) lian3b, 1 level", T, "lian3b", 1), _p("(d) lian3b, 5 levels", T, "lian3b", 5))),
-    Figure("fig10", "Fig. 10: lian4 on (a) an irregular pentagon with an incircle, (b) the regular star polygon "
-           "{5/2}, which ends on its incircle, and (c) an irregular star polygon, which gives a self-intersecting "
-           "double loop (6 levels; the pentagon's and the irregular star's coordinates are chosen here).",
-           (_p("(a) tangential pentagon", ex.TANGENTIAL_PENTAGON, "lian4", 6),
-            _p("(b) star {5/2}", ex.STAR, "lian4", 6), _p("(c) irregular star", ex.IRREGULAR_STAR, "lian4", 6)),
-           columns=3),
-    Figure("fig11", "Fig. 11: the radius factor κ of (28) on a square, 5 levels, κ = 0.5, 0.9, 1, 1.1 from inside "
-           "out: nested curves through the edge midpoints (κ read as in the spec: the scaled circle stays "
-           "tangent at the same foot point).",
-           tuple(_p(f"κ = {k:g}", ex.SQUARE, "lian4", 5, params={"kappa": k}) for k in (0.5, 0.9, 1.0, 1.1)),
-           columns=1),
-    Figure("fig12", "Fig. 12: the adaptive scheme on (a) a one-point impulse and (b) a two-point impulse, 6 levels "
-           "(open polylines; the straight runs take Chaikin's rule).",
-           (_p("(a) one-point impulse", ex.IMPULSE_ONE, "lian4", 6, closed=False),
-            _p("(b) two-point impulse", ex.IMPULSE_TWO, "lian4", 6, closed=False))),
-    Figure("fig13", "Fig. 13: lian4 on (a) the scalene triangle after 1 and (b) 5 levels, and on (c) an equilateral "
-           "triangle, (d) a square, (e) a regular pentagon and (f) a regular hexagon, 5 levels with the level-2 "
-           "vertices marked; every curve ends on the incircle (dashed).",
-           (_p("(a) 1 level", T, "lian4", 1), _p("(b) 5 levels", T, "lian4", 5),
+    Figure(
+        "fig01",
+        "Fig. 1: a square after 6 levels of the four linear schemes: (a) Chaikin, (b) DLG 4-point, "
+        "(c) quintic B-spline N6, (d) ternary quartic B-spline N5. Round-looking, none of them a circle.",
+        (
+            _p("(a) chaikin", ex.SQUARE, "chaikin", 6),
+            _p("(b) dlg4", ex.SQUARE, "dlg4", 6),
+            _p("(c) quintic", ex.SQUARE, "quintic", 6),
+            _p("(d) quartic3", ex.SQUARE, "quartic3", 6),
+        ),
+    ),
+    Figure(
+        "fig05",
+        "Fig. 5: a scalene triangle after 1 and 5 levels of the rational-Bézier scheme (16)-(18) "
+        "(a, b) and of Nasri's biarc scheme as printed (19)-(21) (c, d); neither ends on a circle. "
+        "The triangle's coordinates are chosen here (the paper gives none).",
+        (
+            _p("(a) ratbez, 1 level", T, "ratbez", 1),
+            _p("(b) ratbez, 5 levels", T, "ratbez", 5),
+            _p("(c) nasri, 1 level", T, "nasri", 1),
+            _p("(d) nasri, 5 levels", T, "nasri", 5),
+        ),
+    ),
+    Figure(
+        "fig07",
+        "Fig. 7: the same triangle under the 3-point circular-invariant schemes of Lian, Wang and "
+        "Yang: ternary interpolating (22) after 1 and 5 levels (a, b), binary corner cutting (23) (c, d). "
+        "Both stay on the triangle's circumcircle.",
+        (
+            _p("(a) lian3, 1 level", T, "lian3", 1),
+            _p("(b) lian3, 5 levels", T, "lian3", 5),
+            _p("(c) lian3b, 1 level", T, "lian3b", 1),
+            _p("(d) lian3b, 5 levels", T, "lian3b", 5),
+        ),
+    ),
+    Figure(
+        "fig10",
+        "Fig. 10: lian4 on (a) an irregular pentagon with an incircle, (b) the regular star polygon "
+        "{5/2}, which ends on its incircle, and (c) an irregular star polygon, which gives a self-intersecting "
+        "double loop (6 levels; the pentagon's and the irregular star's coordinates are chosen here).",
+        (
+            _p("(a) tangential pentagon", ex.TANGENTIAL_PENTAGON, "lian4", 6),
+            _p("(b) star {5/2}", ex.STAR, "lian4", 6),
+            _p("(c) irregular star", ex.IRREGULAR_STAR, "lian4", 6),
+        ),
+        columns=3,
+    ),
+    Figure(
+        "fig11",
+        "Fig. 11: the radius factor κ of (28) on a square, 5 levels, κ = 0.5, 0.9, 1, 1.1 from inside "
+        "out: nested curves through the edge midpoints (κ read as in docs/schemes.md §3: the scaled circle stays "
+        "tangent at the same foot point).",
+        tuple(_p(f"κ = {k:g}", ex.SQUARE, "lian4", 5, params={"kappa": k}) for k in (0.5, 0.9, 1.0, 1.1)),
+        columns=1,
+    ),
+    Figure(
+        "fig12",
+        "Fig. 12: the adaptive scheme on (a) a one-point impulse and (b) a two-point impulse, 6 levels "
+        "(open polylines; the straight runs take Chaikin's rule).",
+        (
+            _p("(a) one-point impulse", ex.IMPULSE_ONE, "lian4", 6, closed=False),
+            _p("(b) two-point impulse", ex.IMPULSE_TWO, "lian4", 6, closed=False),
+        ),
+    ),
+    Figure(
+        "fig13",
+        "Fig. 13: lian4 on (a) the scalene triangle after 1 and (b) 5 levels, and on (c) an equilateral "
+        "triangle, (d) a square, (e) a regular pentagon and (f) a regular hexagon, 5 levels with the level-2 "
+        "vertices marked; every curve ends on the incircle (dashed).",
+        (
+            _p("(a) 1 level", T, "lian4", 1),
+            _p("(b) 5 levels", T, "lian4", 5),
             _p("(c) equilateral", ex.EQUILATERAL_TRIANGLE, "lian4", 5, mark_level=2),
             _p("(d) square", ex.SQUARE, "lian4", 5, mark_level=2),
             _p("(e) pentagon", ex.REGULAR_PENTAGON, "lian4", 5, mark_level=2),
-            _p("(f) hexagon", ex.REGULAR_HEXAGON, "lian4", 5, mark_level=2)), columns=3),
-    Figure("fig14", "Fig. 14: lian4 on (a) an irregular quadrilateral and (b) an irregular hexagon, 6 levels "
-           "(coordinates chosen here; neither has an incircle).",
-           (_p("(a) quadrilateral", Q, "lian4", 6), _p("(b) hexagon", ex.IRREGULAR_HEXAGON, "lian4", 6))),
-    Figure("fig15", "Fig. 15: the adaptive scheme on (a) a non-convex pentagon after 1 and (b) 6 levels, and on "
-           "(c, d) two cross-shaped polygons after 6 levels (coordinates chosen here).",
-           (_p("(a) 1 level", ex.NONCONVEX_PENTAGON, "lian4", 1), _p("(b) 6 levels", ex.NONCONVEX_PENTAGON, "lian4", 6),
-            _p("(c) cross", ex.CROSS, "lian4", 6), _p("(d) thin cross", ex.CROSS_THIN, "lian4", 6))),
-    Figure("fig16", "Fig. 16: the adaptive scheme on (a, b) a non-convex polygon with four corners after 1 and 6 "
-           "levels, and (c, d) the T shape whose vertices (−4, 0), (−1, 0), (1, 0), (4, 0) are repeated: its four "
-           "sharp corners come from the repeated vertices.",
-           (_p("(a) dart, 1 level", ex.DART, "lian4", 1), _p("(b) dart, 6 levels", ex.DART, "lian4", 6),
-            _p("(c) T shape, 1 level", ex.T_SHAPE, "lian4", 1), _p("(d) T shape, 6 levels", ex.T_SHAPE, "lian4", 6))),
-    Figure("fig17", "Fig. 17: an open spiral under lian4: (a) the data, (b) 1 level, (c) 4 levels, (d) the data "
-           "with 1 and 5 levels (coordinates chosen here).",
-           (_p("(a) data", ex.SPIRAL_OPEN, "lian4", closed=False), _p("(b) 1 level", ex.SPIRAL_OPEN, "lian4", 1, closed=False),
+            _p("(f) hexagon", ex.REGULAR_HEXAGON, "lian4", 5, mark_level=2),
+        ),
+        columns=3,
+    ),
+    Figure(
+        "fig14",
+        "Fig. 14: lian4 on (a) an irregular quadrilateral and (b) an irregular hexagon, 6 levels "
+        "(coordinates chosen here; neither has an incircle).",
+        (_p("(a) quadrilateral", Q, "lian4", 6), _p("(b) hexagon", ex.IRREGULAR_HEXAGON, "lian4", 6)),
+    ),
+    Figure(
+        "fig15",
+        "Fig. 15: the adaptive scheme on (a) a non-convex pentagon after 1 and (b) 6 levels, and on "
+        "(c, d) two cross-shaped polygons after 6 levels (coordinates chosen here).",
+        (
+            _p("(a) 1 level", ex.NONCONVEX_PENTAGON, "lian4", 1),
+            _p("(b) 6 levels", ex.NONCONVEX_PENTAGON, "lian4", 6),
+            _p("(c) cross", ex.CROSS, "lian4", 6),
+            _p("(d) thin cross", ex.CROSS_THIN, "lian4", 6),
+        ),
+    ),
+    Figure(
+        "fig16",
+        "Fig. 16: the adaptive scheme on (a, b) a non-convex polygon with four corners after 1 and 6 "
+        "levels, and (c, d) the T shape whose vertices (−4, 0), (−1, 0), (1, 0), (4, 0) are repeated: its four "
+        "sharp corners come from the repeated vertices.",
+        (
+            _p("(a) dart, 1 level", ex.DART, "lian4", 1),
+            _p("(b) dart, 6 levels", ex.DART, "lian4", 6),
+            _p("(c) T shape, 1 level", ex.T_SHAPE, "lian4", 1),
+            _p("(d) T shape, 6 levels", ex.T_SHAPE, "lian4", 6),
+        ),
+    ),
+    Figure(
+        "fig17",
+        "Fig. 17: an open spiral under lian4: (a) the data, (b) 1 level, (c) 4 levels, (d) the data "
+        "with 1 and 5 levels (coordinates chosen here).",
+        (
+            _p("(a) data", ex.SPIRAL_OPEN, "lian4", closed=False),
+            _p("(b) 1 level", ex.SPIRAL_OPEN, "lian4", 1, closed=False),
             _p("(c) 4 levels", ex.SPIRAL_OPEN, "lian4", 4, closed=False),
-            _p("(d) 1 and 5 levels", ex.SPIRAL_OPEN, "lian4", 1, 5, closed=False))),
-    Figure("lian4_vs_sabin_dodgson", "Beyond the paper: lian4 (keeps the incircle) beside Sabin–Dodgson's "
-           "circle-preserving 4-point scheme (keeps the circumcircle), 6 levels each, incircles dashed.",
-           tuple(_p(f"{name}: {scheme}", pts, scheme, 6, closed=closed)
-                 for name, pts, closed in (("triangle", T, True), ("pentagon", ex.TANGENTIAL_PENTAGON, True),
-                                           ("quadrilateral", Q, True), ("T shape", ex.T_SHAPE, True),
-                                           ("spiral", ex.SPIRAL_OPEN, False))
-                 for scheme in ("lian4", "sabin_dodgson")), columns=4),
+            _p("(d) 1 and 5 levels", ex.SPIRAL_OPEN, "lian4", 1, 5, closed=False),
+        ),
+    ),
+    Figure(
+        "lian4_vs_sabin_dodgson",
+        "Beyond the paper: lian4 (keeps the incircle) beside Sabin–Dodgson's "
+        "circle-preserving 4-point scheme (keeps the circumcircle), 6 levels each, incircles dashed.",
+        tuple(
+            _p(f"{name}: {scheme}", pts, scheme, 6, closed=closed)
+            for name, pts, closed in (
+                ("triangle", T, True),
+                ("pentagon", ex.TANGENTIAL_PENTAGON, True),
+                ("quadrilateral", Q, True),
+                ("T shape", ex.T_SHAPE, True),
+                ("spiral", ex.SPIRAL_OPEN, False),
+            )
+            for scheme in ("lian4", "sabin_dodgson")
+        ),
+        columns=4,
+    ),
 )
 
 
@@ -183,7 +258,7 @@ def draw_figure(figure: Figure, outdir: str) -> list[str]:
         ax.legend(fontsize=8, loc="center")
     else:
         fig, axes = plt.subplots(rows, figure.columns, figsize=(3.2 * figure.columns, 3.2 * rows), squeeze=False)
-        for ax in axes.flat[len(figure.panels):]:
+        for ax in axes.flat[len(figure.panels) :]:
             ax.axis("off")
         for ax, panel in zip(axes.flat, figure.panels):
             _draw_panel(ax, panel)
@@ -228,10 +303,12 @@ def draw_curvature(outdir: str) -> list[str]:
     return paths
 
 
-CURVATURE_CAPTION = ("Curvature of lian4, chaikin and quintic on an irregular quadrilateral (coordinates chosen "
-                     "here) against arc length at levels 3, 5 and 7, and their curvature combs. Chaikin's "
-                     "curvature is piecewise constant with jumps (a quadratic B-spline is only C1); the quintic "
-                     "one is smooth; lian4's follows the corners' circles.")
+CURVATURE_CAPTION = (
+    "Curvature of lian4, chaikin and quintic on an irregular quadrilateral (coordinates chosen "
+    "here) against arc length at levels 3, 5 and 7, and their curvature combs. Chaikin's "
+    "curvature is piecewise constant with jumps (a quadratic B-spline is only C1); the quintic "
+    "one is smooth; lian4's follows the corners' circles."
+)
 
 
 def write_gallery(outdir: str, editor: str | None = None) -> list[str]:
@@ -243,12 +320,16 @@ def write_gallery(outdir: str, editor: str | None = None) -> list[str]:
         items.append((figure.name, figure.caption))
     written += draw_curvature(outdir)
     items.append(("curvature", CURVATURE_CAPTION))
-    body = "\n".join(f'<figure id="{name}"><img src="{name}.svg" alt="{escape(name)}">'
-                     f"<figcaption>{escape(caption)} <a href=\"{name}.png\">PNG</a></figcaption></figure>"
-                     for name, caption in items)
+    body = "\n".join(
+        f'<figure id="{name}"><img src="{name}.svg" alt="{escape(name)}">'
+        f'<figcaption>{escape(caption)} <a href="{name}.png">PNG</a></figcaption></figure>'
+        for name, caption in items
+    )
     link = f'<p><a href="{escape(editor)}">Open the curve editor</a></p>' if editor else ""
     index = os.path.join(outdir, "index.html")
-    write_atomic(index, f"""<!doctype html>
+    write_atomic(
+        index,
+        f"""<!doctype html>
 <html lang="en"><meta charset="utf-8"><meta name="viewport" content="width=device-width, initial-scale=1">
 <title>circlecut gallery</title>
 <style>body{{font-family:sans-serif;max-width:960px;margin:auto;padding:1em}}img{{max-width:100%}}
@@ -259,5 +340,6 @@ Design</i> (2012), redrawn by circlecut; dashed grey: the control polygon, dotte
 {link}
 {body}
 </html>
-""")
+""",
+    )
     return written + [index]

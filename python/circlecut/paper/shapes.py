@@ -36,11 +36,15 @@ STAR = regular(5, 2.0, np.pi / 2, step=2)
 #: Fig. 15(a) stand-in: a non-convex pentagon.
 NONCONVEX_PENTAGON = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [2.0, 1.2], [0.0, 3.0]])
 #: Fig. 15(c) stand-in: a cross.
-CROSS = np.array([[1, -1], [3, -1], [3, 1], [1, 1], [1, 3], [-1, 3], [-1, 1], [-3, 1], [-3, -1],
-                  [-1, -1], [-1, -3], [1, -3]], dtype=float)
+CROSS = np.array(
+    [[1, -1], [3, -1], [3, 1], [1, 1], [1, 3], [-1, 3], [-1, 1], [-3, 1], [-3, -1], [-1, -1], [-1, -3], [1, -3]],
+    dtype=float,
+)
 #: Fig. 16(c): a T shape whose vertices (−4, 0), (−1, 0), (1, 0), (4, 0) are each repeated.
-T_SHAPE = np.array([[-4, 0], [-4, 0], [-1, 0], [-1, 0], [-1, -5], [1, -5], [1, 0], [1, 0], [4, 0], [4, 0],
-                    [4, 2], [-4, 2]], dtype=float)
+T_SHAPE = np.array(
+    [[-4, 0], [-4, 0], [-1, 0], [-1, 0], [-1, -5], [1, -5], [1, 0], [1, 0], [4, 0], [4, 0], [4, 2], [-4, 2]],
+    dtype=float,
+)
 #: Fig. 17 stand-in: an open polygonal spiral.
 SPIRAL_OPEN = np.array([[np.cos(t) * t, np.sin(t) * t] for t in np.linspace(0.5, 4 * np.pi, 14)])
 #: Fig. 14(a) stand-in: an irregular convex quadrilateral.
@@ -53,10 +57,26 @@ REGULAR_HEXAGON = regular(6, 1.0)
 IRREGULAR_HEXAGON = np.array([[0.0, 0.0], [3.0, -0.5], [5.0, 1.0], [5.5, 3.5], [3.0, 5.0], [0.5, 3.5]])
 #: Fig. 10(c) stand-in: an irregular star polygon, every turn to the left, winding twice.
 IRREGULAR_STAR = regular(5, 2.0, np.pi / 2, step=2) * np.array([1.0, 1.0]) + np.array(
-    [[0.0, 0.3], [0.25, -0.1], [-0.2, 0.2], [0.4, 0.25], [-0.1, -0.35]])
+    [[0.0, 0.3], [0.25, -0.1], [-0.2, 0.2], [0.4, 0.25], [-0.1, -0.35]]
+)
 #: Fig. 15(d) stand-in: a second, thinner cross.
-CROSS_THIN = np.array([[0.5, -0.5], [4, -0.5], [4, 0.5], [0.5, 0.5], [0.5, 2], [-0.5, 2], [-0.5, 0.5], [-4, 0.5],
-                       [-4, -0.5], [-0.5, -0.5], [-0.5, -2], [0.5, -2]], dtype=float)
+CROSS_THIN = np.array(
+    [
+        [0.5, -0.5],
+        [4, -0.5],
+        [4, 0.5],
+        [0.5, 0.5],
+        [0.5, 2],
+        [-0.5, 2],
+        [-0.5, 0.5],
+        [-4, 0.5],
+        [-4, -0.5],
+        [-0.5, -0.5],
+        [-0.5, -2],
+        [0.5, -2],
+    ],
+    dtype=float,
+)
 #: Fig. 16(a) stand-in: a non-convex polygon with four corners (a dart).
 DART = np.array([[0.0, 0.0], [4.0, 1.5], [0.0, 5.0], [1.2, 2.2]])
 #: Fig. 12: impulses, open polylines along the x axis with one or two points raised.

@@ -1,6 +1,6 @@
 /** What the editor draws, as SVG markup from a drawing and a view: pure functions, so that the page
  * and the exported file draw the same thing. */
-import { curvature, incircle, levelSizes, Scheme, subdivide, subdivideLevels, type Point } from "../index.js";
+import { curvature, incircle, levelSizes, type Point, Scheme, subdivide, subdivideLevels } from "../index.js";
 import type { Drawing } from "./state.js";
 
 export interface Layers {
@@ -22,8 +22,14 @@ export interface View {
   height: number;
 }
 
-export const toScreen = (v: View, p: Point): Point => [v.width / 2 + (p[0] - v.centre[0]) * v.scale, v.height / 2 - (p[1] - v.centre[1]) * v.scale];
-export const toWorld = (v: View, s: Point): Point => [v.centre[0] + (s[0] - v.width / 2) / v.scale, v.centre[1] - (s[1] - v.height / 2) / v.scale];
+export const toScreen = (v: View, p: Point): Point => [
+  v.width / 2 + (p[0] - v.centre[0]) * v.scale,
+  v.height / 2 - (p[1] - v.centre[1]) * v.scale,
+];
+export const toWorld = (v: View, s: Point): Point => [
+  v.centre[0] + (s[0] - v.width / 2) / v.scale,
+  v.centre[1] - (s[1] - v.height / 2) / v.scale,
+];
 
 /** The view that shows these points with a margin. */
 export function fitView(points: Point[], width: number, height: number): View {
@@ -73,9 +79,9 @@ function pathData(points: Point[], closed: boolean, view: View): string {
   let d = "M";
   for (let i = 0; i < points.length; i++) {
     const p = points[i];
-    d += (i ? "L" : "") + Math.round(ox + p[0] * k) + "," + Math.round(oy - p[1] * k);
+    d += `${(i ? "L" : "") + Math.round(ox + p[0] * k)},${Math.round(oy - p[1] * k)}`;
   }
-  return closed && points.length > 2 ? d + "Z" : d;
+  return closed && points.length > 2 ? `${d}Z` : d;
 }
 
 /** The layers below the handles, as SVG markup. */
@@ -112,7 +118,7 @@ export function drawingMarkup(d: Drawing, result: Result, layers: Layers, view: 
       const p = final[i];
       const [x, y] = [ox + p[0] * k, oy - p[1] * k];
       const [dx, dy] = [-normal[i][0] * kappa[i] * reach * k, normal[i][1] * kappa[i] * reach * k];
-      teeth += "M" + Math.round(x) + "," + Math.round(y) + "l" + Math.round(dx) + "," + Math.round(dy);
+      teeth += `M${Math.round(x)},${Math.round(y)}l${Math.round(dx)},${Math.round(dy)}`;
     }
     parts.push(`<path class="comb" data-layer="comb" d="${teeth}"/>`);
   }
@@ -121,7 +127,7 @@ export function drawingMarkup(d: Drawing, result: Result, layers: Layers, view: 
   }
   if (layers.vertices && final.length > 0) {
     // Each vertex a dot: a zero-length segment with a round cap.
-    const dots = pathData(final, false, view).replace(/L/g, "l0,0M") + "l0,0";
+    const dots = `${pathData(final, false, view).replace(/L/g, "l0,0M")}l0,0`;
     parts.push(`<path class="curve-vertex" data-layer="vertices" d="${dots}"/>`);
   }
   return `<g transform="scale(${1 / UNIT})">${parts.join("")}</g>`;
@@ -132,7 +138,8 @@ export function exportSvg(d: Drawing, result: Result, layers: Layers): string {
   const every = [...d.points, ...result.final];
   const view = fitView(every, 800, 800);
   const body = drawingMarkup(d, result, { ...layers, levels: false, vertices: false }, view);
-  const style = ".control{fill:none;stroke:#8a93a3;stroke-width:1.2;stroke-dasharray:5 4}.curve{fill:none;stroke:#1f5fbf;stroke-width:2.2;stroke-linejoin:round}.comb{fill:none;stroke:#d9822b;stroke-width:.8}.incircle{fill:none;stroke:#c2185b;stroke-width:1.2;stroke-dasharray:3 3}path,circle{vector-effect:non-scaling-stroke}";
+  const style =
+    ".control{fill:none;stroke:#8a93a3;stroke-width:1.2;stroke-dasharray:5 4}.curve{fill:none;stroke:#1f5fbf;stroke-width:2.2;stroke-linejoin:round}.comb{fill:none;stroke:#d9822b;stroke-width:.8}.incircle{fill:none;stroke:#c2185b;stroke-width:1.2;stroke-dasharray:3 3}path,circle{vector-effect:non-scaling-stroke}";
   return `<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 800 800" width="800" height="800"><title>circlecut ${d.scheme}, ${d.levels} levels</title><style>${style}</style><rect width="800" height="800" fill="white"/>${body}</svg>\n`;
 }
 
@@ -140,5 +147,5 @@ export function exportSvg(d: Drawing, result: Result, layers: Layers): string {
  * CLI keeps and the editor reads back). */
 export function exportJson(d: Drawing, result: Result): string {
   const points = result.error === null ? result.final : d.points;
-  return JSON.stringify({ points, closed: d.closed, control: d.points, scheme: d.scheme, params: d.params, levels: d.levels }) + "\n";
+  return `${JSON.stringify({ points, closed: d.closed, control: d.points, scheme: d.scheme, params: d.params, levels: d.levels })}\n`;
 }

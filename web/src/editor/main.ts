@@ -1,8 +1,19 @@
 /** The editor page: control polygon editing, scheme controls, layers, presets, files, the address. */
-import { schemes, type Point } from "../index.js";
+import { type Point, schemes } from "../index.js";
 import presets from "../presets.json" with { type: "json" };
-import { DEFAULT_LAYERS, compute, drawingMarkup, exportJson, exportSvg, fitView, toScreen, toWorld, type Layers, type View } from "./draw.js";
-import { DEFAULT_DRAWING, History, MAX_LEVELS, checked, fromHash, fromJson, toHash, type Drawing } from "./state.js";
+import {
+  compute,
+  DEFAULT_LAYERS,
+  drawingMarkup,
+  exportJson,
+  exportSvg,
+  fitView,
+  type Layers,
+  toScreen,
+  toWorld,
+  type View,
+} from "./draw.js";
+import { checked, DEFAULT_DRAWING, type Drawing, fromHash, fromJson, History, MAX_LEVELS, toHash } from "./state.js";
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 const canvas = $("canvas") as unknown as SVGSVGElement;
@@ -81,22 +92,24 @@ function syncControls(): void {
   const wanted = info.params.map((p) => p.name).join(",");
   if (paramsBox.dataset.for !== `${info.name}:${wanted}`) {
     paramsBox.dataset.for = `${info.name}:${wanted}`;
-    paramsBox.replaceChildren(...info.params.map((p) => {
-      const label = document.createElement("label");
-      label.className = "param";
-      label.title = p.doc;
-      const input = document.createElement("input");
-      input.type = "number";
-      input.id = `param-${p.name}`;
-      input.step = p.name === "eps" ? "any" : "0.01";
-      input.dataset.param = p.name;
-      input.addEventListener("change", () => {
-        const value = Number(input.value);
-        tryCommit({ ...live, params: { ...live.params, [p.name]: value } });
-      });
-      label.append(`${p.name === "kappa" ? "κ (kappa)" : p.name === "eps" ? "ε (eps)" : p.name} — ${p.range.text}`, input);
-      return label;
-    }));
+    paramsBox.replaceChildren(
+      ...info.params.map((p) => {
+        const label = document.createElement("label");
+        label.className = "param";
+        label.title = p.doc;
+        const input = document.createElement("input");
+        input.type = "number";
+        input.id = `param-${p.name}`;
+        input.step = p.name === "eps" ? "any" : "0.01";
+        input.dataset.param = p.name;
+        input.addEventListener("change", () => {
+          const value = Number(input.value);
+          tryCommit({ ...live, params: { ...live.params, [p.name]: value } });
+        });
+        label.append(`${p.name === "kappa" ? "κ (kappa)" : p.name === "eps" ? "ε (eps)" : p.name} — ${p.range.text}`, input);
+        return label;
+      }),
+    );
   }
   for (const input of paramsBox.querySelectorAll<HTMLInputElement>("input")) {
     if (document.activeElement !== input) input.value = String(live.params[input.dataset.param!]);
@@ -259,7 +272,8 @@ function insertAfter(index: number): void {
 }
 
 document.addEventListener("keydown", (event) => {
-  const typing = event.target instanceof HTMLInputElement || event.target instanceof HTMLTextAreaElement || event.target instanceof HTMLSelectElement;
+  const typing =
+    event.target instanceof HTMLInputElement || event.target instanceof HTMLTextAreaElement || event.target instanceof HTMLSelectElement;
   const mod = event.ctrlKey || event.metaKey;
   if (mod && event.key.toLowerCase() === "z" && !typing) {
     event.preventDefault();

@@ -1,5 +1,5 @@
 /** The editor's document (what undo, the address and the files carry) and its history. Pure: no DOM. */
-import { InputError, Scheme, type Point } from "../index.js";
+import { InputError, type Point, Scheme } from "../index.js";
 
 export interface Drawing {
   points: Point[];
@@ -12,7 +12,11 @@ export interface Drawing {
 export const MAX_LEVELS = 10;
 
 export const DEFAULT_DRAWING: Drawing = {
-  points: [[0, 0], [4, 0], [1, 3]],
+  points: [
+    [0, 0],
+    [4, 0],
+    [1, 3],
+  ],
   closed: true,
   scheme: "lian4",
   params: {},
@@ -36,7 +40,7 @@ export function checked(drawing: Drawing): Drawing {
 
 /** The drawing as the address's fragment, and back. */
 export function toHash(d: Drawing): string {
-  return "#" + encodeURIComponent(JSON.stringify({ p: d.points, c: d.closed, s: d.scheme, k: d.params, l: d.levels }));
+  return `#${encodeURIComponent(JSON.stringify({ p: d.points, c: d.closed, s: d.scheme, k: d.params, l: d.levels }))}`;
 }
 
 export function fromHash(hash: string): Drawing | null {

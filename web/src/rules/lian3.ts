@@ -1,9 +1,10 @@
 /** `lian3` (ternary, interpolating) and `lian3b` (binary): Lian–Wang–Yang's points lifted onto the
  * circle through three consecutive vertices (22)–(23), in a chord form without circumcentres. */
-import { type Point, add, lerp, scale, sub, unitTurn } from "../vec.js";
+
 import type { LocalRule } from "../local.js";
-import type { Params } from "./index.js";
 import { TURN_SINE, ZERO_LENGTH } from "../tolerance.js";
+import { add, lerp, type Point, scale, sub, unitTurn } from "../vec.js";
+import type { Params } from "./index.js";
 
 interface ArcPoints {
   left: Point;
@@ -21,7 +22,10 @@ export class Lian3 implements LocalRule<ArcPoints> {
   readonly edgeSlots = 2;
   readonly vertexSlots: number;
 
-  constructor(readonly w: number, readonly ternary: boolean) {
+  constructor(
+    readonly w: number,
+    readonly ternary: boolean,
+  ) {
     this.vertexSlots = ternary ? 1 : 0;
   }
 

@@ -1,9 +1,10 @@
 /** `lian4`: Lian's circular-invariant 4-point corner cutting (the paper's (25)–(29)), κ read as in
  * docs/schemes.md, with the adaptive Chaikin fallback. No trigonometry: `ω = tR/((R + κ)(t_k + t_{k+1}))`. */
-import { type Point, cross, dot, lengthSquared, lerp, sub } from "../vec.js";
+
 import type { LocalRule } from "../local.js";
-import type { Params } from "./index.js";
 import { ZERO_LENGTH } from "../tolerance.js";
+import { cross, dot, lengthSquared, lerp, type Point, sub } from "../vec.js";
+import type { Params } from "./index.js";
 
 interface Turn {
   direction: number;
@@ -17,7 +18,10 @@ export class Lian4 implements LocalRule<Turn> {
   readonly vertexSlots = 0;
   readonly edgeSlots = 2;
 
-  constructor(readonly kappa: number, readonly eps: number) {}
+  constructor(
+    readonly kappa: number,
+    readonly eps: number,
+  ) {}
 
   vertex(prev: Point, p: Point, next: Point): Turn {
     const u = sub(p, prev);

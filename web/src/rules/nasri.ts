@@ -1,6 +1,7 @@
 /** `nasri`: the biarc scheme of Nasri et al. as printed in (19)–(21) — asymmetric, as printed. */
-import { type Point, length, lerp, sub } from "../vec.js";
+
 import type { LocalRule } from "../local.js";
+import { length, lerp, type Point, sub } from "../vec.js";
 
 export class Nasri implements LocalRule<number> {
   readonly vertexSlots = 0;

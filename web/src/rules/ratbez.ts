@@ -1,7 +1,8 @@
 /** `ratbez`: the rational-Bézier corner cutting (16)–(18), `s = sin(β/2)/(1 + sin(β/2))`. */
-import { type Point, lerp, unitTurn } from "../vec.js";
+
 import type { LocalRule } from "../local.js";
 import { ZERO_LENGTH } from "../tolerance.js";
+import { lerp, type Point, unitTurn } from "../vec.js";
 
 function halfInteriorSine(prev: Point, p: Point, next: Point): number {
   const turn = unitTurn(prev, p, next, ZERO_LENGTH);

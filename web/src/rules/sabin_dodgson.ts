@@ -1,8 +1,9 @@
 /** `sabin_dodgson`: the circle-preserving 4-point interpolating scheme (Sabin & Dodgson 2005); the
  * linear 4-point rule where no circle through the edge has the blended curvature (docs/schemes.md). */
-import { type Point, add, length, rightNormal, scale, sub, unitTurn } from "../vec.js";
+
 import type { LocalRule } from "../local.js";
 import { ZERO_LENGTH } from "../tolerance.js";
+import { add, length, type Point, rightNormal, scale, sub, unitTurn } from "../vec.js";
 
 interface Bend {
   curvature: number;
@@ -26,7 +27,7 @@ function circlePoint(b: Point, c: Point, vb: Bend, vc: Bend): Point | null {
   if (s >= 1) return null;
   const root = Math.sqrt(1 - s);
   const h = s / (1 + root);
-  const lambda = ((mu - 1) / (mu + 1)) / (1 - (2 * h * mu) / ((mu + 1) * (mu + 1)));
+  const lambda = (mu - 1) / (mu + 1) / (1 - (2 * h * mu) / ((mu + 1) * (mu + 1)));
   const ls = lambda * lambda * s;
   if (!(Number.isFinite(lambda) && ls < 1)) return null;
   const y = ((curvature * len * len) / 4) * (1 / (1 + root) - (lambda * lambda) / (1 + Math.sqrt(1 - ls)));

@@ -85,7 +85,10 @@ pub fn subdivide_many(
     options.threads.install(|parallel| {
         use rayon::prelude::*;
         if parallel && curves >= 2 * rayon::current_num_threads() {
-            slices.into_par_iter().enumerate().try_for_each_init(Scratch::reused, |scratch, item| one(scratch, item, false))
+            slices
+                .into_par_iter()
+                .enumerate()
+                .try_for_each_init(Scratch::reused, |scratch, item| one(scratch, item, false))
         } else {
             let mut scratch = Scratch::reused();
             slices.into_iter().enumerate().try_for_each(|item| one(&mut scratch, item, parallel))

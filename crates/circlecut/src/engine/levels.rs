@@ -85,7 +85,14 @@ fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<
                 return Ok(());
             }
             let m = sizes[1];
-            rule.refine_points(points, topology, phantom, parallel, false, &mut scratch.ext[pad.before..pad.before + m]);
+            rule.refine_points(
+                points,
+                topology,
+                phantom,
+                parallel,
+                false,
+                &mut scratch.ext[pad.before..pad.before + m],
+            );
             fill_padding(&mut scratch.ext[..pad.total() + m], m, pad, topology, phantom);
             first = 1;
         }

@@ -39,7 +39,13 @@ use crate::{fill_padding, Padding, Phantom, Point, Scheme, Topology};
 /// assert_eq!(curve.len(), 3 * 8);
 /// # Ok::<(), circlecut::Error>(())
 /// ```
-pub fn subdivide(points: &[Point], scheme: &Scheme, levels: usize, topology: Topology, max_points: usize) -> Result<Vec<Point>, Error> {
+pub fn subdivide(
+    points: &[Point],
+    scheme: &Scheme,
+    levels: usize,
+    topology: Topology,
+    max_points: usize,
+) -> Result<Vec<Point>, Error> {
     subdivide_with(points, scheme, levels, topology, &Options { max_points, ..Options::default() })
 }
 
@@ -57,7 +63,13 @@ impl Default for Options {
 }
 
 /// [`subdivide`] with [`Options`].
-pub fn subdivide_with(points: &[Point], scheme: &Scheme, levels: usize, topology: Topology, options: &Options) -> Result<Vec<Point>, Error> {
+pub fn subdivide_with(
+    points: &[Point],
+    scheme: &Scheme,
+    levels: usize,
+    topology: Topology,
+    options: &Options,
+) -> Result<Vec<Point>, Error> {
     let frame = survey(points, topology)?;
     let sizes = level_sizes(scheme, points.len(), levels, topology, options.max_points)?;
     if levels == 0 {
@@ -66,15 +78,22 @@ pub fn subdivide_with(points: &[Point], scheme: &Scheme, levels: usize, topology
         return Ok(copy);
     }
     let mut out = try_zeroed(sizes[levels])?;
-    options.threads.install(|parallel| {
-        run(Job { points, scheme, sizes: &sizes, topology, frame, parallel }, &mut out, None)
-    })?;
+    options
+        .threads
+        .install(|parallel| run(Job { points, scheme, sizes: &sizes, topology, frame, parallel }, &mut out, None))?;
     Ok(out)
 }
 
 /// [`subdivide_with`] into the caller's buffer, which must hold exactly the result
 /// (`level_sizes(..)[levels]` points): for callers that own their memory, such as an array library.
-pub fn subdivide_into(points: &[Point], scheme: &Scheme, levels: usize, topology: Topology, options: &Options, out: &mut [Point]) -> Result<(), Error> {
+pub fn subdivide_into(
+    points: &[Point],
+    scheme: &Scheme,
+    levels: usize,
+    topology: Topology,
+    options: &Options,
+    out: &mut [Point],
+) -> Result<(), Error> {
     let frame = survey(points, topology)?;
     let sizes = level_sizes(scheme, points.len(), levels, topology, options.max_points)?;
     if out.len() != sizes[levels] {
@@ -118,7 +137,8 @@ mod tests {
             .collect();
         for name in ["chaikin", "dlg4", "quintic", "quartic3"] {
             let scheme = Scheme::by_name(name).unwrap();
-            for topology in [Topology::Closed, Topology::Open { keep_ends: true }, Topology::Open { keep_ends: false }] {
+            for topology in [Topology::Closed, Topology::Open { keep_ends: true }, Topology::Open { keep_ends: false }]
+            {
                 let mut stepwise = curve.clone();
                 for levels in 1..=3 {
                     stepwise = subdivide(&stepwise, &scheme, 1, topology, usize::MAX).unwrap();
@@ -146,7 +166,15 @@ mod tests {
             for (stream, parallel) in [(false, false), (true, false), (true, true)] {
                 let mut out = zeroed(2 * n);
                 assert!(!stream || should_stream(&out));
-                let level = Level { ext: &ext, n, topology: Topology::Closed, frame: Frame::IDENTITY, parallel, stubs: 0, stream };
+                let level = Level {
+                    ext: &ext,
+                    n,
+                    topology: Topology::Closed,
+                    frame: Frame::IDENTITY,
+                    parallel,
+                    stubs: 0,
+                    stream,
+                };
                 scheme.refine(&level, &mut out);
                 results.push(out);
             }

@@ -27,7 +27,13 @@ pub(crate) fn level_len(arity: usize, vertex_slots: usize, n: usize, topology: T
 /// assert!(level_sizes(&Scheme::by_name("chaikin")?, 4, 63, Topology::Closed, usize::MAX).is_err()); // 2⁶⁵ points
 /// # Ok::<(), circlecut::Error>(())
 /// ```
-pub fn level_sizes(scheme: &Scheme, n: usize, levels: usize, topology: Topology, max_points: usize) -> Result<Vec<usize>, Error> {
+pub fn level_sizes(
+    scheme: &Scheme,
+    n: usize,
+    levels: usize,
+    topology: Topology,
+    max_points: usize,
+) -> Result<Vec<usize>, Error> {
     if levels > MAX_LEVELS {
         return Err(Error::TooManyLevels { levels, max: MAX_LEVELS });
     }

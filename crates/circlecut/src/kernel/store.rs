@@ -76,14 +76,19 @@ mod tests {
         let stream = should_stream(&points);
         for (i, slot) in points.iter_mut().enumerate().take(1000) {
             let p = Point::new(i as f64, -0.5 * i as f64);
-            if stream { Streaming::put(slot, p) } else { Cached::put(slot, p) }
+            if stream {
+                Streaming::put(slot, p)
+            } else {
+                Cached::put(slot, p)
+            }
         }
         fence();
         assert!(points.iter().take(1000).enumerate().all(|(i, p)| *p == Point::new(i as f64, -0.5 * i as f64)));
         assert!(!should_stream(&points[..4]), "small outputs stay cached");
         // Of two views 8 bytes apart, one is misaligned for streaming stores, and is not streamed.
         let flat = vec![0.0f64; 2 * (STREAM_MIN_BYTES / 16) + 2];
-        let (a, b) = (crate::as_points(&flat[..flat.len() - 2]).unwrap(), crate::as_points(&flat[1..flat.len() - 1]).unwrap());
+        let (a, b) =
+            (crate::as_points(&flat[..flat.len() - 2]).unwrap(), crate::as_points(&flat[1..flat.len() - 1]).unwrap());
         assert_ne!(should_stream(a), should_stream(b));
     }
 }

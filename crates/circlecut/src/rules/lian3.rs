@@ -10,8 +10,8 @@
 //! while these coefficients stay exact to rounding.
 
 use super::LocalRule;
-use crate::tolerance::TURN_SINE;
 use crate::point::unit_turn;
+use crate::tolerance::TURN_SINE;
 use crate::Point;
 
 /// Both schemes: `TERNARY` keeps every vertex between the two new points of its edges (`lian3`),
@@ -36,7 +36,10 @@ fn arc_points(w: f64, prev: Point, p: Point, next: Point) -> ArcPoints {
         Some((sine, cosine, lu, lv)) if sine.abs() > TURN_SINE => {
             let (u, v) = ((p - prev) * (1.0 / lu), (next - p) * (1.0 / lv));
             // left moves along −v, right along u, each by a multiple of the other edge's length.
-            ArcPoints { left: left - v * (lu * reach(w, cosine, lv / lu)), right: right + u * (lv * reach(w, cosine, lu / lv)) }
+            ArcPoints {
+                left: left - v * (lu * reach(w, cosine, lv / lu)),
+                right: right + u * (lv * reach(w, cosine, lu / lv)),
+            }
         }
         _ => ArcPoints { left, right },
     }

@@ -1,5 +1,5 @@
 //! `lian4`: Lian's circular-invariant 4-point corner-cutting scheme (the paper's §2, eqs. (25)–(29)),
-//! with the radius factor κ of (28) read as in the spec and the adaptive Chaikin fallback.
+//! with the radius factor κ of (28) read as in docs/schemes.md §3 and the adaptive Chaikin fallback.
 //!
 //! On edge `E_k` the circle tangent to the lines of `E_{k−1}, E_k, E_{k+1}` touches `E_k` at a foot
 //! point `F` with `|P_k F| = r·tan(θ_k/2)` and `|F P_{k+1}| = r·tan(θ_{k+1}/2)`. The new points are
@@ -88,7 +88,15 @@ impl Lian4 {
     /// are `ext[j], ext[j + 1], ext[j + 2]`; written so that the compiler can run several lanes at
     /// once. The same arithmetic as `turn`, with `t` capped at 1e150 where `R/(R + κ)` is 1 to rounding.
     #[inline(always)]
-    fn turns(&self, ext: &[Point], first: usize, count: usize, direction: &mut [f64], half_tan: &mut [f64], share: &mut [f64]) {
+    fn turns(
+        &self,
+        ext: &[Point],
+        first: usize,
+        count: usize,
+        direction: &mut [f64],
+        half_tan: &mut [f64],
+        share: &mut [f64],
+    ) {
         let (k, eps, floor) = (self.kappa, self.eps, ZERO_LENGTH * ZERO_LENGTH);
         let vertices = ext[first..first + count + 2].windows(3);
         for (i, w) in vertices.enumerate().take(count) {

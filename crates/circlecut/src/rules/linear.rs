@@ -4,11 +4,11 @@
 //! the others lie on edge `E_k`, in canonical order. One level of `chaikin` is
 //! `[(0, ¾), (1, ¼)]`, `[(0, ¼), (1, ¾)]` with no vertex slot.
 
+use super::{Level, Refine};
 use crate::error::Error;
 use crate::frame::Frame;
-use super::{Level, Refine};
-use crate::kernel::threads::for_edges;
 use crate::kernel::store::{Cached, Store, Streaming};
+use crate::kernel::threads::for_edges;
 use crate::tolerance::{VERTEX_SLOT_CENTROID, WEIGHT_SUM};
 use crate::{fill_padding, Padding, Phantom, Point, Topology};
 
@@ -65,7 +65,9 @@ impl LinearScheme {
         let vertex_slots = match vertex_slots {
             Some(v) if v < arity => v,
             Some(v) => return bad(format!("vertex_slots must be below the arity {arity}, got {v}")),
-            None => rules.iter().take(arity - 1).take_while(|mask| centroid(mask).abs() <= VERTEX_SLOT_CENTROID).count(),
+            None => {
+                rules.iter().take(arity - 1).take_while(|mask| centroid(mask).abs() <= VERTEX_SLOT_CENTROID).count()
+            }
         };
         let offsets = rules.iter().flatten().map(|&(o, _)| o);
         let (lo, hi) = offsets.fold((0, 0), |(lo, hi), o| (lo.min(o), hi.max(o)));
@@ -142,7 +144,6 @@ impl Refine for LinearScheme {
             }
         }
     }
-
 }
 
 impl LinearScheme {
@@ -150,8 +151,15 @@ impl LinearScheme {
     /// polygon come from `points` itself, the few that reach past an end from a small padded copy of
     /// that end — the padded copy of the whole input that [`LinearScheme::refine`] reads would cost a
     /// pass over it. The same arithmetic, window by window, as `refine` on the padded polygon.
-    pub(crate) fn refine_points(&self, points: &[Point], topology: Topology, phantom: Phantom, parallel: bool,
-                                stream: bool, out: &mut [Point]) {
+    pub(crate) fn refine_points(
+        &self,
+        points: &[Point],
+        topology: Topology,
+        phantom: Phantom,
+        parallel: bool,
+        stream: bool,
+        out: &mut [Point],
+    ) {
         let pad = self.padding;
         let (n, a, v) = (points.len(), self.arity(), self.vertex_slots);
         // Each end copy holds this many of the polygon's points: every window that leaves the polygon
@@ -218,8 +226,15 @@ impl LinearScheme {
 
     /// Slots `0..slots` of positions `start..end`, for a window of `W` points known when compiling.
     #[inline]
-    fn apply<const W: usize, S: Store>(&self, ext: &[Point], start: usize, end: usize, slots: usize, out: &mut [Point],
-                                       frame: Frame) {
+    fn apply<const W: usize, S: Store>(
+        &self,
+        ext: &[Point],
+        start: usize,
+        end: usize,
+        slots: usize,
+        out: &mut [Point],
+        frame: Frame,
+    ) {
         for (k, chunk) in (start..end).zip(out.chunks_exact_mut(slots)) {
             let window: &[Point; W] = match ext[k..k + W].try_into() {
                 Ok(window) => window,
@@ -271,14 +286,24 @@ mod tests {
             let rule = LinearScheme::builtin(name);
             for n in [2usize, 3, 7, 40, 41, 1000] {
                 let points: Vec<Point> = (0..n).map(|_| Point::new(next(), next())).collect();
-                for topology in [Topology::Closed, Topology::Open { keep_ends: true }, Topology::Open { keep_ends: false }] {
+                for topology in
+                    [Topology::Closed, Topology::Open { keep_ends: true }, Topology::Open { keep_ends: false }]
+                {
                     if n < topology.min_points() {
                         continue;
                     }
                     let len = crate::engine::level_len(rule.arity(), rule.vertex_slots(), n, topology).unwrap();
                     let ext = padded(&points, topology, rule.padding(), Phantom::Straight).unwrap();
                     let mut expected = vec![Point::ZERO; len];
-                    let level = Level { ext: &ext, n, topology, frame: Frame::IDENTITY, parallel: false, stubs: 0, stream: false };
+                    let level = Level {
+                        ext: &ext,
+                        n,
+                        topology,
+                        frame: Frame::IDENTITY,
+                        parallel: false,
+                        stubs: 0,
+                        stream: false,
+                    };
                     rule.refine(&level, &mut expected);
                     let mut direct = vec![Point::ZERO; len];
                     rule.refine_points(&points, topology, Phantom::Straight, false, false, &mut direct);
@@ -287,7 +312,6 @@ mod tests {
             }
         }
     }
-
 
     #[test]
     fn bad_rules_are_refused_with_the_slot() {

@@ -96,7 +96,12 @@ pub(crate) trait LocalRule {
 }
 
 /// [`LocalRule::edges`]' default loop.
-pub(crate) fn default_edges<R: LocalRule + ?Sized>(rule: &R, span: &Span<R::Vertex>, edges: Edges<usize>, part: &mut [Point]) {
+pub(crate) fn default_edges<R: LocalRule + ?Sized>(
+    rule: &R,
+    span: &Span<R::Vertex>,
+    edges: Edges<usize>,
+    part: &mut [Point],
+) {
     let Span { ext, n, closed, first, frame } = *span;
     let (v, e) = (R::VERTEX_SLOTS, R::EDGE_SLOTS);
     let start = edges.start;
@@ -150,7 +155,9 @@ pub(crate) fn refine_local<R: LocalRule + Sync>(rule: &R, level: &Level, out: &m
             rule.edges(&span, lo + start..lo + end, part, stream)
         });
     } else {
-        for_edges(n_edges, v + e, edges, parallel, stream, |start, end, part| rule.edges(&span, start..end, part, stream));
+        for_edges(n_edges, v + e, edges, parallel, stream, |start, end, part| {
+            rule.edges(&span, start..end, part, stream)
+        });
     }
     if !closed {
         let last = rule.vertex(ext[n - 1], ext[n], ext[n + 1]);

@@ -1,5 +1,5 @@
 //! `sabin_dodgson`: the circle-preserving 4-point interpolating scheme of Sabin and Dodgson (2005),
-//! as the spec (§4) writes it. Not in the paper; here for comparison, since it keeps points of a
+//! as docs/schemes.md §5 writes it. Not in the paper; here for comparison, since it keeps points of a
 //! circle on it even when they are unevenly spaced.
 
 use super::LocalRule;
