@@ -110,19 +110,20 @@ def test_lian3_below_a_quarter_keeps_regular_polygons_on_their_circle(n):
     assert np.all(np.diff(np.unwrap(np.arctan2(*(out - centre).T[::-1]))) > 0)  # in order along the circle
 
 
-def test_lian3_at_the_default_w_folds_even_on_regular_polygons():
+def test_lian3_at_a_third_folds_even_on_regular_polygons():
     # An edge between two much shorter ones gets its new points at sqrt(w) of it from each end, so they
     # cross when w >= 1/4; level 1 of lian3 makes such edges (arcs of 0.41, 0.18, 0.41 on a hexagon).
+    # Hence the default w = 1/5 (docs/schemes.md §4.3); 1/3 was the default before.
     p = np.column_stack([np.cos(2 * np.pi * np.arange(5) / 5), np.sin(2 * np.pi * np.arange(5) / 5)])
-    out = circlecut.subdivide(p, "lian3", 3)
+    out = circlecut.subdivide(p, "lian3", 3, w=1 / 3)
     assert np.any(np.diff(np.unwrap(np.arctan2(out[:, 1], out[:, 0]))) < 0)
 
 
-def test_lian3_folds_on_unevenly_spaced_circle_points():
+def test_lian3_at_a_third_folds_on_unevenly_spaced_circle_points():
     # Not a rounding problem: on uneven data the new points right_k and left_{k+1} of one edge come out
     # in the wrong order along the arc, so later circles pass through nearly coincident points.
     p = np.column_stack([np.cos(UNEVEN), np.sin(UNEVEN)])
-    out = circlecut.subdivide(p, "lian3", 2)
+    out = circlecut.subdivide(p, "lian3", 2, w=1 / 3)
     angles = np.unwrap(np.arctan2(out[:, 1], out[:, 0]))
     assert np.any(np.diff(angles) < 0)
     assert np.max(np.abs(np.linalg.norm(out, axis=1) - 1)) <= ON_CIRCLE  # still on the circle
@@ -180,8 +181,8 @@ def test_cyclic_shift_shifts_the_output(name, p, shift):
 
 def off_grid(p):
     """``p`` moved by a fixed irregular pattern of 10⁻³: no exact right angles are left in it. For
-    sabin_dodgson, where the former guard s >= 1 sits on every right angle opposite an edge (BC a
-    diameter, s = 1 exactly) and rounding picks the circle point or the 4-point rule, O(|BC|) apart."""
+    sabin_dodgson, where every right angle opposite an edge makes BC a diameter, s = 1 exactly, and
+    √(1 − s) turns the last bit of rounding into 1e-8 of |BC| (docs/schemes.md §5)."""
     p = np.asarray(p, dtype=float)
     return p + 1e-3 * np.sin(1.7 * np.arange(p.size).reshape(p.shape) + 0.3)
 
@@ -236,8 +237,8 @@ def test_nonlinear_schemes_commute_with_similarities(name, p, angle, scale, mirr
 )
 def test_degenerate_input_commutes_with_exact_similarities(name, cells, quarter_turns, mirror, power, shift):
     # Repeated, collinear and reflex vertices take the same branches when the map is exact in float64.
-    # Not sabin_dodgson: grid data is full of right angles, where its s = 1 exactly and the former
-    # guard s >= 1 picks the circle point or the 4-point rule by the last bit of rounding.
+    # Not sabin_dodgson: grid data is full of right angles, where its s = 1 exactly and √(1 − s)
+    # turns the last bit of rounding into 1e-8 of an edge (docs/schemes.md §5).
     p = np.array(cells, dtype=float)
     m = np.linalg.matrix_power(np.array([[0.0, -1.0], [1.0, 0.0]]), quarter_turns) * 2.0**power
     if mirror:
@@ -336,3 +337,18 @@ def test_kept_ends_run_straight_whatever_the_rotation(name):
         )
         # Chaikin's cuts wherever both ends are on the stub (the last cut leans on the junction vertex).
         np.testing.assert_allclose(deeper[:8], cuts[:8], rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("name", ["lian3", "lian3b"])
+@pytest.mark.parametrize("bend", [1e-9, -1e-9, 3e-12])
+def test_bending_a_straight_run_moves_the_curve_continuously(name, bend):
+    # A straight run, then the same run with its middle vertex bent by `bend` radians: the turn sine
+    # crosses ε = 1e-12 between them, and the curve may move only by as much as the bend moves it.
+    straight = np.array([[0.0, 0.0], [1.0, 0.0], [2.5, 0.0], [3.0, 0.0], [4.2, 0.0]])
+    bent = straight.copy()
+    bent[3:] = straight[2] + (straight[3:] - straight[2]) @ np.array(
+        [[math.cos(bend), math.sin(bend)], [-math.sin(bend), math.cos(bend)]]
+    )
+    a = circlecut.subdivide(straight, name, 3, closed=False)
+    b = circlecut.subdivide(bent, name, 3, closed=False)
+    assert np.abs(a - b).max() < 1e-8 * 1.5  # 1.5: the longest edge

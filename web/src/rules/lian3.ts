@@ -33,7 +33,8 @@ export class Lian3 implements LocalRule<ArcPoints> {
     const left = lerp(p, prev, this.w);
     const right = lerp(p, next, this.w);
     const turn = unitTurn(prev, p, next, ZERO_LENGTH);
-    if (turn !== null && Math.abs(turn[0]) > TURN_SINE) {
+    // A straight triple takes the circle rule's limit; one that folds back keeps the chord points.
+    if (turn !== null && (Math.abs(turn[0]) > TURN_SINE || turn[1] > 0)) {
       const [, cosine, lu, lv] = turn;
       const u = scale(sub(p, prev), 1 / lu);
       const v = scale(sub(next, p), 1 / lv);

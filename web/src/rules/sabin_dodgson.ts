@@ -1,5 +1,5 @@
 /** `sabin_dodgson`: the circle-preserving 4-point interpolating scheme (Sabin & Dodgson 2005); the
- * linear 4-point rule where no circle through the edge has the blended curvature (docs/schemes.md). */
+ * linear 4-point rule only where a length is zero or the point would not be finite (docs/schemes.md §5). */
 
 import type { LocalRule } from "../local.js";
 import { ZERO_LENGTH } from "../tolerance.js";
@@ -23,15 +23,15 @@ function circlePoint(b: Point, c: Point, vb: Bend, vc: Bend): Point | null {
   const curvature = (bd * vb.curvature + ac * vc.curvature) / (ac + bd);
   const mu = ac / bd;
   const half = (curvature * len) / 2;
-  const s = half * half;
-  if (s >= 1) return null;
+  const s = Math.min(half * half, 1); // ≤ 1 in exact arithmetic: clamped where rounding passes it
   const root = Math.sqrt(1 - s);
   const h = s / (1 + root);
   const lambda = (mu - 1) / (mu + 1) / (1 - (2 * h * mu) / ((mu + 1) * (mu + 1)));
   const ls = lambda * lambda * s;
-  if (!(Number.isFinite(lambda) && ls < 1)) return null;
+  if (!(Number.isFinite(lambda) && ls <= 1)) return null;
   const y = ((curvature * len * len) / 4) * (1 / (1 + root) - (lambda * lambda) / (1 + Math.sqrt(1 - ls)));
-  return add(add(scale(add(b, c), 0.5), scale(edge, lambda / 2)), scale(rightNormal(edge), y / len));
+  const point = add(add(scale(add(b, c), 0.5), scale(edge, lambda / 2)), scale(rightNormal(edge), y / len));
+  return Number.isFinite(point[0]) && Number.isFinite(point[1]) ? point : null;
 }
 
 export class SabinDodgson implements LocalRule<Bend> {

@@ -28,12 +28,15 @@ pub(crate) struct ArcPoints {
     right: Point,
 }
 
-/// `left_k` and `right_k` of vertex `p`; on a collinear triple (its circle a line) `ξ = η = 0`.
+/// `left_k` and `right_k` of vertex `p` (docs/schemes.md §4.3). The quadratic below has a finite
+/// limit as the turn vanishes, so a straight triple (its circle a line) takes that limit, and the
+/// rule is continuous where a turn sine crosses ε; a straight triple that folds back on itself keeps
+/// the chord points `ξ = η = 0`, as do zero-length edges.
 #[inline]
 fn arc_points(w: f64, prev: Point, p: Point, next: Point) -> ArcPoints {
     let (left, right) = (p.lerp(prev, w), p.lerp(next, w));
     match unit_turn(prev, p, next) {
-        Some((sine, cosine, lu, lv)) if sine.abs() > TURN_SINE => {
+        Some((sine, cosine, lu, lv)) if sine.abs() > TURN_SINE || cosine > 0.0 => {
             let (u, v) = ((p - prev) * (1.0 / lu), (next - p) * (1.0 / lv));
             // left moves along −v, right along u, each by a multiple of the other edge's length.
             ArcPoints {
@@ -104,12 +107,38 @@ mod tests {
         }
     }
 
+    /// The closed form of docs/schemes.md §4.3 for a straight triple, written out independently.
+    fn straight_limit(w: f64, a: f64, b: f64) -> f64 {
+        (((b + 2.0 * w * a).powi(2) + 4.0 * w * (1.0 - w) * a * a).sqrt() - (b + 2.0 * w * a)) / 2.0
+    }
+
     #[test]
-    fn collinear_triples_take_the_chord_points() {
-        let arc = arc_points(0.25, Point::ZERO, Point::new(4.0, 0.0), Point::new(8.0, 0.0));
-        assert_eq!(arc.left, Point::new(3.0, 0.0));
-        assert_eq!(arc.right, Point::new(5.0, 0.0));
+    fn collinear_triples_take_the_limit_of_the_circle_rule() {
+        // The contract's check value.
+        let arc = arc_points(1.0 / 3.0, Point::new(-1.0, 0.0), Point::ZERO, Point::new(1.0, 0.0));
+        assert!((arc.left.x + 0.45743).abs() < 1e-5 && arc.left.y == 0.0, "{:?}", arc.left);
+        // Uneven edges: left moves back by ℓ(a, b), right forward by ℓ(b, a).
+        let (w, a, b) = (0.2, 4.0, 1.5);
+        let arc = arc_points(w, Point::new(-a, 0.0), Point::ZERO, Point::new(b, 0.0));
+        assert!((arc.left.x - (-w * a - straight_limit(w, a, b))).abs() < 1e-15, "{:?}", arc.left);
+        assert!((arc.right.x - (w * b + straight_limit(w, b, a))).abs() < 1e-15, "{:?}", arc.right);
+        // Zero-length edges and straight fold-backs keep the chord points.
         let repeated = arc_points(0.25, Point::ZERO, Point::ZERO, Point::new(8.0, 0.0));
         assert_eq!(repeated.right, Point::new(2.0, 0.0));
+        let back = arc_points(0.25, Point::new(-4.0, 0.0), Point::ZERO, Point::new(-8.0, 0.0));
+        assert_eq!((back.left, back.right), (Point::new(-1.0, 0.0), Point::new(-2.0, 0.0)));
+    }
+
+    #[test]
+    fn bending_a_straight_triple_moves_its_points_continuously() {
+        for w in [0.2, 1.0 / 3.0, 0.45] {
+            let straight = arc_points(w, Point::new(-1.0, 0.0), Point::ZERO, Point::new(1.3, 0.0));
+            for bend in [1e-9, -1e-9, 1e-13, 1e-11] {
+                let next = Point::new(1.3 * f64::cos(bend), 1.3 * f64::sin(bend));
+                let bent = arc_points(w, Point::new(-1.0, 0.0), Point::ZERO, next);
+                let moved = (bent.left - straight.left).length().max((bent.right - straight.right).length());
+                assert!(moved < 1e-8, "w {w} bend {bend}: moved {moved}");
+            }
+        }
     }
 }

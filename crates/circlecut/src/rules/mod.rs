@@ -324,7 +324,7 @@ pub(crate) static REGISTRY: [SchemeInfo; 10] = [
         interpolating: true,
         preserves: Preserves::Circumcircle,
         equations: "(22)",
-        params: &[tension(1.0 / 3.0, "tension w: where the parallel lines start on each edge")],
+        params: &[tension(0.2, "tension w: where the parallel lines start on each edge")],
         caveats: &[
             "folds at w >= 1/4: an edge between two much shorter ones gets new points that cross",
             "overshoots on non-convex data",

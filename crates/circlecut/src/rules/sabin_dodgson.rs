@@ -53,8 +53,8 @@ impl LocalRule for SabinDodgson {
     }
 }
 
-/// The spec's steps 1–5; `None` where they are undefined (a zero length, or `s ≥ 1`: no circle of
-/// the blended curvature spans the edge), so that the linear 4-point rule applies.
+/// docs/schemes.md §5, steps 1–5; `None` where they are undefined (a zero length, a square root of
+/// a negative number, a point that would not be finite), so that the linear 4-point rule applies.
 #[inline]
 fn circle_point(b: Point, c: Point, vb: &Bend, vc: &Bend) -> Option<Point> {
     let (ac, bd) = (vb.chord, vc.chord);
@@ -65,23 +65,21 @@ fn circle_point(b: Point, c: Point, vb: &Bend, vc: &Bend) -> Option<Point> {
     }
     let curvature = (bd * vb.curvature + ac * vc.curvature) / (ac + bd);
     let mu = ac / bd;
-    let s = (curvature * len / 2.0).powi(2);
-    // The spec's guard. In exact arithmetic s ≤ 1 (every circle through B and C has a radius of at
-    // least |BC|/2, and κ blends two of them), so it only meets s = 1: BC a diameter, a right angle
-    // opposite it, where rounding decides between this point and the 4-point rule.
-    if s >= 1.0 {
-        return None;
-    }
+    // In exact arithmetic s ≤ 1 (every circle through B and C has a radius of at least |BC|/2, and κ
+    // blends two of them); s = 1 where BC is a diameter, a right angle opposite it, and there rounding
+    // may pass 1 by an ulp. Clamped, the point there does not depend on that last bit.
+    let s = (curvature * len / 2.0).powi(2).min(1.0);
     let root = (1.0 - s).sqrt();
     let h = s / (1.0 + root);
     let lambda = ((mu - 1.0) / (mu + 1.0)) / (1.0 - 2.0 * h * mu / ((mu + 1.0) * (mu + 1.0)));
     let ls = lambda * lambda * s;
-    if !(lambda.is_finite() && ls < 1.0) {
+    if !(lambda.is_finite() && ls <= 1.0) {
         return None;
     }
     let y = curvature * len * len / 4.0 * (1.0 / (1.0 + root) - lambda * lambda / (1.0 + (1.0 - ls).sqrt()));
     // y carries the sign of the curvature, so the right-hand normal points away from the centre.
-    Some((b + c) * 0.5 + edge * (lambda / 2.0) + edge.right_normal() * (y / len))
+    let point = (b + c) * 0.5 + edge * (lambda / 2.0) + edge.right_normal() * (y / len);
+    point.is_finite().then_some(point)
 }
 
 #[cfg(test)]
@@ -95,7 +93,7 @@ mod tests {
     }
 
     #[test]
-    fn the_specs_check_value_both_ways() {
+    fn the_contracts_check_value_both_ways() {
         let (a, b, c, d) = (Point::new(1.0, 1.1), Point::new(2.2, 0.5), Point::new(3.0, 1.5), Point::new(3.5, 2.9));
         let expected = Point::new(2.64619661516195, 0.8388990046231528);
         for p in [new_point(a, b, c, d), new_point(d, c, b, a)] {
@@ -118,5 +116,30 @@ mod tests {
         let p = new_point(a, b, c, d);
         let expected = (b + c) * (9.0 / 16.0) - (a + d) * (1.0 / 16.0);
         assert!((p - expected).length() < 1e-15);
+    }
+
+    #[test]
+    fn a_right_angle_opposite_the_edge_gives_one_point_whatever_the_rounding() {
+        // (0, 3), (0, 0), (1, 3): the right angle at (0, 3) faces the edge from (0, 0) to (1, 3), a
+        // diameter of the circumcircle, where s = 1 in exact arithmetic. Moved and scaled copies round
+        // s to either side of 1; each must give the copy of one point. Not to 1e-15: √(1 − s) turns
+        // an ulp of s into 1e-8 (the rounded copies are triangles whose angle is off 90° by an ulp,
+        // and the rule is that sensitive there); the guard this clamp replaced jumped to the 4-point
+        // rule, 0.44 of |BC| away.
+        let corner = [Point::new(0.0, 3.0), Point::new(0.0, 0.0), Point::new(1.0, 3.0)];
+        let reference = new_point(corner[0], corner[1], corner[2], corner[0]);
+        assert!(reference.is_finite());
+        let mut seen_above = false;
+        for k in 0..200 {
+            let (shift, scale) = (Point::new(0.1 * k as f64 / 7.0, -0.3 * k as f64 / 11.0), 1.0 + k as f64 * 1e-3);
+            let map = |p: Point| p * scale + shift;
+            let [a, b, c] = corner.map(map);
+            let (vb, vc) = (SabinDodgson.vertex(a, b, c), SabinDodgson.vertex(b, c, a));
+            let blended = (vc.chord * vb.curvature + vb.chord * vc.curvature) / (vb.chord + vc.chord);
+            seen_above |= (blended * (c - b).length() / 2.0).powi(2) > 1.0;
+            let p = new_point(a, b, c, a);
+            assert!((p - map(reference)).length() < 1e-7 * scale, "copy {k}: {p:?}");
+        }
+        assert!(seen_above, "some copy should have rounded s past 1");
     }
 }
