@@ -235,7 +235,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     params: [
       {
         name: "w",
-        default: 0.3333333333333333,
+        default: 0.2,
         range: {
           low: 0.0,
           high: 1.0,
