@@ -53,7 +53,7 @@ web: web/node_modules/.package-lock.json
 	else sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; fi
 
 test-web: web install /usr/bin/chromium
-	cd web && npx tsc --noEmit && npx tsc -p tsconfig.lib.json && npx vitest run
+	cd web && npx tsc --noEmit && rm -rf lib && npx tsc -p tsconfig.lib.json && npx vitest run
 	cd web && CIRCLECUT_PYTHON=$(abspath $(BIN))/python npx vitest run --config vitest.e2e.config.ts
 
 # Every habit CI holds the code to: formatting, lints, types, docs, and generated files that are current.
@@ -86,7 +86,7 @@ package: install web
 	cargo publish --dry-run -p circlecut --quiet --allow-dirty
 	rm -rf out/dist && mkdir -p out && $(BIN)/python -m build --outdir out/dist > out/build.log 2>&1 || { cat out/build.log; exit 1; }
 	$(BIN)/twine check --strict out/dist/*
-	mkdir -p out && cd web && npx tsc -p tsconfig.lib.json && npm pack --dry-run --json --loglevel=error > ../out/npm-pack.json
+	mkdir -p out && cd web && rm -rf lib && npx tsc -p tsconfig.lib.json && npm pack --dry-run --json --loglevel=error > ../out/npm-pack.json
 	$(BIN)/python tools/check_packages.py out
 
 # Regenerates tests/vectors/, web/src/registry.ts, web/src/rules/index.ts, presets and the npm
