@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 
+import circlecut
+
 #: Edge-to-incircle tangency, relative to the radius, for lian4 (docs/schemes.md §3: ≤ 1e-13 after 12 levels).
 TANGENCY = 1e-13
 #: Points of one circle staying on it, relative to the radius (docs/schemes.md §4.3, §5: ≤ 1e-13 after 6 levels).
@@ -18,12 +20,15 @@ GOLDEN = 1e-12
 #: Two computations of one curve that differ only in rounding (transformed data, other masks).
 ROUNDING = 1e-10
 
-SCHEMES = ["chaikin", "dlg4", "quintic", "quartic3", "lian4", "ratbez", "nasri", "lian3", "lian3b", "sabin_dodgson"]
-LINEAR = ["chaikin", "dlg4", "quintic", "quartic3"]
-NONLINEAR = [s for s in SCHEMES if s not in LINEAR]
-#: Slots attached to each vertex, per scheme (docs/schemes.md §2–§5).
-VERTEX_SLOTS = {"dlg4": 1, "quintic": 1, "quartic3": 1, "lian3": 1, "sabin_dodgson": 1}
-ARITY = {"quartic3": 3, "lian3": 3}
+#: The registry's schemes, in its order, and the facts the tests need of each (the registry is the one
+#: source of them; the golden vectors and the level-size tests hold the rules to these facts).
+REGISTRY = {info["name"]: info for info in circlecut.schemes()}
+SCHEMES = list(REGISTRY)
+LINEAR = [name for name, info in REGISTRY.items() if info["linear"]]
+NONLINEAR = [name for name in SCHEMES if name not in LINEAR]
+#: Slots attached to each vertex, and points per vertex of a closed level, per scheme.
+VERTEX_SLOTS = {name: info["vertex_slots"] for name, info in REGISTRY.items()}
+ARITY = {name: info["arity"] for name, info in REGISTRY.items()}
 
 
 def cross(u, v):

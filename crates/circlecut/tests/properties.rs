@@ -41,8 +41,15 @@ fn polygon(min: usize, max: usize) -> impl Strategy<Value = Vec<Point>> {
     prop::collection::vec((-50.0..50.0f64, -50.0..50.0f64).prop_map(|(x, y)| Point::new(x, y)), min..max)
 }
 
-const SCHEMES: [&str; 10] =
-    ["chaikin", "dlg4", "quintic", "quartic3", "lian4", "ratbez", "nasri", "lian3", "lian3b", "sabin_dodgson"];
+/// Every scheme of the registry, in its order.
+fn schemes() -> impl Iterator<Item = &'static str> {
+    circlecut::registry().iter().map(|info| info.name)
+}
+
+/// The registry's nonlinear schemes.
+fn nonlinear() -> impl Iterator<Item = &'static str> {
+    circlecut::registry().iter().filter(|info| !info.is_linear()).map(|info| info.name)
+}
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
@@ -75,7 +82,7 @@ proptest! {
         let shift = shift % p.len();
         let mut rolled = p.clone();
         rolled.rotate_left(shift);
-        for name in SCHEMES {
+        for name in schemes() {
             let out = run(&p, name, 2, Topology::Closed);
             let mut expected = out.clone();
             let a = Scheme::by_name(name).unwrap().arity();
@@ -93,7 +100,7 @@ proptest! {
             Point::new(c * q.x - s * q.y + dx, s * q.x + c * q.y - dx / 2.0)
         };
         let moved: Vec<Point> = p.iter().map(|&q| map(q)).collect();
-        for name in ["lian4", "ratbez", "nasri", "lian3", "lian3b", "sabin_dodgson"] {
+        for name in nonlinear() {
             for topology in [Topology::Closed, Topology::Open { keep_ends: true }] {
                 let expected: Vec<Point> = run(&p, name, 2, topology).into_iter().map(map).collect();
                 let got = run(&moved, name, 2, topology);
@@ -113,7 +120,7 @@ proptest! {
         levels in 0usize..5, closed in any::<bool>()) {
         let p: Vec<Point> = coords.chunks_exact(2).map(|c| Point::new(c[0], c[1])).collect();
         let topology = if closed { Topology::Closed } else { Topology::Open { keep_ends: true } };
-        for name in SCHEMES {
+        for name in schemes() {
             if let Ok(out) = subdivide(&p, &Scheme::by_name(name).unwrap(), levels, topology, DEFAULT_MAX_POINTS) {
                 prop_assert!(out.iter().all(|q| q.is_finite()), "{}: {:?} -> non-finite", name, p);
             }
@@ -142,7 +149,7 @@ fn reversal_gives_the_same_curve_except_for_nasri() {
     let p =
         [Point::new(0.0, 0.0), Point::new(4.0, 0.5), Point::new(5.0, 3.0), Point::new(2.0, 2.0), Point::new(0.5, 4.0)];
     let reversed: Vec<Point> = p.iter().rev().copied().collect();
-    for name in SCHEMES {
+    for name in schemes() {
         let scheme = Scheme::by_name(name).unwrap();
         let edge_slots = scheme.arity() - scheme.vertex_slots();
         let mut forward = run(&p, name, 1, Topology::Closed);
@@ -163,7 +170,7 @@ fn threads_change_nothing_but_speed() {
             Point::new(t.cos() * (1.0 + 0.2 * (7.0 * t).sin()), t.sin() * (1.0 + 0.2 * (5.0 * t).cos()))
         })
         .collect();
-    for name in SCHEMES {
+    for name in schemes() {
         let scheme = Scheme::by_name(name).unwrap();
         for topology in [Topology::Closed, Topology::Open { keep_ends: true }, Topology::Open { keep_ends: false }] {
             let run =
