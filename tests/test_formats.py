@@ -159,6 +159,7 @@ MALFORMED = {
     "geojson": '{"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [0, 1]]]}',
     "svg": '<svg xmlns="http://www.w3.org/2000/svg"><polygon points="0,0 1,0',
     "dxf": "0\nSECTION\n2\nNOT A DRAWING\n",
+    "topojson": '{"type": "Topology", "arcs": [[[0, 0]]], "objects": {}}',
 }
 
 

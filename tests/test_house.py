@@ -105,6 +105,7 @@ LAYERS = [
         "circlecut.pipeline",
         "circlecut.schemes",
         "circlecut.api",
+        "circlecut.arcgraph",
         "circlecut.document",
     },
     {"circlecut.formats", "circlecut.integrations"},

@@ -1,4 +1,5 @@
-"""Levels chosen by accuracy: tolerance (distance to the next level) and max_segment (longest edge)."""
+"""Levels chosen by accuracy: tolerance (distance to the limit curve, with few points) and max_segment
+(longest edge)."""
 
 import json
 import subprocess
@@ -11,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import circlecut
-from circlecut.accuracy import level_distance, longest_edge
+from circlecut.accuracy import choose_level, level_distance, longest_edge
 from support import SCHEMES
 
 QUAD = np.array([[0.0, 0.0], [4.0, 0.0], [5.0, 3.0], [1.0, 4.0]])
@@ -47,20 +48,29 @@ def test_the_cheap_distance_is_never_below_the_true_one(name, closed, cells):
         p = q
 
 
-@pytest.mark.parametrize("name", ["lian4", "chaikin", "quintic", "dlg4"])
+@pytest.mark.parametrize("name", ["lian4", "chaikin", "quintic", "dlg4", "lian3b", "sabin_dodgson"])
 @pytest.mark.parametrize("closed", [True, False])
-def test_tolerance_takes_the_fewest_levels_that_reach_it(name, closed):
+def test_tolerance_gives_few_points_within_it_of_the_limit_curve(name, closed):
+    """The contract of tolerance=T: within T of the scheme's limit curve (here: of a level 3 finer than
+    the one reached, and of a far finer one), with at most twice the points shapely's simplify(T)
+    keeps of that finer level."""
+    shapely = pytest.importorskip("shapely")
     chosen = circlecut.scheme(name)
-    offset = 1 if (not closed and chosen.vertex_slots == 0) else 0
+    run = circlecut.Options(keep_ends=True).run()
     for tolerance in (0.5, 0.05, 0.005):
         curve = circlecut.subdivide(QUAD, name, tolerance=tolerance, closed=closed)
-        levels = next(L for L in range(20) if len(circlecut.subdivide(QUAD, name, L, closed)) == len(curve))
-        np.testing.assert_array_equal(curve, circlecut.subdivide(QUAD, name, levels, closed))
-        finer = circlecut.subdivide(QUAD, name, levels + 1, closed)
-        assert level_distance(curve, finer, chosen.arity, closed, offset) <= tolerance
-        if levels > 0:
-            coarser = circlecut.subdivide(QUAD, name, levels - 1, closed)
-            assert level_distance(coarser, curve, chosen.arity, closed, offset) > tolerance
+        level, _ = choose_level(chosen, QUAD, closed, run, tolerance, None)
+        finer = circlecut.subdivide(QUAD, name, level + 3, closed)
+        limit = circlecut.subdivide(QUAD, name, level + 6, closed)
+        assert hausdorff(curve, finer, closed) <= tolerance
+        assert hausdorff(curve, limit, closed) <= tolerance
+        line = (shapely.LinearRing if closed else shapely.LineString)(finer)
+        simplified = len(shapely.get_coordinates(shapely.simplify(line, tolerance, preserve_topology=False)))
+        assert len(curve) <= 2 * simplified, (len(curve), simplified)
+        # The level reached is the fewest whose bound on the distance to the limit is half the tolerance.
+        if level > 0:
+            coarser = circlecut.subdivide(QUAD, name, level - 1, closed)
+            assert hausdorff(coarser, limit, closed) > tolerance / 8
 
 
 def test_max_segment_levels_until_no_edge_is_longer():

@@ -57,21 +57,33 @@ def longest_edge(points: NDArray[np.float64], closed: bool) -> float:
     return float(np.hypot(*np.diff(p, axis=0).T).max())
 
 
-def by_accuracy(
+#: The ratio of successive level distances assumed at least, when bounding the distance to the limit
+#: curve: a curve with a continuous tangent converges at least this fast once its cuts settle
+#: (measured: 1/4 for every scheme here, from level 2 on, on the paper's shapes).
+SLOWEST_DECAY = 0.25
+#: A ratio above this means the levels have not settled yet: no bound is trusted.
+UNSETTLED_DECAY = 0.9
+
+
+def choose_level(
     chosen: Any,
     points: NDArray[np.float64],
     closed: bool,
     run: _native.Run,
     tolerance: float | None,
     max_segment: float | None,
-) -> NDArray[np.float64]:
-    """Subdivide until the curve is within ``tolerance`` of its next level and no edge is longer than
-    ``max_segment`` (either may be None); the curve at that level. ``chosen`` is a scheme object;
-    ``run`` its budget and ends."""
+) -> tuple[int, float]:
+    """The fewest levels whose curve lies within ``tolerance / 2`` of the scheme's limit curve and has
+    no edge longer than ``max_segment`` (either may be None), and that bound on its distance to the
+    limit (0 without a tolerance).
+
+    The bound: ``d_L`` (``level_distance`` from level L to level L + 1) times ``1 / (1 − r)``, the sum
+    of the distances of all later levels if each is at most ``r`` times the one before, with ``r`` the
+    last measured ratio ``d_L / d_{L−1}`` or ``SLOWEST_DECAY``, whichever is larger."""
     keep_ends, max_points = run.keep_ends, run.max_points
     offset = 1 if (not closed and keep_ends and chosen.vertex_slots == 0) else 0
     unlimited = _native.Run(NATIVE_MAX, run.threads, keep_ends)
-    curve = points
+    curve, before = points, None
     for level in range(MAX_LEVELS + 1):
         long_edges = max_segment is not None and longest_edge(curve, closed) > max_segment
         size = chosen._layout.level_sizes(len(curve), 1, closed, unlimited)[-1]
@@ -82,10 +94,43 @@ def by_accuracy(
                 f"{size} points, over the budget of {max_points}"
             )
         finer = chosen._run(curve, 1, closed, unlimited)
-        if not long_edges and (
-            tolerance is None or level_distance(curve, finer, chosen.arity, closed, offset) <= tolerance
-        ):
-            # The same curve as asking for these levels directly (one frame for all of them).
-            return chosen._run(points, level, closed, run)
-        curve = finer
+        distance = level_distance(curve, finer, chosen.arity, closed, offset) if tolerance is not None else 0.0
+        ratio = max(distance / before, SLOWEST_DECAY) if before else 0.5
+        bound = distance / (1 - ratio) if ratio < UNSETTLED_DECAY else np.inf
+        if not long_edges and (tolerance is None or bound <= tolerance / 2):
+            return level, bound
+        curve, before = finer, distance
     raise InputError(f"tolerance {tolerance} not reached in {MAX_LEVELS} levels")
+
+
+def thinned(
+    chosen: Any,
+    points: NDArray[np.float64],
+    level: int,
+    closed: bool,
+    run: _native.Run,
+    tolerance: float | None,
+    bound: float,
+) -> NDArray[np.float64]:
+    """Level ``level`` of ``points``, with every point dropped whose removal keeps it within
+    ``tolerance − bound`` of itself (Douglas–Peucker): within ``tolerance`` of the limit curve, with
+    about as few points as that needs. Without a tolerance, or at level 0, the level itself."""
+    curve = chosen._run(points, level, closed, run)
+    if tolerance is None or level == 0 or len(curve) < 3:
+        return curve
+    kept = _native.simplify(curve, max(tolerance - bound, 0.0), closed)
+    return np.ascontiguousarray(curve[kept])
+
+
+def by_accuracy(
+    chosen: Any,
+    points: NDArray[np.float64],
+    closed: bool,
+    run: _native.Run,
+    tolerance: float | None,
+    max_segment: float | None,
+) -> NDArray[np.float64]:
+    """The curve ``tolerance`` and ``max_segment`` ask for (see ``choose_level`` and ``thinned``;
+    with ``max_segment`` no point is dropped, so that no edge grows)."""
+    level, bound = choose_level(chosen, points, closed, run, tolerance, max_segment)
+    return thinned(chosen, points, level, closed, run, None if max_segment is not None else tolerance, bound)

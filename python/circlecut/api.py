@@ -10,11 +10,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from . import arcgraph
 from ._checks import as_points
 from .document import Curve
 from .errors import BadOffsetsError, InputError
 from .options import Options
-from .pipeline import Progress, smooth_arrays
+from .pipeline import Progress, Report, smooth_arrays
 from .schemes import NonlinearScheme, Scheme, resolve_scheme
 
 SchemeLike = str | Scheme | NonlinearScheme
@@ -118,6 +119,115 @@ def _curves(coords: Any, offsets: ArrayLike | None) -> list[NDArray[np.float64]]
     return [points[cuts[i] : cuts[i + 1]] for i in range(len(cuts) - 1)]
 
 
+def smooth_collection(
+    chosen: Scheme | NonlinearScheme,
+    curves: Sequence[NDArray[np.float64]],
+    closed: Sequence[bool],
+    options: Options,
+    *,
+    labels: Sequence[str | None] | None = None,
+    groups: Sequence[int] | None = None,
+    progress: Progress | None = None,
+    report: Report | None = None,
+    shared: bool = True,
+) -> list[NDArray[np.float64]]:
+    """The curves of one collection (a document, a GeoDataFrame) smoothed together: when ``shared``
+    (a map, whose borders are shared) and ``options.topology``, every border two or more of them
+    share is smoothed once (``arcgraph``);
+    geometry that smoothing would make invalid is handled as ``options.on_invalid`` says (default
+    ``reduce``). ``groups`` says which curves make one geometry (they may not cross one another)."""
+    flags = np.array([bool(c) for c in closed], dtype=bool)
+    own = list(range(len(curves))) if groups is None else list(groups)
+    on_invalid = options.on_invalid or "reduce"
+    topology = shared and options.topology and len(curves) > 1 and all(np.isfinite(c).all() for c in curves)
+    if topology and (options.snap is not None or arcgraph.shares_vertices(curves, flags)):
+        graph, seen = arcgraph.build(curves, flags, options.snap)
+        if graph.shares():
+            return _smooth_arcs(chosen, graph, seen, flags, options, labels, own, on_invalid, progress, report)
+    coords, offsets = smooth_arrays(
+        chosen,
+        curves,
+        flags,
+        options,
+        labels=labels,
+        groups=own,
+        on_invalid=on_invalid,
+        progress=progress,
+        report=report,
+    )
+    return [coords[offsets[k] : offsets[k + 1]] for k in range(len(curves))]
+
+
+def _smooth_arcs(
+    chosen: Scheme | NonlinearScheme,
+    graph: arcgraph.ArcGraph,
+    curves: Sequence[NDArray[np.float64]],
+    flags: NDArray[np.bool_],
+    options: Options,
+    labels: Sequence[str | None] | None,
+    groups: list[int],
+    on_invalid: str,
+    progress: Progress | None,
+    report: Report | None,
+) -> list[NDArray[np.float64]]:
+    """The arcs of the graph smoothed once each (open ones keep their end nodes), the curves rebuilt
+    from them; curves outside the graph smoothed alone."""
+    names = [labels[i] if labels is not None and labels[i] else f"curve {i}" for i in range(len(curves))]
+    arc_names: list[str | None] = [None] * len(graph.arcs)
+    for i, uses in enumerate(graph.uses):
+        for arc, _ in uses or ():
+            arc_names[arc] = arc_names[arc] or f"{names[i]} (arc {arc})"
+    corners = _arc_corners(graph, curves, options) if options.corners is not None else None
+    arc_options = options.with_(keep_ends=True, corners=None) if corners is not None else options.with_(keep_ends=True)
+    coords, offsets = smooth_arrays(
+        chosen,
+        graph.arcs,
+        graph.closed,
+        arc_options,
+        labels=arc_names,
+        groups=[0] * len(graph.arcs),
+        corners=corners,
+        on_invalid=on_invalid,
+        progress=progress,
+        report=report,
+    )
+    smoothed = [coords[offsets[k] : offsets[k + 1]] for k in range(len(graph.arcs))]
+    rebuilt = graph.curves(smoothed, flags)
+    alone = [i for i, curve in enumerate(rebuilt) if curve is None]
+    if alone:
+        coords, offsets = smooth_arrays(
+            chosen,
+            [curves[i] for i in alone],
+            flags[alone],
+            options,
+            labels=[names[i] for i in alone],
+            groups=[groups[i] for i in alone],
+            on_invalid=on_invalid,
+            report=report,
+        )
+        for k, i in enumerate(alone):
+            rebuilt[i] = coords[offsets[k] : offsets[k + 1]]
+    return [r if r is not None else np.zeros((0, 2)) for r in rebuilt]
+
+
+def _arc_corners(
+    graph: arcgraph.ArcGraph, curves: Sequence[NDArray[np.float64]], options: Options
+) -> list[list[int] | None]:
+    """``options.corners`` (vertex indices of every curve) as positions on the arcs: an arc vertex is
+    a corner where it is one of a curve that runs along the arc."""
+    listed = options.corners or ()
+    marked: set[tuple[float, float]] = set()
+    for points in curves:
+        for index in listed:
+            if 0 <= index < len(points):
+                marked.add((float(points[index][0]), float(points[index][1])))
+    out: list[list[int] | None] = []
+    for arc in graph.arcs:
+        hits = [k for k, (x, y) in enumerate(arc.tolist()) if (x, y) in marked]
+        out.append(hits or None)
+    return out
+
+
 def smooth_curves(
     curves: Sequence[Curve],
     scheme: SchemeLike = "lian4",
@@ -125,10 +235,14 @@ def smooth_curves(
     *,
     options: Options | None = None,
     progress: Progress | None = None,
+    report: Report | None = None,
+    shared: bool = False,
     **settings: Any,
 ) -> None:
-    """Smooth a document's ``Curve`` objects in place (each gets its new points); errors name a
-    curve by its ``where`` label; ``progress(done, total)`` is called as the work goes."""
+    """Smooth a document's ``Curve`` objects in place (each gets its new points), as one collection
+    (``smooth_collection``: validity, and shared borders when ``shared``, as in a map); errors name a
+    curve by its ``where`` label; ``progress(done, total)`` is called as the work goes; ``report``
+    learns what was held back."""
     chosen, opts = resolve_scheme(scheme, levels, options, settings)
     arrays = []
     for i, curve in enumerate(curves):
@@ -136,7 +250,17 @@ def smooth_curves(
             arrays.append(as_points(curve.points))
         except InputError as exc:
             raise InputError(f"{curve.where or f'curve {i}'}: {exc}", curve=i, label=curve.where) from None
-    flags = np.array([bool(c.closed) for c in curves], dtype=bool)
-    coords, offsets = smooth_arrays(chosen, arrays, flags, opts, labels=[c.where for c in curves], progress=progress)
-    for k, curve in enumerate(curves):
-        curve.points = coords[offsets[k] : offsets[k + 1]]
+    groups = [curve.group if curve.group is not None else -1 - i for i, curve in enumerate(curves)]
+    results = smooth_collection(
+        chosen,
+        arrays,
+        [bool(c.closed) for c in curves],
+        opts,
+        labels=[c.where for c in curves],
+        groups=groups,
+        progress=progress,
+        report=report,
+        shared=shared,
+    )
+    for curve, points in zip(curves, results):
+        curve.points = points

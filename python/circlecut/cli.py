@@ -15,7 +15,7 @@ from typing import Any, NoReturn, TextIO
 from ._native import __version__
 from .api import smooth_curves
 from .errors import InputError, InternalError, MissingDependencyError
-from .formats import FORMATS, ReadSettings, convert, format_of, read
+from .formats import FORMATS, ReadSettings, convert, detect, format_of, read
 from .formats.files import read_text, write_atomic
 from .options import DEFAULT_MAX_POINTS, Options
 from .schemes import registry
@@ -195,25 +195,11 @@ def _schemes_table() -> str:
     return "\n".join("  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows) + "\n"
 
 
-def sniff(text: str) -> str:
-    """The format of text from standard input: SVG, DXF or GeoJSON by their look, else JSON, else CSV."""
-    head = text.lstrip()[:4096]
-    if head.startswith("<"):
-        return "svg"
-    if head.startswith("0") and "SECTION" in head[:200]:
-        return "dxf"
-    if head.startswith("{") and '"type"' in head and '"points"' not in head:
-        return "geojson"
-    if head.startswith(("[", "{")):
-        return "json"
-    return "csv"
-
-
 def _read(args: argparse.Namespace) -> tuple[Any, str]:
     """The input document and its format."""
     known = args.from_format or (None if args.input == "-" else format_of(args.input))
     text = read_text(args.input)
-    source = known or sniff(text)
+    source = known or detect(text)
     settings = ReadSettings(default_closed=not args.open, flatten_tolerance=args.flatten_tolerance)
     return read(text, source, settings), source
 
@@ -236,7 +222,7 @@ def _smooth(args: argparse.Namespace) -> None:
     document, source = _read(args)
     target = format_of(args.output, args.to_format, fallback=source)
     progress = Progress(sum(len(c.points) for c in document.curves), quiet=args.quiet)
-    smooth_curves(document.curves, chosen, options=options, progress=progress.update)
+    smooth_curves(document.curves, chosen, options=options, progress=progress.update, shared=document.shares_borders)
     progress.close()
     write_atomic(args.output or "-", convert(document, target))
 

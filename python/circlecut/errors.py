@@ -105,6 +105,12 @@ class TooManyPointsError(InputError):
     kind = "too_many_points"
 
 
+class BadValueError(InputError):
+    """An argument out of its range (a tolerance, say)."""
+
+    kind = "bad_value"
+
+
 class FormatError(InputError):
     """A document circlecut cannot read: the message names the element, feature or line."""
 
@@ -146,6 +152,7 @@ KINDS: dict[str, type[Located]] = {
         BufferLengthError,
         TooManyPointsError,
         AllocationError,
+        BadValueError,
     )
 }
 
@@ -170,6 +177,7 @@ __all__ = [
     "BadOffsetsError",
     "BadParameterError",
     "BadRuleError",
+    "BadValueError",
     "BufferLengthError",
     "FormatError",
     "InputError",

@@ -40,7 +40,17 @@ class Options:
     - ``corners``: vertex indices that stay sharp, likewise;
     - ``max_points``: the point budget of a call (default 50 million): a larger output is refused
       before any work;
-    - ``threads``: threads a large level may use (default every core; the result is the same).
+    - ``threads``: threads a large level may use (default every core; the result is the same);
+    - ``topology``: documents keep shared borders shared (default True): every boundary that two or
+      more rings or lines share is smoothed once, as an arc between the nodes where the sharing
+      starts and stops (``docs/topology.md``);
+    - ``snap``: vertices this close count as one when shared borders are found (rounded to a grid of
+      this size first; default None: only exactly equal vertices are shared);
+    - ``on_invalid``: what happens where smoothing would make a valid geometry invalid (a ring or
+      line crossing itself or another, arcs crossing): ``"reduce"`` refines those curves less, down to
+      leaving them as they were; ``"raise"`` names the curve; ``"keep"`` keeps what the scheme gives.
+      Default: ``"reduce"`` for documents, ``"keep"`` for arrays (``subdivide`` and
+      ``subdivide_many`` give exactly the levels asked for).
     """
 
     levels: int | None = None
@@ -51,6 +61,9 @@ class Options:
     corners: tuple[int, ...] | None = field(default=None)
     max_points: int = DEFAULT_MAX_POINTS
     threads: int | None = None
+    topology: bool = True
+    snap: float | None = None
+    on_invalid: str | None = None
 
     def __post_init__(self) -> None:
         checked: dict[str, Any] = {
@@ -62,6 +75,9 @@ class Options:
             "corners": None if self.corners is None else _as_indices(self.corners),
             "max_points": as_count("max_points", self.max_points),
             "threads": None if self.threads is None else as_count("threads", self.threads),
+            "topology": _as_bool("topology", self.topology),
+            "snap": None if self.snap is None else as_positive("snap", self.snap),
+            "on_invalid": None if self.on_invalid is None else _as_choice("on_invalid", self.on_invalid, ON_INVALID),
         }
         if checked["levels"] is not None and (checked["tolerance"] is not None or checked["max_segment"] is not None):
             raise InputError("give levels, or tolerance/max_segment to choose them, not both")
@@ -111,6 +127,16 @@ class Options:
             if getattr(self, f.name) != f.default
         ]
         return f"Options({', '.join(changed)})"
+
+
+#: What ``on_invalid`` may be.
+ON_INVALID = ("reduce", "raise", "keep")
+
+
+def _as_choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
+    if value not in choices:
+        raise InputError(f"{name} must be one of {', '.join(repr(c) for c in choices)}, got {value!r}")
+    return str(value)
 
 
 def _as_bool(name: str, value: Any) -> bool:

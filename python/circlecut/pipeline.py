@@ -1,12 +1,17 @@
 """The one smoothing path: curves in, curves out, whatever they came from (an array, a batch, a
 document of any format, a GeoDataFrame).
 
-1. Curves with corners (``keep_corners``, ``corners``) are cut into open pieces that keep their ends.
-2. The point budget is checked for the whole call before any work (fixed levels), or as each curve's
-   level is chosen (``tolerance``, ``max_segment``).
-3. Fixed levels run as native batch calls of about ``CHUNK_POINTS`` input points each (progress is
-   reported between them); accuracy runs curve by curve.
-4. Pieces are joined again; errors name the caller's curve (its label, or ``curve i``).
+1. Curves with corners (``keep_corners``, ``corners``) are cut into open pieces that keep their ends:
+   the *jobs*.
+2. Each job's level: ``options.levels``, or the fewest that reach ``tolerance`` and ``max_segment``.
+3. The point budget is checked for the whole call, before the levels are computed.
+4. The levels run as native batch calls, a batch per level and kind of end, of about
+   ``CHUNK_POINTS`` input points each (progress is reported between them); with a tolerance, every
+   point the result can do without is dropped.
+5. If asked (``on_invalid``), jobs that now cross themselves or one another where their input did
+   not are refined less, level by level, down to their input if need be (``reduce``); or the call
+   fails naming the curve (``raise``).
+6. Pieces are joined again; errors name the caller's curve (its label, or ``curve i``).
 
 The scheme is any circlecut scheme object (it brings its own ``_run``, ``_batch`` and ``_layout``).
 """
@@ -14,31 +19,44 @@ The scheme is any circlecut scheme object (it brings its own ``_run``, ``_batch`
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from . import _native
 from ._checks import NATIVE_MAX
-from .accuracy import by_accuracy
+from .accuracy import choose_level, thinned
 from .corners import corner_indices, is_still, join, pieces
 from .errors import InputError, Located, TooManyPointsError, relabel
-from .options import Options
+from .options import ON_INVALID, Options
 
-#: Input points per native batch call of a document, so that progress can be shown between calls.
+#: Input points per native batch call, so that progress can be shown between calls.
 CHUNK_POINTS = 1 << 16
 
 Points = NDArray[np.float64]
 Progress = Callable[[int, int], None]
 
 
+@dataclass
+class Report:
+    """What a call did beyond its levels: how many jobs (curves, arcs or pieces) it smoothed and how
+    many it held back below their level to keep the geometry valid, with their labels."""
+
+    jobs: int = 0
+    held_back: int = 0
+    held_back_labels: list[str] = field(default_factory=list)
+
+
 class _Job:
-    """A curve, or a piece of one, to smooth: its points, closure, ends and the caller's curve."""
+    """A curve, or a piece of one, to smooth: its points, closure, ends, the caller's curve, and the
+    group of curves it may not cross."""
 
-    __slots__ = ("closed", "keep_ends", "owner", "points")
+    __slots__ = ("closed", "group", "keep_ends", "owner", "points")
 
-    def __init__(self, points: Points, closed: bool, keep_ends: bool, owner: int):
-        self.points, self.closed, self.keep_ends, self.owner = points, closed, keep_ends, owner
+    def __init__(self, points: Points, closed: bool, keep_ends: bool, owner: int, group: int):
+        self.points, self.closed, self.keep_ends, self.owner, self.group = points, closed, keep_ends, owner, group
 
 
 def smooth_arrays(
@@ -50,10 +68,18 @@ def smooth_arrays(
     labels: Sequence[str | None] | None = None,
     single: bool = False,
     progress: Progress | None = None,
+    groups: Sequence[int] | None = None,
+    corners: Sequence[Sequence[int] | None] | None = None,
+    on_invalid: str = "keep",
+    report: Report | None = None,
 ) -> tuple[Points, NDArray[np.int64]]:
     """Every curve smoothed by ``chosen`` with ``options``: the results as ragged arrays
     ``(coords, offsets)``. ``closed`` has one flag per curve; ``labels`` name the curves in errors
-    (``None``: ``curve i``; ``single``: no name at all)."""
+    (``None``: ``curve i``; ``single``: no name at all). ``groups`` says which curves may not cross one
+    another (default: each curve only itself); ``corners`` gives each curve its own corner indices
+    (default: ``options.corners`` for all); ``on_invalid`` is ``keep``, ``reduce`` or ``raise``."""
+    if on_invalid not in ON_INVALID:
+        raise InputError(f"on_invalid must be one of {', '.join(ON_INVALID)}, got {on_invalid!r}")
 
     def name(i: int) -> str | None:
         if single:
@@ -65,11 +91,18 @@ def smooth_arrays(
         label = name(i)
         return relabel(error, label, curve=i) if label is not None and isinstance(error, Located) else error
 
-    jobs, plans = _plan(curves, closed, options, blame)
-    if options.by_accuracy:
-        results = _by_accuracy(chosen, jobs, options, blame, progress)
-    else:
-        results = _fixed_levels(chosen, jobs, options, blame, progress)
+    group_of = list(range(len(curves))) if groups is None else list(groups)
+    jobs, plans = _plan(curves, closed, options, blame, group_of, corners)
+    levels, bounds = _levels(chosen, jobs, options, blame)
+    _check_budget(chosen, jobs, levels, options.max_points)
+    results = _compute(chosen, jobs, list(range(len(jobs))), levels, bounds, options, blame, progress)
+    held: set[int] = set()
+    if on_invalid != "keep" and jobs:
+        held = _keep_valid(chosen, jobs, levels, bounds, results, options, blame, on_invalid, name)
+    if report is not None:
+        report.jobs += len(jobs)
+        report.held_back += len(held)
+        report.held_back_labels.extend(name(jobs[j].owner) or "the curve" for j in sorted(held))
     joined = []
     for i, plan in enumerate(plans):
         curve = (
@@ -82,33 +115,35 @@ def smooth_arrays(
 
 
 def _plan(
-    curves: Sequence[Points], closed: NDArray[np.bool_], options: Options, blame: Callable[[Exception, int], Exception]
+    curves: Sequence[Points],
+    closed: NDArray[np.bool_],
+    options: Options,
+    blame: Callable[[Exception, int], Exception],
+    groups: list[int],
+    corners: Sequence[Sequence[int] | None] | None,
 ) -> tuple[list[_Job], list[Any]]:
     """The jobs, and per curve its job or its pieces (a job index, or a still piece passed through)."""
     jobs: list[_Job] = []
     plans: list[Any] = []
     for i, points in enumerate(curves):
         is_closed = bool(closed[i])
+        listed = options.corners if corners is None else corners[i]
         cut = None
-        if options.cuts_corners:
+        if options.keep_corners is not None or listed is not None:
             try:
                 if not is_closed and not options.keep_ends:
                     raise InputError(
                         "corners cut a curve into pieces that keep their ends: "
                         "keep_ends=False does not go with keep_corners or corners"
                     )
-                found = (
-                    corner_indices(points, is_closed, options.keep_corners, options.corners)
-                    if len(points)
-                    else np.zeros(0, int)
-                )
+                found: Any = corner_indices(points, is_closed, options.keep_corners, listed) if len(points) else []
             except InputError as exc:
                 raise blame(exc, i) from None
             if len(found) and len(points) >= 2:
-                cut = pieces(points, is_closed, found)
+                cut = pieces(points, is_closed, np.asarray(found))
         if cut is None:
             plans.append(len(jobs))
-            jobs.append(_Job(points, is_closed, options.keep_ends, i))
+            jobs.append(_Job(points, is_closed, options.keep_ends, i, groups[i]))
             continue
         plan: list[Any] = []
         for piece in cut:
@@ -116,66 +151,40 @@ def _plan(
                 plan.append(piece)
             else:
                 plan.append(len(jobs))
-                jobs.append(_Job(piece, False, True, i))
+                jobs.append(_Job(piece, False, True, i, groups[i]))
         plans.append(plan)
     return jobs, plans
 
 
-def _fixed_levels(
-    chosen: Any,
-    jobs: list[_Job],
-    options: Options,
-    blame: Callable[[Exception, int], Exception],
-    progress: Progress | None,
-) -> list[Points]:
-    """Every job at ``options.levels``, the budget checked for all of them first, in batch calls of
-    about ``CHUNK_POINTS`` input points (one kind of ends per call); a lone curve in one call of its
-    own (it may stream its levels and share them among threads)."""
-    levels = options.level_count
-    _check_budget(chosen, jobs, levels, options.max_points)
-    results: list[Points] = [np.zeros((0, 2))] * len(jobs)
-    done = 0
-    for ends in (True, False):
-        run = options.run(keep_ends=ends)
-        chosen_jobs = [j for j, job in enumerate(jobs) if job.keep_ends == ends]
-        start = 0
-        while start < len(chosen_jobs):
-            stop, size = start, 0
-            while stop < len(chosen_jobs) and (stop == start or size < CHUNK_POINTS):
-                size += len(jobs[chosen_jobs[stop]].points)
-                stop += 1
-            chunk = chosen_jobs[start:stop]
-            try:
-                if len(chunk) == 1:
-                    job = jobs[chunk[0]]
-                    results[chunk[0]] = chosen._run(job.points, levels, job.closed, run)
-                else:
-                    coords, offsets = _ragged([jobs[j].points for j in chunk])
-                    flags = np.array([jobs[j].closed for j in chunk], dtype=bool)
-                    out, out_offsets = chosen._batch(coords, offsets, flags, levels, run)
-                    for k, j in enumerate(chunk):
-                        results[j] = out[out_offsets[k] : out_offsets[k + 1]]
-            except (InputError, MemoryError) as exc:
-                inner = getattr(exc, "curve", None)
-                owner = jobs[chunk[inner if inner is not None and len(chunk) > 1 else 0]].owner
-                raise blame(exc, owner) from None
-            done += len(chunk)
-            start = stop
-            if progress is not None:
-                progress(done, len(jobs))
-    return results
-
-
-def _check_budget(chosen: Any, jobs: list[_Job], levels: int, max_points: int) -> None:
-    """The whole call's output within the budget, before any work. A curve the core refuses for its
-    own reason (too few points, say) counts as empty here: its batch call names it."""
-    sizes: dict[tuple[int, bool, bool], int] = {}
-    total = 0
+def _levels(
+    chosen: Any, jobs: list[_Job], options: Options, blame: Callable[[Exception, int], Exception]
+) -> tuple[list[int], list[float]]:
+    """Each job's level and the bound on its distance to the limit curve (tolerance only)."""
+    if not options.by_accuracy:
+        return [options.level_count] * len(jobs), [0.0] * len(jobs)
+    levels, bounds = [], []
     for job in jobs:
-        key = (len(job.points), job.closed, job.keep_ends)
+        try:
+            level, bound = choose_level(
+                chosen, job.points, job.closed, options.run(job.keep_ends), options.tolerance, options.max_segment
+            )
+        except (InputError, MemoryError) as exc:
+            raise blame(exc, job.owner) from None
+        levels.append(level)
+        bounds.append(bound)
+    return levels, bounds
+
+
+def _check_budget(chosen: Any, jobs: list[_Job], levels: list[int], max_points: int) -> None:
+    """The whole call's output within the budget, before the levels are computed. A curve the core
+    refuses for its own reason (too few points, say) counts as empty here: its batch call names it."""
+    sizes: dict[tuple[int, bool, bool, int], int] = {}
+    total = 0
+    for job, level in zip(jobs, levels):
+        key = (len(job.points), job.closed, job.keep_ends, level)
         if key not in sizes:
             try:
-                sizes[key] = chosen.level_sizes(key[0], levels, closed=key[1], keep_ends=key[2], max_points=NATIVE_MAX)[
+                sizes[key] = chosen.level_sizes(key[0], level, closed=key[1], keep_ends=key[2], max_points=NATIVE_MAX)[
                     -1
                 ]
             except TooManyPointsError:
@@ -185,38 +194,109 @@ def _check_budget(chosen: Any, jobs: list[_Job], levels: int, max_points: int) -
         total += sizes[key]
     if total > max_points:
         size = "more than 2**64" if total > NATIVE_MAX else str(total)
+        most = max(levels) if levels else 0
         raise TooManyPointsError(
-            f"the output would have {size} points after {levels} levels, over the budget of {max_points} points"
+            f"the output would have {size} points after {most} levels, over the budget of {max_points} points"
         )
 
 
-def _by_accuracy(
+def _compute(
     chosen: Any,
     jobs: list[_Job],
+    which: list[int],
+    levels: list[int],
+    bounds: list[float],
     options: Options,
     blame: Callable[[Exception, int], Exception],
     progress: Progress | None,
+    results: list[Points] | None = None,
 ) -> list[Points]:
-    """Every job at the levels its accuracy chooses, with one budget for all of them."""
-    results = []
-    left = options.max_points
-    for k, job in enumerate(jobs):
-        try:
-            curve = by_accuracy(
-                chosen,
-                job.points,
-                job.closed,
-                options.with_(max_points=left).run(job.keep_ends),
-                options.tolerance,
-                options.max_segment,
-            )
-        except (InputError, MemoryError) as exc:
-            raise blame(exc, job.owner) from None
-        left -= len(curve)
-        results.append(curve)
-        if progress is not None:
-            progress(k + 1, len(jobs))
+    """The jobs ``which`` at their levels: in batch calls of one level and kind of end, of about
+    ``CHUNK_POINTS`` input points each, a lone curve in one call of its own (it may stream its levels
+    and share them among threads); with a tolerance, thinned (``accuracy.thinned``)."""
+    results = results if results is not None else [np.zeros((0, 2))] * len(jobs)
+    thin = options.tolerance if options.max_segment is None else None
+    done = 0
+    by_kind: dict[tuple[int, bool], list[int]] = {}
+    for j in which:
+        by_kind.setdefault((levels[j], jobs[j].keep_ends), []).append(j)
+    for (level, ends), chosen_jobs in sorted(by_kind.items()):
+        run = options.run(keep_ends=ends)
+        start = 0
+        while start < len(chosen_jobs):
+            stop, size = start, 0
+            while stop < len(chosen_jobs) and (stop == start or size < CHUNK_POINTS):
+                size += len(jobs[chosen_jobs[stop]].points)
+                stop += 1
+            chunk = chosen_jobs[start:stop]
+            try:
+                if len(chunk) == 1 or thin is not None:
+                    for j in chunk:
+                        job = jobs[j]
+                        results[j] = thinned(chosen, job.points, level, job.closed, run, thin, bounds[j])
+                else:
+                    coords, offsets = _ragged([jobs[j].points for j in chunk])
+                    flags = np.array([jobs[j].closed for j in chunk], dtype=bool)
+                    out, out_offsets = chosen._batch(coords, offsets, flags, level, run)
+                    for k, j in enumerate(chunk):
+                        results[j] = out[out_offsets[k] : out_offsets[k + 1]]
+            except (InputError, MemoryError) as exc:
+                inner = getattr(exc, "curve", None)
+                at = chunk[inner] if inner is not None and len(chunk) > 1 and thin is None else chunk[0]
+                raise blame(exc, jobs[at].owner) from None
+            done += len(chunk)
+            start = stop
+            if progress is not None:
+                progress(done, len(which))
     return results
+
+
+def crossing_pairs(curves: Sequence[Points], closed: Sequence[bool], groups: Sequence[int]) -> set[tuple[int, int]]:
+    """The pairs of curves (indices, ``i <= j``) of one group that cross or touch where they may not
+    (``circlecut::crossings``)."""
+    if not curves:
+        return set()
+    coords, offsets = _ragged(curves)
+    pairs = _native.crossings(coords, offsets, np.asarray(closed, dtype=bool), np.asarray(groups, dtype=np.int64))
+    return {(int(i), int(j)) for i, j in pairs}
+
+
+def _keep_valid(
+    chosen: Any,
+    jobs: list[_Job],
+    levels: list[int],
+    bounds: list[float],
+    results: list[Points],
+    options: Options,
+    blame: Callable[[Exception, int], Exception],
+    on_invalid: str,
+    name: Callable[[int], str | None],
+) -> set[int]:
+    """Jobs that cross where their input did not are refined a level less until none does, down to
+    their input; returns the jobs held back. With ``raise``, the first such crossing is an error."""
+    flags = [job.closed for job in jobs]
+    groups = [job.group for job in jobs]
+    allowed = crossing_pairs([job.points for job in jobs], flags, groups)
+    held: set[int] = set()
+    while True:
+        pairs = crossing_pairs(results, flags, groups) - allowed
+        offending = sorted({j for pair in pairs for j in pair if levels[j] > 0})
+        if not offending:
+            return held
+        if on_invalid == "raise":
+            i, j = min(pairs)
+            what = "crosses itself" if i == j else f"crosses {name(jobs[j].owner) or 'another curve'}"
+            raise InputError(
+                f"{name(jobs[i].owner) or 'the curve'}: smoothed, it {what} (on_invalid='reduce' refines it less)",
+                curve=jobs[i].owner,
+            )
+        for j in offending:
+            levels[j] -= 1
+            held.add(j)
+        _compute(chosen, jobs, offending, levels, bounds, options, blame, None, results)
+        for j in offending:
+            if levels[j] == 0:
+                results[j] = np.ascontiguousarray(jobs[j].points, dtype=np.float64)
 
 
 def _ragged(arrays: Sequence[Points]) -> tuple[Points, NDArray[np.int64]]:

@@ -34,12 +34,14 @@ def smooth(
     12
     """
     if isinstance(data, Document):
-        smooth_curves(data.curves, scheme, levels, options=options, progress=progress, **settings)
+        smooth_curves(
+            data.curves, scheme, levels, options=options, progress=progress, shared=data.shares_borders, **settings
+        )
         return data
     if _geometries(data):
         return shapely_integration.smooth(data, scheme, levels, options=options, **settings)
     document = geojson.read(data)  # anything else is read as GeoJSON, whose reader names what is wrong
-    smooth_curves(document.curves, scheme, levels, options=options, progress=progress, **settings)
+    smooth_curves(document.curves, scheme, levels, options=options, progress=progress, shared=True, **settings)
     return document.result()
 
 

@@ -298,6 +298,7 @@ export const TOLERANCES = {
   MAX_LEVELS: 64,
   INCIRCLE_RESIDUAL: 1e-09,
   ZERO_LENGTH: 5.527147875260444e-76,
+  NODE_ON_EDGE: 1e-07,
 } as const;
 
 /** Every error kind of the core and its message: `{field}` stands for the field's text. */
@@ -315,6 +316,7 @@ export const MESSAGES = {
   buffer_length: "the output buffer holds {got} points, the result has {expected}",
   too_many_points: "the output would have {size} points after {levels} levels, over the budget of {budget} points",
   allocation: "cannot allocate memory for {points} points ({bytes} bytes)",
+  bad_value: "{name} = {value} is out of range, expected {expected}",
 } as const;
 
 export type ErrorKind = keyof typeof MESSAGES;

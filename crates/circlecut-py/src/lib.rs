@@ -291,15 +291,7 @@ impl PyScheme {
     ) -> PyResult<Batch<'py>> {
         let (coords, offsets, closed) = guard(py, || {
             let coords = points_of(py, &coords)?;
-            let offsets =
-                offsets.as_slice().map_err(|_| input_error(py, "offsets must be a contiguous array".into()))?;
-            let offsets = offsets
-                .iter()
-                .enumerate()
-                .map(|(i, &o)| {
-                    usize::try_from(o).map_err(|_| input_error(py, format!("offsets[{i}]: {o} is negative")))
-                })
-                .collect::<Result<Vec<usize>, Failure>>()?;
+            let offsets = counts(py, &offsets, "offsets")?;
             let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
             Ok((coords, offsets, closed))
         })?;
@@ -402,7 +394,52 @@ fn tolerances(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("MAX_LEVELS", MAX_LEVELS)?;
     d.set_item("INCIRCLE_RESIDUAL", INCIRCLE_RESIDUAL)?;
     d.set_item("ZERO_LENGTH", ZERO_LENGTH)?;
+    d.set_item("NODE_ON_EDGE", NODE_ON_EDGE)?;
     Ok(d)
+}
+
+/// The indices of the points a polyline within `tolerance` of `points` keeps (Douglas–Peucker).
+#[pyfunction]
+fn simplify<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'py, f64>,
+    tolerance: f64,
+    closed: bool,
+) -> PyResult<Bound<'py, PyArray1<i64>>> {
+    let points = guard(py, || points_of(py, &points))?;
+    let kept = detached(py, || circlecut::simplify(points, tolerance, closed))?;
+    Ok(kept.into_iter().map(|i| i as i64).collect::<Vec<_>>().into_pyarray(py))
+}
+
+/// The pairs of polylines (ragged `coords` cut by `offsets`) of one group that cross or touch.
+#[pyfunction]
+fn crossings<'py>(
+    py: Python<'py>,
+    coords: PyReadonlyArray2<'py, f64>,
+    offsets: PyReadonlyArray1<'py, i64>,
+    closed: PyReadonlyArray1<'py, bool>,
+    groups: PyReadonlyArray1<'py, i64>,
+) -> PyResult<Bound<'py, PyArray2<i64>>> {
+    let (coords, offsets, closed, groups) = guard(py, || {
+        let coords = points_of(py, &coords)?;
+        let offsets = counts(py, &offsets, "offsets")?;
+        let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
+        let groups = groups.as_slice().map_err(|_| input_error(py, "groups must be a contiguous array".into()))?;
+        Ok((coords, offsets, closed, groups.iter().map(|&g| g as u64).collect::<Vec<u64>>()))
+    })?;
+    let pairs = detached(py, || circlecut::crossings(coords, &offsets, closed, &groups))?;
+    let flat: Vec<i64> = pairs.iter().flat_map(|&(i, j)| [i as i64, j as i64]).collect();
+    flat.into_pyarray(py).reshape([pairs.len(), 2])
+}
+
+/// Whole numbers >= 0 from an int64 array, named by `what` and the index when one is negative.
+fn counts(py: Python<'_>, array: &PyReadonlyArray1<'_, i64>, what: &str) -> Result<Vec<usize>, Failure> {
+    let values = array.as_slice().map_err(|_| input_error(py, format!("{what} must be a contiguous array")))?;
+    values
+        .iter()
+        .enumerate()
+        .map(|(i, &o)| usize::try_from(o).map_err(|_| input_error(py, format!("{what}[{i}]: {o} is negative"))))
+        .collect()
 }
 
 /// Panics on purpose, so that tests can see a panic become `InternalError` (nothing else calls it).
@@ -420,6 +457,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(error_templates, m)?)?;
     m.add_function(wrap_pyfunction!(padded, m)?)?;
     m.add_function(wrap_pyfunction!(tolerances, m)?)?;
+    m.add_function(wrap_pyfunction!(simplify, m)?)?;
+    m.add_function(wrap_pyfunction!(crossings, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     Ok(())
 }

@@ -37,6 +37,8 @@ pub enum Error {
     TooManyPoints { size: Option<usize>, levels: usize, budget: usize },
     /// The system refused memory for this many points (the call did no harm; nothing is returned).
     Allocation { points: usize },
+    /// An argument other than a scheme parameter out of its range (a tolerance, say).
+    BadValue { name: &'static str, value: f64, expected: &'static str },
 }
 
 /// Every error kind and its message template: `{field}` is replaced by the field's text.
@@ -57,6 +59,7 @@ pub const TEMPLATES: &[(&str, &str)] = &[
         "the output would have {size} points after {levels} levels, over the budget of {budget} points",
     ),
     ("allocation", "cannot allocate memory for {points} points ({bytes} bytes)"),
+    ("bad_value", "{name} = {value} is out of range, expected {expected}"),
 ];
 
 impl Error {
@@ -77,6 +80,7 @@ impl Error {
             Error::BufferLength { .. } => "buffer_length",
             Error::TooManyPoints { .. } => "too_many_points",
             Error::Allocation { .. } => "allocation",
+            Error::BadValue { .. } => "bad_value",
         }
     }
 
@@ -151,6 +155,9 @@ impl Error {
                 ("points", points.to_string()),
                 ("bytes", points.saturating_mul(std::mem::size_of::<crate::Point>()).to_string()),
             ],
+            Error::BadValue { name, value, expected } => {
+                vec![("name", name.to_string()), ("value", value.to_string()), ("expected", expected.to_string())]
+            }
         }
     }
 
@@ -221,6 +228,7 @@ mod tests {
             Error::BufferLength { expected: 8, got: 4 },
             Error::TooManyPoints { size: None, levels: 70, budget: 10 },
             Error::Allocation { points: 1 << 40 },
+            Error::BadValue { name: "tolerance", value: -1.0, expected: "a finite number >= 0" },
         ];
         for error in errors {
             let text = error.to_string();

@@ -34,6 +34,7 @@
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 
+mod crossings;
 mod engine;
 mod error;
 mod frame;
@@ -42,9 +43,11 @@ mod point;
 mod registry;
 mod rules;
 mod scheme;
+mod simplify;
 pub mod tolerance;
 mod topology;
 
+pub use crossings::crossings;
 pub use engine::{
     check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_with, Options,
 };
@@ -54,5 +57,6 @@ pub use point::{as_points, as_points_mut, into_flat, Point};
 pub use registry::{lookup, registry, ParamInfo, Preserves, Range, SchemeInfo, Tap};
 pub use rules::linear::{LinearScheme, MAX_ARITY, MAX_OFFSET};
 pub use scheme::Scheme;
+pub use simplify::simplify;
 pub use tolerance::{DEFAULT_MAX_POINTS, MAX_LEVELS};
 pub use topology::{fill_padding, phantom_after, phantom_before, Padding, Phantom, Topology};

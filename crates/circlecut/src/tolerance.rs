@@ -24,6 +24,12 @@ pub const DEFAULT_MAX_POINTS: usize = 50_000_000;
 /// (two points, open, ends not kept, cut by a binary corner-cutting rule) from looping for ever.
 pub const MAX_LEVELS: usize = 64;
 
+/// A node that GEOS put inside an edge of a ring (a T-junction, where a vertex of another ring lies on
+/// it) lies on that edge within this fraction of its length; the edge then runs through the node when
+/// shared borders are found (Python's `circlecut.arcgraph`, not any rule). GEOS computes such nodes
+/// to rounding, so any small multiple of it would do.
+pub const NODE_ON_EDGE: f64 = 1e-7;
+
 /// A polygon has an incircle when one circle is tangent to every edge line within this fraction of
 /// its radius (used to find and draw incircles, not by any rule).
 pub const INCIRCLE_RESIDUAL: f64 = 1e-9;

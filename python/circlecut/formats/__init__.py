@@ -12,22 +12,25 @@ the curves as a new document of that format. Smoothing is elsewhere (``circlecut
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..document import Curve, Document
 from ..errors import FormatError
-from . import csvpoints, dxf, geojson, jsonpoints, svg
-from .files import read_text, write_atomic
+from . import csvpoints, dxf, geojson, jsonpoints, svg, topojson
+from .files import parse_json, read_text, write_atomic
 
 
 @dataclass(frozen=True)
 class ReadSettings:
     """What a reader may need beyond the text: whether JSON and CSV curves without a closed flag
-    are closed, and how finely SVG curved segments are flattened (None: their end points)."""
+    are closed, how finely SVG curved segments are flattened (None: their end points), and whether a
+    TopoJSON topology is smoothed arc by arc (keeping shared borders shared) or ring by ring."""
 
     default_closed: bool = True
     flatten_tolerance: float | None = None
+    topology: bool = True
 
 
 @dataclass(frozen=True)
@@ -62,6 +65,13 @@ FORMATS: dict[str, Format] = {
             "GeoJSON: lines open, polygon rings closed",
             lambda text, s: geojson.read(text),
             geojson.fresh,
+        ),
+        Format(
+            "topojson",
+            (".topojson",),
+            "TopoJSON: every arc once, so shared borders stay shared",
+            lambda text, s: topojson.read(text, s.topology),
+            topojson.fresh,
         ),
         Format(
             "svg",
@@ -101,10 +111,55 @@ def format_of(path: str | None, given: str | None = None, fallback: str = "json"
     return fallback
 
 
+#: The "type" members that make a JSON object a GeoJSON document.
+GEOJSON_TYPES = (
+    "FeatureCollection",
+    "Feature",
+    "GeometryCollection",
+    "Point",
+    "MultiPoint",
+    "LineString",
+    "MultiLineString",
+    "Polygon",
+    "MultiPolygon",
+)
+
+
+def detect(text: str) -> str:
+    """The format of a document by its look: SVG, DXF, TopoJSON, GeoJSON, JSON curves, else CSV."""
+    head = text.lstrip()[:4096]
+    if head.startswith("<"):
+        return "svg"
+    if head.startswith("0") and "SECTION" in head[:200]:
+        return "dxf"
+    if head.startswith("{"):
+        kind = _json_type(text)
+        if kind == "Topology":
+            return "topojson"
+        return "geojson" if kind in GEOJSON_TYPES else "json"
+    return "json" if head.startswith("[") else "csv"
+
+
+def _json_type(text: str) -> str | None:
+    """The top-level "type" of a JSON object: read without parsing the document when it comes first
+    (as it does in GeoJSON and TopoJSON files), else from the parsed object."""
+    match = re.match(r'\s*\{\s*"type"\s*:\s*"([A-Za-z]+)"', text)
+    if match:
+        return match.group(1)
+    try:
+        data = parse_json(text, "JSON")
+    except FormatError:
+        return None
+    return data.get("type") if isinstance(data, dict) and isinstance(data.get("type"), str) else None
+
+
 def read(text: str, fmt: str, settings: ReadSettings | None = None) -> Document:
-    """The document in ``text``, of format ``fmt``."""
+    """The document in ``text``, of format ``fmt``. A ``.json`` file that holds a GeoJSON or TopoJSON
+    document (world-atlas's files, say) is read as one."""
     if fmt not in FORMATS:
         raise FormatError(f"unknown format {fmt!r} (known: {_known()})")
+    if fmt == "json" and text.lstrip().startswith("{"):
+        fmt = detect(text)
     return FORMATS[fmt].read(text, settings or ReadSettings())
 
 
@@ -118,7 +173,10 @@ def convert(document: Document, fmt: str) -> str:
     new document of another."""
     if fmt not in FORMATS:
         raise FormatError(f"unknown format {fmt!r} (known: {_known()})")
-    return document.write() if document.format == fmt else FORMATS[fmt].fresh(document.curves)
+    if document.format == fmt:
+        return document.write()
+    converted = document.convert(fmt)
+    return converted if converted is not None else FORMATS[fmt].fresh(document.curves)
 
 
 def write_file(document: Document, path: str, fmt: str | None = None) -> None:
@@ -132,6 +190,7 @@ __all__ = [
     "Format",
     "ReadSettings",
     "convert",
+    "detect",
     "format_of",
     "read",
     "read_file",

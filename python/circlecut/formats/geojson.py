@@ -42,6 +42,7 @@ class GeoDocument(Document):
     curves' current points; ``write()`` its text."""
 
     format = "geojson"
+    shares_borders = True
 
     def __init__(self, data: Any):
         owned = isinstance(data, (str, bytes))
@@ -138,13 +139,14 @@ def _geometry(geometry: Any, curves: list[Curve], where: str, owned: bool) -> An
     if kind not in _CURVES:
         raise FormatError(f"{where}: unknown geometry type {json.dumps(kind)[:40]}")
     depth, closed = _CURVES[kind]
+    group = _next_group(curves)
     label = f"{where}: {kind}"
 
     def walk(value: Any, level: int, label: str) -> Any:
         if not isinstance(value, list):
             raise FormatError(f"{label}: coordinates must be nested arrays")
         if level == 1:
-            return _curve(value, closed, label, curves)
+            return _curve(value, closed, label, curves, group)
         part = {2: "ring" if closed else "line", 3: "polygon"}[level]
         return [walk(v, level - 1, f"{label} {part} {i}") for i, v in enumerate(value)]
 
@@ -152,7 +154,14 @@ def _geometry(geometry: Any, curves: list[Curve], where: str, owned: bool) -> An
     return out
 
 
-def _curve(positions: list[Any], closed: bool, where: str, curves: list[Curve]) -> _Slot:
+def _next_group(curves: list[Curve]) -> int:
+    """A new group number (one after the last curve's): the rings of one geometry may not cross one
+    another."""
+    last = curves[-1].group if curves else None
+    return 0 if last is None else last + 1
+
+
+def _curve(positions: list[Any], closed: bool, where: str, curves: list[Curve], group: int) -> _Slot:
     for i, p in enumerate(positions):
         if not (isinstance(p, list) and all(isinstance(c, numbers.Real) and not isinstance(c, bool) for c in p)):
             raise FormatError(f"{where}: position {i} must be an array of numbers, got {json.dumps(p)[:40]}")
@@ -175,7 +184,7 @@ def _curve(positions: list[Any], closed: bool, where: str, curves: list[Curve]) 
         points = np.array(positions, dtype=np.float64)
     except OverflowError:
         raise FormatError(f"{where}: a coordinate is too large for a float64") from None
-    curves.append(Curve(points, closed, where=where))
+    curves.append(Curve(points, closed, where=where, group=group))
     return _Slot(len(curves) - 1)
 
 

@@ -1,0 +1,243 @@
+//! [`crossings`]: which polylines of a collection cross or touch themselves or one another, for the
+//! check that smoothing keeps valid geometry valid. A sweep over the segments sorted by their
+//! smallest x, with exact orientation tests (Shewchuk's adaptive predicates, the `robust` crate).
+
+use robust::{orient2d, Coord};
+
+use crate::error::Error;
+use crate::Point;
+
+/// One segment of a polyline: its curve, its place among the curve's segments of non-zero length,
+/// and its two ends.
+#[derive(Clone, Copy)]
+struct Segment {
+    curve: usize,
+    index: usize,
+    a: Point,
+    b: Point,
+}
+
+/// What the contact test needs of each polyline: its ends, whether it is closed, and how many
+/// segments of non-zero length it has.
+struct Curves<'a> {
+    ends: Vec<(Point, Point)>,
+    closed: &'a [bool],
+    segments: Vec<usize>,
+}
+
+/// The pairs `(i, j)`, `i ≤ j`, of polylines that cross or touch where they may not (`i == j`: a
+/// polyline crossing or touching itself), among polylines of the same group. Curve `i` is
+/// `coords[offsets[i]..offsets[i + 1]]`, closed when `closed[i]`; `groups[i]` its group (polylines of
+/// different groups may cross: rings of different polygons smoothed apart, say).
+///
+/// Allowed contacts: consecutive segments of a polyline at their common vertex (round the seam of a
+/// closed one, and at the ends of an open one that closes on itself), and two segments that share an
+/// end point that is an end point of both their polylines (a node where arcs meet). Everything else
+/// counts: a proper crossing, an end point on another segment, a collinear overlap.
+///
+/// ```
+/// use circlecut::{crossings, Point};
+/// let coords = [Point::new(0.0, 0.0), Point::new(2.0, 2.0), Point::new(0.0, 2.0), Point::new(2.0, 0.0)];
+/// assert_eq!(crossings(&coords, &[0, 2, 4], &[false, false], &[0, 0])?, vec![(0, 1)]);
+/// assert_eq!(crossings(&coords, &[0, 2, 4], &[false, false], &[0, 1])?, vec![]);
+/// # Ok::<(), circlecut::Error>(())
+/// ```
+pub fn crossings(
+    coords: &[Point],
+    offsets: &[usize],
+    closed: &[bool],
+    groups: &[u64],
+) -> Result<Vec<(usize, usize)>, Error> {
+    let curves = crate::engine::check::check_offsets(offsets, coords.len())?;
+    if closed.len() != curves || groups.len() != curves {
+        return Err(Error::BadOffsets {
+            index: 0,
+            reason: format!(
+                "closed and groups need one entry per curve ({curves}), got {} and {}",
+                closed.len(),
+                groups.len()
+            ),
+        });
+    }
+    if let Some(index) = coords.iter().position(|p| !p.is_finite()) {
+        return Err(Error::NonFinite { index, x: coords[index].x, y: coords[index].y });
+    }
+    let mut segments = Vec::new();
+    let mut info = Curves { ends: Vec::with_capacity(curves), closed, segments: Vec::with_capacity(curves) };
+    for curve in 0..curves {
+        let points = &coords[offsets[curve]..offsets[curve + 1]];
+        let n = points.len();
+        let edges = if closed[curve] && n >= 3 { n } else { n.saturating_sub(1) };
+        let mut index = 0;
+        for k in 0..edges {
+            let (a, b) = (points[k], points[(k + 1) % n]);
+            if a != b {
+                segments.push(Segment { curve, index, a, b });
+                index += 1;
+            }
+        }
+        info.ends.push(points.first().zip(points.last()).map_or((Point::ZERO, Point::ZERO), |(a, b)| (*a, *b)));
+        info.segments.push(index);
+    }
+    segments.sort_by(|s, t| low_x(s).total_cmp(&low_x(t)));
+    let mut found = Vec::new();
+    let mut active: Vec<usize> = Vec::new();
+    for (k, s) in segments.iter().enumerate() {
+        active.retain(|&j| high_x(&segments[j]) >= low_x(s));
+        for &j in &active {
+            let t = &segments[j];
+            if groups[s.curve] != groups[t.curve] || !boxes_meet(s, t) {
+                continue;
+            }
+            let (i, j) = if s.curve <= t.curve { (s.curve, t.curve) } else { (t.curve, s.curve) };
+            if found.last() == Some(&(i, j)) || !meet(s, t) || allowed(s, t, &info) {
+                continue;
+            }
+            found.push((i, j));
+        }
+        active.push(k);
+    }
+    found.sort_unstable();
+    found.dedup();
+    Ok(found)
+}
+
+fn low_x(s: &Segment) -> f64 {
+    s.a.x.min(s.b.x)
+}
+
+fn high_x(s: &Segment) -> f64 {
+    s.a.x.max(s.b.x)
+}
+
+fn boxes_meet(s: &Segment, t: &Segment) -> bool {
+    s.a.y.min(s.b.y) <= t.a.y.max(t.b.y) && t.a.y.min(t.b.y) <= s.a.y.max(s.b.y)
+}
+
+fn orient(a: Point, b: Point, c: Point) -> f64 {
+    orient2d(Coord { x: a.x, y: a.y }, Coord { x: b.x, y: b.y }, Coord { x: c.x, y: c.y })
+}
+
+/// `p` on the segment from `a` to `b`, given that the three are collinear.
+fn within(p: Point, a: Point, b: Point) -> bool {
+    p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
+}
+
+/// Whether two segments have a point in common (exactly).
+fn meet(s: &Segment, t: &Segment) -> bool {
+    let (o1, o2) = (orient(s.a, s.b, t.a), orient(s.a, s.b, t.b));
+    let (o3, o4) = (orient(t.a, t.b, s.a), orient(t.a, t.b, s.b));
+    if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+        return true;
+    }
+    (o1 == 0.0 && within(t.a, s.a, s.b))
+        || (o2 == 0.0 && within(t.b, s.a, s.b))
+        || (o3 == 0.0 && within(s.a, t.a, t.b))
+        || (o4 == 0.0 && within(s.b, t.a, t.b))
+}
+
+/// Whether the contact of two meeting segments is one a valid collection has.
+fn allowed(s: &Segment, t: &Segment, curves: &Curves) -> bool {
+    // The shared point, if the segments meet only at one common end point.
+    let common = [(s.a, t.a), (s.a, t.b), (s.b, t.a), (s.b, t.b)].into_iter().find(|(p, q)| p == q).map(|(p, _)| p);
+    let Some(point) = common else { return false };
+    let other_s = if s.a == point { s.b } else { s.a };
+    let other_t = if t.a == point { t.b } else { t.a };
+    // Collinear and pointing the same way from the common point: they overlap beyond it.
+    if orient(point, other_s, other_t) == 0.0 && (other_s - point).dot(other_t - point) > 0.0 {
+        return false;
+    }
+    if s.curve == t.curve {
+        // Consecutive segments, or the last and the first of a curve that closes.
+        let (count, gap) = (curves.segments[s.curve], s.index.abs_diff(t.index));
+        let (first, last) = curves.ends[s.curve];
+        return gap == 1 || (gap + 1 == count && (curves.closed[s.curve] || first == last));
+    }
+    let node = |curve: usize| {
+        let (first, last) = curves.ends[curve];
+        !curves.closed[curve] && (point == first || point == last)
+    };
+    node(s.curve) && node(t.curve)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(curves: &[&[(f64, f64)]], closed: &[bool]) -> Vec<(usize, usize)> {
+        let mut coords = Vec::new();
+        let mut offsets = vec![0];
+        for curve in curves {
+            coords.extend(curve.iter().map(|&(x, y)| Point::new(x, y)));
+            offsets.push(coords.len());
+        }
+        crossings(&coords, &offsets, closed, &vec![0; curves.len()]).unwrap()
+    }
+
+    #[test]
+    fn arcs_meeting_at_their_nodes_are_allowed_and_crossings_are_found() {
+        // Three arcs from one node: a valid arc graph.
+        let star: [&[(f64, f64)]; 3] = [
+            &[(0.0, 0.0), (1.0, 0.0), (2.0, 1.0)],
+            &[(0.0, 0.0), (0.0, 1.0), (-1.0, 2.0)],
+            &[(0.0, 0.0), (-1.0, -1.0)],
+        ];
+        assert!(check(&star, &[false; 3]).is_empty());
+        // A ring and a line through it; a ring touching itself; a line touching another's interior.
+        let ring: &[(f64, f64)] = &[(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)];
+        assert_eq!(check(&[ring, &[(-1.0, 2.0), (5.0, 2.0)]], &[true, false]), vec![(0, 1)]);
+        let bow: &[(f64, f64)] = &[(0.0, 0.0), (2.0, 2.0), (2.0, 0.0), (0.0, 2.0)];
+        assert_eq!(check(&[bow], &[true]), vec![(0, 0)]);
+        assert!(check(&[ring], &[true]).is_empty());
+        let t: [&[(f64, f64)]; 2] = [&[(0.0, 0.0), (4.0, 0.0)], &[(2.0, 0.0), (2.0, 3.0)]];
+        assert_eq!(check(&t, &[false, false]), vec![(0, 1)]);
+        // Collinear overlap beyond a shared node.
+        let overlap: [&[(f64, f64)]; 2] = [&[(0.0, 0.0), (4.0, 0.0)], &[(0.0, 0.0), (2.0, 0.0), (2.0, 5.0)]];
+        assert_eq!(check(&overlap, &[false, false]), vec![(0, 1)]);
+        // An open arc that closes on itself at a node (a loop) is not a self-touch.
+        let loop_: &[(f64, f64)] = &[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 0.0)];
+        assert!(check(&[loop_, &[(0.0, 0.0), (-1.0, 0.0)]], &[false, false]).is_empty());
+    }
+
+    #[test]
+    fn a_sweep_finds_what_all_pairs_find() {
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 33) % 1000) as f64 / 100.0
+        };
+        for _ in 0..20 {
+            let curves: Vec<Vec<(f64, f64)>> = (0..6).map(|_| (0..5).map(|_| (next(), next())).collect()).collect();
+            let refs: Vec<&[(f64, f64)]> = curves.iter().map(|c| c.as_slice()).collect();
+            let found = check(&refs, &[false; 6]);
+            let info = Curves {
+                ends: curves.iter().map(|c| (Point::new(c[0].0, c[0].1), Point::new(c[4].0, c[4].1))).collect(),
+                closed: &[false; 6],
+                segments: vec![4; 6],
+            };
+            let mut brute = Vec::new();
+            for i in 0..6 {
+                for j in i..6 {
+                    let segs = |c: usize| -> Vec<Segment> {
+                        (0..4)
+                            .map(|k| Segment {
+                                curve: c,
+                                index: k,
+                                a: Point::new(curves[c][k].0, curves[c][k].1),
+                                b: Point::new(curves[c][k + 1].0, curves[c][k + 1].1),
+                            })
+                            .collect()
+                    };
+                    let (si, sj) = (segs(i), segs(j));
+                    let hit = si.iter().any(|s| {
+                        sj.iter().any(|t| (i != j || s.index != t.index) && meet(s, t) && !allowed(s, t, &info))
+                    });
+                    if hit {
+                        brute.push((i, j));
+                    }
+                }
+            }
+            assert_eq!(found, brute);
+        }
+    }
+}
