@@ -31,11 +31,11 @@ def test_schemes_prints_the_registry_as_a_table():
 
 
 def test_smooth_a_bare_list_from_stdin_to_stdout():
+    # A bare list of points in, a bare list out (closed by default).
     result = run("smooth", "-", "--scheme", "lian4", "--levels", "3", stdin=json.dumps(TRIANGLE))
     assert result.returncode == 0, result.stderr
     out = json.loads(result.stdout)
-    assert out["closed"] is True
-    np.testing.assert_array_equal(out["points"], circlecut.subdivide(TRIANGLE, "lian4", 3))
+    np.testing.assert_array_equal(out, circlecut.subdivide(TRIANGLE, "lian4", 3))
 
 
 def test_numbers_round_trip_exactly(tmp_path):
@@ -77,13 +77,13 @@ def test_csv_in_and_out(tmp_path):
 
 
 def test_parameters_reach_the_scheme():
-    plain = json.loads(run("smooth", "-", "--levels", "2", stdin=json.dumps(TRIANGLE)).stdout)["points"]
+    plain = json.loads(run("smooth", "-", "--levels", "2", stdin=json.dumps(TRIANGLE)).stdout)
     tight = json.loads(run("smooth", "-", "--levels", "2", "--kappa", "0.5", stdin=json.dumps(TRIANGLE)).stdout)
-    np.testing.assert_array_equal(tight["points"], circlecut.subdivide(TRIANGLE, "lian4", 2, kappa=0.5))
-    assert tight["points"] != plain
+    np.testing.assert_array_equal(tight, circlecut.subdivide(TRIANGLE, "lian4", 2, kappa=0.5))
+    assert tight != plain
     ends = json.loads(
         run("smooth", "-", "--open", "--no-keep-ends", "--scheme", "chaikin", stdin=json.dumps(TRIANGLE)).stdout
-    )["points"]
+    )
     assert ends[0] == [1.0, 0.0]
 
 

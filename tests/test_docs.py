@@ -25,4 +25,4 @@ def test_readme_cli_example_runs():
     exe = Path(sys.executable).with_name("circlecut")
     result = subprocess.run([str(exe), *args], input=data[len("echo '") : -1], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
-    assert len(json.loads(result.stdout)["points"]) == 3 * 2**5
+    assert len(json.loads(result.stdout)) == 3 * 2**5  # a bare list in, a bare list out

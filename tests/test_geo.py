@@ -89,18 +89,19 @@ def test_geoseries_and_geodataframes_keep_index_crs_name_and_columns():
     assert len(smoothed.geometry.iloc[0].exterior.coords) > len(COUNTRY.exterior.coords)
 
 
-def test_one_batch_call_per_kind_whatever_the_number_of_geometries(monkeypatch):
+def test_one_native_batch_call_whatever_the_number_of_geometries(monkeypatch):
     calls = []
-    real = geo.smooth_arrays
+    real = circlecut.Scheme._batch
 
-    def counting(*args, **kwargs):
-        calls.append(len(args[1]))
-        return real(*args, **kwargs)
+    def counting(self, coords, offsets, *args):
+        calls.append(len(offsets) - 1)
+        return real(self, coords, offsets, *args)
 
-    monkeypatch.setattr(geo, "smooth_arrays", counting)
+    monkeypatch.setattr(circlecut.Scheme, "_batch", counting)
     geoms = [COUNTRY] * 500 + [RIVER] * 300 + [ISLANDS] * 200
-    geo.smooth(geoms, "lian4", 2)
-    assert sorted(calls) == [300, 500 * 2 + 200 * 2]  # lines; rings (country: 2, islands: 2)
+    # Each copy shares every vertex with the others: without topology, every ring and line is a curve.
+    geo.smooth(geoms, "lian4", 2, topology=False)
+    assert calls == [300 + 500 * 2 + 200 * 2]  # lines and rings (country: 2, islands: 2) in one call
 
 
 def test_tolerance_and_max_segment_choose_the_levels_per_curve():

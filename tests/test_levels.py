@@ -111,7 +111,7 @@ def test_cli_tolerance_and_max_segment():
         )
         assert result.returncode == 0, result.stderr
         kwargs = {"tolerance": 0.05} if flag == "--tolerance" else {"max_segment": 0.3}
-        assert json.loads(result.stdout)["points"] == circlecut.subdivide(QUAD, "lian4", **kwargs).tolist()
+        assert json.loads(result.stdout) == circlecut.subdivide(QUAD, "lian4", **kwargs).tolist()
     both = subprocess.run(
         [str(exe), "smooth", "-", "--levels", "2", "--tolerance", "0.1"],
         input="[[0,0],[1,0],[0,1]]",

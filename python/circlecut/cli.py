@@ -18,6 +18,7 @@ from .errors import InputError, InternalError, MissingDependencyError
 from .formats import FORMATS, ReadSettings, convert, detect, format_of, read
 from .formats.files import read_text, write_atomic
 from .options import DEFAULT_MAX_POINTS, Options
+from .pipeline import Report
 from .schemes import registry
 from .schemes import scheme as make_scheme
 
@@ -106,6 +107,33 @@ def _parser() -> argparse.ArgumentParser:
         dest="keep_ends",
         action="store_false",
         help="let open curves' ends move (default: they stay fixed); e.g. --no-keep-ends",
+    )
+    smooth.add_argument(
+        "--no-topology",
+        dest="topology",
+        action="store_false",
+        help="GeoJSON and TopoJSON: smooth each ring and line alone (default: borders that rings share stay "
+        "shared); e.g. --no-topology",
+    )
+    smooth.add_argument(
+        "--snap",
+        type=float,
+        metavar="DISTANCE",
+        help="vertices this close count as shared (rounded to a grid of this size; default: only equal "
+        "vertices); e.g. --snap 1e-6",
+    )
+    smooth.add_argument(
+        "--on-invalid",
+        choices=("reduce", "raise", "keep"),
+        default="reduce",
+        help="where smoothing would make a valid geometry invalid: refine those curves less (reduce, the "
+        "default), fail naming the curve (raise), or keep what the scheme gives; e.g. --on-invalid raise",
+    )
+    smooth.add_argument(
+        "--precision",
+        type=int,
+        metavar="DIGITS",
+        help="round the output's coordinates to this many decimal places (smaller text files); e.g. --precision 6",
     )
     smooth.add_argument(
         "--flatten-tolerance",
@@ -200,7 +228,9 @@ def _read(args: argparse.Namespace) -> tuple[Any, str]:
     known = args.from_format or (None if args.input == "-" else format_of(args.input))
     text = read_text(args.input)
     source = known or detect(text)
-    settings = ReadSettings(default_closed=not args.open, flatten_tolerance=args.flatten_tolerance)
+    settings = ReadSettings(
+        default_closed=not args.open, flatten_tolerance=args.flatten_tolerance, topology=getattr(args, "topology", True)
+    )
     return read(text, source, settings), source
 
 
@@ -218,13 +248,29 @@ def _smooth(args: argparse.Namespace) -> None:
         keep_corners=args.keep_corners,
         corners=tuple(args.corners) if args.corners is not None else None,
         max_points=args.max_points,
+        topology=args.topology,
+        snap=args.snap,
+        on_invalid=args.on_invalid,
     )
     document, source = _read(args)
     target = format_of(args.output, args.to_format, fallback=source)
     progress = Progress(sum(len(c.points) for c in document.curves), quiet=args.quiet)
-    smooth_curves(document.curves, chosen, options=options, progress=progress.update, shared=document.shares_borders)
+    report = Report()
+    smooth_curves(
+        document.curves,
+        chosen,
+        options=options,
+        progress=progress.update,
+        report=report,
+        shared=document.shares_borders,
+    )
     progress.close()
-    write_atomic(args.output or "-", convert(document, target))
+    write_atomic(args.output or "-", convert(document, target, args.precision))
+    if report.held_back and not args.quiet:
+        sys.stderr.write(
+            f"circlecut: {report.held_back} of {report.jobs} curves or arcs held back below their level to stay "
+            f"valid (first: {report.held_back_labels[0]})\n"
+        )
 
 
 def _info(args: argparse.Namespace) -> str:

@@ -16,6 +16,8 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..document import Curve, Document
 from ..errors import FormatError
 from . import csvpoints, dxf, geojson, jsonpoints, svg, topojson
@@ -168,21 +170,27 @@ def read_file(path: str, fmt: str | None = None, settings: ReadSettings | None =
     return read(read_text(path), format_of(path, fmt), settings)
 
 
-def convert(document: Document, fmt: str) -> str:
+def convert(document: Document, fmt: str, precision: int | None = None) -> str:
     """The document as text of format ``fmt``: written back in its own format, or the curves as a
-    new document of another."""
+    new document of another. ``precision``: coordinates rounded to that many decimal places first
+    (the shortest text that reads back to the rounded value), so that text formats stay small."""
     if fmt not in FORMATS:
         raise FormatError(f"unknown format {fmt!r} (known: {_known()})")
+    if precision is not None:
+        if isinstance(precision, bool) or not isinstance(precision, int) or not 0 <= precision <= 17:
+            raise FormatError(f"precision must be a whole number of decimal places from 0 to 17, got {precision!r}")
+        for curve in document.curves:
+            curve.points = np.round(np.asarray(curve.points, dtype=np.float64).reshape(-1, 2), precision)
     if document.format == fmt:
         return document.write()
     converted = document.convert(fmt)
     return converted if converted is not None else FORMATS[fmt].fresh(document.curves)
 
 
-def write_file(document: Document, path: str, fmt: str | None = None) -> None:
+def write_file(document: Document, path: str, fmt: str | None = None, precision: int | None = None) -> None:
     """The document written atomically to ``path`` (``-``: standard output), in ``fmt`` or the
     format its extension names (its own format for standard output)."""
-    write_atomic(path, convert(document, format_of(path, fmt, fallback=document.format)))
+    write_atomic(path, convert(document, format_of(path, fmt, fallback=document.format), precision))
 
 
 __all__ = [

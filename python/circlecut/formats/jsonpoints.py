@@ -80,7 +80,9 @@ def _coordinates(points: Any) -> list[list[float]]:
 
 def _dump(curves: list[Curve], form: str) -> str:
     objects = [{"points": _coordinates(c.points), "closed": c.closed, **c.extra} for c in curves]
-    body: Any = objects if form == "list" else objects[0]
+    if form == "points" and len(objects) == 1:
+        return json.dumps(objects[0]["points"], separators=(",", ":"), allow_nan=False) + "\n"
+    body: Any = objects if form in ("list", "points") else objects[0]
     # repr(float) is the shortest text that reads back to the same float.
     return json.dumps(body, separators=(",", ":"), allow_nan=False) + "\n"
 

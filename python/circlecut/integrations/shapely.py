@@ -22,10 +22,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..api import resolve_scheme
+from ..api import smooth_collection
 from ..errors import InputError, MissingDependencyError
 from ..options import Options
-from ..pipeline import smooth_arrays
+from ..schemes import resolve_scheme
 
 
 def _shapely() -> Any:
@@ -109,53 +109,83 @@ def _smooth_array(geoms: NDArray[Any], how: tuple[Any, Options], labels: Any = N
             f"geometry {label(with_z[0])}: has z coordinates; circlecut smooths 2-D curves "
             "(drop them first, e.g. shapely.force_2d)"
         )
-    for family, closed in ((_LINES, False), (_POLYGONS, True)):
-        chosen = np.flatnonzero(live & np.isin(kinds, family))
-        if chosen.size:
-            out[chosen] = _smooth_family(geoms[chosen], closed, how, [label(i) for i in chosen])
-            singles = chosen[kinds[chosen] == family[0]]
-            if singles.size:  # to_ragged_array answers a mix of single and multi with multis
-                out[singles] = shapely.get_geometry(out[singles].astype(object), 0)
+    families = [
+        (family, closed, np.flatnonzero(live & np.isin(kinds, family)))
+        for family, closed in ((_LINES, False), (_POLYGONS, True))
+    ]
+    present_families = [f for f in families if f[2].size]
+    rebuilt = _smooth_families(
+        [(geoms[chosen], closed, [label(i) for i in chosen]) for _, closed, chosen in present_families], how
+    )
+    for (family, _, chosen), smoothed in zip(present_families, rebuilt):
+        out[chosen] = smoothed
+        singles = chosen[kinds[chosen] == family[0]]
+        if singles.size:  # to_ragged_array answers a mix of single and multi with multis
+            out[singles] = shapely.get_geometry(out[singles].astype(object), 0)
     for i in np.flatnonzero(live & (kinds == "GeometryCollection")):
         parts = shapely.get_parts(geoms[i])
         out[i] = shapely.geometrycollections(
             list(_smooth_array(parts, how, labels=[f"{label(i)} part {k}" for k in range(len(parts))]))
         )
     for i in np.flatnonzero(live & (kinds == "LinearRing")):
-        ring = _smooth_family(np.array([shapely.Polygon(geoms[i])]), True, how, [label(i)])[0]
+        ring = _smooth_families([(np.array([shapely.Polygon(geoms[i])]), True, [label(i)])], how)[0][0]
         out[i] = shapely.get_exterior_ring(ring)
     return out
 
 
-def _smooth_family(geoms: NDArray[Any], closed: bool, how: tuple[Any, Options], labels: list[str]) -> NDArray[Any]:
-    """Lines or polygons of one family through the smoothing path, rebuilt with their parts' structure."""
-    shapely = _shapely()
+class _Family:
+    """The curves of one family of geometries (lines, or polygons) as ragged arrays."""
+
+    def __init__(self, geoms: NDArray[Any], closed: bool, labels: list[str]):
+        shapely = _shapely()
+        self.closed = closed
+        self.kind, coords, self.offsets = shapely.to_ragged_array(geoms)
+        curve_offsets = np.asarray(self.offsets[0], dtype=np.int64)
+        if closed:
+            # Rings repeat their first position at the end: dropped here, restored in ``rebuilt``.
+            keep = np.ones(len(coords), dtype=bool)
+            keep[curve_offsets[1:] - 1] = False
+            coords = coords[keep]
+            curve_offsets = curve_offsets - np.arange(len(curve_offsets))
+        coords = np.ascontiguousarray(coords, dtype=np.float64)
+        self.curves = [coords[curve_offsets[i] : curve_offsets[i + 1]] for i in range(len(curve_offsets) - 1)]
+        self.owners = _owners(self.offsets)
+        self.labels = [f"geometry {labels[g]}" for g in self.owners.tolist()]
+
+    def rebuilt(self, smoothed: list[NDArray[np.float64]]) -> NDArray[Any]:
+        shapely = _shapely()
+        lengths = np.array([len(c) for c in smoothed], dtype=np.int64)
+        coords = np.concatenate(smoothed) if smoothed else np.zeros((0, 2))
+        new_offsets = np.concatenate([[0], np.cumsum(lengths)])
+        if self.closed:
+            firsts = coords[new_offsets[:-1]]
+            coords = np.insert(coords, new_offsets[1:], firsts, axis=0)
+            new_offsets = new_offsets + np.arange(len(new_offsets))
+        parts = (new_offsets.astype(self.offsets[0].dtype), *self.offsets[1:])
+        return shapely.from_ragged_array(self.kind, coords, parts)
+
+
+def _smooth_families(families: list[tuple[NDArray[Any], bool, list[str]]], how: tuple[Any, Options]) -> list[Any]:
+    """Lines and polygons smoothed as one collection (so that they keep the borders they share), each
+    family rebuilt with its parts' structure. The rings of one geometry make a group (they may not
+    cross one another); the groups of lines and of polygons are apart."""
     chosen, opts = how
-    kind, coords, offsets = shapely.to_ragged_array(geoms)
-    curve_offsets = np.asarray(offsets[0], dtype=np.int64)
-    if closed:
-        # Rings repeat their first position at the end: drop it before, restore it after.
-        keep = np.ones(len(coords), dtype=bool)
-        keep[curve_offsets[1:] - 1] = False
-        coords = coords[keep]
-        curve_offsets = curve_offsets - np.arange(len(curve_offsets))
-    coords = np.ascontiguousarray(coords, dtype=np.float64)
-    curves = [coords[curve_offsets[i] : curve_offsets[i + 1]] for i in range(len(curve_offsets) - 1)]
-    smoothed, new_offsets = smooth_arrays(
-        chosen, curves, np.full(len(curves), closed), opts, labels=_curve_labels(offsets, labels)
-    )
-    if closed:
-        firsts = smoothed[new_offsets[:-1]]
-        smoothed = np.insert(smoothed, new_offsets[1:], firsts, axis=0)
-        new_offsets = new_offsets + np.arange(len(new_offsets))
-    rebuilt = (new_offsets.astype(offsets[0].dtype),) + tuple(offsets[1:])
-    return shapely.from_ragged_array(kind, smoothed, rebuilt)
+    parts = [_Family(geoms, closed, labels) for geoms, closed, labels in families]
+    curves = [c for f in parts for c in f.curves]
+    closed = [f.closed for f in parts for _ in f.curves]
+    labels: list[str | None] = [label for f in parts for label in f.labels]
+    groups = [int(g) + k * (1 << 40) for k, f in enumerate(parts) for g in f.owners]
+    smoothed = smooth_collection(chosen, curves, closed, opts, labels=labels, groups=groups, shared=True)
+    out, start = [], 0
+    for f in parts:
+        out.append(f.rebuilt(smoothed[start : start + len(f.curves)]))
+        start += len(f.curves)
+    return out
 
 
-def _curve_labels(offsets: tuple[Any, ...], labels: list[str]) -> list[str]:
-    """'geometry <label>' of the geometry each curve of the ragged array belongs to."""
-    curves = len(offsets[0]) - 1
-    owner = np.arange(curves)
+def _owners(offsets: tuple[Any, ...]) -> NDArray[np.int64]:
+    """The geometry each curve of a ragged array belongs to."""
+    owner = np.arange(len(offsets[0]) - 1)
     for level in offsets[1:]:  # curves → parts → geometries
         owner = np.searchsorted(np.asarray(level), owner, side="right") - 1
-    return [f"geometry {labels[g]}" for g in owner.tolist()]
+    return owner.astype(np.int64)
