@@ -45,7 +45,8 @@ DRAWING = """<?xml version="1.0" encoding="UTF-8"?>
       <rect id="box" x="10" y="10" width="30" height="20" stroke="black" fill="none"/>
     </g>
   </g>
-  <polyline id="zigzag" points="10,250 40,220 70,250 100,220" transform="matrix(1 0 0.5 1 0 0)" fill="none"/>
+  <polyline id="zigzag" points="10,250 40,220 70,250 100,220" transform="matrix(1 0 0.5 1 0 0)"
+            fill="none" stroke="blue"/>
   <path id="two" d="M300,50 L350,50 C360,80 330,100 300,90 Z m10,100 l20,0 l0,20" stroke="red"/>
   <circle cx="20" cy="20" r="10"/>
   <text x="5" y="295">kept as it is</text>
@@ -70,7 +71,7 @@ LAYER = (2, 0, 0, 2, 100, 50)
 
 
 def test_svg_shapes_become_curves_in_the_coordinates_they_are_drawn_in():
-    doc = SvgDocument(DRAWING)
+    doc = SvgDocument(DRAWING, curves="endpoints")
     by_name = {c.where: c for c in doc.curves}
     assert sorted(by_name) == ["path#two subpath 0", "path#two subpath 1", "polygon#tri", "polyline#zigzag", "rect#box"]
     assert np.allclose(by_name["polygon#tri"].points, world([[0, 0], [40, 0], [0, 30]], LAYER), atol=1e-12)
@@ -78,10 +79,14 @@ def test_svg_shapes_become_curves_in_the_coordinates_they_are_drawn_in():
     assert np.allclose(by_name["rect#box"].points, box, atol=1e-12) and by_name["rect#box"].closed
     zigzag = world([[10, 250], [40, 220], [70, 250], [100, 220]], (1, 0, 0.5, 1, 0, 0))
     assert np.allclose(by_name["polyline#zigzag"].points, zigzag) and not by_name["polyline#zigzag"].closed
-    # A cubic segment counts by its end point; the relative subpath continues from the first's start.
+    # With curves="endpoints" a cubic segment counts by its end point; the relative subpath continues
+    # from the first's start.
     assert by_name["path#two subpath 0"].points.tolist() == [[300, 50], [350, 50], [300, 90]]
     assert by_name["path#two subpath 0"].closed and not by_name["path#two subpath 1"].closed
     assert by_name["path#two subpath 1"].points.tolist() == [[310, 150], [330, 150], [330, 170]]
+    # By default the cubic is flattened: its points lie on it, between its ends.
+    flat = {c.where: c for c in SvgDocument(DRAWING).curves}["path#two subpath 0"].points
+    assert len(flat) > 3 and flat[:2].tolist() == [[300, 50], [350, 50]] and flat[-1].tolist() == [300, 90]
 
 
 def test_smoothed_svg_keeps_the_document_and_draws_each_curve_where_it_was():
@@ -111,7 +116,7 @@ def test_smoothed_svg_keeps_the_document_and_draws_each_curve_where_it_was():
 
 def test_curved_segments_flatten_to_the_tolerance():
     arc = '<svg xmlns="http://www.w3.org/2000/svg"><path d="M10,0 A10,10 0 0 1 0,10"/></svg>'
-    assert SvgDocument(arc).curves[0].points.tolist() == [[10, 0], [0, 10]]
+    assert SvgDocument(arc, curves="endpoints").curves[0].points.tolist() == [[10, 0], [0, 10]]
     for tolerance in (0.5, 0.01):
         points = SvgDocument(arc, flatten_tolerance=tolerance).curves[0].points
         assert np.allclose(np.hypot(*points.T), 10, atol=1e-9)  # on the arc

@@ -44,7 +44,9 @@ def test_the_cheap_distance_is_never_below_the_true_one(name, closed, cells):
     offset = 1 if (not closed and chosen.vertex_slots == 0) else 0
     for _ in range(2):
         q = chosen.step(p, closed)
-        assert level_distance(p, q, chosen.arity, closed, offset) >= hausdorff(p, q, closed) * (1 - 1e-12)
+        # The brute force rounds too: 1e-15 of the data's size is its own noise, not a distance.
+        slack = 1e-15 * (np.abs(p).max() + 1)
+        assert level_distance(p, q, chosen.arity, closed, offset) >= hausdorff(p, q, closed) * (1 - 1e-12) - slack
         p = q
 
 

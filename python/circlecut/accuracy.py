@@ -14,42 +14,18 @@ from .errors import InputError, TooManyPointsError
 MAX_LEVELS: int = int(_native.tolerances()["MAX_LEVELS"])
 
 
-def _segment_distance(
-    points: NDArray[np.float64], a: NDArray[np.float64], b: NDArray[np.float64]
-) -> NDArray[np.float64]:
-    """Distance from each of ``points`` to the segment from ``a`` to ``b`` (row by row)."""
-    d = b - a
-    dd = np.einsum("ij,ij->i", d, d)
-    t = np.divide(np.einsum("ij,ij->i", points - a, d), dd, out=np.zeros(len(points)), where=dd > 0)
-    foot = a + np.clip(t, 0, 1)[:, None] * d
-    return np.hypot(*(points - foot).T)
-
-
 def level_distance(
     coarse: NDArray[np.float64], fine: NDArray[np.float64], arity: int, closed: bool, offset: int = 0
 ) -> float:
     """An upper bound of the Hausdorff distance between a level and the next, from their canonical
-    order: a point of the next level is measured against the three edges of the level it came from,
-    and a vertex of the level against the next level's edges around its own points. Every minimum is
-    taken over fewer segments than the true one, so the result is at least the true distance."""
-    n, m = len(coarse), len(fine)
-    ring_a = np.vstack([coarse, coarse[:1]]) if closed else coarse
-    edges_a = len(ring_a) - 1
-    source = np.clip((np.arange(m) - offset) // arity, 0, edges_a - 1)
-    best = np.full(m, np.inf)
-    for shift in (-1, 0, 1):
-        k = source + shift
-        k = k % edges_a if closed else np.clip(k, 0, edges_a - 1)
-        best = np.minimum(best, _segment_distance(fine, ring_a[k], ring_a[k + 1]))
-    ring_b = np.vstack([fine, fine[:1]]) if closed else fine
-    edges_b = len(ring_b) - 1
-    centre = np.arange(n) * arity + offset
-    back = np.full(n, np.inf)
-    for shift in range(-arity - 1, arity + 2):
-        j = centre + shift
-        j = j % edges_b if closed else np.clip(j, 0, edges_b - 1)
-        back = np.minimum(back, _segment_distance(coarse, ring_b[j], ring_b[j + 1]))
-    return float(max(best.max(), back.max()))
+    order (``circlecut::level_distance``: each point measured against the few edges it can be near)."""
+    return _native.level_distance(
+        np.ascontiguousarray(coarse, dtype=np.float64),
+        np.ascontiguousarray(fine, dtype=np.float64),
+        arity,
+        closed,
+        offset,
+    )
 
 
 def longest_edge(points: NDArray[np.float64], closed: bool) -> float:

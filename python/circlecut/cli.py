@@ -138,8 +138,17 @@ def _parser() -> argparse.ArgumentParser:
     smooth.add_argument(
         "--flatten-tolerance",
         type=float,
-        help="SVG: flatten curved path segments to within this distance (default: their end "
-        "points only); e.g. --flatten-tolerance 0.1",
+        help="SVG: flatten curved path segments to within this distance in drawing units (default: 1/1000 "
+        "of the drawing's diagonal); e.g. --flatten-tolerance 0.1",
+    )
+    smooth.add_argument(
+        "--svg-endpoints",
+        dest="svg_curves",
+        action="store_const",
+        const="endpoints",
+        default="flatten",
+        help="SVG: a curved segment counts by its end point only, as a control polygon (default: flattened); "
+        "e.g. --svg-endpoints",
     )
     smooth.add_argument(
         "--max-points",
@@ -229,7 +238,10 @@ def _read(args: argparse.Namespace) -> tuple[Any, str]:
     text = read_text(args.input)
     source = known or detect(text)
     settings = ReadSettings(
-        default_closed=not args.open, flatten_tolerance=args.flatten_tolerance, topology=getattr(args, "topology", True)
+        default_closed=not args.open,
+        flatten_tolerance=args.flatten_tolerance,
+        topology=getattr(args, "topology", True),
+        svg_curves=getattr(args, "svg_curves", "flatten"),
     )
     return read(text, source, settings), source
 
@@ -266,6 +278,10 @@ def _smooth(args: argparse.Namespace) -> None:
     )
     progress.close()
     write_atomic(args.output or "-", convert(document, target, args.precision))
+    notes = getattr(document, "notes", None)
+    if notes and not args.quiet:
+        left = ", ".join(f"{count} {kind}{'s' if count > 1 else ''}" for kind, count in notes.items())
+        sys.stderr.write(f"circlecut: left as they are: {left}\n")
     if report.held_back and not args.quiet:
         sys.stderr.write(
             f"circlecut: {report.held_back} of {report.jobs} curves or arcs held back below their level to stay "

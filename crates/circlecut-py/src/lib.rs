@@ -411,6 +411,20 @@ fn simplify<'py>(
     Ok(kept.into_iter().map(|i| i as i64).collect::<Vec<_>>().into_pyarray(py))
 }
 
+/// An upper bound of the distance between a level and the next (see `circlecut::level_distance`).
+#[pyfunction]
+fn level_distance<'py>(
+    py: Python<'py>,
+    coarse: PyReadonlyArray2<'py, f64>,
+    fine: PyReadonlyArray2<'py, f64>,
+    arity: usize,
+    closed: bool,
+    offset: usize,
+) -> PyResult<f64> {
+    let (coarse, fine) = guard(py, || Ok((points_of(py, &coarse)?, points_of(py, &fine)?)))?;
+    detached(py, || circlecut::level_distance(coarse, fine, arity, closed, offset))
+}
+
 /// The pairs of polylines (ragged `coords` cut by `offsets`) of one group that cross or touch.
 #[pyfunction]
 fn crossings<'py>(
@@ -459,6 +473,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tolerances, m)?)?;
     m.add_function(wrap_pyfunction!(simplify, m)?)?;
     m.add_function(wrap_pyfunction!(crossings, m)?)?;
+    m.add_function(wrap_pyfunction!(level_distance, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     Ok(())
 }

@@ -34,6 +34,7 @@
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 
+mod accuracy;
 mod crossings;
 mod engine;
 mod error;
@@ -47,6 +48,7 @@ mod simplify;
 pub mod tolerance;
 mod topology;
 
+pub use accuracy::level_distance;
 pub use crossings::crossings;
 pub use engine::{
     check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_with, Options,

@@ -1,6 +1,7 @@
 //! [`simplify`]: the fewest points of a polyline that keep it within a distance of itself
 //! (Douglas–Peucker), for levels chosen by accuracy: a fine level drops the points it does not need.
 
+use crate::accuracy::segment_distance;
 use crate::error::Error;
 use crate::Point;
 
@@ -74,14 +75,6 @@ fn reduce(points: &[Point], first: usize, last: usize, tolerance: f64, keep: &mu
             stack.push((at, b));
         }
     }
-}
-
-/// The distance from `p` to the segment from `a` to `b`.
-fn segment_distance(p: Point, a: Point, b: Point) -> f64 {
-    let d = b - a;
-    let dd = d.length_squared();
-    let t = if dd > 0.0 { ((p - a).dot(d) / dd).clamp(0.0, 1.0) } else { 0.0 };
-    (p - (a + d * t)).length()
 }
 
 #[cfg(test)]

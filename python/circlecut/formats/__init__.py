@@ -27,12 +27,14 @@ from .files import parse_json, read_text, write_atomic
 @dataclass(frozen=True)
 class ReadSettings:
     """What a reader may need beyond the text: whether JSON and CSV curves without a closed flag
-    are closed, how finely SVG curved segments are flattened (None: their end points), and whether a
-    TopoJSON topology is smoothed arc by arc (keeping shared borders shared) or ring by ring."""
+    are closed, how finely SVG curved segments are flattened (None: 1/1000 of the drawing's diagonal)
+    or whether they count by their end points (``svg_curves="endpoints"``), and whether a TopoJSON
+    topology is smoothed arc by arc (keeping shared borders shared) or ring by ring."""
 
     default_closed: bool = True
     flatten_tolerance: float | None = None
     topology: bool = True
+    svg_curves: str = "flatten"
 
 
 @dataclass(frozen=True)
@@ -79,7 +81,7 @@ FORMATS: dict[str, Format] = {
             "svg",
             (".svg",),
             "SVG: polylines, polygons, rects and paths (needs circlecut[svg])",
-            lambda text, s: svg.read(text, s.flatten_tolerance),
+            lambda text, s: svg.read(text, s.flatten_tolerance, s.svg_curves),
             svg.fresh,
         ),
         Format(
