@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 
 from . import _native
 from ._checks import NATIVE_MAX
-from .errors import InputError, TooManyPointsError
+from .errors import InputError, NotSettlingError, TooManyPointsError
 
 MAX_LEVELS: int = int(_native.tolerances()["MAX_LEVELS"])
 
@@ -39,6 +39,9 @@ def longest_edge(points: NDArray[np.float64], closed: bool) -> float:
 SLOWEST_DECAY = 0.25
 #: A ratio above this means the levels have not settled yet: no bound is trusted.
 UNSETTLED_DECAY = 0.9
+#: Levels in a row with a ratio above ``UNSETTLED_DECAY``, from level 3 on, after which a tolerance
+#: is given up on: the curve's levels do not settle.
+UNSETTLED_LEVELS = 3
 
 
 def choose_level(
@@ -59,7 +62,7 @@ def choose_level(
     keep_ends, max_points = run.keep_ends, run.max_points
     offset = 1 if (not closed and keep_ends and chosen.vertex_slots == 0) else 0
     unlimited = _native.Run(NATIVE_MAX, run.threads, keep_ends)
-    curve, before = points, None
+    curve, before, unsettled = points, None, 0
     for level in range(MAX_LEVELS + 1):
         long_edges = max_segment is not None and longest_edge(curve, closed) > max_segment
         size = chosen._layout.level_sizes(len(curve), 1, closed, unlimited)[-1]
@@ -73,6 +76,12 @@ def choose_level(
         distance = level_distance(curve, finer, chosen.arity, closed, offset) if tolerance is not None else 0.0
         ratio = max(distance / before, SLOWEST_DECAY) if before else 0.5
         bound = distance / (1 - ratio) if ratio < UNSETTLED_DECAY else np.inf
+        unsettled = unsettled + 1 if ratio >= UNSETTLED_DECAY and level >= 3 else 0
+        if tolerance is not None and unsettled >= UNSETTLED_LEVELS and bound > tolerance / 2:
+            raise NotSettlingError(
+                f"tolerance {tolerance:g} is not reached: the levels do not settle (from one level to the next "
+                f"the curve moves {distance:.3g} at level {level}, as much as {UNSETTLED_LEVELS} levels before)"
+            )
         if not long_edges and (tolerance is None or bound <= tolerance / 2):
             return level, bound
         curve, before = finer, distance

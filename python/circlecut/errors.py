@@ -111,6 +111,13 @@ class BadValueError(InputError):
     kind = "bad_value"
 
 
+class NotSettlingError(InputError):
+    """A tolerance that a curve's levels never reach: they do not settle (the scheme's caveats say
+    on which data)."""
+
+    kind = "not_settling"
+
+
 class FormatError(InputError):
     """A document circlecut cannot read: the message names the element, feature or line."""
 
@@ -184,6 +191,7 @@ __all__ = [
     "InternalError",
     "MissingDependencyError",
     "NonFiniteError",
+    "NotSettlingError",
     "OutOfRangeError",
     "TooFewPointsError",
     "TooManyLevelsError",

@@ -230,7 +230,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     interpolating: true,
     preserves: "circumcircle",
     equations: "(22)",
-    caveats: ["folds at w >= 1/4: an edge between two much shorter ones gets new points that cross", "overshoots on non-convex data"],
+    caveats: ["folds at w >= 1/4: an edge between two much shorter ones gets new points that cross", "does not settle on data with sharp reversals: on Alaska's 110m outline the distance between levels stays near 0.33 degrees from level 3 on, so a tolerance there is never reached"],
     masks: null,
     params: [
       {
@@ -257,7 +257,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     interpolating: false,
     preserves: "circumcircle",
     equations: "(23)",
-    caveats: ["overshoots on non-convex data"],
+    caveats: ["does not settle on data with sharp reversals: on Alaska's 110m outline the distance between levels stays near 0.3 degrees from level 3 on, so a tolerance there is never reached"],
     masks: null,
     params: [
       {

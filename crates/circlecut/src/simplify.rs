@@ -7,8 +7,9 @@ use crate::Point;
 
 /// The indices of the points of `points` that a polyline within `tolerance` of it keeps, in order
 /// (Douglas–Peucker: every dropped point lies within `tolerance` of the segment that replaces it).
-/// An open polyline keeps its two ends; a closed one keeps its first point and the point farthest
-/// from it. `tolerance` must be finite and ≥ 0.
+/// An open polyline keeps its two ends; a closed one keeps its first point, the point farthest from
+/// it, and always a third (the one farthest from the line through those two), so that a ring stays
+/// a ring. `tolerance` must be finite and ≥ 0.
 ///
 /// ```
 /// use circlecut::{simplify, Point};
@@ -44,6 +45,11 @@ pub fn simplify(points: &[Point], tolerance: f64, closed: bool) -> Result<Vec<us
         reduce(&ring, 0, ring.len() - 1, tolerance, &mut keep_ring);
         for (k, &kept) in keep_ring.iter().enumerate().take(ring.len() - 1) {
             keep[far + k] |= kept;
+        }
+        if keep.iter().filter(|&&k| k).count() < 3 {
+            let off = |i: usize| segment_distance(points[i], points[0], points[far]);
+            let third = (1..n).filter(|&i| i != far).max_by(|&a, &b| off(a).total_cmp(&off(b))).unwrap_or(1);
+            keep[third] = true;
         }
     } else {
         keep[0] = true;
@@ -109,6 +115,13 @@ mod tests {
             let available = points.len() as f64;
             assert!(kept_count >= fewest.floor().min(available) && kept_count <= 2.0 * fewest + 4.0, "{tolerance}");
         }
+    }
+
+    #[test]
+    fn a_small_ring_stays_a_ring() {
+        let ring = [Point::new(0.0, 0.0), Point::new(1.0, 0.01), Point::new(2.0, 0.0), Point::new(1.0, -0.02)];
+        let kept = simplify(&ring, 10.0, true).unwrap();
+        assert_eq!(kept, vec![0, 2, 3]);
     }
 
     #[test]

@@ -327,7 +327,8 @@ pub(crate) static REGISTRY: [SchemeInfo; 10] = [
         params: &[tension(0.2, "tension w: where the parallel lines start on each edge")],
         caveats: &[
             "folds at w >= 1/4: an edge between two much shorter ones gets new points that cross",
-            "overshoots on non-convex data",
+            "does not settle on data with sharp reversals: on Alaska's 110m outline the distance between levels \
+             stays near 0.33 degrees from level 3 on, so a tolerance there is never reached",
         ],
         rule: RuleSpec::Local(|p| local(lian3::Lian3::<true> { w: p[0] })),
     },
@@ -340,7 +341,8 @@ pub(crate) static REGISTRY: [SchemeInfo; 10] = [
         preserves: Preserves::Circumcircle,
         equations: "(23)",
         params: &[tension(0.2, "tension w: where the parallel lines start on each edge")],
-        caveats: &["overshoots on non-convex data"],
+        caveats: &["does not settle on data with sharp reversals: on Alaska's 110m outline the distance between \
+                    levels stays near 0.3 degrees from level 3 on, so a tolerance there is never reached"],
         rule: RuleSpec::Local(|p| local(lian3::Lian3::<false> { w: p[0] })),
     },
     SchemeInfo {

@@ -1,0 +1,169 @@
+"""Public data for the tests, fetched from the npm registry the first time it is needed and cached
+under out/data (never committed): Natural Earth's countries as TopoJSON (world-atlas) and the
+bootstrap-icons SVG set. Versions are pinned, so that every run measures the same data.
+
+The decoding here is written for the tests, apart from circlecut's own readers: a test of a reader
+must not prepare its input with that reader.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import shutil
+import subprocess
+import tarfile
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).parents[1]
+CACHE = ROOT / "out" / "data"
+PACKAGES = {"world-atlas": "2.0.2", "bootstrap-icons": "1.13.2"}
+
+
+def package(name: str) -> Path:
+    """The unpacked npm package ``name`` (at its pinned version), fetched with ``npm pack`` once."""
+    version = PACKAGES[name]
+    target = CACHE / f"{name}-{version}"
+    if target.exists():
+        return target
+    CACHE.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=CACHE) as work:
+        subprocess.run(
+            ["npm", "pack", f"{name}@{version}", "--silent", "--pack-destination", work],
+            check=True,
+            capture_output=True,
+            timeout=600,
+        )
+        tarball = next(Path(work).glob("*.tgz"))
+        unpacked = Path(work) / "unpacked"
+        with tarfile.open(tarball) as archive:
+            archive.extractall(unpacked, filter="data")
+        os.replace(unpacked / "package", target)
+    return target
+
+
+def topology(resolution: str) -> dict:
+    """world-atlas's countries at ``resolution`` ("110m", "50m") as parsed TopoJSON."""
+    return json.loads((package("world-atlas") / f"countries-{resolution}.json").read_text())
+
+
+def countries(resolution: str) -> dict:
+    """world-atlas's countries as a GeoJSON FeatureCollection, decoded from its TopoJSON here."""
+    topo = topology(resolution)
+    scale, translate = topo["transform"]["scale"], topo["transform"]["translate"]
+    arcs = []
+    for arc in topo["arcs"]:
+        x = y = 0
+        points = []
+        for dx, dy in arc:
+            x, y = x + dx, y + dy
+            points.append([x * scale[0] + translate[0], y * scale[1] + translate[1]])
+        arcs.append(points)
+
+    def ring(indices: list[int]) -> list[list[float]]:
+        out: list[list[float]] = []
+        for i in indices:
+            piece = arcs[i] if i >= 0 else arcs[~i][::-1]
+            out.extend(piece if not out else piece[1:])
+        return out
+
+    features = []
+    for geometry in topo["objects"]["countries"]["geometries"]:
+        kind = geometry["type"]
+        if kind == "Polygon":
+            coordinates = [ring(r) for r in geometry["arcs"]]
+        elif kind == "MultiPolygon":
+            coordinates = [[ring(r) for r in polygon] for polygon in geometry["arcs"]]
+        else:
+            continue
+        features.append(
+            {
+                "type": "Feature",
+                "id": geometry.get("id"),
+                "properties": geometry.get("properties", {}),
+                "geometry": {"type": kind, "coordinates": coordinates},
+            }
+        )
+    return {"type": "FeatureCollection", "features": features}
+
+
+def borders(resolution: str) -> dict:
+    """The land borders between countries (the arcs two countries share) as GeoJSON LineStrings."""
+    topo = topology(resolution)
+    uses: dict[int, int] = {}
+    for geometry in topo["objects"]["countries"]["geometries"]:
+        rings = geometry["arcs"] if geometry["type"] == "Polygon" else [r for p in geometry.get("arcs", []) for r in p]
+        for r in rings:
+            for i in r:
+                uses[i if i >= 0 else ~i] = uses.get(i if i >= 0 else ~i, 0) + 1
+    scale, translate = topo["transform"]["scale"], topo["transform"]["translate"]
+    features = []
+    for index, arc in enumerate(topo["arcs"]):
+        if uses.get(index, 0) < 2 or len(arc) < 3:
+            continue
+        x = y = 0
+        points = []
+        for dx, dy in arc:
+            x, y = x + dx, y + dy
+            points.append([x * scale[0] + translate[0], y * scale[1] + translate[1]])
+        features.append(
+            {"type": "Feature", "properties": {"arc": index}, "geometry": {"type": "LineString", "coordinates": points}}
+        )
+    return {"type": "FeatureCollection", "features": features}
+
+
+def icons() -> list[Path]:
+    """Every icon of bootstrap-icons."""
+    return sorted((package("bootstrap-icons") / "icons").glob("*.svg"))
+
+
+def outline(text: str):
+    """svgelements' reading of an SVG drawing as a shapely MultiLineString: every visible polyline,
+    polygon, rect and path (transforms applied), each curved segment at 200 points. Independent of
+    circlecut's SVG reader; None for a drawing with nothing to draw."""
+    import numpy as np
+    import shapely
+    import svgelements
+
+    drawing = svgelements.SVG.parse(io.StringIO(text), reify=True)
+    lines = []
+    for element in drawing.elements():
+        if not isinstance(element, svgelements.Shape) or isinstance(
+            element, (svgelements.Circle, svgelements.Ellipse, svgelements.SimpleLine)
+        ):
+            continue
+        if element.values.get("fill") == "none" and element.values.get("stroke", "none") in ("none", None):
+            continue
+        path = svgelements.Path(element)
+        path.reify()
+        for sub in path.as_subpaths():
+            points: list[tuple[float, float]] = []
+            for seg in sub:
+                if isinstance(seg, svgelements.Close):
+                    if points:
+                        points.append(points[0])
+                elif isinstance(seg, (svgelements.Move, svgelements.Line)):
+                    points.append((seg.end.x, seg.end.y))
+                else:
+                    points.extend(map(tuple, np.asarray(seg.npoint(np.linspace(0, 1, 200)[1:]))))
+            if len(points) >= 2:
+                lines.append(shapely.LineString(points))
+    return shapely.MultiLineString(lines) if lines else None
+
+
+def hausdorff(a, b) -> float:
+    """The Hausdorff distance between two dense line sets, vertex to line both ways."""
+    import shapely
+
+    if a is None or b is None:
+        return 0.0
+    to_b = shapely.distance(shapely.points(shapely.get_coordinates(a)), b).max()
+    to_a = shapely.distance(shapely.points(shapely.get_coordinates(b)), a).max()
+    return float(max(to_a, to_b))
+
+
+def clear() -> None:
+    """Removes the cache (the next test run fetches everything again)."""
+    shutil.rmtree(CACHE, ignore_errors=True)

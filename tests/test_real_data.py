@@ -1,0 +1,201 @@
+"""circlecut on public data, as a GIS or design user would try it: Natural Earth's countries (npm
+world-atlas) and the bootstrap-icons set, fetched at test time and cached under out/data.
+
+What is measured is what such a user checks: shared borders still shared (GEOS's coverage validator:
+no polygon gains an invalid edge), valid polygons still valid, lines still simple and apart, files
+small under a tolerance, and drawings that still look like themselves.
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+import circlecut
+import realdata
+from support import SCHEMES
+
+shapely = pytest.importorskip("shapely")
+
+
+def _geometries(document):
+    return shapely.from_geojson([json.dumps(f["geometry"]) for f in document["features"] if f["geometry"]])
+
+
+def _defects(geometries):
+    """Per polygon: whether it has an edge the coverage validator finds invalid (a border that is not
+    exactly its neighbour's, an overlap, a gap); and whether it is valid."""
+    return ~shapely.is_empty(shapely.coverage_invalid_edges(geometries)), shapely.is_valid(geometries)
+
+
+@pytest.fixture(scope="module")
+def world110():
+    document = realdata.countries("110m")
+    return document, _defects(_geometries(document))
+
+
+@pytest.fixture(scope="module")
+def world50():
+    document = realdata.countries("50m")
+    return document, _defects(_geometries(document))
+
+
+def _check(world, **settings):
+    document, (defect_in, valid_in) = world
+    out = circlecut.smooth(document, **settings)
+    defect_out, valid_out = _defects(_geometries(out))
+    new_defects = np.flatnonzero(defect_out & ~defect_in)
+    new_invalid = np.flatnonzero(valid_in & ~valid_out)
+    assert new_defects.size == 0, f"{new_defects.size} polygons' shared borders broke, e.g. feature {new_defects[0]}"
+    assert new_invalid.size == 0, f"{new_invalid.size} valid polygons became invalid, e.g. feature {new_invalid[0]}"
+    return out
+
+
+@pytest.mark.parametrize("name", SCHEMES)
+@pytest.mark.parametrize("levels", [1, 2, 3, 4, 5])
+def test_countries_keep_their_shared_borders_and_stay_valid(world110, name, levels):
+    if circlecut.scheme(name).arity == 3 and levels > 4:
+        pytest.skip("a ternary scheme makes 243 times the points at 5 levels: 4 says as much")
+    _check(world110, scheme=name, levels=levels)
+
+
+#: Schemes whose levels do not settle on some country rings (their registry caveats say so): measured on
+#: Alaska's ring at 110m, the distance from one level to the next stays near 0.33° from level 3 on.
+UNSETTLED = ("lian3", "lian3b")
+
+
+@pytest.mark.parametrize("name", SCHEMES)
+def test_countries_by_tolerance_keep_their_borders_and_stay_small(world110, name):
+    if name in UNSETTLED:
+        with pytest.raises(circlecut.NotSettlingError, match=r"\(arc \d+\): tolerance 0.05 is not reached"):
+            circlecut.smooth(world110[0], name, tolerance=0.05)
+        return
+    out = _check(world110, scheme=name, tolerance=0.05)
+    before = shapely.get_num_coordinates(_geometries(world110[0])).sum()
+    after = shapely.get_num_coordinates(_geometries(out)).sum()
+    assert after < 8 * before, (before, after)
+
+
+@pytest.mark.parametrize("settings", [{"levels": 1}, {"levels": 3}, {"tolerance": 0.01}])
+@pytest.mark.parametrize("name", ["lian4", "chaikin"])
+def test_the_50m_countries_too(world50, name, settings):
+    _check(world50, scheme=name, **settings)
+
+
+def test_without_topology_borders_break_which_is_why_it_is_on(world110):
+    document, (defect_in, _) = world110
+    out = circlecut.smooth(document, "lian4", 3, topology=False)
+    defect_out, _ = _defects(_geometries(out))
+    assert (defect_out & ~defect_in).sum() > 100  # measured: 145 of the 177 countries
+
+
+def test_a_topology_smoothed_arc_by_arc_keeps_every_border(world110):
+    topology = realdata.topology("110m")
+    from circlecut import formats
+
+    document = formats.read(json.dumps(topology), "topojson")
+    assert len(document.curves) == len(topology["arcs"])
+    circlecut.smooth(document, "lian4", 3)
+    as_geojson = json.loads(formats.convert(document, "geojson"))
+    # The objects' features in order: the countries first (the land object follows).
+    count = len(topology["objects"]["countries"]["geometries"])
+    countries = {"type": "FeatureCollection", "features": as_geojson["features"][:count]}
+    defect_in, valid_in = world110[1]
+    defect_out, valid_out = _defects(_geometries(countries))
+    assert len(defect_out) == len(defect_in)
+    assert not (defect_out & ~defect_in).any() and not (valid_in & ~valid_out).any()
+    again = json.loads(document.write())
+    assert len(again["arcs"]) == len(topology["arcs"]) and "transform" not in again
+
+
+def test_borders_as_lines_stay_simple_and_meet_only_where_they_met():
+    lines = realdata.borders("110m")
+    before = _geometries(lines)
+    out = _geometries(circlecut.smooth(lines, "lian4", 4))
+    assert shapely.is_simple(out).all()
+    tree = shapely.STRtree(out)
+    for i, j in tree.query(out, predicate="intersects").T:
+        if i < j:
+            meet = shapely.intersection(out[i], out[j])
+            # Only at their nodes, or where the input lines already met.
+            allowed = shapely.union_all(
+                [shapely.boundary(before[i]), shapely.boundary(before[j]), shapely.intersection(before[i], before[j])]
+            )
+            assert shapely.within(meet, allowed), (i, j, meet)
+
+
+def test_tolerance_gives_few_points_within_it_of_the_limit_on_real_arcs():
+    """tolerance=T: within T of a level 3 finer than the one reached, with at most twice the points
+    shapely's simplify(T) keeps of that finer level; on 100 land borders of the world."""
+    from circlecut.accuracy import choose_level
+
+    lines = realdata.borders("110m")["features"]
+    rng = np.random.default_rng(7)
+    chosen = circlecut.scheme("lian4")
+    run = circlecut.Options().run()
+    ratios = []
+    for feature in rng.choice(lines, size=100, replace=False):
+        arc = np.array(feature["geometry"]["coordinates"])
+        size = float(np.ptp(arc, axis=0).max())
+        tolerance = 1e-3 * size
+        curve = circlecut.subdivide(arc, "lian4", closed=False, tolerance=tolerance)
+        level, _ = choose_level(chosen, arc, False, run, tolerance, None)
+        finer = circlecut.subdivide(arc, "lian4", level + 3, closed=False)
+        assert realdata.hausdorff(shapely.LineString(curve), shapely.LineString(finer)) <= tolerance
+        simplified = len(shapely.get_coordinates(shapely.simplify(shapely.LineString(finer), tolerance)))
+        ratios.append(len(curve) / simplified)
+    assert max(ratios) <= 2, max(ratios)
+
+
+@pytest.fixture(scope="module")
+def icons():
+    """Every icon's name and text, with svgelements' outline of the original (computed once)."""
+    return [(path.name, path.read_text(), realdata.outline(path.read_text())) for path in realdata.icons()]
+
+
+def test_icons_are_read_and_written_within_the_flattening_tolerance(icons):
+    """circlecut's reading of each icon, written back as paths and read by svgelements, lies within the
+    flattening tolerance (1/1000 of the 16 × 16 viewBox's diagonal) of svgelements' reading of it."""
+    from circlecut import formats
+
+    worst = max(
+        (realdata.hausdorff(realdata.outline(formats.read(text, "svg").write()), original), name)
+        for name, text, original in icons
+    )
+    assert len(icons) > 2000
+    assert worst[0] <= 1.02e-3 * 16 * np.sqrt(2), worst
+
+
+def _smoothing_errors(icons, **settings):
+    """Per icon: how far the smoothed curves lie from the curves as read (both in drawing units), as a
+    fraction of the icon's 16 units. With the test above, the distance to the original outline is at
+    most this plus the flattening tolerance, 1.4e-3 of 16."""
+    from circlecut import formats
+
+    errors = []
+    for name, text, _ in icons:
+        document = formats.read(text, "svg")
+        if not document.curves:
+            continue
+        before = shapely.MultiLineString([_ring(c) for c in document.curves])
+        circlecut.smooth(document, **settings)
+        after = shapely.MultiLineString([_ring(c) for c in document.curves])
+        errors.append((realdata.hausdorff(after, before) / 16, name))
+    return errors
+
+
+def _ring(curve):
+    points = np.asarray(curve.points)
+    return np.vstack([points, points[:1]]) if curve.closed else points
+
+
+@pytest.mark.parametrize("name", ["chaikin", "lian4"])
+def test_icons_keep_their_outline_where_their_corners_are_kept(icons, name):
+    """With corners of 60° and more kept, 9 icons in 10 stay within 2% of their size of the original
+    outline (measured: chaikin 90.0%, lian4 89.4% of 2,077); the others have corners of 25°–60°
+    between long straight edges, which the schemes round. With corners of 30° kept, every icon stays
+    within 4%."""
+    errors = np.array([e for e, _ in _smoothing_errors(icons, scheme=name, levels=3, keep_corners=60)]) + 1.42e-3
+    assert np.mean(errors <= 0.02) >= 0.88 and errors.max() <= 0.08
+    tight = np.array([e for e, _ in _smoothing_errors(icons, scheme=name, levels=3, keep_corners=30)]) + 1.42e-3
+    assert tight.max() <= 0.04
