@@ -248,6 +248,10 @@ def main(argv: list[str]) -> int:
         return 1 if different else 0
     os.makedirs(outdir, exist_ok=True)
     for path, text in outputs(outdir).items():
+        if os.path.exists(path):
+            with open(path, encoding="utf-8") as handle:
+                if handle.read() == text:
+                    continue  # unchanged: left alone (make would rebuild what depends on it)
         with open(path + ".tmp", "w", encoding="utf-8") as handle:
             handle.write(text)
         os.replace(path + ".tmp", path)
