@@ -26,3 +26,30 @@ def test_readme_cli_example_runs():
     result = subprocess.run([str(exe), *args], input=data[len("echo '") : -1], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert len(json.loads(result.stdout)) == 3 * 2**5  # a bare list in, a bare list out
+
+
+def test_every_command_line_example_of_the_readme_runs(tmp_path):
+    """Each line of the README's command-line blocks, run as written from a copy of the clone's
+    examples, exits 0 (the circlecut of this environment first on the PATH)."""
+    import os
+    import shutil
+
+    root = Path(__file__).parents[1]
+    shutil.copytree(root / "examples", tmp_path / "examples")
+    blocks = [b for b in re.findall(r"```sh\n(.*?)```", README, re.S) if "circlecut " in b]
+    commands = [
+        line for block in blocks for line in block.splitlines() if line.strip().startswith(("circlecut", "echo"))
+    ]
+    assert len(commands) >= 8
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    for command in commands:
+        result = subprocess.run(
+            ["bash", "-c", f"set -o pipefail; {command}"],
+            cwd=tmp_path,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert result.returncode == 0, f"{command}\n{result.stderr}"
+        assert "Traceback" not in result.stderr, command
