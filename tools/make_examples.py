@@ -70,8 +70,12 @@ def countries() -> str:
 
 def main(outdir: str) -> None:
     os.makedirs(outdir, exist_ok=True)
-    for name, text in (("drawing.svg", DRAWING), ("lines.csv", lines_csv()), ("outline.json", outline_json()),
-                       ("countries.geojson", countries())):
+    for name, text in (
+        ("drawing.svg", DRAWING),
+        ("lines.csv", lines_csv()),
+        ("outline.json", outline_json()),
+        ("countries.geojson", countries()),
+    ):
         with open(os.path.join(outdir, name), "w", encoding="utf-8") as handle:
             handle.write(text)
         print(os.path.join(outdir, name))
