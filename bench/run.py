@@ -5,7 +5,9 @@
 
 Every figure is the median of several repetitions; ratios compare figures of the same run.
 Workloads: (a) one closed ring of 1M vertices, 1 and 5 levels; (b) 100k closed polygons of 8
-vertices, 3 levels; (c) 10k open polylines of 100 vertices, 4 levels.
+vertices, 3 levels; (c) 10k open polylines of 100 vertices, 4 levels; (d) a whole map, Natural Earth's
+countries at 1:50m (world-atlas, fetched from npm into out/data; 1:110m with --smoke) as GeoJSON, with
+and without shared borders, and by tolerance.
 """
 
 from __future__ import annotations
@@ -27,6 +29,8 @@ import numpy as np
 import circlecut
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "tests"))
+import realdata  # noqa: E402  (the tests' fetcher of public data)
 
 
 def ring(n):
@@ -292,6 +296,7 @@ def main(argv=None):
         if not args.smoke:
             peers(row, a, workdir, rng, repeats)
 
+    maps = map_rows("110m" if args.smoke else "50m", 1 if args.smoke else 3)
     memory = {}
     if not args.smoke:
         n = 1_000_000
@@ -311,7 +316,7 @@ def main(argv=None):
                 )
                 scaling.append((name, len(out), t))
 
-    text = report(rows, memory, scaling)
+    text = report(rows, memory, scaling, maps)
     print(text)
     if not args.smoke:
         tmp = args.output + ".tmp"
@@ -321,7 +326,46 @@ def main(argv=None):
     return 0
 
 
-def report(rows, memory, scaling) -> str:
+def map_rows(resolution, repeats):
+    """(d): the countries document smoothed whole, as a GIS user would: time, output points and peak
+    memory (in a fresh interpreter), shared borders on and off, 3 levels and by tolerance."""
+    import shapely
+
+    document = realdata.countries(resolution)
+    size = len(json.dumps(document))
+    vertices = sum(len(r) for f in document["features"] for r in _rings(f["geometry"]))
+    setup = (
+        f"import sys, json; sys.path.insert(0, {os.path.join(HERE, '..', 'tests')!r}); import realdata; "
+        f"doc = realdata.countries({resolution!r})"
+    )
+    out = []
+    for label, settings in (
+        ("lian4, 3 levels, topology on", "levels=3"),
+        ("lian4, 3 levels, topology off", "levels=3, topology=False"),
+        ("chaikin, 3 levels, topology on", "levels=3"),
+        ("lian4, tolerance 0.001°, topology on", "tolerance=0.001"),
+        ("lian4, tolerance 0.001°, topology off", "tolerance=0.001, topology=False"),
+    ):
+        scheme = label.split(",")[0]
+        call = f"circlecut.smooth(doc, {scheme!r}, {settings})"
+        t, result = median_time(lambda: eval(call, {"circlecut": circlecut, "doc": document}), repeats)
+        geoms = shapely.from_geojson([json.dumps(f["geometry"]) for f in result["features"] if f["geometry"]])
+        points = int(shapely.get_num_coordinates(geoms).sum())
+        text = len(json.dumps(result, separators=(",", ":")))
+        used = peak_memory(call, setup)
+        out.append((label, t, points, text, used))
+    return {"resolution": resolution, "bytes": size, "vertices": vertices, "rows": out}
+
+
+def _rings(geometry):
+    if geometry is None:
+        return []
+    if geometry["type"] == "Polygon":
+        return geometry["coordinates"]
+    return [r for polygon in geometry["coordinates"] for r in polygon]
+
+
+def report(rows, memory, scaling, maps=None) -> str:
     sol = max((r["rate"] for r in rows if r["contender"].startswith("speed of light")), default=float("nan"))
     lines = [
         "# circlecut benchmarks",
@@ -365,6 +409,18 @@ def report(rows, memory, scaling) -> str:
         ]
         for name, points, t in scaling:
             lines.append(f"| {name} | {points:.0e} | {t * 1e3:.1f} ms | {t / points * 1e9:.2f} |")
+    if maps:
+        lines += [
+            "",
+            f"(d) A whole map: Natural Earth's countries at 1:{maps['resolution']} (world-atlas) as GeoJSON, "
+            f"{maps['vertices']:,} vertices, {maps['bytes'] / 2**20:.1f} MiB of text; `circlecut.smooth` on "
+            "the parsed document, output points, output text (compact JSON) and the peak memory the call adds.",
+            "",
+            "| settings | median | output points | output text | peak memory |",
+            "|---|---|---|---|---|",
+        ]
+        for label, t, points, text, used in maps["rows"]:
+            lines.append(f"| {label} | {t:.2f} s | {points:,} | {text / 2**20:.1f} MiB | {used / 2**20:.0f} MiB |")
     peers_seen = {r["contender"] for r in rows}
     missing = [
         name
