@@ -138,3 +138,20 @@ def test_demo_writes_drawings(tmp_path):
     assert "index.html" in written and "square.svg" in written and len(written) >= 9
     svg = (tmp_path / "demo" / "scalene_triangle.svg").read_text()
     assert svg.startswith("<svg") and svg.rstrip().endswith("</svg>") and 'stroke-dasharray="4 3"' in svg
+
+
+def test_the_progress_bar_moves_within_one_long_curve():
+    """A lone curve tells the bar after each level, so the bar moves during it."""
+    from circlecut import pipeline
+
+    seen = []
+    t = np.linspace(0, 2 * np.pi, 5000, endpoint=False)
+    ring = np.column_stack([np.cos(t), np.sin(t)])
+    pipeline.smooth_arrays(
+        circlecut.scheme("lian4"),
+        [ring],
+        np.array([True]),
+        circlecut.Options(levels=4),
+        progress=lambda done, total: seen.append(done),
+    )
+    assert seen[:4] == [0.25, 0.5, 0.75, 1.0]

@@ -33,7 +33,7 @@ def test_every_core_error_kind_has_its_class():
     for kind in kinds:
         made = errors.from_core(kind, "message", 3, 7)
         assert (made.kind, made.index, made.curve) == (kind, 3, 7)
-        assert isinstance(made, errors.InputError) or kind == "allocation"
+        assert isinstance(made, errors.InputError) or kind in ("allocation", "interrupted")
     assert issubclass(errors.AllocationError, MemoryError)
     assert not issubclass(errors.InternalError, ValueError)
 

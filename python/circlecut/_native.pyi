@@ -1,5 +1,6 @@
 # The native module (crates/circlecut-py): its functions take checked, C-contiguous float64 arrays;
 # circlecut's Python layer makes sure of that. Errors are the classes of circlecut.errors.
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -33,7 +34,14 @@ class Scheme:
     ) -> Scheme: ...
     def with_param(self, name: str, value: float) -> Scheme: ...
     def level_sizes(self, n: int, levels: int, closed: bool, run: Run) -> list[int]: ...
-    def subdivide(self, points: NDArray[np.float64], levels: int, closed: bool, run: Run) -> NDArray[np.float64]: ...
+    def subdivide(
+        self,
+        points: NDArray[np.float64],
+        levels: int,
+        closed: bool,
+        run: Run,
+        progress: Callable[[int, int], None] | None = None,
+    ) -> NDArray[np.float64]: ...
     def subdivide_many(
         self,
         coords: NDArray[np.float64],

@@ -323,12 +323,12 @@ class Progress:
         self.clock, self.start, self.shown = clock, clock(), False
         self.total_points = total_points
 
-    def update(self, done: int, total: int) -> None:
+    def update(self, done: float, total: int) -> None:
         if not self.enabled or self.clock() - self.start < self.DELAY:
             return
         width = 30
-        filled = width * done // max(total, 1)
-        self.stream.write(f"\rsmoothing [{'#' * filled}{'.' * (width - filled)}] {done}/{total} curves")
+        filled = int(width * done / max(total, 1))
+        self.stream.write(f"\rsmoothing [{'#' * filled}{'.' * (width - filled)}] {int(done)}/{total} curves")
         self.stream.flush()
         self.shown = True
 

@@ -136,6 +136,12 @@ class AllocationError(Located, MemoryError):
     kind = "allocation"
 
 
+class StoppedError(Located):
+    """A call stopped between levels by its caller (Ctrl-C, say)."""
+
+    kind = "interrupted"
+
+
 class InternalError(Exception):
     """A bug in circlecut (a panic in the core): please report it with the input."""
 
@@ -160,6 +166,7 @@ KINDS: dict[str, type[Located]] = {
         TooManyPointsError,
         AllocationError,
         BadValueError,
+        StoppedError,
     )
 }
 
@@ -193,6 +200,7 @@ __all__ = [
     "NonFiniteError",
     "NotSettlingError",
     "OutOfRangeError",
+    "StoppedError",
     "TooFewPointsError",
     "TooManyLevelsError",
     "TooManyPointsError",

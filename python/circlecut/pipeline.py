@@ -36,7 +36,8 @@ from .options import ON_INVALID, Options
 CHUNK_POINTS = 1 << 16
 
 Points = NDArray[np.float64]
-Progress = Callable[[int, int], None]
+#: Told ``(curves done, curves)`` as the work goes; ``done`` may be fractional within one long curve.
+Progress = Callable[[float, int], None]
 
 
 @dataclass
@@ -230,10 +231,15 @@ def _compute(
                 stop += 1
             chunk = chosen_jobs[start:stop]
             try:
-                if len(chunk) == 1 or thin is not None:
+                if thin is not None:
                     for j in chunk:
                         job = jobs[j]
                         results[j] = thinned(chosen, job.points, level, job.closed, run, thin, bounds[j])
+                elif len(chunk) == 1:
+                    # A lone curve in a call of its own, telling progress after each of its levels.
+                    job = jobs[chunk[0]]
+                    tell = None if progress is None else _within(progress, done, len(which))
+                    results[chunk[0]] = chosen._run(job.points, level, job.closed, run, tell)
                 else:
                     coords, offsets = _ragged([jobs[j].points for j in chunk])
                     flags = np.array([jobs[j].closed for j in chunk], dtype=bool)
@@ -249,6 +255,15 @@ def _compute(
             if progress is not None:
                 progress(done, len(which))
     return results
+
+
+def _within(progress: Progress, done: int, total: int) -> Callable[[int, int], None]:
+    """Progress through one curve's levels as a fraction of the curve after ``done`` curves."""
+
+    def tell(level: int, levels: int) -> None:
+        progress(done + level / levels, total)
+
+    return tell
 
 
 def crossing_pairs(curves: Sequence[Points], closed: Sequence[bool], groups: Sequence[int]) -> set[tuple[int, int]]:

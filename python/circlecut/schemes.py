@@ -133,7 +133,14 @@ class _Subdivision:
     def _layout(self) -> Any:
         raise NotImplementedError
 
-    def _run(self, points: NDArray[np.float64], levels: int, closed: bool, run: _native.Run) -> NDArray[np.float64]:
+    def _run(
+        self,
+        points: NDArray[np.float64],
+        levels: int,
+        closed: bool,
+        run: _native.Run,
+        progress: Callable[[int, int], None] | None = None,
+    ) -> NDArray[np.float64]:
         raise NotImplementedError
 
     def _batch(
@@ -204,8 +211,15 @@ class Scheme(_Subdivision):
             return {**entry, "values": self.params}
         return {**super().info(), "rules": self.rules, "caveats": []}
 
-    def _run(self, points: NDArray[np.float64], levels: int, closed: bool, run: _native.Run) -> NDArray[np.float64]:
-        return self._core.subdivide(points, levels, closed, run)
+    def _run(
+        self,
+        points: NDArray[np.float64],
+        levels: int,
+        closed: bool,
+        run: _native.Run,
+        progress: Callable[[int, int], None] | None = None,
+    ) -> NDArray[np.float64]:
+        return self._core.subdivide(points, levels, closed, run, progress)
 
     def _batch(
         self,
@@ -327,10 +341,19 @@ class NonlinearScheme(_Subdivision):
             preserves=self.preserves,
         )
 
-    def _run(self, points: NDArray[np.float64], levels: int, closed: bool, run: _native.Run) -> NDArray[np.float64]:
+    def _run(
+        self,
+        points: NDArray[np.float64],
+        levels: int,
+        closed: bool,
+        run: _native.Run,
+        progress: Callable[[int, int], None] | None = None,
+    ) -> NDArray[np.float64]:
         self._sizes.level_sizes(len(points), levels, closed, run)
         for level in range(levels):
             points = self._level(points, closed, run, level)
+            if progress is not None:
+                progress(level + 1, levels)
         return points.copy() if levels == 0 else points
 
     def _level(self, points: NDArray[np.float64], closed: bool, run: _native.Run, level: int) -> NDArray[np.float64]:

@@ -317,6 +317,7 @@ export const MESSAGES = {
   too_many_points: "the output would have {size} points after {levels} levels, over the budget of {budget} points",
   allocation: "cannot allocate memory for {points} points ({bytes} bytes)",
   bad_value: "{name} = {value} is out of range, expected {expected}",
+  interrupted: "stopped by the caller after {levels} levels",
 } as const;
 
 export type ErrorKind = keyof typeof MESSAGES;

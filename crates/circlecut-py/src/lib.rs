@@ -9,7 +9,7 @@
 
 use std::cell::RefCell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::Once;
+use std::sync::{Mutex, Once};
 
 use circlecut::{Error, LinearScheme, Options, Padding, Phantom, Point, Scheme, SchemeInfo, Threads, Topology};
 use numpy::{
@@ -251,6 +251,9 @@ impl PyScheme {
     }
 
     /// `levels` levels of one curve, into an array numpy allocates.
+    /// `progress(done, levels)`, if given, is called after each level; an exception it raises stops
+    /// the call between levels and is raised again.
+    #[pyo3(signature = (points, levels, closed, run, progress=None))]
     fn subdivide<'py>(
         &self,
         py: Python<'py>,
@@ -258,6 +261,7 @@ impl PyScheme {
         levels: usize,
         closed: bool,
         run: &PyRun,
+        progress: Option<Py<PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (scheme, topology, options) = (&self.inner, topology(closed, run.keep_ends), run.options());
         let (points, array) = guard(py, || {
@@ -275,7 +279,23 @@ impl PyScheme {
             unsafe { array.as_slice_mut() }.map_err(|_| PyRuntimeError::new_err("output array is not contiguous"))?;
         let out =
             circlecut::as_points_mut(flat).ok_or_else(|| PyRuntimeError::new_err("output array has an odd length"))?;
-        detached(py, || circlecut::subdivide_into(points, scheme, levels, topology, &options, out))?;
+        let raised: Mutex<Option<PyErr>> = Mutex::new(None);
+        let report = |done: usize, total: usize| -> bool {
+            let Some(callback) = &progress else { return true };
+            Python::attach(|py| match callback.call1(py, (done, total)) {
+                Ok(_) => true,
+                Err(error) => {
+                    *raised.lock().unwrap_or_else(|e| e.into_inner()) = Some(error);
+                    false
+                }
+            })
+        };
+        let result =
+            detached(py, || circlecut::subdivide_reporting(points, scheme, levels, topology, &options, out, &report));
+        if let Some(error) = raised.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            return Err(error);
+        }
+        result?;
         Ok(array)
     }
 

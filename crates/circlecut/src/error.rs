@@ -39,6 +39,8 @@ pub enum Error {
     Allocation { points: usize },
     /// An argument other than a scheme parameter out of its range (a tolerance, say).
     BadValue { name: &'static str, value: f64, expected: &'static str },
+    /// The caller's progress callback asked to stop (after `levels` levels).
+    Interrupted { levels: usize },
 }
 
 /// Every error kind and its message template: `{field}` is replaced by the field's text.
@@ -60,6 +62,7 @@ pub const TEMPLATES: &[(&str, &str)] = &[
     ),
     ("allocation", "cannot allocate memory for {points} points ({bytes} bytes)"),
     ("bad_value", "{name} = {value} is out of range, expected {expected}"),
+    ("interrupted", "stopped by the caller after {levels} levels"),
 ];
 
 impl Error {
@@ -81,6 +84,7 @@ impl Error {
             Error::TooManyPoints { .. } => "too_many_points",
             Error::Allocation { .. } => "allocation",
             Error::BadValue { .. } => "bad_value",
+            Error::Interrupted { .. } => "interrupted",
         }
     }
 
@@ -158,6 +162,7 @@ impl Error {
             Error::BadValue { name, value, expected } => {
                 vec![("name", name.to_string()), ("value", value.to_string()), ("expected", expected.to_string())]
             }
+            Error::Interrupted { levels } => vec![("levels", levels.to_string())],
         }
     }
 
@@ -229,6 +234,7 @@ mod tests {
             Error::TooManyPoints { size: None, levels: 70, budget: 10 },
             Error::Allocation { points: 1 << 40 },
             Error::BadValue { name: "tolerance", value: -1.0, expected: "a finite number >= 0" },
+            Error::Interrupted { levels: 2 },
         ];
         for error in errors {
             let text = error.to_string();

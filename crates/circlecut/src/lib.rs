@@ -51,7 +51,8 @@ mod topology;
 pub use accuracy::level_distance;
 pub use crossings::crossings;
 pub use engine::{
-    check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_with, Options,
+    check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_reporting, subdivide_with,
+    Options, Progress,
 };
 pub use error::{Error, TEMPLATES};
 pub use kernel::threads::{Threads, PARALLEL_MIN_POINTS};

@@ -79,7 +79,8 @@ pub fn subdivide_many(
             return Ok(());
         }
         let sizes = &plans[i * stride..(i + 1) * stride];
-        let job = Job { points, scheme, sizes, topology: topology(i), frame: Frame::around(points), parallel };
+        let frame = Frame::around(points);
+        let job = Job { points, scheme, sizes, topology: topology(i), frame, parallel, progress: None };
         run(job, slice, Some(scratch)).map_err(|error| Error::Curve { index: i, error: Box::new(error) })
     };
     options.threads.install(|parallel| {

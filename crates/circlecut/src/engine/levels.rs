@@ -18,7 +18,12 @@ pub(crate) struct Job<'a> {
     pub topology: Topology,
     pub frame: Frame,
     pub parallel: bool,
+    pub progress: Option<Progress<'a>>,
 }
+
+/// Told `(levels done, levels)` after each level of a call; answers whether to go on (false: the
+/// call stops with [`Error::Interrupted`]).
+pub type Progress<'a> = &'a (dyn Fn(usize, usize) -> bool + Sync);
 
 impl Job<'_> {
     fn levels(&self) -> usize {
@@ -65,7 +70,11 @@ pub(crate) fn run(job: Job, out: &mut [Point], scratch: Option<&mut Scratch>) ->
 /// Every level between the two scratch buffers, the last one mapped back as it is stored into
 /// `out`. A linear rule's first level reads the points where they are instead of a framed copy.
 fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<(), Error> {
-    let Job { points, scheme, sizes, topology, frame, parallel } = *job;
+    let Job { points, scheme, sizes, topology, frame, parallel, progress } = *job;
+    let report = |done: usize| match progress {
+        Some(progress) if !progress(done, sizes.len() - 1) => Err(Error::Interrupted { levels: done }),
+        _ => Ok(()),
+    };
     let levels = job.levels();
     let (pad, phantom) = (scheme.padding(), scheme.phantom());
     let largest_input = sizes[..levels].iter().copied().max().unwrap_or(0);
@@ -82,7 +91,7 @@ fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<
         Some(rule) if job.reads_points_directly() => {
             if levels == 1 {
                 rule.refine_points(points, topology, phantom, parallel, stream_out, out);
-                return Ok(());
+                return report(1);
             }
             let m = sizes[1];
             rule.refine_points(
@@ -95,6 +104,7 @@ fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<
             );
             fill_padding(&mut scratch.ext[..pad.total() + m], m, pad, topology, phantom);
             first = 1;
+            report(1)?;
         }
         _ => {
             let len = pad.total() + points.len();
@@ -115,8 +125,8 @@ fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<
     // The straight runs at kept ends that the rules cut on (none in the caller's own points).
     let cuts_ends = topology.keep_ends() && scheme.vertex_slots() == 0 && !scheme.is_linear();
     let mut stubs = 0;
-    for level in first..last {
-        let (n, m) = (sizes[level], sizes[level + 1]);
+    for done in first..last {
+        let (n, m) = (sizes[done], sizes[done + 1]);
         let output = &mut scratch.spare[..pad.total() + m];
         let input = &scratch.ext[..pad.total() + n];
         // Kept in the cache: the next level reads it at once.
@@ -125,6 +135,7 @@ fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<
         fill_padding(output, m, pad, topology, phantom);
         std::mem::swap(&mut scratch.ext, &mut scratch.spare);
         stubs = if cuts_ends { next_stubs(stubs) } else { 0 };
+        report(done + 1)?;
     }
     if !scratch.reuse {
         scratch.spare = Vec::new(); // the level before last is not read by the last: free it before `out` fills
@@ -132,7 +143,7 @@ fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<
     let n = sizes[last];
     let ext = &scratch.ext[..pad.total() + n];
     scheme.refine(&Level { ext, n, topology, frame, parallel, stubs, stream: stream_out }, out);
-    Ok(())
+    report(levels)
 }
 
 /// The kept ends exactly as given, and a check that mapping back stayed in range.

@@ -20,6 +20,7 @@ pub use sizing::level_sizes;
 
 use buffers::try_zeroed;
 use check::survey;
+pub use levels::Progress;
 use levels::{run, Job};
 
 use crate::error::Error;
@@ -78,9 +79,9 @@ pub fn subdivide_with(
         return Ok(copy);
     }
     let mut out = try_zeroed(sizes[levels])?;
-    options
-        .threads
-        .install(|parallel| run(Job { points, scheme, sizes: &sizes, topology, frame, parallel }, &mut out, None))?;
+    options.threads.install(|parallel| {
+        run(Job { points, scheme, sizes: &sizes, topology, frame, parallel, progress: None }, &mut out, None)
+    })?;
     Ok(out)
 }
 
@@ -94,6 +95,20 @@ pub fn subdivide_into(
     options: &Options,
     out: &mut [Point],
 ) -> Result<(), Error> {
+    subdivide_reporting(points, scheme, levels, topology, options, out, &|_, _| true)
+}
+
+/// [`subdivide_into`], telling `progress` after each level ([`Progress`]): a caller's progress bar
+/// moves during one long curve, and the caller may stop it between levels.
+pub fn subdivide_reporting(
+    points: &[Point],
+    scheme: &Scheme,
+    levels: usize,
+    topology: Topology,
+    options: &Options,
+    out: &mut [Point],
+    progress: Progress,
+) -> Result<(), Error> {
     let frame = survey(points, topology)?;
     let sizes = level_sizes(scheme, points.len(), levels, topology, options.max_points)?;
     if out.len() != sizes[levels] {
@@ -103,7 +118,10 @@ pub fn subdivide_into(
         out.copy_from_slice(points);
         return Ok(());
     }
-    options.threads.install(|parallel| run(Job { points, scheme, sizes: &sizes, topology, frame, parallel }, out, None))
+    options.threads.install(|parallel| {
+        let job = Job { points, scheme, sizes: &sizes, topology, frame, parallel, progress: Some(progress) };
+        run(job, out, None)
+    })
 }
 
 /// The polygon with `pad` neighbours added around it: wrapped when closed, phantoms when open.
@@ -179,6 +197,27 @@ mod tests {
                 results.push(out);
             }
             assert!(results[1] == results[0] && results[2] == results[0], "{name}");
+        }
+    }
+
+    #[test]
+    fn progress_is_told_every_level_and_may_stop_the_call() {
+        let ring: Vec<Point> = (0..50).map(|i| Point::new((i as f64 * 0.3).cos(), (i as f64 * 0.3).sin())).collect();
+        for name in ["chaikin", "lian4"] {
+            let scheme = Scheme::by_name(name).unwrap();
+            let mut out = vec![Point::ZERO; 50 << 4];
+            let seen = std::sync::Mutex::new(Vec::new());
+            let options = Options::default();
+            let record = |done, total| {
+                seen.lock().unwrap().push((done, total));
+                true
+            };
+            subdivide_reporting(&ring, &scheme, 4, Topology::Closed, &options, &mut out, &record).unwrap();
+            assert_eq!(*seen.lock().unwrap(), vec![(1, 4), (2, 4), (3, 4), (4, 4)], "{name}");
+            assert_eq!(out, subdivide(&ring, &scheme, 4, Topology::Closed, usize::MAX).unwrap(), "{name}");
+            let stop = |done, _| done < 2;
+            let err = subdivide_reporting(&ring, &scheme, 4, Topology::Closed, &options, &mut out, &stop).unwrap_err();
+            assert_eq!(err, Error::Interrupted { levels: 2 });
         }
     }
 
