@@ -4,6 +4,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
+import circlecut
 from circlecut.paper.gallery import FIGURES, write_gallery
 
 pytest.importorskip("matplotlib")
@@ -49,7 +50,17 @@ def test_findings_fill_every_section(tmp_path):
     from circlecut.paper.findings import write_findings
 
     text = (tmp_path / "f.md").read_text() if write_findings(str(tmp_path / "f.md")) else ""
-    for heading in ("## Circles", "## Smoothness and curvature", "## The paper's claims", "## What surprised us"):
+    for heading in (
+        "## Circles",
+        "## Smoothness and curvature",
+        "## The paper's claims",
+        "## Caveats, measured",
+        "## What surprised us",
+    ):
         assert heading in text
+    caveats = text.split("## Caveats, measured")[1].split("## What surprised us")[0]
+    for info in circlecut.schemes():
+        for caveat in info["caveats"]:
+            assert f"| {info['name']} | {caveat} | " in caveats, (info["name"], caveat)
     assert "nan" not in text.lower().replace("nasri", "")
-    assert text.count("| lian4 |") == 3
+    assert text.count("| lian4 |") == 4  # three tables of figures and one caveat

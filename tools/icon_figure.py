@@ -14,17 +14,29 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-import circlecut  # noqa: E402
-from circlecut import formats  # noqa: E402
+import circlecut
+from circlecut import formats
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
-import realdata  # noqa: E402
+import realdata
 
-ICONS = ["heart", "gear", "star", "house", "cloud", "bell", "chat", "award", "bookmark", "lightning",
-         "envelope-paper-fill", "file-earmark"]
+ICONS = [
+    "heart",
+    "gear",
+    "star",
+    "house",
+    "cloud",
+    "bell",
+    "chat",
+    "award",
+    "bookmark",
+    "lightning",
+    "envelope-paper-fill",
+    "file-earmark",
+]
 ROWS = [("as read", {}), ("corners ≥ 60°\nkept", {"keep_corners": 60}), ("no corner\nkept", {})]
 
 

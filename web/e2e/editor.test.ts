@@ -7,6 +7,7 @@ import { tmpdir } from "node:os";
 import { extname, join, normalize } from "node:path";
 import { type Browser, chromium, type Page } from "playwright-core";
 import { afterAll, beforeAll, describe, expect, it } from "vitest";
+import { SCHEMES } from "../src/registry.js";
 
 const ROOT = join(__dirname, "..", "..");
 const DIST = join(__dirname, "..", "dist");
@@ -121,6 +122,8 @@ describe("the editor in chromium", () => {
     expect(await count(page)).toBe(4);
 
     await page.selectOption("#scheme", "chaikin");
+    // The scheme's caveats, as the registry states them, stand under its name.
+    expect(await page.locator("#caveats li").allTextContents()).toEqual(SCHEMES.find((s) => s.name === "chaikin")!.caveats);
     await page.locator("#levels").fill("3");
     expect(await page.textContent("#count")).toBe("32 points at level 3");
     expect(await page.locator("path.curve").count()).toBe(1);

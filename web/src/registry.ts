@@ -71,7 +71,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     interpolating: true,
     preserves: "none",
     equations: "(3)-(4)",
-    caveats: ["overshoots: near sharp corners and on non-convex data the curve bulges past the control polygon"],
+    caveats: ["overshoots: the curve bulges past the control polygon's edges, most beside sharp corners"],
     masks: [
       [
         [0, 1.0, 0.0],
@@ -108,7 +108,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     interpolating: false,
     preserves: "none",
     equations: "(5)-(6)",
-    caveats: ["shrinks most: the curve stays far from the control polygon's corners"],
+    caveats: ["shrinks most: the curve stays far from the control polygon's corners (a third of a square's side)"],
     masks: [
       [
         [-1, 0.1875, 0.0],
@@ -204,7 +204,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     interpolating: false,
     preserves: "none",
     equations: "(16)-(18)",
-    caveats: ["not circular-invariant: a regular polygon's curve leaves its incircle"],
+    caveats: ["not circular-invariant: where a polygon's turns differ (a scalene triangle) its curve leaves the incircle"],
     masks: null,
     params: [],
   },

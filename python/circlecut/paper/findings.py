@@ -91,6 +91,110 @@ def theorem1_bounds(samples: int = 4000, seed: int = 7) -> tuple[float, float]:
     return lo, hi
 
 
+def _diameter(points) -> float:
+    points = np.asarray(points, dtype=float)
+    return float(np.max(np.hypot(*(points[:, None] - points[None]).reshape(-1, 2).T)))
+
+
+def _outside_square(curve) -> float:
+    """How far a curve reaches past the square [-1, 1]², relative to its diagonal."""
+    return float(max(0.0, np.max(np.abs(curve)) - 1.0) / _diameter(ex.SQUARE))
+
+
+def _hausdorff(a, b) -> float:
+    d = np.hypot(*(a[:, None] - b[None]).reshape(-1, 2).T).reshape(len(a), len(b))
+    return float(max(d.min(0).max(), d.min(1).max()))
+
+
+def _folds_on_a_line(w: float) -> bool:
+    """lian3 at level 1 on a straight edge between two edges a hundredth of its length: out of order?"""
+    line = np.array([[-0.01, 0.0], [0.0, 0.0], [1.0, 0.0], [1.01, 0.0]])
+    return bool(np.any(np.diff(subdivide(line, "lian3", 1, closed=False, w=w)[:, 0]) < 0))
+
+
+def _circle_samples(degrees) -> np.ndarray:
+    angles = np.radians(np.asarray(degrees, dtype=float))
+    return np.column_stack([np.cos(angles), np.sin(angles)])
+
+
+def caveat_rows(circle: dict, quad: dict) -> list[str]:
+    """One row per registry caveat, each with the measurement behind it."""
+    side = 2.0  # of ex.SQUARE
+    corner_gap = {
+        n: float(np.min(np.hypot(*(subdivide(ex.SQUARE, n, _levels(n, 6)) - ex.SQUARE[0]).T)) / side)
+        for n in ("chaikin", "quintic", "quartic3", "lian4")
+    }
+    reach = {n: _outside_square(subdivide(ex.SQUARE, n, 6)) for n in ("chaikin", "dlg4", "lian4")}
+    q = ex.QUADRILATERAL
+    reversal = {n: _hausdorff(subdivide(q, n, 6), subdivide(q[::-1], n, 6)) / _diameter(q) for n in ("nasri", "lian4")}
+    folds = {w: _folds_on_a_line(w) for w in (0.24, 0.25, 0.26)}
+    gaps = {
+        label: radial_deviation(subdivide(_circle_samples(degrees), "sabin_dodgson", 5), [0, 0], 1.0)
+        for label, degrees in (("largest gap 160°", (0, 100, 200)), ("largest gap 240°", (0, 60, 120)))
+    }
+    roundness = {
+        n: radial_deviation(c, *fit_circle(c)) for n in (3, 4, 6) for c in [subdivide(ex.regular(n), "chaikin", 6)]
+    }
+    k = quad["lian4"].curvature_max
+    caveats = {info["name"]: info["caveats"] for info in schemes()}
+
+    def row(name: str, index: int, measured: str) -> str:
+        return f"| {name} | {caveats[name][index]} | {measured} |"
+
+    return [
+        row(
+            "chaikin",
+            0,
+            "radial deviation from the best-fitting circle after 6 levels: "
+            + ", ".join(f"{n}-gon {_e(v)}" for n, v in roundness.items()),
+        ),
+        row(
+            "dlg4",
+            0,
+            "reach past the square's edges after 6 levels, per diagonal: "
+            + ", ".join(f"{n} {_e(v)}" for n, v in reach.items()),
+        ),
+        row(
+            "quintic",
+            0,
+            "distance of the curve from a square's corner, per side: "
+            + ", ".join(f"{n} {v:.3f}" for n, v in corner_gap.items()),
+        ),
+        row("quartic3", 0, f"the same: quartic3 {corner_gap['quartic3']:.3f} (chaikin {corner_gap['chaikin']:.3f})"),
+        row(
+            "lian4",
+            0,
+            "largest curvature on the quadrilateral at levels 5–8: " + ", ".join(f"{v:.3f}" for v in k[-4:]),
+        ),
+        row(
+            "ratbez",
+            0,
+            f"tangency after 6 levels: scalene triangle {_e(circle['ratbez'][1])}, regular polygons "
+            f"{_e(circle['ratbez'][0])}",
+        ),
+        row(
+            "nasri",
+            0,
+            "Hausdorff distance between the curves of the quadrilateral and of its reversal, 6 levels, per "
+            "diameter: " + ", ".join(f"{n} {_e(v)}" for n, v in reversal.items()),
+        ),
+        row(
+            "lian3",
+            0,
+            "a straight edge between two of a hundredth its length, level 1, new points out of order: "
+            + ", ".join(f"w = {w:g} {'yes' if f else 'no'}" for w, f in folds.items()),
+        ),
+        row("lian3", 1, "measured on world-atlas 110m by the real-data tests (tests/test_real_data.py)"),
+        row("lian3b", 0, "the same test"),
+        row(
+            "sabin_dodgson",
+            0,
+            "radial deviation of three samples of the unit circle after 5 levels: "
+            + ", ".join(f"{label} {_e(v)}" for label, v in gaps.items()),
+        ),
+    ]
+
+
 def winding_number(curve, centre) -> float:
     a = np.unwrap(np.arctan2(*(np.vstack([curve, curve[:1]]) - centre).T[::-1]))
     return (a[-1] - a[0]) / (2 * math.pi)
@@ -138,11 +242,14 @@ def build() -> str:
     bent = np.array([[-1, 0], [0, 0], [math.cos(1e-9), math.sin(1e-9)]])
     bend = subdivide(bent, "lian3", 1, closed=False, keep_ends=False)[2, 0]
     straight = subdivide([[-1, 0], [0, 0], [1, 0]], "lian3", 1, closed=False, keep_ends=False)[2, 0]
+    lian3_w_default = make_scheme("lian3").params["w"]
     hexagon = subdivide(ex.regular(6), "lian3", 1)
     arc = np.arctan2(hexagon[1, 1], hexagon[1, 0]) / (2 * math.pi / 6)
     nasri_cut = subdivide(ex.SQUARE, "nasri", 1)
     lian4_k = quad["lian4"].curvature_max
-    right = subdivide(np.array([[0.0, 3.0], [0.0, 0.0], [1.0, 3.0]]), "sabin_dodgson", 1)
+    right_triangle = np.array([[0.0, 3.0], [0.0, 0.0], [1.0, 3.0]])
+    right = subdivide(right_triangle, "sabin_dodgson", 1)
+    right_gap = radial_deviation(right[3:4], *fit_circle(right_triangle))
 
     folded = (
         "A regular pentagon is already folded at level 3 (its points out of order along the circle)"
@@ -218,6 +325,14 @@ def build() -> str:
         "| The adaptive rule handles non-convex data | §2, Figs. 15–16 | cross: largest turning angle at levels "
         f"5 and 6: {math.degrees(cross_angles[0]):.2f}°, {math.degrees(cross_angles[1]):.2f}° |",
         "",
+        "## Caveats, measured",
+        "",
+        "Each caveat of the registry (`circlecut schemes`, `Scheme.info`, the editor) beside what shows it.",
+        "",
+        "| scheme | caveat | measured |",
+        "|---|---|---|",
+        *caveat_rows(circle, quad),
+        "",
         "## What surprised us",
         "",
         f"1. **lian4 is circular but not curvature-continuous on general data.** On the irregular quadrilateral "
@@ -232,14 +347,16 @@ def build() -> str:
         f"thirds. {folded}; over regular polygons with "
         f"3–12 sides the distance from the circle after 6 levels is {_e(lian3_w[1 / 3])} with w = 1/3 and "
         f"{_e(lian3_w[0.2])} with w = 1/5.",
-        f"3. **lian3's collinear rule is not the limit of its circle rule.** For the triple (−1, 0), (0, 0), "
-        f"(1, 0) bent by 10⁻⁹ rad the left point is at x = {bend:.4f}; exactly straight, the rule ξ = η = 0 puts it "
-        f"at {straight:.4f}. The quadratic of the construction has a finite limit there, so the jump is the rule's.",
-        f"4. **Sabin–Dodgson's guard s ≥ 1 only meets s = 1.** Every circle through B and C has a radius of at "
-        "least |BC|/2, so s ≤ 1 always; s = 1 exactly when BC is a diameter, i.e. at a right angle opposite the "
-        "edge, and there the last bit of rounding picks the circle point or the 4-point rule, O(|BC|) apart. "
-        f"On the right triangle (0, 3), (0, 0), (1, 3) the edge from (0, 0) to (1, 3) gets "
-        f"({right[3, 0]:.4f}, {right[3, 1]:.4f}), the 4-point rule's point, on this machine.",
+        f"3. **lian3's collinear rule was not the limit of its circle rule**, and now is (the contract's limit "
+        f"form). For the triple (−1, 0), (0, 0), (1, 0) bent by 10⁻⁹ rad the left point is at x = {bend:.6f}; "
+        f"exactly straight, at {straight:.6f}. The former rule ξ = η = 0 put it at A, x = {-lian3_w_default:g}, a jump "
+        f"of {abs(straight + lian3_w_default):.3f} of the edge whenever a turn's sine crossed ε.",
+        f"4. **Sabin–Dodgson's former guard s ≥ 1 only met s = 1.** Every circle through B and C has a radius of "
+        "at least |BC|/2, so s ≤ 1 always; s = 1 exactly when BC is a diameter, i.e. at a right angle opposite "
+        "the edge, and there the last bit of rounding picked the circle point or the 4-point rule, O(|BC|) "
+        "apart. With s clamped to 1, the right triangle (0, 3), (0, 0), (1, 3) gives the edge from (0, 0) to "
+        f"(1, 3) the point ({right[3, 0]:.4f}, {right[3, 1]:.4f}) on the circle through the triangle "
+        f"(distance from it {_e(right_gap)}).",
         f"5. **Nasri's scheme as printed is asymmetric**: on the square its cuts are "
         f"{(1 - nasri_cut[0, 0]) / 2:.4f} and {(1 + nasri_cut[1, 0]) / 2:.4f} of an edge on the two sides of a corner, "
         "so it is not reversal symmetric.",

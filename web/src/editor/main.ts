@@ -92,6 +92,13 @@ function syncControls(): void {
   const wanted = info.params.map((p) => p.name).join(",");
   if (paramsBox.dataset.for !== `${info.name}:${wanted}`) {
     paramsBox.dataset.for = `${info.name}:${wanted}`;
+    $("caveats").replaceChildren(
+      ...info.caveats.map((caveat) => {
+        const item = document.createElement("li");
+        item.textContent = caveat;
+        return item;
+      }),
+    );
     paramsBox.replaceChildren(
       ...info.params.map((p) => {
         const label = document.createElement("label");

@@ -238,7 +238,7 @@ pub(crate) static REGISTRY: [SchemeInfo; 10] = [
         preserves: Preserves::Nothing,
         equations: "(3)-(4)",
         params: &[tension(1.0 / 16.0, "tension w of the 4-point rule")],
-        caveats: &["overshoots: near sharp corners and on non-convex data the curve bulges past the control polygon"],
+        caveats: &["overshoots: the curve bulges past the control polygon's edges, most beside sharp corners"],
         rule: RuleSpec::Linear(&[
             &[tap(0, 1.0)],
             &[
@@ -258,7 +258,7 @@ pub(crate) static REGISTRY: [SchemeInfo; 10] = [
         preserves: Preserves::Nothing,
         equations: "(5)-(6)",
         params: &[],
-        caveats: &["shrinks most: the curve stays far from the control polygon's corners"],
+        caveats: &["shrinks most: the curve stays far from the control polygon's corners (a third of a square's side)"],
         rule: RuleSpec::Linear(&[
             &[tap(-1, 3.0 / 16.0), tap(0, 5.0 / 8.0), tap(1, 3.0 / 16.0)],
             &[tap(-1, 1.0 / 32.0), tap(0, 15.0 / 32.0), tap(1, 15.0 / 32.0), tap(2, 1.0 / 32.0)],
@@ -301,7 +301,9 @@ pub(crate) static REGISTRY: [SchemeInfo; 10] = [
         preserves: Preserves::Nothing,
         equations: "(16)-(18)",
         params: &[],
-        caveats: &["not circular-invariant: a regular polygon's curve leaves its incircle"],
+        caveats: &[
+            "not circular-invariant: where a polygon's turns differ (a scalene triangle) its curve leaves the incircle",
+        ],
         rule: RuleSpec::Local(|_| local(ratbez::RatBez)),
     },
     SchemeInfo {
