@@ -11,7 +11,7 @@ PYTHON_TOOLS := "maturin>=1.5,<2" "numpy>=1.24" "pytest>=7" "hypothesis>=6.80" "
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
 PY_DIRS := python tests tools bench
 
-.PHONY: demo test test-rust test-python test-web web install vectors findings bench serve clean \
+.PHONY: demo test test-rust test-python test-web web install vectors findings fuzz bench serve clean \
 	lint lint-rust lint-python lint-web fmt package
 
 $(BIN)/maturin:
@@ -101,6 +101,13 @@ serve: web
 
 # Times circlecut beside the speed of light, numpy, shapelysmooth, turf and PostGIS (installed from
 # Debian's packages when missing, in a throwaway cluster); writes bench/results.md.
+# The fuzz suites for longer than `make test` runs them (about 3 minutes here): every public Rust
+# entry point (crates/circlecut/tests/fuzz.rs) and the Python API and readers (tests/test_fuzz.py).
+fuzz: install
+	CIRCLECUT_FUZZ_CASES=300000 cargo test -p circlecut --release --quiet --test fuzz
+	CIRCLECUT_FUZZ_EXAMPLES=3000 $(BIN)/python -m pytest -q tests/test_fuzz.py \
+		tests/test_reliability.py::test_every_scheme_gives_finite_points_or_a_typed_error
+
 bench: install
 	$(BIN)/python -m pip install --quiet shapely shapelysmooth
 	cd bench && npm install --no-audit --no-fund --silent

@@ -1,4 +1,5 @@
-"""The README's examples are tests: every Python block runs, and its stdin CLI example works."""
+"""The README's examples are tests: every Python block runs, and its stdin CLI example works; the docs'
+tolerance table is the core's."""
 
 import json
 import re
@@ -6,7 +7,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-README = (Path(__file__).parents[1] / "README.md").read_text()
+import circlecut
+
+ROOT = Path(__file__).parents[1]
+README = (ROOT / "README.md").read_text()
 
 
 def test_readme_python_blocks_run():
@@ -53,3 +57,13 @@ def test_every_command_line_example_of_the_readme_runs(tmp_path):
         )
         assert result.returncode == 0, f"{command}\n{result.stderr}"
         assert "Traceback" not in result.stderr, command
+
+
+def test_the_tolerance_table_of_the_docs_is_the_core_s():
+    text = (ROOT / "docs" / "schemes.md").read_text()
+    table = dict(re.findall(r"^\| `([A-Z_]+)` \| ([^|]+) \|", text.split("## 8. Tolerances")[1], re.M))
+    spelled = {"2⁻²⁵⁰": 2.0**-250}
+    assert set(table) == set(circlecut.TOLERANCES)
+    for name, value in circlecut.TOLERANCES.items():
+        written = table[name].strip()
+        assert spelled.get(written) == value or float(written.replace(",", "")) == value, name

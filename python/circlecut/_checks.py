@@ -8,10 +8,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import InputError, NonFiniteError
+from . import _native
+from .errors import InputError, NonFiniteError, TooManyLevelsError
 
 #: The largest count the native core takes (a usize): larger budgets mean "no limit".
 NATIVE_MAX = 2**64 - 1
+MAX_LEVELS: int = _native.tolerances()["MAX_LEVELS"]
+_TEMPLATES = dict(_native.error_templates())
 
 
 def as_points(points: Any, what: str = "points") -> NDArray[np.float64]:
@@ -44,6 +47,15 @@ def as_count(name: str, value: Any) -> int:
     if value < 0:
         raise InputError(f"{name} must be a whole number >= 0, got {value}")
     return int(value)
+
+
+def as_levels(value: Any) -> int:
+    """A level count the core can run: refused past its largest here, where Python's integers
+    still hold the number (the core's word size would not), in the core's words."""
+    levels = as_count("levels", value)
+    if levels > MAX_LEVELS:
+        raise TooManyLevelsError(_TEMPLATES["too_many_levels"].format(levels=levels, max=MAX_LEVELS))
+    return levels
 
 
 def native_count(value: int) -> int:

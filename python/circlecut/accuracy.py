@@ -9,9 +9,10 @@ from numpy.typing import NDArray
 
 from . import _native
 from ._checks import NATIVE_MAX
-from .errors import InputError, NotSettlingError, TooManyPointsError
+from .errors import BadValueError, InputError, NotSettlingError, TooManyPointsError
 
 MAX_LEVELS: int = int(_native.tolerances()["MAX_LEVELS"])
+FINEST_TOLERANCE: float = float(_native.tolerances()["FINEST_TOLERANCE"])
 
 
 def level_distance(
@@ -29,8 +30,9 @@ def level_distance(
 
 
 def longest_edge(points: NDArray[np.float64], closed: bool) -> float:
+    """0 for a curve without edges (the core then refuses it for its own reason)."""
     p = np.vstack([points, points[:1]]) if closed else points
-    return float(np.hypot(*np.diff(p, axis=0).T).max())
+    return float(np.hypot(*np.diff(p, axis=0).T).max(initial=0.0))
 
 
 #: The ratio of successive level distances assumed at least, when bounding the distance to the limit
@@ -60,6 +62,13 @@ def choose_level(
     of the distances of all later levels if each is at most ``r`` times the one before, with ``r`` the
     last measured ratio ``d_L / d_{L−1}`` or ``SLOWEST_DECAY``, whichever is larger."""
     keep_ends, max_points = run.keep_ends, run.max_points
+    if tolerance is not None and len(points) and np.isfinite(points).all():  # else the core refuses it
+        half = float((points.max(axis=0) / 2 - points.min(axis=0) / 2).max())  # halved: no overflow
+        if tolerance < 2 * FINEST_TOLERANCE * half:
+            raise BadValueError(
+                f"tolerance {tolerance:g} is finer than float64 can show on a curve {2 * half:g} across "
+                f"(at least {2 * FINEST_TOLERANCE * half:.2g}, {FINEST_TOLERANCE:g} of it)"
+            )
     offset = 1 if (not closed and keep_ends and chosen.vertex_slots == 0) else 0
     unlimited = _native.Run(NATIVE_MAX, run.threads, keep_ends)
     curve, before, unsettled = points, None, 0

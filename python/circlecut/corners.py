@@ -23,6 +23,11 @@ def turning_degrees(points: np.ndarray, closed: bool) -> np.ndarray:
     angles = np.zeros(n)
     if n < 3:
         return angles
+    # Scaled by a power of two (exactly) so that differences, and their products, neither overflow
+    # near the largest float64 nor underflow near the smallest.
+    largest = float(np.abs(points).max())
+    if largest > 0:
+        points = np.ldexp(points, -np.frexp(largest)[1])
     # Runs of repeated points count as one vertex: the turn is measured between distinct neighbours.
     step = np.diff(np.vstack([points, points[:1]]) if closed else points, axis=0)
     moves = np.flatnonzero(np.any(step != 0, axis=1))  # edge i runs from point i to point i + 1

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from . import _native
-from ._checks import as_count, as_positive, native_count
+from ._checks import as_count, as_levels, as_positive, native_count
 from .errors import InputError
 
 DEFAULT_MAX_POINTS: int = _native.tolerances()["DEFAULT_MAX_POINTS"]
@@ -67,7 +67,7 @@ class Options:
 
     def __post_init__(self) -> None:
         checked: dict[str, Any] = {
-            "levels": None if self.levels is None else as_count("levels", self.levels),
+            "levels": None if self.levels is None else as_levels(self.levels),
             "tolerance": None if self.tolerance is None else as_positive("tolerance", self.tolerance),
             "max_segment": None if self.max_segment is None else as_positive("max_segment", self.max_segment),
             "keep_ends": _as_bool("keep_ends", self.keep_ends),

@@ -130,7 +130,8 @@ def _plan(
         is_closed = bool(closed[i])
         listed = options.corners if corners is None else corners[i]
         cut = None
-        if options.keep_corners is not None or listed is not None:
+        # A curve with a non-finite point has no corners to find: the core refuses it, naming the point.
+        if (options.keep_corners is not None or listed is not None) and np.isfinite(points).all():
             try:
                 if not is_closed and not options.keep_ends:
                     raise InputError(

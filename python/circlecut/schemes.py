@@ -11,8 +11,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _native
-from ._checks import as_count, as_points, as_real
-from .errors import InputError, NonFiniteError, relabel
+from ._checks import as_count, as_levels, as_points, as_real, native_count
+from .errors import BadRuleError, InputError, NonFiniteError, relabel
 from .options import DEFAULT_MAX_POINTS, Options
 from .pipeline import smooth_arrays
 
@@ -111,7 +111,7 @@ class _Subdivision:
     ) -> list[int]:
         """Point counts of levels 0..levels for an ``n``-point polygon (over the budget: an error)."""
         run = Options(keep_ends=keep_ends, max_points=max_points).run()
-        return self._layout.level_sizes(as_count("n", n), as_count("levels", levels), bool(closed), run)
+        return self._layout.level_sizes(native_count(as_count("n", n)), as_levels(levels), bool(closed), run)
 
     def step(self, points: ArrayLike, closed: bool = True, *, keep_ends: bool = True) -> NDArray[np.float64]:
         """One level."""
@@ -254,11 +254,11 @@ def LinearScheme(arity: int, rules: Any, *, vertex_slots: int | None = None, nam
     try:
         masks = [[(int(offset), float(weight)) for offset, weight in mask] for mask in rules]
     except (TypeError, ValueError, OverflowError) as exc:
-        raise InputError(f"invalid linear rule: rules must be lists of (offset, weight) pairs ({exc})") from None
+        raise BadRuleError(f"invalid linear rule: rules must be lists of (offset, weight) pairs ({exc})") from None
     for slot, mask in enumerate(masks):
         for offset, _ in mask:
             if not -(2**31) <= offset < 2**31:
-                raise InputError(f"invalid linear rule: slot {slot}: offset {offset} is beyond ±32")
+                raise BadRuleError(f"invalid linear rule: slot {slot}: offset {offset} is beyond ±32")
     if vertex_slots is not None:
         vertex_slots = as_count("vertex_slots", vertex_slots)
     return Scheme(_native.Scheme.from_rules(str(name), as_count("arity", arity), masks, vertex_slots))

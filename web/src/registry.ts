@@ -297,8 +297,9 @@ export const TOLERANCES = {
   DEFAULT_MAX_POINTS: 50000000,
   MAX_LEVELS: 64,
   INCIRCLE_RESIDUAL: 1e-09,
-  ZERO_LENGTH: 5.527147875260444e-76,
+  ZERO_LENGTH: 5.527147875260445e-76,
   NODE_ON_EDGE: 1e-07,
+  FINEST_TOLERANCE: 1e-13,
 } as const;
 
 /** Every error kind of the core and its message: `{field}` stands for the field's text. */

@@ -130,6 +130,17 @@ fn points_of<'a>(py: Python<'_>, array: &'a PyReadonlyArray2<'_, f64>) -> Result
     }
 }
 
+/// An uninitialised `(n, 2)` float64 array from numpy's own allocator (memory it reuses between
+/// calls, instead of fresh pages every time). Through `numpy.empty`, so that a refused allocation
+/// is numpy's `MemoryError`, not a null pointer; a size no address space holds is refused first.
+fn empty_points(py: Python<'_>, n: usize) -> Result<Bound<'_, PyArray2<f64>>, Failure> {
+    if std::alloc::Layout::array::<Point>(n).is_err() {
+        return Err(Error::Allocation { points: n }.into());
+    }
+    let array = py.import("numpy")?.getattr("empty")?.call1(((n, 2),))?;
+    Ok(array.cast_into::<PyArray2<f64>>().map_err(PyErr::from)?)
+}
+
 fn to_array(py: Python<'_>, points: Vec<Point>) -> PyResult<Bound<'_, PyArray2<f64>>> {
     let n = points.len();
     circlecut::into_flat(points).into_pyarray(py).reshape([n, 2])
@@ -267,12 +278,7 @@ impl PyScheme {
         let (points, array) = guard(py, || {
             let points = points_of(py, &points)?;
             let sizes = circlecut::level_sizes(scheme, points.len(), levels, topology, options.max_points)?;
-            // numpy's own allocation: memory it reuses between calls, instead of fresh pages every
-            // time; it raises MemoryError itself when refused.
-            // SAFETY: the core writes every element of the buffer before anything reads it, or fails,
-            // in which case the array is dropped unread.
-            let array = unsafe { PyArray2::<f64>::new(py, [sizes[levels], 2], false) };
-            Ok((points, array))
+            Ok((points, empty_points(py, sizes[levels])?))
         })?;
         // SAFETY: the array is new and not shared with Python code while the core fills it.
         let flat =
@@ -415,6 +421,7 @@ fn tolerances(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("INCIRCLE_RESIDUAL", INCIRCLE_RESIDUAL)?;
     d.set_item("ZERO_LENGTH", ZERO_LENGTH)?;
     d.set_item("NODE_ON_EDGE", NODE_ON_EDGE)?;
+    d.set_item("FINEST_TOLERANCE", FINEST_TOLERANCE)?;
     Ok(d)
 }
 

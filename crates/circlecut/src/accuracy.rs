@@ -10,6 +10,9 @@ use crate::Point;
 /// least the true distance. `arity` is the scheme's; `offset` is 1 for the kept first point of an
 /// open corner cutter (its level starts one point later), else 0.
 ///
+/// Refused: fewer than 2 points in either level, a non-finite point, or a distance beyond the
+/// float64 range (points near the largest float64).
+///
 /// ```
 /// use circlecut::{level_distance, subdivide, Point, Scheme, Topology};
 /// let square = [Point::new(0.0, 0.0), Point::new(2.0, 0.0), Point::new(2.0, 2.0), Point::new(0.0, 2.0)];
@@ -29,6 +32,11 @@ pub fn level_distance(
     let (n, m) = (coarse.len(), fine.len());
     if n < 2 || m < 2 || arity == 0 {
         return Err(Error::TooFewPoints { needed: 2, got: n.min(m), closed });
+    }
+    for level in [coarse, fine] {
+        if let Some(index) = level.iter().position(|p| !p.is_finite()) {
+            return Err(Error::NonFinite { index, x: level[index].x, y: level[index].y });
+        }
     }
     let edges_a = if closed { n } else { n - 1 };
     let edges_b = if closed { m } else { m - 1 };
@@ -62,6 +70,10 @@ pub fn level_distance(
             })
             .fold(f64::INFINITY, f64::min);
         worst = worst.max(best);
+    }
+    // Points near the largest float64 can be farther apart than it.
+    if !worst.is_finite() {
+        return Err(Error::OutOfRange { index: 0 });
     }
     Ok(worst)
 }

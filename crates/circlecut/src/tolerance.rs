@@ -24,6 +24,12 @@ pub const DEFAULT_MAX_POINTS: usize = 50_000_000;
 /// (two points, open, ends not kept, cut by a binary corner-cutting rule) from looping for ever.
 pub const MAX_LEVELS: usize = 64;
 
+/// The finest `tolerance` a curve can be smoothed to, as a fraction of its extent (the larger side of
+/// its bounding box): finer than this, the rounding of float64 points over a few dozen levels is as
+/// large as the tolerance, so no level could be shown to reach it, and a finer one is refused at
+/// once instead of after the point budget is spent (Python's `circlecut.accuracy`, not any rule).
+pub const FINEST_TOLERANCE: f64 = 1e-13;
+
 /// A node that GEOS put inside an edge of a ring (a T-junction, where a vertex of another ring lies on
 /// it) lies on that edge within this fraction of its length; the edge then runs through the node when
 /// shared borders are found (Python's `circlecut.arcgraph`, not any rule). GEOS computes such nodes
@@ -38,4 +44,15 @@ pub const INCIRCLE_RESIDUAL: f64 = 1e-9;
 /// exact power of two so that the largest lies within 2^±100, so this is below 2⁻¹⁵⁰ of the polygon's
 /// size, far below the rounding of any of its coordinates; above it, products of two squared lengths
 /// are normal float64 numbers.
-pub const ZERO_LENGTH: f64 = 5.527147875260444e-76;
+pub const ZERO_LENGTH: f64 = 5.527147875260445e-76;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_length_is_exactly_two_to_the_minus_250() {
+        assert_eq!(ZERO_LENGTH, 2f64.powi(-250));
+        assert!((ZERO_LENGTH * ZERO_LENGTH * ZERO_LENGTH * ZERO_LENGTH).is_normal());
+    }
+}

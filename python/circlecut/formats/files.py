@@ -34,7 +34,10 @@ def parse_json(text: str | bytes, what: str) -> Any:
         raise FormatError(f"{what}: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
     except RecursionError:
         raise FormatError(f"{what}: nested too deeply to read") from None
-    except ValueError as exc:  # e.g. an integer of more digits than Python converts
+    except ValueError as exc:
+        if "integer string conversion" in str(exc):
+            limit = sys.get_int_max_str_digits()
+            raise FormatError(f"{what}: a whole number has more than {limit} digits") from None
         raise FormatError(f"{what}: {exc}"[:200]) from None
 
 

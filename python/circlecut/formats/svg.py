@@ -72,6 +72,14 @@ def _number(value: float) -> str:
     return str(int(value)) if value == int(value) and abs(value) < 1e15 else repr(value)
 
 
+def _real(text: str, label: str) -> float:
+    """A number of the drawing: one that float64 holds, else a ``FormatError`` naming the element."""
+    value = float(text)
+    if not math.isfinite(value):
+        raise FormatError(f"{label}: the number {text[:24]!r} is beyond the float64 range")
+    return value
+
+
 def _times(m: Matrix, n: Matrix) -> Matrix:
     """``m · n``: ``n`` acts first."""
     a, b, c, d, e, f = m
@@ -85,9 +93,13 @@ def _inverse(m: Matrix) -> Matrix:
     return (d / det, -b / det, -c / det, a / det, (c * f - d * e) / det, (b * e - a * f) / det)
 
 
-def _apply(m: Matrix, points: NDArray[np.float64]) -> NDArray[np.float64]:
+def _apply(m: Matrix, points: NDArray[np.float64], label: str = "SVG") -> NDArray[np.float64]:
     a, b, c, d, e, f = m
-    return np.column_stack([a * points[:, 0] + c * points[:, 1] + e, b * points[:, 0] + d * points[:, 1] + f])
+    with np.errstate(over="ignore", invalid="ignore"):  # checked below
+        out = np.column_stack([a * points[:, 0] + c * points[:, 1] + e, b * points[:, 0] + d * points[:, 1] + f])
+    if not np.isfinite(out).all():
+        raise FormatError(f"{label}: a point lies beyond the float64 range once transformed")
+    return out
 
 
 def parse_transform(text: str, label: str) -> Matrix:
@@ -99,10 +111,12 @@ def parse_transform(text: str, label: str) -> Matrix:
         if not found:
             raise FormatError(f"{label}: transform {text[at : at + 40]!r} is not an SVG transform")
         kind, args = found.group(1), found.group(2)
-        values = [float(v) for v in _NUMBERS.findall(args)]
+        values = [_real(v, label) for v in _NUMBERS.findall(args)]
         if len(values) not in counts[kind] or _NUMBERS.sub("", args).strip(" ,\t\r\n"):
             raise FormatError(f"{label}: {kind}({args.strip()}) takes {' or '.join(map(str, counts[kind]))} numbers")
         matrix = _times(matrix, _one_transform(kind, values))
+        if not all(math.isfinite(v) for v in matrix):
+            raise FormatError(f"{label}: transform {text.strip()[:40]!r} is beyond the float64 range")
         at = found.end()
     return matrix
 
@@ -133,7 +147,7 @@ def parse_points(text: str, label: str) -> list[tuple[float, float]]:
         raise FormatError(f"{label}: points must be numbers, got {bad[:20]!r}")
     if len(tokens) % 2:
         raise FormatError(f"{label}: points hold an odd count of numbers ({len(tokens)})")
-    values = [float(t) for t in tokens]
+    values = [_real(t, label) for t in tokens]
     return list(zip(values[0::2], values[1::2]))
 
 
@@ -161,7 +175,7 @@ class _Path:
             near = self.text[self.at : self.at + 20].strip()
             raise FormatError(f"{self.label}: path command {command} needs a number, got {near or 'the end'!r}")
         self.at = found.end()
-        return float(found.group(0))
+        return _real(found.group(0), self.label)
 
     def _flag(self) -> bool:
         self._skip()
@@ -443,12 +457,12 @@ class SvgDocument(Document):
         box = self._root.get("viewBox")
         if box:
             values = [float(v) for v in _NUMBERS.findall(box)]
-            if len(values) == 4 and values[2] > 0 and values[3] > 0:
+            if len(values) == 4 and 0 < values[2] < math.inf and 0 < values[3] < math.inf:
                 return FLATTEN_FRACTION * math.hypot(values[2], values[3])
         size = [_LENGTH.fullmatch(self._root.get(k) or "") for k in ("width", "height")]
         if all(size):
             w, h = (float(m.group(1)) * UNITS[m.group(2) or ""] for m in size if m)
-            if w > 0 and h > 0:
+            if 0 < w < math.inf and 0 < h < math.inf:
                 return FLATTEN_FRACTION * math.hypot(w, h)
         return 0.0  # set per shape from its own extent (see _shape)
 
@@ -490,7 +504,7 @@ class SvgDocument(Document):
         """The subpaths in world coordinates, curved segments flattened (or their end points)."""
         tolerance = self._tolerance
         if tolerance == 0.0 and self._curves_as == "flatten":
-            every = [_apply(matrix, np.array([s[-1]]))[0] for s in segments if s[0] != "Z"]
+            every = [_apply(matrix, np.array([s[-1]]), label)[0] for s in segments if s[0] != "Z"]
             extent = float(np.ptp(np.array(every), axis=0).max()) if every else 0.0
             tolerance = FLATTEN_FRACTION * extent * math.sqrt(2) if extent > 0 else 1e-9
         out: list[tuple[NDArray[np.float64], bool]] = []
@@ -499,7 +513,7 @@ class SvgDocument(Document):
         start_local = np.zeros(2)
 
         def world(p: NDArray[np.float64]) -> NDArray[np.float64]:
-            return _apply(matrix, p[None])[0]
+            return _apply(matrix, p[None], label)[0]
 
         for seg in segments:
             kind = seg[0]
@@ -521,7 +535,7 @@ class SvgDocument(Document):
                 elif kind == "A":
                     points.extend(_flat_arc(local, seg, matrix, tolerance))
                 else:
-                    controls = _apply(matrix, np.array([local, *seg[1:]]))
+                    controls = _apply(matrix, np.array([local, *seg[1:]]), label)
                     points.extend(_flat_bezier(controls, tolerance))
                 local = end
         if points:
@@ -563,7 +577,12 @@ class SvgDocument(Document):
                 self._shapes[k] = (parent, index, path, matrix, parts)
                 element = path
             element.set("d", " ".join(commands))
-        return ET.tostring(self._root, encoding="unicode") + "\n"
+        try:
+            return ET.tostring(self._root, encoding="unicode") + "\n"
+        except RecursionError:  # ElementTree writes one call deeper per element level
+            raise FormatError(
+                "SVG: the drawing's elements are nested too deeply to write back as SVG (write another format)"
+            ) from None
 
 
 def read(text: str, flatten_tolerance: float | None = None, curves: str = "flatten") -> SvgDocument:

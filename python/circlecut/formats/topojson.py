@@ -297,12 +297,14 @@ def _decode_arcs(data: dict[str, Any]) -> list[np.ndarray]:
     transform = data.get("transform")
     scale = translate = None
     if transform is not None:
+        wrong = FormatError("TopoJSON: a transform needs two finite numbers for scale and for translate")
         try:
             scale = np.array(transform["scale"], dtype=np.float64)
             translate = np.array(transform["translate"], dtype=np.float64)
-            assert scale.shape == translate.shape == (2,) and np.isfinite(scale).all() and np.isfinite(translate).all()
-        except (KeyError, TypeError, ValueError, AssertionError):
-            raise FormatError("TopoJSON: a transform needs two finite numbers for scale and for translate") from None
+        except (KeyError, TypeError, ValueError, OverflowError):
+            raise wrong from None
+        if not (scale.shape == translate.shape == (2,) and np.isfinite(scale).all() and np.isfinite(translate).all()):
+            raise wrong
     decoded = []
     for i, arc in enumerate(arcs):
         if not isinstance(arc, list) or len(arc) < 2:

@@ -58,7 +58,9 @@ export class Lian4 implements LocalRule<Turn> {
     const sum = a.halfTan + b.halfTan;
     let w1 = 0.25;
     let w2 = 0.25;
-    if (a.direction === b.direction && a.direction !== 0 && Number.isFinite(sum)) {
+    // Chaikin also where the sum is no normal number (a tangent that underflows with eps = 0, or
+    // overflows): 1 / sum would not be finite, and neither would the points.
+    if (a.direction === b.direction && a.direction !== 0 && sum >= MIN_NORMAL && Number.isFinite(sum)) {
       const inverse = 1 / sum;
       w1 = a.halfTan * a.share * inverse;
       w2 = b.halfTan * b.share * inverse;
@@ -66,5 +68,8 @@ export class Lian4 implements LocalRule<Turn> {
     out.push(lerp(p, q, w1), lerp(q, p, w2));
   }
 }
+
+/** The smallest positive normal float64 (2⁻¹⁰²²). */
+const MIN_NORMAL = 2.2250738585072014e-308;
 
 export const rule = (p: Params): Lian4 => new Lian4(p.kappa, p.eps);

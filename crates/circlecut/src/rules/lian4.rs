@@ -51,11 +51,13 @@ impl Lian4 {
     }
 
     /// The two cut ratios `(ω₁, ω₂)` of an edge whose end turns are `a` and `b`: Lian's where both
-    /// turn the same way, Chaikin's ¼ elsewhere.
+    /// turn the same way, Chaikin's ¼ elsewhere, and also where `t_k + t_{k+1}` is no normal number
+    /// (a turn whose tangent underflows, possible with `eps = 0`, or overflows): there `1 / sum` would
+    /// not be finite and neither would the points.
     #[inline]
     pub fn weights(&self, a: &Turn, b: &Turn) -> (f64, f64) {
         let sum = a.half_tan + b.half_tan;
-        if a.direction != b.direction || a.direction == 0 || !sum.is_finite() {
+        if a.direction != b.direction || a.direction == 0 || !sum.is_normal() {
             return (0.25, 0.25);
         }
         let inverse = 1.0 / sum;
@@ -137,7 +139,7 @@ with_widest_vectors! {
             for (i, out) in part[2 * (k0 - start)..2 * (k0 - start + count)].chunks_exact_mut(2).enumerate() {
                 let (p, q) = (points[i], points[i + 1]);
                 let sum = half_tan[i] + half_tan[i + 1];
-                let lian = direction[i] == direction[i + 1] && direction[i] != 0.0 && sum.is_finite();
+                let lian = direction[i] == direction[i + 1] && direction[i] != 0.0 && sum.is_normal();
                 let inverse = 1.0 / sum;
                 let w1 = if lian { half_tan[i] * share[i] * inverse } else { 0.25 };
                 let w2 = if lian { half_tan[i + 1] * share[i + 1] * inverse } else { 0.25 };
