@@ -216,6 +216,13 @@ def test_many_thread_counts_leave_a_bounded_number_of_threads():
 # -- the command line against hostile input ----------------------------------------------------
 
 TRIANGLE = "[[0,0],[4,0],[0,3]]"
+DEEP_SVG = (
+    '<svg xmlns="http://www.w3.org/2000/svg">'
+    + "<g>" * 5000
+    + '<polygon points="0,0 4,0 0,3"/>'
+    + "</g>" * 5000
+    + "</svg>"
+)
 #: Entities that expand to 10⁹ copies ("billion laughs"): expat refuses the amplification.
 LAUGHS = (
     '<!DOCTYPE s [<!ENTITY l0 "lol">'
@@ -250,6 +257,14 @@ HOSTILE = [
     ("t9.json", TRIANGLE, ["--keep-corners", "400"], "keep_corners"),
     ("t10.json", TRIANGLE, ["--scheme", "lian4", "--w", "0.5"], 'lian4 has no parameter "w"'),
     ("t11.json", TRIANGLE, ["--from", "xml"], "xml"),
+    # One budget for the whole document, not per curve or per internal chunk.
+    (
+        "many.json",
+        json.dumps([{"points": [[0, 0], [1, 0], [0, 1]]}] * 20_000),
+        ["--levels", "3", "--max-points", "100000"],
+        "the output would have 480000 points after 3 levels, over the budget of 100000 points",
+    ),
+    ("deep.svg", DEEP_SVG, [], "nested too deeply to write back as SVG"),
 ]
 
 
