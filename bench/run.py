@@ -271,7 +271,7 @@ def main(argv=None):
                 row("(a) 1 level", f"speed of light, {kind} stores, new numpy array per call", t, 2 * n)
         for levels in (1, 5):
             label = f"(a) {levels} level{'s' if levels > 1 else ''}"
-            for name in ("chaikin", "lian4"):
+            for name in ("chaikin", "lian4", "circle_spline", "incircle_spline"):
                 for threads in (1, 2):
                     t, out = median_time(lambda: circlecut.subdivide(a, name, levels, threads=threads), repeats)
                     row(label, f"circlecut {name}, {threads} thread{'s' if threads > 1 else ''}", t, len(out))
@@ -387,6 +387,20 @@ def report(rows, memory, scaling, maps=None) -> str:
             f"| {r['workload']} | {r['contender']} | {r['seconds'] * 1e3:.2f} ms | {r['rate'] / 1e6:.1f} | "
             f"{r['rate'] / sol:.2f} |"
         )
+    per_point = {r["contender"]: r["seconds"] / r["points"] for r in rows if r["workload"] == "(a) 5 levels"}
+    lian4 = per_point.get("circlecut lian4, 1 thread")
+    if lian4:
+        lines += [
+            "",
+            "The circle-average schemes (degree 3) against lian4, time per output point, 1M ring, 5 levels, "
+            "one thread (target ≤ 2): "
+            + ", ".join(
+                f"{name} {per_point[f'circlecut {name}, 1 thread'] / lian4:.2f}×"
+                for name in ("circle_spline", "incircle_spline")
+                if f"circlecut {name}, 1 thread" in per_point
+            )
+            + ".",
+        ]
     if memory:
         lines += [
             "",

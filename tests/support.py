@@ -29,6 +29,17 @@ NONLINEAR = [name for name in SCHEMES if name not in LINEAR]
 #: Slots attached to each vertex, and points per vertex of a closed level, per scheme.
 VERTEX_SLOTS = {name: info["vertex_slots"] for name, info in REGISTRY.items()}
 ARITY = {name: info["arity"] for name, info in REGISTRY.items()}
+#: The circle-average schemes (docs/schemes.md §6), by their default degree m, and the pairs their levels
+#: start from for an open polygon of n points (the vertices; or one per edge, with the kept ends).
+PAIR_DEGREE = {
+    name: next(int(p["default"]) for p in info["params"] if p["name"] == "degree")
+    for name, info in REGISTRY.items()
+    if any(p["name"] == "degree" for p in info["params"])
+}
+PAIR_START = {
+    "circle_spline": lambda n, keep_ends: n,
+    "incircle_spline": lambda n, keep_ends: n + 1 if keep_ends else n - 1,
+}
 
 
 def cross(u, v):
@@ -144,7 +155,7 @@ SPEC_MASKS = {
 
 
 def convolve(points, vertex_slots, masks, closed=True, keep_ends=True):
-    """One level of a linear scheme by direct mask convolution (docs/schemes.md §1, §2, §6)."""
+    """One level of a linear scheme by direct mask convolution (docs/schemes.md §1, §2, §7)."""
     p = np.asarray(points, dtype=float)
     n = len(p)
     if closed:

@@ -18,6 +18,14 @@ curves = st.lists(
 @given(parts=curves, flags=st.lists(st.booleans(), min_size=12, max_size=12), keep_ends=st.booleans())
 def test_a_batch_equals_one_call_per_curve(name, parts, flags, keep_ends):
     closed = flags[: len(parts)]
+    chosen = circlecut.scheme(name)
+    short = [
+        i for i, (p, c) in enumerate(zip(parts, closed)) if len(p) < chosen.min_points(closed=c, keep_ends=keep_ends)
+    ]
+    if short:  # an open polygon too short for a high-degree scheme: the batch names the first
+        with pytest.raises(circlecut.errors.TooFewPointsError, match=rf"^curve {short[0]}: "):
+            circlecut.subdivide_many(parts, None, name, 2, closed=closed, keep_ends=keep_ends)
+        return
     out, offsets = circlecut.subdivide_many(parts, None, name, 2, closed=closed, keep_ends=keep_ends)
     assert offsets[0] == 0 and offsets[-1] == len(out) and len(offsets) == len(parts) + 1
     for i, (part, c) in enumerate(zip(parts, closed)):

@@ -61,7 +61,8 @@ def test_every_command_line_example_of_the_readme_runs(tmp_path):
 
 def test_the_tolerance_table_of_the_docs_is_the_core_s():
     text = (ROOT / "docs" / "schemes.md").read_text()
-    table = dict(re.findall(r"^\| `([A-Z_]+)` \| ([^|]+) \|", text.split("## 8. Tolerances")[1], re.M))
+    section = re.split(r"^## \d+\. Tolerances$", text, flags=re.M)[1]
+    table = dict(re.findall(r"^\| `([A-Z_]+)` \| ([^|]+) \|", section, re.M))
     spelled = {"2⁻²⁵⁰": 2.0**-250}
     assert set(table) == set(circlecut.TOLERANCES)
     for name, value in circlecut.TOLERANCES.items():

@@ -1,4 +1,4 @@
-"""Bad input (docs/schemes.md §9) from Python: a typed error that names the problem, never a crash or NaN."""
+"""Bad input (docs/schemes.md §10) from Python: a typed error that names the problem, never a crash or NaN."""
 
 import numpy as np
 import pytest

@@ -27,7 +27,7 @@ def test_every_figure_is_a_valid_svg_and_png(gallery):
     out, paths = gallery
     import matplotlib.image
 
-    for name in [f.name for f in FIGURES] + ["curvature"]:
+    for name in [f.name for f in FIGURES] + ["curvature", "lian4_vs_incircle_spline"]:
         svg, png = out / f"{name}.svg", out / f"{name}.png"
         root = ET.parse(svg).getroot()
         assert root.tag.endswith("svg") and len(list(root.iter())) > 20, name
@@ -35,7 +35,7 @@ def test_every_figure_is_a_valid_svg_and_png(gallery):
         assert data[:8] == b"\x89PNG\r\n\x1a\n", name
         image = matplotlib.image.imread(png)
         assert min(image.shape[:2]) > 50 and image.shape[0] * image.shape[1] > 40_000 and image.std() > 0.01, name
-    assert len(paths) == 2 * (len(FIGURES) + 1) + 1
+    assert len(paths) == 2 * (len(FIGURES) + 2) + 1
 
 
 def test_index_shows_every_figure_with_its_caption(gallery):
@@ -44,6 +44,7 @@ def test_index_shows_every_figure_with_its_caption(gallery):
     for figure in FIGURES:
         assert f'src="{figure.name}.svg"' in index and figure.caption[:40].replace("'", "&#x27;") in index
     assert 'href="../editor/index.html"' in index and 'src="curvature.svg"' in index
+    assert 'src="lian4_vs_incircle_spline.svg"' in index
 
 
 def test_findings_fill_every_section(tmp_path):
@@ -53,6 +54,7 @@ def test_findings_fill_every_section(tmp_path):
     for heading in (
         "## Circles",
         "## Smoothness and curvature",
+        "## lian4 against incircle_spline",
         "## The paper's claims",
         "## Caveats, measured",
         "## What surprised us",
@@ -63,4 +65,5 @@ def test_findings_fill_every_section(tmp_path):
         for caveat in info["caveats"]:
             assert f"| {info['name']} | {caveat} | " in caveats, (info["name"], caveat)
     assert "nan" not in text.lower().replace("nasri", "")
-    assert text.count("| lian4 |") == 4  # three tables of figures and one caveat
+    # three tables of figures, one caveat and the three shapes beside incircle_spline
+    assert text.count("| lian4 |") == 7

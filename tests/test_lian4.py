@@ -198,4 +198,4 @@ def test_open_arcs_of_regular_polygons_stay_tangent():
     free = worst_tangency(arc, (0, 0), r, levels=10, closed=False, keep_ends=False)
     assert free <= TANGENCY
     kept = worst_tangency(arc, (0, 0), r, levels=10, closed=False, keep_ends=True)
-    assert kept <= 1e-4  # the straight stubs at the kept ends meet the arc only approximately (docs/schemes.md §6)
+    assert kept <= 1e-4  # the straight stubs at the kept ends meet the arc only approximately (docs/schemes.md §7)

@@ -1,4 +1,4 @@
-"""Open polygons (docs/schemes.md §6): kept ends, phantom vertices, sizes, two points."""
+"""Open polygons (docs/schemes.md §7): kept ends, phantom vertices, sizes, two points."""
 
 import numpy as np
 import pytest
@@ -6,12 +6,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import circlecut
-from support import ARITY, SCHEMES, VERTEX_SLOTS
+from support import ARITY, PAIR_DEGREE, PAIR_START, SCHEMES, VERTEX_SLOTS
 
 polylines = st.lists(st.tuples(st.floats(-20, 20), st.floats(-20, 20)), min_size=2, max_size=9).map(np.array)
 
 
 def open_size(name, n, keep_ends):
+    if name in PAIR_DEGREE:  # 2N − m pairs from N, and the two kept ends
+        return 2 * PAIR_START[name](n, keep_ends) - PAIR_DEGREE[name] + (2 if keep_ends else 0)
     a, v = ARITY.get(name, 2), VERTEX_SLOTS.get(name, 0)
     return v * n + (a - v) * (n - 1) + (2 if keep_ends and v == 0 else 0)
 
@@ -22,6 +24,10 @@ def open_size(name, n, keep_ends):
 def test_open_curves_keep_their_ends_and_have_the_spec_size(name, p):
     for keep_ends in (True, False):
         n, out = len(p), p
+        if n < circlecut.scheme(name).min_points(closed=False, keep_ends=keep_ends):
+            with pytest.raises(circlecut.errors.TooFewPointsError, match=r"an open polygon needs at least \d+ points"):
+                circlecut.subdivide(out, name, 1, closed=False, keep_ends=keep_ends)
+            continue
         for _ in range(3):
             expected = open_size(name, n, keep_ends)
             out = circlecut.subdivide(out, name, 1, closed=False, keep_ends=keep_ends)

@@ -13,6 +13,7 @@ from support import (
     LINEAR,
     NONLINEAR,
     ON_CIRCLE,
+    PAIR_DEGREE,
     ROUNDING,
     SCHEMES,
     SPEC_MASKS,
@@ -159,11 +160,20 @@ def test_reversal_gives_the_same_curve(name, p):
         # semicircle) the two directions can round to different branches.
         p = off_grid(p)
         assume(generic(p))
+    if name in PAIR_DEGREE:
+        # Two pairs at one point with opposite normals (a cusp of repeated points) have no average
+        # normal that reversal keeps: f(x, −x) would have to be −f(x, −x). docs/schemes.md §6.
+        assume(generic(p))
     scale = np.abs(p).max() + 1
     closed_fwd = circlecut.subdivide(p, name, 2)
     closed_back = circlecut.subdivide(p[::-1], name, 2)[::-1]
     # One level moves the last edge's points to the front (canonical order); two levels do it twice.
     shift = edge_slots(name) * (ARITY.get(name, 2) + 1)
+    if name in PAIR_DEGREE:
+        # Output j of a level sits at refined pair j + (m − 1)/2: reversed, a level shifts its pairs by
+        # m, and by twice the shift of its input; pairs that start on the edges start one apart.
+        start = 1 if name == "incircle_spline" else 0
+        shift = 2 * (2 * start + PAIR_DEGREE[name]) + PAIR_DEGREE[name]
     np.testing.assert_allclose(np.roll(closed_fwd, shift, 0), closed_back, rtol=0, atol=ROUNDING * scale)
     open_fwd = circlecut.subdivide(p, name, 2, closed=False)
     open_back = circlecut.subdivide(p[::-1], name, 2, closed=False)[::-1]
@@ -272,7 +282,9 @@ def test_registry_lists_every_scheme_with_its_metadata():
     assert infos["lian4"]["preserves"] == "incircle" and not infos["lian4"]["linear"]
     assert {p["name"]: p["default"] for p in infos["lian4"]["params"]} == {"kappa": 1.0, "eps": 1e-12}
     assert [n for n, i in infos.items() if i["interpolating"]] == ["dlg4", "lian3", "sabin_dodgson"]
-    assert {n for n, i in infos.items() if i["preserves"] == "circumcircle"} == {"lian3", "lian3b", "sabin_dodgson"}
+    circumcircle = {"lian3", "lian3b", "sabin_dodgson", "circle_spline"}
+    assert {n for n, i in infos.items() if i["preserves"] == "circumcircle"} == circumcircle
+    assert {n for n, i in infos.items() if i["preserves"] == "incircle"} == {"lian4", "incircle_spline"}
     assert infos["quartic3"]["arity"] == 3 and infos["lian3"]["arity"] == 3
     for name, info in infos.items():
         scheme = circlecut.scheme(name)

@@ -50,6 +50,8 @@ VARIANTS = {
     "dlg4": [{"w": 0.1}],
     "lian3": [{"w": 0.25}],
     "lian3b": [{"w": 0.3}],
+    "circle_spline": [{"degree": 2}, {"degree": 5}],
+    "incircle_spline": [{"degree": 2}, {"degree": 5}],
 }
 
 #: The editor's presets: the paper's shapes, from circlecut.paper.shapes (one source for every language).
@@ -76,6 +78,8 @@ def vectors_for(info: dict[str, Any]) -> dict[str, Any]:
     for params in [{}] + VARIANTS.get(info["name"], []):
         chosen = circlecut.scheme(info["name"], **params)
         for name, points, closed, keep_ends in CASES:
+            if len(points) < chosen.min_points(closed=closed, keep_ends=keep_ends):
+                continue  # an open polygon too short for a high degree: refused, no curve to hold
             out = chosen.subdivide(points, LEVELS, closed=closed, keep_ends=keep_ends)
             suffix = "".join(f"_{k}_{v:g}" for k, v in params.items())
             cases.append(
@@ -180,12 +184,13 @@ def web_rules() -> str:
     table = "\n".join(f"  {n}: {_camel(n)}," for n in names)
     return f"""// {GENERATED}
 import type {{ LocalRule }} from "../local.js";
+import type {{ PairRule }} from "../pairs.js";
 {imports}
 
 export type Params = Readonly<Record<string, number>>;
 
-/** The rule of each nonlinear scheme for (checked) parameter values. */
-export const RULES: Readonly<Record<string, (params: Params) => LocalRule<unknown>>> = {{
+/** The rule of each nonlinear scheme for (checked) parameter values: a local or a point-normal rule. */
+export const RULES: Readonly<Record<string, (params: Params) => LocalRule<unknown> | PairRule>> = {{
 {table}
 }};
 """

@@ -74,14 +74,17 @@ def choose_level(
     curve, before, unsettled = points, None, 0
     for level in range(MAX_LEVELS + 1):
         long_edges = max_segment is not None and longest_edge(curve, closed) > max_segment
-        size = chosen._layout.level_sizes(len(curve), 1, closed, unlimited)[-1]
+        # A scheme whose levels carry normals makes the next level from the input again, not from this one.
+        restart = chosen._layout.carries_normals
+        source, steps = (points, level + 1) if restart else (curve, 1)
+        size = chosen._layout.level_sizes(len(source), steps, closed, unlimited)[-1]
         if size > max_points:
             what = "max_segment" if long_edges else "tolerance"
             raise TooManyPointsError(
                 f"{what} is not reached within the point budget: level {level + 1} would have "
                 f"{size} points, over the budget of {max_points}"
             )
-        finer = chosen._run(curve, 1, closed, unlimited)
+        finer = chosen._run(source, steps, closed, unlimited)
         distance = level_distance(curve, finer, chosen.arity, closed, offset) if tolerance is not None else 0.0
         ratio = max(distance / before, SLOWEST_DECAY) if before else 0.5
         bound = distance / (1 - ratio) if ratio < UNSETTLED_DECAY else np.inf

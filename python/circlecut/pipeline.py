@@ -317,7 +317,8 @@ def _keep_valid(
 
 def _ragged(arrays: Sequence[Points]) -> tuple[Points, NDArray[np.int64]]:
     lengths = [len(a) for a in arrays]
-    return (
-        np.concatenate(arrays) if len(arrays) else np.zeros((0, 2)),
-        np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
-    )
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    if len(arrays) == 1:
+        # One curve (the core's own new array): no copy, which for a large curve costs as much as a level.
+        return arrays[0], offsets
+    return (np.concatenate(arrays) if len(arrays) else np.zeros((0, 2))), offsets

@@ -106,6 +106,10 @@ class _Subdivision:
         coords, _ = smooth_arrays(chosen, [as_points(points)], np.array([bool(closed)]), opts, single=True)
         return coords
 
+    def min_points(self, *, closed: bool = True, keep_ends: bool = True) -> int:
+        """The fewest points a polygon needs: 3 closed, 2 open, more open for a high ``degree``."""
+        return int(self._layout.min_points(bool(closed), bool(keep_ends)))
+
     def level_sizes(
         self, n: int, levels: int, *, closed: bool = True, keep_ends: bool = True, max_points: int = DEFAULT_MAX_POINTS
     ) -> list[int]:

@@ -227,6 +227,36 @@ describe("the editor in chromium", () => {
     await page.close();
   }, 60_000);
 
+  it("runs the circle-average schemes with a whole-number degree, as the Python core does", async () => {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    await open(page);
+    await page.selectOption("#preset", "scalene_triangle");
+    for (const name of ["incircle_spline", "circle_spline"]) {
+      await page.selectOption("#scheme", name);
+      expect(await page.getAttribute("#param-degree", "step")).toBe("1");
+      await page.fill("#param-degree", "5");
+      await page.locator("#param-degree").dispatchEvent("change");
+      await page.locator("#levels").fill("4");
+      const state = await drawing(page);
+      expect(state.params.degree).toBe(5);
+      const [download] = await Promise.all([page.waitForEvent("download"), page.click("#export-json")]);
+      const exported = JSON.parse(readFileSync((await download.path())!, "utf8"));
+      const reference = pythonCurve(state);
+      expect(exported.points.length).toBe(reference.length);
+      const size = Math.max(...reference.flat().map(Math.abs));
+      const worst = Math.max(
+        ...exported.points.map((p: number[], i: number) => Math.max(Math.abs(p[0] - reference[i][0]), Math.abs(p[1] - reference[i][1]))),
+      );
+      expect(worst / size).toBeLessThanOrEqual(1e-12);
+      // A degree that is no whole number is refused in the registry's words, and the last good one stays.
+      await page.fill("#param-degree", "2.5");
+      await page.locator("#param-degree").dispatchEvent("change");
+      expect(await page.textContent("#status")).toContain("a whole number in 2 ... 7");
+      expect((await drawing(page)).params.degree).toBe(5);
+    }
+    await page.close();
+  }, 60_000);
+
   it("shows every layer, the presets and the incircle, at desktop and phone widths", async () => {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     await open(page);

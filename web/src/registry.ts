@@ -288,6 +288,60 @@ export const SCHEMES: readonly SchemeInfo[] = [
     masks: null,
     params: [],
   },
+  {
+    name: "circle_spline",
+    summary: "Lane-Riesenfeld with circle averages from the vertices: keeps circles through the points, curvature continuous",
+    arity: 2,
+    vertexSlots: 0,
+    linear: false,
+    interpolating: false,
+    preserves: "circumcircle",
+    equations: "Lipovetsky & Dyn 2016 circle average (not in the paper)",
+    caveats: ["for points on the curve, not a control polygon: a polygon with an incircle does not become that circle", "where two normals are within 1e-8 radians of opposite (a hairpin) the average is the linear one"],
+    masks: null,
+    params: [
+      {
+        name: "degree",
+        default: 3.0,
+        range: {
+          low: 2.0,
+          high: 7.0,
+          lowOpen: false,
+          highOpen: false,
+          integer: true,
+          text: "a whole number in 2 ... 7",
+        },
+        doc: "the B-spline degree m with linear averages: m - 1 averaging passes per level (3: cubic)",
+      },
+    ],
+  },
+  {
+    name: "incircle_spline",
+    summary: "Lane-Riesenfeld with circle averages from the incircle touch points: lian4's circles, curvature continuous",
+    arity: 2,
+    vertexSlots: 0,
+    linear: false,
+    interpolating: false,
+    preserves: "incircle",
+    equations: "Lipovetsky & Dyn 2016 circle average on lian4's steps 1-3 (not in the paper)",
+    caveats: ["for a control polygon the curve touches: samples of a circle do not stay on it", "no corner cutter: where an edge's touch point and its neighbour's lie unevenly far from their corner, the curve passes beyond the edge", "where two normals are within 1e-8 radians of opposite (a hairpin) the average is the linear one"],
+    masks: null,
+    params: [
+      {
+        name: "degree",
+        default: 3.0,
+        range: {
+          low: 2.0,
+          high: 7.0,
+          lowOpen: false,
+          highOpen: false,
+          integer: true,
+          text: "a whole number in 2 ... 7",
+        },
+        doc: "the B-spline degree m with linear averages: m - 1 averaging passes per level (3: cubic)",
+      },
+    ],
+  },
 ];
 
 export const TOLERANCES = {
@@ -300,6 +354,7 @@ export const TOLERANCES = {
   ZERO_LENGTH: 5.527147875260445e-76,
   NODE_ON_EDGE: 1e-07,
   FINEST_TOLERANCE: 1e-13,
+  HAIRPIN: 1e-08,
 } as const;
 
 /** Every error kind of the core and its message: `{field}` stands for the field's text. */

@@ -5,11 +5,12 @@
 import { fail } from "./errors.js";
 import { LinearRule, type Mask } from "./linear.js";
 import type { LocalRule } from "./local.js";
+import type { PairRule } from "./pairs.js";
 import { type ParamRange, SCHEMES, type SchemeInfo } from "./registry.js";
 import { type Params, RULES } from "./rules/index.js";
 
 export type { Params, SchemeInfo };
-export type Rule = { kind: "linear"; rule: LinearRule } | { kind: "local"; rule: LocalRule<unknown> };
+export type Rule = { kind: "linear"; rule: LinearRule } | { kind: "local"; rule: LocalRule<unknown> } | { kind: "pairs"; rule: PairRule };
 
 /** The registry of built-in schemes, as the core and the CLI list it. */
 export const schemes = (): readonly SchemeInfo[] => SCHEMES;
@@ -27,7 +28,8 @@ function build(info: SchemeInfo, params: Params): Rule {
     const masks: Mask[] = info.masks.map((mask) => mask.map(([offset, weight, slope]) => [offset, weight + slope * w]));
     return { kind: "linear", rule: new LinearRule(masks, info.vertexSlots) };
   }
-  return { kind: "local", rule: RULES[info.name](params) };
+  const made = RULES[info.name](params);
+  return "kind" in made && made.kind === "pairs" ? { kind: "pairs", rule: made } : { kind: "local", rule: made as LocalRule<unknown> };
 }
 
 export class Scheme {

@@ -5,6 +5,7 @@ import { fail, InputError } from "./errors.js";
 import { type Frame, frameAround, toLocal, toWorld } from "./frame.js";
 import type { LinearRule } from "./linear.js";
 import type { LocalRule } from "./local.js";
+import { levelPairs, stepLen } from "./pairs.js";
 import { type Params, Scheme } from "./scheme.js";
 import { DEFAULT_MAX_POINTS, MAX_LEVELS } from "./tolerance.js";
 import { padded } from "./topology.js";
@@ -23,10 +24,19 @@ export function levelSizes(scheme: Scheme, n: number, levels: number, options: O
   const { closed = true, keepEnds = true, maxPoints = DEFAULT_MAX_POINTS } = options;
   const a = scheme.arity;
   const v = scheme.vertexSlots;
+  const pairs = scheme.rule.kind === "pairs" ? scheme.rule.rule : null;
+  if (pairs && levels > 0 && n < pairs.minPoints(closed, keepEnds)) {
+    const needed = pairs.minPoints(closed, keepEnds);
+    throw fail("too_few_points", { topology: closed ? "a closed" : "an open", needed, got: n });
+  }
   const sizes = [n];
   for (let level = 1; level <= levels; level++) {
     const m = sizes[level - 1];
-    const size = closed ? a * m : v * m + (a - v) * (m - 1) + (keepEnds && v === 0 ? 2 : 0);
+    const size = pairs
+      ? stepLen(pairs.degree, level === 1 ? pairs.initialLen(m, closed, keepEnds) : m, closed, keepEnds)
+      : closed
+        ? a * m
+        : v * m + (a - v) * (m - 1) + (keepEnds && v === 0 ? 2 : 0);
     if (size > maxPoints) {
       throw fail("too_many_points", { size, levels: level, budget: maxPoints });
     }
@@ -88,13 +98,38 @@ function run(points: Point[], scheme: string | Scheme, levels: number, options: 
   const ends = !closed && keepEnds;
   const cutsEnds = ends && chosen.vertexSlots === 0 && !chosen.linear;
   const results: Point[][] = every ? [copy] : [];
+  if (chosen.rule.kind === "pairs") {
+    // The state of a level is its points and their normals, carried from level to level.
+    const rule = chosen.rule.rule;
+    const ext = padded(
+      input.map((p) => toLocal(frame, p)),
+      closed,
+      { before: 1, after: 1 },
+      "mirror",
+    );
+    let state = rule.initial(ext, input.length, closed, keepEnds);
+    for (let level = 1; level <= levels; level++) {
+      state = levelPairs(state, rule.degree, closed, keepEnds);
+      if (every || level === levels)
+        results.push(
+          finish(
+            state.map((q) => q.p),
+            input,
+            frame,
+            ends,
+          ),
+        );
+    }
+    return results;
+  }
   let current = input.map((p) => toLocal(frame, p));
   let stubs = 0;
   for (let level = 1; level <= levels; level++) {
+    const rule = chosen.rule;
     current =
-      chosen.rule.kind === "linear"
-        ? refineLinear(chosen.rule.rule, current, closed, keepEnds)
-        : refineLocal(chosen.rule.rule, current, closed, keepEnds, stubs);
+      rule.kind === "linear"
+        ? refineLinear(rule.rule, current, closed, keepEnds)
+        : refineLocal(rule.rule as LocalRule<unknown>, current, closed, keepEnds, stubs);
     stubs = cutsEnds ? (stubs === 0 ? 2 : stubs * 2) : 0;
     if (every || level === levels) results.push(finish(current, input, frame, ends));
   }

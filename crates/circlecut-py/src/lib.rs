@@ -242,10 +242,37 @@ impl PyScheme {
         self.inner.info().is_some()
     }
 
-    /// Parameter values as a list of (name, value).
+    /// Parameter values as a list of (name, value): an `int` where the range holds whole numbers only.
     #[getter]
-    fn params(&self) -> Vec<(&'static str, f64)> {
-        self.inner.params().to_vec()
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Vec<(&'static str, Bound<'py, PyAny>)>> {
+        let info = self.inner.info();
+        self.inner
+            .params()
+            .iter()
+            .map(|&(name, value)| {
+                let whole =
+                    info.and_then(|i| i.params.iter().find(|p| p.name == name)).is_some_and(|p| p.range.integer);
+                // A whole-number range holds only values that an i64 holds exactly (2 ... 7).
+                let object = if whole {
+                    (value as i64).into_pyobject(py)?.into_any()
+                } else {
+                    value.into_pyobject(py)?.into_any()
+                };
+                Ok((name, object))
+            })
+            .collect()
+    }
+
+    /// The fewest points a polygon of this topology needs (more than 2 open for a point-normal scheme
+    /// of high degree).
+    fn min_points(&self, closed: bool, keep_ends: bool) -> usize {
+        self.inner.min_points(topology(closed, keep_ends))
+    }
+
+    /// Whether a level's state is more than its points: the next level comes from the input again.
+    #[getter]
+    fn carries_normals(&self) -> bool {
+        self.inner.carries_normals()
     }
 
     /// The masks of a linear scheme, `None` for a nonlinear one.
@@ -422,6 +449,7 @@ fn tolerances(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("ZERO_LENGTH", ZERO_LENGTH)?;
     d.set_item("NODE_ON_EDGE", NODE_ON_EDGE)?;
     d.set_item("FINEST_TOLERANCE", FINEST_TOLERANCE)?;
+    d.set_item("HAIRPIN", HAIRPIN)?;
     Ok(d)
 }
 
@@ -436,6 +464,56 @@ fn simplify<'py>(
     let points = guard(py, || points_of(py, &points))?;
     let kept = detached(py, || circlecut::simplify(points, tolerance, closed))?;
     Ok(kept.into_iter().map(|i| i as i64).collect::<Vec<_>>().into_pyarray(py))
+}
+
+/// The arc spline within `tolerance` of `points` (`circlecut::arcs::fit`), as an `(m, 7)` array: per
+/// piece `x0, y0, x1, y1, cx, cy, sweep`, the centre NaN and the sweep 0 for a segment.
+#[pyfunction]
+#[pyo3(signature = (points, tolerance, closed, tangents=None))]
+fn fit_arcs<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'py, f64>,
+    tolerance: f64,
+    closed: bool,
+    tangents: Option<PyReadonlyArray2<'py, f64>>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (points, tangents) = guard(py, || {
+        let tangents = match &tangents {
+            Some(t) => Some(points_of(py, t)?),
+            None => None,
+        };
+        Ok((points_of(py, &points)?, tangents))
+    })?;
+    let pieces = detached(py, || circlecut::arcs::fit(points, tangents, closed, tolerance))?;
+    let flat: Vec<f64> = pieces
+        .iter()
+        .flat_map(|piece| match *piece {
+            circlecut::arcs::Primitive::Line { start, end } => {
+                [start.x, start.y, end.x, end.y, f64::NAN, f64::NAN, 0.0]
+            }
+            circlecut::arcs::Primitive::Arc { start, end, centre, sweep } => {
+                [start.x, start.y, end.x, end.y, centre.x, centre.y, sweep]
+            }
+        })
+        .collect();
+    flat.into_pyarray(py).reshape([pieces.len(), 7])
+}
+
+/// Points and one unit tangent per point, as `touch_points` returns them.
+type PointsAndTangents<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
+
+/// The touch points of a corner cutter's polygon with the curve, and the tangents there
+/// (`circlecut::arcs::touch_points`).
+#[pyfunction]
+fn touch_points<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'py, f64>,
+    closed: bool,
+    keep_ends: bool,
+) -> PyResult<PointsAndTangents<'py>> {
+    let points = guard(py, || points_of(py, &points))?;
+    let (at, along) = detached(py, || circlecut::arcs::touch_points(points, topology(closed, keep_ends)))?;
+    Ok((to_array(py, at)?, to_array(py, along)?))
 }
 
 /// An upper bound of the distance between a level and the next (see `circlecut::level_distance`).
@@ -499,6 +577,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(padded, m)?)?;
     m.add_function(wrap_pyfunction!(tolerances, m)?)?;
     m.add_function(wrap_pyfunction!(simplify, m)?)?;
+    m.add_function(wrap_pyfunction!(fit_arcs, m)?)?;
+    m.add_function(wrap_pyfunction!(touch_points, m)?)?;
     m.add_function(wrap_pyfunction!(crossings, m)?)?;
     m.add_function(wrap_pyfunction!(level_distance, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;

@@ -51,6 +51,15 @@ fn workloads(c: &mut Criterion) {
             });
         }
     }
+    // The point-normal schemes beside lian4 (target: at most twice its time per output point).
+    for name in ["circle_spline", "incircle_spline"] {
+        let scheme = Scheme::by_name(name).unwrap_or_else(|e| panic!("{e}"));
+        let options = Options { threads: Threads::Fixed(1), ..Options::default() };
+        group.throughput(Throughput::Elements((a.len() << 5) as u64));
+        group.bench_function(format!("(a) {name} 5 levels, 1 thread(s)"), |bench| {
+            bench.iter(|| black_box(subdivide_with(&a, &scheme, 5, Topology::Closed, &options)))
+        });
+    }
     group.finish();
 }
 

@@ -35,6 +35,7 @@
 pub struct ReadmeDoctests;
 
 mod accuracy;
+pub mod arcs;
 mod crossings;
 mod engine;
 mod error;

@@ -4,6 +4,7 @@
 
 use std::sync::Arc;
 
+use crate::rules::lane_riesenfeld::PairRule;
 use crate::rules::Refine;
 
 /// The circle a scheme reproduces exactly, if any.
@@ -86,6 +87,9 @@ pub struct Tap {
 /// Builds a nonlinear rule from checked parameter values, in the registry's order.
 pub(crate) type Build = fn(&[f64]) -> Arc<dyn Refine>;
 
+/// Builds a point-normal rule from checked parameter values, in the registry's order.
+pub(crate) type BuildPairs = fn(&[f64]) -> Arc<dyn PairRule>;
+
 /// What a built-in scheme runs.
 #[derive(Clone, Copy)]
 pub(crate) enum RuleSpec {
@@ -93,6 +97,8 @@ pub(crate) enum RuleSpec {
     Linear(&'static [&'static [Tap]]),
     /// A nonlinear rule of [`crate::rules`].
     Local(Build),
+    /// A point-normal rule: circle averages in the Lane–Riesenfeld algorithm.
+    Pairs(BuildPairs),
 }
 
 /// A built-in scheme.
@@ -124,7 +130,7 @@ impl SchemeInfo {
     pub fn masks(&self) -> Option<&'static [&'static [Tap]]> {
         match self.rule {
             RuleSpec::Linear(masks) => Some(masks),
-            RuleSpec::Local(_) => None,
+            RuleSpec::Local(_) | RuleSpec::Pairs(_) => None,
         }
     }
 

@@ -4,6 +4,7 @@ use std::sync::Arc;
 
 use crate::error::Error;
 use crate::registry::{lookup, Preserves, RuleSpec, SchemeInfo};
+use crate::rules::lane_riesenfeld::{step_len, PairRule};
 use crate::rules::linear::LinearScheme;
 use crate::rules::{Level, Refine, LOCAL_PADDING};
 use crate::{Padding, Phantom, Point, Topology};
@@ -31,6 +32,7 @@ pub struct Scheme {
 enum Rule {
     Linear(LinearScheme),
     Local(Arc<dyn Refine>),
+    Pairs(Arc<dyn PairRule>),
 }
 
 impl Scheme {
@@ -95,6 +97,7 @@ impl Scheme {
             (Rule::Linear(rule), _) => rule.arity(),
             (Rule::Local(_), Some(info)) => info.arity,
             (Rule::Local(rule), None) => rule.slots().0 + rule.slots().1,
+            (Rule::Pairs(_), _) => 2,
         }
     }
 
@@ -103,6 +106,7 @@ impl Scheme {
         match &self.rule {
             Rule::Linear(rule) => rule.vertex_slots(),
             Rule::Local(rule) => rule.slots().0,
+            Rule::Pairs(_) => 0,
         }
     }
 
@@ -127,8 +131,22 @@ impl Scheme {
     pub fn linear_rule(&self) -> Option<&LinearScheme> {
         match &self.rule {
             Rule::Linear(rule) => Some(rule),
-            Rule::Local(_) => None,
+            Rule::Local(_) | Rule::Pairs(_) => None,
         }
+    }
+
+    /// The point-normal rule, for a scheme whose levels carry a normal with every point.
+    pub(crate) fn pair_rule(&self) -> Option<&dyn PairRule> {
+        match &self.rule {
+            Rule::Pairs(rule) => Some(rule.as_ref()),
+            _ => None,
+        }
+    }
+
+    /// Whether a level's state is more than its points (a normal with each): the next level cannot be
+    /// computed from the points of this one, only from the input again.
+    pub fn carries_normals(&self) -> bool {
+        matches!(self.rule, Rule::Pairs(_))
     }
 
     /// How an open polygon's missing neighbours are made up (docs/schemes.md, open polygons).
@@ -143,13 +161,35 @@ impl Scheme {
     pub fn padding(&self) -> Padding {
         match &self.rule {
             Rule::Linear(rule) => rule.padding(),
-            Rule::Local(_) => LOCAL_PADDING,
+            Rule::Local(_) | Rule::Pairs(_) => LOCAL_PADDING,
         }
     }
 
-    /// Points one level makes from `n`; `None` on overflow.
+    /// Points one level makes from `n` (after the first: see [`Scheme::first_level_len`]); `None` on
+    /// overflow.
     pub fn level_len(&self, n: usize, topology: Topology) -> Option<usize> {
-        crate::engine::level_len(self.arity(), self.vertex_slots(), n, topology)
+        match &self.rule {
+            Rule::Pairs(rule) => step_len(rule.degree(), n, topology),
+            _ => crate::engine::level_len(self.arity(), self.vertex_slots(), n, topology),
+        }
+    }
+
+    /// Points the first level makes from a polygon of `n` points: [`Scheme::level_len`], except for a
+    /// point-normal scheme whose levels start from other pairs than the points (one per edge).
+    pub fn first_level_len(&self, n: usize, topology: Topology) -> Option<usize> {
+        match &self.rule {
+            Rule::Pairs(rule) => step_len(rule.degree(), rule.initial_len(n, topology), topology),
+            _ => self.level_len(n, topology),
+        }
+    }
+
+    /// The fewest points a polygon needs for this scheme: the topology's, or more for a point-normal
+    /// scheme of high degree on an open polygon (so that no level has fewer points than the one before).
+    pub fn min_points(&self, topology: Topology) -> usize {
+        match &self.rule {
+            Rule::Pairs(rule) => rule.min_points(topology).max(topology.min_points()),
+            _ => topology.min_points(),
+        }
     }
 
     /// One level into `out`, exactly `level_len(n)` points long, each mapped out of the level's frame
@@ -158,6 +198,8 @@ impl Scheme {
         match &self.rule {
             Rule::Linear(rule) => rule.refine(level, out),
             Rule::Local(rule) => rule.refine(level, out),
+            // Point-normal levels run in `engine::pairs`, from pairs, never from one level's points.
+            Rule::Pairs(_) => {}
         }
     }
 }
@@ -188,5 +230,6 @@ fn build(info: &SchemeInfo, params: &[(&'static str, f64)]) -> Result<Rule, Erro
             LinearScheme::new(info.arity, masks, Some(info.vertex_slots)).map(Rule::Linear)
         }
         RuleSpec::Local(make) => Ok(Rule::Local(make(&values))),
+        RuleSpec::Pairs(make) => Ok(Rule::Pairs(make(&values))),
     }
 }

@@ -16,7 +16,13 @@ pub const WEIGHT_SUM: f64 = 1e-12;
 /// (used only when the user does not say how many vertex slots a rule has).
 pub const VERTEX_SLOT_CENTROID: f64 = 1e-12;
 
-/// Default point budget: the largest output a call may produce (docs/schemes.md §9).
+/// Two normals count as opposite (a hairpin: the circle through the points is not defined by them)
+/// when they are within this angle, in radians, of it: `|n₀ + n₁| ≤ HAIRPIN`, and the circle average
+/// of the circle-average schemes is then the linear one (docs/schemes.md §6). Rounding puts the sign of
+/// a nearly opposite pair's angle in doubt only far below it.
+pub const HAIRPIN: f64 = 1e-8;
+
+/// Default point budget: the largest output a call may produce (docs/schemes.md §10).
 pub const DEFAULT_MAX_POINTS: usize = 50_000_000;
 
 /// Most levels one call may ask for. Every scheme at least doubles a closed polygon per level, so the

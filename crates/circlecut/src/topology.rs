@@ -1,5 +1,5 @@
 //! Closed and open polygons: how many points they need, how many a level makes, and the phantom
-//! vertices that give an open polygon's end edges their missing neighbours (docs/schemes.md §6).
+//! vertices that give an open polygon's end edges their missing neighbours (docs/schemes.md §7).
 
 use crate::Point;
 
@@ -7,7 +7,7 @@ use crate::Point;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Topology {
     Closed,
-    /// `keep_ends`: the output starts at the first point and ends at the last (docs/schemes.md §6).
+    /// `keep_ends`: the output starts at the first point and ends at the last (docs/schemes.md §7).
     Open {
         keep_ends: bool,
     },

@@ -3,7 +3,7 @@
 //! panic, and either a typed error or a finite result; one thread gives what several give.
 //!
 //! `make test` runs a bounded number of cases (`CIRCLECUT_FUZZ_CASES`, 2000 by default, about a second); `make fuzz`
-//! runs many more. A failing case is saved by proptest under `proptest-regressions/fuzz.txt`, which
+//! runs many more. A failing case is saved by proptest in `tests/fuzz.proptest-regressions`, which
 //! is committed and replayed first on every run: the corpus of inputs that ever failed.
 
 use circlecut::{

@@ -1,4 +1,4 @@
-//! Property tests of the invariants every scheme promises (docs/schemes.md §3–§6).
+//! Property tests of the invariants every scheme promises (docs/schemes.md §3–§7).
 
 use circlecut::{subdivide, Point, Scheme, Topology, DEFAULT_MAX_POINTS};
 use proptest::prelude::*;
@@ -151,9 +151,14 @@ fn reversal_gives_the_same_curve_except_for_nasri() {
     let reversed: Vec<Point> = p.iter().rev().copied().collect();
     for name in schemes() {
         let scheme = Scheme::by_name(name).unwrap();
-        let edge_slots = scheme.arity() - scheme.vertex_slots();
+        // One level moves the last edge's points to the front; a circle-average level's output j sits
+        // at refined pair j + (m − 1)/2, so reversed it moves by m, and by 2 more when it starts on the edges.
+        let shift = match scheme.param("degree") {
+            Some(m) => m as usize + if name == "incircle_spline" { 2 } else { 0 },
+            None => scheme.arity() - scheme.vertex_slots(),
+        };
         let mut forward = run(&p, name, 1, Topology::Closed);
-        forward.rotate_right(edge_slots);
+        forward.rotate_right(shift);
         let backward: Vec<Point> = run(&reversed, name, 1, Topology::Closed).into_iter().rev().collect();
         let same = forward.iter().zip(&backward).all(|(a, b)| (*a - *b).length() < 1e-13);
         assert_eq!(same, name != "nasri", "{name}");

@@ -9,11 +9,19 @@ import math
 import numpy as np
 
 from .._native import __version__
-from ..analysis import fit_circle, incircle, radial_deviation, smoothness, tangency_error, turning_angles
+from ..analysis import (
+    curvature,
+    fit_circle,
+    incircle,
+    radial_deviation,
+    smoothness,
+    tangency_error,
+    turning_angles,
+)
 from ..api import subdivide
 from ..formats.files import write_atomic
+from ..schemes import LinearScheme, schemes
 from ..schemes import scheme as make_scheme
-from ..schemes import schemes
 from . import shapes as ex
 
 NAMES = [info["name"] for info in schemes()]
@@ -101,6 +109,15 @@ def _outside_square(curve) -> float:
     return float(max(0.0, np.max(np.abs(curve)) - 1.0) / _diameter(ex.SQUARE))
 
 
+def _beyond_edges(curve, polygon) -> float:
+    """How far a curve reaches past the edge lines of a convex counter-clockwise polygon, per diameter."""
+    p, q = polygon, np.roll(polygon, -1, 0)
+    edge = q - p
+    outward = np.column_stack([edge[:, 1], -edge[:, 0]]) / np.hypot(*edge.T)[:, None]
+    reach = np.einsum("ked,ed->ke", curve[:, None] - p[None], outward).max()
+    return float(max(0.0, reach) / _diameter(polygon))
+
+
 def _hausdorff(a, b) -> float:
     d = np.hypot(*(a[:, None] - b[None]).reshape(-1, 2).T).reshape(len(a), len(b))
     return float(max(d.min(0).max(), d.min(1).max()))
@@ -137,6 +154,21 @@ def caveat_rows(circle: dict, quad: dict) -> list[str]:
     }
     k = quad["lian4"].curvature_max
     caveats = {info["name"]: info["caveats"] for info in schemes()}
+    needle = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1e-9]])
+    hairpin = {
+        n: float(np.abs(c[:, 1]).max()) if np.isfinite(c).all() else math.inf
+        for n in ("circle_spline", "incircle_spline")
+        for c in [subdivide(needle, n, 6)]
+    }
+    samples = _circle_samples([0, 40, 100, 130, 200, 290])
+    off_circle = {
+        n: radial_deviation(subdivide(samples, n, 6), [0, 0], 1.0) for n in ("circle_spline", "incircle_spline")
+    }
+    beyond = {
+        (label, n): _beyond_edges(subdivide(polygon, n, 8), polygon)
+        for label, polygon in (("quadrilateral", ex.QUADRILATERAL), ("irregular hexagon", ex.IRREGULAR_HEXAGON))
+        for n in ("lian4", "incircle_spline")
+    }
 
     def row(name: str, index: int, measured: str) -> str:
         return f"| {name} | {caveats[name][index]} | {measured} |"
@@ -192,7 +224,98 @@ def caveat_rows(circle: dict, quad: dict) -> list[str]:
             "radial deviation of three samples of the unit circle after 5 levels: "
             + ", ".join(f"{label} {_e(v)}" for label, v in gaps.items()),
         ),
+        row(
+            "circle_spline",
+            0,
+            f"after 6 levels on regular polygons: distance from the incircle {_e(circle['circle_spline'][0])}, "
+            f"from the circle through the vertices {_e(circle['circle_spline'][2])}",
+        ),
+        row(
+            "circle_spline",
+            1,
+            "the needle (0, 0), (1, 0), (0, 1e-9), whose tip and base have opposite normals, after 6 levels: "
+            f"every point finite, at most {_e(hairpin['circle_spline'])} off the x axis (the circle through "
+            "its three points is huge)",
+        ),
+        row(
+            "incircle_spline",
+            0,
+            "six irregular samples of the unit circle, 6 levels, distance from it: incircle_spline "
+            f"{_e(off_circle['incircle_spline'])}, circle_spline {_e(off_circle['circle_spline'])}",
+        ),
+        row(
+            "incircle_spline",
+            1,
+            "reach past the edge lines of convex polygons after 8 levels, per diameter: "
+            + "; ".join(f"{label}: {n} {_e(v)}" for (label, n), v in beyond.items()),
+        ),
+        row(
+            "incircle_spline",
+            2,
+            f"the needle (0, 0), (1, 0), (0, 1e-9), 6 levels: at most {_e(hairpin['incircle_spline'])} off the x axis",
+        ),
     ]
+
+
+#: The cubic B-spline (the circle-average schemes with linear averages, degree 3): vertex mask (1, 6, 1)/8.
+CUBIC_BSPLINE = LinearScheme(2, [[(-1, 0.125), (0, 0.75), (1, 0.125)], [(0, 0.5), (1, 0.5)]], name="cubic B-spline")
+#: The shapes of the comparison of lian4 and incircle_spline, with the gallery figure's labels.
+CIRCLE_SPLINE_SHAPES = (
+    ("quadrilateral", ex.QUADRILATERAL),
+    ("scalene triangle", ex.SCALENE_TRIANGLE),
+    ("non-convex pentagon", ex.NONCONVEX_PENTAGON),
+)
+
+
+def curvature_jump(curve) -> float:
+    """The largest change of the discrete curvature between neighbouring vertices of a closed curve."""
+    k = curvature(curve)
+    return float(np.abs(k - np.roll(k, 1)).max())
+
+
+def incircle_spline_table() -> tuple[list[str], dict]:
+    """lian4 against incircle_spline (and circle_spline) at levels 6, 8 and 10 on the three shapes:
+    largest curvature, largest neighbour jump, the last jump ratio; how far apart the limit shapes are."""
+    rows, figures = [], {}
+    for label, polygon in CIRCLE_SPLINE_SHAPES:
+        size = _diameter(polygon)
+        fine = {n: subdivide(polygon, n, 10) for n in ("lian4", "incircle_spline", "circle_spline")}
+        fine["cubic"] = CUBIC_BSPLINE.subdivide(polygon, 10)
+        for name in ("lian4", "incircle_spline", "circle_spline"):
+            curves = {level: subdivide(polygon, name, level) for level in (6, 8, 9, 10)}
+            k = {level: float(np.abs(curvature(c)).max()) for level, c in curves.items()}
+            jump = {level: curvature_jump(c) for level, c in curves.items()}
+            figures[(label, name)] = (k, jump)
+            apart = _hausdorff(fine[name][::8], fine["lian4"][::8]) / size
+            cubic = _hausdorff(fine[name][::8], fine["cubic"][::8]) / size
+            rows.append(
+                f"| {label} | {name} | {k[6]:.4g}, {k[8]:.4g}, {k[10]:.4g} | {_e(abs(k[10] - k[9]) / k[10])} | "
+                f"{_e(jump[6])}, {_e(jump[8])}, {_e(jump[10])} | {jump[10] / jump[9]:.3f} | "
+                f"{'—' if name == 'lian4' else _e(apart)} | {_e(cubic)} |"
+            )
+    return rows, figures
+
+
+def circle_average_circles() -> dict:
+    """The circle errors of the circle-average schemes over 12 (incircle) and 10 (samples) levels."""
+    rng = np.random.default_rng(11)
+    tangential, samples = 0.0, 0.0
+    for _ in range(20):
+        angles = np.sort(rng.uniform(0, 2 * math.pi, rng.integers(3, 9)))
+        if np.max(np.diff(np.append(angles, angles[0] + 2 * math.pi))) >= math.pi:
+            continue  # the tangent lines of touch points more than a half turn apart do not meet on that side
+        polygon = ex.tangential(angles)
+        for m in (2, 3, 5):
+            curve = subdivide(polygon, "incircle_spline", 12, degree=m)
+            tangential = max(tangential, radial_deviation(curve, [0, 0], 1.0))
+            points = np.column_stack([np.cos(angles), np.sin(angles)])
+            samples = max(samples, radial_deviation(subdivide(points, "circle_spline", 10, degree=m), [0, 0], 1.0))
+    arc = _circle_samples([10, 25, 70, 80, 130, 170])
+    open_arc = max(
+        radial_deviation(subdivide(arc, "circle_spline", 10, closed=False, keep_ends=k), [0, 0], 1.0)
+        for k in (True, False)
+    )
+    return {"tangential": tangential, "samples": samples, "open arc": open_arc}
 
 
 def winding_number(curve, centre) -> float:
@@ -205,6 +328,9 @@ def build() -> str:
     quad_rows, quad = smoothness_table(ex.QUADRILATERAL, "quadrilateral")
     tri_rows, _ = smoothness_table(ex.SCALENE_TRIANGLE, "triangle")
     lo, hi = theorem1_bounds()
+    spline_rows, spline = incircle_spline_table()
+    quad_tri = {n: spline[("scalene triangle", n)][0][10] for n in ("lian4", "incircle_spline")}
+    averages = circle_average_circles()
     square6 = {
         n: radial_deviation(c, *fit_circle(c))
         for n in ("chaikin", "dlg4", "quintic", "quartic3")
@@ -293,6 +419,25 @@ def build() -> str:
         "|---|---|---|---|---|---|---|",
         *tri_rows,
         "",
+        "## lian4 against incircle_spline",
+        "",
+        "The circle-average schemes (docs/schemes.md §6, degree 3) beside lian4, whose circles incircle_spline "
+        "shares: the largest discrete curvature at levels 6, 8 and 10 and its relative change from level 9 to "
+        "10; the largest curvature jump between neighbouring points at levels 6, 8, 10 and its ratio from "
+        "level 9 to 10 (½ is what a curvature-continuous limit gives); how far the limit shape (level 10) is "
+        "from lian4's and from the cubic B-spline's, per diameter (Hausdorff distance). The gallery figure "
+        "`lian4_vs_incircle_spline` draws the curvature against arc length and the three limit shapes.",
+        "",
+        "| shape | scheme | largest curvature | change 9→10 | largest jump | jump ratio | from lian4 | from cubic |",
+        "|---|---|---|---|---|---|---|---|",
+        *spline_rows,
+        "",
+        f"Circles: twenty random tangential polygons (3–8 sides), degrees 2, 3, 5, after 12 levels of "
+        f"incircle_spline: every point at most {_e(averages['tangential'])} of the radius from the incircle; "
+        f"their touch points as irregular samples of the circle, 10 levels of circle_spline: "
+        f"{_e(averages['samples'])}; an open arc of six irregular samples, 10 levels, ends kept or not: "
+        f"{_e(averages['open arc'])}.",
+        "",
         "## The paper's claims beside the measurements",
         "",
         "| claim | where | measured |",
@@ -367,6 +512,16 @@ def build() -> str:
         f"7. **The rational-Bézier scheme keeps the incircle of regular polygons** (tangency "
         f"{_e(ratbez_regular)} after 6 levels, 3–8 sides): with equal turns its cut (1 − s)/2 = 1/(2(1 + cos θ/2)) "
         "is exactly lian4's. It fails only where the turns differ, as Fig. 5 shows on triangles.",
+        f"8. **Carrying normals makes lian4's circles curvature continuous.** incircle_spline starts from the "
+        "very points where lian4's corner circles touch the edges, yet on the quadrilateral its largest "
+        f"curvature is {quad['incircle_spline'].curvature_max[-1]:.4g} at level 8 against lian4's "
+        f"{lian4_k[-1]:.4g}: lian4's spikes are where one corner's circle hands over to the next with a jump "
+        "in radius, and the circle averages blend the radii instead. On the scalene triangle "
+        "incircle_spline's points lie on the incircle, so its three-point curvature is 1/r throughout (the "
+        "jumps in the table are rounding, growing ×4 a level as the spacing halves); lian4's points are the "
+        "vertices of polygons whose edges touch the incircle to 1e-15 but are cut unevenly, and their "
+        f"three-point curvature stays {quad_tri['lian4']:.4g} against 1/r = {quad_tri['incircle_spline']:.4g}"
+        ", with jumps of 0.1 at every level.",
         "",
     ]
     return "\n".join(lines)

@@ -311,6 +311,63 @@ CURVATURE_CAPTION = (
 )
 
 
+SPLINE_LEVELS = (6, 8)
+
+
+def draw_lian4_vs_incircle_spline(outdir: str) -> list[str]:
+    """Per shape (the quadrilateral, the scalene triangle, a non-convex pentagon): the curvature of lian4
+    and of incircle_spline against arc length at levels 6 and 8, and the limit shapes of lian4,
+    incircle_spline and the cubic B-spline overlaid."""
+    from .findings import CIRCLE_SPLINE_SHAPES, CUBIC_BSPLINE
+
+    plt = _pyplot()
+    fig, axes = plt.subplots(len(CIRCLE_SPLINE_SHAPES), 3, figsize=(12.6, 3.6 * len(CIRCLE_SPLINE_SHAPES)))
+    for row, (label, polygon) in enumerate(CIRCLE_SPLINE_SHAPES):
+        for column, name in enumerate(("lian4", "incircle_spline")):
+            ax = axes[row, column]
+            for level, colour in zip(SPLINE_LEVELS, ("#6a8fc7", "#1f2f5f")):
+                curve = make_scheme(name).subdivide(polygon, level)
+                s = arc_length(curve)
+                ax.plot(s / s[-1], curvature(curve), color=colour, lw=0.9, label=f"level {level}")
+            ax.set_title(f"{label}: {name}, curvature against arc length", fontsize=9)
+            ax.set_xlabel("arc length (fraction)", fontsize=8)
+            ax.legend(fontsize=7)
+        # One vertical scale per row, so that the two schemes' spikes compare at a glance.
+        top = max(axes[row, 0].get_ylim()[1], axes[row, 1].get_ylim()[1])
+        bottom = min(axes[row, 0].get_ylim()[0], axes[row, 1].get_ylim()[0])
+        for ax in axes[row, :2]:
+            ax.set_ylim(bottom, top)
+        ax = axes[row, 2]
+        ax.plot(*np.vstack([polygon, polygon[:1]]).T, color="#999999", lw=0.8, ls="--", marker="o", ms=2.5)
+        circle = incircle(polygon)
+        if circle is not None:
+            ax.add_patch(_circle_patch(*circle))
+        shapes = (
+            ("lian4", make_scheme("lian4").subdivide(polygon, 8), "#c0392b", "-"),
+            ("incircle_spline", make_scheme("incircle_spline").subdivide(polygon, 8), "#1f2f5f", "-"),
+            ("cubic B-spline", CUBIC_BSPLINE.subdivide(polygon, 8), "#2e8b57", "--"),
+        )
+        for name, curve, colour, style in shapes:
+            ax.plot(*np.vstack([curve, curve[:1]]).T, color=colour, lw=1.0, ls=style, label=name)
+        ax.set_aspect("equal")
+        ax.axis("off")
+        ax.legend(fontsize=7, loc="upper right")
+        ax.set_title(f"{label}: limit shapes (level 8)", fontsize=9)
+    fig.tight_layout()
+    paths = _save(fig, outdir, "lian4_vs_incircle_spline")
+    plt.close(fig)
+    return paths
+
+
+SPLINE_CAPTION = (
+    "lian4 against incircle_spline (degree 3) on the irregular quadrilateral, the scalene triangle and a "
+    "non-convex pentagon: curvature against arc length at levels 6 and 8 (one scale per row), and the limit "
+    "shapes of lian4, incircle_spline and the cubic B-spline over the control polygon and, where it has one, "
+    "its incircle (dotted). lian4's curvature spikes where one corner's circle meets the next and grows with "
+    "the level; incircle_spline's is continuous and the same at both levels. Numbers: docs/findings.md."
+)
+
+
 def write_gallery(outdir: str, editor: str | None = None) -> list[str]:
     """Draws every figure into ``outdir`` (SVG and PNG) and writes ``index.html``; returns the paths."""
     os.makedirs(outdir, exist_ok=True)
@@ -320,6 +377,8 @@ def write_gallery(outdir: str, editor: str | None = None) -> list[str]:
         items.append((figure.name, figure.caption))
     written += draw_curvature(outdir)
     items.append(("curvature", CURVATURE_CAPTION))
+    written += draw_lian4_vs_incircle_spline(outdir)
+    items.append(("lian4_vs_incircle_spline", SPLINE_CAPTION))
     body = "\n".join(
         f'<figure id="{name}"><img src="{name}.svg" alt="{escape(name)}">'
         f'<figcaption>{escape(caption)} <a href="{name}.png">PNG</a></figcaption></figure>'

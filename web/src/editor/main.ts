@@ -107,7 +107,11 @@ function syncControls(): void {
         const input = document.createElement("input");
         input.type = "number";
         input.id = `param-${p.name}`;
-        input.step = p.name === "eps" ? "any" : "0.01";
+        input.step = p.range.integer ? "1" : p.name === "eps" ? "any" : "0.01";
+        if (p.range.integer) {
+          input.min = String(p.range.low);
+          input.max = String(p.range.high);
+        }
         input.dataset.param = p.name;
         input.addEventListener("change", () => {
           const value = Number(input.value);

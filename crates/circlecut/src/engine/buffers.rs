@@ -8,30 +8,41 @@ use std::alloc::{alloc_zeroed, Layout};
 use crate::error::Error;
 use crate::Point;
 
-/// `n` zero points from freshly zeroed memory: large buffers come straight from the system's zero
-/// pages, so nothing is written until the kernels write it. [`Error::Allocation`] when refused.
-pub(crate) fn try_zeroed(n: usize) -> Result<Vec<Point>, Error> {
+/// A type of float64 fields only, of non-zero size, for which all-zero bytes are a valid value.
+///
+/// # Safety
+/// An implementor must be inhabited by the all-zero bit pattern (every field a float64 or such a type)
+/// and must not be zero-sized.
+pub(crate) unsafe trait Zeroable: Sized {}
+
+// SAFETY: a Point is two f64 (repr(C), 16 bytes); all-zero bytes are (0.0, 0.0).
+unsafe impl Zeroable for Point {}
+
+/// `n` zero values (points, or pairs) from freshly zeroed memory: large buffers come straight from
+/// the system's zero pages, so nothing is written until the kernels write it. [`Error::Allocation`]
+/// when refused.
+pub(crate) fn try_zeroed<T: Zeroable>(n: usize) -> Result<Vec<T>, Error> {
     if n == 0 {
         return Ok(Vec::new());
     }
-    let layout = Layout::array::<Point>(n).map_err(|_| Error::Allocation { points: n })?;
-    // SAFETY: the layout has a non-zero size (n > 0 and a Point is 16 bytes).
-    let ptr = unsafe { alloc_zeroed(layout) }.cast::<Point>();
+    let layout = Layout::array::<T>(n).map_err(|_| Error::Allocation { points: n })?;
+    // SAFETY: the layout has a non-zero size (n > 0 and T is not zero-sized, as Zeroable requires).
+    let ptr = unsafe { alloc_zeroed(layout) }.cast::<T>();
     if ptr.is_null() {
         return Err(Error::Allocation { points: n });
     }
-    // SAFETY: `ptr` was allocated by the global allocator with the layout of `n` Points, so a Vec
-    // of capacity `n` may own and free it; all-zero bytes are the valid Point (0.0, 0.0), so all
-    // `n` elements are initialised.
-    let points = unsafe { Vec::from_raw_parts(ptr, n, n) };
-    huge_pages(&points);
-    Ok(points)
+    // SAFETY: `ptr` was allocated by the global allocator with the layout of `n` values of T, so a Vec
+    // of capacity `n` may own and free it; all-zero bytes are a valid T (Zeroable), so all `n`
+    // elements are initialised.
+    let values = unsafe { Vec::from_raw_parts(ptr, n, n) };
+    huge_pages(&values);
+    Ok(values)
 }
 
 /// [`try_zeroed`] for tests, which may panic.
 #[cfg(test)]
 pub(crate) fn zeroed(n: usize) -> Vec<Point> {
-    try_zeroed(n).unwrap()
+    try_zeroed::<Point>(n).unwrap()
 }
 
 /// A vector of `len` points that may hold `len` more without reallocating: reserved fallibly.
@@ -46,7 +57,7 @@ pub(crate) fn try_with_capacity(len: usize) -> Result<Vec<Point>, Error> {
 /// pages those faults, not the arithmetic, bound a level: measured here, first touch runs at about
 /// 1.9 GB/s with 4 KiB pages and 4 GB/s with huge pages. Advice only: if refused, nothing changes.
 #[cfg(target_os = "linux")]
-fn huge_pages(buffer: &[Point]) {
+fn huge_pages<T>(buffer: &[T]) {
     const MADV_HUGEPAGE: i32 = 14;
     const PAGE: usize = 4096;
     extern "C" {
@@ -66,7 +77,7 @@ fn huge_pages(buffer: &[Point]) {
 }
 
 #[cfg(not(target_os = "linux"))]
-fn huge_pages(_buffer: &[Point]) {}
+fn huge_pages<T>(_buffer: &[T]) {}
 
 /// The two level buffers. A single curve allocates them fresh (zeroed, huge pages) and frees the
 /// spare one before its last level; a batch keeps one pair per thread for all of its curves.
@@ -109,9 +120,9 @@ mod tests {
         let z = zeroed(1000);
         assert_eq!(z.len(), 1000);
         assert!(z.iter().all(|&p| p == Point::ZERO));
-        assert!(try_zeroed(0).unwrap().is_empty());
+        assert!(try_zeroed::<Point>(0).unwrap().is_empty());
         // More than the address space: refused by the layout, not by an abort.
-        assert_eq!(try_zeroed(usize::MAX / 8).unwrap_err(), Error::Allocation { points: usize::MAX / 8 });
+        assert_eq!(try_zeroed::<Point>(usize::MAX / 8).unwrap_err(), Error::Allocation { points: usize::MAX / 8 });
         assert!(try_with_capacity(usize::MAX / 8).is_err());
         assert!(Scratch::reused().ensure(usize::MAX / 8).is_err());
     }

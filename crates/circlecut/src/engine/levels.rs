@@ -46,6 +46,10 @@ pub(crate) fn run(job: Job, out: &mut [Point], scratch: Option<&mut Scratch>) ->
     // float64 range inside it.
     let frame = if job.scheme.is_linear() && job.frame.is_moderate() { Frame::IDENTITY } else { job.frame };
     let job = Job { frame, ..job };
+    if let Some(rule) = job.scheme.pair_rule() {
+        super::pairs::run(&job, rule, out)?;
+        return finish(&job, out);
+    }
     match scratch {
         Some(scratch) => refine_levels(&job, out, scratch)?,
         None => {

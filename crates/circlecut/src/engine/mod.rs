@@ -11,6 +11,7 @@ pub(crate) mod batch;
 pub(crate) mod buffers;
 pub(crate) mod check;
 pub(crate) mod levels;
+mod pairs;
 pub(crate) mod sizing;
 
 pub use batch::subdivide_many;

@@ -37,10 +37,16 @@ pub fn level_sizes(
     if levels > MAX_LEVELS {
         return Err(Error::TooManyLevels { levels, max: MAX_LEVELS });
     }
+    let needed = scheme.min_points(topology);
+    if levels > 0 && n < needed {
+        return Err(Error::TooFewPoints { needed, got: n, closed: topology.is_closed() });
+    }
     let mut sizes = Vec::with_capacity(levels + 1);
     sizes.push(n);
     for level in 1..=levels {
-        match scheme.level_len(sizes[level - 1], topology) {
+        let size =
+            if level == 1 { scheme.first_level_len(n, topology) } else { scheme.level_len(sizes[level - 1], topology) };
+        match size {
             Some(size) if size <= max_points => sizes.push(size),
             // Over the budget, or past usize: the levels after it only grow.
             size => {
@@ -54,7 +60,8 @@ pub fn level_sizes(
 
 /// The size of the last level, `None` if it does not fit a `usize`.
 fn final_size(scheme: &Scheme, n: usize, levels: usize, topology: Topology) -> Option<usize> {
-    (0..levels).try_fold(n, |size, _| scheme.level_len(size, topology))
+    let first = scheme.first_level_len(n, topology)?;
+    (1..levels).try_fold(first, |size, _| scheme.level_len(size, topology))
 }
 
 #[cfg(test)]

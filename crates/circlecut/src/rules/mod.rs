@@ -5,8 +5,16 @@
 //! A nonlinear rule is "per-vertex quantities, then per-edge points" ([`LocalRule`]): each vertex
 //! quantity is computed once from its three-point neighbourhood and shared by both adjacent edges,
 //! and an edge's new points depend on its two end points and their two vertex quantities — a
-//! 4-point rule. A linear rule is data ([`linear::LinearScheme`]).
+//! 4-point rule. A linear rule is data ([`linear::LinearScheme`]). A point-normal rule
+//! ([`lane_riesenfeld::PairRule`]) carries a normal with every point from level to level and shares
+//! one level step, the Lane–Riesenfeld algorithm with circle averages.
 
+pub(crate) mod circle_average;
+mod circle_spline;
+pub(crate) use circle_spline::circle_tangent;
+mod incircle_spline;
+pub(crate) use incircle_spline::touch_pairs;
+pub(crate) mod lane_riesenfeld;
 mod lian3;
 mod lian4;
 pub(crate) mod linear;
@@ -211,12 +219,26 @@ const EPS: ParamInfo = ParamInfo {
     doc: "a vertex turns only when |sin θ| > eps; edges without two same-way turns take Chaikin's rule",
 };
 
+const DEGREE: ParamInfo = ParamInfo {
+    name: "degree",
+    default: 3.0,
+    range: Range {
+        low: 2.0,
+        high: lane_riesenfeld::MAX_DEGREE as f64,
+        low_open: false,
+        high_open: false,
+        integer: true,
+        text: "a whole number in 2 ... 7",
+    },
+    doc: "the B-spline degree m with linear averages: m - 1 averaging passes per level (3: cubic)",
+};
+
 const fn tension(default: f64, doc: &'static str) -> ParamInfo {
     ParamInfo { name: "w", default, range: Range::OPEN_UNIT, doc }
 }
 
 /// Every built-in scheme, in the order the paper introduces them.
-pub(crate) static REGISTRY: [SchemeInfo; 10] = [
+pub(crate) static REGISTRY: [SchemeInfo; 12] = [
     SchemeInfo {
         name: "chaikin",
         summary: "Chaikin's corner cutting: the quadratic B-spline, C1",
@@ -359,6 +381,40 @@ pub(crate) static REGISTRY: [SchemeInfo; 10] = [
         caveats: &["keeps samples of a circle on it only where consecutive samples are less than 180 degrees apart"],
         rule: RuleSpec::Local(|_| local(sabin_dodgson::SabinDodgson)),
     },
+    SchemeInfo {
+        name: "circle_spline",
+        summary: "Lane-Riesenfeld with circle averages from the vertices: keeps circles through the points, \
+                  curvature continuous",
+        arity: 2,
+        vertex_slots: 0,
+        interpolating: false,
+        preserves: Preserves::Circumcircle,
+        equations: "Lipovetsky & Dyn 2016 circle average (not in the paper)",
+        params: &[DEGREE],
+        caveats: &[
+            "for points on the curve, not a control polygon: a polygon with an incircle does not become that circle",
+            "where two normals are within 1e-8 radians of opposite (a hairpin) the average is the linear one",
+        ],
+        rule: RuleSpec::Pairs(|p| Arc::new(circle_spline::CircleSpline { degree: p[0] as usize })),
+    },
+    SchemeInfo {
+        name: "incircle_spline",
+        summary: "Lane-Riesenfeld with circle averages from the incircle touch points: lian4's circles, \
+                  curvature continuous",
+        arity: 2,
+        vertex_slots: 0,
+        interpolating: false,
+        preserves: Preserves::Incircle,
+        equations: "Lipovetsky & Dyn 2016 circle average on lian4's steps 1-3 (not in the paper)",
+        params: &[DEGREE],
+        caveats: &[
+            "for a control polygon the curve touches: samples of a circle do not stay on it",
+            "no corner cutter: where an edge's touch point and its neighbour's lie unevenly far from their \
+             corner, the curve passes beyond the edge",
+            "where two normals are within 1e-8 radians of opposite (a hairpin) the average is the linear one",
+        ],
+        rule: RuleSpec::Pairs(|p| Arc::new(incircle_spline::IncircleSpline { degree: p[0] as usize })),
+    },
 ];
 
 #[cfg(test)]
@@ -382,6 +438,10 @@ mod tests {
                 RuleSpec::Local(build) => {
                     let (v, e) = build(&defaults).slots();
                     assert_eq!((v, v + e), (info.vertex_slots, info.arity), "{}", info.name);
+                }
+                RuleSpec::Pairs(build) => {
+                    assert_eq!((info.vertex_slots, info.arity), (0, 2), "{}", info.name);
+                    assert_eq!(build(&defaults).degree(), 3, "{}", info.name);
                 }
             }
             assert!(!info.caveats.is_empty(), "{}: say which data it does not suit", info.name);

@@ -1,0 +1,174 @@
+//! [`Primitive`]: a line segment or a circular arc, the pieces of an arc spline.
+
+use crate::Point;
+
+/// A piece of an arc spline: a segment, or an arc from `start` to `end` about `centre` turning by
+/// `sweep` radians (positive counter-clockwise, `0 < |sweep| ≤ π`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Primitive {
+    Line { start: Point, end: Point },
+    Arc { start: Point, end: Point, centre: Point, sweep: f64 },
+}
+
+impl Primitive {
+    /// The arc that leaves `start` along the unit `tangent` and ends at `end`; a segment where that
+    /// arc is straight to within `straight` (the ratio of its sagitta to its chord).
+    pub(crate) fn from_tangent(start: Point, tangent: Point, end: Point, straight: f64) -> Primitive {
+        let chord = end - start;
+        let (along, across) = (tangent.dot(chord), tangent.cross(chord));
+        // The sweep is twice the angle between the tangent and the chord.
+        let sweep = 2.0 * across.atan2(along);
+        let length_squared = chord.length_squared();
+        // Straight on, or (no arc exists) straight back along the tangent: a segment.
+        if across.abs() <= straight * length_squared.sqrt() || length_squared == 0.0 {
+            return Primitive::Line { start, end };
+        }
+        // Signed curvature 2 sin(half sweep) / |chord|; the centre is on the tangent's left normal.
+        let curvature = 2.0 * across / length_squared;
+        let left = Point::new(-tangent.y, tangent.x);
+        Primitive::Arc { start, end, centre: start + left * (1.0 / curvature), sweep }
+    }
+
+    pub fn start(&self) -> Point {
+        match *self {
+            Primitive::Line { start, .. } | Primitive::Arc { start, .. } => start,
+        }
+    }
+
+    pub fn end(&self) -> Point {
+        match *self {
+            Primitive::Line { end, .. } | Primitive::Arc { end, .. } => end,
+        }
+    }
+
+    /// The radius of an arc, `None` for a segment.
+    pub fn radius(&self) -> Option<f64> {
+        match *self {
+            Primitive::Line { .. } => None,
+            Primitive::Arc { start, centre, .. } => Some((start - centre).length()),
+        }
+    }
+
+    /// The unit tangent at the start, in the direction of travel.
+    pub fn start_tangent(&self) -> Point {
+        match *self {
+            Primitive::Line { start, end } => unit(end - start),
+            Primitive::Arc { start, centre, sweep, .. } => turned(start - centre, sweep),
+        }
+    }
+
+    /// The unit tangent at the end, in the direction of travel.
+    pub fn end_tangent(&self) -> Point {
+        match *self {
+            Primitive::Line { start, end } => unit(end - start),
+            Primitive::Arc { end, centre, sweep, .. } => turned(end - centre, sweep),
+        }
+    }
+
+    /// The length of the piece.
+    pub fn length(&self) -> f64 {
+        match *self {
+            Primitive::Line { start, end } => (end - start).length(),
+            Primitive::Arc { start, centre, sweep, .. } => (start - centre).length() * sweep.abs(),
+        }
+    }
+
+    /// The point at `t` ∈ [0, 1] of the way along.
+    pub fn at(&self, t: f64) -> Point {
+        match *self {
+            Primitive::Line { start, end } => start.lerp(end, t),
+            Primitive::Arc { start, end, centre, sweep } => {
+                if t >= 1.0 {
+                    return end;
+                }
+                let (s, c) = (sweep * t).sin_cos();
+                let r = start - centre;
+                centre + Point::new(r.x * c - r.y * s, r.x * s + r.y * c)
+            }
+        }
+    }
+
+    /// The distance from `p` to the piece.
+    pub fn distance(&self, p: Point) -> f64 {
+        match *self {
+            Primitive::Line { start, end } => crate::accuracy::segment_distance(p, start, end),
+            Primitive::Arc { start, end, centre, sweep } => {
+                let (r, q) = (start - centre, p - centre);
+                // The angle from the start to p, in the direction of the sweep, in [0, 2π).
+                let mut angle = r.cross(q).atan2(r.dot(q)) * sweep.signum();
+                if angle < 0.0 {
+                    angle += std::f64::consts::TAU;
+                }
+                if angle <= sweep.abs() {
+                    (q.length() - r.length()).abs()
+                } else {
+                    (p - start).length().min((p - end).length())
+                }
+            }
+        }
+    }
+
+    /// DXF's bulge of the piece: `tan(sweep / 4)`, 0 for a segment.
+    pub fn bulge(&self) -> f64 {
+        match *self {
+            Primitive::Line { .. } => 0.0,
+            Primitive::Arc { sweep, .. } => (sweep / 4.0).tan(),
+        }
+    }
+}
+
+fn unit(d: Point) -> Point {
+    let length = d.length();
+    if length > 0.0 {
+        d * (1.0 / length)
+    } else {
+        Point::new(1.0, 0.0)
+    }
+}
+
+/// The tangent of a circle at radius vector `r`, travelling with the sign of `sweep`.
+fn turned(r: Point, sweep: f64) -> Point {
+    let left = unit(Point::new(-r.y, r.x));
+    if sweep >= 0.0 {
+        left
+    } else {
+        -left
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    #[test]
+    fn an_arc_from_a_tangent_is_the_circle_s() {
+        // Leaving (1, 0) upwards towards (0, 1): a quarter of the unit circle, counter-clockwise.
+        let quarter = Primitive::from_tangent(Point::new(1.0, 0.0), Point::new(0.0, 1.0), Point::new(0.0, 1.0), 1e-12);
+        let Primitive::Arc { centre, sweep, .. } = quarter else { panic!("{quarter:?}") };
+        assert!(centre.length() < 1e-15 && (sweep - FRAC_PI_2).abs() < 1e-15);
+        assert!((quarter.radius().unwrap() - 1.0).abs() < 1e-15);
+        assert!((quarter.end_tangent() - Point::new(-1.0, 0.0)).length() < 1e-15);
+        assert!((quarter.at(0.5) - Point::new(0.5f64.sqrt(), 0.5f64.sqrt())).length() < 1e-15);
+        assert!((quarter.length() - FRAC_PI_2).abs() < 1e-15);
+        assert!((quarter.bulge() - (PI / 8.0).tan()).abs() < 1e-15);
+        // Distances: to the arc where p is within its sweep, else to the nearer end.
+        assert!((quarter.distance(Point::new(2.0, 2.0)) - (8f64.sqrt() - 1.0)).abs() < 1e-15);
+        assert!((quarter.distance(Point::new(0.0, -1.0)) - 2f64.sqrt()).abs() < 1e-15);
+        // Clockwise: leaving (1, 0) downwards to (0, −1).
+        let down = Primitive::from_tangent(Point::new(1.0, 0.0), Point::new(0.0, -1.0), Point::new(0.0, -1.0), 1e-12);
+        assert!(matches!(down, Primitive::Arc { sweep, .. } if (sweep + FRAC_PI_2).abs() < 1e-15));
+        assert!((down.start_tangent() - Point::new(0.0, -1.0)).length() < 1e-15);
+    }
+
+    #[test]
+    fn a_straight_arc_is_a_segment() {
+        let line = Primitive::from_tangent(Point::ZERO, Point::new(1.0, 0.0), Point::new(3.0, 1e-14), 1e-12);
+        assert!(matches!(line, Primitive::Line { .. }));
+        assert_eq!(line.bulge(), 0.0);
+        assert_eq!(line.radius(), None);
+        // Straight back along the tangent no arc reaches: a segment, never an infinite centre.
+        let back = Primitive::from_tangent(Point::ZERO, Point::new(1.0, 0.0), Point::new(-2.0, 0.0), 1e-12);
+        assert!(matches!(back, Primitive::Line { .. }));
+    }
+}
