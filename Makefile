@@ -6,7 +6,7 @@ export VIRTUAL_ENV := $(abspath $(VENV))
 
 # The Python tools, pinned where their output is checked (formatting, types).
 PYTHON_TOOLS := "maturin>=1.5,<2" "numpy>=1.24" "pytest>=7" "hypothesis>=6.80" "matplotlib>=3.7" "shapely>=2" \
-	"geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1" "ruff==0.17.7" "mypy==2.4.1" "build>=1.2" "twine>=5"
+	"geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1" "pygcode>=0.2" "ruff==0.17.7" "mypy==2.4.1" "build>=1.2" "twine>=5"
 # What the extension is built from: it is rebuilt only when one of these changes.
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
 PY_DIRS := python tests tools bench

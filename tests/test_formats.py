@@ -18,7 +18,9 @@ from circlecut import cli, formats, smooth_curves
 from circlecut.document import Curve
 from circlecut.formats.svg import SvgDocument
 
-FORMATS = tuple(formats.FORMATS)
+#: The formats circlecut reads and writes; G-code and WKT it only writes.
+FORMATS = tuple(name for name, f in formats.FORMATS.items() if f.reads)
+WRITTEN_ONLY = tuple(name for name, f in formats.FORMATS.items() if not f.reads)
 
 
 def load(fmt, text):
@@ -26,7 +28,7 @@ def load(fmt, text):
 
 
 def render(fmt, curves):
-    return formats.FORMATS[fmt].fresh(curves)
+    return formats.FORMATS[fmt].fresh(curves, formats.WriteSettings())
 
 
 EXE = Path(sys.executable).with_name("circlecut")
@@ -156,6 +158,34 @@ def test_the_cli_converts_between_every_pair_of_formats(tmp_path, source, target
     for curve, original, is_closed in zip(back, CURVES, closed):
         expected = circlecut.subdivide(original.points, "chaikin", 2, closed=is_closed)
         assert np.abs(np.asarray(curve.points, dtype=float) - expected).max() <= 1e-12
+
+
+@pytest.mark.parametrize("source", FORMATS)
+@pytest.mark.parametrize("target", WRITTEN_ONLY)
+def test_the_cli_writes_the_written_only_formats_from_every_format(tmp_path, source, target):
+    (tmp_path / f"in.{source}").write_text(render(source, CURVES))
+    out = tmp_path / f"out.{target}"
+    command = [str(EXE), "smooth", str(tmp_path / f"in.{source}"), "-o", str(out), "--levels", "2"]
+    result = subprocess.run(command, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    text = out.read_text()
+    first = circlecut.subdivide(CURVES[0].points, "lian4", 2)
+    if target == "wkt":
+        assert text.startswith("POLYGON((") and len(text.splitlines()) == 2
+        ring = [[float(v) for v in p.split()] for p in text.splitlines()[0][len("POLYGON((") : -2].split(",")]
+        np.testing.assert_array_equal(ring[:-1], first)
+    else:
+        # The closed curve: one move to each point after its start and one back; the open one: to each after its start.
+        open_second = source != "csv"  # CSV has no closed flag: closed by default
+        second = circlecut.subdivide(CURVES[1].points, "lian4", 2, closed=not open_second)
+        moves = [line for line in text.splitlines() if line.startswith("G1 X")]
+        assert len(moves) == len(first) + len(second) - int(open_second)
+        assert "G17 G90 G21" in text and text.rstrip().endswith("M2")
+    # Reading one back is a one-line error, not a guess.
+    again = subprocess.run(
+        [str(EXE), "smooth", str(out), "-o", str(tmp_path / "x.json")], capture_output=True, text=True
+    )
+    assert again.returncode == 2 and "written, not read" in again.stderr and "Traceback" not in again.stderr
 
 
 MALFORMED = {

@@ -106,6 +106,7 @@ LAYERS = [
         "circlecut.schemes",
         "circlecut.api",
         "circlecut.arcgraph",
+        "circlecut.arcs",
         "circlecut.document",
     },
     {"circlecut.formats", "circlecut.integrations"},

@@ -15,8 +15,10 @@ The package, bottom to top: ``errors``; the native core (``_native``); ``options
 curves, the paper's figures).
 """
 
+from . import arcs
 from ._native import __version__
 from .api import smooth_curves, subdivide, subdivide_many
+from .arcs import ArcSpline
 from .errors import (
     AllocationError,
     BadOffsetsError,
@@ -44,6 +46,7 @@ __all__ = [
     "DEFAULT_MAX_POINTS",
     "TOLERANCES",
     "AllocationError",
+    "ArcSpline",
     "BadOffsetsError",
     "BadParameterError",
     "BadRuleError",
@@ -65,6 +68,7 @@ __all__ = [
     "UnknownParameterError",
     "UnknownSchemeError",
     "__version__",
+    "arcs",
     "registry",
     "scheme",
     "schemes",

@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import arcgraph
 from ._checks import as_points
+from .arcs import limit
 from .document import Curve
 from .errors import BadOffsetsError, InputError
 from .options import Options
@@ -28,9 +29,11 @@ def subdivide(
     closed: bool = True,
     *,
     options: Options | None = None,
+    arcs: bool = False,
     **settings: Any,
-) -> NDArray[np.float64]:
-    """Subdivide one polygon; returns an ``(N, 2)`` float64 array.
+) -> Any:
+    """Subdivide one polygon; returns an ``(N, 2)`` float64 array (with ``arcs=True`` and a
+    ``tolerance``: the limit curve as an ``ArcSpline`` within it, see ``circlecut.arcs``).
 
     ``points`` is any ``(n, 2)`` array-like of real numbers; ``scheme`` a name (see ``schemes()``) or
     a scheme object. ``levels`` (default 1) and every other setting are those of ``circlecut.Options``
@@ -46,6 +49,8 @@ def subdivide(
     [[0.0, 0.0], [0.5, 0.0], [1.5, 0.0], [2.0, 0.0], [2.0, 0.5], [2.0, 1.5], [2.0, 2.0]]
     """
     chosen, opts = resolve_scheme(scheme, levels, options, settings)
+    if arcs:
+        return limit(chosen, as_points(points), bool(closed), opts)
     coords, _ = smooth_arrays(chosen, [as_points(points)], np.array([bool(closed)]), opts, single=True)
     return coords
 

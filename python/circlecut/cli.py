@@ -14,9 +14,11 @@ from typing import Any, NoReturn, TextIO
 
 from ._native import __version__
 from .api import smooth_curves
-from .errors import InputError, InternalError, MissingDependencyError
-from .formats import FORMATS, ReadSettings, convert, detect, format_of, read
+from .arcs import limit
+from .errors import FormatError, InputError, InternalError, MissingDependencyError, relabel
+from .formats import FORMATS, ReadSettings, WriteSettings, convert, detect, format_of, read
 from .formats.files import read_text, write_atomic
+from .formats.gcode import Machine
 from .options import DEFAULT_MAX_POINTS, Options
 from .pipeline import Report
 from .schemes import registry
@@ -29,6 +31,7 @@ EXAMPLES = """examples:
   circlecut smooth countries.geojson -o smooth.geojson --tolerance 0.001 --keep-corners 100
   circlecut smooth drawing.svg -o smooth.svg --levels 5 --keep-corners 60
   circlecut smooth outline.json -o outline.dxf --max-segment 0.5
+  circlecut smooth outline.json -o outline.gcode --arcs --tolerance 0.01 --feed 800
   circlecut info countries.geojson --scheme lian4 --levels 8
 """
 
@@ -170,6 +173,32 @@ def _parser() -> argparse.ArgumentParser:
         choices=formats,
         help="output format when the extension does not tell (stdout); e.g. --to svg",
     )
+    smooth.add_argument(
+        "--arcs",
+        action="store_true",
+        help="write the limit curve as arcs and segments within --tolerance of it (.svg, .dxf, .gcode/.nc, "
+        ".wkt); e.g. --arcs --tolerance 0.01",
+    )
+    smooth.add_argument(
+        "--dxf-entities",
+        action="store_true",
+        help="DXF arcs as ARC and LINE entities, not polyline bulges; e.g. --arcs --dxf-entities",
+    )
+    smooth.add_argument(
+        "--units",
+        choices=("mm", "in"),
+        default="mm",
+        help="G-code: the drawing's units, G21 or G20 (default mm); e.g. --units in",
+    )
+    smooth.add_argument(
+        "--feed", type=float, default=600.0, help="G-code: cutting feed per minute (default 600); e.g. --feed 800"
+    )
+    smooth.add_argument(
+        "--z-safe", type=float, default=5.0, help="G-code: height for rapid moves (default 5); e.g. --z-safe 3"
+    )
+    smooth.add_argument(
+        "--z-cut", type=float, default=-1.0, help="G-code: cutting depth (default -1); e.g. --z-cut -0.5"
+    )
     smooth.add_argument("-q", "--quiet", action="store_true", help="no progress bar on stderr; e.g. -q")
 
     info = sub.add_parser("info", help="count the curves and vertices of a file and the points per level")
@@ -266,18 +295,30 @@ def _smooth(args: argparse.Namespace) -> None:
     )
     document, source = _read(args)
     target = format_of(args.output, args.to_format, fallback=source)
+    machine = Machine(
+        units=args.units,
+        feed=args.feed,
+        z_safe=args.z_safe,
+        z_cut=args.z_cut,
+        header=f"circlecut {__version__}: {args.scheme}, "
+        + (f"arcs within {args.tolerance}" if args.arcs else f"levels {args.levels or 1}"),
+    )
+    settings = WriteSettings(dxf_entities=args.dxf_entities, machine=machine)
     progress = Progress(sum(len(c.points) for c in document.curves), quiet=args.quiet)
     report = Report()
-    smooth_curves(
-        document.curves,
-        chosen,
-        options=options,
-        progress=progress.update,
-        report=report,
-        shared=document.shares_borders,
-    )
+    if args.arcs:
+        _arcs(document, chosen, options, target, progress)
+    else:
+        smooth_curves(
+            document.curves,
+            chosen,
+            options=options,
+            progress=progress.update,
+            report=report,
+            shared=document.shares_borders,
+        )
     progress.close()
-    write_atomic(args.output or "-", convert(document, target, args.precision))
+    write_atomic(args.output or "-", convert(document, target, args.precision, settings))
     notes = getattr(document, "notes", None)
     if notes and not args.quiet:
         left = ", ".join(f"{count} {kind}{'s' if count > 1 else ''}" for kind, count in notes.items())
@@ -287,6 +328,26 @@ def _smooth(args: argparse.Namespace) -> None:
             f"circlecut: {report.held_back} of {report.jobs} curves or arcs held back below their level to stay "
             f"valid (first: {report.held_back_labels[0]})\n"
         )
+
+
+def _arcs(document: Any, chosen: Any, options: Options, target: str, progress: Any) -> None:
+    """Every curve of the document as the arc spline of its limit curve (``circlecut.arcs.limit``),
+    each on its own; the curve's points become a polyline through the arcs."""
+    if not FORMATS[target].arcs:
+        with_arcs = ", ".join(e for f in FORMATS.values() if f.arcs for e in f.extensions)
+        raise FormatError(f"--arcs: {target} has no arcs; write {with_arcs}")
+    if options.tolerance is None:
+        raise InputError("--arcs needs --tolerance: the distance the arcs may keep from the limit curve")
+    if options.levels is not None or options.max_segment is not None:
+        raise InputError("--arcs fits the limit curve within --tolerance: give no --levels or --max-segment")
+    for index, curve in enumerate(document.curves):
+        try:
+            spline = limit(chosen, curve.array(), curve.closed, options)
+        except InputError as exc:
+            raise relabel(exc, curve.where or f"curve {index}", curve=index) from None
+        curve.arcs = spline
+        curve.points = spline.sample() if len(spline) else curve.array()
+        progress.update(index + 1, len(document.curves))
 
 
 def _info(args: argparse.Namespace) -> str:

@@ -24,6 +24,8 @@ class Curve:
     extra: dict[str, Any] = field(default_factory=dict)
     where: str | None = None
     group: int | None = None
+    #: The curve as an arc spline (``circlecut.arcs.ArcSpline``), for the formats that write arcs.
+    arcs: Any = None
 
     def array(self) -> NDArray[np.float64]:
         return np.asarray(self.points, dtype=np.float64).reshape(-1, 2)

@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _native
 from ._checks import as_count, as_levels, as_points, as_real, native_count
+from .arcs import ArcSpline, limit
 from .errors import BadRuleError, InputError, NonFiniteError, relabel
 from .options import DEFAULT_MAX_POINTS, Options
 from .pipeline import smooth_arrays
@@ -105,6 +106,21 @@ class _Subdivision:
         chosen, opts = resolve_scheme(self, levels, options, settings)
         coords, _ = smooth_arrays(chosen, [as_points(points)], np.array([bool(closed)]), opts, single=True)
         return coords
+
+    def arcs(
+        self,
+        points: ArrayLike,
+        tolerance: float,
+        closed: bool = True,
+        *,
+        options: Options | None = None,
+        **settings: Any,
+    ) -> ArcSpline:
+        """This scheme's limit curve of one polygon as an arc spline within ``tolerance`` of it
+        (``circlecut.arcs.limit``); the settings (``keep_corners``, ``corners``, ``keep_ends`` …) are
+        those of ``subdivide``."""
+        chosen, opts = resolve_scheme(self, None, options, {**settings, "tolerance": tolerance})
+        return limit(chosen, as_points(points), bool(closed), opts)
 
     def min_points(self, *, closed: bool = True, keep_ends: bool = True) -> int:
         """The fewest points a polygon needs: 3 closed, 2 open, more open for a high ``degree``."""

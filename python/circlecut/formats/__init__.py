@@ -14,13 +14,13 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..document import Curve, Document
 from ..errors import FormatError
-from . import csvpoints, dxf, geojson, jsonpoints, svg, topojson
+from . import csvpoints, dxf, gcode, geojson, jsonpoints, svg, topojson, wkt
 from .files import parse_json, read_text, write_atomic
 
 
@@ -38,12 +38,25 @@ class ReadSettings:
 
 
 @dataclass(frozen=True)
+class WriteSettings:
+    """What a writer may need beyond the curves: DXF arcs as ARC and LINE entities instead of bulges
+    (``dxf_entities``), and how a G-code program moves (``machine``)."""
+
+    dxf_entities: bool = False
+    machine: gcode.Machine = field(default_factory=gcode.Machine)
+
+
+@dataclass(frozen=True)
 class Format:
     name: str
     extensions: tuple[str, ...]
     summary: str
     read: Callable[[str, ReadSettings], Document]
-    fresh: Callable[[list[Curve]], str]
+    fresh: Callable[[list[Curve], WriteSettings], str]
+    #: Whether the format has arcs of its own (``Curve.arcs`` written as arcs).
+    arcs: bool = False
+    #: Whether circlecut reads it (G-code and WKT are written only).
+    reads: bool = True
 
 
 FORMATS: dict[str, Format] = {
@@ -54,42 +67,62 @@ FORMATS: dict[str, Format] = {
             (".json",),
             "a list of [x, y], a curve object or a list of them",
             lambda text, s: jsonpoints.read(text, s.default_closed),
-            jsonpoints.fresh,
+            lambda curves, w: jsonpoints.fresh(curves),
         ),
         Format(
             "csv",
             (".csv",),
             "x,y rows, a blank line between curves",
             lambda text, s: csvpoints.read(text, s.default_closed),
-            csvpoints.fresh,
+            lambda curves, w: csvpoints.fresh(curves),
         ),
         Format(
             "geojson",
             (".geojson",),
             "GeoJSON: lines open, polygon rings closed",
             lambda text, s: geojson.read(text),
-            geojson.fresh,
+            lambda curves, w: geojson.fresh(curves),
         ),
         Format(
             "topojson",
             (".topojson",),
             "TopoJSON: every arc once, so shared borders stay shared",
             lambda text, s: topojson.read(text, s.topology),
-            topojson.fresh,
+            lambda curves, w: topojson.fresh(curves),
         ),
         Format(
             "svg",
             (".svg",),
-            "SVG: polylines, polygons, rects and paths (needs circlecut[svg])",
+            "SVG: polylines, polygons, rects and paths (needs circlecut[svg]); arcs as path A commands",
             lambda text, s: svg.read(text, s.flatten_tolerance, s.svg_curves),
-            svg.fresh,
+            lambda curves, w: svg.fresh(curves),
+            arcs=True,
         ),
         Format(
             "dxf",
             (".dxf",),
-            "DXF: LWPOLYLINE and 2-D POLYLINE (needs circlecut[dxf])",
+            "DXF: LWPOLYLINE and 2-D POLYLINE (needs circlecut[dxf]); arcs as bulges or ARC entities",
             lambda text, s: dxf.read(text),
-            dxf.fresh,
+            lambda curves, w: dxf.fresh(curves, w.dxf_entities),
+            arcs=True,
+        ),
+        Format(
+            "gcode",
+            (".gcode", ".nc"),
+            "G-code (written only): G1 segments, G2/G3 arcs",
+            lambda text, s: gcode.read(text),
+            lambda curves, w: gcode.fresh(curves, w.machine),
+            arcs=True,
+            reads=False,
+        ),
+        Format(
+            "wkt",
+            (".wkt",),
+            "WKT (written only): one geometry per curve; arcs as CIRCULARSTRING and COMPOUNDCURVE",
+            lambda text, s: wkt.read(text),
+            lambda curves, w: wkt.fresh(curves),
+            arcs=True,
+            reads=False,
         ),
     )
 }
@@ -172,7 +205,7 @@ def read_file(path: str, fmt: str | None = None, settings: ReadSettings | None =
     return read(read_text(path), format_of(path, fmt), settings)
 
 
-def convert(document: Document, fmt: str, precision: int | None = None) -> str:
+def convert(document: Document, fmt: str, precision: int | None = None, settings: WriteSettings | None = None) -> str:
     """The document as text of format ``fmt``: written back in its own format, or the curves as a
     new document of another. ``precision``: coordinates rounded to that many decimal places first
     (the shortest text that reads back to the rounded value), so that text formats stay small."""
@@ -183,22 +216,39 @@ def convert(document: Document, fmt: str, precision: int | None = None) -> str:
             raise FormatError(f"precision must be a whole number of decimal places from 0 to 17, got {precision!r}")
         for curve in document.curves:
             curve.points = np.round(np.asarray(curve.points, dtype=np.float64).reshape(-1, 2), precision)
+            if curve.arcs is not None:
+                # Points and centres, not sweeps; a joint is one number, so it rounds alike on both sides.
+                pieces = curve.arcs.pieces.copy()
+                pieces[:, :6] = np.round(pieces[:, :6], precision)
+                curve.arcs = type(curve.arcs)(pieces, curve.arcs.closed, curve.arcs.corners)
+    settings = settings or WriteSettings()
+    if any(curve.arcs is not None for curve in document.curves) and not FORMATS[fmt].arcs:
+        with_arcs = ", ".join(e for f in FORMATS.values() if f.arcs for e in f.extensions)
+        raise FormatError(f"{fmt} has no arcs: arcs are written to {with_arcs}")
     if document.format == fmt:
-        return document.write()
+        # A DXF drawing is always written anew, with the settings' choice of arcs.
+        return document.write_with(settings.dxf_entities) if isinstance(document, dxf.DxfDocument) else document.write()
     converted = document.convert(fmt)
-    return converted if converted is not None else FORMATS[fmt].fresh(document.curves)
+    return converted if converted is not None else FORMATS[fmt].fresh(document.curves, settings)
 
 
-def write_file(document: Document, path: str, fmt: str | None = None, precision: int | None = None) -> None:
+def write_file(
+    document: Document,
+    path: str,
+    fmt: str | None = None,
+    precision: int | None = None,
+    settings: WriteSettings | None = None,
+) -> None:
     """The document written atomically to ``path`` (``-``: standard output), in ``fmt`` or the
     format its extension names (its own format for standard output)."""
-    write_atomic(path, convert(document, format_of(path, fmt, fallback=document.format), precision))
+    write_atomic(path, convert(document, format_of(path, fmt, fallback=document.format), precision, settings))
 
 
 __all__ = [
     "FORMATS",
     "Format",
     "ReadSettings",
+    "WriteSettings",
     "convert",
     "detect",
     "format_of",

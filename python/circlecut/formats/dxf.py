@@ -6,6 +6,7 @@ POLYLINEs; their bulges (arc segments) count by their end points, as curved SVG 
 from __future__ import annotations
 
 import io
+import math
 from typing import Any
 
 import numpy as np
@@ -29,6 +30,9 @@ class DxfDocument(Document):
 
     def write(self) -> str:
         return fresh(self.curves)
+
+    def write_with(self, entities: bool) -> str:
+        return fresh(self.curves, entities)
 
 
 def read(text: str) -> DxfDocument:
@@ -58,14 +62,41 @@ def read(text: str) -> DxfDocument:
     return DxfDocument(curves)
 
 
-def fresh(curves: list[Curve]) -> str:
-    """A new DXF (R2010) drawing with one LWPOLYLINE per curve."""
+def fresh(curves: list[Curve], entities: bool = False) -> str:
+    """A new DXF (R2010) drawing with one LWPOLYLINE per curve; a curve with arcs (``Curve.arcs``)
+    has a bulge at each vertex where an arc starts (``tan(sweep / 4)``), or with ``entities`` is
+    drawn as ARC and LINE entities instead."""
     ezdxf = _ezdxf()
     doc = ezdxf.new("R2010")
     space = doc.modelspace()
     for curve in curves:
+        spline = curve.arcs
+        if spline is not None and len(spline):
+            if entities:
+                _entities(space, spline)
+                continue
+            vertices = [(x, y, 0.0, 0.0, b) for (x, y), b in zip(spline.starts.tolist(), spline.bulges.tolist())]
+            if not spline.closed:
+                vertices.append((*spline.ends[-1].tolist(), 0.0, 0.0, 0.0))
+            space.add_lwpolyline(vertices, format="xyseb", close=spline.closed)
+            continue
         points = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
         space.add_lwpolyline(points.tolist(), format="xy", close=bool(curve.closed))
     out = io.StringIO()
     doc.write(out)
     return out.getvalue()
+
+
+def _entities(space: Any, spline: Any) -> None:
+    """ARC entities (counter-clockwise from start to end angle, in degrees) and LINE entities."""
+    for k in range(len(spline)):
+        start, end = spline.starts[k], spline.ends[k]
+        if not spline.is_arc[k]:
+            space.add_line(tuple(start), tuple(end))
+            continue
+        centre, radius = spline.centres[k], float(spline.radii[k])
+        a = math.degrees(math.atan2(*(start - centre)[::-1]))
+        b = math.degrees(math.atan2(*(end - centre)[::-1]))
+        if spline.sweeps[k] < 0:  # clockwise: the same arc, counter-clockwise from its end
+            a, b = b, a
+        space.add_arc(tuple(centre), radius, a, b)

@@ -564,6 +564,10 @@ class SvgDocument(Document):
             back = _inverse(matrix)
             commands = []
             for part, closed in parts:
+                spline = self.curves[part].arcs if isinstance(part, int) else None
+                if spline is not None:
+                    commands.append(_arc_path_data(spline, back, self.curves[part].where or "SVG"))
+                    continue
                 points = self.curves[part].points if isinstance(part, int) else part
                 points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
                 if len(points):
@@ -596,6 +600,35 @@ def _path_data(points: NDArray[np.float64], closed: bool) -> str:
     return "M" + coords[0] + ("L" + " ".join(coords[1:]) if len(coords) > 1 else "") + ("Z" if closed else "")
 
 
+def _arc_path_data(spline: Any, matrix: Matrix = IDENTITY, label: str = "SVG") -> str:
+    """An arc spline as path data: ``L`` for segments, ``A`` for arcs. Through ``matrix`` a circle
+    becomes an ellipse: its radii are the radius times the matrix's singular values, its x axis the
+    first singular direction; a reflection reverses the sweep."""
+    a, b, c, d, _, _ = matrix
+    linear = np.array([[a, c], [b, d]])
+    u, sigma, _ = np.linalg.svd(linear)
+    rotation = math.degrees(math.atan2(u[1, 0], u[0, 0]))
+    flipped = a * d - b * c < 0
+    starts = _apply(matrix, spline.starts, label)
+    ends = _apply(matrix, spline.ends, label)
+    if not len(starts):
+        return ""
+    commands = [f"M{_number(starts[0, 0])},{_number(starts[0, 1])}"]
+    for k in range(len(spline)):
+        x, y = ends[k]
+        if spline.is_arc[k]:
+            r = float(spline.radii[k])
+            rx, ry = r * sigma[0], r * sigma[1]
+            large = int(abs(spline.sweeps[k]) > math.pi)
+            sweep = int((spline.sweeps[k] > 0) != flipped)
+            commands.append(
+                f"A{_number(rx)},{_number(ry)} {_number(rotation)} {large} {sweep} {_number(x)},{_number(y)}"
+            )
+        else:
+            commands.append(f"L{_number(x)},{_number(y)}")
+    return " ".join(commands) + ("Z" if spline.closed else "")
+
+
 def fresh(curves: list[Curve]) -> str:
     """A new drawing of the curves, coordinates as they are (SVG's y axis points down), in a viewBox
     fitted around them with a margin."""
@@ -608,8 +641,9 @@ def fresh(curves: list[Curve]) -> str:
     parts = [f'<svg xmlns="{SVG_NS}" viewBox="{" ".join(_number(v) for v in box)}">']
     for curve, points in zip(curves, arrays):
         if len(points):
+            data = _arc_path_data(curve.arcs) if curve.arcs is not None else _path_data(points, curve.closed)
             parts.append(
-                f'<path d="{_path_data(points, curve.closed)}" fill="none" stroke="#1f5fbf" '
+                f'<path d="{data}" fill="none" stroke="#1f5fbf" '
                 'stroke-width="1.5" vector-effect="non-scaling-stroke" stroke-linejoin="round"/>'
             )
     parts.append("</svg>")

@@ -34,7 +34,8 @@ const STRAIGHT: f64 = 1e-10;
 /// the points where its pieces meet, tangent-continuous at every joint (and, closed, where it
 /// closes). `tangents`, one unit vector per point, are the directions the spline takes there;
 /// `None` estimates them from the circle through each point and its neighbours, which is exact for
-/// points of one circle. Repeated consecutive points count once.
+/// points of one circle. Repeated consecutive points count once: a curve of one point repeated has
+/// no pieces, of two points the segment between them (closed: there and back).
 ///
 /// ```
 /// use circlecut::arcs::{fit, Primitive};
@@ -81,13 +82,23 @@ pub fn fit(
             given.extend(tangents.map(|t| t[i]));
         }
     }
+    let needed = if closed { 3 } else { 2 };
+    if points.len() < needed {
+        return Err(Error::TooFewPoints { needed, got: points.len(), closed });
+    }
     if closed && local.len() > 1 && local.first() == local.last() {
         local.pop();
         given.truncate(local.len());
     }
-    let needed = if closed { 3 } else { 2 };
-    if local.len() < needed {
-        return Err(Error::TooFewPoints { needed, got: local.len(), closed });
+    // Repeated points that leave one point have no pieces; two points, the segment (there and back).
+    match local.len() {
+        1 => return Ok(Vec::new()),
+        2 => {
+            let (a, b) = (frame.to_world(local[0]), frame.to_world(local[1]));
+            let there = Primitive::Line { start: a, end: b };
+            return Ok(if closed { vec![there, Primitive::Line { start: b, end: a }] } else { vec![there] });
+        }
+        _ => {}
     }
     let scale = frame.to_local(Point::new(tolerance, 0.0)).x - frame.to_local(Point::ZERO).x;
     let tangents = if tangents.is_some() { given } else { estimate_tangents(&local, closed) };
@@ -172,10 +183,58 @@ impl Fitter<'_> {
         })
     }
 
-    /// The biarc from point `i` to point `j` if it passes within the tolerance of every point between.
-    fn biarc(&self, i: usize, j: usize) -> Option<[Primitive; 2]> {
-        let pieces = biarc(self.point(i), self.tangent(i), self.point(j), self.tangent(j), STRAIGHT)?;
-        self.covers(&pieces, i + 1, j).then_some(pieces)
+    /// The biarc from point `i` (leaving along `tangent`) to point `j` if it passes within the
+    /// tolerance of every point between.
+    fn biarc(&self, i: usize, tangent: Point, j: usize) -> Option<Vec<Primitive>> {
+        let pieces = biarc(self.point(i), tangent, self.point(j), self.tangent(j), STRAIGHT)?;
+        self.covers(&pieces, i + 1, j).then(|| pieces.to_vec())
+    }
+
+    /// The one arc from point `i` (leaving along `tangent`) to point `j` if it passes within the
+    /// tolerance of every point between; at the end of a closed curve only if it arrives in the
+    /// direction the curve started with.
+    fn arc(&self, i: usize, tangent: Point, j: usize, closing: bool) -> Option<Vec<Primitive>> {
+        let arc = Primitive::from_tangent(self.point(i), tangent, self.point(j), STRAIGHT);
+        let sweep_ok = match arc {
+            Primitive::Arc { sweep, .. } => sweep.abs() <= std::f64::consts::PI,
+            Primitive::Line { .. } => true,
+        };
+        let arrives = !closing || angle(arc.end_tangent(), self.tangent(j)) <= JOINT_ANGLE;
+        (sweep_ok && arrives && self.covers(&[arc], i + 1, j)).then(|| vec![arc])
+    }
+
+    /// The farthest `j` in `i + 1 ..= reach` for which `attempt(j)` gives pieces (galloping, then
+    /// bisection), with them; `None` if not even `i + 1` does.
+    fn farthest(
+        &self,
+        i: usize,
+        reach: usize,
+        attempt: impl Fn(usize) -> Option<Vec<Primitive>>,
+    ) -> Option<(usize, Vec<Primitive>)> {
+        let mut best = (i + 1, attempt(i + 1)?);
+        let mut step = 1;
+        let mut bad = None;
+        while best.0 < reach {
+            let j = (i + 2 * step).min(reach);
+            match attempt(j) {
+                Some(found) => best = (j, found),
+                None => {
+                    bad = Some(j);
+                    break;
+                }
+            }
+            step *= 2;
+        }
+        if let Some(mut bad) = bad {
+            while bad - best.0 > 1 {
+                let mid = best.0 + (bad - best.0) / 2;
+                match attempt(mid) {
+                    Some(found) => best = (mid, found),
+                    None => bad = mid,
+                }
+            }
+        }
+        Some(best)
     }
 
     fn run(&self) -> Vec<Piece> {
@@ -183,42 +242,34 @@ impl Fitter<'_> {
         // Closed, the spline ends where it starts, at point n (= point 0).
         let end = if self.closed { n } else { n - 1 };
         let mut pieces = Vec::new();
-        let mut i = 0;
+        let (mut i, mut tangent) = (0, self.tangent(0));
         while i < end {
-            // At most n − 1 points ahead, so that no biarc joins a point to itself.
+            // At most n − 1 points ahead, so that no piece joins a point to itself.
             let reach = end.min(i + n - 1);
-            let (mut good, mut step) = (i + 1, 1);
-            let mut best = self.biarc(i, i + 1);
-            let mut bad = None;
-            while good < reach {
-                let j = (i + 2 * step).min(reach);
-                match self.biarc(i, j) {
-                    Some(found) => (good, best) = (j, Some(found)),
-                    None => {
-                        bad = Some(j);
-                        break;
+            // One arc on from the tangent the spline has here, or a biarc to a point's own tangent,
+            // whichever reaches farther (the arc on a tie: one piece, not two).
+            let closing = self.closed;
+            let by_arc = self.farthest(i, reach, |j| self.arc(i, tangent, j, closing && j == end));
+            let by_biarc = self.farthest(i, reach, |j| self.biarc(i, tangent, j));
+            let (good, found) = match (by_arc, by_biarc) {
+                (Some(a), Some(b)) => {
+                    if a.0 >= b.0 {
+                        a
+                    } else {
+                        b
                     }
                 }
-                step *= 2;
-            }
-            if let Some(mut bad) = bad {
-                while bad - good > 1 {
-                    let mid = good + (bad - good) / 2;
-                    match self.biarc(i, mid) {
-                        Some(found) => (good, best) = (mid, Some(found)),
-                        None => bad = mid,
-                    }
-                }
-            }
-            // Two neighbours always get a piece (their biarc, or a segment when it has none).
-            let found = best
-                .or_else(|| biarc(self.point(i), self.tangent(i), self.point(good), self.tangent(good), STRAIGHT))
-                .unwrap_or([Primitive::Line { start: self.point(i), end: self.point(good) }; 2]);
-            for primitive in found {
+                (Some(a), None) => a,
+                (None, Some(b)) => b,
+                // Two neighbours always get a piece: a segment where neither fits.
+                (None, None) => (i + 1, vec![Primitive::Line { start: self.point(i), end: self.point(i + 1) }]),
+            };
+            for &primitive in &found {
                 if primitive.length() > 0.0 {
                     pieces.push(Piece { primitive, first: i, last: good });
                 }
             }
+            tangent = found.last().map_or(self.tangent(good), |p| p.end_tangent());
             i = good;
         }
         let merged = self.merge(pieces);
@@ -424,7 +475,10 @@ mod tests {
         assert!(matches!(fit(&bad, None, true, 1e-3), Err(Error::NonFinite { index: 2, .. })));
         assert!(matches!(fit(&ring[..2], None, true, 1e-3), Err(Error::TooFewPoints { .. })));
         let same = [Point::new(1.0, 1.0); 5];
-        assert!(matches!(fit(&same, None, false, 1e-3), Err(Error::TooFewPoints { got: 1, .. })));
+        assert_eq!(fit(&same, None, false, 1e-3), Ok(vec![]));
+        let (a, b) = (Point::new(1.0, 1.0), Point::new(2.0, 1.0));
+        let there_and_back = vec![Primitive::Line { start: a, end: b }, Primitive::Line { start: b, end: a }];
+        assert_eq!(fit(&[a, a, b, b, a], None, true, 1e-3), Ok(there_and_back));
         assert!(matches!(fit(&ring, Some(&ring[..3]), true, 1e-3), Err(Error::BufferLength { .. })));
     }
 }

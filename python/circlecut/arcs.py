@@ -1,0 +1,222 @@
+"""Arc splines: a curve as line segments and circular arcs, tangent-continuous at every joint but
+kept corners, for machines and CAD programs that take arcs (docs/arcs.md).
+
+``fit`` turns any polyline into one, within a tolerance of its points (the core's biarcs merged
+greedily); ``limit`` fits a scheme's limit curve itself, refining as far as the tolerance needs:
+
+>>> import circlecut
+>>> spline = circlecut.subdivide([[1, 1], [-1, 1], [-1, -1], [1, -1]], "lian4", arcs=True, tolerance=1e-6)
+>>> spline
+<ArcSpline: 2 arcs, 0 segments, closed>
+>>> spline.radii.round(12).tolist()
+[1.0, 1.0]
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _native
+from ._checks import as_points, as_positive
+from .accuracy import choose_level
+from .corners import corner_indices, is_still, pieces
+from .errors import InputError
+from .options import Options
+
+
+class ArcSpline:
+    """Segments and arcs one after another, each starting where the one before ends.
+
+    ``pieces`` is an ``(m, 7)`` array, per piece ``x0, y0, x1, y1, cx, cy, sweep``: its start, its end,
+    the centre of an arc and its sweep in radians (positive counter-clockwise); a segment has a NaN
+    centre and sweep 0. ``corners`` are the joints (indices of pieces starting there) where the tangent
+    may jump, the kept corners; everywhere else it is continuous."""
+
+    __slots__ = ("closed", "corners", "pieces")
+
+    def __init__(self, pieces: NDArray[np.float64], closed: bool, corners: tuple[int, ...] = ()):
+        self.pieces = np.asarray(pieces, dtype=np.float64).reshape(-1, 7)
+        self.closed = bool(closed)
+        self.corners = tuple(corners)
+
+    def __len__(self) -> int:
+        return len(self.pieces)
+
+    def __repr__(self) -> str:
+        arcs = int(self.is_arc.sum())
+        return f"<ArcSpline: {arcs} arcs, {len(self) - arcs} segments, {'closed' if self.closed else 'open'}>"
+
+    @property
+    def starts(self) -> NDArray[np.float64]:
+        return self.pieces[:, 0:2]
+
+    @property
+    def ends(self) -> NDArray[np.float64]:
+        return self.pieces[:, 2:4]
+
+    @property
+    def centres(self) -> NDArray[np.float64]:
+        return self.pieces[:, 4:6]
+
+    @property
+    def sweeps(self) -> NDArray[np.float64]:
+        return self.pieces[:, 6]
+
+    @property
+    def is_arc(self) -> NDArray[np.bool_]:
+        return self.sweeps != 0
+
+    @property
+    def radii(self) -> NDArray[np.float64]:
+        """Each arc's radius; NaN for a segment."""
+        return np.where(self.is_arc, np.hypot(*(self.starts - self.centres).T), np.nan)
+
+    @property
+    def bulges(self) -> NDArray[np.float64]:
+        """DXF's bulge of each piece, ``tan(sweep / 4)``: 0 for a segment."""
+        return np.tan(self.sweeps / 4)
+
+    def midpoints(self) -> NDArray[np.float64]:
+        """The point halfway along each piece (what WKT's CIRCULARSTRING names an arc by)."""
+        return self._along(np.full(len(self), 0.5))
+
+    def _along(self, t: NDArray[np.float64]) -> NDArray[np.float64]:
+        r = self.starts - np.nan_to_num(self.centres)
+        angle = self.sweeps * t
+        c, s = np.cos(angle), np.sin(angle)
+        on_arc = np.nan_to_num(self.centres) + np.column_stack([r[:, 0] * c - r[:, 1] * s, r[:, 0] * s + r[:, 1] * c])
+        on_line = self.starts + (self.ends - self.starts) * t[:, None]
+        return np.where(self.is_arc[:, None], on_arc, on_line)
+
+    def length(self) -> float:
+        chords = np.hypot(*(self.ends - self.starts).T)
+        return float(np.where(self.is_arc, np.nan_to_num(self.radii) * np.abs(self.sweeps), chords).sum())
+
+    def sample(self, max_angle: float = math.radians(1), max_step: float | None = None) -> NDArray[np.float64]:
+        """A polyline through the spline: every piece cut into parts turning by at most ``max_angle``
+        (radians) and no longer than ``max_step`` (if given); closed, the start is not repeated."""
+        out = []
+        lengths = np.where(self.is_arc, np.nan_to_num(self.radii) * np.abs(self.sweeps), 0)
+        lengths = np.where(self.is_arc, lengths, np.hypot(*(self.ends - self.starts).T))
+        for k in range(len(self)):
+            parts = max(1, math.ceil(abs(self.sweeps[k]) / max_angle))
+            if max_step is not None:
+                parts = max(parts, math.ceil(lengths[k] / max_step))
+            t = np.arange(parts) / parts
+            out.append(ArcSpline(np.repeat(self.pieces[k : k + 1], parts, 0), False)._along(t))
+        if not self.closed and len(self):
+            out.append(self.ends[-1:])
+        return np.vstack(out) if out else np.zeros((0, 2))
+
+    def distance(self, points: ArrayLike) -> NDArray[np.float64]:
+        """The distance from each point to the spline."""
+        p = as_points(points)
+        best = np.full(len(p), np.inf)
+        for k in range(len(self)):
+            a, b = self.starts[k], self.ends[k]
+            if self.is_arc[k]:
+                c, sweep = self.centres[k], self.sweeps[k]
+                r, q = a - c, p - c
+                angle = np.arctan2(r[0] * q[:, 1] - r[1] * q[:, 0], q @ r) * np.sign(sweep)
+                angle = np.where(angle < 0, angle + 2 * math.pi, angle)
+                radius = math.hypot(*r)
+                on = np.abs(np.hypot(*q.T) - radius)
+                ends = np.minimum(np.hypot(*(p - a).T), np.hypot(*(p - b).T))
+                d = np.where(angle <= abs(sweep), on, ends)
+            else:
+                e = b - a
+                ee = float(e @ e)
+                t = np.clip(((p - a) @ e) / ee, 0, 1) if ee > 0 else np.zeros(len(p))
+                d = np.hypot(*(p - (a + t[:, None] * e)).T)
+            best = np.minimum(best, d)
+        return best
+
+    def tangent_jumps(self) -> NDArray[np.float64]:
+        """The angle (radians) between the tangents either side of every joint (closed: the closing
+        one too), in order of the pieces that start there."""
+        ends, starts = _end_tangents(self), _start_tangents(self)
+        following = np.roll(starts, -1, 0)
+        count = len(self) if self.closed else len(self) - 1
+        a, b = ends[:count], following[:count]
+        return np.abs(np.arctan2(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0], (a * b).sum(1)))
+
+
+def _start_tangents(spline: ArcSpline) -> NDArray[np.float64]:
+    return _tangents_at(spline, spline.starts)
+
+
+def _end_tangents(spline: ArcSpline) -> NDArray[np.float64]:
+    return _tangents_at(spline, spline.ends)
+
+
+def _tangents_at(spline: ArcSpline, at: NDArray[np.float64]) -> NDArray[np.float64]:
+    chord = spline.ends - spline.starts
+    line = chord / np.maximum(np.hypot(*chord.T), 1e-300)[:, None]
+    r = at - np.nan_to_num(spline.centres)
+    left = np.column_stack([-r[:, 1], r[:, 0]]) / np.maximum(np.hypot(*r.T), 1e-300)[:, None]
+    arc = left * np.sign(spline.sweeps)[:, None]
+    return np.where(spline.is_arc[:, None], arc, line)
+
+
+def fit(points: ArrayLike, tolerance: float, closed: bool = True, tangents: ArrayLike | None = None) -> ArcSpline:
+    """The arc spline within ``tolerance`` of every point of a polyline, tangent-continuous, through
+    the points where its pieces join. ``tangents`` (one unit vector per point): the directions it
+    takes there; by default those of the circle through each point and its neighbours.
+
+    >>> import numpy as np, circlecut
+    >>> t = np.linspace(0, np.pi, 9)
+    >>> circlecut.arcs.fit(np.c_[np.cos(t), np.sin(t)], 1e-9, closed=False)
+    <ArcSpline: 1 arcs, 0 segments, open>
+    """
+    p = as_points(points)
+    given = None if tangents is None else np.ascontiguousarray(as_points(tangents))
+    return ArcSpline(_native.fit_arcs(p, float(tolerance), bool(closed), given), closed)
+
+
+def limit(chosen: Any, points: ArrayLike, closed: bool, options: Options) -> ArcSpline:
+    """The arc spline within ``options.tolerance`` of ``chosen``'s limit curve of ``points``: a level
+    within half of it of the limit (as ``tolerance`` alone chooses it, with a bound on that distance),
+    and the arcs within the rest of the tolerance of points on that level's curve. A corner cutter that
+    keeps incircles (lian4) gives the points where each edge touches the circle of its corners, with
+    the edges' directions; every other scheme its level's points, with the tangents of the circles
+    through them and their neighbours.
+    Kept corners (``keep_corners``, ``corners``) are joints where the tangent may jump."""
+    if options.tolerance is None:
+        raise InputError("arcs need a tolerance: the distance the arcs may keep from the limit curve")
+    tolerance = as_positive("tolerance", options.tolerance)
+    p = as_points(points)
+    found: Any = []
+    if (options.keep_corners is not None or options.corners is not None) and len(p) and np.isfinite(p).all():
+        found = corner_indices(p, closed, options.keep_corners, options.corners)
+    if len(found) == 0:
+        return _fit_limit(chosen, p, closed, options.keep_ends, options, tolerance)
+    parts: list[NDArray[np.float64]] = []
+    corners: list[int] = []
+    for piece in pieces(p, closed, np.asarray(found)):
+        corners.append(sum(len(part) for part in parts))
+        if is_still(piece):
+            continue
+        parts.append(_fit_limit(chosen, piece, False, True, options, tolerance).pieces)
+    joined = np.vstack(parts) if parts else np.zeros((0, 7))
+    return ArcSpline(joined, closed, tuple(c for c in corners if c < len(joined)))
+
+
+def _fit_limit(
+    chosen: Any, points: NDArray[np.float64], closed: bool, keep_ends: bool, options: Options, tolerance: float
+) -> ArcSpline:
+    run = options.run(keep_ends)
+    level, bound = choose_level(chosen, points, closed, run, tolerance, options.max_segment)
+    curve = chosen._run(points, level, closed, run)
+    # The level is within `bound` (at most half the tolerance) of the limit: the arcs may take the rest.
+    room = tolerance - bound
+    if chosen.preserves == "incircle" and not chosen._layout.carries_normals and level > 0:
+        at, along = _native.touch_points(curve, closed, keep_ends)
+        return ArcSpline(_native.fit_arcs(at, room, closed, along), closed)
+    return ArcSpline(_native.fit_arcs(curve, room, closed, None), closed)
+
+
+__all__ = ["ArcSpline", "fit", "limit"]

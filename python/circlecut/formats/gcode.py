@@ -1,0 +1,93 @@
+"""G-code out (``.gcode``, ``.nc``): every curve cut once, arcs as ``G2``/``G3`` with ``I``/``J`` centre
+offsets, segments as ``G1``. A program of the XY plane (``G17``), absolute coordinates (``G90``), in
+millimetres (``G21``) or inches (``G20``) as the drawing's units are: for each curve a rapid move up
+to the safe height and over to its start, a feed down to the cutting depth, the cut, and back up;
+a closed curve ends exactly where it starts. Written, not read.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..document import Curve, Document
+from ..errors import FormatError
+
+UNITS = {"mm": "G21", "in": "G20"}
+
+
+@dataclass(frozen=True)
+class Machine:
+    """How the program moves: the drawing's ``units`` (``mm`` or ``in``), the cutting ``feed`` (units
+    per minute), the safe height ``z_safe`` and the cutting depth ``z_cut``, and the comment on top."""
+
+    units: str = "mm"
+    feed: float = 600.0
+    z_safe: float = 5.0
+    z_cut: float = -1.0
+    header: str = "circlecut"
+
+    def __post_init__(self) -> None:
+        if self.units not in UNITS:
+            raise FormatError(f"G-code units must be mm or in, got {self.units!r}")
+        for name in ("feed", "z_safe", "z_cut"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise FormatError(f"G-code {name.replace('_', '-')} must be a finite number, got {value!r}")
+        if not self.feed > 0:
+            raise FormatError(f"G-code feed must be > 0, got {self.feed!r}")
+        if not self.z_safe > self.z_cut:
+            raise FormatError(f"G-code z-safe ({self.z_safe:g}) must be above z-cut ({self.z_cut:g})")
+
+
+def _n(value: float) -> str:
+    """Six decimals (a nanometre in millimetres), trailing zeros dropped."""
+    text = f"{float(value):.6f}".rstrip("0").rstrip(".")
+    return "0" if text in ("-0", "") else text
+
+
+def _comment(text: str) -> str:
+    return "(" + text.replace("(", "[").replace(")", "]").replace("\n", " ") + ")"
+
+
+def read(text: str) -> Document:
+    raise FormatError("G-code is written, not read: give a drawing (.svg, .dxf), curves (.json, .csv) or a map")
+
+
+def fresh(curves: list[Curve], machine: Machine | None = None) -> str:
+    """The program cutting every curve, in order."""
+    m = machine or Machine()
+    lines = [_comment(m.header), _comment(f"{len(curves)} curves, units {m.units}"), f"G17 G90 {UNITS[m.units]}"]
+    for index, curve in enumerate(curves):
+        spline = curve.arcs
+        points = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
+        if not np.isfinite(points).all():
+            raise FormatError(f"{curve.where or f'curve {index}'}: a point is not finite")
+        start = spline.starts[0] if spline is not None and len(spline) else (points[0] if len(points) else None)
+        if start is None:
+            continue
+        lines += [
+            _comment(curve.where or f"curve {index}"),
+            f"G0 Z{_n(m.z_safe)}",
+            f"G0 X{_n(start[0])} Y{_n(start[1])}",
+            f"G1 Z{_n(m.z_cut)} F{_n(m.feed)}",
+        ]
+        if spline is not None:
+            for k in range(len(spline)):
+                x, y = spline.ends[k]
+                if spline.closed and k == len(spline) - 1:
+                    x, y = spline.starts[0]  # the same text as the start: the program closes exactly
+                if spline.is_arc[k]:
+                    i, j = spline.centres[k] - spline.starts[k]
+                    code = "G3" if spline.sweeps[k] > 0 else "G2"
+                    lines.append(f"{code} X{_n(x)} Y{_n(y)} I{_n(i)} J{_n(j)}")
+                else:
+                    lines.append(f"G1 X{_n(x)} Y{_n(y)}")
+        else:
+            ring = np.vstack([points, points[:1]]) if curve.closed else points
+            lines += [f"G1 X{_n(x)} Y{_n(y)}" for x, y in ring[1:]]
+        lines.append(f"G0 Z{_n(m.z_safe)}")
+    lines.append("M2")
+    return "\n".join(lines) + "\n"

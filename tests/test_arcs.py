@@ -1,0 +1,293 @@
+"""Arc splines (docs/arcs.md): within the tolerance of the curve both ways, tangent-continuous, few
+pieces; the circles of lian4 exact; every writer read back by an independent reader."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+import circlecut
+from circlecut.arcs import ArcSpline
+from circlecut.paper import shapes as ex
+
+#: Tangent jumps at joints (radians): the core merges only below 1e-9.
+JOINT = 1e-9
+
+
+def _both_ways(spline: ArcSpline, curve: np.ndarray, closed: bool) -> float:
+    """The Hausdorff distance between the spline and a dense polyline, each sampled densely."""
+    dense = spline.sample(max_angle=math.radians(0.25), max_step=_diameter(curve) / 4000)
+    to_curve = _polyline_distance(dense, curve, closed)
+    return max(float(spline.distance(curve).max()), float(to_curve.max()))
+
+
+def _polyline_distance(points: np.ndarray, line: np.ndarray, closed: bool) -> np.ndarray:
+    a = line
+    b = np.roll(line, -1, 0) if closed else line[1:]
+    a = a if closed else line[:-1]
+    best = np.full(len(points), np.inf)
+    for start in range(0, len(a), 2048):
+        pa, pb = a[start : start + 2048], b[start : start + 2048]
+        e = pb - pa
+        t = np.clip(((points[:, None] - pa[None]) * e[None]).sum(-1) / np.maximum((e * e).sum(-1), 1e-300), 0, 1)
+        near = pa[None] + t[..., None] * e[None]
+        best = np.minimum(best, np.hypot(*(points[:, None] - near).transpose(2, 0, 1)).min(1))
+    return best
+
+
+def _diameter(points: np.ndarray) -> float:
+    return float(np.hypot(*(points.max(0) - points.min(0))))
+
+
+# -- fitting polylines ---------------------------------------------------------------------------------
+
+
+def test_a_circle_is_two_half_circles_and_a_line_one_segment():
+    t = np.linspace(0, 2 * np.pi, 37)[:-1]
+    spline = circlecut.arcs.fit(np.c_[3 + 2 * np.cos(t), -1 + 2 * np.sin(t)], 1e-9)
+    assert len(spline) == 2 and spline.is_arc.all()
+    np.testing.assert_allclose(spline.centres, [[3, -1], [3, -1]], atol=1e-12 * 2)
+    np.testing.assert_allclose(spline.radii, [2, 2], rtol=1e-12)
+    np.testing.assert_allclose(np.abs(spline.sweeps), [np.pi, np.pi], rtol=1e-15)
+    line = np.c_[np.linspace(0, 5, 11), np.linspace(1, -2, 11)]
+    straight = circlecut.arcs.fit(line, 1e-9, closed=False)
+    assert len(straight) == 1 and not straight.is_arc[0]
+    np.testing.assert_array_equal(straight.pieces[0, :4], [0, 1, 5, -2])
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    amplitudes=st.lists(st.floats(0.05, 0.6), min_size=3, max_size=3),
+    tolerance=st.sampled_from([1e-2, 1e-3, 1e-4]),
+    closed=st.booleans(),
+)
+def test_a_smooth_curve_is_followed_within_the_tolerance_both_ways_and_tangent_continuously(
+    amplitudes, tolerance, closed
+):
+    t = np.linspace(0, 2 * np.pi, 600, endpoint=not closed)[: 600 - int(closed)]
+    a, b, c = amplitudes
+    r = 1 + a * np.sin(2 * t) + b * np.cos(3 * t) * 0.3 + c * 0.1 * np.sin(5 * t)
+    curve = np.c_[r * np.cos(t), r * np.sin(t)]
+    assume(np.all(r > 0.1))
+    spline = circlecut.arcs.fit(curve, tolerance, closed=closed)
+    assert _both_ways(spline, curve, closed) <= tolerance * (1 + 1e-6) + 2 * _sagitta(curve)
+    assert spline.tangent_jumps().max(initial=0) <= JOINT
+    assert len(spline) < len(curve) / 4
+
+
+def _sagitta(curve: np.ndarray) -> float:
+    # The dense polyline's own chords leave the smooth curve it samples by this much (a bound, κ h²/8).
+    h = np.hypot(*np.diff(curve, axis=0).T).max()
+    return h * h / 8 * 10
+
+
+def test_bad_input_is_refused_in_words():
+    ring = ex.regular(6)
+    for bad in (0, -1, float("nan"), float("inf")):
+        with pytest.raises(circlecut.InputError, match="tolerance"):
+            circlecut.arcs.fit(ring, bad)
+    with pytest.raises(circlecut.NonFiniteError, match="point 2"):
+        circlecut.arcs.fit(np.array([[0, 0], [1, 0], [np.nan, 1], [0, 1]]), 0.1)
+    with pytest.raises(circlecut.TooFewPointsError):
+        circlecut.arcs.fit([[0, 0], [1, 1]], 0.1)
+    with pytest.raises(circlecut.InputError, match="tolerance"):
+        circlecut.subdivide(ring, "lian4", arcs=True)
+    with pytest.raises(circlecut.InputError, match="not both"):
+        circlecut.subdivide(ring, "lian4", 3, arcs=True, tolerance=0.1)
+
+
+# -- the limit curve --------------------------------------------------------------------------------
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    weights=st.lists(st.floats(1.0, 3.0), min_size=3, max_size=8),
+    radius=st.floats(0.01, 100),
+    centre=st.tuples(st.floats(-50, 50), st.floats(-50, 50)),
+)
+def test_lian4_on_a_tangential_polygon_is_its_incircle_as_two_arcs(weights, radius, centre):
+    # Touch points at gaps below a half turn (weights at most 3:1, at least three): a tangential polygon.
+    gaps = 2 * np.pi * np.array(weights) / sum(weights)
+    assume(gaps.max() < np.pi - 0.2)
+    polygon = ex.tangential(np.cumsum(gaps), centre, radius)
+    spline = circlecut.subdivide(polygon, "lian4", arcs=True, tolerance=radius * 1e-6)
+    assert len(spline) == 2 and spline.is_arc.all(), spline
+    size = max(radius, float(np.abs(polygon).max()))
+    assert np.abs(spline.centres - centre).max() <= 1e-12 * size
+    assert np.abs(spline.radii - radius).max() <= 1e-12 * size
+
+
+@pytest.mark.parametrize("name", ["lian4", "chaikin", "incircle_spline", "circle_spline", "dlg4"])
+@pytest.mark.parametrize("tolerance", [1e-2, 1e-4])
+def test_the_limit_curve_is_followed_within_the_tolerance(name, tolerance):
+    polygon = ex.QUADRILATERAL
+    spline = circlecut.subdivide(polygon, name, arcs=True, tolerance=tolerance)
+    limit = circlecut.subdivide(polygon, name, 11)
+    assert _both_ways(spline, limit, True) <= tolerance
+    assert spline.tangent_jumps().max() <= JOINT
+    assert len(spline) < len(limit) / 20
+
+
+def test_kept_corners_are_the_only_tangent_jumps():
+    # A half disc: its two corners kept, its arc smooth.
+    t = np.linspace(0, np.pi, 13)
+    half_disc = np.c_[np.cos(t), np.sin(t)]
+    spline = circlecut.subdivide(half_disc, "lian4", arcs=True, tolerance=1e-3, keep_corners=80)
+    jumps = spline.tangent_jumps()
+    corners = set(spline.corners)
+    assert len(corners) > 0
+    smooth = [j for k, j in enumerate(jumps) if (k + 1) % len(spline) not in corners]
+    assert max(smooth) <= JOINT
+    assert max(jumps) > 0.5  # a corner of the cross, kept
+
+
+# -- writers, read back by independent readers ------------------------------------------------------
+
+
+def _doc(tmp_path, name="shape.json"):
+    path = tmp_path / name
+    path.write_text('[{"points": [[0, 0], [40, 0], [50, 30], [10, 40]], "closed": true}]')
+    return path
+
+
+EXE = Path(sys.executable).with_name("circlecut")
+
+
+def _cli(*args):
+    command = [str(EXE)] if EXE.exists() else [sys.executable, "-m", "circlecut.cli"]
+    return subprocess.run(command + [str(a) for a in args], capture_output=True, text=True, timeout=120)
+
+
+def _reference():
+    """The limit curve of _doc's quadrilateral (level 11, within 1e-5 of it)."""
+    return circlecut.subdivide(ex.QUADRILATERAL * 10, "lian4", 11)
+
+
+def test_svg_arcs_are_read_back_by_svgelements(tmp_path):
+    import svgelements
+
+    out = tmp_path / "out.svg"
+    result = _cli("smooth", _doc(tmp_path), "-o", out, "--arcs", "--tolerance", "0.01")
+    assert result.returncode == 0, result.stderr
+    # The path data as written (svgelements' document parser would also map the viewBox to a viewport).
+    data = ET.fromstring(out.read_text()).find("{http://www.w3.org/2000/svg}path").get("d")
+    path = svgelements.Path(data)
+    arcs = [s for s in path if isinstance(s, svgelements.Arc)]
+    assert len(arcs) > 4
+    samples = np.array(
+        [
+            [p.x, p.y]
+            for s in path
+            if not isinstance(s, svgelements.Move)
+            for p in (s.point(t) for t in np.linspace(0, 1, 20))
+        ]
+    )
+    reference = _reference()
+    assert _polyline_distance(samples, reference, True).max() <= 0.01
+
+
+@pytest.mark.parametrize("entities", [False, True])
+def test_dxf_arcs_are_read_back_by_ezdxf(tmp_path, entities):
+    import ezdxf
+    from ezdxf import path as ezpath
+
+    out = tmp_path / "out.dxf"
+    args = ["smooth", _doc(tmp_path), "-o", out, "--arcs", "--tolerance", "0.01"] + (
+        ["--dxf-entities"] if entities else []
+    )
+    result = _cli(*args)
+    assert result.returncode == 0, result.stderr
+    doc = ezdxf.readfile(out)
+    entities_found = list(doc.modelspace())
+    kinds = {e.dxftype() for e in entities_found}
+    assert kinds == ({"ARC"} | ({"LINE"} if "LINE" in kinds else set()) if entities else {"LWPOLYLINE"})
+    samples = []
+    for e in entities_found:
+        p = ezpath.make_path(e)
+        samples += [[v.x, v.y] for v in p.flattening(0.0005)]
+    assert _polyline_distance(np.array(samples), _reference(), True).max() <= 0.01 + 0.0005
+
+
+def test_gcode_is_read_back_by_pygcode_and_ends_where_it_starts(tmp_path):
+    pygcode = pytest.importorskip("pygcode")
+    out = tmp_path / "out.gcode"
+    result = _cli("smooth", _doc(tmp_path), "-o", out, "--arcs", "--tolerance", "0.01", "--feed", "800")
+    assert result.returncode == 0, result.stderr
+    text = out.read_text()
+    assert "G17 G90 G21" in text and text.rstrip().endswith("M2")
+    machine = pygcode.Machine()
+    cut, start = [], None
+    for line in text.splitlines():
+        block = pygcode.Line(line).block
+        if not block.gcodes:
+            continue
+        before = machine.pos.vector
+        machine.process_block(block)
+        after = machine.pos.vector
+        codes = {str(g.word) for g in block.gcodes}
+        if {"G02", "G03"} & codes:
+            g = next(g for g in block.gcodes if str(g.word) in ("G02", "G03"))
+            centre = np.array([before[0] + g.I, before[1] + g.J])
+            r0, r1 = np.hypot(*(np.array(before[:2]) - centre)), np.hypot(*(np.array(after[:2]) - centre))
+            assert abs(r0 - r1) <= 1e-5
+            a0 = math.atan2(before[1] - centre[1], before[0] - centre[0])
+            a1 = math.atan2(after[1] - centre[1], after[0] - centre[0])
+            sweep = (a1 - a0) % (2 * math.pi) if str(g.word) == "G03" else -((a0 - a1) % (2 * math.pi))
+            cut += [
+                [centre[0] + r0 * math.cos(a0 + sweep * s), centre[1] + r0 * math.sin(a0 + sweep * s)]
+                for s in np.linspace(0, 1, 30)
+            ]
+        elif "G01" in codes and before[2] == after[2]:
+            cut += [list(before[:2]), list(after[:2])]
+        if "G01" in codes and after[2] < 0 and start is None:
+            start = after[:2]
+    assert start is not None and np.allclose(machine.pos.vector[:2], start, atol=0)
+    assert _polyline_distance(np.array(cut), _reference(), True).max() <= 0.01 + 1e-5
+
+
+def test_wkt_curves_name_every_arc_by_three_points_on_it(tmp_path):
+    out = tmp_path / "out.wkt"
+    result = _cli("smooth", _doc(tmp_path), "-o", out, "--arcs", "--tolerance", "0.01")
+    assert result.returncode == 0, result.stderr
+    text = out.read_text().strip()
+    assert text.startswith("CURVEPOLYGON(CIRCULARSTRING(") and text.endswith("))")
+    coords = np.array(
+        [[float(v) for v in p.split()] for p in text[len("CURVEPOLYGON(CIRCULARSTRING(") : -2].split(",")]
+    )
+    assert len(coords) % 2 == 1 and np.array_equal(coords[0], coords[-1])
+    reference = _reference()
+    assert _polyline_distance(coords, reference, True).max() <= 0.01
+
+
+@pytest.mark.parametrize("target", ["out.geojson", "out.csv", "out.json"])
+def test_arcs_into_a_format_without_arcs_is_refused_in_one_line(tmp_path, target):
+    result = _cli("smooth", _doc(tmp_path), "-o", tmp_path / target, "--arcs", "--tolerance", "0.01")
+    assert result.returncode == 2 and "has no arcs" in result.stderr and "Traceback" not in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / target).exists()
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--arcs"], "needs --tolerance"),
+        (["--arcs", "--tolerance", "0"], "tolerance"),
+        (["--arcs", "--tolerance", "0.1", "--levels", "3"], "not both"),
+        (["--units", "ft"], "invalid choice"),
+        (["--feed", "0"], "feed"),
+        (["--z-safe", "-2", "--z-cut", "-1"], "z-safe"),
+    ],
+)
+def test_bad_arc_and_machine_options_exit_2_with_one_line(tmp_path, args, message):
+    out = tmp_path / "out.gcode"
+    result = _cli("smooth", _doc(tmp_path), "-o", out, *args)
+    assert result.returncode == 2 and message in result.stderr and "Traceback" not in result.stderr, result.stderr
+    assert not out.exists()
