@@ -7,7 +7,8 @@ Every figure is the median of several repetitions; ratios compare figures of the
 Workloads: (a) one closed ring of 1M vertices, 1 and 5 levels; (b) 100k closed polygons of 8
 vertices, 3 levels; (c) 10k open polylines of 100 vertices, 4 levels; (d) a whole map, Natural Earth's
 countries at 1:50m (world-atlas, fetched from npm into out/data; 1:110m with --smoke) as GeoJSON, with
-and without shared borders, and by tolerance.
+and without shared borders, and by tolerance; (e) arc splines against the polyline of the same
+tolerance, on bootstrap-icons and the 1:110m countries.
 """
 
 from __future__ import annotations
@@ -316,7 +317,8 @@ def main(argv=None):
                 )
                 scaling.append((name, len(out), t))
 
-    text = report(rows, memory, scaling, maps)
+    arcs = arc_rows(args.smoke)
+    text = report(rows, memory, scaling, maps, arcs)
     print(text)
     if not args.smoke:
         tmp = args.output + ".tmp"
@@ -324,6 +326,38 @@ def main(argv=None):
             handle.write(text)
         os.replace(tmp, args.output)
     return 0
+
+
+def arc_rows(smoke):
+    """(e): arc splines against the polyline of the same tolerance (lian4, by tolerance): primitives
+    (segments of the simplified polyline; pieces of the arc spline), and the time of each."""
+    from circlecut import formats
+
+    rows = []
+    icons = realdata.icons()[: 20 if smoke else 400]
+    drawings = [c for path in icons for c in formats.read_file(str(path)).curves]
+    document = realdata.countries("110m")
+    rings = [np.asarray(r[:-1], dtype=float) for f in document["features"] for r in _rings(f["geometry"])]
+    rings = rings[:20] if smoke else rings
+    sets = [
+        (f"bootstrap-icons, {len(icons)} icons (16 units)", [(c.array(), c.closed) for c in drawings], 0.01),
+        (f"world-atlas 110m, {len(rings)} rings (degrees)", [(r, True) for r in rings], 0.01),
+    ]
+    if not smoke:
+        sets.append((f"world-atlas 110m, {len(rings)} rings (degrees)", [(r, True) for r in rings], 0.001))
+    for label, curves, tolerance in sets:
+        curves = [(p, closed) for p, closed in curves if len(p) >= 3]
+        segments = pieces = 0
+        start = time.perf_counter()
+        for p, closed in curves:
+            segments += len(circlecut.subdivide(p, "lian4", closed=closed, tolerance=tolerance)) - (0 if closed else 1)
+        polyline_time = time.perf_counter() - start
+        start = time.perf_counter()
+        for p, closed in curves:
+            pieces += len(circlecut.subdivide(p, "lian4", closed=closed, arcs=True, tolerance=tolerance))
+        arc_time = time.perf_counter() - start
+        rows.append((label, tolerance, segments, pieces, polyline_time, arc_time))
+    return rows
 
 
 def map_rows(resolution, repeats):
@@ -365,7 +399,7 @@ def _rings(geometry):
     return [r for polygon in geometry["coordinates"] for r in polygon]
 
 
-def report(rows, memory, scaling, maps=None) -> str:
+def report(rows, memory, scaling, maps=None, arcs=None) -> str:
     sol = max((r["rate"] for r in rows if r["contender"].startswith("speed of light")), default=float("nan"))
     lines = [
         "# circlecut benchmarks",
@@ -435,6 +469,21 @@ def report(rows, memory, scaling, maps=None) -> str:
         ]
         for label, t, points, text, used in maps["rows"]:
             lines.append(f"| {label} | {t:.2f} s | {points:,} | {text / 2**20:.1f} MiB | {used / 2**20:.0f} MiB |")
+    if arcs:
+        lines += [
+            "",
+            "(e) Arc splines (`subdivide(..., arcs=True)`) against the polyline of the same tolerance (lian4, "
+            "levels by tolerance, Douglas–Peucker thinned): primitives of each, their ratio (target ≥ 5), and "
+            "the time of each over the whole set.",
+            "",
+            "| data | tolerance | polyline segments | arc spline pieces | ratio | polyline time | arcs time |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for label, tolerance, segments, pieces, polyline_time, arc_time in arcs:
+            lines.append(
+                f"| {label} | {tolerance:g} | {segments:,} | {pieces:,} | {segments / max(pieces, 1):.2f} | "
+                f"{polyline_time:.2f} s | {arc_time:.2f} s |"
+            )
     peers_seen = {r["contender"] for r in rows}
     missing = [
         name
