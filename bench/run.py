@@ -3,7 +3,8 @@
     make bench                  # full workloads, writes bench/results.md
     python bench/run.py --smoke # tiny inputs: checks the harness (part of make test)
 
-Every figure is the median of several repetitions; ratios compare figures of the same run.
+Every figure is the median of several repetitions; ratios compare figures of the same run. The
+circlecut contenders of (a) take their repetitions in turn, so that the machine's drift falls on all.
 Workloads: (a) one closed ring of 1M vertices, 1 and 5 levels; (b) 100k closed polygons of 8
 vertices, 3 levels; (c) 10k open polylines of 100 vertices, 4 levels; (d) a whole map, Natural Earth's
 countries at 1:50m (world-atlas, fetched from npm into out/data; 1:110m with --smoke) as GeoJSON, with
@@ -49,6 +50,20 @@ def polygons(m, k, rng):
 def polylines(m, k, rng):
     steps = rng.normal(0, 1, (m, k, 2)).cumsum(axis=1) + rng.uniform(-100, 100, (m, 1, 2))
     return steps.reshape(-1, 2)
+
+
+def median_times(fns, repeats):
+    """``median_time`` of several contenders, their repetitions taken in turn (one of each, then the next
+    round), so that a drift of the machine (its memory, its clock) during the run falls on all of them:
+    the median time and the output's point count of each."""
+    times: dict = {name: [] for name in fns}
+    points = {}
+    for _ in range(repeats):
+        for name, fn in fns.items():
+            start = time.perf_counter()
+            points[name] = len(fn())  # the result is dropped at once: no contender pays for another's memory
+            times[name].append(time.perf_counter() - start)
+    return {name: (statistics.median(t), points[name]) for name, t in times.items()}
 
 
 def median_time(fn, repeats):
@@ -272,10 +287,15 @@ def main(argv=None):
                 row("(a) 1 level", f"speed of light, {kind} stores, new numpy array per call", t, 2 * n)
         for levels in (1, 5):
             label = f"(a) {levels} level{'s' if levels > 1 else ''}"
-            for name in ("chaikin", "lian4", "circle_spline", "incircle_spline"):
-                for threads in (1, 2):
-                    t, out = median_time(lambda: circlecut.subdivide(a, name, levels, threads=threads), repeats)
-                    row(label, f"circlecut {name}, {threads} thread{'s' if threads > 1 else ''}", t, len(out))
+            contenders = {
+                f"circlecut {name}, {threads} thread{'s' if threads > 1 else ''}": (
+                    lambda name=name, threads=threads: circlecut.subdivide(a, name, levels, threads=threads)
+                )
+                for name in ("chaikin", "lian4", "circle_spline", "incircle_spline")
+                for threads in (1, 2)
+            }
+            for contender, (t, points) in median_times(contenders, repeats).items():
+                row(label, contender, t, points)
             t, out = median_time(lambda: numpy_chaikin(a, levels), repeats)
             row(label, "numpy chaikin (np.roll)", t, len(out))
         # (b) many small polygons, (c) many open polylines, through the batch API.

@@ -6,6 +6,7 @@
   (convex, non-convex, with repeated vertices, an open spiral, a two-point segment), 3 levels, full
   precision (the shortest text that reads back to the same float64). The Rust, Python and TypeScript
   suites check them; regenerate them only when a rule changes on purpose, and review the diff.
+- ``tests/vectors/arcs/fit.json``: golden vectors of the arc fitter, which the TypeScript port replays;
 - ``web/src/registry.ts``: the registry, tolerances, error messages and version as a typed module;
 - ``web/src/rules/index.ts``: each nonlinear scheme's TypeScript rule, by name;
 - ``web/src/presets.json``: the paper's shapes for the editor;
@@ -17,6 +18,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import re
 import sys
@@ -206,6 +208,53 @@ def web_presets() -> dict[str, Any]:
     }
 
 
+def _pieces(array: np.ndarray) -> list[list[float | None]]:
+    """Pieces as JSON: a segment's centre (NaN) as null."""
+    return [[None if math.isnan(v) else float(v) for v in row] for row in array.tolist()]
+
+
+def arc_vectors() -> dict[str, Any]:
+    """Golden vectors of the arc fitter (``circlecut.arcs.fit``): polylines, with or without tangents."""
+    t = np.linspace(0, 2 * np.pi, 13)[:-1]
+    wave_x = np.linspace(0, 6, 120)
+    irregular = np.array([0.1, 0.3, 0.35, 0.9, 1.4, 2.0])
+    level = circlecut.subdivide(E.QUADRILATERAL, "lian4", 5)
+    at, along = _native.touch_points(level, True, True)
+    inputs = [
+        ("circle, 12 points", np.c_[3 + 2 * np.cos(t), -1 + 2 * np.sin(t)], True, 1e-9, None),
+        ("open arc, irregular samples", np.c_[np.cos(irregular), np.sin(irregular)], False, 1e-9, None),
+        ("wave, open", np.c_[wave_x, np.sin(wave_x) + 0.2 * np.cos(3 * wave_x)], False, 1e-3, None),
+        ("square: four points of one circle", SQUARE, True, 1e-6, None),
+        (
+            "chaikin non-convex pentagon, 4 levels",
+            circlecut.subdivide(NONCONVEX_PENTAGON, "chaikin", 4),
+            True,
+            1e-3,
+            None,
+        ),
+        ("lian4 quadrilateral, touch points of level 5", at, True, 1e-4, along),
+        ("repeated points", np.array([[0, 0], [0, 0], [1, 0], [1, 0], [2, 1], [2, 1]], dtype=float), False, 1e-3, None),
+    ]
+    cases = []
+    for name, points, closed, tolerance, tangents in inputs:
+        pieces = circlecut.arcs.fit(points, tolerance, closed=closed, tangents=tangents).pieces
+        cases.append(
+            {
+                "name": name,
+                "points": points.tolist(),
+                "closed": closed,
+                "tolerance": tolerance,
+                "tangents": None if tangents is None else tangents.tolist(),
+                "pieces": _pieces(pieces),
+            }
+        )
+    return {
+        "generator": "tools/make_vectors.py",
+        "about": "circlecut.arcs.fit: per piece x0, y0, x1, y1, cx, cy, sweep (a segment: centre null, sweep 0)",
+        "cases": cases,
+    }
+
+
 def package_json(text: str) -> str:
     """web/package.json with the crate's version."""
     return re.sub(r'"version": "[^"]*"', f'"version": "{circlecut.__version__}"', text, count=1)
@@ -218,6 +267,7 @@ def _json(data: Any) -> str:
 def outputs(outdir: str) -> dict[str, str]:
     """Every file this writes, by path, with its text."""
     files = {os.path.join(outdir, f"{info['name']}.json"): _json(vectors_for(info)) for info in circlecut.schemes()}
+    files[os.path.join(outdir, "arcs", "fit.json")] = _json(arc_vectors())
     web = os.path.join(ROOT, "web")
     files[os.path.join(web, "src", "registry.ts")] = web_registry()
     files[os.path.join(web, "src", "rules", "index.ts")] = web_rules()
@@ -257,6 +307,7 @@ def main(argv: list[str]) -> int:
             with open(path, encoding="utf-8") as handle:
                 if handle.read() == text:
                     continue  # unchanged: left alone (make would rebuild what depends on it)
+        os.makedirs(os.path.dirname(path), exist_ok=True)
         with open(path + ".tmp", "w", encoding="utf-8") as handle:
             handle.write(text)
         os.replace(path + ".tmp", path)

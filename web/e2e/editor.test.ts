@@ -86,6 +86,21 @@ function pythonCurve(d: Awaited<ReturnType<typeof drawing>>): [number, number][]
   return JSON.parse(execFileSync(PYTHON, ["-c", script], { input: JSON.stringify(d) }).toString());
 }
 
+/** The editor's JSON export of its drawing, checked against the Python core's curve (to 1e-12). */
+async function exportMatchesCore(page: Page): Promise<{ points: number[][]; closed: boolean }> {
+  const state = await drawing(page);
+  const [download] = await Promise.all([page.waitForEvent("download"), page.click("#export-json")]);
+  const exported = JSON.parse(readFileSync((await download.path())!, "utf8"));
+  const reference = pythonCurve(state);
+  expect(exported.points.length).toBe(reference.length);
+  const size = Math.max(...reference.flat().map(Math.abs));
+  const worst = Math.max(
+    ...exported.points.map((p: number[], i: number) => Math.max(Math.abs(p[0] - reference[i][0]), Math.abs(p[1] - reference[i][1]))),
+  );
+  expect(worst / size).toBeLessThanOrEqual(1e-12);
+  return exported;
+}
+
 async function clickAt(page: Page, x: number, y: number): Promise<void> {
   const box = (await page.locator("#canvas").boundingBox())!;
   await page.mouse.click(box.x + x, box.y + y);
@@ -190,16 +205,8 @@ describe("the editor in chromium", () => {
     await page.locator("#levels").fill("5");
     const state = await drawing(page);
     expect(state.params.kappa).toBe(0.9);
-    const [download] = await Promise.all([page.waitForEvent("download"), page.click("#export-json")]);
-    const exported = JSON.parse(readFileSync((await download.path())!, "utf8"));
+    const exported = await exportMatchesCore(page);
     writeFileSync(join(OUT, "editor-export.json"), JSON.stringify(exported));
-    const reference = pythonCurve(state);
-    expect(exported.points.length).toBe(reference.length);
-    const size = Math.max(...reference.flat().map(Math.abs));
-    const worst = Math.max(
-      ...exported.points.map((p: number[], i: number) => Math.max(Math.abs(p[0] - reference[i][0]), Math.abs(p[1] - reference[i][1]))),
-    );
-    expect(worst / size).toBeLessThanOrEqual(1e-12);
     expect(exported.closed).toBe(true);
 
     // Import it back: into a cleared editor, by paste.
@@ -237,23 +244,34 @@ describe("the editor in chromium", () => {
       await page.fill("#param-degree", "5");
       await page.locator("#param-degree").dispatchEvent("change");
       await page.locator("#levels").fill("4");
-      const state = await drawing(page);
-      expect(state.params.degree).toBe(5);
-      const [download] = await Promise.all([page.waitForEvent("download"), page.click("#export-json")]);
-      const exported = JSON.parse(readFileSync((await download.path())!, "utf8"));
-      const reference = pythonCurve(state);
-      expect(exported.points.length).toBe(reference.length);
-      const size = Math.max(...reference.flat().map(Math.abs));
-      const worst = Math.max(
-        ...exported.points.map((p: number[], i: number) => Math.max(Math.abs(p[0] - reference[i][0]), Math.abs(p[1] - reference[i][1]))),
-      );
-      expect(worst / size).toBeLessThanOrEqual(1e-12);
+      expect((await drawing(page)).params.degree).toBe(5);
+      await exportMatchesCore(page);
       // A degree that is no whole number is refused in the registry's words, and the last good one stays.
       await page.fill("#param-degree", "2.5");
       await page.locator("#param-degree").dispatchEvent("change");
       expect(await page.textContent("#status")).toContain("a whole number in 2 ... 7");
       expect((await drawing(page)).params.degree).toBe(5);
     }
+    await page.close();
+  }, 60_000);
+
+  it("draws and exports the curve as arcs: lian4's triangle is its incircle, two arcs", async () => {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    await open(page);
+    await page.selectOption("#preset", "scalene_triangle");
+    await page.selectOption("#scheme", "lian4");
+    await page.locator("#levels").fill("6");
+    await page.check('#layers input[data-layer="arcs"]');
+    const arcs = page.locator('#canvas path[data-layer="arcs"]');
+    expect(await arcs.getAttribute("data-arcs")).toBe("2");
+    expect(await arcs.getAttribute("data-segments")).toBe("0");
+    expect(await arcs.getAttribute("d")).toMatch(/^M-?\d+,-?\d+ ?A/);
+    const [svg] = await Promise.all([page.waitForEvent("download"), page.click("#export-svg")]);
+    const text = readFileSync((await svg.path())!, "utf8");
+    expect(text).toMatch(/<path class="arcs"[^>]* d="M[^"]*A/);
+    // An irregular shape gets more pieces, still all arcs: a smooth curve has no straight runs.
+    await page.selectOption("#preset", "irregular_star");
+    expect(Number(await arcs.getAttribute("data-arcs"))).toBeGreaterThan(2);
     await page.close();
   }, 60_000);
 

@@ -236,6 +236,14 @@ def _save(fig, outdir: str, name: str) -> list[str]:
     return paths
 
 
+def _finish(fig, outdir: str, name: str) -> list[str]:
+    """Lays the figure out, saves it as SVG and PNG, and closes it."""
+    fig.tight_layout()
+    paths = _save(fig, outdir, name)
+    _pyplot().close(fig)
+    return paths
+
+
 def _write_bytes_atomic(path: str, data: bytes):
     tmp = f"{path}.tmp-{os.getpid()}"
     with open(tmp, "wb") as handle:
@@ -262,10 +270,7 @@ def draw_figure(figure: Figure, outdir: str) -> list[str]:
             ax.axis("off")
         for ax, panel in zip(axes.flat, figure.panels):
             _draw_panel(ax, panel)
-    fig.tight_layout()
-    paths = _save(fig, outdir, figure.name)
-    plt.close(fig)
-    return paths
+    return _finish(fig, outdir, figure.name)
 
 
 CURVATURE_SCHEMES = ("lian4", "chaikin", "quintic")
@@ -297,10 +302,7 @@ def draw_curvature(outdir: str) -> list[str]:
         bottom.set_aspect("equal")
         bottom.axis("off")
         bottom.set_title(f"{name}: curvature comb, level {CURVATURE_LEVELS[-1]}", fontsize=9)
-    fig.tight_layout()
-    paths = _save(fig, outdir, "curvature")
-    plt.close(fig)
-    return paths
+    return _finish(fig, outdir, "curvature")
 
 
 CURVATURE_CAPTION = (
@@ -353,10 +355,7 @@ def draw_lian4_vs_incircle_spline(outdir: str) -> list[str]:
         ax.axis("off")
         ax.legend(fontsize=7, loc="upper right")
         ax.set_title(f"{label}: limit shapes (level 8)", fontsize=9)
-    fig.tight_layout()
-    paths = _save(fig, outdir, "lian4_vs_incircle_spline")
-    plt.close(fig)
-    return paths
+    return _finish(fig, outdir, "lian4_vs_incircle_spline")
 
 
 SPLINE_CAPTION = (

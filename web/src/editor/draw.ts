@@ -1,5 +1,6 @@
 /** What the editor draws, as SVG markup from a drawing and a view: pure functions, so that the page
  * and the exported file draw the same thing. */
+import { fitArcs, type Piece, radius, touchPoints } from "../arcs.js";
 import { curvature, incircle, levelSizes, type Point, Scheme, subdivide, subdivideLevels } from "../index.js";
 import type { Drawing } from "./state.js";
 
@@ -10,9 +11,53 @@ export interface Layers {
   vertices: boolean;
   comb: boolean;
   incircle: boolean;
+  arcs: boolean;
 }
 
-export const DEFAULT_LAYERS: Layers = { control: true, levels: false, curve: true, vertices: false, comb: false, incircle: true };
+export const DEFAULT_LAYERS: Layers = {
+  control: true,
+  levels: false,
+  curve: true,
+  vertices: false,
+  comb: false,
+  incircle: true,
+  arcs: false,
+};
+
+/** The arc-spline tolerance: this fraction of the final curve's diagonal (docs/arcs.md). */
+export const ARC_TOLERANCE = 1e-3;
+
+/** The final curve as an arc spline within ARC_TOLERANCE of its size: for lian4 through the touch points
+ * of its edges (where a polygon's incircle touches, exactly), else through its points. */
+export function curveArcs(d: Drawing, final: Point[]): Piece[] {
+  if (final.length < (d.closed ? 3 : 2)) return [];
+  let [lx, ly, hx, hy] = [Number.POSITIVE_INFINITY, Number.POSITIVE_INFINITY, Number.NEGATIVE_INFINITY, Number.NEGATIVE_INFINITY];
+  for (const [x, y] of final) [lx, ly, hx, hy] = [Math.min(lx, x), Math.min(ly, y), Math.max(hx, x), Math.max(hy, y)];
+  const tolerance = ARC_TOLERANCE * Math.max(Math.hypot(hx - lx, hy - ly), 1e-300);
+  if (d.scheme === "lian4" && d.levels > 0) {
+    const { at, along } = touchPoints(final, d.closed, true);
+    return fitArcs(at, tolerance, d.closed, along);
+  }
+  return fitArcs(final, tolerance, d.closed);
+}
+
+/** An arc spline on screen: y is mirrored, so every sweep flag is reversed. */
+function arcPathData(pieces: Piece[], closed: boolean, view: View): string {
+  if (pieces.length === 0) return "";
+  const k = view.scale * UNIT;
+  const ox = (view.width / 2) * UNIT - view.centre[0] * k;
+  const oy = (view.height / 2) * UNIT + view.centre[1] * k;
+  const at = (p: Point) => `${Math.round(ox + p[0] * k)},${Math.round(oy - p[1] * k)}`;
+  let d = `M${at(pieces[0].start)}`;
+  for (const p of pieces) {
+    if (p.kind === "line") d += `L${at(p.end)}`;
+    else {
+      const r = Math.round(radius(p) * k);
+      d += `A${r},${r} 0 ${Math.abs(p.sweep) > Math.PI ? 1 : 0} ${p.sweep > 0 ? 0 : 1} ${at(p.end)}`;
+    }
+  }
+  return closed ? `${d}Z` : d;
+}
 
 /** World (y up) to screen pixels (y down): `scale` pixels per unit about `centre`. */
 export interface View {
@@ -125,6 +170,13 @@ export function drawingMarkup(d: Drawing, result: Result, layers: Layers, view: 
   if (layers.curve && final.length > 0) {
     parts.push(`<path class="curve" data-layer="curve" d="${pathData(final, d.closed, view)}"/>`);
   }
+  if (layers.arcs && final.length > 0) {
+    const pieces = curveArcs(d, final);
+    const arcs = pieces.filter((p) => p.kind === "arc").length;
+    parts.push(
+      `<path class="arcs" data-layer="arcs" data-arcs="${arcs}" data-segments="${pieces.length - arcs}" d="${arcPathData(pieces, d.closed, view)}"/>`,
+    );
+  }
   if (layers.vertices && final.length > 0) {
     // Each vertex a dot: a zero-length segment with a round cap.
     const dots = `${pathData(final, false, view).replace(/L/g, "l0,0M")}l0,0`;
@@ -139,7 +191,7 @@ export function exportSvg(d: Drawing, result: Result, layers: Layers): string {
   const view = fitView(every, 800, 800);
   const body = drawingMarkup(d, result, { ...layers, levels: false, vertices: false }, view);
   const style =
-    ".control{fill:none;stroke:#8a93a3;stroke-width:1.2;stroke-dasharray:5 4}.curve{fill:none;stroke:#1f5fbf;stroke-width:2.2;stroke-linejoin:round}.comb{fill:none;stroke:#d9822b;stroke-width:.8}.incircle{fill:none;stroke:#c2185b;stroke-width:1.2;stroke-dasharray:3 3}path,circle{vector-effect:non-scaling-stroke}";
+    ".control{fill:none;stroke:#8a93a3;stroke-width:1.2;stroke-dasharray:5 4}.curve{fill:none;stroke:#1f5fbf;stroke-width:2.2;stroke-linejoin:round}.comb{fill:none;stroke:#d9822b;stroke-width:.8}.incircle{fill:none;stroke:#c2185b;stroke-width:1.2;stroke-dasharray:3 3}.arcs{fill:none;stroke:#2e8b57;stroke-width:1.6}path,circle{vector-effect:non-scaling-stroke}";
   return `<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 800 800" width="800" height="800"><title>circlecut ${d.scheme}, ${d.levels} levels</title><style>${style}</style><rect width="800" height="800" fill="white"/>${body}</svg>\n`;
 }
 

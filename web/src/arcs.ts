@@ -1,0 +1,352 @@
+/** Arc splines: a polyline as segments and circular arcs, tangent-continuous at every joint, within a
+ * tolerance of its points (docs/arcs.md). The core's arcs/ (primitive.rs, biarc.rs, mod.rs), operation
+ * for operation, held to the golden vectors of tests/vectors/arcs/. */
+
+import { InputError } from "./errors.js";
+import { frameAround, toLocal, toWorld } from "./frame.js";
+import { circleTangent } from "./rules/circle_spline.js";
+import { IncircleSpline } from "./rules/incircle_spline.js";
+import { padded } from "./topology.js";
+import { cross, dot, length, lengthSquared, lerp, type Point, scale, sub } from "./vec.js";
+
+/** A segment, or an arc about `centre` turning by `sweep` radians (positive counter-clockwise). */
+export type Piece =
+  | { readonly kind: "line"; readonly start: Point; readonly end: Point }
+  | { readonly kind: "arc"; readonly start: Point; readonly end: Point; readonly centre: Point; readonly sweep: number };
+
+/** The largest tangent jump at a joint (radians) where pieces merge. */
+export const JOINT_ANGLE = 1e-9;
+const STRAIGHT = 1e-10;
+
+const unit = (d: Point): Point => {
+  const l = length(d);
+  return l > 0 ? scale(d, 1 / l) : [1, 0];
+};
+
+function turned(r: Point, sweep: number): Point {
+  const left = unit([-r[1], r[0]]);
+  return sweep >= 0 ? left : [-left[0], -left[1]];
+}
+
+/** The arc leaving `start` along `tangent` and ending at `end`; a segment where it is straight. */
+export function fromTangent(start: Point, tangent: Point, end: Point): Piece {
+  const chord = sub(end, start);
+  const along = dot(tangent, chord);
+  const across = cross(tangent, chord);
+  const sweep = 2 * Math.atan2(across, along);
+  const ll = lengthSquared(chord);
+  if (Math.abs(across) <= STRAIGHT * Math.sqrt(ll) || ll === 0) return { kind: "line", start, end };
+  const curvature = (2 * across) / ll;
+  const left: Point = [-tangent[1], tangent[0]];
+  const k = 1 / curvature;
+  return { kind: "arc", start, end, centre: [start[0] + left[0] * k, start[1] + left[1] * k], sweep };
+}
+
+export const startTangent = (p: Piece): Point => (p.kind === "line" ? unit(sub(p.end, p.start)) : turned(sub(p.start, p.centre), p.sweep));
+export const endTangent = (p: Piece): Point => (p.kind === "line" ? unit(sub(p.end, p.start)) : turned(sub(p.end, p.centre), p.sweep));
+export const radius = (p: Piece): number => (p.kind === "line" ? Number.NaN : length(sub(p.start, p.centre)));
+const pieceLength = (p: Piece): number => (p.kind === "line" ? length(sub(p.end, p.start)) : radius(p) * Math.abs(p.sweep));
+
+function segmentDistance(p: Point, a: Point, b: Point): number {
+  const d = sub(b, a);
+  const u = Math.max(Math.abs(d[0]), Math.abs(d[1]));
+  let t = 0;
+  if (u > 0) {
+    const dn = scale(d, 1 / u);
+    const pn = scale(sub(p, a), 1 / u);
+    const raw = dot(pn, dn) / lengthSquared(dn);
+    t = Number.isFinite(raw) ? Math.min(Math.max(raw, 0), 1) : dot(sub(p, a), d) > 0 ? 1 : 0;
+  }
+  const gap = sub(p, [a[0] + d[0] * t, a[1] + d[1] * t]);
+  return Math.hypot(gap[0], gap[1]);
+}
+
+/** The distance from `p` to a piece. */
+export function distance(piece: Piece, p: Point): number {
+  if (piece.kind === "line") return segmentDistance(p, piece.start, piece.end);
+  const r = sub(piece.start, piece.centre);
+  const q = sub(p, piece.centre);
+  let angle = Math.atan2(cross(r, q), dot(r, q)) * Math.sign(piece.sweep);
+  if (angle < 0) angle += 2 * Math.PI;
+  if (angle <= Math.abs(piece.sweep)) return Math.abs(length(q) - length(r));
+  return Math.min(length(sub(p, piece.start)), length(sub(p, piece.end)));
+}
+
+/** The equal-tangent-length biarc from `p1` (tangent `t1`) to `p2` (tangent `t2`); null if none. */
+export function biarc(p1: Point, t1: Point, p2: Point, t2: Point): [Piece, Piece] | null {
+  const v = sub(p2, p1);
+  const t: Point = [t1[0] + t2[0], t1[1] + t2[1]];
+  const vv = lengthSquared(v);
+  if (vv === 0) return null;
+  const vt = dot(v, t);
+  const denominator = 2 * (1 - dot(t1, t2));
+  let d: number;
+  if (Math.abs(denominator) <= 1e-12) {
+    const vt2 = dot(v, t2);
+    if (Math.abs(vt2) <= 1e-12 * Math.sqrt(vv)) {
+      const joint: Point = [p1[0] + v[0] * 0.5, p1[1] + v[1] * 0.5];
+      return [fromTangent(p1, t1, joint), fromTangent(joint, [-t1[0], -t1[1]], p2)];
+    }
+    d = vv / (4 * vt2);
+  } else {
+    d = (-vt + Math.sqrt(vt * vt + denominator * vv)) / denominator;
+  }
+  if (!(d > 0 && Number.isFinite(d))) return null;
+  const q1: Point = [p1[0] + t1[0] * d, p1[1] + t1[1] * d];
+  const q2: Point = [p2[0] - t2[0] * d, p2[1] - t2[1] * d];
+  const joint = lerp(q1, q2, 0.5);
+  const middle = sub(q2, q1);
+  const ml = length(middle);
+  const tm = ml > 0 ? scale(middle, 1 / ml) : t1;
+  return [fromTangent(p1, t1, joint), fromTangent(joint, tm, p2)];
+}
+
+const angleBetween = (a: Point, b: Point): number => Math.abs(Math.atan2(cross(a, b), dot(a, b)));
+
+interface Span {
+  piece: Piece;
+  first: number;
+  last: number;
+}
+
+class Fitter {
+  constructor(
+    readonly points: Point[],
+    readonly tangents: Point[],
+    readonly closed: boolean,
+    readonly tolerance: number,
+  ) {}
+
+  point(i: number): Point {
+    return this.points[i % this.points.length];
+  }
+
+  tangent(i: number): Point {
+    return this.tangents[i % this.points.length];
+  }
+
+  covers(pieces: Piece[], first: number, last: number): boolean {
+    for (let k = first; k <= last; k++) {
+      const p = this.point(k);
+      let best = Number.POSITIVE_INFINITY;
+      for (const q of pieces) best = Math.min(best, distance(q, p));
+      if (!(best <= this.tolerance)) return false;
+    }
+    return true;
+  }
+
+  biarcTo(i: number, tangent: Point, j: number): Piece[] | null {
+    const pieces = biarc(this.point(i), tangent, this.point(j), this.tangent(j));
+    return pieces && this.covers(pieces, i + 1, j) ? pieces : null;
+  }
+
+  arcTo(i: number, tangent: Point, j: number, closing: boolean): Piece[] | null {
+    const arc = fromTangent(this.point(i), tangent, this.point(j));
+    const sweepOk = arc.kind === "line" || Math.abs(arc.sweep) <= Math.PI;
+    const arrives = !closing || angleBetween(endTangent(arc), this.tangent(j)) <= JOINT_ANGLE;
+    return sweepOk && arrives && this.covers([arc], i + 1, j) ? [arc] : null;
+  }
+
+  farthest(i: number, reach: number, attempt: (j: number) => Piece[] | null): [number, Piece[]] | null {
+    const first = attempt(i + 1);
+    if (!first) return null;
+    let best: [number, Piece[]] = [i + 1, first];
+    let step = 1;
+    let bad: number | null = null;
+    while (best[0] < reach) {
+      const j = Math.min(i + 2 * step, reach);
+      const found = attempt(j);
+      if (found) best = [j, found];
+      else {
+        bad = j;
+        break;
+      }
+      step *= 2;
+    }
+    if (bad !== null) {
+      let high: number = bad;
+      while (high - best[0] > 1) {
+        const mid: number = best[0] + Math.floor((high - best[0]) / 2);
+        const found = attempt(mid);
+        if (found) best = [mid, found];
+        else high = mid;
+      }
+    }
+    return best;
+  }
+
+  run(): Piece[] {
+    const n = this.points.length;
+    const end = this.closed ? n : n - 1;
+    const spans: Span[] = [];
+    let i = 0;
+    let tangent = this.tangent(0);
+    while (i < end) {
+      const reach = Math.min(end, i + n - 1);
+      const from = i;
+      const t = tangent;
+      const byArc = this.farthest(from, reach, (j) => this.arcTo(from, t, j, this.closed && j === end));
+      const byBiarc = this.farthest(from, reach, (j) => this.biarcTo(from, t, j));
+      let chosen: [number, Piece[]];
+      if (byArc && byBiarc) chosen = byArc[0] >= byBiarc[0] ? byArc : byBiarc;
+      else chosen = byArc ?? byBiarc ?? [i + 1, [{ kind: "line", start: this.point(i), end: this.point(i + 1) }]];
+      const [good, found] = chosen;
+      for (const piece of found) if (pieceLength(piece) > 0) spans.push({ piece, first: i, last: good });
+      tangent = found.length ? endTangent(found[found.length - 1]) : this.tangent(good);
+      i = good;
+    }
+    const merged = this.merge(spans);
+    const pieces = (this.closed ? (this.oneCircle(merged) ?? merged) : merged).map((s) => s.piece);
+    return pieces;
+  }
+
+  merge(spans: Span[]): Span[] {
+    const out: Span[] = [];
+    for (const span of spans) {
+      const last = out[out.length - 1];
+      if (last) {
+        const a = last.piece;
+        const b = span.piece;
+        const joined = fromTangent(a.start, startTangent(a), b.end);
+        const halfTurn = joined.kind === "line" || Math.abs(joined.sweep) <= Math.PI;
+        if (halfTurn && angleBetween(endTangent(joined), endTangent(b)) <= JOINT_ANGLE && this.covers([joined], last.first, span.last)) {
+          out[out.length - 1] = { piece: joined, first: last.first, last: span.last };
+          continue;
+        }
+      }
+      out.push(span);
+    }
+    return out;
+  }
+
+  oneCircle(spans: Span[]): Span[] | null {
+    const first = spans[0]?.piece;
+    if (first?.kind !== "arc") return null;
+    const r = radius(first);
+    let turning = 0;
+    for (const s of spans) {
+      const p = s.piece;
+      if (p.kind !== "arc" || length(sub(p.centre, first.centre)) > this.tolerance || Math.abs(radius(p) - r) > this.tolerance) return null;
+      turning += p.sweep;
+    }
+    if (Math.abs(Math.abs(turning) - 2 * Math.PI) > 1e-6) return null;
+    const circle = circleOf(this.points);
+    if (!circle) return null;
+    const start = this.points[0];
+    const opposite: Point = [circle[0] * 2 - start[0], circle[1] * 2 - start[1]];
+    const half = turning < 0 ? -Math.PI : Math.PI;
+    const halves: Piece[] = [
+      { kind: "arc", start, end: opposite, centre: circle, sweep: half },
+      { kind: "arc", start: opposite, end: start, centre: circle, sweep: half },
+    ];
+    return this.covers(halves, 0, this.points.length - 1) ? halves.map((piece) => ({ piece, first: 0, last: this.points.length })) : null;
+  }
+}
+
+/** Kåsa's least-squares circle of points: its centre, null for collinear points. */
+function circleOf(points: Point[]): Point | null {
+  const n = points.length;
+  let mx = 0;
+  let my = 0;
+  for (const p of points) {
+    mx += p[0];
+    my += p[1];
+  }
+  mx *= 1 / n;
+  my *= 1 / n;
+  let suu = 0;
+  let suv = 0;
+  let svv = 0;
+  let suuu = 0;
+  let svvv = 0;
+  let suvv = 0;
+  let svuu = 0;
+  for (const p of points) {
+    const u = p[0] - mx;
+    const v = p[1] - my;
+    suu += u * u;
+    suv += u * v;
+    svv += v * v;
+    suuu += u * u * u;
+    svvv += v * v * v;
+    suvv += u * v * v;
+    svuu += v * u * u;
+  }
+  const det = suu * svv - suv * suv;
+  if (det === 0 || !Number.isFinite(det)) return null;
+  const bu = 0.5 * (suuu + suvv);
+  const bv = 0.5 * (svvv + svuu);
+  return [mx + (bu * svv - bv * suv) / det, my + (suu * bv - suv * bu) / det];
+}
+
+function estimateTangents(points: Point[], closed: boolean): Point[] {
+  const ext = padded(points, closed, { before: 1, after: 1 }, "mirror");
+  return points.map((p, k) => circleTangent(ext[k], p, ext[k + 2]) ?? [1, 0]);
+}
+
+/** The arc spline within `tolerance` of every point; `tangents` (unit, one per point) or estimated. */
+export function fitArcs(points: Point[], tolerance: number, closed: boolean, tangents?: Point[]): Piece[] {
+  if (!(tolerance > 0 && Number.isFinite(tolerance)))
+    throw new InputError(`tolerance = ${tolerance} is out of range, expected a finite number > 0`);
+  points.forEach((p, i) => {
+    if (!(Number.isFinite(p[0]) && Number.isFinite(p[1])))
+      throw new InputError(`point ${i} has a non-finite coordinate (${p[0]}, ${p[1]})`);
+  });
+  const needed = closed ? 3 : 2;
+  if (points.length < needed)
+    throw new InputError(`${closed ? "a closed" : "an open"} polygon needs at least ${needed} points, got ${points.length}`);
+  const frame = frameAround(points);
+  const local: Point[] = [];
+  const given: Point[] = [];
+  points.forEach((p, i) => {
+    const q = toLocal(frame, p);
+    const last = local[local.length - 1];
+    if (!last || last[0] !== q[0] || last[1] !== q[1]) {
+      local.push(q);
+      if (tangents) given.push(tangents[i]);
+    }
+  });
+  if (closed && local.length > 1 && local[0][0] === local[local.length - 1][0] && local[0][1] === local[local.length - 1][1]) {
+    local.pop();
+    given.length = Math.min(given.length, local.length);
+  }
+  if (local.length === 1) return [];
+  if (local.length === 2) {
+    const a = toWorld(frame, local[0]);
+    const b = toWorld(frame, local[1]);
+    const there: Piece = { kind: "line", start: a, end: b };
+    return closed ? [there, { kind: "line", start: b, end: a }] : [there];
+  }
+  const unitTolerance = toLocal(frame, [tolerance, 0])[0] - toLocal(frame, [0, 0])[0];
+  const fitter = new Fitter(local, tangents ? given : estimateTangents(local, closed), closed, unitTolerance);
+  return fitter
+    .run()
+    .map((p) =>
+      p.kind === "line"
+        ? { kind: "line", start: toWorld(frame, p.start), end: toWorld(frame, p.end) }
+        : { kind: "arc", start: toWorld(frame, p.start), end: toWorld(frame, p.end), centre: toWorld(frame, p.centre), sweep: p.sweep },
+    );
+}
+
+/** The touch points of a corner cutter's polygon with its edges' corner circles, and the tangents there. */
+export function touchPoints(points: Point[], closed: boolean, keepEnds: boolean): { at: Point[]; along: Point[] } {
+  const frame = frameAround(points);
+  const local = points.map((p) => toLocal(frame, p));
+  const ext = padded(local, closed, { before: 1, after: 1 }, "mirror");
+  const pairs = new IncircleSpline(3).initial(ext, points.length, closed, keepEnds);
+  return { at: pairs.map((q) => toWorld(frame, q.p)), along: pairs.map((q): Point => [-q.n[1], q.n[0]]) };
+}
+
+/** SVG path data of a spline: `L` for segments, `A` for arcs (SVG's sweep flag 1 is counter-clockwise here). */
+export function pathData(pieces: Piece[], closed: boolean, fmt: (v: number) => string = String): string {
+  if (!pieces.length) return "";
+  const parts = [`M${fmt(pieces[0].start[0])},${fmt(pieces[0].start[1])}`];
+  for (const p of pieces) {
+    if (p.kind === "line") parts.push(`L${fmt(p.end[0])},${fmt(p.end[1])}`);
+    else {
+      const r = fmt(radius(p));
+      parts.push(`A${r},${r} 0 ${Math.abs(p.sweep) > Math.PI ? 1 : 0} ${p.sweep > 0 ? 1 : 0} ${fmt(p.end[0])},${fmt(p.end[1])}`);
+    }
+  }
+  return parts.join(" ") + (closed ? "Z" : "");
+}
