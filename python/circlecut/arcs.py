@@ -92,16 +92,19 @@ class ArcSpline:
         on_line = self.starts + (self.ends - self.starts) * t[:, None]
         return np.where(self.is_arc[:, None], on_arc, on_line)
 
-    def length(self) -> float:
+    def piece_lengths(self) -> NDArray[np.float64]:
+        """The length of each piece: radius times sweep for an arc, the chord for a segment."""
         chords = np.hypot(*(self.ends - self.starts).T)
-        return float(np.where(self.is_arc, np.nan_to_num(self.radii) * np.abs(self.sweeps), chords).sum())
+        return np.where(self.is_arc, np.nan_to_num(self.radii) * np.abs(self.sweeps), chords)
+
+    def length(self) -> float:
+        return float(self.piece_lengths().sum())
 
     def sample(self, max_angle: float = math.radians(1), max_step: float | None = None) -> NDArray[np.float64]:
         """A polyline through the spline: every piece cut into parts turning by at most ``max_angle``
         (radians) and no longer than ``max_step`` (if given); closed, the start is not repeated."""
         out = []
-        lengths = np.where(self.is_arc, np.nan_to_num(self.radii) * np.abs(self.sweeps), 0)
-        lengths = np.where(self.is_arc, lengths, np.hypot(*(self.ends - self.starts).T))
+        lengths = self.piece_lengths()
         for k in range(len(self)):
             parts = max(1, math.ceil(abs(self.sweeps[k]) / max_angle))
             if max_step is not None:

@@ -15,8 +15,8 @@ from typing import Any, NoReturn, TextIO
 from ._native import __version__
 from .api import smooth_curves
 from .arcs import limit
-from .errors import FormatError, InputError, InternalError, MissingDependencyError, relabel
-from .formats import FORMATS, ReadSettings, WriteSettings, convert, detect, format_of, read
+from .errors import InputError, InternalError, MissingDependencyError, relabel
+from .formats import FORMATS, ReadSettings, WriteSettings, convert, detect, format_of, read, require_arcs
 from .formats.files import read_text, write_atomic
 from .formats.gcode import Machine
 from .options import DEFAULT_MAX_POINTS, Options
@@ -333,9 +333,7 @@ def _smooth(args: argparse.Namespace) -> None:
 def _arcs(document: Any, chosen: Any, options: Options, target: str, progress: Any) -> None:
     """Every curve of the document as the arc spline of its limit curve (``circlecut.arcs.limit``),
     each on its own; the curve's points become a polyline through the arcs."""
-    if not FORMATS[target].arcs:
-        with_arcs = ", ".join(e for f in FORMATS.values() if f.arcs for e in f.extensions)
-        raise FormatError(f"--arcs: {target} has no arcs; write {with_arcs}")
+    require_arcs(target)
     if options.tolerance is None:
         raise InputError("--arcs needs --tolerance: the distance the arcs may keep from the limit curve")
     if options.levels is not None or options.max_segment is not None:

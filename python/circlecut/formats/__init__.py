@@ -205,6 +205,13 @@ def read_file(path: str, fmt: str | None = None, settings: ReadSettings | None =
     return read(read_text(path), format_of(path, fmt), settings)
 
 
+def require_arcs(fmt: str) -> None:
+    """A ``FormatError`` unless format ``fmt`` has arcs of its own, naming those that have."""
+    if not FORMATS[fmt].arcs:
+        with_arcs = ", ".join(e for f in FORMATS.values() if f.arcs for e in f.extensions)
+        raise FormatError(f"{fmt} has no arcs: arcs are written to {with_arcs}")
+
+
 def convert(document: Document, fmt: str, precision: int | None = None, settings: WriteSettings | None = None) -> str:
     """The document as text of format ``fmt``: written back in its own format, or the curves as a
     new document of another. ``precision``: coordinates rounded to that many decimal places first
@@ -222,9 +229,8 @@ def convert(document: Document, fmt: str, precision: int | None = None, settings
                 pieces[:, :6] = np.round(pieces[:, :6], precision)
                 curve.arcs = type(curve.arcs)(pieces, curve.arcs.closed, curve.arcs.corners)
     settings = settings or WriteSettings()
-    if any(curve.arcs is not None for curve in document.curves) and not FORMATS[fmt].arcs:
-        with_arcs = ", ".join(e for f in FORMATS.values() if f.arcs for e in f.extensions)
-        raise FormatError(f"{fmt} has no arcs: arcs are written to {with_arcs}")
+    if any(curve.arcs is not None for curve in document.curves):
+        require_arcs(fmt)
     if document.format == fmt:
         # A DXF drawing is always written anew, with the settings' choice of arcs.
         return document.write_with(settings.dxf_entities) if isinstance(document, dxf.DxfDocument) else document.write()
@@ -254,6 +260,7 @@ __all__ = [
     "format_of",
     "read",
     "read_file",
+    "require_arcs",
     "write_atomic",
     "write_file",
 ]
