@@ -3,7 +3,9 @@ pieces; the circles of lian4 exact; every writer read back by an independent rea
 
 from __future__ import annotations
 
+import json
 import math
+import re
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -291,3 +293,63 @@ def test_bad_arc_and_machine_options_exit_2_with_one_line(tmp_path, args, messag
     result = _cli("smooth", _doc(tmp_path), "-o", out, *args)
     assert result.returncode == 2 and message in result.stderr and "Traceback" not in result.stderr, result.stderr
     assert not out.exists()
+
+
+# -- maps: shared borders fitted once ---------------------------------------------------------------
+
+TWO_SQUARES = [
+    np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]]),
+    np.array([[1.0, 0], [2, 0], [2, 1], [1, 1]]),
+]
+
+
+def test_a_reversed_spline_is_the_same_curve_the_other_way():
+    spline = circlecut.subdivide(ex.QUADRILATERAL, "lian4", arcs=True, tolerance=1e-3, corners=[0, 2])
+    back = spline.reversed()
+    assert np.array_equal(back.reversed().pieces, spline.pieces, equal_nan=True)
+    assert back.reversed().corners == spline.corners and len(spline.corners) == 2
+    assert np.array_equal(back.starts, spline.ends[::-1]) and np.array_equal(back.sweeps, -spline.sweeps[::-1])
+    assert back.distance(spline.sample()).max() <= 1e-12 and spline.distance(back.sample()).max() <= 1e-12
+    assert np.allclose(np.sort(back.tangent_jumps()), np.sort(spline.tangent_jumps()), atol=1e-12)
+
+
+def test_neighbours_share_the_arcs_of_their_border_exactly():
+    chosen = circlecut.scheme("lian4")
+    splines = circlecut.arcs.limit_collection(chosen, TWO_SQUARES, [True, True], circlecut.Options(tolerance=1e-3))
+    left, right = ({tuple(sorted([tuple(p[:2]), tuple(p[2:4])])) for p in s.pieces.tolist()} for s in splines)
+    border = left & right
+    assert border, "the border x = 1 is one spline, run both ways"
+    for piece in border:
+        assert piece[0][0] == piece[1][0] == 1.0, "the border is the straight line x = 1, its ends exact"
+    samples = [s.sample() for s in splines]
+    on_border = [{tuple(p) for p in s.tolist() if p[0] == 1.0} for s in samples]
+    assert on_border[0] == on_border[1] and {(1.0, 0.0), (1.0, 1.0)} <= on_border[0]
+    for spline, square in zip(splines, TWO_SQUARES):
+        reference = circlecut.subdivide(square, "lian4", 12, keep_ends=False)
+        assert spline.distance(reference).max() > 1e-3, "alone, the border would bulge: here it is kept"
+        assert len(spline.corners) == 2, "the tangent may jump at the two nodes, nowhere else"
+    alone = circlecut.arcs.limit_collection(
+        chosen, TWO_SQUARES, [True, True], circlecut.Options(tolerance=1e-3, topology=False)
+    )
+    assert all(not s.corners for s in alone)
+    assert np.allclose(alone[1].sample() - [1, 0], alone[0].sample(), atol=1e-12), "each square on its own"
+
+
+def test_a_map_with_arcs_is_written_with_its_borders_shared(tmp_path):
+    source = tmp_path / "map.geojson"
+    polygons = [{"type": "Polygon", "coordinates": [s.tolist() + s[:1].tolist()]} for s in TWO_SQUARES]
+    features = [{"type": "Feature", "properties": {}, "geometry": g} for g in polygons]
+    source.write_text(json.dumps({"type": "FeatureCollection", "features": features}))
+    coordinates = []
+    for flag in ([], ["--no-topology"]):
+        out = tmp_path / "out.wkt"
+        result = _cli("smooth", source, "-o", out, "--arcs", "--tolerance", "0.001", *flag)
+        assert result.returncode == 0, result.stderr
+        lines = out.read_text().splitlines()
+        assert len(lines) == 2 and all(line.startswith("CURVEPOLYGON(") for line in lines)
+        tokens = [set(re.findall(r"-?[\d.]+(?:e-?\d+)? -?[\d.]+(?:e-?\d+)?", line)) for line in lines]
+        coordinates.append(tokens[0] & tokens[1])
+        if not flag:
+            assert all("1 0, 1 1" in line or "1 1, 1 0" in line for line in lines), "the border, straight"
+    assert coordinates[0] == {"1 0", "1 1"}, "both polygons pass through the nodes"
+    assert not coordinates[1], "each fitted alone, the squares share no point"

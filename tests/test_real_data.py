@@ -13,6 +13,7 @@ import pytest
 
 import circlecut
 import realdata
+from circlecut.formats import convert, read
 from support import SCHEMES
 
 shapely = pytest.importorskip("shapely")
@@ -199,3 +200,40 @@ def test_icons_keep_their_outline_where_their_corners_are_kept(icons, name):
     assert np.mean(errors <= 0.02) >= 0.88 and errors.max() <= 0.08
     tight = np.array([e for e, _ in _smoothing_errors(icons, scheme=name, levels=3, keep_corners=30)]) + 1.42e-3
     assert tight.max() <= 0.04
+
+
+def _pieces(spline):
+    """Each piece of a spline by its two ends, whichever way it is run."""
+    return {tuple(sorted([tuple(p[0:2]), tuple(p[2:4])])) for p in spline.pieces.tolist()}
+
+
+@pytest.mark.parametrize("name", ["lian4", "chaikin"])
+@pytest.mark.parametrize("tolerance", [1e-2, 1e-3])
+def test_arcs_of_a_map_keep_every_shared_border_and_stay_valid(world110, name, tolerance):
+    document, (defect_in, valid_in) = world110
+    chosen = circlecut.scheme(name)
+
+    def fitted(topology):
+        doc = read(json.dumps(document), "geojson")
+        splines = circlecut.arcs.limit_collection(
+            chosen,
+            [c.array() for c in doc.curves],
+            [c.closed for c in doc.curves],
+            circlecut.Options(tolerance=tolerance, topology=topology),
+        )
+        for curve, spline in zip(doc.curves, splines):
+            curve.points = spline.sample() if len(spline) else curve.array()
+        return splines, _defects(_geometries(json.loads(convert(doc, "geojson"))))
+
+    splines, (defect_out, valid_out) = fitted(True)
+    assert not (defect_out & ~defect_in).any(), f"borders broke at features {np.flatnonzero(defect_out & ~defect_in)}"
+    assert not (valid_in & ~valid_out).any(), f"polygons became invalid: {np.flatnonzero(valid_in & ~valid_out)}"
+    for spline in splines:
+        if len(spline):
+            jumps = np.delete(spline.tangent_jumps(), [(c - 1) % len(spline) for c in spline.corners])
+            assert jumps.size == 0 or jumps.max() <= 1e-9
+    pieces = [_pieces(s) for s in splines]
+    shared = sum(len(a & b) for i, a in enumerate(pieces) for b in pieces[i + 1 :])
+    assert shared > 500, "neighbours share the arcs of their border"
+    _, (defect_alone, _) = fitted(False)
+    assert (defect_alone & ~defect_in).sum() > 100, "fitted one by one, neighbours' arcs differ"

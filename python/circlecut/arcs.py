@@ -15,17 +15,20 @@ greedily); ``limit`` fits a scheme's limit curve itself, refining as far as the 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _native
+from . import _native, arcgraph
 from ._checks import as_points, as_positive
 from .accuracy import choose_level
 from .corners import corner_indices, is_still, pieces
-from .errors import InputError
+from .errors import InputError, relabel
 from .options import Options
+
+Progress = Callable[[int, int], None]
 
 
 class ArcSpline:
@@ -102,15 +105,21 @@ class ArcSpline:
 
     def sample(self, max_angle: float = math.radians(1), max_step: float | None = None) -> NDArray[np.float64]:
         """A polyline through the spline: every piece cut into parts turning by at most ``max_angle``
-        (radians) and no longer than ``max_step`` (if given); closed, the start is not repeated."""
+        (radians) and no longer than ``max_step`` (if given); closed, the start is not repeated.
+        A piece gives the same points whichever way it is run (each is evaluated from the smaller
+        of its ends), so curves that share pieces (``limit_collection``) share their samples exactly."""
         out = []
         lengths = self.piece_lengths()
         for k in range(len(self)):
             parts = max(1, math.ceil(abs(self.sweeps[k]) / max_angle))
             if max_step is not None:
                 parts = max(parts, math.ceil(lengths[k] / max_step))
-            t = np.arange(parts) / parts
-            out.append(ArcSpline(np.repeat(self.pieces[k : k + 1], parts, 0), False)._along(t))
+            piece = self.pieces[k : k + 1]
+            steps = np.arange(1, parts)
+            if tuple(piece[0, 2:4]) < tuple(piece[0, 0:2]):
+                piece, steps = ArcSpline(piece, False).reversed().pieces, parts - steps
+            inner = ArcSpline(np.repeat(piece, len(steps), 0), False)._along(steps / parts)
+            out.append(np.vstack([self.starts[k : k + 1], inner]))
         if not self.closed and len(self):
             out.append(self.ends[-1:])
         return np.vstack(out) if out else np.zeros((0, 2))
@@ -137,6 +146,15 @@ class ArcSpline:
                 d = np.hypot(*(p - (a + t[:, None] * e)).T)
             best = np.minimum(best, d)
         return best
+
+    def reversed(self) -> ArcSpline:
+        """The same spline run the other way: pieces in reverse order, each from its end to its start
+        (an arc's sweep negated); the same coordinates, so two curves that share it share it exactly."""
+        flipped = self.pieces[::-1][:, [2, 3, 0, 1, 4, 5, 6]].copy()
+        flipped[:, 6] = -flipped[:, 6]
+        count = len(self)
+        corners = sorted({(count - c) % count if self.closed else count - c for c in self.corners} - {count})
+        return ArcSpline(flipped, self.closed, tuple(corners))
 
     def tangent_jumps(self) -> NDArray[np.float64]:
         """The angle (radians) between the tangents either side of every joint (closed: the closing
@@ -208,6 +226,99 @@ def limit(chosen: Any, points: ArrayLike, closed: bool, options: Options) -> Arc
     return ArcSpline(joined, closed, tuple(c for c in corners if c < len(joined)))
 
 
+def limit_collection(
+    chosen: Any,
+    curves: Sequence[ArrayLike],
+    closed: Sequence[bool],
+    options: Options,
+    *,
+    shared: bool = True,
+    labels: Sequence[str | None] | None = None,
+    progress: Progress | None = None,
+) -> list[ArcSpline]:
+    """Every curve's limit arc spline (``limit``), as one collection: when ``shared`` (a map) and
+    ``options.topology``, every border two or more curves run along is fitted once (``arcgraph``, as
+    ``smooth_collection`` smooths it once) and each curve is made of those splines, forward or
+    reversed, so neighbours share exactly the same arcs. Where a curve passes from one border to
+    the next (a node of the graph) the tangent may jump: the joint is one of its ``corners``.
+    Errors name a curve by its label (``labels``, default ``curve N``)."""
+
+    def name(i: int) -> str:
+        return (labels[i] if labels is not None else None) or f"curve {i}"
+
+    arrays = []
+    for i, c in enumerate(curves):
+        try:
+            arrays.append(as_points(c))
+        except InputError as exc:
+            raise relabel(exc, name(i), curve=i) from None
+    flags = np.array([bool(c) for c in closed], dtype=bool)
+    done = 0
+    total = len(arrays)
+    out: list[ArcSpline | None] = [None] * len(arrays)
+    topology = shared and options.topology and len(arrays) > 1 and all(np.isfinite(c).all() for c in arrays)
+    if topology and (options.snap is not None or arcgraph.shares_vertices(arrays, flags)):
+        graph, seen = arcgraph.build(arrays, flags, options.snap)
+        if graph.shares():
+            marked = _marked(arrays, options)
+            runs = {arc: i for i in reversed(range(len(graph.uses))) for arc, _ in graph.uses[i] or ()}
+            fitted = []
+            for k, arc in enumerate(graph.arcs):
+                hits = [i for i, (x, y) in enumerate(arc.tolist()) if (x, y) in marked]
+                arc_options = options.with_(keep_ends=True, corners=tuple(hits) if hits else None)
+                try:
+                    fitted.append(limit(chosen, arc, bool(graph.closed[k]), arc_options))
+                except InputError as exc:
+                    raise relabel(exc, f"{name(runs.get(k, 0))} (arc {k})", curve=runs.get(k)) from None
+            for i, uses in enumerate(graph.uses):
+                if uses is not None:
+                    out[i] = _joined([fitted[a] if forward else fitted[a].reversed() for a, forward in uses], flags[i])
+                    done += 1
+                    if progress is not None:
+                        progress(done, total)
+            arrays = seen
+    for i, points in enumerate(arrays):
+        if out[i] is None and len(points) == 0:
+            out[i] = ArcSpline(np.zeros((0, 7)), bool(flags[i]))
+        elif out[i] is None:
+            try:
+                out[i] = limit(chosen, points, bool(flags[i]), options)
+            except InputError as exc:
+                raise relabel(exc, name(i), curve=i) from None
+            done += 1
+            if progress is not None:
+                progress(done, total)
+    return [spline if spline is not None else ArcSpline(np.zeros((0, 7)), False) for spline in out]
+
+
+def _marked(curves: Sequence[NDArray[np.float64]], options: Options) -> set[tuple[float, float]]:
+    """The points ``options.corners`` names (vertex indices of every curve), to find on the arcs."""
+    marked: set[tuple[float, float]] = set()
+    for points in curves:
+        for index in options.corners or ():
+            if 0 <= index < len(points):
+                marked.add((float(points[index][0]), float(points[index][1])))
+    return marked
+
+
+def _joined(parts: Sequence[ArcSpline], closed: bool) -> ArcSpline:
+    """Splines end to end; each junction is a corner (a closed curve's closing one too, unless it is
+    one closed spline)."""
+    if len(parts) == 1 and parts[0].closed:
+        return ArcSpline(parts[0].pieces, closed, parts[0].corners)
+    pieces: list[NDArray[np.float64]] = []
+    corners: list[int] = []
+    start = 0
+    for part in parts:
+        if start or closed:
+            corners.append(start)
+        corners.extend(start + c for c in part.corners if c)
+        pieces.append(part.pieces)
+        start += len(part)
+    joined = np.vstack(pieces) if pieces else np.zeros((0, 7))
+    return ArcSpline(joined, closed, tuple(sorted({c for c in corners if c < len(joined)})))
+
+
 def _fit_limit(
     chosen: Any, points: NDArray[np.float64], closed: bool, keep_ends: bool, options: Options, tolerance: float
 ) -> ArcSpline:
@@ -218,8 +329,14 @@ def _fit_limit(
     room = tolerance - bound
     if chosen.preserves == "incircle" and not chosen._layout.carries_normals and level > 0:
         at, along = _native.touch_points(curve, closed, keep_ends)
-        return ArcSpline(_native.fit_arcs(at, room, closed, along), closed)
-    return ArcSpline(_native.fit_arcs(curve, room, closed, None), closed)
+        pieces = _native.fit_arcs(at, room, closed, along)
+    else:
+        pieces = _native.fit_arcs(curve, room, closed, None)
+    if keep_ends and not closed and len(pieces):
+        # The kept ends are the polygon's own, not their rounding through the level's arithmetic:
+        # curves that meet there (a map's borders at a node) then meet exactly.
+        pieces[0, 0:2], pieces[-1, 2:4] = points[0], points[-1]
+    return ArcSpline(pieces, closed)
 
 
-__all__ = ["ArcSpline", "fit", "limit"]
+__all__ = ["ArcSpline", "fit", "limit", "limit_collection"]

@@ -14,8 +14,8 @@ from typing import Any, NoReturn, TextIO
 
 from ._native import __version__
 from .api import smooth_curves
-from .arcs import limit
-from .errors import InputError, InternalError, MissingDependencyError, relabel
+from .arcs import limit_collection
+from .errors import InputError, InternalError, MissingDependencyError
 from .formats import FORMATS, ReadSettings, WriteSettings, convert, detect, format_of, read, require_arcs
 from .formats.files import read_text, write_atomic
 from .formats.gcode import Machine
@@ -331,21 +331,26 @@ def _smooth(args: argparse.Namespace) -> None:
 
 
 def _arcs(document: Any, chosen: Any, options: Options, target: str, progress: Any) -> None:
-    """Every curve of the document as the arc spline of its limit curve (``circlecut.arcs.limit``),
-    each on its own; the curve's points become a polyline through the arcs."""
+    """Every curve of the document as the arc spline of its limit curve (``circlecut.arcs``), a
+    map's shared borders fitted once; the curve's points become a polyline through the arcs."""
     require_arcs(target)
     if options.tolerance is None:
         raise InputError("--arcs needs --tolerance: the distance the arcs may keep from the limit curve")
     if options.levels is not None or options.max_segment is not None:
         raise InputError("--arcs fits the limit curve within --tolerance: give no --levels or --max-segment")
-    for index, curve in enumerate(document.curves):
-        try:
-            spline = limit(chosen, curve.array(), curve.closed, options)
-        except InputError as exc:
-            raise relabel(exc, curve.where or f"curve {index}", curve=index) from None
+    curves = document.curves
+    splines = limit_collection(
+        chosen,
+        [curve.array() for curve in curves],
+        [curve.closed for curve in curves],
+        options,
+        shared=document.shares_borders,
+        labels=[curve.where for curve in curves],
+        progress=progress.update,
+    )
+    for curve, spline in zip(curves, splines):
         curve.arcs = spline
         curve.points = spline.sample() if len(spline) else curve.array()
-        progress.update(index + 1, len(document.curves))
 
 
 def _info(args: argparse.Namespace) -> str:

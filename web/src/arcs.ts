@@ -79,18 +79,15 @@ export function biarc(p1: Point, t1: Point, p2: Point, t2: Point): [Piece, Piece
   const vv = lengthSquared(v);
   if (vv === 0) return null;
   const vt = dot(v, t);
-  const denominator = 2 * (1 - dot(t1, t2));
-  let d: number;
-  if (Math.abs(denominator) <= 1e-12) {
-    const vt2 = dot(v, t2);
-    if (Math.abs(vt2) <= 1e-12 * Math.sqrt(vv)) {
-      const joint: Point = [p1[0] + v[0] * 0.5, p1[1] + v[1] * 0.5];
-      return [fromTangent(p1, t1, joint), fromTangent(joint, [-t1[0], -t1[1]], p2)];
-    }
-    d = vv / (4 * vt2);
-  } else {
-    d = (-vt + Math.sqrt(vt * vt + denominator * vv)) / denominator;
+  // 2 (1 − t1·t2) for unit tangents, without the cancellation of 1 − cos (the core's comment).
+  const dt: Point = [t1[0] - t2[0], t1[1] - t2[1]];
+  const denominator = lengthSquared(dt);
+  if (denominator <= 1e-12 && Math.abs(dot(v, t2)) <= 1e-12 * Math.sqrt(vv)) {
+    const joint: Point = [p1[0] + v[0] * 0.5, p1[1] + v[1] * 0.5];
+    return [fromTangent(p1, t1, joint), fromTangent(joint, [-t1[0], -t1[1]], p2)];
   }
+  const root = Math.sqrt(vt * vt + denominator * vv);
+  const d = vt >= 0 ? vv / (vt + root) : (root - vt) / denominator;
   if (!(d > 0 && Number.isFinite(d))) return null;
   const q1: Point = [p1[0] + t1[0] * d, p1[1] + t1[1] * d];
   const q2: Point = [p2[0] - t2[0] * d, p2[1] - t2[1] * d];
@@ -220,15 +217,14 @@ class Fitter {
   }
 
   oneCircle(spans: Span[]): Span[] | null {
-    const first = spans[0]?.piece;
-    if (first?.kind !== "arc") return null;
-    const r = radius(first);
+    // Arcs only, all turning one way, once round; the circle fitted to the points decides (the core's comment).
+    if (spans.length === 0) return null;
     let turning = 0;
     for (const s of spans) {
-      const p = s.piece;
-      if (p.kind !== "arc" || length(sub(p.centre, first.centre)) > this.tolerance || Math.abs(radius(p) - r) > this.tolerance) return null;
-      turning += p.sweep;
+      if (s.piece.kind !== "arc") return null;
+      turning += s.piece.sweep;
     }
+    if (!spans.every((s) => s.piece.kind === "arc" && s.piece.sweep * turning > 0)) return null;
     if (Math.abs(Math.abs(turning) - 2 * Math.PI) > 1e-6) return null;
     const circle = circleOf(this.points);
     if (!circle) return null;

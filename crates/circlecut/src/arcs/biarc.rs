@@ -16,21 +16,20 @@ pub(crate) fn biarc(p1: Point, t1: Point, p2: Point, t2: Point, straight: f64) -
         return None;
     }
     let vt = v.dot(t);
-    let denominator = 2.0 * (1.0 - t1.dot(t2));
-    let d = if denominator.abs() <= 1e-12 {
-        // Equal tangents: d = |v|² / (4 v·t2), or half circles when v is across them.
-        let vt2 = v.dot(t2);
-        if vt2.abs() <= 1e-12 * vv.sqrt() {
-            let joint = p1 + v * 0.5;
-            return Some([
-                Primitive::from_tangent(p1, t1, joint, straight),
-                Primitive::from_tangent(joint, -t1, p2, straight),
-            ]);
-        }
-        vv / (4.0 * vt2)
-    } else {
-        (-vt + (vt * vt + denominator * vv).sqrt()) / denominator
-    };
+    // 2 (1 − t1·t2) for unit tangents, without the cancellation of 1 − cos when they nearly agree
+    // (an S-bend's inflection), which cost the joint its tangency.
+    let denominator = (t1 - t2).length_squared();
+    if denominator <= 1e-12 && v.dot(t2).abs() <= 1e-12 * vv.sqrt() {
+        // Equal tangents across the chord: two half circles.
+        let joint = p1 + v * 0.5;
+        return Some([
+            Primitive::from_tangent(p1, t1, joint, straight),
+            Primitive::from_tangent(joint, -t1, p2, straight),
+        ]);
+    }
+    // The positive root of denominator d² + 2 (v·t) d − |v|² = 0, in the form that does not cancel.
+    let root = (vt * vt + denominator * vv).sqrt();
+    let d = if vt >= 0.0 { vv / (vt + root) } else { (root - vt) / denominator };
     if !(d > 0.0 && d.is_finite()) {
         return None;
     }
@@ -62,6 +61,21 @@ mod tests {
             assert_eq!((a.start(), b.end()), (p1, p2));
             assert!((a.end() - b.start()).length() < 1e-15);
             assert!(angle(a.start_tangent(), t1) < 1e-12, "{a:?}");
+            assert!(angle(a.end_tangent(), b.start_tangent()) < 1e-12, "{a:?} {b:?}");
+            assert!(angle(b.end_tangent(), t2) < 1e-12, "{b:?}");
+        }
+    }
+
+    #[test]
+    fn an_s_bend_whose_end_tangents_nearly_agree_still_meets_tangentially() {
+        // Tangents 1e-7 rad apart, as at an inflection of a smoothed border: 1 − t1·t2 is 5e-15,
+        // all but lost to rounding when computed as it reads.
+        let t1 = Point::new(1.0, 0.0);
+        let t2 = Point::new(1e-7f64.cos(), 1e-7f64.sin());
+        for p2 in [Point::new(1.0, 0.3), Point::new(0.2, -0.05), Point::new(89.9, 25.7)] {
+            let p1 = Point::new(0.0, 0.0);
+            let [a, b] = biarc(p1, t1, p2, t2, 1e-10).unwrap();
+            assert!((a.end() - b.start()).length() < 1e-15);
             assert!(angle(a.end_tangent(), b.start_tangent()) < 1e-12, "{a:?} {b:?}");
             assert!(angle(b.end_tangent(), t2) < 1e-12, "{b:?}");
         }

@@ -307,24 +307,23 @@ impl Fitter<'_> {
 
     /// A closed spline of arcs of one circle, as two half circles of the circle fitted to the points.
     fn one_circle(&self, pieces: &[Piece]) -> Option<Vec<Piece>> {
-        let first = pieces.first()?.primitive;
-        let centre = match first {
-            Primitive::Arc { centre, .. } => centre,
-            Primitive::Line { .. } => return None,
-        };
-        let radius = first.radius()?;
+        // Arcs only, all turning one way, once round: a candidate. The circle fitted to the points
+        // decides (it must cover them all); the arcs' own centres do not, since a short arc's centre
+        // is poorly determined by its ends and tangents.
         let turning: f64 = pieces
             .iter()
             .map(|p| match p.primitive {
-                Primitive::Arc { sweep, centre: c, .. }
-                    if (c - centre).length() <= self.tolerance
-                        && (p.primitive.radius()? - radius).abs() <= self.tolerance =>
-                {
-                    Some(sweep)
-                }
-                _ => None,
+                Primitive::Arc { sweep, .. } => Some(sweep),
+                Primitive::Line { .. } => None,
             })
             .sum::<Option<f64>>()?;
+        let one_way = pieces.iter().all(|p| match p.primitive {
+            Primitive::Arc { sweep, .. } => sweep * turning > 0.0,
+            Primitive::Line { .. } => false,
+        });
+        if !one_way {
+            return None;
+        }
         if (turning.abs() - std::f64::consts::TAU).abs() > 1e-6 {
             return None;
         }
