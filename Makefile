@@ -6,7 +6,8 @@ export VIRTUAL_ENV := $(abspath $(VENV))
 
 # The Python tools, pinned where their output is checked (formatting, types).
 PYTHON_TOOLS := "maturin>=1.5,<2" "numpy>=1.24" "pytest>=7" "hypothesis>=6.80" "matplotlib>=3.7" "shapely>=2" \
-	"geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1" "pygcode>=0.2" "ruff==0.17.7" "mypy==2.4.1" "build>=1.2" "twine>=5"
+	"geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1" "pygcode>=0.2" "pyarrow>=14" "pyogrio>=0.7" \
+	"dask[dataframe,distributed]>=2024.1" "dask-geopandas>=0.4" "ruff==0.17.7" "mypy==2.4.1" "build>=1.2" "twine>=5"
 # What the extension is built from: it is rebuilt only when one of these changes.
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
 PY_DIRS := python tests tools bench
@@ -37,7 +38,13 @@ test: test-rust test-python test-web
 test-rust:
 	cargo test -p circlecut --quiet
 
-test-python: install
+# PostGIS reads the WKT curves back in the tests (Debian's packages, installed with apt when missing).
+POSTGIS := /usr/share/postgresql/15/extension/postgis.control
+$(POSTGIS):
+	if [ "$$(id -u)" = 0 ]; then apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql-15-postgis-3; \
+	else sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql-15-postgis-3; fi
+
+test-python: install $(POSTGIS)
 	$(BIN)/python -m pytest
 
 # The TypeScript port and the editor: npm packages from the lock file, Debian's chromium for the

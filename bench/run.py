@@ -338,7 +338,8 @@ def main(argv=None):
                 scaling.append((name, len(out), t))
 
     arcs = arc_rows(args.smoke)
-    text = report(rows, memory, scaling, maps, arcs)
+    cluster = dask_rows(args.smoke, workdir)
+    text = report(rows, memory, scaling, maps, arcs, cluster)
     print(text)
     if not args.smoke:
         tmp = args.output + ".tmp"
@@ -346,6 +347,69 @@ def main(argv=None):
             handle.write(text)
         os.replace(tmp, args.output)
     return 0
+
+
+def dask_rows(smoke, workdir):
+    """(f): a synthetic GeoParquet (200k polygons of 50 vertices, 10M vertices, 16 partitions) read,
+    smoothed by lian4 at 2 levels and written: by one process (geopandas and the batch API), and on a
+    LocalCluster of 1 and 2 worker processes (one thread each), with topology off (each partition where
+    it lies) and on (the driver gathers the geometry; the levels go to the workers). Median of 3 (one
+    run with topology on); peak resident memory per worker over its runs, and of the single process."""
+    try:
+        import logging
+        import resource
+
+        import dask_geopandas
+        import distributed
+        import geopandas
+        import shapely
+
+        from circlecut.integrations import dask as cluster_smoothing
+        from circlecut.integrations import shapely as geo
+    except ImportError:
+        return None
+    m, k, parts, repeats = (2_000, 50, 4, 1) if smoke else (200_000, 50, 16, 3)
+    rng = np.random.default_rng(11)
+    geometry = shapely.polygons(polygons(m, k, rng).reshape(m, k, 2))
+    frame = geopandas.GeoDataFrame({"id": np.arange(m)}, geometry=geometry, crs="EPSG:3857")
+    source = os.path.join(workdir, "big.parquet")
+    dask_geopandas.from_geopandas(frame, npartitions=parts).to_parquet(source)
+    target = os.path.join(workdir, "smooth.parquet")
+    parts_target = os.path.join(workdir, "smooth-parts.parquet")
+
+    def here():
+        geo.smooth(geopandas.read_parquet(source), "lian4", 2).to_parquet(target)
+
+    t_single, _ = median_time(here, repeats)
+    peak_single = peak_memory(
+        f"geo.smooth(geopandas.read_parquet({source!r}), 'lian4', 2).to_parquet({target!r})",
+        "import geopandas\nfrom circlecut.integrations import shapely as geo",
+    )
+    rows = [("one process", "", t_single, peak_single)]
+    for workers in (1, 2):
+        with (
+            distributed.LocalCluster(
+                n_workers=workers,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=":0",
+                silence_logs=logging.CRITICAL,
+            ) as cluster,
+            distributed.Client(cluster) as client,
+        ):
+            for topology in (False, True):
+
+                def there(topology=topology):
+                    ddf = dask_geopandas.read_parquet(source)
+                    shutil.rmtree(parts_target, ignore_errors=True)
+                    cluster_smoothing.smooth(ddf, "lian4", 2, topology=topology).to_parquet(parts_target)
+
+                # Topology on is the slow path by far (see the table): one run of it is enough to say so.
+                t, _ = median_time(there, 1 if topology else repeats)
+                peaks = client.run(lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+                rows.append((f"{workers} worker{'s' if workers > 1 else ''}", topology, t, max(peaks.values())))
+        shutil.rmtree(parts_target, ignore_errors=True)
+    return {"polygons": m, "vertices": m * k, "partitions": parts, "rows": rows}
 
 
 def arc_rows(smoke):
@@ -419,7 +483,7 @@ def _rings(geometry):
     return [r for polygon in geometry["coordinates"] for r in polygon]
 
 
-def report(rows, memory, scaling, maps=None, arcs=None) -> str:
+def report(rows, memory, scaling, maps=None, arcs=None, cluster=None) -> str:
     sol = max((r["rate"] for r in rows if r["contender"].startswith("speed of light")), default=float("nan"))
     lines = [
         "# circlecut benchmarks",
@@ -504,6 +568,22 @@ def report(rows, memory, scaling, maps=None, arcs=None) -> str:
                 f"| {label} | {tolerance:g} | {segments:,} | {pieces:,} | {segments / max(pieces, 1):.2f} | "
                 f"{polyline_time:.2f} s | {arc_time:.2f} s |"
             )
+    if cluster:
+        single = cluster["rows"][0][2]
+        lines += [
+            "",
+            f"(f) A GeoParquet of {cluster['polygons']:,} polygons, {cluster['vertices']:,} vertices in "
+            f"{cluster['partitions']} partitions, read, smoothed (lian4, 2 levels) and written: by one process, "
+            "and on a Dask LocalCluster of worker processes (one thread each). Topology off: each partition "
+            "where it lies; on: the driver gathers the geometry, the workers compute the levels (one run). Peak: "
+            "resident memory of the process, or of the largest worker, over its runs.",
+            "",
+            "| engine | topology | median | speed-up | peak memory |",
+            "|---|---|---|---|---|",
+        ]
+        for label, topology, t, peak in cluster["rows"]:
+            mark = "" if topology == "" else ("on" if topology else "off")
+            lines.append(f"| {label} | {mark} | {t:.2f} s | {single / t:.2f} | {peak / 2**20:.0f} MiB |")
     peers_seen = {r["contender"] for r in rows}
     missing = [
         name

@@ -269,6 +269,42 @@ def test_wkt_curves_name_every_arc_by_three_points_on_it(tmp_path):
     assert _polyline_distance(coords, reference, True).max() <= 0.01
 
 
+def test_wkt_curves_are_read_back_by_postgis(tmp_path):
+    import postgis
+
+    source = tmp_path / "shapes.json"
+    road = [[0, 0], [10, 0], [20, 0], [25, 5], [25, 15], [30, 20]]
+    source.write_text(
+        json.dumps(
+            [
+                {"points": (ex.QUADRILATERAL * 10).tolist(), "closed": True},
+                {"points": road, "closed": False},
+            ]
+        )
+    )
+    out = tmp_path / "out.wkt"
+    result = _cli("smooth", source, "-o", out, "--arcs", "--tolerance", "0.01")
+    assert result.returncode == 0, result.stderr
+    lines = out.read_text().splitlines()
+    assert lines[0].startswith("CURVEPOLYGON(") and lines[1].startswith("COMPOUNDCURVE(")
+    references = [
+        (circlecut.subdivide(ex.QUADRILATERAL * 10, "lian4", 11), True),
+        (circlecut.subdivide(road, "lian4", 11, closed=False), False),
+    ]
+    with postgis.server() as sql:
+        for line, (reference, closed) in zip(lines, references):
+            g = f"ST_GeomFromText('{line}')"
+            valid, arcs, text = sql(
+                f"SELECT ST_IsValid({g}), ST_HasArc({g}), ST_AsGeoJSON(ST_CurveToLine({g}, 1e-6, 1, 1), 15);"
+            ).split("|")
+            assert valid == "t" and arcs == "t"
+            geometry = json.loads(text)
+            points = np.array(geometry["coordinates"][0] if closed else geometry["coordinates"], dtype=float)
+            # PostGIS's own linearisation (within 1e-6) against the limit curve (level 11, within 1e-5).
+            assert _polyline_distance(points, reference, closed).max() <= 0.01 + 2e-5
+            assert _polyline_distance(reference, points, closed).max() <= 0.01 + 2e-5
+
+
 @pytest.mark.parametrize("target", ["out.geojson", "out.csv", "out.json"])
 def test_arcs_into_a_format_without_arcs_is_refused_in_one_line(tmp_path, target):
     result = _cli("smooth", _doc(tmp_path), "-o", tmp_path / target, "--arcs", "--tolerance", "0.01")

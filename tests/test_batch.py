@@ -76,14 +76,38 @@ def test_levels_zero_copies_and_a_python_rule_runs_curve_by_curve():
         ),
     ],
 )
-def test_bad_batches_name_the_curve_or_offset(coords, offsets, closed, message):
+@pytest.mark.parametrize("as_array", [False, True], ids=["list", "int64 array"])
+def test_bad_batches_name_the_curve_or_offset(coords, offsets, closed, message, as_array):
+    # int64 offsets and bool flags go to the core in one call: it names what is wrong in the same words.
+    offsets = np.asarray(offsets) if as_array else offsets
+    closed = np.asarray(closed) if as_array and not isinstance(closed, str) else closed
     with pytest.raises(circlecut.InputError, match=message):
         circlecut.subdivide_many(coords, offsets, "lian4", 2, closed=closed)
+
+
+@pytest.mark.parametrize("name", SCHEMES)
+@settings(max_examples=10, deadline=None)
+@given(parts=curves, flags=st.lists(st.booleans(), min_size=12, max_size=12), keep_ends=st.booleans())
+def test_one_native_call_for_the_whole_array_equals_the_curve_by_curve_path(name, parts, flags, keep_ends):
+    chosen = circlecut.scheme(name)
+    closed = np.array(flags[: len(parts)])
+    if any(len(p) < chosen.min_points(closed=c, keep_ends=keep_ends) for p, c in zip(parts, closed)):
+        return
+    coords = np.array([xy for p in parts for xy in p], dtype=np.float64)
+    offsets = np.concatenate([[0], np.cumsum([len(p) for p in parts])]).astype(np.int64)
+    whole, whole_offsets = circlecut.subdivide_many(coords, offsets, name, 2, closed=closed, keep_ends=keep_ends)
+    arrays = [np.array(p, dtype=np.float64) for p in parts]
+    each, each_offsets = circlecut.subdivide_many(arrays, None, name, 2, closed=closed, keep_ends=keep_ends)
+    np.testing.assert_array_equal(whole, each)
+    np.testing.assert_array_equal(whole_offsets, each_offsets)
 
 
 def test_the_budget_counts_the_whole_batch():
     parts = [[[0, 0], [1, 0], [0, 1]]] * 10
     with pytest.raises(circlecut.InputError, match="would have 480 points after 4 levels, over the budget of 100"):
         circlecut.subdivide_many(parts, None, "chaikin", 4, max_points=100)
+    coords, offsets = np.array(parts * 1, dtype=np.float64).reshape(-1, 2), np.arange(0, 31, 3)
+    with pytest.raises(circlecut.TooManyPointsError, match=r"480 .*over the budget of 100"):
+        circlecut.subdivide_many(coords, offsets, "chaikin", 4, max_points=100)
     with pytest.raises(circlecut.InputError, match="coords must be a list"):
         circlecut.subdivide_many(np.zeros((3, 2)), None)

@@ -81,6 +81,13 @@ def subdivide_many(
     [0, 12, 20]
     """
     chosen, opts = resolve_scheme(scheme, levels, options, settings)
+    if _one_call(chosen, opts, coords, offsets, closed):
+        # Fixed levels, no corners: the whole ragged array in one native call, which checks it in one
+        # pass and names a bad curve by its index; nothing per curve in Python.
+        points = np.require(coords, np.float64, ["C", "A"])
+        cuts = np.require(offsets, np.int64, ["C", "A"])
+        flags = np.require(np.atleast_1d(closed), np.bool_, ["C", "A"])
+        return chosen._batch(points, cuts, flags, opts.level_count, opts.run())
     curves = _curves(coords, offsets)
     flags = np.asarray(closed)
     if flags.dtype != np.bool_ or flags.ndim > 1:
@@ -92,6 +99,25 @@ def subdivide_many(
             index=0,
         )
     return smooth_arrays(chosen, curves, np.broadcast_to(flags, len(curves)), opts)
+
+
+def _one_call(chosen: Any, opts: Options, coords: Any, offsets: Any, closed: Any) -> bool:
+    """Whether ``subdivide_many`` can hand the ragged array to the core as it is."""
+    return (
+        isinstance(chosen, Scheme)
+        and not opts.by_accuracy
+        and opts.corners is None
+        and opts.keep_corners is None
+        and isinstance(coords, np.ndarray)
+        and coords.dtype == np.float64
+        and coords.ndim == 2
+        and coords.shape[1:] == (2,)
+        and isinstance(offsets, np.ndarray)
+        and offsets.dtype == np.int64
+        and offsets.ndim == 1
+        and np.asarray(closed).dtype == np.bool_
+        and np.ndim(closed) <= 1
+    )
 
 
 def _curves(coords: Any, offsets: ArrayLike | None) -> list[NDArray[np.float64]]:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+import warnings
 from collections.abc import Sequence
 from typing import Any, NoReturn, TextIO
 
@@ -16,7 +17,7 @@ from ._native import __version__
 from .api import smooth_curves
 from .arcs import limit_collection
 from .errors import InputError, InternalError, MissingDependencyError
-from .formats import FORMATS, ReadSettings, WriteSettings, convert, detect, format_of, read, require_arcs
+from .formats import FORMATS, ReadSettings, WriteSettings, convert, datasets, detect, format_of, read, require_arcs
 from .formats.files import read_text, write_atomic
 from .formats.gcode import Machine
 from .options import DEFAULT_MAX_POINTS, Options
@@ -199,6 +200,25 @@ def _parser() -> argparse.ArgumentParser:
     smooth.add_argument(
         "--z-cut", type=float, default=-1.0, help="G-code: cutting depth (default -1); e.g. --z-cut -0.5"
     )
+    smooth.add_argument(
+        "--engine",
+        choices=("local", "dask"),
+        default="local",
+        help="datasets (.parquet, .gpkg, .shp, .fgb): smooth here, or on a Dask cluster (needs circlecut[dask]); "
+        "e.g. --engine dask",
+    )
+    smooth.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="--engine dask: the scheduler of a running cluster (default: a local cluster of processes); "
+        "e.g. --scheduler tcp://10.0.0.5:8786",
+    )
+    smooth.add_argument(
+        "--workers",
+        type=int,
+        help="--engine dask without --scheduler: worker processes of the local cluster (default: one per "
+        "core); e.g. --workers 2",
+    )
     smooth.add_argument("-q", "--quiet", action="store_true", help="no progress bar on stderr; e.g. -q")
 
     info = sub.add_parser("info", help="count the curves and vertices of a file and the points per level")
@@ -293,6 +313,11 @@ def _smooth(args: argparse.Namespace) -> None:
         snap=args.snap,
         on_invalid=args.on_invalid,
     )
+    if datasets.kind(args.input) or datasets.kind(args.output):
+        _smooth_dataset(args, chosen, options)
+        return
+    if args.engine != "local" or args.scheduler is not None or args.workers is not None:
+        raise InputError("--engine dask, --scheduler and --workers are for datasets: .parquet, .gpkg, .shp, .fgb")
     document, source = _read(args)
     target = format_of(args.output, args.to_format, fallback=source)
     machine = Machine(
@@ -351,6 +376,42 @@ def _arcs(document: Any, chosen: Any, options: Options, target: str, progress: A
     for curve, spline in zip(curves, splines):
         curve.arcs = spline
         curve.points = spline.sample() if len(spline) else curve.array()
+
+
+def _smooth_dataset(args: argparse.Namespace, chosen: Any, options: Options) -> None:
+    """A GIS dataset smoothed into another (``formats.datasets``), here or on a Dask cluster; errors
+    name the input file."""
+    if not (datasets.kind(args.input, also=True) and datasets.kind(args.output, also=True)):
+        raise InputError(
+            f"a dataset is read from and written to a dataset ({', '.join(datasets.KINDS)}, or .geojson): "
+            f"give -o out.parquet, say (got {args.input} and {args.output or 'stdout'})"
+        )
+    if args.arcs:
+        raise InputError(f"{args.output}: the dataset formats have no arcs: give -o .svg, .dxf, .gcode or .wkt")
+    if args.workers is not None and args.workers < 1:
+        raise InputError(f"--workers must be at least 1, got {args.workers}")
+    if args.engine != "dask" and (args.scheduler is not None or args.workers is not None):
+        raise InputError("--scheduler and --workers go with --engine dask")
+    with warnings.catch_warnings():
+        # The readers warn of NaN coordinates and the like: the error that follows says it in one line.
+        warnings.simplefilter("ignore", RuntimeWarning)
+        try:
+            if args.engine == "dask":
+                from .integrations import dask as dask_engine
+
+                dask_engine.smooth_file(
+                    args.input, args.output, chosen, options, scheduler=args.scheduler, workers=args.workers
+                )
+                return
+            from .integrations import shapely as shapely_integration
+
+            frame = datasets.read(args.input)
+            datasets.write(shapely_integration.smooth(frame, chosen, options=options), args.output)
+        except InputError as exc:
+            message = str(exc)
+            if message.startswith((args.input, args.output, "--scheduler")):
+                raise
+            raise type(exc)(f"{args.input}: {message}", index=exc.index, curve=exc.curve) from None
 
 
 def _info(args: argparse.Namespace) -> str:

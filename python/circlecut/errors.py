@@ -32,6 +32,14 @@ class Located(Exception):
         self.curve = curve
         self.label = label
 
+    def __reduce__(self) -> tuple[object, ...]:
+        # Where it is survives pickling (an error raised in a worker process, e.g. Dask's).
+        return _rebuilt, (type(self), str(self), self.index, self.curve, self.label)
+
+
+def _rebuilt(cls: type[Located], message: str, index: int | None, curve: int | None, label: str | None) -> Located:
+    return cls(message, index=index, curve=curve, label=label)
+
 
 class InputError(Located, ValueError):
     """Bad input: the message names the problem and, where there is one, the index."""

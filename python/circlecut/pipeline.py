@@ -7,7 +7,9 @@ document of any format, a GeoDataFrame).
 3. The point budget is checked for the whole call, before the levels are computed.
 4. The levels run as native batch calls, a batch per level and kind of end, of about
    ``CHUNK_POINTS`` input points each (progress is reported between them); with a tolerance, every
-   point the result can do without is dropped.
+   point the result can do without is dropped. Within ``computing_with(engine)`` the engine runs
+   them instead (``integrations.dask`` sends them to a cluster); each job's result depends only on
+   the job, so any split of the jobs gives the same results, bit for bit.
 5. If asked (``on_invalid``), jobs that now cross themselves or one another where their input did
    not are refined less, level by level, down to their input if need be (``reduce``); or the call
    fails naming the curve (``raise``).
@@ -18,7 +20,9 @@ The scheme is any circlecut scheme object (it brings its own ``_run``, ``_batch`
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -50,7 +54,7 @@ class Report:
     held_back_labels: list[str] = field(default_factory=list)
 
 
-class _Job:
+class Job:
     """A curve, or a piece of one, to smooth: its points, closure, ends, the caller's curve, and the
     group of curves it may not cross."""
 
@@ -58,6 +62,42 @@ class _Job:
 
     def __init__(self, points: Points, closed: bool, keep_ends: bool, owner: int, group: int):
         self.points, self.closed, self.keep_ends, self.owner, self.group = points, closed, keep_ends, owner, group
+
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
+        return Job, (self.points, self.closed, self.keep_ends, self.owner, self.group)
+
+
+#: ``engine(chosen, jobs, levels, bounds, options)``: every job's result at its level, in order, as
+#: ``compute_jobs`` gives them; an error names the job by its position (``curve``).
+Engine = Callable[[Any, list[Job], list[int], list[float], Options], list[Points]]
+_ENGINE: ContextVar[Engine | None] = ContextVar("circlecut_engine", default=None)
+
+
+@contextmanager
+def computing_with(engine: Engine) -> Iterator[None]:
+    """Within the block, the levels of every smoothing call are computed by ``engine``."""
+    token = _ENGINE.set(engine)
+    try:
+        yield
+    finally:
+        _ENGINE.reset(token)
+
+
+def compute_jobs(
+    chosen: Any, jobs: list[Job], levels: list[int], bounds: list[float], options: Options
+) -> list[Points]:
+    """The jobs at their levels (step 4), as an engine's worker runs a share of them; an error names
+    the job by its position in ``jobs`` (``curve N: ...``)."""
+
+    def at(error: Exception, position: int) -> Exception:
+        return relabel(error, f"curve {position}", curve=position) if isinstance(error, Located) else error
+
+    # Arrays that crossed a process boundary may come unaligned within the message that carried them.
+    numbered = [
+        Job(np.require(job.points, np.float64, ["C", "A"]), job.closed, job.keep_ends, k, job.group)
+        for k, job in enumerate(jobs)
+    ]
+    return _compute(chosen, numbered, list(range(len(jobs))), levels, bounds, options, at, None)
 
 
 def smooth_arrays(
@@ -96,7 +136,16 @@ def smooth_arrays(
     jobs, plans = _plan(curves, closed, options, blame, group_of, corners)
     levels, bounds = _levels(chosen, jobs, options, blame)
     _check_budget(chosen, jobs, levels, options.max_points)
-    results = _compute(chosen, jobs, list(range(len(jobs))), levels, bounds, options, blame, progress)
+    engine = _ENGINE.get()
+    if engine is None or not jobs:
+        results = _compute(chosen, jobs, list(range(len(jobs))), levels, bounds, options, blame, progress)
+    else:
+        try:
+            # Arrays that crossed a process boundary may come unaligned within the message that carried them.
+            results = [np.require(r, np.float64, ["C", "A"]) for r in engine(chosen, jobs, levels, bounds, options)]
+        except (InputError, MemoryError) as exc:
+            position = getattr(exc, "curve", None)
+            raise blame(exc, jobs[position].owner if position is not None else jobs[0].owner) from None
     held: set[int] = set()
     if on_invalid != "keep" and jobs:
         held = _keep_valid(chosen, jobs, levels, bounds, results, options, blame, on_invalid, name)
@@ -122,9 +171,9 @@ def _plan(
     blame: Callable[[Exception, int], Exception],
     groups: list[int],
     corners: Sequence[Sequence[int] | None] | None,
-) -> tuple[list[_Job], list[Any]]:
+) -> tuple[list[Job], list[Any]]:
     """The jobs, and per curve its job or its pieces (a job index, or a still piece passed through)."""
-    jobs: list[_Job] = []
+    jobs: list[Job] = []
     plans: list[Any] = []
     for i, points in enumerate(curves):
         is_closed = bool(closed[i])
@@ -145,7 +194,7 @@ def _plan(
                 cut = pieces(points, is_closed, np.asarray(found))
         if cut is None:
             plans.append(len(jobs))
-            jobs.append(_Job(points, is_closed, options.keep_ends, i, groups[i]))
+            jobs.append(Job(points, is_closed, options.keep_ends, i, groups[i]))
             continue
         plan: list[Any] = []
         for piece in cut:
@@ -153,13 +202,13 @@ def _plan(
                 plan.append(piece)
             else:
                 plan.append(len(jobs))
-                jobs.append(_Job(piece, False, True, i, groups[i]))
+                jobs.append(Job(piece, False, True, i, groups[i]))
         plans.append(plan)
     return jobs, plans
 
 
 def _levels(
-    chosen: Any, jobs: list[_Job], options: Options, blame: Callable[[Exception, int], Exception]
+    chosen: Any, jobs: list[Job], options: Options, blame: Callable[[Exception, int], Exception]
 ) -> tuple[list[int], list[float]]:
     """Each job's level and the bound on its distance to the limit curve (tolerance only)."""
     if not options.by_accuracy:
@@ -177,7 +226,7 @@ def _levels(
     return levels, bounds
 
 
-def _check_budget(chosen: Any, jobs: list[_Job], levels: list[int], max_points: int) -> None:
+def _check_budget(chosen: Any, jobs: list[Job], levels: list[int], max_points: int) -> None:
     """The whole call's output within the budget, before the levels are computed. A curve the core
     refuses for its own reason (too few points, say) counts as empty here: its batch call names it."""
     sizes: dict[tuple[int, bool, bool, int], int] = {}
@@ -204,7 +253,7 @@ def _check_budget(chosen: Any, jobs: list[_Job], levels: list[int], max_points: 
 
 def _compute(
     chosen: Any,
-    jobs: list[_Job],
+    jobs: list[Job],
     which: list[int],
     levels: list[int],
     bounds: list[float],
@@ -235,12 +284,14 @@ def _compute(
                 if thin is not None:
                     for j in chunk:
                         job = jobs[j]
-                        results[j] = thinned(chosen, job.points, level, job.closed, run, thin, bounds[j])
+                        points = np.ascontiguousarray(job.points, dtype=np.float64)
+                        results[j] = thinned(chosen, points, level, job.closed, run, thin, bounds[j])
                 elif len(chunk) == 1:
                     # A lone curve in a call of its own, telling progress after each of its levels.
                     job = jobs[chunk[0]]
                     tell = None if progress is None else _within(progress, done, len(which))
-                    results[chunk[0]] = chosen._run(job.points, level, job.closed, run, tell)
+                    points = np.ascontiguousarray(job.points, dtype=np.float64)  # an arc may be a view
+                    results[chunk[0]] = chosen._run(points, level, job.closed, run, tell)
                 else:
                     coords, offsets = _ragged([jobs[j].points for j in chunk])
                     flags = np.array([jobs[j].closed for j in chunk], dtype=bool)
@@ -279,7 +330,7 @@ def crossing_pairs(curves: Sequence[Points], closed: Sequence[bool], groups: Seq
 
 def _keep_valid(
     chosen: Any,
-    jobs: list[_Job],
+    jobs: list[Job],
     levels: list[int],
     bounds: list[float],
     results: list[Points],
@@ -320,5 +371,5 @@ def _ragged(arrays: Sequence[Points]) -> tuple[Points, NDArray[np.int64]]:
     offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
     if len(arrays) == 1:
         # One curve (the core's own new array): no copy, which for a large curve costs as much as a level.
-        return arrays[0], offsets
+        return np.require(arrays[0], np.float64, ["C", "A"]), offsets
     return (np.concatenate(arrays) if len(arrays) else np.zeros((0, 2))), offsets

@@ -254,8 +254,23 @@ class Scheme(_Subdivision):
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Scheme) and self._core == other._core
 
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
+        # Pickled by what makes it (for worker processes, e.g. Dask's): its name and parameters, or
+        # a user's linear rules.
+        if self._core.builtin:
+            return _named, (self.name, self.params)
+        return _linear, (self.arity, self.rules, self.vertex_slots, self.name)
+
     def __hash__(self) -> int:
         return hash(self._core)
+
+
+def _named(name: str, params: dict[str, float]) -> Scheme:
+    return scheme(name, **params)
+
+
+def _linear(arity: int, rules: Any, vertex_slots: int, name: str) -> Scheme:
+    return LinearScheme(arity, rules, vertex_slots=vertex_slots, name=name)
 
 
 def LinearScheme(arity: int, rules: Any, *, vertex_slots: int | None = None, name: str = "linear") -> Scheme:

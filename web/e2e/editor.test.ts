@@ -5,6 +5,7 @@ import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync
 import { createServer, type Server } from "node:http";
 import { tmpdir } from "node:os";
 import { extname, join, normalize } from "node:path";
+import { pathToFileURL } from "node:url";
 import { type Browser, chromium, type Page } from "playwright-core";
 import { afterAll, beforeAll, describe, expect, it } from "vitest";
 import { SCHEMES } from "../src/registry.js";
@@ -353,6 +354,43 @@ describe("the editor in chromium", () => {
     writeFileSync(join(OUT, "editor-redraw.json"), `${JSON.stringify(report, null, 1)}\n`);
     console.log(`redraw, 20 control points at 8 levels: ${JSON.stringify(report)}`);
     expect(Number.isFinite(report.medianMs)).toBe(true);
+    await page.close();
+  }, 60_000);
+
+  it("opens from disk: the built page is one self-contained file", async () => {
+    const html = readFileSync(join(DIST, "index.html"), "utf8");
+    expect(html).not.toMatch(/<script[^>]+src=|<link[^>]+rel="stylesheet"/);
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    const problems: string[] = [];
+    page.on("pageerror", (error) => problems.push(String(error)));
+    page.on("console", (line) => {
+      if (line.type() === "error") problems.push(line.text());
+    });
+    await page.goto(pathToFileURL(join(DIST, "index.html")).href);
+    await page.waitForSelector("#canvas circle.handle");
+    expect(problems).toEqual([]);
+    // Styled: the stylesheet's layout (a column filling the window), not the browser's default margin.
+    expect(await page.evaluate(() => getComputedStyle(document.body).display)).toBe("flex");
+    expect(await page.textContent("#count")).toMatch(/points at level 6/);
+    await page.close();
+  }, 60_000);
+
+  it("refuses levels whose output would pass the point limit, saying how many", async () => {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    const pentagon = [
+      [0, 0],
+      [4, 0],
+      [5, 3],
+      [2, 5],
+      [-1, 3],
+    ];
+    await open(page, `#${encodeURIComponent(JSON.stringify({ p: pentagon, c: true, s: "lian3", k: {}, l: 8 }))}`);
+    await page.locator("#levels").fill("10");
+    expect(await page.textContent("#status")).toMatch(/level 10 would draw 295,245 points, over the editor's limit of 250,000/);
+    expect((await drawing(page)).levels).toBe(8);
+    await page.locator("#levels").fill("9");
+    expect((await drawing(page)).levels).toBe(9);
+    expect(await page.textContent("#count")).toBe("98,415 points at level 9");
     await page.close();
   }, 60_000);
 });

@@ -1,7 +1,7 @@
 // The editor's document without a browser: the address, the JSON files it reads, undo and redo.
 import { describe, expect, it } from "vitest";
 import { compute, DEFAULT_LAYERS, exportJson, exportSvg } from "../src/editor/draw.js";
-import { checked, type Drawing, fromHash, fromJson, History, toHash } from "../src/editor/state.js";
+import { checked, type Drawing, fromHash, fromJson, History, MAX_OUTPUT_POINTS, toHash } from "../src/editor/state.js";
 import { subdivide } from "../src/index.js";
 
 const drawing: Drawing = checked({
@@ -17,6 +17,27 @@ const drawing: Drawing = checked({
 });
 
 describe("the editor's document", () => {
+  it("refuses a drawing whose output passes the point limit, with the count", () => {
+    const pentagon: Drawing = {
+      ...drawing,
+      scheme: "lian3",
+      params: {},
+      points: [
+        [0, 0],
+        [4, 0],
+        [5, 3],
+        [2, 5],
+        [-1, 3],
+      ],
+    };
+    // A ternary scheme triples a closed polygon's points per level: 5 · 3^10 = 295,245.
+    expect(() => checked({ ...pentagon, levels: 10 })).toThrow(
+      /level 10 would draw 295,245 points, over the editor's limit of 250,000: choose fewer levels/,
+    );
+    expect(checked({ ...pentagon, levels: 9 }).levels).toBe(9);
+    expect(MAX_OUTPUT_POINTS).toBe(250_000);
+  });
+
   it("fills in default parameters and refuses bad drawings by name", () => {
     expect(drawing.params).toEqual({ kappa: 0.9, eps: 1e-12 });
     expect(() => checked({ ...drawing, levels: 11 })).toThrow(/levels must be a whole number from 0 to 10/);

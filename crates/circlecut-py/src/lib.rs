@@ -123,7 +123,7 @@ fn topology(closed: bool, keep_ends: bool) -> Topology {
 }
 
 fn points_of<'a>(py: Python<'_>, array: &'a PyReadonlyArray2<'_, f64>) -> Result<&'a [Point], Failure> {
-    let flat = array.as_slice().map_err(|_| input_error(py, "points must be a C-contiguous array".into()))?;
+    let flat = array.as_slice().map_err(|_| input_error(py, "points must be a C-contiguous, aligned array".into()))?;
     match (array.shape()[1], circlecut::as_points(flat)) {
         (2, Some(points)) => Ok(points),
         _ => Err(input_error(py, format!("points must have shape (n, 2), got {:?}", array.shape()))),

@@ -79,14 +79,19 @@ pub fn crossings(
         info.ends.push(points.first().zip(points.last()).map_or((Point::ZERO, Point::ZERO), |(a, b)| (*a, *b)));
         info.segments.push(index);
     }
-    segments.sort_by(|s, t| low_x(s).total_cmp(&low_x(t)));
+    // One sweep per group: segments of other groups never count, and would crowd the active list
+    // (100k polygons side by side, each its own group, made the check quadratic).
+    segments.sort_unstable_by(|s, t| groups[s.curve].cmp(&groups[t.curve]).then(low_x(s).total_cmp(&low_x(t))));
     let mut found = Vec::new();
     let mut active: Vec<usize> = Vec::new();
     for (k, s) in segments.iter().enumerate() {
+        if k > 0 && groups[segments[k - 1].curve] != groups[s.curve] {
+            active.clear();
+        }
         active.retain(|&j| high_x(&segments[j]) >= low_x(s));
         for &j in &active {
             let t = &segments[j];
-            if groups[s.curve] != groups[t.curve] || !boxes_meet(s, t) {
+            if !boxes_meet(s, t) {
                 continue;
             }
             let (i, j) = if s.curve <= t.curve { (s.curve, t.curve) } else { (t.curve, s.curve) };

@@ -63,7 +63,7 @@ def smooth(
         out[column] = smooth(obj.geometry, chosen, options=opts)
         return out
     if geopandas is not None and isinstance(obj, geopandas.GeoSeries):
-        values = _smooth_array(np.asarray(obj.array, dtype=object), how, labels=obj.index)
+        values = _smooth_array(np.asarray(obj.array, dtype=object), how, labels=obj.index.tolist())
         return geopandas.GeoSeries(values, index=obj.index, crs=obj.crs, name=obj.name)
     if isinstance(obj, shapely.Geometry):
         return _smooth_array(np.array([obj], dtype=object), how)[0]
@@ -158,9 +158,15 @@ class _Family:
         coords = np.concatenate(smoothed) if smoothed else np.zeros((0, 2))
         new_offsets = np.concatenate([[0], np.cumsum(lengths)])
         if self.closed:
-            firsts = coords[new_offsets[:-1]]
-            coords = np.insert(coords, new_offsets[1:], firsts, axis=0)
-            new_offsets = new_offsets + np.arange(len(new_offsets))
+            # Each ring's first point again at its end, placed in one pass (np.insert costs as much
+            # as the levels for many small rings).
+            shifted = new_offsets + np.arange(len(new_offsets))
+            rings = np.zeros((len(coords) + len(lengths), 2))
+            keep = np.ones(len(rings), dtype=bool)
+            keep[shifted[1:] - 1] = False
+            rings[keep] = coords
+            rings[shifted[1:] - 1] = coords[new_offsets[:-1]] if len(coords) else rings[shifted[1:] - 1]
+            coords, new_offsets = rings, shifted
         parts = (new_offsets.astype(self.offsets[0].dtype), *self.offsets[1:])
         return shapely.from_ragged_array(self.kind, coords, parts)
 

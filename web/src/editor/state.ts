@@ -1,5 +1,5 @@
 /** The editor's document (what undo, the address and the files carry) and its history. Pure: no DOM. */
-import { InputError, type Point, Scheme } from "../index.js";
+import { InputError, levelSizes, type Point, Scheme } from "../index.js";
 
 export interface Drawing {
   points: Point[];
@@ -10,6 +10,10 @@ export interface Drawing {
 }
 
 export const MAX_LEVELS = 10;
+
+/** The most points the editor draws: past it a redraw takes seconds (lian3 at level 10 is 472k points). */
+export const MAX_OUTPUT_POINTS = 250_000;
+const THOUSANDS = new Intl.NumberFormat("en");
 
 export const DEFAULT_DRAWING: Drawing = {
   points: [
@@ -35,6 +39,18 @@ export function checked(drawing: Drawing): Drawing {
     }
   });
   if (typeof drawing.closed !== "boolean") throw new InputError(`closed must be true or false, got ${drawing.closed}`);
+  let count = 0;
+  try {
+    count = levelSizes(scheme, drawing.points.length, drawing.levels, { closed: drawing.closed })[drawing.levels];
+  } catch {
+    count = 0; // too few points to subdivide yet: the drawing says so, not this check
+  }
+  if (count > MAX_OUTPUT_POINTS) {
+    throw new InputError(
+      `level ${drawing.levels} would draw ${THOUSANDS.format(count)} points, over the editor's limit of ` +
+        `${THOUSANDS.format(MAX_OUTPUT_POINTS)}: choose fewer levels (circlecut smooth has no such limit)`,
+    );
+  }
   return { ...drawing, params: { ...scheme.params }, points: drawing.points.map((p) => [p[0], p[1]]) };
 }
 

@@ -1,0 +1,133 @@
+"""GIS datasets (optional extra ``circlecut[gis]``): GeoParquet through geopandas and pyarrow, and
+GDAL's GeoPackage, Shapefile and FlatGeobuf through pyogrio. A dataset is read into a GeoDataFrame
+and written from one, its attribute columns and its CRS kept; circlecut smooths its geometry column
+(``integrations.shapely``), shared borders and validity as for any map.
+
+>>> from circlecut.formats import datasets
+>>> datasets.kind("roads.gpkg"), datasets.kind("parcels.parquet"), datasets.kind("notes.json")
+('GPKG', 'parquet', None)
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from typing import Any
+
+from ..errors import FormatError, MissingDependencyError
+
+#: Extension → how it is read and written: ``parquet`` (GeoParquet), or the GDAL driver's name.
+KINDS: dict[str, str] = {
+    ".parquet": "parquet",
+    ".geoparquet": "parquet",
+    ".gpkg": "GPKG",
+    ".shp": "ESRI Shapefile",
+    ".fgb": "FlatGeobuf",
+}
+
+#: Read and written as datasets when the other side of a conversion is one (GeoJSON into GeoParquet,
+#: say); on their own, circlecut's own reader keeps everything of the file.
+ALSO: dict[str, str] = {".geojson": "GeoJSON"}
+
+#: The files a Shapefile is made of, besides the ``.shp``.
+_SHAPEFILE_PARTS = (".shx", ".dbf", ".prj", ".cpg", ".qix", ".sbn", ".sbx")
+
+
+def kind(path: str | None, also: bool = False) -> str | None:
+    """How the dataset at ``path`` is read (``parquet`` or a GDAL driver), None if it is no dataset;
+    with ``also``, GeoJSON counts too (``ALSO``)."""
+    if not path or path == "-":
+        return None
+    extension = os.path.splitext(str(path))[1].lower()
+    return KINDS.get(extension) or (ALSO.get(extension) if also else None)
+
+
+def _geopandas() -> Any:
+    try:
+        import geopandas
+    except ImportError:
+        raise MissingDependencyError(
+            "GIS datasets need the optional extra: pip install 'circlecut[gis]' (geopandas, pyarrow, pyogrio)"
+        ) from None
+    return geopandas
+
+
+def read(path: str) -> Any:
+    """The dataset at ``path`` as a GeoDataFrame (its first layer, for a GeoPackage of several)."""
+    geopandas = _geopandas()
+    what = kind(path, also=True)
+    if what is None:
+        raise FormatError(f"{path}: not a dataset circlecut reads (use {', '.join({**KINDS, **ALSO})})")
+    if not os.path.exists(path):
+        raise FormatError(f"{path}: no such file")
+    try:
+        if what == "parquet":
+            return geopandas.read_parquet(path)
+        return geopandas.read_file(path, engine="pyogrio")
+    except ImportError as exc:
+        raise MissingDependencyError(f"{path}: {exc}; pip install 'circlecut[gis]'") from None
+    except MemoryError:
+        raise
+    except Exception as exc:  # the readers raise their own kinds (ArrowInvalid, DataSourceError, ...)
+        raise FormatError(f"{path}: cannot read it as {what}: {_first_line(exc)}") from None
+
+
+def write(frame: Any, path: str) -> None:
+    """``frame`` (a GeoDataFrame) written to ``path`` in the format of its extension, atomically:
+    into a temporary file (a Shapefile: its files) beside it, then moved into place, so that a failed
+    write leaves nothing behind and never half a dataset."""
+    what = kind(path, also=True)
+    if what is None:
+        raise FormatError(f"{path}: not a dataset circlecut writes (use {', '.join({**KINDS, **ALSO})})")
+    folder = os.path.dirname(os.path.abspath(path))
+    stem, extension = os.path.splitext(os.path.basename(path))
+    work = tempfile.mkdtemp(prefix=f".{stem}.", dir=folder)
+    try:
+        staged = os.path.join(work, stem + extension)
+        try:
+            if what == "parquet":
+                frame.to_parquet(staged)
+            else:
+                frame.to_file(staged, driver=what, engine="pyogrio")
+        except ImportError as exc:
+            raise MissingDependencyError(f"{path}: {exc}; pip install 'circlecut[gis]'") from None
+        except MemoryError:
+            raise
+        except Exception as exc:
+            raise FormatError(f"{path}: cannot write it as {what}: {_first_line(exc)}") from None
+        main = stem + extension
+        names = sorted(os.listdir(work))
+        for name in names:  # a Shapefile's other files first: no reader finds the .shp before them
+            if name != main:
+                os.replace(os.path.join(work, name), os.path.join(folder, name))
+        if what == "ESRI Shapefile":
+            for part in _SHAPEFILE_PARTS:
+                stale = os.path.join(folder, stem + part)
+                if stem + part not in names and os.path.exists(stale):
+                    os.remove(stale)  # left by an earlier dataset of that name, no longer true
+        os.replace(os.path.join(work, main), path)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+def replace_directory(staged: str, path: str) -> None:
+    """The directory ``staged`` moved to ``path`` (a dataset written as parts, e.g. by Dask),
+    replacing what was there only once the new one is complete."""
+    if os.path.isdir(path):
+        old = tempfile.mkdtemp(prefix=f".{os.path.basename(path)}.old.", dir=os.path.dirname(os.path.abspath(path)))
+        os.replace(path, os.path.join(old, "dataset"))
+        os.replace(staged, path)
+        shutil.rmtree(old, ignore_errors=True)
+    else:
+        if os.path.exists(path):
+            os.remove(path)
+        os.replace(staged, path)
+
+
+def _first_line(error: BaseException) -> str:
+    text = str(error).strip().splitlines()
+    return text[0] if text else type(error).__name__
+
+
+__all__ = ["ALSO", "KINDS", "kind", "read", "replace_directory", "write"]

@@ -1,0 +1,240 @@
+"""Dask (optional extra ``circlecut[dask]``): a dask-geopandas GeoDataFrame smoothed by a cluster,
+with the same result, bit for bit, as ``integrations.shapely.smooth`` gives on one machine.
+
+- With ``topology`` off, every partition is smoothed where it lies (``map_partitions``), through the
+  batch API; nothing but the result leaves the workers.
+- With ``topology`` on (the default), borders may be shared across partitions, so the driver
+  gathers the geometry column, builds the arc graph of the whole dataset once (``arcgraph``) and
+  sends the arcs, which are independent, to the workers in shares of about ``TASK_POINTS`` points;
+  validity and the rings are settled on the driver, and each partition gets its smoothed geometry
+  back. The driver's memory bounds it: every vertex of the dataset, with the graph, is held there.
+
+Errors name the geometry by its index and its partition: ``geometry 12 (partition 3): ...``.
+The levels run on whatever scheduler Dask has (a ``distributed.Client`` when one is active).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError, MissingDependencyError
+from ..options import Options
+from ..pipeline import Job, Points, compute_jobs, computing_with
+from ..schemes import resolve_scheme
+from . import shapely as shapely_integration
+
+#: Input points per task sent to a worker: big enough that a task's work outweighs its sending.
+TASK_POINTS = 1 << 20
+
+
+def _dask() -> Any:
+    try:
+        import dask
+        import dask_geopandas
+    except ImportError:
+        raise MissingDependencyError(
+            "circlecut.integrations.dask needs the optional extra: pip install 'circlecut[dask]' "
+            "(dask, distributed, dask-geopandas)"
+        ) from None
+    return dask, dask_geopandas
+
+
+class Where:
+    """How errors name a geometry: its index label and its partition."""
+
+    __slots__ = ("index", "partition")
+
+    def __init__(self, index: Any, partition: int):
+        self.index, self.partition = index, partition
+
+    def __repr__(self) -> str:
+        return f"{self.index!r} (partition {self.partition})"
+
+
+def smooth(
+    ddf: Any, scheme: Any = "lian4", levels: int | None = None, *, options: Options | None = None, **settings: Any
+) -> Any:
+    """``ddf`` (a dask-geopandas GeoDataFrame) with every line and ring smoothed, as a new one with
+    the same partitions, columns and CRS; the settings are those of ``circlecut.Options``. Lazy with
+    topology off; with it on, the smoothing is done here (the driver gathers the geometry) and the
+    result's partitions only put it back in place."""
+    dask, dask_geopandas = _dask()
+    chosen, opts = resolve_scheme(scheme, levels, options, settings)
+    if not isinstance(ddf, dask_geopandas.GeoDataFrame):
+        raise InputError(f"expected a dask-geopandas GeoDataFrame, got {type(ddf).__name__}")
+    if not opts.topology:
+        return ddf.map_partitions(_smooth_partition, chosen, opts, meta=ddf._meta)
+    lengths = [int(n) for n in ddf.map_partitions(len).compute()]
+    geometry = ddf.geometry.compute()
+    partition_of = np.repeat(np.arange(len(lengths)), lengths)
+    labels = [Where(index, int(p)) for index, p in zip(geometry.index.tolist(), partition_of)]
+    client = _client()
+    with computing_with(_Cluster(dask, client)):
+        values = shapely_integration._smooth_array(np.asarray(geometry.array, dtype=object), (chosen, opts), labels)
+    starts = np.concatenate([[0], np.cumsum(lengths)]).astype(int)
+    pieces = [values[starts[p] : starts[p + 1]] for p in range(len(lengths))]
+    # On a cluster the smoothed pieces go to the workers once, ahead of the graph, not inside it.
+    held = client.scatter(pieces) if client is not None else pieces
+    parts = [dask.delayed(_with_geometry)(part, held[p]) for p, part in enumerate(ddf.to_delayed())]
+    import dask.dataframe
+
+    return dask.dataframe.from_delayed(parts, meta=ddf._meta, divisions=ddf.divisions)
+
+
+def smooth_file(
+    source: str,
+    target: str,
+    chosen: Any,
+    options: Options,
+    *,
+    scheduler: str | None = None,
+    workers: int | None = None,
+) -> None:
+    """The dataset ``source`` smoothed into ``target`` on a cluster: the one at ``scheduler``, or a
+    ``distributed.LocalCluster`` of ``workers`` processes (default one per core), one thread each.
+    GeoParquet is read by partitions (its files and row groups), written by partitions into a
+    directory moved into place when complete; the GDAL formats are read and written on the driver."""
+    _, dask_geopandas = _dask()
+    import logging
+    import os
+    import tempfile
+    import warnings
+
+    import distributed
+
+    from ..formats import datasets
+
+    cluster = None
+    # A reader's warnings (NaN coordinates, say) are the workers' too; the error that follows says it once.
+    os.environ.setdefault("PYTHONWARNINGS", "ignore::RuntimeWarning")
+    if scheduler is not None:
+        try:
+            client = distributed.Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InputError(f"--scheduler {scheduler}: cannot reach the Dask scheduler: {_first_line(exc)}") from None
+    else:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # e.g. that the dashboard's usual port is taken: it takes another
+            cluster = distributed.LocalCluster(
+                n_workers=workers or os.cpu_count() or 1,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=":0",
+                silence_logs=logging.CRITICAL,
+            )
+        client = distributed.Client(cluster)
+    try:
+        kind = datasets.kind(source)
+        if not os.path.exists(source):
+            raise InputError(f"{source}: no such file")
+        try:
+            if kind == "parquet":
+                ddf = dask_geopandas.read_parquet(source)
+            else:
+                ddf = dask_geopandas.from_geopandas(datasets.read(source), npartitions=_partitions(client))
+        except InputError:
+            raise
+        except Exception as exc:
+            raise InputError(f"{source}: cannot read it: {_first_line(exc.__cause__ or exc)}") from None
+        out = smooth(ddf, chosen, options=options)
+        if datasets.kind(target) == "parquet":
+            folder = os.path.dirname(os.path.abspath(target))
+            staged = tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.", dir=folder)
+            try:
+                out.to_parquet(staged)
+                datasets.replace_directory(staged, target)
+            finally:
+                if os.path.exists(staged):
+                    import shutil
+
+                    shutil.rmtree(staged, ignore_errors=True)
+        else:
+            datasets.write(out.compute(), target)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _partitions(client: Any) -> int:
+    """Partitions for a dataset read on the driver: a few per worker."""
+    return max(1, 4 * len(client.scheduler_info().get("workers", {}) or [1]))
+
+
+def _first_line(error: BaseException) -> str:
+    text = str(error).strip().splitlines()
+    return text[0] if text else type(error).__name__
+
+
+def _smooth_partition(frame: Any, chosen: Any, opts: Options, partition_info: Any = None) -> Any:
+    """One partition smoothed on its worker, errors naming the partition."""
+    number = partition_info["number"] if partition_info else 0
+    values = np.asarray(frame.geometry.array, dtype=object)
+    labels = [Where(index, number) for index in frame.index.tolist()]
+    return _with_geometry(frame, shapely_integration._smooth_array(values, (chosen, opts), labels))
+
+
+def _with_geometry(frame: Any, values: Any) -> Any:
+    out = frame.copy()
+    out[frame.geometry.name] = type(frame.geometry)(values, index=frame.index, crs=frame.crs)
+    return out
+
+
+def _client() -> Any:
+    """The active ``distributed.Client``, if any."""
+    try:
+        import distributed
+
+        return distributed.get_client()
+    except (ImportError, ValueError):
+        return None
+
+
+class _Cluster:
+    """The pipeline's engine: jobs in shares of about ``TASK_POINTS`` points, one task each, in
+    the order of the jobs (``pipeline.compute_jobs`` on the workers); on a distributed cluster each
+    share is sent to the workers as data, not inside the task graph."""
+
+    def __init__(self, dask: Any, client: Any = None):
+        self.dask, self.client = dask, client
+
+    def __call__(
+        self, chosen: Any, jobs: list[Job], levels: list[int], bounds: list[float], options: Options
+    ) -> list[Points]:
+        shares: list[list[int]] = [[]]
+        size = 0
+        for j, job in enumerate(jobs):
+            if shares[-1] and size + len(job.points) > TASK_POINTS:
+                shares.append([])
+                size = 0
+            shares[-1].append(j)
+            size += len(job.points)
+        work = [([jobs[j] for j in share], [levels[j] for j in share], [bounds[j] for j in share]) for share in shares]
+        if self.client is not None:
+            sent = self.client.scatter(work)
+            futures = [self.client.submit(_share, chosen, data, options, share) for data, share in zip(sent, shares)]
+            done = self.client.gather(futures)
+        else:
+            done = self.dask.compute(
+                *[self.dask.delayed(_share)(chosen, data, options, share) for data, share in zip(work, shares)]
+            )
+        return [result for share in done for result in share]
+
+
+def _share(
+    chosen: Any, work: tuple[list[Job], list[int], list[float]], options: Options, positions: list[int]
+) -> list[Points]:
+    """A share of the jobs, on a worker; an error names the job by its position among all of them."""
+    jobs, levels, bounds = work
+    try:
+        return compute_jobs(chosen, jobs, levels, bounds, options)
+    except InputError as exc:
+        inner = exc.curve
+        at = positions[inner] if inner is not None else positions[0]
+        message = str(exc).removeprefix(f"curve {inner}: ")
+        raise type(exc)(f"curve {at}: {message}", index=exc.index, curve=at) from None
+
+
+__all__ = ["TASK_POINTS", "Where", "smooth", "smooth_file"]

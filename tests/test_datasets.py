@@ -1,0 +1,215 @@
+"""GIS datasets in and out (GeoParquet, GeoPackage, Shapefile, FlatGeobuf), here and on a Dask
+cluster: attributes and CRS kept, the cluster's result equal to the single machine's bit for bit,
+shared borders kept across partitions, bad input refused in one line with nothing left behind.
+
+The data: Natural Earth's countries (npm world-atlas, fetched once, cached under out/data), whose
+borders run across partitions.
+"""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+geopandas = pytest.importorskip("geopandas")
+shapely = pytest.importorskip("shapely")
+pytest.importorskip("pyarrow")
+pytest.importorskip("pyogrio")
+
+import realdata
+from circlecut.formats import datasets
+from circlecut.integrations import shapely as geo
+
+EXE = Path(sys.executable).with_name("circlecut")
+
+
+def _cli(*args, cwd=None):
+    command = [str(EXE)] if EXE.exists() else [sys.executable, "-m", "circlecut.cli"]
+    return subprocess.run(command + [str(a) for a in args], capture_output=True, text=True, timeout=300, cwd=cwd)
+
+
+@pytest.fixture(scope="module")
+def countries():
+    """world-atlas's 110m countries as a GeoDataFrame with attributes and a CRS, sorted so that
+    neighbours fall into different partitions."""
+    document = realdata.countries("110m")
+    features = [f for f in document["features"] if f["geometry"]]
+    frame = geopandas.GeoDataFrame(
+        {"name": [f["properties"]["name"] for f in features]},
+        geometry=shapely.from_geojson([json.dumps(f["geometry"]) for f in features]),
+        crs="EPSG:4326",
+    )
+    frame = frame.sort_values("name").reset_index(drop=True)
+    frame["rank"] = np.arange(len(frame), dtype=np.int64)
+    return frame
+
+
+def _identical(a, b):
+    return len(a) == len(b) and all(shapely.equals_identical(x, y) for x, y in zip(a.geometry, b.geometry))
+
+
+def _shared_border_defects(frame):
+    return int((~shapely.is_empty(shapely.coverage_invalid_edges(np.asarray(frame.geometry.array)))).sum())
+
+
+# -- formats -----------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("extension", [".parquet", ".gpkg", ".shp", ".fgb"])
+def test_a_dataset_round_trips_its_attributes_and_crs(tmp_path, countries, extension):
+    source = tmp_path / f"in{extension}"
+    datasets.write(countries, str(source))
+    # FlatGeobuf writes its features in the order of its spatial index.
+    again = datasets.read(str(source)).sort_values("rank").set_index(countries.index)
+    assert again.crs == countries.crs
+    assert list(again["name"]) == list(countries["name"]) and list(again["rank"]) == list(countries["rank"])
+    # Shapefile and FlatGeobuf may store a polygon as a multipolygon: the shapes are the same.
+    assert all(shapely.equals(a, b) for a, b in zip(again.geometry, countries.geometry))
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")], "no staging folder left"
+
+
+@pytest.mark.parametrize("target", ["out.parquet", "out.gpkg", "out.shp", "out.fgb"])
+def test_the_cli_smooths_a_dataset_into_any_other_keeping_borders_attributes_and_crs(tmp_path, countries, target):
+    source = tmp_path / "in.parquet"
+    countries.to_parquet(source)
+    result = _cli("smooth", source, "-o", tmp_path / target, "--levels", "3")
+    assert result.returncode == 0, result.stderr
+    out = datasets.read(str(tmp_path / target)).sort_values("rank").set_index(countries.index)
+    expected = geo.smooth(countries, "lian4", 3)
+    assert out.crs == countries.crs and list(out["name"]) == list(countries["name"])
+    assert all(shapely.equals_exact(a, b, 0) or shapely.equals(a, b) for a, b in zip(out.geometry, expected.geometry))
+    assert _shared_border_defects(out) <= _shared_border_defects(countries)
+
+
+def test_a_shapefile_written_again_leaves_no_stale_files(tmp_path, countries):
+    target = tmp_path / "out.shp"
+    datasets.write(countries, str(target))
+    (tmp_path / "out.qix").write_text("an index of an older dataset")
+    datasets.write(countries.iloc[:5], str(target))
+    assert len(datasets.read(str(target))) == 5
+    assert not (tmp_path / "out.qix").exists()
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["missing.parquet", "-o", "out.parquet"], "missing.parquet: no such file"),
+        (["junk.parquet", "-o", "out.parquet"], "junk.parquet: cannot read it"),
+        (["in.parquet", "-o", "out.json"], "read from and written to a dataset"),
+        (["in.parquet", "-o", "out.parquet", "--arcs", "--tolerance", "0.1"], "have no arcs"),
+        (["in.parquet", "-o", "out.parquet", "--workers", "2"], "go with --engine dask"),
+        (["in.parquet", "-o", "out.parquet", "--engine", "dask", "--workers", "0"], "at least 1"),
+        (["in.json", "-o", "out.json", "--engine", "dask"], "are for datasets"),
+    ],
+)
+def test_bad_dataset_input_exits_2_with_one_line_and_writes_nothing(tmp_path, countries, args, message):
+    countries.iloc[:3].to_parquet(tmp_path / "in.parquet")
+    (tmp_path / "junk.parquet").write_text("not a parquet file")
+    (tmp_path / "in.json").write_text("[[0, 0], [1, 0], [0, 1]]")
+    result = _cli("smooth", *args, cwd=tmp_path)
+    assert result.returncode == 2, result.stderr
+    assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1, result.stderr
+    assert not (tmp_path / "out.parquet").exists() and not (tmp_path / "out.json").exists()
+
+
+# -- Dask --------------------------------------------------------------------------------------------
+
+dask_geopandas = pytest.importorskip("dask_geopandas")
+distributed = pytest.importorskip("distributed")
+
+from circlecut.integrations import dask as cluster_smoothing
+
+
+@pytest.fixture(scope="module")
+def client():
+    """A real cluster: two worker processes, one thread each."""
+    import logging
+
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.CRITICAL
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        yield client
+
+
+@pytest.mark.parametrize("topology", [True, False])
+@pytest.mark.parametrize(
+    "settings",
+    [{"scheme": "lian4", "levels": 3}, {"scheme": "chaikin", "tolerance": 0.01}],
+    ids=["levels", "tolerance"],
+)
+def test_the_cluster_gives_the_single_machine_result_bit_for_bit(tmp_path, client, countries, topology, settings):
+    path = tmp_path / "in.parquet"
+    dask_geopandas.from_geopandas(countries, npartitions=16).to_parquet(path)
+    ddf = dask_geopandas.read_parquet(path)
+    assert ddf.npartitions == 16
+    single = geo.smooth(countries, topology=topology, **settings)
+    out = cluster_smoothing.smooth(ddf, topology=topology, **settings)
+    assert isinstance(out, dask_geopandas.GeoDataFrame)
+    frame = out.compute()
+    assert _identical(frame, single)
+    assert list(frame["name"]) == list(countries["name"]) and frame.crs == countries.crs
+    defects = _shared_border_defects(frame)
+    if topology:
+        assert defects <= _shared_border_defects(countries), "borders across partitions stay shared"
+    else:
+        assert defects > 100, "smoothed alone, neighbours' borders part"
+
+
+def test_the_cli_on_a_local_cluster_writes_what_the_single_machine_writes(tmp_path, countries):
+    source = tmp_path / "in.parquet"
+    dask_geopandas.from_geopandas(countries, npartitions=8).to_parquet(source)
+    here = _cli("smooth", source, "-o", tmp_path / "here.parquet", "--levels", "2")
+    there = _cli(
+        "smooth", source, "-o", tmp_path / "there.parquet", "--levels", "2", "--engine", "dask", "--workers", "2"
+    )
+    assert here.returncode == 0 and there.returncode == 0, here.stderr + there.stderr
+    a, b = geopandas.read_parquet(tmp_path / "here.parquet"), geopandas.read_parquet(tmp_path / "there.parquet")
+    assert _identical(a, b) and a.crs == b.crs and list(b["name"]) == list(countries["name"])
+    again = _cli(
+        "smooth", source, "-o", tmp_path / "there.parquet", "--levels", "1", "--engine", "dask", "--workers", "1"
+    )
+    assert again.returncode == 0, again.stderr
+    assert _identical(geopandas.read_parquet(tmp_path / "there.parquet"), geo.smooth(countries, "lian4", 1))
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")], "no staging folder left"
+
+
+@pytest.mark.parametrize("topology", [[], ["--no-topology"]], ids=["topology", "no-topology"])
+def test_a_bad_geometry_in_a_partition_is_named_by_file_partition_and_feature(tmp_path, countries, topology):
+    frame = countries.copy()
+    broken = shapely.Polygon([(0, 0), (1, 0), (1, np.nan), (0, 1)])
+    frame.loc[30, "geometry"] = broken
+    source = tmp_path / "bad.parquet"
+    dask_geopandas.from_geopandas(frame, npartitions=4).to_parquet(source)
+    out = tmp_path / "out.parquet"
+    result = _cli("smooth", source, "-o", out, "--engine", "dask", "--workers", "2", *topology)
+    assert result.returncode == 2, result.stderr
+    line = result.stderr.strip()
+    assert len(line.splitlines()) == 1, line
+    partition = 30 // (len(frame) // 4 + (len(frame) % 4 > 0))
+    assert f"bad.parquet: geometry 30 (partition {partition})" in line and "non-finite" in line, line
+    assert not out.exists() and not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+def test_an_unknown_scheduler_is_refused_in_one_line(tmp_path, countries):
+    countries.iloc[:3].to_parquet(tmp_path / "in.parquet")
+    out = tmp_path / "out.parquet"
+    result = _cli("smooth", tmp_path / "in.parquet", "-o", out, "--engine", "dask", "--scheduler", "tcp://127.0.0.1:9")
+    assert result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1, result.stderr
+    assert "--scheduler tcp://127.0.0.1:9: cannot reach the Dask scheduler" in result.stderr
+    assert not out.exists()
+
+
+def test_a_scheduler_given_by_address_is_used(tmp_path, client, countries):
+    source = tmp_path / "in.parquet"
+    countries.to_parquet(source)
+    result = _cli(
+        "smooth", source, "-o", tmp_path / "out.parquet", "--engine", "dask", "--scheduler", client.scheduler.address
+    )
+    assert result.returncode == 0, result.stderr
+    assert _identical(geopandas.read_parquet(tmp_path / "out.parquet"), geo.smooth(countries, "lian4", 1))
