@@ -357,7 +357,6 @@ def dask_rows(smoke, workdir):
     run with topology on); peak resident memory per worker over its runs, and of the single process."""
     try:
         import logging
-        import resource
 
         import dask_geopandas
         import distributed
@@ -368,6 +367,15 @@ def dask_rows(smoke, workdir):
         from circlecut.integrations import shapely as geo
     except ImportError:
         return None
+
+    def reset_peak():  # nested: sent to the workers by value
+        with open("/proc/self/clear_refs", "w") as handle:
+            handle.write("5")
+
+    def peak():
+        with open("/proc/self/status") as handle:
+            return next(int(line.split()[1]) for line in handle if line.startswith("VmHWM:")) * 1024
+
     m, k, parts, repeats = (2_000, 50, 4, 1) if smoke else (200_000, 50, 16, 3)
     rng = np.random.default_rng(11)
     geometry = shapely.polygons(polygons(m, k, rng).reshape(m, k, 2))
@@ -404,9 +412,12 @@ def dask_rows(smoke, workdir):
                     shutil.rmtree(parts_target, ignore_errors=True)
                     cluster_smoothing.smooth(ddf, "lian4", 2, topology=topology).to_parquet(parts_target)
 
+                # Each worker's high-water mark, reset first (Linux: /proc/self/clear_refs): a worker
+                # process may start with its parent's.
+                client.run(reset_peak)
                 # Topology on is the slow path by far (see the table): one run of it is enough to say so.
                 t, _ = median_time(there, 1 if topology else repeats)
-                peaks = client.run(lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+                peaks = client.run(peak)
                 rows.append((f"{workers} worker{'s' if workers > 1 else ''}", topology, t, max(peaks.values())))
         shutil.rmtree(parts_target, ignore_errors=True)
     return {"polygons": m, "vertices": m * k, "partitions": parts, "rows": rows}
@@ -576,7 +587,8 @@ def report(rows, memory, scaling, maps=None, arcs=None, cluster=None) -> str:
             f"{cluster['partitions']} partitions, read, smoothed (lian4, 2 levels) and written: by one process, "
             "and on a Dask LocalCluster of worker processes (one thread each). Topology off: each partition "
             "where it lies; on: the driver gathers the geometry, the workers compute the levels (one run). Peak: "
-            "resident memory of the process, or of the largest worker, over its runs.",
+            "for one process, the memory the work adds; on the cluster, the largest worker's resident "
+            "high-water mark over those runs (its own imports included).",
             "",
             "| engine | topology | median | speed-up | peak memory |",
             "|---|---|---|---|---|",
