@@ -15,6 +15,11 @@ The levels run on whatever scheduler Dask has (a ``distributed.Client`` when one
 
 from __future__ import annotations
 
+import logging
+import os
+import shutil
+import tempfile
+import warnings
 from typing import Any
 
 import numpy as np
@@ -78,7 +83,7 @@ def smooth(
     # On a cluster the smoothed pieces go to the workers once, ahead of the graph, not inside it.
     held = client.scatter(pieces) if client is not None else pieces
     parts = [dask.delayed(_with_geometry)(part, held[p]) for p, part in enumerate(ddf.to_delayed())]
-    import dask.dataframe
+    import dask.dataframe  # the submodule, beside dask itself
 
     return dask.dataframe.from_delayed(parts, meta=ddf._meta, divisions=ddf.divisions)
 
@@ -97,11 +102,6 @@ def smooth_file(
     GeoParquet is read by partitions (its files and row groups), written by partitions into a
     directory moved into place when complete; the GDAL formats are read and written on the driver."""
     _, dask_geopandas = _dask()
-    import logging
-    import os
-    import tempfile
-    import warnings
-
     import distributed
 
     from ..formats import datasets
@@ -147,8 +147,6 @@ def smooth_file(
                 datasets.replace_directory(staged, target)
             finally:
                 if os.path.exists(staged):
-                    import shutil
-
                     shutil.rmtree(staged, ignore_errors=True)
         else:
             datasets.write(out.compute(), target)
