@@ -170,11 +170,10 @@ def smooth_collection(
     flags = np.array([bool(c) for c in closed], dtype=bool)
     own = list(range(len(curves))) if groups is None else list(groups)
     on_invalid = options.on_invalid or "reduce"
-    topology = shared and options.topology and len(curves) > 1 and all(np.isfinite(c).all() for c in curves)
-    if topology and (options.snap is not None or arcgraph.shares_vertices(curves, flags)):
-        graph, seen = arcgraph.build(curves, flags, options.snap)
-        if graph.shares():
-            return _smooth_arcs(chosen, graph, seen, flags, options, labels, own, on_invalid, progress, report)
+    found = arcgraph.shared_graph(curves, flags, shared and options.topology, options.snap)
+    if found is not None:
+        graph, seen = found
+        return _smooth_arcs(chosen, graph, seen, flags, options, labels, own, on_invalid, progress, report)
     coords, offsets = smooth_arrays(
         chosen,
         curves,
@@ -208,7 +207,7 @@ def _smooth_arcs(
     for i, uses in enumerate(graph.uses):
         for arc, _ in uses or ():
             arc_names[arc] = arc_names[arc] or f"{names[i]} (arc {arc})"
-    corners = _arc_corners(graph, curves, options) if options.corners is not None else None
+    corners = arcgraph.corner_positions(graph, curves, options.corners) if options.corners is not None else None
     arc_options = options.with_(keep_ends=True, corners=None) if corners is not None else options.with_(keep_ends=True)
     coords, offsets = smooth_arrays(
         chosen,
@@ -239,24 +238,6 @@ def _smooth_arcs(
         for k, i in enumerate(alone):
             rebuilt[i] = coords[offsets[k] : offsets[k + 1]]
     return [r if r is not None else np.zeros((0, 2)) for r in rebuilt]
-
-
-def _arc_corners(
-    graph: arcgraph.ArcGraph, curves: Sequence[NDArray[np.float64]], options: Options
-) -> list[list[int] | None]:
-    """``options.corners`` (vertex indices of every curve) as positions on the arcs: an arc vertex is
-    a corner where it is one of a curve that runs along the arc."""
-    listed = options.corners or ()
-    marked: set[tuple[float, float]] = set()
-    for points in curves:
-        for index in listed:
-            if 0 <= index < len(points):
-                marked.add((float(points[index][0]), float(points[index][1])))
-    out: list[list[int] | None] = []
-    for arc in graph.arcs:
-        hits = [k for k, (x, y) in enumerate(arc.tolist()) if (x, y) in marked]
-        out.append(hits or None)
-    return out
 
 
 def smooth_curves(

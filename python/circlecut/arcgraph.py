@@ -74,6 +74,37 @@ class ArcGraph:
         return out
 
 
+def shared_graph(
+    curves: Sequence[Points], closed: Flags, topology: bool, snap: float | None
+) -> tuple[ArcGraph, list[Points]] | None:
+    """The arc graph of a collection whose borders are to stay shared (``topology``), and the curves as
+    it sees them; None when no border is shared (each curve then goes alone): one curve, a non-finite
+    point, no vertex in common without ``snap``, or a graph in which nothing is shared."""
+    if not topology or len(curves) < 2 or not all(np.isfinite(c).all() for c in curves):
+        return None
+    if snap is None and not shares_vertices(curves, closed):
+        return None
+    graph, seen = build(curves, closed, snap)
+    return (graph, seen) if graph.shares() else None
+
+
+def corner_positions(
+    graph: ArcGraph, curves: Sequence[Points], corners: Sequence[int] | None
+) -> list[list[int] | None]:
+    """``corners`` (vertex indices of every curve) as positions on the arcs: an arc vertex is a corner
+    where it is one of a curve that runs along the arc."""
+    marked: set[tuple[float, float]] = set()
+    for points in curves:
+        for index in corners or ():
+            if 0 <= index < len(points):
+                marked.add((float(points[index][0]), float(points[index][1])))
+    out: list[list[int] | None] = []
+    for arc in graph.arcs:
+        hits = [k for k, (x, y) in enumerate(arc.tolist()) if (x, y) in marked]
+        out.append(hits or None)
+    return out
+
+
 def _shapely() -> Any:
     try:
         import shapely

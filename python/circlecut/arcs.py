@@ -256,27 +256,26 @@ def limit_collection(
     done = 0
     total = len(arrays)
     out: list[ArcSpline | None] = [None] * len(arrays)
-    topology = shared and options.topology and len(arrays) > 1 and all(np.isfinite(c).all() for c in arrays)
-    if topology and (options.snap is not None or arcgraph.shares_vertices(arrays, flags)):
-        graph, seen = arcgraph.build(arrays, flags, options.snap)
-        if graph.shares():
-            marked = _marked(arrays, options)
-            runs = {arc: i for i in reversed(range(len(graph.uses))) for arc, _ in graph.uses[i] or ()}
-            fitted = []
-            for k, arc in enumerate(graph.arcs):
-                hits = [i for i, (x, y) in enumerate(arc.tolist()) if (x, y) in marked]
-                arc_options = options.with_(keep_ends=True, corners=tuple(hits) if hits else None)
-                try:
-                    fitted.append(limit(chosen, arc, bool(graph.closed[k]), arc_options))
-                except InputError as exc:
-                    raise relabel(exc, f"{name(runs.get(k, 0))} (arc {k})", curve=runs.get(k)) from None
-            for i, uses in enumerate(graph.uses):
-                if uses is not None:
-                    out[i] = _joined([fitted[a] if forward else fitted[a].reversed() for a, forward in uses], flags[i])
-                    done += 1
-                    if progress is not None:
-                        progress(done, total)
-            arrays = seen
+    found = arcgraph.shared_graph(arrays, flags, shared and options.topology, options.snap)
+    if found is not None:
+        graph, seen = found
+        positions = arcgraph.corner_positions(graph, arrays, options.corners)
+        runs = {arc: i for i in reversed(range(len(graph.uses))) for arc, _ in graph.uses[i] or ()}
+        fitted = []
+        for k, arc in enumerate(graph.arcs):
+            hits = positions[k]
+            arc_options = options.with_(keep_ends=True, corners=tuple(hits) if hits else None)
+            try:
+                fitted.append(limit(chosen, arc, bool(graph.closed[k]), arc_options))
+            except InputError as exc:
+                raise relabel(exc, f"{name(runs.get(k, 0))} (arc {k})", curve=runs.get(k)) from None
+        for i, uses in enumerate(graph.uses):
+            if uses is not None:
+                out[i] = _joined([fitted[a] if forward else fitted[a].reversed() for a, forward in uses], flags[i])
+                done += 1
+                if progress is not None:
+                    progress(done, total)
+        arrays = seen
     for i, points in enumerate(arrays):
         if out[i] is None and len(points) == 0:
             out[i] = ArcSpline(np.zeros((0, 7)), bool(flags[i]))
@@ -289,16 +288,6 @@ def limit_collection(
             if progress is not None:
                 progress(done, total)
     return [spline if spline is not None else ArcSpline(np.zeros((0, 7)), False) for spline in out]
-
-
-def _marked(curves: Sequence[NDArray[np.float64]], options: Options) -> set[tuple[float, float]]:
-    """The points ``options.corners`` names (vertex indices of every curve), to find on the arcs."""
-    marked: set[tuple[float, float]] = set()
-    for points in curves:
-        for index in options.corners or ():
-            if 0 <= index < len(points):
-                marked.add((float(points[index][0]), float(points[index][1])))
-    return marked
 
 
 def _joined(parts: Sequence[ArcSpline], closed: bool) -> ArcSpline:
