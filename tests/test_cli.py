@@ -155,3 +155,69 @@ def test_the_progress_bar_moves_within_one_long_curve():
         progress=lambda done, total: seen.append(done),
     )
     assert seen[:4] == [0.25, 0.5, 0.75, 1.0]
+
+
+DESIGN = {
+    "points": TRIANGLE,
+    "closed": True,
+    "name": "tri",
+    "design": {"scheme": "dlg4", "params": {"w": 0.04}, "levels": 3},
+}
+
+
+def test_a_design_file_is_smoothed_with_the_settings_it_carries():
+    result = run("smooth", "-", stdin=json.dumps(DESIGN))
+    assert result.returncode == 0, result.stderr
+    out = json.loads(result.stdout)
+    np.testing.assert_array_equal(out["points"], circlecut.subdivide(TRIANGLE, "dlg4", 3, True, w=0.04))
+    # The output is the curve: its other members stay, the design does not (it would be smoothed again).
+    assert out["name"] == "tri" and "design" not in out
+
+
+@pytest.mark.parametrize(
+    ("options", "expected"),
+    [
+        (["--levels", "1"], ("dlg4", 1, {"w": 0.04})),
+        (["--w", "0.02"], ("dlg4", 3, {"w": 0.02})),
+        (["--scheme", "chaikin"], ("chaikin", 3, {})),  # another scheme: the design's parameters go
+        (["--scheme", "dlg4"], ("dlg4", 3, {"w": 0.04})),
+    ],
+)
+def test_the_command_line_overrides_a_design(options, expected):
+    result = run("smooth", "-", *options, stdin=json.dumps(DESIGN))
+    assert result.returncode == 0, result.stderr
+    name, levels, params = expected
+    np.testing.assert_array_equal(
+        json.loads(result.stdout)["points"], circlecut.subdivide(TRIANGLE, name, levels, True, **params)
+    )
+
+
+def test_a_tolerance_replaces_the_designs_levels():
+    result = run("smooth", "-", "--tolerance", "1e-3", stdin=json.dumps(DESIGN))
+    assert result.returncode == 0, result.stderr
+    expected = circlecut.subdivide(TRIANGLE, "dlg4", tolerance=1e-3, w=0.04)
+    np.testing.assert_array_equal(json.loads(result.stdout)["points"], expected)
+
+
+@pytest.mark.parametrize(
+    ("design", "message"),
+    [
+        (3, '"design" must be an object'),
+        ({"scheme": 7}, '"scheme" must be a scheme name'),
+        ({"scheme": "lian4", "params": {"kappa": "big"}}, '"params" must map parameter names to numbers'),
+        ({"scheme": "lian4", "levels": 2.5}, '"levels" must be a whole number'),
+        ({"scheme": "nope"}, 'unknown scheme "nope"'),
+        ({"scheme": "lian4", "params": {"kappa": -1}}, "kappa = -1"),
+    ],
+)
+def test_a_bad_design_exits_2_with_one_line(design, message):
+    result = run("smooth", "-", stdin=json.dumps({"points": TRIANGLE, "design": design}))
+    assert result.returncode == 2
+    assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1
+
+
+def test_curves_with_different_designs_are_refused():
+    curves = [DESIGN, {**DESIGN, "design": {"scheme": "lian4", "levels": 2}}]
+    result = run("smooth", "-", stdin=json.dumps(curves))
+    assert result.returncode == 2
+    assert "carry different designs" in result.stderr

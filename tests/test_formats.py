@@ -249,6 +249,22 @@ def test_dxf_polylines_carry_the_closed_flag():
     assert [len(e) for e in lines] == [3, 4]
 
 
+def test_dxf_r12_polylines_are_read_with_their_closed_flag():
+    """R12 drawings (and the editor's DXF export) hold 2-D POLYLINE entities, not LWPOLYLINEs."""
+    import ezdxf
+
+    doc = ezdxf.new("R12")
+    space = doc.modelspace()
+    space.add_polyline2d([(0, 0), (4, 0), (1, 3)], close=True)
+    space.add_polyline2d([(0, 0), (1, 1), (2, 0.5)])
+    text = io.StringIO()
+    doc.write(text)
+    curves = load("dxf", text.getvalue()).curves
+    assert [c.closed for c in curves] == [True, False]
+    assert curves[0].array().tolist() == [[0, 0], [4, 0], [1, 3]]
+    assert curves[1].array().tolist() == [[0, 0], [1, 1], [2, 0.5]]
+
+
 def test_info_counts_curves_vertices_and_points_per_level(tmp_path):
     source = tmp_path / "shapes.json"
     source.write_text(render("json", CURVES))

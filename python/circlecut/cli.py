@@ -77,10 +77,13 @@ def _parser() -> argparse.ArgumentParser:
         "-o", "--output", help="output file, written atomically, or - for stdout (the default); e.g. -o smooth.svg"
     )
     smooth.add_argument(
-        "--scheme", default="lian4", help="scheme name (default lian4; see 'circlecut schemes'); e.g. --scheme chaikin"
+        "--scheme",
+        help="scheme name (default: a design file's, else lian4; see 'circlecut schemes'); e.g. --scheme chaikin",
     )
     _scheme_options(smooth)
-    smooth.add_argument("--levels", type=int, help="levels of subdivision (default 1); e.g. --levels 6")
+    smooth.add_argument(
+        "--levels", type=int, help="levels of subdivision (default: a design file's, else 1); e.g. --levels 6"
+    )
     smooth.add_argument(
         "--tolerance",
         type=float,
@@ -299,10 +302,44 @@ def _params(args: argparse.Namespace) -> dict[str, float]:
     return {k[len("param_") :]: v for k, v in vars(args).items() if k.startswith("param_") and v is not None}
 
 
-def _smooth(args: argparse.Namespace) -> None:
-    chosen = make_scheme(args.scheme, **_params(args))
-    options = Options(
-        levels=args.levels,
+def _design(curves: list[Any]) -> dict[str, Any] | None:
+    """The settings a design file carries (the editor's "Save design": ``{"points": ..., "design":
+    {"scheme", "params", "levels"}}``), taken off its curves, which are its control polygons."""
+    found = [curve.extra.pop("design") for curve in curves if "design" in curve.extra]
+    if not found:
+        return None
+    if any(d != found[0] for d in found) or len(found) != len(curves):
+        raise InputError("the curves carry different designs: smooth them one file at a time")
+    design = found[0]
+    if not isinstance(design, dict):
+        raise InputError(f'"design" must be an object with "scheme", "params" and "levels", got {design!r:.40}')
+    name, params, levels = design.get("scheme"), design.get("params", {}), design.get("levels")
+    if name is not None and not isinstance(name, str):
+        raise InputError(f'design: "scheme" must be a scheme name, got {name!r:.40}')
+    if not isinstance(params, dict) or not all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) for v in params.values()
+    ):
+        raise InputError(f'design: "params" must map parameter names to numbers, got {params!r:.60}')
+    if levels is not None and (not isinstance(levels, int) or isinstance(levels, bool)):
+        raise InputError(f'design: "levels" must be a whole number, got {levels!r:.40}')
+    return {"scheme": name, "params": params, "levels": levels}
+
+
+def _settings(args: argparse.Namespace, design: dict[str, Any] | None) -> tuple[str, dict[str, float], int | None]:
+    """Scheme, parameters and levels: the command line's, else the design file's, else the defaults.
+    A design's parameters belong to its scheme, and go when the command line names another."""
+    name = args.scheme or (design or {}).get("scheme") or "lian4"
+    params = dict(design["params"]) if design and name == (design["scheme"] or "lian4") else {}
+    params.update(_params(args))
+    levels = args.levels
+    if design and levels is None and args.tolerance is None and args.max_segment is None:
+        levels = design["levels"]
+    return name, params, levels
+
+
+def _options(args: argparse.Namespace, levels: int | None) -> Options:
+    return Options(
+        levels=levels,
         tolerance=args.tolerance,
         max_segment=args.max_segment,
         keep_ends=args.keep_ends,
@@ -313,20 +350,27 @@ def _smooth(args: argparse.Namespace) -> None:
         snap=args.snap,
         on_invalid=args.on_invalid,
     )
+
+
+def _smooth(args: argparse.Namespace) -> None:
     if datasets.kind(args.input) or datasets.kind(args.output):
-        _smooth_dataset(args, chosen, options)
+        name, params, levels = _settings(args, None)
+        _smooth_dataset(args, make_scheme(name, **params), _options(args, levels))
         return
     if args.engine != "local" or args.scheduler is not None or args.workers is not None:
         raise InputError("--engine dask, --scheduler and --workers are for datasets: .parquet, .gpkg, .shp, .fgb")
     document, source = _read(args)
+    name, params, levels = _settings(args, _design(document.curves))
+    chosen = make_scheme(name, **params)
+    options = _options(args, levels)
     target = format_of(args.output, args.to_format, fallback=source)
     machine = Machine(
         units=args.units,
         feed=args.feed,
         z_safe=args.z_safe,
         z_cut=args.z_cut,
-        header=f"circlecut {__version__}: {args.scheme}, "
-        + (f"arcs within {args.tolerance}" if args.arcs else f"levels {args.levels or 1}"),
+        header=f"circlecut {__version__}: {name}, "
+        + (f"arcs within {args.tolerance}" if args.arcs else f"levels {levels or 1}"),
     )
     settings = WriteSettings(dxf_entities=args.dxf_entities, machine=machine)
     progress = Progress(sum(len(c.points) for c in document.curves), quiet=args.quiet)

@@ -49,12 +49,13 @@ export function incircle(points: Point[]): Circle | null {
 }
 
 /** Signed curvature at each point from the circle through it and its neighbours (0 at open ends and
- * where two of the three points coincide), with the unit normal it is measured along. */
-export function curvature(points: Point[], closed: boolean): { kappa: number[]; normal: Point[] } {
+ * where two of the three points coincide), with the unit normal it is measured along; with `every`,
+ * only at points 0, every, 2·every, … (a comb needs no more teeth than pixels). */
+export function curvature(points: Point[], closed: boolean, every = 1): { kappa: number[]; normal: Point[] } {
   const n = points.length;
   const kappa: number[] = [];
   const normal: Point[] = [];
-  for (let i = 0; i < n; i++) {
+  for (let i = 0; i < n; i += Math.max(1, Math.floor(every))) {
     const a = points[(i + n - 1) % n];
     const b = points[i];
     const c = points[(i + 1) % n];

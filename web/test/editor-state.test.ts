@@ -1,7 +1,8 @@
 // The editor's document without a browser: the address, the JSON files it reads, undo and redo.
 import { describe, expect, it } from "vitest";
-import { compute, DEFAULT_LAYERS, exportJson, exportSvg } from "../src/editor/draw.js";
-import { checked, type Drawing, fromHash, fromJson, History, MAX_OUTPUT_POINTS, toHash } from "../src/editor/state.js";
+import { compute } from "../src/editor/draw.js";
+import { exportCurveJson, exportDxf, exportSvg, pathPoints } from "../src/editor/files.js";
+import { checked, type Drawing, fromHash, fromJson, History, MAX_OUTPUT_POINTS, readHash, toDesign, toHash } from "../src/editor/state.js";
 import { subdivide } from "../src/index.js";
 
 const drawing: Drawing = checked({
@@ -61,12 +62,34 @@ describe("the editor's document", () => {
     );
   });
 
-  it("exports the CLI's JSON with the curve, and reads it back as the same drawing", () => {
-    const text = exportJson(drawing, compute(drawing, false));
-    const data = JSON.parse(text);
-    expect(data.points).toEqual(subdivide(drawing.points, "lian4", 4, {}, { kappa: 0.9 }));
-    expect(data.closed).toBe(true);
-    expect(fromJson(text, { ...drawing, points: [] })).toEqual(drawing);
+  it("keeps the view, the layers and the comb's scale in the address, and drops a view that makes no sense", () => {
+    const extras = { view: { centre: [1.5, -2] as [number, number], span: 12.5 }, layers: ["curve", "grid"], comb: 2 };
+    expect(readHash(toHash(drawing, extras))).toEqual({ drawing, extras });
+    const broken = toHash(drawing).replace(/%7D$/, encodeURIComponent(',"v":[0,0,-1],"y":3,"q":"x"}'));
+    expect(readHash(broken)).toEqual({ drawing, extras: {} });
+  });
+
+  it("exports the curve as the CLI's JSON: its points are the core's", () => {
+    const data = JSON.parse(exportCurveJson(drawing, compute(drawing, false)));
+    expect(data).toEqual({ points: subdivide(drawing.points, "lian4", 4, {}, { kappa: 0.9 }), closed: true });
+    // Read back, the curve becomes a control polygon; the settings in use stay.
+    const other = { ...drawing, scheme: "chaikin", params: {}, levels: 2 };
+    expect(fromJson(JSON.stringify(data), other)).toEqual(checked({ ...other, points: data.points }));
+  });
+
+  it("saves a design file (control points and settings) and reads it back as the same drawing", () => {
+    const text = toDesign(drawing);
+    expect(JSON.parse(text)).toEqual({
+      points: drawing.points,
+      closed: true,
+      design: { scheme: "lian4", params: { kappa: 0.9, eps: 1e-12 }, levels: 4 },
+    });
+    const other = checked({ ...drawing, scheme: "quintic", params: {}, levels: 1, points: [] });
+    expect(fromJson(text, other)).toEqual(drawing);
+    expect(() => fromJson('{"points": [[0, 0], [1, 0], [0, 1]], "design": 3}', other)).toThrow(/"design" must be an object/);
+    expect(() => fromJson('{"points": [[0, 0], [1, 0], [0, 1]], "design": {"scheme": "lian4", "levels": 12}}', other)).toThrow(
+      /levels must be a whole number from 0 to 10/,
+    );
   });
 
   it("reads the CLI's other JSON shapes as control polygons", () => {
@@ -95,11 +118,34 @@ describe("the editor's document", () => {
     expect(history.canRedo).toBe(false);
   });
 
-  it("exports an SVG drawing of the curve, and no curve when the scheme cannot run", () => {
-    const svg = exportSvg(drawing, compute(drawing, false), DEFAULT_LAYERS);
-    expect(svg).toMatch(/^<svg xmlns="http:\/\/www.w3.org\/2000\/svg"/);
-    expect(svg).toContain('class="curve"');
+  it("exports SVG in drawing units: the paths hold the core's points exactly, y up inside one flip", () => {
+    const svg = exportSvg(drawing, compute(drawing, false), { arcs: true, incircle: true });
+    expect(svg).toMatch(/^<svg xmlns="http:\/\/www.w3.org\/2000\/svg" viewBox="[^"]+"/);
+    expect(svg).toContain('<g transform="scale(1 -1)">');
+    const d = (name: string) => svg.match(new RegExp(`<path class="${name}" d="([^"]*)"`))![1];
+    const curve = pathPoints(d("curve"));
+    expect(curve.closed).toBe(true);
+    expect(curve.points).toEqual(subdivide(drawing.points, "lian4", 4, {}, { kappa: 0.9 }));
+    expect(pathPoints(d("control")).points).toEqual(drawing.points);
+    expect(d("arcs")).toMatch(/^M[^A]*A/);
     expect(svg).toContain('class="incircle"'); // every triangle has one
+    // The viewBox frames every point (y mirrored) with a margin.
+    const [x, y, w, h] = svg
+      .match(/viewBox="([^"]+)"/)![1]
+      .split(" ")
+      .map(Number);
+    for (const [px, py] of curve.points) {
+      expect(px).toBeGreaterThan(x);
+      expect(px).toBeLessThan(x + w);
+      expect(-py).toBeGreaterThan(y);
+      expect(-py).toBeLessThan(y + h);
+    }
+    // The design rides along, for the editor to read back.
+    const metadata = svg.match(/<metadata id="circlecut-design">([^<]*)<\/metadata>/)![1];
+    expect(fromJson(metadata, { ...drawing, points: [] })).toEqual(drawing);
+  });
+
+  it("exports no curve when the scheme cannot run", () => {
     const two = {
       ...drawing,
       points: [
@@ -109,6 +155,42 @@ describe("the editor's document", () => {
     };
     const result = compute(two, false);
     expect(result.error).toMatch(/a closed polygon needs at least 3 points, got 2/);
-    expect(exportSvg(two, result, DEFAULT_LAYERS)).not.toContain('class="curve"');
+    expect(exportSvg(two, result, { arcs: false, incircle: true })).not.toContain('class="curve"');
+  });
+
+  it("exports DXF: one closed POLYLINE whose vertices are the core's points", () => {
+    const text = exportDxf(drawing, compute(drawing, false));
+    const lines = text.trim().split("\n");
+    expect(lines.slice(0, 4)).toEqual(["0", "SECTION", "2", "ENTITIES"]);
+    expect(lines.slice(-2)).toEqual(["0", "EOF"]);
+    expect(lines[lines.indexOf("70") + 1]).toBe("1"); // closed
+    const vertices: number[][] = [];
+    lines.forEach((line, i) => {
+      if (line === "VERTEX") vertices.push([Number(lines[i + 4]), Number(lines[i + 6])]);
+    });
+    expect(vertices).toEqual(subdivide(drawing.points, "lian4", 4, {}, { kappa: 0.9 }));
+  });
+
+  it("reads SVG path data by its end points, relative or absolute, first subpath only", () => {
+    expect(pathPoints("M0,0 L4,0 l-3 3z")).toEqual({
+      points: [
+        [0, 0],
+        [4, 0],
+        [1, 3],
+      ],
+      closed: true,
+    });
+    expect(pathPoints("m1 1 2 0 h2 v2 C 9 9 9 9 7 5 M 100 100 L 200 200")).toEqual({
+      points: [
+        [1, 1],
+        [3, 1],
+        [5, 1],
+        [5, 3],
+        [7, 5],
+      ],
+      closed: false,
+    });
+    expect(() => pathPoints("M0 0 L1")).toThrow(/"L" needs 2 numbers/);
+    expect(() => pathPoints("0 0")).toThrow(/must start with M/);
   });
 });

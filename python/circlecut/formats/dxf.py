@@ -51,7 +51,7 @@ def read(text: str) -> DxfDocument:
             points = [[v.dxf.location.x, v.dxf.location.y] for v in entity.vertices]
         else:
             raise FormatError(f"DXF: POLYLINE {handle} is a 3-D polyline or mesh; circlecut smooths 2-D curves")
-        closed = bool(entity.closed)
+        closed = bool(entity.closed if entity.dxftype() == "LWPOLYLINE" else entity.is_closed)
         if closed and len(points) > 1 and points[0] == points[-1]:
             points.pop()
         curves.append(

@@ -1,7 +1,8 @@
-/** What the editor draws, as SVG markup from a drawing and a view: pure functions, so that the page
- * and the exported file draw the same thing. */
+/** What the editor draws from a drawing and a view: the dense layers on a canvas, the light ones as
+ * SVG above it, the handles above both (main.ts). */
 import { fitArcs, type Piece, radius, touchPoints } from "../arcs.js";
 import { curvature, incircle, levelSizes, type Point, Scheme, subdivide, subdivideLevels } from "../index.js";
+import { type EdgeCut, LEVEL_COLOURS, quantileMagnitude } from "./geometry.js";
 import type { Drawing } from "./state.js";
 
 export interface Layers {
@@ -12,6 +13,9 @@ export interface Layers {
   comb: boolean;
   incircle: boolean;
   arcs: boolean;
+  /** lian4's circle and cuts at the selected point's edge. */
+  cut: boolean;
+  grid: boolean;
 }
 
 export const DEFAULT_LAYERS: Layers = {
@@ -22,6 +26,8 @@ export const DEFAULT_LAYERS: Layers = {
   comb: false,
   incircle: true,
   arcs: false,
+  cut: true,
+  grid: false,
 };
 
 /** The arc-spline tolerance: this fraction of the final curve's diagonal (docs/arcs.md). */
@@ -110,11 +116,9 @@ export function compute(d: Drawing, withLevels: boolean): Result {
   }
 }
 
-/** Paths are written in tenths of a pixel as whole numbers (inside a group scaled by 1/10): the curve
- * of 20 points at 8 levels has 5,120 points and is redrawn on every move, and whole numbers are the
- * cheapest to print and to parse. */
+/** Overlay paths are written in tenths of a pixel as whole numbers (inside a group scaled by 1/10):
+ * whole numbers are the cheapest to print and to parse. */
 const UNIT = 10;
-const MAX_TEETH = 1024;
 
 function pathData(points: Point[], closed: boolean, view: View): string {
   if (points.length === 0) return "";
@@ -129,75 +133,139 @@ function pathData(points: Point[], closed: boolean, view: View): string {
   return closed && points.length > 2 ? `${d}Z` : d;
 }
 
-/** The layers below the handles, as SVG markup. */
-export function drawingMarkup(d: Drawing, result: Result, layers: Layers, view: View): string {
+/** The light layers, drawn as SVG above the canvas: the incircle, the control polygon, the arcs, and
+ * lian4's circle and cuts at the selected edge. */
+export function overlayMarkup(d: Drawing, result: Result, layers: Layers, view: View, cut: EdgeCut | null): string {
   const parts: string[] = [];
-  const final = result.final;
+  const at = (v: number) => Math.round(v * UNIT);
+  const circleAt = (className: string, layer: string, centre: Point, r: number) => {
+    const [cx, cy] = toScreen(view, centre);
+    return `<circle class="${className}" data-layer="${layer}" cx="${at(cx)}" cy="${at(cy)}" r="${at(r * view.scale)}"/>`;
+  };
   if (layers.incircle && d.closed) {
     const circle = incircle(d.points);
-    if (circle) {
-      const [cx, cy] = toScreen(view, circle.centre);
-      const at = (v: number) => Math.round(v * UNIT);
-      parts.push(`<circle class="incircle" data-layer="incircle" cx="${at(cx)}" cy="${at(cy)}" r="${at(circle.radius * view.scale)}"/>`);
-    }
-  }
-  if (layers.levels && result.levels.length > d.levels) {
-    for (let l = 1; l < d.levels; l++) {
-      parts.push(`<path class="level" data-layer="levels" data-level="${l}" d="${pathData(result.levels[l], d.closed, view)}"/>`);
-    }
+    if (circle) parts.push(circleAt("incircle", "incircle", circle.centre, circle.radius));
   }
   if (layers.control) {
     parts.push(`<path class="control" data-layer="control" d="${pathData(d.points, d.closed, view)}"/>`);
   }
-  if (layers.comb && final.length > 2) {
-    const { kappa, normal } = curvature(final, d.closed);
-    const largest = Math.max(...kappa.map(Math.abs), 1e-300);
-    const reach = (0.12 * Math.min(view.width, view.height)) / view.scale / largest;
-    const k = view.scale * UNIT;
-    const ox = (view.width / 2) * UNIT - view.centre[0] * k;
-    const oy = (view.height / 2) * UNIT + view.centre[1] * k;
-    // At most MAX_TEETH teeth: more are closer together than a pixel, and cost a redraw its frame.
-    const stride = Math.ceil(final.length / MAX_TEETH);
-    let teeth = "";
-    for (let i = 0; i < final.length; i += stride) {
-      const p = final[i];
-      const [x, y] = [ox + p[0] * k, oy - p[1] * k];
-      const [dx, dy] = [-normal[i][0] * kappa[i] * reach * k, normal[i][1] * kappa[i] * reach * k];
-      teeth += `M${Math.round(x)},${Math.round(y)}l${Math.round(dx)},${Math.round(dy)}`;
-    }
-    parts.push(`<path class="comb" data-layer="comb" d="${teeth}"/>`);
-  }
-  if (layers.curve && final.length > 0) {
-    parts.push(`<path class="curve" data-layer="curve" d="${pathData(final, d.closed, view)}"/>`);
-  }
-  if (layers.arcs && final.length > 0) {
-    const pieces = curveArcs(d, final);
+  if (layers.arcs && result.final.length > 0) {
+    const pieces = curveArcs(d, result.final);
     const arcs = pieces.filter((p) => p.kind === "arc").length;
     parts.push(
       `<path class="arcs" data-layer="arcs" data-arcs="${arcs}" data-segments="${pieces.length - arcs}" d="${arcPathData(pieces, d.closed, view)}"/>`,
     );
   }
-  if (layers.vertices && final.length > 0) {
-    // Each vertex a dot: a zero-length segment with a round cap.
-    const dots = `${pathData(final, false, view).replace(/L/g, "l0,0M")}l0,0`;
-    parts.push(`<path class="curve-vertex" data-layer="vertices" d="${dots}"/>`);
+  if (cut) {
+    if (cut.circle) parts.push(circleAt("cut-circle", "cut", cut.circle.centre, cut.circle.radius));
+    for (const [i, p] of cut.cuts.entries()) {
+      const [x, y] = toScreen(view, p);
+      parts.push(`<circle class="cut-point" data-layer="cut" data-cut="${i}" cx="${at(x)}" cy="${at(y)}" r="${at(4)}"/>`);
+    }
   }
   return `<g transform="scale(${1 / UNIT})">${parts.join("")}</g>`;
 }
 
-/** A standalone SVG file of the drawing, fitted to its own viewBox, in world coordinates mirrored to SVG's y-down. */
-export function exportSvg(d: Drawing, result: Result, layers: Layers): string {
-  const every = [...d.points, ...result.final];
-  const view = fitView(every, 800, 800);
-  const body = drawingMarkup(d, result, { ...layers, levels: false, vertices: false }, view);
-  const style =
-    ".control{fill:none;stroke:#8a93a3;stroke-width:1.2;stroke-dasharray:5 4}.curve{fill:none;stroke:#1f5fbf;stroke-width:2.2;stroke-linejoin:round}.comb{fill:none;stroke:#d9822b;stroke-width:.8}.incircle{fill:none;stroke:#c2185b;stroke-width:1.2;stroke-dasharray:3 3}.arcs{fill:none;stroke:#2e8b57;stroke-width:1.6}path,circle{vector-effect:non-scaling-stroke}";
-  return `<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 800 800" width="800" height="800"><title>circlecut ${d.scheme}, ${d.levels} levels</title><style>${style}</style><rect width="800" height="800" fill="white"/>${body}</svg>\n`;
+/** How the dense layers are painted: the comb's length factor, the grid's step (0: no grid). */
+export interface Paint {
+  combScale: number;
+  gridStep: number;
 }
 
-/** The CLI's JSON curve object, with the control polygon and the settings as extra members (which the
- * CLI keeps and the editor reads back). */
-export function exportJson(d: Drawing, result: Result): string {
-  const points = result.error === null ? result.final : d.points;
-  return `${JSON.stringify({ points, closed: d.closed, control: d.points, scheme: d.scheme, params: d.params, levels: d.levels })}\n`;
+/** At most this many comb teeth: more are closer together than a pixel. */
+const MAX_TEETH = 2048;
+
+/** The dense layers (grid, intermediate levels, the curve, its vertices, the comb) painted on a 2-D
+ * canvas, in CSS pixels: a curve of 51,200 points is one path, not 51,200 SVG path commands parsed on
+ * every move. Returns what it painted, for the tests. */
+export function paintCanvas(
+  g: CanvasRenderingContext2D,
+  d: Drawing,
+  result: Result,
+  layers: Layers,
+  view: View,
+  paint: Paint,
+): Record<string, number> {
+  const painted: Record<string, number> = {};
+  g.clearRect(0, 0, view.width, view.height);
+  const k = view.scale;
+  const ox = view.width / 2 - view.centre[0] * k;
+  const oy = view.height / 2 + view.centre[1] * k;
+  const trace = (points: Point[], closed: boolean) => {
+    g.beginPath();
+    for (let i = 0; i < points.length; i++) {
+      const p = points[i];
+      if (i) g.lineTo(ox + p[0] * k, oy - p[1] * k);
+      else g.moveTo(ox + p[0] * k, oy - p[1] * k);
+    }
+    if (closed && points.length > 2) g.closePath();
+  };
+  if (paint.gridStep > 0) {
+    const step = paint.gridStep;
+    const [left, top] = toWorld(view, [0, 0]);
+    const [right, bottom] = toWorld(view, [view.width, view.height]);
+    g.beginPath();
+    let lines = 0;
+    for (let x = Math.ceil(left / step) * step; x <= right; x += step, lines++) {
+      g.moveTo(Math.round(ox + x * k) + 0.5, 0);
+      g.lineTo(Math.round(ox + x * k) + 0.5, view.height);
+    }
+    for (let y = Math.ceil(bottom / step) * step; y <= top; y += step, lines++) {
+      g.moveTo(0, Math.round(oy - y * k) + 0.5);
+      g.lineTo(view.width, Math.round(oy - y * k) + 0.5);
+    }
+    g.strokeStyle = "#e3e7ee";
+    g.lineWidth = 1;
+    g.setLineDash([]);
+    g.stroke();
+    painted.grid = lines;
+  }
+  const final = result.final;
+  if (layers.levels && result.levels.length > d.levels) {
+    g.lineWidth = 1.2;
+    for (let l = 1; l < d.levels; l++) {
+      trace(result.levels[l], d.closed);
+      g.strokeStyle = LEVEL_COLOURS[(l - 1) % LEVEL_COLOURS.length];
+      g.stroke();
+    }
+    painted.levels = Math.max(0, d.levels - 1);
+  }
+  if (layers.comb && final.length > 2) {
+    const stride = Math.ceil(final.length / MAX_TEETH);
+    const { kappa, normal } = curvature(final, d.closed, stride);
+    // A robust scale: the 95th percentile of |κ| reaches 8% of the canvas, so one spike cannot crush
+    // the rest; teeth past three times that are cut at it.
+    const typical = Math.max(quantileMagnitude(kappa, 0.95), 1e-300);
+    const reach = (paint.combScale * 0.08 * Math.min(view.width, view.height)) / typical;
+    const longest = 3 * paint.combScale * 0.08 * Math.min(view.width, view.height);
+    g.beginPath();
+    let teeth = 0;
+    for (let t = 0; t < kappa.length; t++, teeth++) {
+      const p = final[t * stride];
+      const [x, y] = [ox + p[0] * k, oy - p[1] * k];
+      const length = Math.max(-longest, Math.min(longest, kappa[t] * reach));
+      g.moveTo(x, y);
+      g.lineTo(x - normal[t][0] * length, y + normal[t][1] * length);
+    }
+    g.strokeStyle = "#d9822b";
+    g.lineWidth = 0.8;
+    g.stroke();
+    painted.comb = teeth;
+  }
+  if (layers.curve && final.length > 0) {
+    trace(final, d.closed);
+    g.strokeStyle = "#1f5fbf";
+    g.lineWidth = 2.2;
+    g.lineJoin = "round";
+    g.stroke();
+    painted.curve = final.length;
+  }
+  if (layers.vertices && final.length > 0) {
+    g.fillStyle = "#1f5fbf";
+    g.beginPath();
+    for (const p of final) g.rect(ox + p[0] * k - 1.5, oy - p[1] * k - 1.5, 3, 3);
+    g.fill();
+    painted.vertices = final.length;
+  }
+  return painted;
 }

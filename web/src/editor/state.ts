@@ -54,19 +54,51 @@ export function checked(drawing: Drawing): Drawing {
   return { ...drawing, params: { ...scheme.params }, points: drawing.points.map((p) => [p[0], p[1]]) };
 }
 
-/** The drawing as the address's fragment, and back. */
-export function toHash(d: Drawing): string {
-  return `#${encodeURIComponent(JSON.stringify({ p: d.points, c: d.closed, s: d.scheme, k: d.params, l: d.levels }))}`;
+/** What the address keeps beside the drawing: the view (its centre and the span of drawing units
+ * across the canvas's shorter side, so that it fits any window), the layers shown, the comb's scale. */
+export interface Extras {
+  view?: { centre: Point; span: number };
+  layers?: string[];
+  comb?: number;
+}
+
+/** The drawing (and the view and layers) as the address's fragment, and back. */
+export function toHash(d: Drawing, extras: Extras = {}): string {
+  const data: Record<string, unknown> = { p: d.points, c: d.closed, s: d.scheme, k: d.params, l: d.levels };
+  if (extras.view) data.v = [extras.view.centre[0], extras.view.centre[1], extras.view.span];
+  if (extras.layers) data.y = extras.layers;
+  if (extras.comb !== undefined) data.q = extras.comb;
+  return `#${encodeURIComponent(JSON.stringify(data))}`;
 }
 
 export function fromHash(hash: string): Drawing | null {
-  if (!hash || hash === "#") return null;
-  const data = JSON.parse(decodeURIComponent(hash.replace(/^#/, "")));
-  return checked({ points: data.p, closed: data.c, scheme: data.s, params: data.k ?? {}, levels: data.l });
+  return readHash(hash)?.drawing ?? null;
 }
 
-/** Reads the CLI's JSON: a list of [x, y], a curve object, or a list of curve objects (the first one).
- * A file the editor exported carries its control polygon and settings, and gets them back. */
+/** The drawing and what else the address holds; a view or layers that make no sense are left out. */
+export function readHash(hash: string): { drawing: Drawing; extras: Extras } | null {
+  if (!hash || hash === "#") return null;
+  const data = JSON.parse(decodeURIComponent(hash.replace(/^#/, "")));
+  const drawing = checked({ points: data.p, closed: data.c, scheme: data.s, params: data.k ?? {}, levels: data.l });
+  const extras: Extras = {};
+  const v = data.v;
+  if (Array.isArray(v) && v.length === 3 && v.every((c) => typeof c === "number" && Number.isFinite(c)) && v[2] > 0) {
+    extras.view = { centre: [v[0], v[1]], span: v[2] };
+  }
+  if (Array.isArray(data.y) && data.y.every((name: unknown) => typeof name === "string")) extras.layers = data.y;
+  if (typeof data.q === "number" && Number.isFinite(data.q) && data.q > 0) extras.comb = data.q;
+  return { drawing, extras };
+}
+
+/** The design file: the control polygon as a curve object of the CLI's JSON, with the settings that
+ * make the curve; `circlecut smooth design.json` smooths it with them (its options override them). */
+export function toDesign(d: Drawing): string {
+  const design = { scheme: d.scheme, params: d.params, levels: d.levels };
+  return `${JSON.stringify({ points: d.points, closed: d.closed, design })}\n`;
+}
+
+/** Reads the CLI's JSON: a list of [x, y], a curve object, or a list of curve objects (the first one),
+ * its points the new control polygon. A design file (`toDesign`) brings its settings back too. */
 export function fromJson(text: string, current: Drawing): Drawing {
   let data: unknown;
   try {
@@ -83,13 +115,18 @@ export function fromJson(text: string, current: Drawing): Drawing {
   }
   const curve = data as Record<string, unknown>;
   const closed = typeof curve.closed === "boolean" ? curve.closed : current.closed;
-  if (Array.isArray(curve.control)) {
+  const design = curve.design;
+  if (design !== undefined) {
+    if (design === null || typeof design !== "object" || Array.isArray(design)) {
+      throw new InputError('JSON: "design" must be an object with "scheme", "params" and "levels"');
+    }
+    const settings = design as Record<string, unknown>;
     return checked({
-      points: curve.control as Point[],
+      points: curve.points as Point[],
       closed,
-      scheme: typeof curve.scheme === "string" ? curve.scheme : current.scheme,
-      params: (curve.params as Record<string, number>) ?? {},
-      levels: typeof curve.levels === "number" ? curve.levels : current.levels,
+      scheme: typeof settings.scheme === "string" ? settings.scheme : current.scheme,
+      params: (settings.params as Record<string, number>) ?? {},
+      levels: settings.levels === undefined ? current.levels : (settings.levels as number),
     });
   }
   return checked({ ...current, points: curve.points as Point[], closed });
