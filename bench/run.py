@@ -94,6 +94,9 @@ def sol_library(workdir):
         return None
     lib = ctypes.CDLL(library)
     lib.sol_chaikin.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p, ctypes.c_int]
+    lib.sol_chaikin_levels.argtypes = (
+        [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_int] + [ctypes.c_void_p] * 3 + [ctypes.c_int]
+    )
     return lib
 
 
@@ -285,6 +288,31 @@ def main(argv=None):
 
                 t, _ = median_time(fresh, repeats)
                 row("(a) 1 level", f"speed of light, {kind} stores, new numpy array per call", t, 2 * n)
+            # Five levels one after the other between two buffers written before, the last into the output.
+            levels = 5
+            size = n << levels
+            buffers = [np.zeros((size // 2, 2)) for _ in range(2)]
+            for streaming in (0, 1):
+                kind = "streaming" if streaming else "normal"
+
+                def five(o, streaming=streaming):
+                    lib.sol_chaikin_levels(
+                        a.ctypes.data,
+                        n,
+                        levels,
+                        o.ctypes.data,
+                        buffers[0].ctypes.data,
+                        buffers[1].ctypes.data,
+                        streaming,
+                    )
+                    return o
+
+                out = np.zeros((size, 2))
+                t, _ = median_time(lambda: five(out), repeats)
+                row("(a) 5 levels", f"speed of light, {kind} stores, preallocated", t, size)
+                t, _ = median_time(lambda: five(np.empty((size, 2))), repeats)
+                row("(a) 5 levels", f"speed of light, {kind} stores, new numpy array per call", t, size)
+            del buffers, out
         for levels in (1, 5):
             label = f"(a) {levels} level{'s' if levels > 1 else ''}"
             contenders = {
@@ -494,8 +522,62 @@ def _rings(geometry):
     return [r for polygon in geometry["coordinates"] for r in polygon]
 
 
+def _sol(rows, workload):
+    """The fastest speed-of-light rate measured for this workload (else for one level)."""
+    rates = [r["rate"] for r in rows if r["workload"] == workload and r["contender"].startswith("speed of light")]
+    if not rates and workload != "(a) 1 level":
+        return _sol(rows, "(a) 1 level")
+    return max(rates, default=float("nan"))
+
+
+def _targets(rows, memory) -> list[str]:
+    """The measured figures beside their targets: one line each, met or missed."""
+    seconds = {(r["workload"], r["contender"]): r["seconds"] for r in rows}
+    lines = []
+
+    def line(text, value, target, better):
+        if value == value:  # not NaN: both sides were measured
+            met = value >= target if better == "higher" else value <= target
+            lines.append(
+                f"- {text}: {value:.2f}× (target {'≥' if better == 'higher' else '≤'} {target:g}): "
+                f"{'met' if met else 'missed'}."
+            )
+
+    five = "(a) 5 levels"
+    chaikin = seconds.get((five, "circlecut chaikin, 1 thread"), float("nan"))
+    sols = [t for (w, c), t in seconds.items() if w == five and c.startswith("speed of light")]
+    fresh = [t for (w, c), t in seconds.items() if w == five and c.startswith("speed of light") and "new numpy" in c]
+    if sols:
+        line(
+            "chaikin, 1M ring, 5 levels, against the fastest 5-level speed of light", min(sols) / chaikin, 0.7, "higher"
+        )
+        line(
+            "the same, against the fastest that returns a new array as circlecut does",
+            min(fresh) / chaikin,
+            0.7,
+            "higher",
+        )
+    postgis = "PostGIS ST_ChaikinSmoothing"
+    batch = "(b) 100k × 8, 3 levels"
+    for workload, what, contender, target in (
+        (five, "lian4, 1M ring, 5 levels", "circlecut lian4, 1 thread", 8),
+        (batch, "lian4, 100k × 8 polygons, 3 levels", "circlecut lian4, batch, 1 thread", 3),
+    ):
+        if (workload, postgis) in seconds and (workload, contender) in seconds:
+            line(
+                f"{what}, against PostGIS",
+                seconds[workload, postgis] / seconds[workload, contender],
+                target,
+                "higher",
+            )
+    for (name, levels), (used, needed) in memory.items():
+        if levels == 5:
+            line(f"peak memory of {name} at 5 levels, against input + output", used / needed, 1.3, "lower")
+    return lines
+
+
 def report(rows, memory, scaling, maps=None, arcs=None, cluster=None) -> str:
-    sol = max((r["rate"] for r in rows if r["contender"].startswith("speed of light")), default=float("nan"))
+    sol = _sol(rows, "(a) 1 level")
     lines = [
         "# circlecut benchmarks",
         "",
@@ -503,10 +585,12 @@ def report(rows, memory, scaling, maps=None, arcs=None, cluster=None) -> str:
         f"numpy {np.__version__}, circlecut {circlecut.__version__}. Median of repetitions; "
         "rates in millions of output points per second. Written by `make bench`.",
         "",
-        "Speed of light (SOL): `bench/sol.c`, one closed Chaikin level over the 1M ring (read n points, "
-        "write 2n), normal and streaming stores, into a buffer written before and into a new numpy array "
-        f"each call (which the allocator serves from memory it just freed); the fastest: {sol / 1e6:.0f} M/s. "
-        "circlecut's calls also pay for fresh memory the first time they write it.",
+        "Speed of light (SOL): `bench/sol.c`, closed Chaikin levels over the 1M ring (one level: read n "
+        "points, write 2n; five: each level into one of two buffers written before, the last into the "
+        "output), normal and streaming stores, into an output written before and into a new numpy array "
+        f"each call (which the allocator serves from memory it just freed); the fastest one-level rate: "
+        f"{sol / 1e6:.0f} M/s. Each row's × SOL is against the fastest SOL of its workload (the one-level "
+        "SOL where none was measured). circlecut's calls also pay for fresh memory the first time they write it.",
         "",
         "| workload | contender | median | M points/s | × SOL |",
         "|---|---|---|---|---|",
@@ -514,8 +598,11 @@ def report(rows, memory, scaling, maps=None, arcs=None, cluster=None) -> str:
     for r in rows:
         lines.append(
             f"| {r['workload']} | {r['contender']} | {r['seconds'] * 1e3:.2f} ms | {r['rate'] / 1e6:.1f} | "
-            f"{r['rate'] / sol:.2f} |"
+            f"{r['rate'] / _sol(rows, r['workload']):.2f} |"
         )
+    targets = _targets(rows, memory)
+    if targets:
+        lines += ["", "Targets, one thread, from this run:", "", *targets]
     per_point = {r["contender"]: r["seconds"] / r["points"] for r in rows if r["workload"] == "(a) 5 levels"}
     lian4 = per_point.get("circlecut lian4, 1 thread")
     if lian4:

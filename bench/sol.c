@@ -28,3 +28,19 @@ void sol_chaikin(const double *in, size_t n, double *out, int streaming) {
     if (streaming) _mm_sfence();
 #endif
 }
+
+/* `levels` closed Chaikin levels: each level read from one buffer and written to the other (the two
+ * `scratch` buffers, each large enough for the level before last), the last one into `out` with the
+ * same stores as sol_chaikin. The speed of light for a multi-level call that holds its levels. */
+void sol_chaikin_levels(const double *in, size_t n, int levels, double *out, double *scratch_a, double *scratch_b,
+                        int streaming) {
+    const double *from = in;
+    double *buffers[2] = {scratch_a, scratch_b};
+    for (int level = 1; level < levels; level++) {
+        double *to = buffers[level % 2];
+        sol_chaikin(from, n, to, 0);
+        from = to;
+        n *= 2;
+    }
+    sol_chaikin(from, n, out, streaming);
+}

@@ -202,6 +202,23 @@ impl Scheme {
             Rule::Pairs(_) => {}
         }
     }
+
+    /// [`Refine::refine_inside`]: the points of some edges of a level's inside (nothing for a
+    /// point-normal scheme, whose levels are not made from points).
+    pub(crate) fn refine_inside(
+        &self,
+        ext: &[Point],
+        edges: std::ops::Range<usize>,
+        frame: crate::frame::Frame,
+        stream: bool,
+        part: &mut [Point],
+    ) {
+        match &self.rule {
+            Rule::Linear(rule) => rule.refine_inside(ext, edges, frame, stream, part),
+            Rule::Local(rule) => rule.refine_inside(ext, edges, frame, stream, part),
+            Rule::Pairs(_) => {}
+        }
+    }
 }
 
 /// Two schemes are equal when they are the same built-in scheme with the same parameter values,

@@ -1,5 +1,6 @@
 //! The level engine: check the input once, size every level before any work, then refine between
-//! two buffers allocated once, the last level straight into the returned vector.
+//! two buffers allocated once, the last level straight into the returned vector; a large closed
+//! curve runs all its levels fused, a block of the output at a time, and holds no level whole.
 //!
 //! - [`check`]: point counts, finite coordinates and batch offsets, once at the boundary;
 //! - [`sizing`]: every level's size and the point budget, in checked arithmetic;

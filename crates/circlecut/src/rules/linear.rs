@@ -112,6 +112,26 @@ impl Refine for LinearScheme {
         (self.vertex_slots, self.arity() - self.vertex_slots)
     }
 
+    fn refine_inside(
+        &self,
+        ext: &[Point],
+        edges: std::ops::Range<usize>,
+        frame: Frame,
+        stream: bool,
+        part: &mut [Point],
+    ) {
+        let (a, start, end) = (self.arity(), edges.start, edges.end);
+        match (self.padding.total() + 1, stream) {
+            (2, false) => self.apply::<2, Cached>(ext, start, end, a, part, frame),
+            (2, true) => self.apply::<2, Streaming>(ext, start, end, a, part, frame),
+            (3, false) => self.apply::<3, Cached>(ext, start, end, a, part, frame),
+            (3, true) => self.apply::<3, Streaming>(ext, start, end, a, part, frame),
+            (4, false) => self.apply::<4, Cached>(ext, start, end, a, part, frame),
+            (4, true) => self.apply::<4, Streaming>(ext, start, end, a, part, frame),
+            _ => self.apply_any(ext, start, end, a, part, frame),
+        }
+    }
+
     /// One level: `ext[padding.before + i] = P_i` with the padding filled; `out` is exactly a level
     /// long (laid out as for the local rules).
     fn refine(&self, level: &Level, out: &mut [Point]) {
@@ -122,14 +142,8 @@ impl Refine for LinearScheme {
         let n_edges = if closed { n } else { n - 1 };
         let head = usize::from(cut_ends);
         let (edges, tail) = out[head..].split_at_mut(n_edges * a);
-        for_edges(n_edges, a, edges, parallel, stream, |start, end, part| match (self.padding.total() + 1, stream) {
-            (2, false) => self.apply::<2, Cached>(ext, start, end, a, part, frame),
-            (2, true) => self.apply::<2, Streaming>(ext, start, end, a, part, frame),
-            (3, false) => self.apply::<3, Cached>(ext, start, end, a, part, frame),
-            (3, true) => self.apply::<3, Streaming>(ext, start, end, a, part, frame),
-            (4, false) => self.apply::<4, Cached>(ext, start, end, a, part, frame),
-            (4, true) => self.apply::<4, Streaming>(ext, start, end, a, part, frame),
-            _ => self.apply_any(ext, start, end, a, part, frame),
+        for_edges(n_edges, a, edges, parallel, stream, |start, end, part| {
+            self.refine_inside(ext, start..end, frame, stream, part)
         });
         if !closed {
             if v > 0 {

@@ -34,6 +34,11 @@ use crate::{Padding, Point, Topology};
 pub(crate) trait Refine: Send + Sync {
     /// One level into `out`, exactly a level long (see [`refine_local`] for the layout).
     fn refine(&self, level: &Level, out: &mut [Point]);
+    /// The points of `edges` of the inside of a level, with no wrap and no ends: edge `k` reads its
+    /// neighbourhood from `ext[k ..]` as in a padded level (`ext[k + padding.before]` is its first
+    /// point), `part` gets its points mapped out of `frame`. The same arithmetic as [`Refine::refine`]
+    /// on those edges, so a level computed a block at a time equals the whole level bit for bit.
+    fn refine_inside(&self, ext: &[Point], edges: Edges<usize>, frame: Frame, stream: bool, part: &mut [Point]);
     /// Points per vertex and per edge of one level.
     fn slots(&self) -> (usize, usize);
 }
@@ -44,6 +49,13 @@ pub(crate) struct Local<R>(pub R);
 impl<R: LocalRule + Send + Sync> Refine for Local<R> {
     fn refine(&self, level: &Level, out: &mut [Point]) {
         refine_local(&self.0, level, out)
+    }
+
+    fn refine_inside(&self, ext: &[Point], edges: Edges<usize>, frame: Frame, stream: bool, part: &mut [Point]) {
+        // Not closed: no edge wraps round to P₀, every quantity comes from `ext` itself.
+        let first = self.0.vertex(ext[0], ext[1], ext[2]);
+        let span = Span { ext, n: ext.len(), closed: false, first: &first, frame };
+        self.0.edges(&span, edges, part, stream)
     }
 
     fn slots(&self) -> (usize, usize) {
