@@ -481,6 +481,52 @@ describe("the editor in chromium", () => {
     await page.close();
   }, 60_000);
 
+  it("pinches with two fingers on a phone: zooms about their middle and pans, adds no point", async () => {
+    const phone = await browser.newPage({ viewport: { width: 390, height: 844 }, isMobile: true, hasTouch: true });
+    const square = [
+      [0, 0],
+      [4, 0],
+      [4, 4],
+      [0, 4],
+    ];
+    await open(phone, hashOf({ p: square, c: true, s: "lian4", k: {}, l: 4 }));
+    const before = await viewOf(phone);
+    const middleWorld = await phone.evaluate(() => {
+      const w = window as unknown as { circlecut: Probe };
+      return w.circlecut.toWorld([150, 200]);
+    });
+    // Two fingers 100 px apart about (150, 200) spread to 200 px apart about (170, 220).
+    await phone.evaluate(() => {
+      const canvas = document.getElementById("canvas")!;
+      const box = canvas.getBoundingClientRect();
+      const send = (type: string, id: number, x: number, y: number) =>
+        canvas.dispatchEvent(
+          new PointerEvent(type, {
+            pointerId: id,
+            pointerType: "touch",
+            clientX: box.left + x,
+            clientY: box.top + y,
+            bubbles: true,
+            isPrimary: id === 1,
+          }),
+        );
+      send("pointerdown", 1, 100, 200);
+      send("pointerdown", 2, 200, 200);
+      send("pointermove", 1, 70, 220);
+      send("pointermove", 2, 270, 220);
+      send("pointerup", 1, 70, 220);
+      send("pointerup", 2, 270, 220);
+    });
+    await phone.waitForTimeout(50);
+    const after = await viewOf(phone);
+    expect(after.scale / before.scale).toBeCloseTo(2, 6);
+    const there = await screenOf(phone, middleWorld);
+    expect(there[0]).toBeCloseTo(170, 6);
+    expect(there[1]).toBeCloseTo(220, 6);
+    expect(await count(phone)).toBe(4);
+    await phone.close();
+  }, 60_000);
+
   it("edits like a path tool: a click goes into the nearest edge of a closed curve, at the nearer end of an open one", async () => {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     const square = [

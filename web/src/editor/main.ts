@@ -42,6 +42,9 @@ let view: View = fitView([], 800, 600);
 let selected: number | null = null;
 let drag: { index: number; moved: boolean } | null = null;
 let pan: { from: Point; centre: Point } | null = null;
+/** Fingers on the canvas, by pointer id: two of them pinch (zoom) and pan together. */
+const touches = new Map<number, Point>();
+let pinch: { distance: number; middle: Point; view: View } | null = null;
 let spaceHeld = false;
 /** While dragging, the drawing shown differs from the committed one. */
 let live: Drawing;
@@ -416,8 +419,48 @@ function deselect(): void {
   render();
 }
 
+function startPinch(): void {
+  const [a, b] = [...touches.values()];
+  pinch = { distance: Math.max(1, Math.hypot(a[0] - b[0], a[1] - b[1])), middle: [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2], view };
+  if (drag) {
+    // The first finger's point (or the one it added) goes back: two fingers move the view, not a point.
+    drag = null;
+    live = history.now;
+    select(null);
+  }
+}
+
+/** Two fingers: the drawing point under their middle stays under it, scaled by their spread. */
+function movePinch(): void {
+  if (!pinch) return;
+  const [a, b] = [...touches.values()];
+  const scale = Math.min(1e12, Math.max(1e-12, pinch.view.scale * (Math.hypot(a[0] - b[0], a[1] - b[1]) / pinch.distance)));
+  const at = toWorld(pinch.view, pinch.middle);
+  const middle: Point = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2];
+  view = { ...view, scale, centre: [at[0] - (middle[0] - view.width / 2) / scale, at[1] + (middle[1] - view.height / 2) / scale] };
+  requestRender();
+}
+
+function endTouch(event: PointerEvent): void {
+  if (!touches.delete(event.pointerId) || !pinch) return;
+  if (touches.size < 2) {
+    pinch = null;
+    updateAddress(false);
+  }
+}
+
 canvas.addEventListener("pointerdown", (event) => {
   stopPlaying();
+  if (event.pointerType === "touch") {
+    touches.set(event.pointerId, screenOf(event));
+    if (touches.size === 2) {
+      startPinch();
+      render();
+      event.preventDefault();
+      return;
+    }
+    if (touches.size > 2) return;
+  }
   if (event.button === 1 || (event.button === 0 && spaceHeld)) {
     pan = { from: screenOf(event), centre: view.centre };
     canvas.setPointerCapture(event.pointerId);
@@ -445,6 +488,13 @@ canvas.addEventListener("pointerdown", (event) => {
 });
 
 canvas.addEventListener("pointermove", (event) => {
+  if (event.pointerType === "touch" && touches.has(event.pointerId)) {
+    touches.set(event.pointerId, screenOf(event));
+    if (pinch) {
+      movePinch();
+      return;
+    }
+  }
   const at = pointer(event);
   $("cursor").textContent = `x ${at[0].toPrecision(6)}, y ${at[1].toPrecision(6)}`;
   if (pan) {
@@ -460,7 +510,12 @@ canvas.addEventListener("pointermove", (event) => {
   requestRender();
 });
 
-canvas.addEventListener("pointerup", () => {
+canvas.addEventListener("pointercancel", (event) => endTouch(event));
+
+canvas.addEventListener("pointerup", (event) => {
+  const pinched = pinch !== null;
+  endTouch(event);
+  if (pinched) return;
   if (pan) {
     pan = null;
     canvas.classList.remove("panning");
