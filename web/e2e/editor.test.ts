@@ -898,7 +898,8 @@ describe("the editor in chromium", () => {
       const [x, y] = [at.x + at.width / 2, at.y + at.height / 2];
       await page.mouse.move(x, y);
       await page.mouse.down();
-      for (let i = 1; i <= 40; i++) await page.mouse.move(x + 2 * i, y + Math.sin(i / 4) * 20);
+      // Out and back, so that every drag starts where the last one did.
+      for (let i = 1; i <= 40; i++) await page.mouse.move(x - 40 * Math.sin((Math.PI * i) / 40), y + Math.sin(i / 4) * 20);
       await page.mouse.up();
       await page.waitForTimeout(100);
       const { latencies, phases } = await page.evaluate(() => {
@@ -915,9 +916,15 @@ describe("the editor in chromium", () => {
         medianRedrawMs: { compute: phase("compute"), paint: phase("paint"), overlay: phase("overlay"), controls: phase("controls") },
       };
     };
-    const plain = await measure();
+    // Three drags each, the median of their medians reported: the machine's speed drifts from drag to drag.
+    const repeated = async () => {
+      const drags = [await measure(), await measure(), await measure()];
+      const medians = drags.map((d) => d.medianMs).sort((a, b) => a - b);
+      return { ...drags[drags.findIndex((d) => d.medianMs === medians[1])], dragMedians: drags.map((d) => d.medianMs) };
+    };
+    const plain = await repeated();
     for (const layer of ["levels", "comb"]) await page.check(`#layers input[data-layer="${layer}"]`);
-    const dense = await measure();
+    const dense = await repeated();
     const report = {
       controlPoints: 200,
       levels: 8,

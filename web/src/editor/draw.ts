@@ -187,7 +187,8 @@ export function paintCanvas(
   paint: Paint,
 ): Record<string, number> {
   const painted: Record<string, number> = {};
-  g.clearRect(0, 0, view.width, view.height);
+  g.fillStyle = "#ffffff";
+  g.fillRect(0, 0, view.width, view.height);
   const k = view.scale;
   const ox = view.width / 2 - view.centre[0] * k;
   const oy = view.height / 2 + view.centre[1] * k;

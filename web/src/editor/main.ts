@@ -291,7 +291,8 @@ const picture = document.createElementNS(SVG, "g");
 const edgeLayer = document.createElementNS(SVG, "g");
 const handleLayer = document.createElementNS(SVG, "g");
 canvas.append(picture, edgeLayer, handleLayer);
-const pen = paper.getContext("2d")!;
+// Opaque: the page need not blend it with what lies under it.
+const pen = paper.getContext("2d", { alpha: false })!;
 
 /** Keeps `layer` holding `count` elements of this tag, reusing them (and so focus) between redraws. */
 function pool(layer: SVGGElement, count: number, tag: string, init: (e: SVGElement, i: number) => void): SVGElement[] {
@@ -302,6 +303,11 @@ function pool(layer: SVGGElement, count: number, tag: string, init: (e: SVGEleme
     layer.append(element);
   }
   return Array.from(layer.children) as SVGElement[];
+}
+
+/** Sets an attribute only when it changes: a drag moves one handle, and the other 199 stay untouched. */
+function update(element: Element, name: string, value: string): void {
+  if (element.getAttribute(name) !== value) element.setAttribute(name, value);
 }
 
 /** The last computation, kept while only the view or the layers change. */
@@ -347,10 +353,10 @@ function render(): void {
     e.setAttribute("data-edge", String(i));
   }).forEach((e, i) => {
     const [a, b] = [screen[i], screen[(i + 1) % n]];
-    e.setAttribute("x1", String(a[0]));
-    e.setAttribute("y1", String(a[1]));
-    e.setAttribute("x2", String(b[0]));
-    e.setAttribute("y2", String(b[1]));
+    update(e, "x1", String(a[0]));
+    update(e, "y1", String(a[1]));
+    update(e, "x2", String(b[0]));
+    update(e, "y2", String(b[1]));
   });
   const r = handleRadius(live.points, view.scale);
   probe.handleRadius = r;
@@ -360,11 +366,11 @@ function render(): void {
     e.setAttribute("role", "button");
   }).forEach((e, i) => {
     const p = live.points[i];
-    e.setAttribute("class", i === selected ? "handle selected" : "handle");
-    e.setAttribute("r", String(i === selected ? r + 2 : r));
-    e.setAttribute("cx", String(screen[i][0]));
-    e.setAttribute("cy", String(screen[i][1]));
-    e.setAttribute("aria-label", `point ${i} at (${p[0].toPrecision(6)}, ${p[1].toPrecision(6)})`);
+    update(e, "class", i === selected ? "handle selected" : "handle");
+    update(e, "r", String(i === selected ? r + 2 : r));
+    update(e, "cx", String(screen[i][0]));
+    update(e, "cy", String(screen[i][1]));
+    update(e, "aria-label", `point ${i} at (${p[0].toPrecision(6)}, ${p[1].toPrecision(6)})`);
   });
   const t3 = performance.now();
   syncControls();
