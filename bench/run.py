@@ -310,9 +310,9 @@ def main(argv=None):
                 out = np.zeros((size, 2))
                 t, _ = median_time(lambda: five(out), repeats)
                 row("(a) 5 levels", f"speed of light, {kind} stores, preallocated", t, size)
-                t, _ = median_time(lambda: five(np.empty((size, 2))), repeats)
+                t, _ = median_time(lambda: len(five(np.empty((size, 2)))), repeats)
                 row("(a) 5 levels", f"speed of light, {kind} stores, new numpy array per call", t, size)
-            del buffers, out
+            del buffers, out  # 1 GiB that the contenders below must not find taken
         for levels in (1, 5):
             label = f"(a) {levels} level{'s' if levels > 1 else ''}"
             contenders = {
