@@ -551,6 +551,12 @@ describe("the editor in chromium", () => {
     expect(await page.locator("circle.handle.selected").count()).toBe(1);
     await page.click("header h1");
     expect(await page.locator("circle.handle.selected").count()).toBe(0);
+    // A control is no click away: Delete point removes the selected point.
+    await page.locator('circle[data-index="2"]').click();
+    await page.click("#delete");
+    expect(await count(page)).toBe(4);
+    await page.click("#undo");
+    expect(await count(page)).toBe(5);
 
     // Open: the click nearer the first point goes before it.
     await page.uncheck("#closed");

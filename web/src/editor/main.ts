@@ -569,10 +569,10 @@ canvas.addEventListener("focusin", (event) => {
   }
 });
 
-// Clicking away from the drawing and the point's fields deselects.
+// Clicking away (on the page, not on the drawing or a control such as Delete point) deselects.
 document.addEventListener("pointerdown", (event) => {
-  const target = event.target as Node;
-  if (!stage.contains(target) && !$("point").contains(target)) deselect();
+  const target = event.target as Element;
+  if (!stage.contains(target) && !target.closest?.("button, input, select, textarea, label, #point")) deselect();
 });
 
 function removePoint(index: number): void {
@@ -635,7 +635,8 @@ document.addEventListener("keydown", (event) => {
     return;
   }
   if (inField || mod || event.altKey) return;
-  if (event.key === " ") {
+  // Space pans while held over the drawing; on a focused button it still presses the button.
+  if (event.key === " " && (event.target === document.body || canvas.contains(event.target as Node))) {
     spaceHeld = true;
     canvas.classList.add("can-pan");
     event.preventDefault();
