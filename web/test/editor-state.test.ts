@@ -87,6 +87,9 @@ describe("the editor's document", () => {
     const other = checked({ ...drawing, scheme: "quintic", params: {}, levels: 1, points: [] });
     expect(fromJson(text, other)).toEqual(drawing);
     expect(() => fromJson('{"points": [[0, 0], [1, 0], [0, 1]], "design": 3}', other)).toThrow(/"design" must be an object/);
+    // The editor's earlier JSON (the curve, its control polygon and settings beside it) opens as its design.
+    const earlier = { points: [[9, 9]], closed: true, control: drawing.points, scheme: "lian4", params: { kappa: 0.9 }, levels: 4 };
+    expect(fromJson(JSON.stringify(earlier), other)).toEqual(drawing);
     expect(() => fromJson('{"points": [[0, 0], [1, 0], [0, 1]], "design": {"scheme": "lian4", "levels": 12}}', other)).toThrow(
       /levels must be a whole number from 0 to 10/,
     );

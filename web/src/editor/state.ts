@@ -129,6 +129,16 @@ export function fromJson(text: string, current: Drawing): Drawing {
       levels: settings.levels === undefined ? current.levels : (settings.levels as number),
     });
   }
+  if (Array.isArray(curve.control)) {
+    // The editor's JSON before design files: the curve, with its control polygon and settings beside it.
+    return checked({
+      points: curve.control as Point[],
+      closed,
+      scheme: typeof curve.scheme === "string" ? curve.scheme : current.scheme,
+      params: (curve.params as Record<string, number>) ?? {},
+      levels: typeof curve.levels === "number" ? curve.levels : current.levels,
+    });
+  }
   return checked({ ...current, points: curve.points as Point[], closed });
 }
 
