@@ -83,6 +83,12 @@ const painted = (page: Page) => page.evaluate(() => (window as unknown as { circ
 const screenOf = (page: Page, p: [number, number]) =>
   page.evaluate((q) => (window as unknown as { circlecut: Probe }).circlecut.toScreen(q), p);
 const hashOf = (d: object) => `#${encodeURIComponent(JSON.stringify(d))}`;
+const square: [number, number][] = [
+  [0, 0],
+  [4, 0],
+  [4, 4],
+  [0, 4],
+];
 const count = async (page: Page) => (await drawing(page)).points.length;
 
 async function open(page: Page, hash = ""): Promise<void> {
@@ -418,12 +424,6 @@ describe("the editor in chromium", () => {
 
   it("zooms about the cursor, pans by the middle button and by Space, fits, and keeps the view in the address", async () => {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-    const square = [
-      [0, 0],
-      [4, 0],
-      [4, 4],
-      [0, 4],
-    ];
     await open(page, hashOf({ p: square, c: true, s: "lian4", k: {}, l: 4 }));
     const box = (await page.locator("#canvas").boundingBox())!;
     // The drawing point under the cursor stays under it while the wheel zooms.
@@ -483,12 +483,6 @@ describe("the editor in chromium", () => {
 
   it("pinches with two fingers on a phone: zooms about their middle and pans, adds no point", async () => {
     const phone = await browser.newPage({ viewport: { width: 390, height: 844 }, isMobile: true, hasTouch: true });
-    const square = [
-      [0, 0],
-      [4, 0],
-      [4, 4],
-      [0, 4],
-    ];
     await open(phone, hashOf({ p: square, c: true, s: "lian4", k: {}, l: 4 }));
     const before = await viewOf(phone);
     const middleWorld = await phone.evaluate(() => {
@@ -529,12 +523,6 @@ describe("the editor in chromium", () => {
 
   it("edits like a path tool: a click goes into the nearest edge of a closed curve, at the nearer end of an open one", async () => {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-    const square = [
-      [0, 0],
-      [4, 0],
-      [4, 4],
-      [0, 4],
-    ];
     await open(page, hashOf({ p: square, c: true, s: "chaikin", k: {}, l: 3 }));
     // Outside the square beside its right edge: the point goes between (4, 0) and (4, 4), not after (0, 4).
     let at = await screenOf(page, [5, 2]);

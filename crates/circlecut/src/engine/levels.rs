@@ -184,7 +184,8 @@ fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<
 /// ([`level_points`]), and its last-level points go straight into `out`, mapped out of `frame`. Every
 /// point is the same arithmetic on the same inputs as level by level, so the result is the same bit
 /// for bit; the few edges a block's neighbours also need are computed by both. The output is made in
-/// `fused` equal shares, and `report(k)` told after the k-th, as if it were a level.
+/// `fused` equal shares, each split across threads, and `report(k)` told after the k-th, as if it
+/// were a level.
 #[allow(clippy::too_many_arguments)]
 fn refine_fused(
     scheme: &Scheme,
@@ -202,42 +203,24 @@ fn refine_fused(
     let mut done = 0;
     for share in 1..=fused {
         let end = before_last * share / fused;
-        let (start, part) = (done, &mut out[done * a..end * a]);
-        fused_edges(scheme, ext, n, fused, frame, parallel, stream, start, part);
+        let offset = done;
+        for_edges(end - done, a, &mut out[done * a..end * a], parallel, stream, |start, end, part| {
+            let (start, end) = (offset + start, offset + end);
+            // One buffer per level below the last, reused from block to block.
+            let mut buffers: Vec<Vec<Point>> = vec![Vec::new(); fused];
+            let mut j0 = start;
+            while j0 < end {
+                let j1 = (j0 + FUSED_BLOCK).min(end);
+                let (points, first) = level_points(scheme, ext, n, fused - 1, j0 as isize, j1 as isize, &mut buffers);
+                let target = &mut part[(j0 - start) * a..(j1 - start) * a];
+                scheme.refine_inside(points, first..first + (j1 - j0), frame, stream, target);
+                j0 = j1;
+            }
+        });
         done = end;
         report(share)?;
     }
     Ok(())
-}
-
-/// The last level's points of edges `offset ..` of the level before it, into `out`: [`refine_fused`]'s
-/// work on one share of the output, split across threads.
-#[allow(clippy::too_many_arguments)]
-fn fused_edges(
-    scheme: &Scheme,
-    ext: &[Point],
-    n: usize,
-    fused: usize,
-    frame: Frame,
-    parallel: bool,
-    stream: bool,
-    offset: usize,
-    out: &mut [Point],
-) {
-    let a = scheme.arity();
-    for_edges(out.len() / a, a, out, parallel, stream, |start, end, part| {
-        let (start, end) = (offset + start, offset + end);
-        // One buffer per level below the last, reused from block to block.
-        let mut buffers: Vec<Vec<Point>> = vec![Vec::new(); fused];
-        let mut j0 = start;
-        while j0 < end {
-            let j1 = (j0 + FUSED_BLOCK).min(end);
-            let (points, first) = level_points(scheme, ext, n, fused - 1, j0 as isize, j1 as isize, &mut buffers);
-            let target = &mut part[(j0 - start) * a..(j1 - start) * a];
-            scheme.refine_inside(points, first..first + (j1 - j0), frame, stream, target);
-            j0 = j1;
-        }
-    });
 }
 
 /// The points that edges `k0 .. k1` (unwrapped: below 0 and from the level's size on they wrap) of
