@@ -65,6 +65,13 @@ export function exportCurveJson(d: Drawing, result: Result): string {
   return `${JSON.stringify({ points, closed: d.closed })}\n`;
 }
 
+/** A closed ring without the repeat of its first point at its end (GeoJSON's rings and many SVG paths have one). */
+function withoutClosingPoint(points: Point[]): Point[] {
+  if (points.length < 2) return points;
+  const [first, last] = [points[0], points[points.length - 1]];
+  return first[0] === last[0] && first[1] === last[1] ? points.slice(0, -1) : points;
+}
+
 /** The first ring or line of GeoJSON (a FeatureCollection, a Feature or a geometry). */
 function fromGeoJson(data: Record<string, unknown>, current: Drawing): Drawing {
   let geometry: unknown = data;
@@ -82,8 +89,7 @@ function fromGeoJson(data: Record<string, unknown>, current: Drawing): Drawing {
   else if (g?.type === "MultiLineString") ring = c?.[0];
   if (!Array.isArray(ring)) throw new InputError("GeoJSON: no Polygon or LineString with coordinates found");
   const points = ring.map((p: unknown) => (Array.isArray(p) ? [p[0], p[1]] : p)) as Point[];
-  if (closed && points.length > 1 && points[0][0] === points.at(-1)![0] && points[0][1] === points.at(-1)![1]) points.pop();
-  return checked({ ...current, points, closed });
+  return checked({ ...current, points: closed ? withoutClosingPoint(points) : points, closed });
 }
 
 const NUMBER = /[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?/g;
@@ -149,8 +155,7 @@ function fromSvg(text: string, current: Drawing, parser: DOMParser): Drawing {
     else throw new InputError(`SVG: the transform "${transform}" is not read: flatten transforms before importing`);
   }
   const points = shape.points.map(([x, y]) => [x, flipped ? y : y === 0 ? 0 : -y] as Point);
-  if (shape.closed && points.length > 1 && points[0][0] === points.at(-1)![0] && points[0][1] === points.at(-1)![1]) points.pop();
-  return checked({ ...current, points, closed: shape.closed });
+  return checked({ ...current, points: shape.closed ? withoutClosingPoint(points) : points, closed: shape.closed });
 }
 
 /** Any file the editor reads, told apart by its name or, failing that, its first character. */

@@ -234,7 +234,8 @@ function buildParams(): void {
         delete invalid[p.name];
         tryCommit({ ...live, params: { ...live.params, [p.name]: read.value } });
       });
-      label.append(`${p.name === "kappa" ? "κ (kappa)" : p.name === "eps" ? "ε (eps)" : p.name} — ${p.range.text}`, input, note);
+      const symbol = paramLabel(p.name);
+      label.append(`${symbol === p.name ? symbol : `${symbol} (${p.name})`} — ${p.range.text}`, input, note);
       return label;
     }),
   );

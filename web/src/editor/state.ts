@@ -97,6 +97,14 @@ export function toDesign(d: Drawing): string {
   return `${JSON.stringify({ points: d.points, closed: d.closed, design })}\n`;
 }
 
+/** The scheme and parameters a file names, else the current scheme with its defaults. */
+function schemeOf(source: Record<string, unknown>, current: Drawing): { scheme: string; params: Record<string, number> } {
+  return {
+    scheme: typeof source.scheme === "string" ? source.scheme : current.scheme,
+    params: (source.params as Record<string, number>) ?? {},
+  };
+}
+
 /** Reads the CLI's JSON: a list of [x, y], a curve object, or a list of curve objects (the first one),
  * its points the new control polygon. A design file (`toDesign`) brings its settings back too. */
 export function fromJson(text: string, current: Drawing): Drawing {
@@ -121,23 +129,13 @@ export function fromJson(text: string, current: Drawing): Drawing {
       throw new InputError('JSON: "design" must be an object with "scheme", "params" and "levels"');
     }
     const settings = design as Record<string, unknown>;
-    return checked({
-      points: curve.points as Point[],
-      closed,
-      scheme: typeof settings.scheme === "string" ? settings.scheme : current.scheme,
-      params: (settings.params as Record<string, number>) ?? {},
-      levels: settings.levels === undefined ? current.levels : (settings.levels as number),
-    });
+    const levels = settings.levels === undefined ? current.levels : (settings.levels as number);
+    return checked({ points: curve.points as Point[], closed, ...schemeOf(settings, current), levels });
   }
   if (Array.isArray(curve.control)) {
     // The editor's JSON before design files: the curve, with its control polygon and settings beside it.
-    return checked({
-      points: curve.control as Point[],
-      closed,
-      scheme: typeof curve.scheme === "string" ? curve.scheme : current.scheme,
-      params: (curve.params as Record<string, number>) ?? {},
-      levels: typeof curve.levels === "number" ? curve.levels : current.levels,
-    });
+    const levels = typeof curve.levels === "number" ? curve.levels : current.levels;
+    return checked({ points: curve.control as Point[], closed, ...schemeOf(curve, current), levels });
   }
   return checked({ ...current, points: curve.points as Point[], closed });
 }
