@@ -91,13 +91,13 @@ def test_geoseries_and_geodataframes_keep_index_crs_name_and_columns():
 
 def test_one_native_batch_call_whatever_the_number_of_geometries(monkeypatch):
     calls = []
-    real = circlecut.Scheme._batch
+    real = circlecut.Scheme._smooth
 
     def counting(self, coords, offsets, *args):
         calls.append(len(offsets) - 1)
         return real(self, coords, offsets, *args)
 
-    monkeypatch.setattr(circlecut.Scheme, "_batch", counting)
+    monkeypatch.setattr(circlecut.Scheme, "_smooth", counting)
     geoms = [COUNTRY] * 500 + [RIVER] * 300 + [ISLANDS] * 200
     # Each copy shares every vertex with the others: without topology, every ring and line is a curve.
     geo.smooth(geoms, "lian4", 2, topology=False)

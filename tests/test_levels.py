@@ -58,10 +58,9 @@ def test_tolerance_gives_few_points_within_it_of_the_limit_curve(name, closed):
     keeps of that finer level."""
     shapely = pytest.importorskip("shapely")
     chosen = circlecut.scheme(name)
-    run = circlecut.Options(keep_ends=True).run()
     for tolerance in (0.5, 0.05, 0.005):
         curve = circlecut.subdivide(QUAD, name, tolerance=tolerance, closed=closed)
-        level, _ = choose_level(chosen, QUAD, closed, run, tolerance, None)
+        level, _ = choose_level(chosen, QUAD, closed, circlecut.Options(tolerance=tolerance))
         finer = circlecut.subdivide(QUAD, name, level + 3, closed)
         limit = circlecut.subdivide(QUAD, name, level + 6, closed)
         assert hausdorff(curve, finer, closed) <= tolerance
@@ -121,3 +120,26 @@ def test_cli_tolerance_and_max_segment():
         text=True,
     )
     assert both.returncode == 2 and "not both" in both.stderr
+
+
+def test_a_numpy_rule_by_tolerance_takes_the_level_and_points_the_core_takes_for_the_same_rule():
+    """A user's numpy rule is planned in Python (``accuracy.smooth_in_python``) as the core plans its
+    own schemes: Chaikin's rule written in numpy reaches the same level with the same points."""
+
+    def chaikin(prev, p, q, following):
+        return np.stack([0.75 * p + 0.25 * q, 0.25 * p + 0.75 * q], axis=1)
+
+    mine = circlecut.NonlinearScheme("numpy_chaikin", 2, chaikin, vertex_slots=0)
+    for tolerance in (0.5, 0.05, 0.005):
+        ours = mine.subdivide(QUAD, tolerance=tolerance)
+        theirs = circlecut.subdivide(QUAD, "chaikin", tolerance=tolerance)
+        options = circlecut.Options(tolerance=tolerance)
+        assert (
+            choose_level(mine, QUAD, True, options)[0]
+            == choose_level(circlecut.scheme("chaikin"), QUAD, True, options)[0]
+        )
+        assert ours.shape == theirs.shape and np.allclose(ours, theirs, atol=1e-12)
+    with pytest.raises(circlecut.errors.GoalOverBudgetError, match="tolerance is not reached within the point budget"):
+        mine.subdivide(QUAD, tolerance=1e-12, max_points=1000)
+    with pytest.raises(circlecut.errors.TooFineError, match="tolerance 1e-300 is finer than float64 can show"):
+        mine.subdivide(QUAD, tolerance=1e-300)

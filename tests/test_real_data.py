@@ -133,14 +133,13 @@ def test_tolerance_gives_few_points_within_it_of_the_limit_on_real_arcs():
     lines = realdata.borders("110m")["features"]
     rng = np.random.default_rng(7)
     chosen = circlecut.scheme("lian4")
-    run = circlecut.Options().run()
     ratios = []
     for feature in rng.choice(lines, size=100, replace=False):
         arc = np.array(feature["geometry"]["coordinates"])
         size = float(np.ptp(arc, axis=0).max())
         tolerance = 1e-3 * size
         curve = circlecut.subdivide(arc, "lian4", closed=False, tolerance=tolerance)
-        level, _ = choose_level(chosen, arc, False, run, tolerance, None)
+        level, _ = choose_level(chosen, arc, False, circlecut.Options(tolerance=tolerance))
         finer = circlecut.subdivide(arc, "lian4", level + 3, closed=False)
         assert realdata.hausdorff(shapely.LineString(curve), shapely.LineString(finer)) <= tolerance
         simplified = len(shapely.get_coordinates(shapely.simplify(shapely.LineString(finer), tolerance)))
@@ -237,3 +236,27 @@ def test_arcs_of_a_map_keep_every_shared_border_and_stay_valid(world110, name, t
     assert shared > 500, "neighbours share the arcs of their border"
     _, (defect_alone, _) = fitted(False)
     assert (defect_alone & ~defect_in).sum() > 100, "fitted one by one, neighbours' arcs differ"
+
+
+@pytest.mark.parametrize("topology", [True, False])
+def test_a_map_by_tolerance_crosses_into_the_core_a_few_times_whatever_its_curves(world50, monkeypatch, topology):
+    """The core plans every curve's level: the 50m countries (1,600 rings, 3,000 borders) by tolerance
+    take a few native requests per kind of end, not a few per curve, and the crossing checks that keep
+    them valid."""
+    from circlecut import pipeline
+
+    calls = []
+    smooth, crossings = circlecut.Scheme._smooth, pipeline._native.crossings
+
+    def counting_smooth(self, *args, **kwargs):
+        calls.append("smooth_many")
+        return smooth(self, *args, **kwargs)
+
+    def counting_crossings(*args):
+        calls.append("crossings")
+        return crossings(*args)
+
+    monkeypatch.setattr(circlecut.Scheme, "_smooth", counting_smooth)
+    monkeypatch.setattr(pipeline._native, "crossings", counting_crossings)
+    circlecut.smooth(world50[0], "lian4", tolerance=1e-3, topology=topology)
+    assert 2 <= len(calls) <= 60, calls

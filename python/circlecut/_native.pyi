@@ -8,13 +8,28 @@ from numpy.typing import NDArray
 
 __version__: str
 
-class Run:
-    """The point budget, threads (None: every core) and whether open curves keep their ends."""
+class Request:
+    """A smoothing request (``circlecut::Request``): the point budget, threads (None: every core),
+    whether open curves keep their ends, and how deep: ``levels``, or the fewest levels reaching
+    ``tolerance`` and/or ``max_segment`` (thinned unless ``thin`` is False)."""
 
     max_points: int
     threads: int | None
     keep_ends: bool
-    def __init__(self, max_points: int, threads: int | None = None, keep_ends: bool = True) -> None: ...
+    levels: int | None
+    tolerance: float | None
+    max_segment: float | None
+    thin: bool
+    def __init__(
+        self,
+        max_points: int,
+        threads: int | None = None,
+        keep_ends: bool = True,
+        levels: int | None = None,
+        tolerance: float | None = None,
+        max_segment: float | None = None,
+        thin: bool = True,
+    ) -> None: ...
 
 class Scheme:
     name: str
@@ -33,13 +48,13 @@ class Scheme:
         name: str, arity: int, rules: list[list[tuple[int, float]]], vertex_slots: int | None = None
     ) -> Scheme: ...
     def with_param(self, name: str, value: float) -> Scheme: ...
-    def level_sizes(self, n: int, levels: int, closed: bool, run: Run) -> list[int]: ...
+    def level_sizes(self, n: int, levels: int, closed: bool, request: Request) -> list[int]: ...
     def subdivide(
         self,
         points: NDArray[np.float64],
         levels: int,
         closed: bool,
-        run: Run,
+        request: Request,
         progress: Callable[[int, int], None] | None = None,
     ) -> NDArray[np.float64]: ...
     def subdivide_many(
@@ -48,8 +63,16 @@ class Scheme:
         offsets: NDArray[np.int64],
         closed: NDArray[np.bool_],
         levels: int,
-        run: Run,
+        request: Request,
     ) -> tuple[NDArray[np.float64], NDArray[np.int64]]: ...
+    def smooth_many(
+        self,
+        coords: NDArray[np.float64],
+        offsets: NDArray[np.int64],
+        closed: NDArray[np.bool_],
+        request: Request,
+        ceilings: NDArray[np.int64] | None = None,
+    ) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64], NDArray[np.float64], int]: ...
     def __eq__(self, other: object) -> bool: ...
     def __hash__(self) -> int: ...
 

@@ -1,18 +1,35 @@
-"""Choosing the number of levels by accuracy instead of by count: ``tolerance`` and ``max_segment``."""
+"""Levels chosen by accuracy instead of by count: ``tolerance`` and ``max_segment``.
+
+The core plans them for every native scheme, a whole batch in one call (``circlecut::smooth_many``;
+docs/schemes.md, "Levels by accuracy"). A user's numpy rule (``NonlinearScheme``) is not the core's
+to run, so ``smooth_in_python`` makes the same plan for it here, level by level, with the core's
+tolerances and the core's messages. ``level_distance`` and ``longest_edge`` measure curves.
+"""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import _native
 from ._checks import NATIVE_MAX
-from .errors import BadValueError, InputError, NotSettlingError, TooManyPointsError
+from .errors import KINDS, InputError, relabel
 
-MAX_LEVELS: int = int(_native.tolerances()["MAX_LEVELS"])
-FINEST_TOLERANCE: float = float(_native.tolerances()["FINEST_TOLERANCE"])
+if TYPE_CHECKING:
+    from .options import Options
+
+#: A ragged batch smoothed: coordinates, offsets, each curve's level and its bound on the distance
+#: to the limit curve, and the points the budget counted (as ``circlecut::Smoothed``).
+Smoothed = tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64], NDArray[np.float64], int]
+
+_TOLERANCES = _native.tolerances()
+MAX_LEVELS: int = int(_TOLERANCES["MAX_LEVELS"])
+FINEST_TOLERANCE: float = float(_TOLERANCES["FINEST_TOLERANCE"])
+SLOWEST_DECAY: float = float(_TOLERANCES["SLOWEST_DECAY"])
+UNSETTLED_DECAY: float = float(_TOLERANCES["UNSETTLED_DECAY"])
+UNSETTLED_LEVELS: int = int(_TOLERANCES["UNSETTLED_LEVELS"])
 
 
 def level_distance(
@@ -35,99 +52,103 @@ def longest_edge(points: NDArray[np.float64], closed: bool) -> float:
     return float(np.hypot(*np.diff(p, axis=0).T).max(initial=0.0))
 
 
-#: The ratio of successive level distances assumed at least, when bounding the distance to the limit
-#: curve: a curve with a continuous tangent converges at least this fast once its cuts settle
-#: (measured: 1/4 for every scheme here, from level 2 on, on the paper's shapes).
-SLOWEST_DECAY = 0.25
-#: A ratio above this means the levels have not settled yet: no bound is trusted.
-UNSETTLED_DECAY = 0.9
-#: Levels in a row with a ratio above ``UNSETTLED_DECAY``, from level 3 on, after which a tolerance
-#: is given up on: the curve's levels do not settle.
-UNSETTLED_LEVELS = 3
+def choose_level(chosen: Any, points: NDArray[np.float64], closed: bool, options: Options) -> tuple[int, float]:
+    """The level ``options.tolerance`` and ``options.max_segment`` choose for one curve, and its bound
+    on the distance to the limit curve (0 without a tolerance)."""
+    points = np.require(points, np.float64, ["C", "A"])
+    offsets = np.array([0, len(points)], dtype=np.int64)
+    _, _, levels, bounds, _ = chosen._smooth(points, offsets, np.array([closed]), options.request(thin=False))
+    return int(levels[0]), float(bounds[0])
 
 
-def choose_level(
+def _refused(kind: str, **fields: object) -> InputError:
+    """The core's error of this kind, its message rendered from the core's own template."""
+    template = dict(_native.error_templates())[kind]
+    message = template.format(**{k: v if isinstance(v, str) else _general(v) for k, v in fields.items()})
+    cls = KINDS.get(kind, InputError)
+    return cls(message) if issubclass(cls, InputError) else InputError(message)
+
+
+def _general(value: object) -> str:
+    return format(value, "g") if isinstance(value, float) else str(value)
+
+
+def smooth_in_python(
     chosen: Any,
-    points: NDArray[np.float64],
-    closed: bool,
-    run: _native.Run,
-    tolerance: float | None,
-    max_segment: float | None,
-) -> tuple[int, float]:
-    """The fewest levels whose curve lies within ``tolerance / 2`` of the scheme's limit curve and has
-    no edge longer than ``max_segment`` (either may be None), and that bound on its distance to the
-    limit (0 without a tolerance).
+    coords: NDArray[np.float64],
+    offsets: NDArray[np.int64],
+    closed: NDArray[np.bool_],
+    request: _native.Request,
+    ceilings: NDArray[np.int64] | None = None,
+) -> Smoothed:
+    """``circlecut::smooth_many`` for a scheme the core cannot run, curve by curve."""
+    results, levels, bounds, counted = [], [], [], 0
+    for i in range(len(offsets) - 1):
+        points = np.ascontiguousarray(coords[offsets[i] : offsets[i + 1]])
+        flag = bool(closed[0 if len(closed) == 1 else i])
+        ceiling = MAX_LEVELS if ceilings is None else int(ceilings[i])
+        try:
+            if request.tolerance is None and request.max_segment is None:
+                level, bound = min(request.levels or 1, ceiling), 0.0
+                curve = chosen._run(points, level, flag, request)
+                size = len(curve)
+            else:
+                curve, level, bound, size = _choose(chosen, points, flag, request, ceiling)
+        except InputError as exc:
+            raise relabel(exc, f"curve {i}", curve=i) from None
+        results.append(curve)
+        levels.append(level)
+        bounds.append(bound)
+        counted += size
+    lengths = [len(r) for r in results]
+    return (
+        np.concatenate(results) if results else np.zeros((0, 2)),
+        np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
+        np.array(levels, dtype=np.int64),
+        np.array(bounds, dtype=np.float64),
+        counted,
+    )
 
-    The bound: ``d_L`` (``level_distance`` from level L to level L + 1) times ``1 / (1 − r)``, the sum
-    of the distances of all later levels if each is at most ``r`` times the one before, with ``r`` the
-    last measured ratio ``d_L / d_{L−1}`` or ``SLOWEST_DECAY``, whichever is larger."""
-    keep_ends, max_points = run.keep_ends, run.max_points
-    if tolerance is not None and len(points) and np.isfinite(points).all():  # else the core refuses it
-        half = float((points.max(axis=0) / 2 - points.min(axis=0) / 2).max())  # halved: no overflow
-        if tolerance < 2 * FINEST_TOLERANCE * half:
-            raise BadValueError(
-                f"tolerance {tolerance:g} is finer than float64 can show on a curve {2 * half:g} across "
-                f"(at least {2 * FINEST_TOLERANCE * half:.2g}, {FINEST_TOLERANCE:g} of it)"
-            )
-    offset = 1 if (not closed and keep_ends and chosen.vertex_slots == 0) else 0
-    unlimited = _native.Run(NATIVE_MAX, run.threads, keep_ends)
-    curve, before, unsettled = points, None, 0
-    for level in range(MAX_LEVELS + 1):
+
+def _choose(
+    chosen: Any, points: NDArray[np.float64], closed: bool, request: _native.Request, ceiling: int
+) -> tuple[NDArray[np.float64], int, float, int]:
+    """One curve as the core's ``accuracy::choose`` plans it: the fewest levels within
+    ``tolerance / 2`` of the limit (the bound: the last level distance over ``1 − r``, ``r`` the last
+    ratio of level distances or ``SLOWEST_DECAY``) with no edge over ``max_segment``, thinned."""
+    tolerance, max_segment, budget = request.tolerance, request.max_segment, request.max_points
+    chosen._run(points, 0, closed, request)  # the core's checks of the points
+    if tolerance is not None:
+        extent = 2 * float((points.max(axis=0) / 2 - points.min(axis=0) / 2).max())  # halved: no overflow
+        if tolerance < FINEST_TOLERANCE * extent:
+            finest = format(FINEST_TOLERANCE * extent, ".2g")
+            raise _refused("too_fine", tolerance=tolerance, extent=extent, finest=finest, fraction=FINEST_TOLERANCE)
+    offset = 1 if (not closed and request.keep_ends and chosen.vertex_slots == 0) else 0
+    unlimited = _native.Request(NATIVE_MAX, request.threads, request.keep_ends)
+    curve, before, unsettled = points, 0.0, 0
+    for level in range(min(MAX_LEVELS, ceiling) + 1):
         long_edges = max_segment is not None and longest_edge(curve, closed) > max_segment
-        # A scheme whose levels carry normals makes the next level from the input again, not from this one.
-        restart = chosen._layout.carries_normals
-        source, steps = (points, level + 1) if restart else (curve, 1)
-        size = chosen._layout.level_sizes(len(source), steps, closed, unlimited)[-1]
-        if size > max_points:
-            what = "max_segment" if long_edges else "tolerance"
-            raise TooManyPointsError(
-                f"{what} is not reached within the point budget: level {level + 1} would have "
-                f"{size} points, over the budget of {max_points}"
-            )
-        finer = chosen._run(source, steps, closed, unlimited)
-        distance = level_distance(curve, finer, chosen.arity, closed, offset) if tolerance is not None else 0.0
-        ratio = max(distance / before, SLOWEST_DECAY) if before else 0.5
-        bound = distance / (1 - ratio) if ratio < UNSETTLED_DECAY else np.inf
+        if tolerance is None and (not long_edges or level == ceiling):
+            return curve, level, 0.0, len(curve)
+        size = chosen._layout.level_sizes(len(curve), 1, closed, unlimited)[-1]
+        if size > budget:
+            goal = "max_segment" if long_edges else "tolerance"
+            raise _refused("goal_over_budget", goal=goal, level=level + 1, size=size, budget=budget)
+        finer = chosen._run(curve, 1, closed, unlimited)
+        if tolerance is None:
+            curve = finer
+            continue
+        distance = level_distance(curve, finer, chosen.arity, closed, offset)
+        ratio = max(distance / before, SLOWEST_DECAY) if before > 0 else 0.5
+        bound = distance / (1 - ratio) if ratio < UNSETTLED_DECAY else float("inf")
         unsettled = unsettled + 1 if ratio >= UNSETTLED_DECAY and level >= 3 else 0
-        if tolerance is not None and unsettled >= UNSETTLED_LEVELS and bound > tolerance / 2:
-            raise NotSettlingError(
-                f"tolerance {tolerance:g} is not reached: the levels do not settle (from one level to the next "
-                f"the curve moves {distance:.3g} at level {level}, as much as {UNSETTLED_LEVELS} levels before)"
-            )
-        if not long_edges and (tolerance is None or bound <= tolerance / 2):
-            return level, bound
+        if unsettled >= UNSETTLED_LEVELS and bound > tolerance / 2:
+            moved = format(distance, ".3g")
+            raise _refused("not_settling", tolerance=tolerance, distance=moved, level=level, levels=UNSETTLED_LEVELS)
+        if (not long_edges and bound <= tolerance / 2) or level == ceiling:
+            size = len(curve)
+            if request.thin and max_segment is None and level > 0 and size >= 3:
+                curve = np.ascontiguousarray(curve[_native.simplify(curve, max(tolerance - bound, 0.0), closed)])
+            return curve, level, bound, size
         curve, before = finer, distance
-    raise InputError(f"tolerance {tolerance} not reached in {MAX_LEVELS} levels")
-
-
-def thinned(
-    chosen: Any,
-    points: NDArray[np.float64],
-    level: int,
-    closed: bool,
-    run: _native.Run,
-    tolerance: float | None,
-    bound: float,
-) -> NDArray[np.float64]:
-    """Level ``level`` of ``points``, with every point dropped whose removal keeps it within
-    ``tolerance − bound`` of itself (Douglas–Peucker): within ``tolerance`` of the limit curve, with
-    about as few points as that needs. Without a tolerance, or at level 0, the level itself."""
-    curve = chosen._run(points, level, closed, run)
-    if tolerance is None or level == 0 or len(curve) < 3:
-        return curve
-    kept = _native.simplify(curve, max(tolerance - bound, 0.0), closed)
-    return np.ascontiguousarray(curve[kept])
-
-
-def by_accuracy(
-    chosen: Any,
-    points: NDArray[np.float64],
-    closed: bool,
-    run: _native.Run,
-    tolerance: float | None,
-    max_segment: float | None,
-) -> NDArray[np.float64]:
-    """The curve ``tolerance`` and ``max_segment`` ask for (see ``choose_level`` and ``thinned``;
-    with ``max_segment`` no point is dropped, so that no edge grows)."""
-    level, bound = choose_level(chosen, points, closed, run, tolerance, max_segment)
-    return thinned(chosen, points, level, closed, run, None if max_segment is not None else tolerance, bound)
+    raise _refused("too_many_levels", levels=MAX_LEVELS + 1, max=MAX_LEVELS)

@@ -82,12 +82,13 @@ def subdivide_many(
     """
     chosen, opts = resolve_scheme(scheme, levels, options, settings)
     if _one_call(chosen, opts, coords, offsets, closed):
-        # Fixed levels, no corners: the whole ragged array in one native call, which checks it in one
-        # pass and names a bad curve by its index; nothing per curve in Python.
+        # No corners: the whole ragged array in one native request, which checks it in one pass, chooses
+        # every curve's level and names a bad curve by its index; nothing per curve in Python.
         points = np.require(coords, np.float64, ["C", "A"])
         cuts = np.require(offsets, np.int64, ["C", "A"])
         flags = np.require(np.atleast_1d(closed), np.bool_, ["C", "A"])
-        return chosen._batch(points, cuts, flags, opts.level_count, opts.run())
+        out, out_offsets, _, _, _ = chosen._smooth(points, cuts, flags, opts.request())
+        return out, out_offsets
     curves = _curves(coords, offsets)
     flags = np.asarray(closed)
     if flags.dtype != np.bool_ or flags.ndim > 1:
@@ -105,7 +106,6 @@ def _one_call(chosen: Any, opts: Options, coords: Any, offsets: Any, closed: Any
     """Whether ``subdivide_many`` can hand the ragged array to the core as it is."""
     return (
         isinstance(chosen, Scheme)
-        and not opts.by_accuracy
         and opts.corners is None
         and opts.keep_corners is None
         and isinstance(coords, np.ndarray)

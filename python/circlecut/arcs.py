@@ -23,7 +23,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _native, arcgraph
 from ._checks import as_points, as_positive
-from .accuracy import choose_level
 from .corners import corner_indices, is_still, pieces
 from .errors import InputError, relabel
 from .options import Options
@@ -311,9 +310,11 @@ def _joined(parts: Sequence[ArcSpline], closed: bool) -> ArcSpline:
 def _fit_limit(
     chosen: Any, points: NDArray[np.float64], closed: bool, keep_ends: bool, options: Options, tolerance: float
 ) -> ArcSpline:
-    run = options.run(keep_ends)
-    level, bound = choose_level(chosen, points, closed, run, tolerance, options.max_segment)
-    curve = chosen._run(points, level, closed, run)
+    request = options.with_(levels=None, tolerance=tolerance).request(keep_ends, thin=False)
+    offsets = np.array([0, len(points)], dtype=np.int64)
+    flags = np.array([closed])
+    curve, _, levels, bounds, _ = chosen._smooth(np.ascontiguousarray(points), offsets, flags, request)
+    level, bound = int(levels[0]), float(bounds[0])
     # The level is within `bound` (at most half the tolerance) of the limit: the arcs may take the rest.
     room = tolerance - bound
     if chosen.preserves == "incircle" and not chosen._layout.carries_normals and level > 0:

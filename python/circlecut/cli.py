@@ -87,7 +87,8 @@ def _parser() -> argparse.ArgumentParser:
     smooth.add_argument(
         "--tolerance",
         type=float,
-        help="instead of --levels: the fewest levels within this distance of the next; e.g. --tolerance 0.01",
+        help="instead of --levels: within this distance of the scheme's limit curve, with the points that takes "
+        "(levels chosen curve by curve); e.g. --tolerance 0.01",
     )
     smooth.add_argument(
         "--max-segment",

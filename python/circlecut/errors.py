@@ -119,6 +119,18 @@ class BadValueError(InputError):
     kind = "bad_value"
 
 
+class TooFineError(BadValueError):
+    """A tolerance finer than float64 can show on the curve (``FINEST_TOLERANCE`` of its extent)."""
+
+    kind = "too_fine"
+
+
+class GoalOverBudgetError(TooManyPointsError):
+    """A tolerance or ``max_segment`` that the point budget does not reach."""
+
+    kind = "goal_over_budget"
+
+
 class NotSettlingError(InputError):
     """A tolerance that a curve's levels never reach: they do not settle (the scheme's caveats say
     on which data)."""
@@ -175,6 +187,9 @@ KINDS: dict[str, type[Located]] = {
         AllocationError,
         BadValueError,
         StoppedError,
+        TooFineError,
+        GoalOverBudgetError,
+        NotSettlingError,
     )
 }
 
@@ -202,6 +217,7 @@ __all__ = [
     "BadValueError",
     "BufferLengthError",
     "FormatError",
+    "GoalOverBudgetError",
     "InputError",
     "InternalError",
     "MissingDependencyError",
@@ -210,6 +226,7 @@ __all__ = [
     "OutOfRangeError",
     "StoppedError",
     "TooFewPointsError",
+    "TooFineError",
     "TooManyLevelsError",
     "TooManyPointsError",
     "UnknownParameterError",

@@ -30,8 +30,9 @@ class Options:
     """How to smooth. Every field is checked when the object is made.
 
     - ``levels``: levels of subdivision (default 1 when nothing else chooses them);
-    - ``tolerance``: instead of ``levels``, the fewest levels whose curve is within this distance of
-      the next level's (an upper bound of their Hausdorff distance);
+    - ``tolerance``: instead of ``levels``, the fewest levels, curve by curve, whose curve lies within
+      this distance of the scheme's limit curve (both ways), thinned to the points that needs
+      (docs/schemes.md, "Levels by accuracy");
     - ``max_segment``: instead of ``levels``, levels until no edge is longer than this (with
       ``tolerance``, both hold);
     - ``keep_ends``: open curves start and end at their first and last points (default True);
@@ -105,19 +106,21 @@ class Options:
         return self.tolerance is not None or self.max_segment is not None
 
     @property
-    def cuts_corners(self) -> bool:
-        return self.keep_corners is not None or self.corners is not None
-
-    @property
     def level_count(self) -> int:
         """The fixed number of levels (1 when none is given)."""
         return 1 if self.levels is None else self.levels
 
-    def run(self, keep_ends: bool | None = None) -> _native.Run:
-        """The budget, threads and ends as the native core takes them."""
-        ends = self.keep_ends if keep_ends is None else keep_ends
-        return _native.Run(
-            native_count(self.max_points), None if self.threads is None else native_count(self.threads), ends
+    def request(self, keep_ends: bool | None = None, *, thin: bool = True) -> _native.Request:
+        """The core's request (``circlecut::Request``): depth, ends, budget and threads; ``thin=False``
+        keeps every point of a level a tolerance chose (for the arc fitter)."""
+        return _native.Request(
+            native_count(self.max_points),
+            None if self.threads is None else native_count(self.threads),
+            self.keep_ends if keep_ends is None else keep_ends,
+            self.level_count,
+            self.tolerance,
+            self.max_segment,
+            thin,
         )
 
     def __repr__(self) -> str:

@@ -3,13 +3,15 @@ document of any format, a GeoDataFrame).
 
 1. Curves with corners (``keep_corners``, ``corners``) are cut into open pieces that keep their ends:
    the *jobs*.
-2. Each job's level: ``options.levels``, or the fewest that reach ``tolerance`` and ``max_segment``.
-3. The point budget is checked for the whole call, before the levels are computed.
-4. The levels run as native batch calls, a batch per level and kind of end, of about
-   ``CHUNK_POINTS`` input points each (progress is reported between them); with a tolerance, every
-   point the result can do without is dropped. Within ``computing_with(engine)`` the engine runs
-   them instead (``integrations.dask`` sends them to a cluster); each job's result depends only on
-   the job, so any split of the jobs gives the same results, bit for bit.
+2. With fixed levels, the point budget is checked for the whole call before any work.
+3. The jobs run as native requests (``circlecut::smooth_many``), a request per kind of end, of about
+   ``CHUNK_POINTS`` input points each (progress is reported between them): the core decides each
+   job's level (``options.levels``, or the fewest that reach ``tolerance`` and ``max_segment``),
+   makes it once and, with a tolerance, drops every point the result can do without. Within
+   ``computing_with(engine)`` the engine runs them instead (``integrations.dask`` sends them to a
+   cluster); each job's result depends only on the job, so any split of the jobs gives the same
+   results, bit for bit.
+4. With levels by accuracy, the point budget is checked for the whole call on the levels chosen.
 5. If asked (``on_invalid``), jobs that now cross themselves or one another where their input did
    not are refined less, level by level, down to their input if need be (``reduce``); or the call
    fails naming the curve (``raise``).
@@ -31,7 +33,7 @@ from numpy.typing import NDArray
 
 from . import _native
 from ._checks import NATIVE_MAX
-from .accuracy import choose_level, thinned
+from .accuracy import MAX_LEVELS
 from .corners import corner_indices, is_still, join, pieces
 from .errors import InputError, Located, TooManyPointsError, relabel
 from .options import ON_INVALID, Options
@@ -67,9 +69,24 @@ class Job:
         return Job, (self.points, self.closed, self.keep_ends, self.owner, self.group)
 
 
-#: ``engine(chosen, jobs, levels, bounds, options)``: every job's result at its level, in order, as
+@dataclass
+class Computed:
+    """Every job's result, level and bound on its distance to the limit curve (0 without a tolerance)."""
+
+    results: list[Points]
+    levels: list[int]
+    bounds: list[float]
+    #: The points the budget counts: each level's size before thinning.
+    counted: int = 0
+
+    @classmethod
+    def empty(cls, jobs: int) -> Computed:
+        return cls([np.zeros((0, 2))] * jobs, [0] * jobs, [0.0] * jobs)
+
+
+#: ``engine(chosen, jobs, ceilings, options)``: every job at most at its ceiling, in order, as
 #: ``compute_jobs`` gives them; an error names the job by its position (``curve``).
-Engine = Callable[[Any, list[Job], list[int], list[float], Options], list[Points]]
+Engine = Callable[[Any, list[Job], list[int], Options], Computed]
 _ENGINE: ContextVar[Engine | None] = ContextVar("circlecut_engine", default=None)
 
 
@@ -83,11 +100,9 @@ def computing_with(engine: Engine) -> Iterator[None]:
         _ENGINE.reset(token)
 
 
-def compute_jobs(
-    chosen: Any, jobs: list[Job], levels: list[int], bounds: list[float], options: Options
-) -> list[Points]:
-    """The jobs at their levels (step 4), as an engine's worker runs a share of them; an error names
-    the job by its position in ``jobs`` (``curve N: ...``)."""
+def compute_jobs(chosen: Any, jobs: list[Job], ceilings: list[int], options: Options) -> Computed:
+    """The jobs (step 3), as an engine's worker runs a share of them; an error names the job by its
+    position in ``jobs`` (``curve N: ...``)."""
 
     def at(error: Exception, position: int) -> Exception:
         return relabel(error, f"curve {position}", curve=position) if isinstance(error, Located) else error
@@ -97,7 +112,7 @@ def compute_jobs(
         Job(np.require(job.points, np.float64, ["C", "A"]), job.closed, job.keep_ends, k, job.group)
         for k, job in enumerate(jobs)
     ]
-    return _compute(chosen, numbered, list(range(len(jobs))), levels, bounds, options, at, None)
+    return _compute(chosen, numbered, list(range(len(jobs))), ceilings, options, at, None)
 
 
 def smooth_arrays(
@@ -134,21 +149,25 @@ def smooth_arrays(
 
     group_of = list(range(len(curves))) if groups is None else list(groups)
     jobs, plans = _plan(curves, closed, options, blame, group_of, corners)
-    levels, bounds = _levels(chosen, jobs, options, blame)
-    _check_budget(chosen, jobs, levels, options.max_points)
+    if not options.by_accuracy:
+        _check_budget(chosen, jobs, options.level_count, options.max_points)
+    ceilings = [MAX_LEVELS] * len(jobs)
     engine = _ENGINE.get()
     if engine is None or not jobs:
-        results = _compute(chosen, jobs, list(range(len(jobs))), levels, bounds, options, blame, progress)
+        computed = _compute(chosen, jobs, list(range(len(jobs))), ceilings, options, blame, progress)
     else:
         try:
-            # Arrays that crossed a process boundary may come unaligned within the message that carried them.
-            results = [np.require(r, np.float64, ["C", "A"]) for r in engine(chosen, jobs, levels, bounds, options)]
+            computed = engine(chosen, jobs, ceilings, options)
         except (InputError, MemoryError) as exc:
             position = getattr(exc, "curve", None)
             raise blame(exc, jobs[position].owner if position is not None else jobs[0].owner) from None
+        # Arrays that crossed a process boundary may come unaligned within the message that carried them.
+        computed.results = [np.require(r, np.float64, ["C", "A"]) for r in computed.results]
+    _within_budget(computed.counted, max(computed.levels, default=0), options.max_points)
+    results = computed.results
     held: set[int] = set()
     if on_invalid != "keep" and jobs:
-        held = _keep_valid(chosen, jobs, levels, bounds, results, options, blame, on_invalid, name)
+        held = _keep_valid(chosen, jobs, computed, options, blame, on_invalid, name)
     if report is not None:
         report.jobs += len(jobs)
         report.held_back += len(held)
@@ -207,32 +226,13 @@ def _plan(
     return jobs, plans
 
 
-def _levels(
-    chosen: Any, jobs: list[Job], options: Options, blame: Callable[[Exception, int], Exception]
-) -> tuple[list[int], list[float]]:
-    """Each job's level and the bound on its distance to the limit curve (tolerance only)."""
-    if not options.by_accuracy:
-        return [options.level_count] * len(jobs), [0.0] * len(jobs)
-    levels, bounds = [], []
-    for job in jobs:
-        try:
-            level, bound = choose_level(
-                chosen, job.points, job.closed, options.run(job.keep_ends), options.tolerance, options.max_segment
-            )
-        except (InputError, MemoryError) as exc:
-            raise blame(exc, job.owner) from None
-        levels.append(level)
-        bounds.append(bound)
-    return levels, bounds
-
-
-def _check_budget(chosen: Any, jobs: list[Job], levels: list[int], max_points: int) -> None:
-    """The whole call's output within the budget, before the levels are computed. A curve the core
+def _check_budget(chosen: Any, jobs: list[Job], level: int, max_points: int) -> None:
+    """The whole call's output at ``level`` levels within the budget, before any work. A curve the core
     refuses for its own reason (too few points, say) counts as empty here: its batch call names it."""
-    sizes: dict[tuple[int, bool, bool, int], int] = {}
+    sizes: dict[tuple[int, bool, bool], int] = {}
     total = 0
-    for job, level in zip(jobs, levels):
-        key = (len(job.points), job.closed, job.keep_ends, level)
+    for job in jobs:
+        key = (len(job.points), job.closed, job.keep_ends)
         if key not in sizes:
             try:
                 sizes[key] = chosen.level_sizes(key[0], level, closed=key[1], keep_ends=key[2], max_points=NATIVE_MAX)[
@@ -243,9 +243,13 @@ def _check_budget(chosen: Any, jobs: list[Job], levels: list[int], max_points: i
             except InputError:
                 sizes[key] = 0
         total += sizes[key]
+    _within_budget(total, level, max_points)
+
+
+def _within_budget(total: int, most: int, max_points: int) -> None:
+    """Refuses an output of ``total`` points (after at most ``most`` levels) over the budget."""
     if total > max_points:
         size = "more than 2**64" if total > NATIVE_MAX else str(total)
-        most = max(levels) if levels else 0
         raise TooManyPointsError(
             f"the output would have {size} points after {most} levels, over the budget of {max_points} points"
         )
@@ -255,58 +259,57 @@ def _compute(
     chosen: Any,
     jobs: list[Job],
     which: list[int],
-    levels: list[int],
-    bounds: list[float],
+    ceilings: list[int],
     options: Options,
     blame: Callable[[Exception, int], Exception],
     progress: Progress | None,
-    results: list[Points] | None = None,
-) -> list[Points]:
-    """The jobs ``which`` at their levels: in batch calls of one level and kind of end, of about
-    ``CHUNK_POINTS`` input points each, a lone curve in one call of its own (it may stream its levels
-    and share them among threads); with a tolerance, thinned (``accuracy.thinned``)."""
-    results = results if results is not None else [np.zeros((0, 2))] * len(jobs)
-    thin = options.tolerance if options.max_segment is None else None
+    computed: Computed | None = None,
+) -> Computed:
+    """The jobs ``which``, each at most at its ceiling: a native request per kind of end and chunk of
+    about ``CHUNK_POINTS`` input points, in which the core chooses, makes and thins every job's level;
+    with fixed levels a lone curve in a call of its own (it may stream its levels, share them among
+    threads and tell progress after each)."""
+    computed = computed if computed is not None else Computed.empty(len(jobs))
     done = 0
-    by_kind: dict[tuple[int, bool], list[int]] = {}
+    by_ends: dict[bool, list[int]] = {}
     for j in which:
-        by_kind.setdefault((levels[j], jobs[j].keep_ends), []).append(j)
-    for (level, ends), chosen_jobs in sorted(by_kind.items()):
-        run = options.run(keep_ends=ends)
+        by_ends.setdefault(jobs[j].keep_ends, []).append(j)
+    for ends, members in sorted(by_ends.items()):
+        request = options.request(keep_ends=ends)
         start = 0
-        while start < len(chosen_jobs):
+        while start < len(members):
             stop, size = start, 0
-            while stop < len(chosen_jobs) and (stop == start or size < CHUNK_POINTS):
-                size += len(jobs[chosen_jobs[stop]].points)
+            while stop < len(members) and (stop == start or size < CHUNK_POINTS):
+                size += len(jobs[members[stop]].points)
                 stop += 1
-            chunk = chosen_jobs[start:stop]
+            chunk = members[start:stop]
             try:
-                if thin is not None:
-                    for j in chunk:
-                        job = jobs[j]
-                        points = np.ascontiguousarray(job.points, dtype=np.float64)
-                        results[j] = thinned(chosen, points, level, job.closed, run, thin, bounds[j])
-                elif len(chunk) == 1:
-                    # A lone curve in a call of its own, telling progress after each of its levels.
-                    job = jobs[chunk[0]]
+                if len(chunk) == 1 and not options.by_accuracy:
+                    j = chunk[0]
+                    level = min(options.level_count, ceilings[j])
                     tell = None if progress is None else _within(progress, done, len(which))
-                    points = np.ascontiguousarray(job.points, dtype=np.float64)  # an arc may be a view
-                    results[chunk[0]] = chosen._run(points, level, job.closed, run, tell)
+                    points = np.ascontiguousarray(jobs[j].points, dtype=np.float64)  # an arc may be a view
+                    computed.results[j] = chosen._run(points, level, jobs[j].closed, request, tell)
+                    computed.counted += len(computed.results[j])
+                    computed.levels[j], computed.bounds[j] = level, 0.0
                 else:
                     coords, offsets = _ragged([jobs[j].points for j in chunk])
                     flags = np.array([jobs[j].closed for j in chunk], dtype=bool)
-                    out, out_offsets = chosen._batch(coords, offsets, flags, level, run)
+                    caps = np.array([ceilings[j] for j in chunk], dtype=np.int64)
+                    out, out_offsets, levels, bounds, counted = chosen._smooth(coords, offsets, flags, request, caps)
+                    computed.counted += counted
                     for k, j in enumerate(chunk):
-                        results[j] = out[out_offsets[k] : out_offsets[k + 1]]
+                        computed.results[j] = out[out_offsets[k] : out_offsets[k + 1]]
+                        computed.levels[j], computed.bounds[j] = int(levels[k]), float(bounds[k])
             except (InputError, MemoryError) as exc:
                 inner = getattr(exc, "curve", None)
-                at = chunk[inner] if inner is not None and len(chunk) > 1 and thin is None else chunk[0]
+                at = chunk[inner] if inner is not None and inner < len(chunk) else chunk[0]
                 raise blame(exc, jobs[at].owner) from None
             done += len(chunk)
             start = stop
             if progress is not None:
                 progress(done, len(which))
-    return results
+    return computed
 
 
 def _within(progress: Progress, done: int, total: int) -> Callable[[int, int], None]:
@@ -331,9 +334,7 @@ def crossing_pairs(curves: Sequence[Points], closed: Sequence[bool], groups: Seq
 def _keep_valid(
     chosen: Any,
     jobs: list[Job],
-    levels: list[int],
-    bounds: list[float],
-    results: list[Points],
+    computed: Computed,
     options: Options,
     blame: Callable[[Exception, int], Exception],
     on_invalid: str,
@@ -344,6 +345,8 @@ def _keep_valid(
     flags = [job.closed for job in jobs]
     groups = [job.group for job in jobs]
     allowed = crossing_pairs([job.points for job in jobs], flags, groups)
+    levels, results = computed.levels, computed.results
+    ceilings = [MAX_LEVELS] * len(jobs)
     held: set[int] = set()
     while True:
         pairs = crossing_pairs(results, flags, groups) - allowed
@@ -358,9 +361,9 @@ def _keep_valid(
                 curve=jobs[i].owner,
             )
         for j in offending:
-            levels[j] -= 1
+            ceilings[j] = levels[j] - 1
             held.add(j)
-        _compute(chosen, jobs, offending, levels, bounds, options, blame, None, results)
+        _compute(chosen, jobs, offending, ceilings, options, blame, None, computed)
         for j in offending:
             if levels[j] == 0:
                 results[j] = np.ascontiguousarray(jobs[j].points, dtype=np.float64)

@@ -12,8 +12,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _native
 from ._checks import as_count, as_levels, as_points, as_real, native_count
+from .accuracy import Smoothed, smooth_in_python
 from .arcs import ArcSpline, limit
-from .errors import BadRuleError, InputError, NonFiniteError, relabel
+from .errors import BadRuleError, InputError, NonFiniteError
 from .options import DEFAULT_MAX_POINTS, Options
 from .pipeline import smooth_arrays
 
@@ -130,12 +131,12 @@ class _Subdivision:
         self, n: int, levels: int, *, closed: bool = True, keep_ends: bool = True, max_points: int = DEFAULT_MAX_POINTS
     ) -> list[int]:
         """Point counts of levels 0..levels for an ``n``-point polygon (over the budget: an error)."""
-        run = Options(keep_ends=keep_ends, max_points=max_points).run()
-        return self._layout.level_sizes(native_count(as_count("n", n)), as_levels(levels), bool(closed), run)
+        request = Options(keep_ends=keep_ends, max_points=max_points).request()
+        return self._layout.level_sizes(native_count(as_count("n", n)), as_levels(levels), bool(closed), request)
 
     def step(self, points: ArrayLike, closed: bool = True, *, keep_ends: bool = True) -> NDArray[np.float64]:
         """One level."""
-        return self._run(as_points(points), 1, bool(closed), Options(keep_ends=keep_ends).run())
+        return self._run(as_points(points), 1, bool(closed), Options(keep_ends=keep_ends).request())
 
     def info(self) -> dict[str, Any]:
         """Name, arity, linear, interpolating, preserves and parameter values."""
@@ -158,7 +159,7 @@ class _Subdivision:
         points: NDArray[np.float64],
         levels: int,
         closed: bool,
-        run: _native.Run,
+        request: _native.Request,
         progress: Callable[[int, int], None] | None = None,
     ) -> NDArray[np.float64]:
         raise NotImplementedError
@@ -169,21 +170,24 @@ class _Subdivision:
         offsets: NDArray[np.int64],
         closed: NDArray[np.bool_],
         levels: int,
-        run: _native.Run,
+        request: _native.Request,
     ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
         """Many curves at fixed levels (one native call for a native scheme)."""
-        results = []
-        for i in range(len(offsets) - 1):
-            flag = bool(closed[0 if len(closed) == 1 else i])
-            try:
-                results.append(self._run(coords[offsets[i] : offsets[i + 1]], levels, flag, run))
-            except InputError as exc:
-                raise relabel(exc, f"curve {i}", curve=i) from None
-        lengths = [len(r) for r in results]
-        return (
-            np.concatenate(results) if results else np.zeros((0, 2)),
-            np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64),
-        )
+        out, out_offsets, _, _, _ = self._smooth(coords, offsets, closed, _with_levels(request, levels))
+        return out, out_offsets
+
+    def _smooth(
+        self,
+        coords: NDArray[np.float64],
+        offsets: NDArray[np.int64],
+        closed: NDArray[np.bool_],
+        request: _native.Request,
+        ceilings: NDArray[np.int64] | None = None,
+    ) -> Smoothed:
+        """A whole ragged batch as ``request`` says (``circlecut::smooth_many``): the curves, their
+        offsets, and each curve's level and bound on its distance to the limit curve; ``ceilings`` caps
+        each curve's level. A user's numpy rule runs here in Python (``accuracy.smooth_in_python``)."""
+        return smooth_in_python(self, coords, offsets, closed, request, ceilings)
 
     def __repr__(self) -> str:
         args = "".join(f", {k}={v!r}" for k, v in self.params.items())
@@ -236,10 +240,10 @@ class Scheme(_Subdivision):
         points: NDArray[np.float64],
         levels: int,
         closed: bool,
-        run: _native.Run,
+        request: _native.Request,
         progress: Callable[[int, int], None] | None = None,
     ) -> NDArray[np.float64]:
-        return self._core.subdivide(points, levels, closed, run, progress)
+        return self._core.subdivide(points, levels, closed, request, progress)
 
     def _batch(
         self,
@@ -247,9 +251,19 @@ class Scheme(_Subdivision):
         offsets: NDArray[np.int64],
         closed: NDArray[np.bool_],
         levels: int,
-        run: _native.Run,
+        request: _native.Request,
     ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-        return self._core.subdivide_many(coords, offsets, closed, levels, run)
+        return self._core.subdivide_many(coords, offsets, closed, levels, request)
+
+    def _smooth(
+        self,
+        coords: NDArray[np.float64],
+        offsets: NDArray[np.int64],
+        closed: NDArray[np.bool_],
+        request: _native.Request,
+        ceilings: NDArray[np.int64] | None = None,
+    ) -> Smoothed:
+        return self._core.smooth_many(coords, offsets, closed, request, ceilings)
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Scheme) and self._core == other._core
@@ -263,6 +277,11 @@ class Scheme(_Subdivision):
 
     def __hash__(self) -> int:
         return hash(self._core)
+
+
+def _with_levels(request: _native.Request, levels: int) -> _native.Request:
+    """``request`` at this many levels."""
+    return _native.Request(request.max_points, request.threads, request.keep_ends, levels, None, None, request.thin)
 
 
 def _named(name: str, params: dict[str, float]) -> Scheme:
@@ -381,17 +400,19 @@ class NonlinearScheme(_Subdivision):
         points: NDArray[np.float64],
         levels: int,
         closed: bool,
-        run: _native.Run,
+        request: _native.Request,
         progress: Callable[[int, int], None] | None = None,
     ) -> NDArray[np.float64]:
-        self._sizes.level_sizes(len(points), levels, closed, run)
+        self._sizes.level_sizes(len(points), levels, closed, request)
         for level in range(levels):
-            points = self._level(points, closed, run, level)
+            points = self._level(points, closed, request, level)
             if progress is not None:
                 progress(level + 1, levels)
         return points.copy() if levels == 0 else points
 
-    def _level(self, points: NDArray[np.float64], closed: bool, run: _native.Run, level: int) -> NDArray[np.float64]:
+    def _level(
+        self, points: NDArray[np.float64], closed: bool, request: _native.Request, level: int
+    ) -> NDArray[np.float64]:
         n, v = len(points), self.vertex_slots
         ext = _native.padded(points, closed, 1, 2, True)  # ext[i + 1] = P_i, i = -1 .. n + 1
         rows = n if closed else n - 1
@@ -400,7 +421,7 @@ class NonlinearScheme(_Subdivision):
             return new
         last = self._apply(ext[n - 1 :], 1, level).reshape(1, self.arity, 2)[:, :v].reshape(-1, 2)
         out = np.concatenate([new, last])
-        keep_ends = run.keep_ends
+        keep_ends = request.keep_ends
         if keep_ends and v == 0:
             out = np.concatenate([points[:1], out, points[-1:]])
         elif keep_ends:

@@ -355,6 +355,11 @@ export const TOLERANCES = {
   NODE_ON_EDGE: 1e-07,
   FINEST_TOLERANCE: 1e-13,
   HAIRPIN: 1e-08,
+  SLOWEST_DECAY: 0.25,
+  UNSETTLED_DECAY: 0.9,
+  UNSETTLED_LEVELS: 3,
+  JOINT_ANGLE: 1e-09,
+  STRAIGHT_ARC: 1e-10,
 } as const;
 
 /** Every error kind of the core and its message: `{field}` stands for the field's text. */
@@ -374,6 +379,9 @@ export const MESSAGES = {
   allocation: "cannot allocate memory for {points} points ({bytes} bytes)",
   bad_value: "{name} = {value} is out of range, expected {expected}",
   interrupted: "stopped by the caller after {levels} levels",
+  too_fine: "tolerance {tolerance} is finer than float64 can show on a curve {extent} across (at least {finest}, {fraction} of it)",
+  goal_over_budget: "{goal} is not reached within the point budget: level {level} would have {size} points, over the budget of {budget}",
+  not_settling: "tolerance {tolerance} is not reached: the levels do not settle (from one level to the next the curve moves {distance} at level {level}, as much as {levels} levels before)",
 } as const;
 
 export type ErrorKind = keyof typeof MESSAGES;

@@ -11,7 +11,9 @@ use std::cell::RefCell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::{Mutex, Once};
 
-use circlecut::{Error, LinearScheme, Options, Padding, Phantom, Point, Scheme, SchemeInfo, Threads, Topology};
+use circlecut::{
+    Depth, Error, Goal, LinearScheme, Options, Padding, Phantom, Point, Request, Scheme, SchemeInfo, Threads, Topology,
+};
 use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
 };
@@ -149,30 +151,70 @@ fn to_array(py: Python<'_>, points: Vec<Point>) -> PyResult<Bound<'_, PyArray2<f
 /// Curves and their offsets, as `subdivide_many` returns them.
 type Batch<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<i64>>);
 
-/// How a call runs: the point budget, the threads (None: every core), whether open curves keep
-/// their ends. Built once by the Python layer's options.
-#[pyclass(frozen, name = "Run", module = "circlecut._native")]
-struct PyRun {
+/// Curves, their offsets, levels and bounds, as `smooth_many` returns them.
+type Smoothed<'py> =
+    (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<f64>>, usize);
+
+/// A smoothing request (`circlecut::Request`), built once by the Python layer's `Options`: the
+/// point budget, the threads (None: every core), whether open curves keep their ends, and how deep:
+/// `levels`, or the fewest levels that reach `tolerance` and/or `max_segment` (thinned to the points
+/// a tolerance needs unless `thin` is false).
+#[pyclass(frozen, name = "Request", module = "circlecut._native")]
+struct PyRequest {
     #[pyo3(get)]
     max_points: usize,
     #[pyo3(get)]
     threads: Option<usize>,
     #[pyo3(get)]
     keep_ends: bool,
+    #[pyo3(get)]
+    levels: Option<usize>,
+    #[pyo3(get)]
+    tolerance: Option<f64>,
+    #[pyo3(get)]
+    max_segment: Option<f64>,
+    #[pyo3(get)]
+    thin: bool,
 }
 
 #[pymethods]
-impl PyRun {
+impl PyRequest {
     #[new]
-    #[pyo3(signature = (max_points, threads=None, keep_ends=true))]
-    fn new(max_points: usize, threads: Option<usize>, keep_ends: bool) -> Self {
-        PyRun { max_points, threads, keep_ends }
+    #[pyo3(signature = (max_points, threads=None, keep_ends=true, levels=None, tolerance=None, max_segment=None, thin=true))]
+    fn new(
+        max_points: usize,
+        threads: Option<usize>,
+        keep_ends: bool,
+        levels: Option<usize>,
+        tolerance: Option<f64>,
+        max_segment: Option<f64>,
+        thin: bool,
+    ) -> Self {
+        PyRequest { max_points, threads, keep_ends, levels, tolerance, max_segment, thin }
     }
 }
 
-impl PyRun {
+impl PyRequest {
     fn options(&self) -> Options {
-        Options { max_points: self.max_points, threads: self.threads.map_or(Threads::Auto, Threads::Fixed) }
+        Options { max_points: self.max_points, threads: self.threads() }
+    }
+
+    fn threads(&self) -> Threads {
+        self.threads.map_or(Threads::Auto, Threads::Fixed)
+    }
+
+    fn request(&self) -> Request {
+        let depth = match (self.tolerance, self.max_segment) {
+            (None, None) => Depth::Levels(self.levels.unwrap_or(1)),
+            (tolerance, max_segment) => Depth::Accuracy(Goal { tolerance, max_segment }),
+        };
+        Request {
+            depth,
+            keep_ends: self.keep_ends,
+            thin: self.thin,
+            max_points: self.max_points,
+            threads: self.threads(),
+        }
     }
 }
 
@@ -282,26 +324,33 @@ impl PyScheme {
     }
 
     /// Point counts of levels 0..=levels; the budget's error over it.
-    fn level_sizes(&self, py: Python<'_>, n: usize, levels: usize, closed: bool, run: &PyRun) -> PyResult<Vec<usize>> {
+    fn level_sizes(
+        &self,
+        py: Python<'_>,
+        n: usize,
+        levels: usize,
+        closed: bool,
+        request: &PyRequest,
+    ) -> PyResult<Vec<usize>> {
         guard(py, || {
-            Ok(circlecut::level_sizes(&self.inner, n, levels, topology(closed, run.keep_ends), run.max_points)?)
+            Ok(circlecut::level_sizes(&self.inner, n, levels, topology(closed, request.keep_ends), request.max_points)?)
         })
     }
 
     /// `levels` levels of one curve, into an array numpy allocates.
     /// `progress(done, levels)`, if given, is called after each level; an exception it raises stops
     /// the call between levels and is raised again.
-    #[pyo3(signature = (points, levels, closed, run, progress=None))]
+    #[pyo3(signature = (points, levels, closed, request, progress=None))]
     fn subdivide<'py>(
         &self,
         py: Python<'py>,
         points: PyReadonlyArray2<'py, f64>,
         levels: usize,
         closed: bool,
-        run: &PyRun,
+        request: &PyRequest,
         progress: Option<Py<PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let (scheme, topology, options) = (&self.inner, topology(closed, run.keep_ends), run.options());
+        let (scheme, topology, options) = (&self.inner, topology(closed, request.keep_ends), request.options());
         let (points, array) = guard(py, || {
             let points = points_of(py, &points)?;
             let sizes = circlecut::level_sizes(scheme, points.len(), levels, topology, options.max_points)?;
@@ -340,7 +389,7 @@ impl PyScheme {
         offsets: PyReadonlyArray1<'py, i64>,
         closed: PyReadonlyArray1<'py, bool>,
         levels: usize,
-        run: &PyRun,
+        request: &PyRequest,
     ) -> PyResult<Batch<'py>> {
         let (coords, offsets, closed) = guard(py, || {
             let coords = points_of(py, &coords)?;
@@ -348,12 +397,48 @@ impl PyScheme {
             let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
             Ok((coords, offsets, closed))
         })?;
-        let (scheme, options) = (&self.inner, run.options());
-        let keep_ends = run.keep_ends;
+        let (scheme, options) = (&self.inner, request.options());
+        let keep_ends = request.keep_ends;
         let (out, out_offsets) =
             detached(py, || circlecut::subdivide_many(coords, &offsets, closed, keep_ends, scheme, levels, &options))?;
         let out_offsets: Vec<i64> = out_offsets.into_iter().map(|o| o as i64).collect();
         Ok((to_array(py, out)?, out_offsets.into_pyarray(py)))
+    }
+
+    /// A whole ragged batch as `request` says (`circlecut::smooth_many`): the curves, their offsets,
+    /// each curve's level and bound on its distance to the limit curve, and the points the budget
+    /// counted. `ceilings`, one per curve, caps each curve's level.
+    #[pyo3(signature = (coords, offsets, closed, request, ceilings=None))]
+    fn smooth_many<'py>(
+        &self,
+        py: Python<'py>,
+        coords: PyReadonlyArray2<'py, f64>,
+        offsets: PyReadonlyArray1<'py, i64>,
+        closed: PyReadonlyArray1<'py, bool>,
+        request: &PyRequest,
+        ceilings: Option<PyReadonlyArray1<'py, i64>>,
+    ) -> PyResult<Smoothed<'py>> {
+        let (coords, offsets, closed, ceilings) = guard(py, || {
+            let coords = points_of(py, &coords)?;
+            let offsets = counts(py, &offsets, "offsets")?;
+            let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
+            let ceilings = match &ceilings {
+                Some(c) => Some(counts(py, c, "ceilings")?),
+                None => None,
+            };
+            Ok((coords, offsets, closed, ceilings))
+        })?;
+        let (scheme, request) = (&self.inner, request.request());
+        let done =
+            detached(py, || circlecut::smooth_many(coords, &offsets, closed, scheme, &request, ceilings.as_deref()))?;
+        let wide = |values: Vec<usize>| values.into_iter().map(|v| v as i64).collect::<Vec<i64>>().into_pyarray(py);
+        Ok((
+            to_array(py, done.coords)?,
+            wide(done.offsets),
+            wide(done.levels),
+            done.bounds.into_pyarray(py),
+            done.counted,
+        ))
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
@@ -450,6 +535,11 @@ fn tolerances(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("NODE_ON_EDGE", NODE_ON_EDGE)?;
     d.set_item("FINEST_TOLERANCE", FINEST_TOLERANCE)?;
     d.set_item("HAIRPIN", HAIRPIN)?;
+    d.set_item("SLOWEST_DECAY", SLOWEST_DECAY)?;
+    d.set_item("UNSETTLED_DECAY", UNSETTLED_DECAY)?;
+    d.set_item("UNSETTLED_LEVELS", UNSETTLED_LEVELS)?;
+    d.set_item("JOINT_ANGLE", JOINT_ANGLE)?;
+    d.set_item("STRAIGHT_ARC", STRAIGHT_ARC)?;
     Ok(d)
 }
 
@@ -571,7 +661,7 @@ fn _panic_for_test(py: Python<'_>) -> PyResult<()> {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<PyScheme>()?;
-    m.add_class::<PyRun>()?;
+    m.add_class::<PyRequest>()?;
     m.add_function(wrap_pyfunction!(registry, m)?)?;
     m.add_function(wrap_pyfunction!(error_templates, m)?)?;
     m.add_function(wrap_pyfunction!(padded, m)?)?;

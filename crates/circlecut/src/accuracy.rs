@@ -1,7 +1,145 @@
-//! [`level_distance`]: how far a level lies from the next, for levels chosen by accuracy.
+//! Levels chosen by accuracy: [`level_distance`], how far a level lies from the next, and
+//! [`choose`], the fewest levels of one curve that reach a tolerance or a longest edge.
 
+use crate::engine::stepper::Stepper;
+use crate::engine::{level_sizes, subdivide_with, Options};
 use crate::error::Error;
-use crate::Point;
+use crate::frame::Frame;
+use crate::simplify::simplify;
+use crate::tolerance::{FINEST_TOLERANCE, MAX_LEVELS, SLOWEST_DECAY, UNSETTLED_DECAY, UNSETTLED_LEVELS};
+use crate::{Point, Scheme, Topology};
+
+/// What levels chosen by accuracy must reach: a distance to the limit curve, a longest edge, or both.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Goal {
+    /// The output lies within this distance of the scheme's limit curve, both ways.
+    pub tolerance: Option<f64>,
+    /// No edge of the output is longer than this.
+    pub max_segment: Option<f64>,
+}
+
+/// How [`choose`] chooses: the scheme, the goal, whether to thin, the budget and threads.
+pub(crate) struct Choice<'a> {
+    pub scheme: &'a Scheme,
+    pub goal: Goal,
+    pub thin: bool,
+    pub options: Options,
+}
+
+/// One curve at the level [`choose`] chose.
+#[derive(Debug)]
+pub(crate) struct Chosen {
+    /// The level's points; with a tolerance and `thin`, only those it needs.
+    pub points: Vec<Point>,
+    pub level: usize,
+    /// The bound on the level's distance to the limit curve (0 without a tolerance).
+    pub bound: f64,
+    /// The level's size before thinning, which the point budget counts.
+    pub size: usize,
+}
+
+/// The fewest levels of `points` whose curve lies within `tolerance / 2` of the scheme's limit curve
+/// and has no edge longer than `max_segment`, at most `ceiling`; with `thin` (and a tolerance but no
+/// `max_segment`, which thinning would break), every point whose removal keeps the level within
+/// `tolerance − bound` of itself is dropped (Douglas–Peucker), so that the result is within
+/// `tolerance` of the limit.
+///
+/// The bound at level `L`: `d_L` ([`level_distance`] from level `L` to `L + 1`) times `1 / (1 − r)`,
+/// the sum of the distances of all later levels if each is at most `r` times the one before, with
+/// `r` the last measured ratio `d_L / d_{L−1}` or [`SLOWEST_DECAY`], whichever is larger. Each level
+/// is made once, from the one before, in the curve's local frame ([`Stepper`]): the level returned is
+/// the engine's level of that count, bit for bit.
+pub(crate) fn choose(
+    points: &[Point],
+    topology: Topology,
+    ceiling: usize,
+    parallel: bool,
+    choice: &Choice,
+) -> Result<Chosen, Error> {
+    let Choice { scheme, goal: Goal { tolerance, max_segment }, thin, ref options } = *choice;
+    let closed = topology.is_closed();
+    let mut stepper = if scheme.carries_normals() {
+        crate::engine::check_points(points, topology)?;
+        None
+    } else {
+        Some(Stepper::new(points, scheme, topology)?)
+    };
+    if let Some(tolerance) = tolerance {
+        let extent = extent(points);
+        if tolerance < FINEST_TOLERANCE * extent {
+            return Err(Error::TooFine { tolerance, extent, finest: FINEST_TOLERANCE * extent });
+        }
+    }
+    // The kept first point of an open corner cutter: its level starts one point later.
+    let offset = usize::from(topology.keep_ends() && scheme.vertex_slots() == 0);
+    let unlimited = Options { max_points: usize::MAX, threads: options.threads };
+    let mut curve = points.to_vec();
+    let mut finer = Vec::new();
+    let (mut before, mut unsettled) = (0.0f64, 0);
+    for level in 0..=MAX_LEVELS.min(ceiling) {
+        let long_edges = max_segment.is_some_and(|s| longest_edge(&curve, closed) > s);
+        if tolerance.is_none() && (!long_edges || level == ceiling) {
+            return Ok(Chosen { size: curve.len(), points: curve, level, bound: 0.0 });
+        }
+        let size = match &stepper {
+            Some(stepper) => stepper.next_len(),
+            None => level_sizes(scheme, points.len(), level + 1, topology, usize::MAX).ok().map(|s| s[level + 1]),
+        };
+        if size.is_none_or(|size| size > options.max_points) {
+            let goal = if long_edges { "max_segment" } else { "tolerance" };
+            return Err(Error::GoalOverBudget { goal, level: level + 1, size, budget: options.max_points });
+        }
+        match &mut stepper {
+            Some(stepper) => {
+                stepper.advance(parallel)?;
+                stepper.world(&mut finer)?;
+            }
+            // A point-normal level comes from the input again: its state is more than its points.
+            None => finer = subdivide_with(points, scheme, level + 1, topology, &unlimited)?,
+        }
+        let Some(tolerance) = tolerance else {
+            std::mem::swap(&mut curve, &mut finer);
+            continue;
+        };
+        let distance = level_distance(&curve, &finer, scheme.arity(), closed, offset)?;
+        let ratio = if before > 0.0 { (distance / before).max(SLOWEST_DECAY) } else { 0.5 };
+        let bound = if ratio < UNSETTLED_DECAY { distance / (1.0 - ratio) } else { f64::INFINITY };
+        unsettled = if ratio >= UNSETTLED_DECAY && level >= 3 { unsettled + 1 } else { 0 };
+        if unsettled >= UNSETTLED_LEVELS && bound > tolerance / 2.0 {
+            return Err(Error::NotSettling { tolerance, distance, level, levels: UNSETTLED_LEVELS });
+        }
+        if (!long_edges && bound <= tolerance / 2.0) || level == ceiling {
+            let size = curve.len();
+            if thin && max_segment.is_none() && level > 0 && size >= 3 {
+                let kept = simplify(&curve, (tolerance - bound).max(0.0), closed)?;
+                curve = kept.into_iter().map(|i| curve[i]).collect();
+            }
+            return Ok(Chosen { points: curve, level, bound, size });
+        }
+        std::mem::swap(&mut curve, &mut finer);
+        before = distance;
+    }
+    Err(Error::TooManyLevels { levels: MAX_LEVELS + 1, max: MAX_LEVELS })
+}
+
+/// The larger side of the bounding box of `points` (finite), computed halved so that it cannot overflow.
+fn extent(points: &[Point]) -> f64 {
+    let (mut lo, mut hi) = (Point::new(f64::INFINITY, f64::INFINITY), Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY));
+    for p in points {
+        lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
+    }
+    2.0 * (hi.x / 2.0 - lo.x / 2.0).max(hi.y / 2.0 - lo.y / 2.0)
+}
+
+/// The longest edge of a polyline (closed: with the closing edge); 0 without edges.
+pub(crate) fn longest_edge(points: &[Point], closed: bool) -> f64 {
+    let open = points.windows(2).map(|w| (w[1] - w[0]).length()).fold(0.0, f64::max);
+    match (closed, points) {
+        (true, [first, .., last]) => open.max((*first - *last).length()),
+        _ => open,
+    }
+}
 
 /// An upper bound of the Hausdorff distance between a level (`coarse`) and the next (`fine`), read
 /// from their canonical order: each point of the next level is measured against the three edges of
@@ -38,6 +176,31 @@ pub fn level_distance(
             return Err(Error::NonFinite { index, x: level[index].x, y: level[index].y });
         }
     }
+    // Squares of moderate coordinates neither overflow nor lose a distance that matters; near the
+    // ends of the float64 range every distance is computed scaled instead.
+    let worst = if Frame::around(coarse).rescales() || Frame::around(fine).rescales() {
+        farthest(coarse, fine, arity, closed, offset, segment_distance)
+    } else {
+        farthest(coarse, fine, arity, closed, offset, segment_distance_squared).sqrt()
+    };
+    // Points near the largest float64 can be farther apart than it.
+    if !worst.is_finite() {
+        return Err(Error::OutOfRange { index: 0 });
+    }
+    Ok(worst)
+}
+
+/// The largest of the per-point smallest `metric`s (a distance, or any increasing function of it)
+/// of [`level_distance`].
+fn farthest(
+    coarse: &[Point],
+    fine: &[Point],
+    arity: usize,
+    closed: bool,
+    offset: usize,
+    metric: impl Fn(Point, Point, Point) -> f64,
+) -> f64 {
+    let (n, m) = (coarse.len(), fine.len());
     let edges_a = if closed { n } else { n - 1 };
     let edges_b = if closed { m } else { m - 1 };
     let seg_a = |k: usize| (coarse[k], coarse[(k + 1) % n]);
@@ -55,7 +218,7 @@ pub fn level_distance(
         let best = (-1..=1)
             .map(|shift| {
                 let (a, b) = seg_a(wrap(source + shift, edges_a));
-                segment_distance(p, a, b)
+                metric(p, a, b)
             })
             .fold(f64::INFINITY, f64::min);
         worst = worst.max(best);
@@ -66,16 +229,23 @@ pub fn level_distance(
         let best = (-reach..=reach)
             .map(|shift| {
                 let (a, b) = seg_b(wrap(centre + shift, edges_b));
-                segment_distance(p, a, b)
+                metric(p, a, b)
             })
             .fold(f64::INFINITY, f64::min);
         worst = worst.max(best);
     }
-    // Points near the largest float64 can be farther apart than it.
-    if !worst.is_finite() {
-        return Err(Error::OutOfRange { index: 0 });
-    }
-    Ok(worst)
+    worst
+}
+
+/// The square of the distance from `p` to the segment from `a` to `b`, for moderate coordinates
+/// (no square overflows; one that underflows is far below their rounding): no square root, which
+/// costs more than the rest.
+#[inline]
+pub(crate) fn segment_distance_squared(p: Point, a: Point, b: Point) -> f64 {
+    let (d, w) = (b - a, p - a);
+    let dd = d.length_squared();
+    let t = if dd > 0.0 { (w.dot(d) / dd).clamp(0.0, 1.0) } else { 0.0 };
+    (w - d * t).length_squared()
 }
 
 /// The distance from `p` to the segment from `a` to `b`, computed in units of the segment's larger

@@ -41,6 +41,14 @@ pub enum Error {
     BadValue { name: &'static str, value: f64, expected: &'static str },
     /// The caller's progress callback asked to stop (after `levels` levels).
     Interrupted { levels: usize },
+    /// A tolerance finer than float64 can show on a curve `extent` across (at least `finest`).
+    TooFine { tolerance: f64, extent: f64, finest: f64 },
+    /// A tolerance or longest edge (`goal`) that the point budget does not reach: `level` would have
+    /// `size` points (`None`: more than a `usize`).
+    GoalOverBudget { goal: &'static str, level: usize, size: Option<usize>, budget: usize },
+    /// A tolerance that a curve's levels do not reach: from `level` on the curve moves `distance` from
+    /// one level to the next, as much as `levels` levels before.
+    NotSettling { tolerance: f64, distance: f64, level: usize, levels: usize },
 }
 
 /// Every error kind and its message template: `{field}` is replaced by the field's text.
@@ -63,6 +71,18 @@ pub const TEMPLATES: &[(&str, &str)] = &[
     ("allocation", "cannot allocate memory for {points} points ({bytes} bytes)"),
     ("bad_value", "{name} = {value} is out of range, expected {expected}"),
     ("interrupted", "stopped by the caller after {levels} levels"),
+    (
+        "too_fine",
+        "tolerance {tolerance} is finer than float64 can show on a curve {extent} across (at least {finest}, {fraction} of it)",
+    ),
+    (
+        "goal_over_budget",
+        "{goal} is not reached within the point budget: level {level} would have {size} points, over the budget of {budget}",
+    ),
+    (
+        "not_settling",
+        "tolerance {tolerance} is not reached: the levels do not settle (from one level to the next the curve moves {distance} at level {level}, as much as {levels} levels before)",
+    ),
 ];
 
 impl Error {
@@ -85,6 +105,9 @@ impl Error {
             Error::Allocation { .. } => "allocation",
             Error::BadValue { .. } => "bad_value",
             Error::Interrupted { .. } => "interrupted",
+            Error::TooFine { .. } => "too_fine",
+            Error::GoalOverBudget { .. } => "goal_over_budget",
+            Error::NotSettling { .. } => "not_settling",
         }
     }
 
@@ -163,6 +186,24 @@ impl Error {
                 vec![("name", name.to_string()), ("value", value.to_string()), ("expected", expected.to_string())]
             }
             Error::Interrupted { levels } => vec![("levels", levels.to_string())],
+            Error::TooFine { tolerance, extent, finest } => vec![
+                ("tolerance", general(*tolerance, 6)),
+                ("extent", general(*extent, 6)),
+                ("finest", general(*finest, 2)),
+                ("fraction", general(crate::tolerance::FINEST_TOLERANCE, 6)),
+            ],
+            Error::GoalOverBudget { goal, level, size, budget } => vec![
+                ("goal", goal.to_string()),
+                ("level", level.to_string()),
+                ("size", size.map_or_else(|| format!("more than {}", usize::MAX), |s| s.to_string())),
+                ("budget", budget.to_string()),
+            ],
+            Error::NotSettling { tolerance, distance, level, levels } => vec![
+                ("tolerance", general(*tolerance, 6)),
+                ("distance", general(*distance, 3)),
+                ("level", level.to_string()),
+                ("levels", levels.to_string()),
+            ],
         }
     }
 
@@ -172,6 +213,42 @@ impl Error {
             other => other.kind(),
         };
         TEMPLATES.iter().find(|(k, _)| *k == kind).map_or("{error}", |(_, t)| t)
+    }
+}
+
+/// `x` with `digits` significant digits, as C's and Python's `%g` write it: fixed notation for
+/// exponents from −4 to `digits − 1`, else `1.5e-08`; trailing zeros dropped. Tolerances read
+/// the same in a message as where the user wrote them.
+fn general(x: f64, digits: usize) -> String {
+    if !x.is_finite() {
+        return if x.is_nan() {
+            "nan".into()
+        } else if x > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        };
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let digits = digits.max(1);
+    let scientific = format!("{:.*e}", digits - 1, x);
+    let (mantissa, exponent) = scientific.split_once('e').unwrap_or((&scientific, "0"));
+    let exponent: i32 = exponent.parse().unwrap_or(0);
+    let trim = |text: String| -> String {
+        if text.contains('.') {
+            text.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            text
+        }
+    };
+    if (-4..digits as i32).contains(&exponent) {
+        let decimals = (digits as i32 - 1 - exponent).max(0) as usize;
+        trim(format!("{x:.decimals$}"))
+    } else {
+        let sign = if exponent < 0 { '-' } else { '+' };
+        format!("{}e{sign}{:02}", trim(mantissa.to_string()), exponent.abs())
     }
 }
 
@@ -235,6 +312,9 @@ mod tests {
             Error::Allocation { points: 1 << 40 },
             Error::BadValue { name: "tolerance", value: -1.0, expected: "a finite number >= 0" },
             Error::Interrupted { levels: 2 },
+            Error::TooFine { tolerance: 1e-300, extent: 4.0, finest: 8e-13 },
+            Error::GoalOverBudget { goal: "tolerance", level: 8, size: Some(1024), budget: 1000 },
+            Error::NotSettling { tolerance: 0.05, distance: 0.3312, level: 5, levels: 3 },
         ];
         for error in errors {
             let text = error.to_string();
@@ -248,6 +328,27 @@ mod tests {
             Error::TooFewPoints { needed: 2, got: 1, closed: false }.to_string(),
             "an open polygon needs at least 2 points, got 1"
         );
+    }
+
+    /// The digits Python's `format(x, "g")` and `format(x, ".3g")` give.
+    #[test]
+    fn general_numbers_read_as_percent_g_writes_them() {
+        for (x, digits, text) in [
+            (1e-8, 6, "1e-08"),
+            (1e-300, 6, "1e-300"),
+            (0.05, 6, "0.05"),
+            (0.001, 6, "0.001"),
+            (1e-5, 6, "1e-05"),
+            (123456.0, 6, "123456"),
+            (1234567.0, 6, "1.23457e+06"),
+            (0.33124, 3, "0.331"),
+            (-2.5, 6, "-2.5"),
+            (8e-13, 2, "8e-13"),
+            (9.999, 3, "10"),
+            (0.0, 6, "0"),
+        ] {
+            assert_eq!(general(x, digits), text, "{x} to {digits} digits");
+        }
     }
 
     #[test]

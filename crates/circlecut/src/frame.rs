@@ -55,10 +55,10 @@ with_widest_vectors! {
 }
 
 impl Frame {
-    pub const IDENTITY: Frame = Frame { origin: Point::ZERO, factor: 1.0, back: 1.0 };
+    pub(crate) const IDENTITY: Frame = Frame { origin: Point::ZERO, factor: 1.0, back: 1.0 };
 
     /// The frame centred on the bounding box of `points` (not empty, all finite).
-    pub fn around(points: &[Point]) -> Frame {
+    pub(crate) fn around(points: &[Point]) -> Frame {
         Frame::surveyed(points).unwrap_or(Frame::IDENTITY)
     }
 
@@ -66,7 +66,7 @@ impl Frame {
     /// empty): `None` if one is not. This pass reads the whole input before any level, so it runs
     /// on the widest vectors the CPU has (perf: a quarter of a lian4 level over a 4,096-point ring
     /// on baseline x86-64 vectors).
-    pub fn surveyed(points: &[Point]) -> Option<Frame> {
+    pub(crate) fn surveyed(points: &[Point]) -> Option<Frame> {
         survey(points)
     }
 
@@ -81,24 +81,24 @@ impl Frame {
     }
 
     /// Whether mapping back can leave the float64 range (only for coordinates near its ends).
-    pub fn rescales(self) -> bool {
+    pub(crate) fn rescales(self) -> bool {
         self.factor != 1.0
     }
 
     /// Whether the points themselves are moderate numbers (every coordinate below `2^(RANGE_EXPONENT + 1)`
     /// in size, and the curve not tiny): then a rule that takes no decisions may compute in their own
     /// frame without leaving the float64 range.
-    pub fn is_moderate(self) -> bool {
+    pub(crate) fn is_moderate(self) -> bool {
         !self.rescales() && self.origin.x.abs().max(self.origin.y.abs()) < RANGE_EXPONENT.exp2()
     }
 
     #[inline]
-    pub fn to_local(self, p: Point) -> Point {
+    pub(crate) fn to_local(self, p: Point) -> Point {
         (p - self.origin) * self.factor
     }
 
     #[inline]
-    pub fn to_world(self, q: Point) -> Point {
+    pub(crate) fn to_world(self, q: Point) -> Point {
         q * self.back + self.origin
     }
 }

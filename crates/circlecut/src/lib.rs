@@ -12,6 +12,8 @@
 //!
 //! - [`registry`]: every built-in scheme and its metadata; [`Scheme`]: one with parameter values;
 //! - [`subdivide`], [`subdivide_with`], [`subdivide_into`], [`subdivide_many`]: the level engine;
+//! - [`Request`] and [`smooth_many`]: a whole ragged batch planned and smoothed in one call, its
+//!   levels fixed or chosen curve by curve by accuracy ([`Depth`], [`Goal`]);
 //! - [`tolerance`]: every numerical tolerance, in one place.
 //!
 //! ```
@@ -43,13 +45,14 @@ mod frame;
 mod kernel;
 mod point;
 mod registry;
+mod request;
 mod rules;
 mod scheme;
 mod simplify;
 pub mod tolerance;
 mod topology;
 
-pub use accuracy::level_distance;
+pub use accuracy::{level_distance, Goal};
 pub use crossings::crossings;
 pub use engine::{
     check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_reporting, subdivide_with,
@@ -59,6 +62,7 @@ pub use error::{Error, TEMPLATES};
 pub use kernel::threads::{Threads, PARALLEL_MIN_POINTS};
 pub use point::{as_points, as_points_mut, into_flat, Point};
 pub use registry::{lookup, registry, ParamInfo, Preserves, Range, SchemeInfo, Tap};
+pub use request::{smooth_many, Depth, Request, Smoothed};
 pub use rules::linear::{LinearScheme, MAX_ARITY, MAX_OFFSET};
 pub use scheme::Scheme;
 pub use simplify::simplify;

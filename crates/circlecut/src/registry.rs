@@ -156,7 +156,7 @@ impl PartialEq for SchemeInfo {
 
 /// Every built-in scheme, in the order the paper introduces them.
 pub fn registry() -> &'static [SchemeInfo] {
-    &crate::rules::REGISTRY
+    crate::rules::REGISTRY
 }
 
 /// The built-in scheme of that name.

@@ -1,8 +1,9 @@
 //! [`simplify`]: the fewest points of a polyline that keep it within a distance of itself
 //! (Douglas–Peucker), for levels chosen by accuracy: a fine level drops the points it does not need.
 
-use crate::accuracy::segment_distance;
+use crate::accuracy::{segment_distance, segment_distance_squared};
 use crate::error::Error;
+use crate::frame::Frame;
 use crate::Point;
 
 /// The indices of the points of `points` that a polyline within `tolerance` of it keeps, in order
@@ -28,6 +29,13 @@ pub fn simplify(points: &[Point], tolerance: f64, closed: bool) -> Result<Vec<us
     if n <= 2 {
         return Ok((0..n).collect());
     }
+    // Squares of moderate coordinates are safe and cheaper than distances (see `level_distance`).
+    let (metric, limit): (fn(Point, Point, Point) -> f64, f64) = if Frame::around(points).rescales() {
+        (segment_distance, tolerance)
+    } else {
+        (segment_distance_squared, tolerance * tolerance)
+    };
+    let reduce = |points: &[Point], first, last, keep: &mut [bool]| reduce(points, first, last, limit, metric, keep);
     let mut keep = vec![false; n];
     if closed {
         // Two anchors far apart: the first point and the one farthest from it; each half is then open.
@@ -38,11 +46,11 @@ pub fn simplify(points: &[Point], tolerance: f64, closed: bool) -> Result<Vec<us
             .unwrap_or(1);
         keep[0] = true;
         keep[far] = true;
-        reduce(points, 0, far, tolerance, &mut keep);
+        reduce(points, 0, far, &mut keep);
         // The second half runs from the far point back round to the first, which is points[n] here.
         let ring: Vec<Point> = points[far..].iter().copied().chain(std::iter::once(points[0])).collect();
         let mut keep_ring = vec![false; ring.len()];
-        reduce(&ring, 0, ring.len() - 1, tolerance, &mut keep_ring);
+        reduce(&ring, 0, ring.len() - 1, &mut keep_ring);
         for (k, &kept) in keep_ring.iter().enumerate().take(ring.len() - 1) {
             keep[far + k] |= kept;
         }
@@ -54,13 +62,21 @@ pub fn simplify(points: &[Point], tolerance: f64, closed: bool) -> Result<Vec<us
     } else {
         keep[0] = true;
         keep[n - 1] = true;
-        reduce(points, 0, n - 1, tolerance, &mut keep);
+        reduce(points, 0, n - 1, &mut keep);
     }
     Ok(keep.iter().enumerate().filter_map(|(i, &k)| k.then_some(i)).collect())
 }
 
-/// Marks the points between `first` and `last` that Douglas–Peucker keeps, without recursion.
-fn reduce(points: &[Point], first: usize, last: usize, tolerance: f64, keep: &mut [bool]) {
+/// Marks the points between `first` and `last` that Douglas–Peucker keeps, without recursion: those
+/// whose `metric` (a distance, or its square) from the segment that would replace them is above `limit`.
+fn reduce(
+    points: &[Point],
+    first: usize,
+    last: usize,
+    limit: f64,
+    metric: fn(Point, Point, Point) -> f64,
+    keep: &mut [bool],
+) {
     let mut stack = vec![(first, last)];
     while let Some((a, b)) = stack.pop() {
         if b <= a + 1 {
@@ -69,13 +85,13 @@ fn reduce(points: &[Point], first: usize, last: usize, tolerance: f64, keep: &mu
         let (start, end) = (points[a], points[b]);
         let (mut worst, mut at) = (-1.0, a);
         for (i, &p) in points.iter().enumerate().take(b).skip(a + 1) {
-            let d = segment_distance(p, start, end);
+            let d = metric(p, start, end);
             if d > worst {
                 worst = d;
                 at = i;
             }
         }
-        if worst > tolerance {
+        if worst > limit {
             keep[at] = true;
             stack.push((a, at));
             stack.push((at, b));

@@ -33,8 +33,31 @@ pub const MAX_LEVELS: usize = 64;
 /// The finest `tolerance` a curve can be smoothed to, as a fraction of its extent (the larger side of
 /// its bounding box): finer than this, the rounding of float64 points over a few dozen levels is as
 /// large as the tolerance, so no level could be shown to reach it, and a finer one is refused at
-/// once instead of after the point budget is spent (Python's `circlecut.accuracy`, not any rule).
+/// once instead of after the point budget is spent ([`crate::Error::TooFine`]; not used by any rule).
 pub const FINEST_TOLERANCE: f64 = 1e-13;
+
+/// The ratio of successive level distances assumed at least when a tolerance bounds the distance
+/// to the limit curve: a curve with a continuous tangent converges at least this fast once its cuts
+/// settle (measured: 1/4 for every scheme here, from level 2 on, on the paper's shapes). The bound
+/// at level `L` is `d_L / (1 − r)`, `d_L` the distance from level `L` to `L + 1` and `r` the larger of
+/// this and the last measured ratio `d_L / d_{L−1}` ([`crate::Depth::Accuracy`]).
+pub const SLOWEST_DECAY: f64 = 0.25;
+
+/// A ratio of successive level distances above this means the levels have not settled yet: no
+/// bound on the distance to the limit is trusted at that level.
+pub const UNSETTLED_DECAY: f64 = 0.9;
+
+/// Levels in a row with a ratio above [`UNSETTLED_DECAY`], from level 3 on, after which a tolerance
+/// is given up on ([`crate::Error::NotSettling`]): the curve's levels do not settle.
+pub const UNSETTLED_LEVELS: usize = 3;
+
+/// The largest tangent jump at a joint of an arc spline (radians): pieces merge only where their
+/// tangents agree to this ([`crate::arcs::fit`]).
+pub const JOINT_ANGLE: f64 = 1e-9;
+
+/// An arc whose chord leaves its start tangent by less than this sine is written as a segment: its
+/// tangent jump, about twice that angle, is below [`JOINT_ANGLE`] ([`crate::arcs::fit`]).
+pub const STRAIGHT_ARC: f64 = 1e-10;
 
 /// A node that GEOS put inside an edge of a ring (a T-junction, where a vertex of another ring lies on
 /// it) lies on that edge within this fraction of its length; the edge then runs through the node when

@@ -188,3 +188,54 @@ fn threads_change_nothing_but_speed() {
         }
     }
 }
+
+/// The largest distance from a vertex of `from` to the polyline `to`, by brute force.
+fn one_way(from: &[Point], to: &[Point], closed: bool) -> f64 {
+    let edges = if closed { to.len() } else { to.len() - 1 };
+    from.iter()
+        .map(|&p| {
+            (0..edges)
+                .map(|k| {
+                    let (a, b) = (to[k], to[(k + 1) % to.len()]);
+                    let d = b - a;
+                    let t = if d.length_squared() > 0.0 {
+                        ((p - a).dot(d) / d.length_squared()).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    (p - (a + d * t)).length()
+                })
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Levels by tolerance (docs/schemes.md §11): the thinned output lies within T of the limit curve
+    /// both ways, measured against a level five finer than the one chosen; or the scheme's levels
+    /// do not settle on these points, and the call says so. Not `lian3` and `lian3b`, whose levels
+    /// settle too slowly for a tolerance on many polygons (their caveats say so).
+    #[test]
+    fn levels_by_tolerance_lie_within_it_of_the_limit_both_ways(points in polygon(4, 7), closed: bool) {
+        use circlecut::{smooth_many, Depth, Error, Goal, Request};
+        let extent = points.iter().fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
+        let tolerance = 0.02 * extent.max(1.0);
+        let topology = if closed { Topology::Closed } else { Topology::Open { keep_ends: true } };
+        let request = Request::default().with_depth(Depth::Accuracy(Goal { tolerance: Some(tolerance), max_segment: None }));
+        for name in schemes().filter(|name| !name.starts_with("lian3")) {
+            let scheme = Scheme::by_name(name).unwrap();
+            let done = match smooth_many(&points, &[0, points.len()], &[closed], &scheme, &request, None) {
+                Ok(done) => done,
+                Err(Error::Curve { error, .. }) if matches!(*error, Error::NotSettling { .. }) => continue,
+                Err(error) => panic!("{name}: {error}"),
+            };
+            let deeper = (done.levels[0] + 5).min(if scheme.arity() == 3 { 7 } else { 11 });
+            let limit = subdivide(&points, &scheme, deeper, topology, usize::MAX).unwrap();
+            let there = one_way(&done.coords, &limit, closed);
+            let back = one_way(&limit, &done.coords, closed);
+            prop_assert!(there <= tolerance && back <= tolerance, "{name}: {there} and {back} over {tolerance}");
+        }
+    }
+}

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import InputError, MissingDependencyError
 from ..options import Options
-from ..pipeline import Job, Points, compute_jobs, computing_with
+from ..pipeline import Computed, Job, compute_jobs, computing_with
 from ..schemes import resolve_scheme
 from . import shapely as shapely_integration
 
@@ -198,9 +198,7 @@ class _Cluster:
     def __init__(self, dask: Any, client: Any = None):
         self.dask, self.client = dask, client
 
-    def __call__(
-        self, chosen: Any, jobs: list[Job], levels: list[int], bounds: list[float], options: Options
-    ) -> list[Points]:
+    def __call__(self, chosen: Any, jobs: list[Job], ceilings: list[int], options: Options) -> Computed:
         shares: list[list[int]] = [[]]
         size = 0
         for j, job in enumerate(jobs):
@@ -209,7 +207,7 @@ class _Cluster:
                 size = 0
             shares[-1].append(j)
             size += len(job.points)
-        work = [([jobs[j] for j in share], [levels[j] for j in share], [bounds[j] for j in share]) for share in shares]
+        work = [([jobs[j] for j in share], [ceilings[j] for j in share]) for share in shares]
         if self.client is not None:
             sent = self.client.scatter(work)
             futures = [self.client.submit(_share, chosen, data, options, share) for data, share in zip(sent, shares)]
@@ -218,16 +216,20 @@ class _Cluster:
             done = self.dask.compute(
                 *[self.dask.delayed(_share)(chosen, data, options, share) for data, share in zip(work, shares)]
             )
-        return [result for share in done for result in share]
+        return Computed(
+            [result for share in done for result in share.results],
+            [level for share in done for level in share.levels],
+            [bound for share in done for bound in share.bounds],
+            sum(share.counted for share in done),
+        )
 
 
-def _share(
-    chosen: Any, work: tuple[list[Job], list[int], list[float]], options: Options, positions: list[int]
-) -> list[Points]:
-    """A share of the jobs, on a worker; an error names the job by its position among all of them."""
-    jobs, levels, bounds = work
+def _share(chosen: Any, work: tuple[list[Job], list[int]], options: Options, positions: list[int]) -> Computed:
+    """A share of the jobs, on a worker, which chooses their levels itself; an error names the job by
+    its position among all of them."""
+    jobs, ceilings = work
     try:
-        return compute_jobs(chosen, jobs, levels, bounds, options)
+        return compute_jobs(chosen, jobs, ceilings, options)
     except InputError as exc:
         inner = exc.curve
         at = positions[inner] if inner is not None else positions[0]

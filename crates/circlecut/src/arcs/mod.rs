@@ -23,12 +23,8 @@ use crate::topology::{phantom_after, phantom_before, Padding, Phantom};
 use crate::{Point, Topology};
 use biarc::biarc;
 
-/// The largest tangent jump at a joint (radians): pieces merge only where their tangents agree to this.
-pub const JOINT_ANGLE: f64 = 1e-9;
-
-/// An arc whose chord leaves its start tangent by less than this sine is a segment: its tangent
-/// jump, about twice that angle, is below [`JOINT_ANGLE`].
-const STRAIGHT: f64 = 1e-10;
+pub use crate::tolerance::JOINT_ANGLE;
+use crate::tolerance::STRAIGHT_ARC as STRAIGHT;
 
 /// The arc spline within `tolerance` of `points` (every point at most that far from it), through
 /// the points where its pieces meet, tangent-continuous at every joint (and, closed, where it

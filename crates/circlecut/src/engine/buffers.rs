@@ -90,17 +90,17 @@ pub(crate) struct Scratch {
 }
 
 impl Scratch {
-    pub fn fresh(len: usize, levels: usize) -> Result<Scratch, Error> {
+    pub(crate) fn fresh(len: usize, levels: usize) -> Result<Scratch, Error> {
         let spare = if levels > 1 { try_zeroed(len)? } else { Vec::new() };
         Ok(Scratch { ext: try_zeroed(len)?, spare, reuse: false })
     }
 
-    pub fn reused() -> Scratch {
+    pub(crate) fn reused() -> Scratch {
         Scratch { reuse: true, ..Scratch::default() }
     }
 
     /// Both buffers at least `len` points long.
-    pub fn ensure(&mut self, len: usize) -> Result<(), Error> {
+    pub(crate) fn ensure(&mut self, len: usize) -> Result<(), Error> {
         for buffer in [&mut self.ext, &mut self.spare] {
             if buffer.len() < len {
                 buffer.try_reserve_exact(len - buffer.len()).map_err(|_| Error::Allocation { points: len })?;

@@ -170,7 +170,8 @@ fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<
     if fused {
         let n = sizes[first];
         let ext = &scratch.ext[..pad.total() + n];
-        return refine_fused(scheme, ext, n, levels - first, frame, parallel, stream_out, out, &|k| report(first + k));
+        let fused = Fused { scheme, ext, n, levels: levels - first, frame };
+        return refine_fused(&fused, parallel, stream_out, out, &|k| report(first + k));
     }
     let n = sizes[last];
     let ext = &scratch.ext[..pad.total() + n];
@@ -178,7 +179,18 @@ fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<
     report(levels)
 }
 
-/// `fused` levels of a closed curve from `ext`, the padded level before them (`n` points, in the
+/// Levels run fused over a closed curve ([`refine_fused`]): the scheme, the padded level they start
+/// from (`n` points, in the local frame), how many, and the frame the last is mapped out of.
+#[derive(Clone, Copy)]
+struct Fused<'a> {
+    scheme: &'a Scheme,
+    ext: &'a [Point],
+    n: usize,
+    levels: usize,
+    frame: Frame,
+}
+
+/// `fused.levels` levels of a closed curve from `fused.ext`, the padded level before them (`n` points, in the
 /// local frame), a block of [`FUSED_BLOCK`] edges of the level before last at a time: each block's
 /// points of every level are made from the few edges of the level under it that they need
 /// ([`level_points`]), and its last-level points go straight into `out`, mapped out of `frame`. Every
@@ -186,18 +198,14 @@ fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<
 /// for bit; the few edges a block's neighbours also need are computed by both. The output is made in
 /// `fused` equal shares, each split across threads, and `report(k)` told after the k-th, as if it
 /// were a level.
-#[allow(clippy::too_many_arguments)]
 fn refine_fused(
-    scheme: &Scheme,
-    ext: &[Point],
-    n: usize,
-    fused: usize,
-    frame: Frame,
+    fused: &Fused,
     parallel: bool,
     stream: bool,
     out: &mut [Point],
     report: &dyn Fn(usize) -> Result<(), Error>,
 ) -> Result<(), Error> {
+    let Fused { scheme, ext, n, levels: fused, frame } = *fused;
     let a = scheme.arity();
     let before_last = a.pow(fused as u32 - 1) * n; // a closed level has `arity` points per edge
     let mut done = 0;
@@ -357,7 +365,10 @@ mod tests {
                         Ok(())
                     };
                     crate::kernel::threads::Threads::Fixed(2)
-                        .install(|_| refine_fused(&scheme, &ext, n, most, frame, parallel, false, &mut out, &report))
+                        .install(|_| {
+                            let fused = Fused { scheme: &scheme, ext: &ext, n, levels: most, frame };
+                            refine_fused(&fused, parallel, false, &mut out, &report)
+                        })
                         .unwrap();
                     assert_eq!(reported.into_inner().unwrap(), (1..=most).collect::<Vec<_>>());
                     let same = out

@@ -6,6 +6,7 @@
 //! - [`sizing`]: every level's size and the point budget, in checked arithmetic;
 //! - [`buffers`]: fallible, zeroed allocations and the two level buffers;
 //! - [`levels`]: the loop over the levels of one curve;
+//! - [`stepper`]: one level at a time, for levels chosen by accuracy;
 //! - [`batch`]: many curves in one call.
 
 pub(crate) mod batch;
@@ -14,6 +15,7 @@ pub(crate) mod check;
 pub(crate) mod levels;
 mod pairs;
 pub(crate) mod sizing;
+pub(crate) mod stepper;
 
 pub use batch::subdivide_many;
 pub use check::check_points;

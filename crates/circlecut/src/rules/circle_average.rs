@@ -24,7 +24,7 @@ pub(crate) struct Pair {
 unsafe impl Zeroable for Pair {}
 
 impl Pair {
-    pub const fn new(p: Point, n: Point) -> Pair {
+    pub(crate) const fn new(p: Point, n: Point) -> Pair {
         Pair { p, n }
     }
 }

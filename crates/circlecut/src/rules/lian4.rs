@@ -34,7 +34,7 @@ impl Lian4 {
     /// number above [`ZERO_LENGTH`] in the core's frame; `tan(θ/2)` from the branch without
     /// cancellation: `|u×v|/(|u||v| + u·v)` while `u·v ≥ 0`, `(|u||v| − u·v)/|u×v|` beyond.
     #[inline]
-    pub fn turn(&self, prev: Point, p: Point, next: Point) -> Turn {
+    pub(crate) fn turn(&self, prev: Point, p: Point, next: Point) -> Turn {
         const FLAT: Turn = Turn { direction: 0, half_tan: 0.0, share: 0.0 };
         let (u, v) = (p - prev, next - p);
         let (uu, vv) = (u.length_squared(), v.length_squared());
@@ -55,7 +55,7 @@ impl Lian4 {
     /// (a turn whose tangent underflows, possible with `eps = 0`, or overflows): there `1 / sum` would
     /// not be finite and neither would the points.
     #[inline]
-    pub fn weights(&self, a: &Turn, b: &Turn) -> (f64, f64) {
+    pub(crate) fn weights(&self, a: &Turn, b: &Turn) -> (f64, f64) {
         let sum = a.half_tan + b.half_tan;
         if a.direction != b.direction || a.direction == 0 || !sum.is_normal() {
             return (0.25, 0.25);

@@ -250,7 +250,7 @@ const fn tension(default: f64, doc: &'static str) -> ParamInfo {
 }
 
 /// Every built-in scheme, in the order the paper introduces them.
-pub(crate) static REGISTRY: [SchemeInfo; 12] = [
+pub(crate) static REGISTRY: &[SchemeInfo] = &[
     SchemeInfo {
         name: "chaikin",
         summary: "Chaikin's corner cutting: the quadratic B-spline, C1",
@@ -435,7 +435,7 @@ mod tests {
 
     #[test]
     fn the_registry_agrees_with_its_rules() {
-        for info in &REGISTRY {
+        for info in REGISTRY {
             let defaults: Vec<f64> = info.params.iter().map(|p| p.default).collect();
             assert!(info.params.iter().all(|p| p.range.contains(p.default)), "{}", info.name);
             match info.rule {
