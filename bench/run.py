@@ -511,7 +511,36 @@ def map_rows(resolution, repeats):
         text = len(json.dumps(result, separators=(",", ":")))
         used = peak_memory(call, setup)
         out.append((label, t, points, text, used))
-    return {"resolution": resolution, "bytes": size, "vertices": vertices, "rows": out}
+    return {
+        "resolution": resolution,
+        "bytes": size,
+        "vertices": vertices,
+        "rows": out,
+        "crossings": native_crossings(lambda: circlecut.smooth(document, "lian4", tolerance=0.001)),
+    }
+
+
+def native_crossings(call) -> int:
+    """How many times ``call`` crosses into the native module for its work: requests and crossing checks."""
+    from circlecut import pipeline
+
+    count = [0]
+    smooth, crossings, subdivide = circlecut.Scheme._smooth, pipeline._native.crossings, circlecut.Scheme._run
+
+    def counted(function):
+        def wrapper(*args, **kwargs):
+            count[0] += 1
+            return function(*args, **kwargs)
+
+        return wrapper
+
+    circlecut.Scheme._smooth, circlecut.Scheme._run = counted(smooth), counted(subdivide)
+    pipeline._native.crossings = counted(crossings)
+    try:
+        call()
+    finally:
+        circlecut.Scheme._smooth, circlecut.Scheme._run, pipeline._native.crossings = smooth, subdivide, crossings
+    return count[0]
 
 
 def _rings(geometry):
@@ -651,6 +680,22 @@ def report(rows, memory, scaling, maps=None, arcs=None, cluster=None) -> str:
         ]
         for label, t, points, text, used in maps["rows"]:
             lines.append(f"| {label} | {t:.2f} s | {points:,} | {text / 2**20:.1f} MiB | {used / 2**20:.0f} MiB |")
+        times = {label: t for label, t, *_ in maps["rows"]}
+        lines.append("")
+        for on in ("on", "off"):
+            by_levels, by_tolerance = (
+                times[f"lian4, 3 levels, topology {on}"],
+                times[f"lian4, tolerance 0.001°, topology {on}"],
+            )
+            ratio = by_tolerance / by_levels
+            lines.append(
+                f"- by tolerance against 3 levels, topology {on}: {ratio:.2f}× (target ≤ 2): "
+                f"{'met' if ratio <= 2 else 'missed'}."
+            )
+        lines.append(
+            f"- crossings into the native module for the document by tolerance: {maps['crossings']} "
+            f"(target ≤ 60): {'met' if maps['crossings'] <= 60 else 'missed'}."
+        )
     if arcs:
         lines += [
             "",
