@@ -123,34 +123,50 @@ impl Lian4 {
 with_widest_vectors! {
     /// The block loop of [`LocalRule::edges`], storing through `S`, on the widest vectors this CPU
     /// has (measured here, an AVX-512 build ran the lian4 level about 35% faster than baseline x86-64).
+    /// A short run of edges (a batch's small polygons) takes blocks of [`SMALL_BLOCK`]: the block
+    /// arrays are zeroed at every call, and for a few edges that costs more than the edges.
     fn blocks<S: Store>(rule: &Lian4, span: &Span<Turn>, start: usize, end: usize, part: &mut [Point]) {
-        let Span { ext, n, closed, first, frame } = *span;
-        let (mut direction, mut half_tan, mut share) = ([0.0; BLOCK + 1], [0.0; BLOCK + 1], [0.0; BLOCK + 1]);
-        let mut k0 = start;
-        while k0 < end {
-            let count = (end - k0).min(BLOCK);
-            // Vertices k0 ..= k0 + count: the last is P₀ again at the end of a closed polygon.
-            let wraps = closed && k0 + count == n;
-            let computed = if wraps { count } else { count + 1 };
-            rule.turns(ext, k0, computed, &mut direction, &mut half_tan, &mut share);
-            if wraps {
-                direction[count] = f64::from(first.direction);
-                half_tan[count] = first.half_tan;
-                share[count] = first.share;
-            }
-            let points = &ext[k0 + 1..k0 + count + 2];
-            for (i, out) in part[2 * (k0 - start)..2 * (k0 - start + count)].chunks_exact_mut(2).enumerate() {
-                let (p, q) = (points[i], points[i + 1]);
-                let sum = half_tan[i] + half_tan[i + 1];
-                let lian = direction[i] == direction[i + 1] && direction[i] != 0.0 && sum.is_normal();
-                let inverse = 1.0 / sum;
-                let w1 = if lian { half_tan[i] * share[i] * inverse } else { 0.25 };
-                let w2 = if lian { half_tan[i + 1] * share[i + 1] * inverse } else { 0.25 };
-                S::put(&mut out[0], frame.to_world(p.lerp(q, w1)));
-                S::put(&mut out[1], frame.to_world(q.lerp(p, w2)));
-            }
-            k0 += count;
+        if end - start <= SMALL_BLOCK {
+            block_loop::<S, { SMALL_BLOCK + 1 }>(rule, span, start, end, part)
+        } else {
+            block_loop::<S, { BLOCK + 1 }>(rule, span, start, end, part)
         }
+    }
+}
+
+/// Edges per block when a call has no more than this many: the vertex arrays of a block of
+/// [`BLOCK`] are zeroed at every call.
+const SMALL_BLOCK: usize = 32;
+
+/// [`blocks`] with arrays of `B` vertices (blocks of `B − 1` edges), inlined into each of its builds.
+#[inline(always)]
+fn block_loop<S: Store, const B: usize>(rule: &Lian4, span: &Span<Turn>, start: usize, end: usize, part: &mut [Point]) {
+    let Span { ext, n, closed, first, frame } = *span;
+    let (mut direction, mut half_tan, mut share) = ([0.0; B], [0.0; B], [0.0; B]);
+    let mut k0 = start;
+    while k0 < end {
+        let count = (end - k0).min(B - 1);
+        // Vertices k0 ..= k0 + count: the last is P₀ again at the end of a closed polygon.
+        let wraps = closed && k0 + count == n;
+        let computed = if wraps { count } else { count + 1 };
+        rule.turns(ext, k0, computed, &mut direction, &mut half_tan, &mut share);
+        if wraps {
+            direction[count] = f64::from(first.direction);
+            half_tan[count] = first.half_tan;
+            share[count] = first.share;
+        }
+        let points = &ext[k0 + 1..k0 + count + 2];
+        for (i, out) in part[2 * (k0 - start)..2 * (k0 - start + count)].chunks_exact_mut(2).enumerate() {
+            let (p, q) = (points[i], points[i + 1]);
+            let sum = half_tan[i] + half_tan[i + 1];
+            let lian = direction[i] == direction[i + 1] && direction[i] != 0.0 && sum.is_normal();
+            let inverse = 1.0 / sum;
+            let w1 = if lian { half_tan[i] * share[i] * inverse } else { 0.25 };
+            let w2 = if lian { half_tan[i + 1] * share[i + 1] * inverse } else { 0.25 };
+            S::put(&mut out[0], frame.to_world(p.lerp(q, w1)));
+            S::put(&mut out[1], frame.to_world(q.lerp(p, w2)));
+        }
+        k0 += count;
     }
 }
 
