@@ -12,43 +12,147 @@ use std::fmt;
 #[non_exhaustive]
 pub enum Error {
     /// A coordinate is NaN or infinite.
-    NonFinite { index: usize, x: f64, y: f64 },
+    NonFinite {
+        /// The point.
+        index: usize,
+        /// Its first coordinate.
+        x: f64,
+        /// Its second coordinate.
+        y: f64,
+    },
     /// Too few points for the topology (closed needs 3, open needs 2).
-    TooFewPoints { needed: usize, got: usize, closed: bool },
+    TooFewPoints {
+        /// The fewest points the topology takes.
+        needed: usize,
+        /// The points given.
+        got: usize,
+        /// Whether the polygon is closed.
+        closed: bool,
+    },
     /// A scheme parameter is out of its range.
-    BadParameter { scheme: String, name: String, value: f64, expected: &'static str },
+    BadParameter {
+        /// The scheme.
+        scheme: String,
+        /// The parameter.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// Its range, in words.
+        expected: &'static str,
+    },
     /// A parameter name the scheme does not have.
-    UnknownParameter { scheme: String, name: String, known: Vec<&'static str> },
+    UnknownParameter {
+        /// The scheme.
+        scheme: String,
+        /// The name given.
+        name: String,
+        /// The parameters it has.
+        known: Vec<&'static str>,
+    },
     /// A scheme name that is not in the registry.
-    UnknownScheme { name: String },
+    UnknownScheme {
+        /// The name given.
+        name: String,
+    },
     /// A user-defined rule that cannot be a subdivision rule.
-    BadRule { reason: String },
+    BadRule {
+        /// Why, in words.
+        reason: String,
+    },
     /// More levels than [`crate::tolerance::MAX_LEVELS`].
-    TooManyLevels { levels: usize, max: usize },
+    TooManyLevels {
+        /// The levels asked for.
+        levels: usize,
+        /// The most a call may ask for.
+        max: usize,
+    },
     /// The curve leaves the float64 range (input coordinates near the largest float).
-    OutOfRange { index: usize },
+    OutOfRange {
+        /// The output point.
+        index: usize,
+    },
     /// One curve of a batch is bad: which, and why.
-    Curve { index: usize, error: Box<Error> },
+    Curve {
+        /// The curve.
+        index: usize,
+        /// What is wrong with it.
+        error: Box<Error>,
+    },
     /// The offsets of a batch do not cut its coordinates into curves.
-    BadOffsets { index: usize, reason: String },
+    BadOffsets {
+        /// The offset.
+        index: usize,
+        /// Why, in words.
+        reason: String,
+    },
     /// A caller's output buffer of the wrong length.
-    BufferLength { expected: usize, got: usize },
+    BufferLength {
+        /// The result's points.
+        expected: usize,
+        /// The buffer's points.
+        got: usize,
+    },
     /// The output would exceed the point budget (`size` is `None` when it does not fit a `usize`).
-    TooManyPoints { size: Option<usize>, levels: usize, budget: usize },
+    TooManyPoints {
+        /// The output's points (`None`: more than a `usize`).
+        size: Option<usize>,
+        /// The levels.
+        levels: usize,
+        /// The point budget.
+        budget: usize,
+    },
     /// The system refused memory for this many points (the call did no harm; nothing is returned).
-    Allocation { points: usize },
+    Allocation {
+        /// The points asked for.
+        points: usize,
+    },
     /// An argument other than a scheme parameter out of its range (a tolerance, say).
-    BadValue { name: &'static str, value: f64, expected: &'static str },
+    BadValue {
+        /// The argument.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// Its range, in words.
+        expected: &'static str,
+    },
     /// The caller's progress callback asked to stop (after `levels` levels).
-    Interrupted { levels: usize },
+    Interrupted {
+        /// The levels done.
+        levels: usize,
+    },
     /// A tolerance finer than float64 can show on a curve `extent` across (at least `finest`).
-    TooFine { tolerance: f64, extent: f64, finest: f64 },
+    TooFine {
+        /// The tolerance given.
+        tolerance: f64,
+        /// The curve's extent (the larger side of its bounding box).
+        extent: f64,
+        /// The finest tolerance it can take.
+        finest: f64,
+    },
     /// A tolerance or longest edge (`goal`) that the point budget does not reach: `level` would have
     /// `size` points (`None`: more than a `usize`).
-    GoalOverBudget { goal: &'static str, level: usize, size: Option<usize>, budget: usize },
+    GoalOverBudget {
+        /// `tolerance` or `max_segment`.
+        goal: &'static str,
+        /// The level that would be over the budget.
+        level: usize,
+        /// Its points (`None`: more than a `usize`).
+        size: Option<usize>,
+        /// The point budget.
+        budget: usize,
+    },
     /// A tolerance that a curve's levels do not reach: from `level` on the curve moves `distance` from
     /// one level to the next, as much as `levels` levels before.
-    NotSettling { tolerance: f64, distance: f64, level: usize, levels: usize },
+    NotSettling {
+        /// The tolerance given.
+        tolerance: f64,
+        /// How far the curve moves from this level to the next.
+        distance: f64,
+        /// The level.
+        level: usize,
+        /// How many levels in a row it moved as much.
+        levels: usize,
+    },
 }
 
 /// Every error kind and its message template: `{field}` is replaced by the field's text.

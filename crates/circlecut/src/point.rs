@@ -9,7 +9,9 @@ use std::ops::{Add, Mul, Neg, Sub};
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Point {
+    /// The first coordinate.
     pub x: f64,
+    /// The second coordinate.
     pub y: f64,
 }
 
@@ -17,14 +19,17 @@ const _: () = assert!(std::mem::size_of::<Point>() == 2 * std::mem::size_of::<f6
 const _: () = assert!(std::mem::align_of::<Point>() == std::mem::align_of::<f64>());
 
 impl Point {
+    /// The origin.
     pub const ZERO: Point = Point { x: 0.0, y: 0.0 };
 
     #[inline]
+    /// The point `(x, y)`.
     pub const fn new(x: f64, y: f64) -> Point {
         Point { x, y }
     }
 
     #[inline]
+    /// The dot product.
     pub fn dot(self, other: Point) -> f64 {
         self.x * other.x + self.y * other.y
     }
@@ -36,11 +41,13 @@ impl Point {
     }
 
     #[inline]
+    /// The square of the length, as a vector.
     pub fn length_squared(self) -> f64 {
         self.dot(self)
     }
 
     #[inline]
+    /// The length, as a vector.
     pub fn length(self) -> f64 {
         self.length_squared().sqrt()
     }
@@ -60,6 +67,7 @@ impl Point {
     }
 
     #[inline]
+    /// Whether both coordinates are finite.
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite()
     }

@@ -14,10 +14,12 @@ pub enum Preserves {
     Incircle,
     /// Points on one circle stay on it.
     Circumcircle,
+    /// No circle.
     Nothing,
 }
 
 impl Preserves {
+    /// Its name: `incircle`, `circumcircle` or `none`.
     pub const fn as_str(self) -> &'static str {
         match self {
             Preserves::Incircle => "incircle",
@@ -31,11 +33,17 @@ impl Preserves {
 /// `integer`; `text` says it in words (the messages quote it).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Range {
+    /// The lower end.
     pub low: f64,
+    /// The upper end.
     pub high: f64,
+    /// Whether the lower end is left out.
     pub low_open: bool,
+    /// Whether the upper end is left out.
     pub high_open: bool,
+    /// Whole numbers only.
     pub integer: bool,
+    /// The range in words.
     pub text: &'static str,
 }
 
@@ -56,22 +64,29 @@ impl Range {
     pub const ZERO_TO_ONE: Range =
         Range { low: 0.0, high: 1.0, low_open: false, high_open: true, integer: false, text: "a number in [0, 1)" };
 
+    /// Whether `x` is a value of the range (finite).
     pub fn contains(self, x: f64) -> bool {
         let above = if self.low_open { x > self.low } else { x >= self.low };
         let below = if self.high_open { x < self.high } else { x <= self.high };
         above && below && x.is_finite() && (!self.integer || x.fract() == 0.0)
     }
 
+    /// The range in words.
     pub const fn as_str(self) -> &'static str {
         self.text
     }
 }
 
+/// A parameter of a built-in scheme.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParamInfo {
+    /// Its name (`kappa`, `w`, `degree`, …).
     pub name: &'static str,
+    /// The value a scheme takes unless given another.
     pub default: f64,
+    /// The values it may take.
     pub range: Range,
+    /// What it does, in words.
     pub doc: &'static str,
 }
 
@@ -79,8 +94,11 @@ pub struct ParamInfo {
 /// one), at `offset` from vertex `P_k`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tap {
+    /// Where it reads, from the vertex.
     pub offset: i32,
+    /// Its weight at `w = 0`.
     pub weight: f64,
+    /// How its weight grows with `w`.
     pub slope: f64,
 }
 
@@ -104,7 +122,9 @@ pub(crate) enum RuleSpec {
 /// A built-in scheme.
 #[derive(Clone, Copy)]
 pub struct SchemeInfo {
+    /// The registry name (`lian4`, `chaikin`, …).
     pub name: &'static str,
+    /// What it is, in one line.
     pub summary: &'static str,
     /// Points made per input point of a closed polygon: 2 binary, 3 ternary.
     pub arity: usize,
@@ -112,9 +132,11 @@ pub struct SchemeInfo {
     pub vertex_slots: usize,
     /// The input points are among the output points.
     pub interpolating: bool,
+    /// The circle it reproduces exactly, if any.
     pub preserves: Preserves,
     /// The seed paper's equations this scheme implements (or its source, when not in the paper).
     pub equations: &'static str,
+    /// Its parameters, in order.
     pub params: &'static [ParamInfo],
     /// What the scheme does badly, measured (`docs/findings.md`): which data it does not suit.
     pub caveats: &'static [&'static str],
@@ -122,6 +144,7 @@ pub struct SchemeInfo {
 }
 
 impl SchemeInfo {
+    /// Whether its rule is masks.
     pub fn is_linear(&self) -> bool {
         matches!(self.rule, RuleSpec::Linear(_))
     }

@@ -25,10 +25,15 @@ pub enum Depth {
 /// of the whole call and the threads it may use.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Request {
+    /// How deep every curve is refined.
     pub depth: Depth,
+    /// Whether open curves start and end exactly at their first and last points.
     pub keep_ends: bool,
+    /// Whether a tolerance drops the points it does not need (false: the whole level, for an arc fitter).
     pub thin: bool,
+    /// The most points the call may make, before thinning.
     pub max_points: usize,
+    /// How many threads the call may use.
     pub threads: Threads,
 }
 
@@ -82,10 +87,15 @@ impl Request {
 /// budget counted (the levels' sizes before thinning).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Smoothed {
+    /// The curves, one after another.
     pub coords: Vec<Point>,
+    /// Where each curve starts in `coords`, and the end.
     pub offsets: Vec<usize>,
+    /// Each curve's level.
     pub levels: Vec<usize>,
+    /// Each curve's bound on its distance to the limit curve (0 unless a tolerance chose it).
     pub bounds: Vec<f64>,
+    /// The points the budget counted: the levels' sizes before thinning.
     pub counted: usize,
 }
 

@@ -74,6 +74,7 @@ impl Scheme {
         Ok(Scheme { name: self.name.clone(), builtin: self.builtin, rule, params })
     }
 
+    /// The scheme's name (a registry name for a built-in one).
     pub fn name(&self) -> &str {
         &self.name
     }
@@ -83,6 +84,7 @@ impl Scheme {
         &self.params
     }
 
+    /// The value of the parameter `name`, if the scheme has it.
     pub fn param(&self, name: &str) -> Option<f64> {
         self.params.iter().find(|(n, _)| *n == name).map(|&(_, v)| v)
     }
@@ -92,6 +94,7 @@ impl Scheme {
         self.builtin
     }
 
+    /// Points each edge of a closed polygon becomes per level.
     pub fn arity(&self) -> usize {
         match (&self.rule, self.builtin) {
             (Rule::Linear(rule), _) => rule.arity(),
@@ -110,6 +113,7 @@ impl Scheme {
         }
     }
 
+    /// Whether the scheme is linear (its rule is masks).
     pub fn is_linear(&self) -> bool {
         matches!(self.rule, Rule::Linear(_))
     }
@@ -123,6 +127,7 @@ impl Scheme {
         }
     }
 
+    /// What the scheme keeps exactly: an incircle, a circumcircle, or nothing.
     pub fn preserves(&self) -> Preserves {
         self.info().map_or(Preserves::Nothing, |i| i.preserves)
     }
@@ -158,6 +163,7 @@ impl Scheme {
         }
     }
 
+    /// How many neighbours each side the rule reads.
     pub fn padding(&self) -> Padding {
         match &self.rule {
             Rule::Linear(rule) => rule.padding(),

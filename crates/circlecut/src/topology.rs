@@ -6,14 +6,17 @@ use crate::Point;
 /// Whether the polygon closes on itself, and for an open one whether its ends stay fixed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Topology {
+    /// A closed polygon: the last point joins the first.
     Closed,
     /// `keep_ends`: the output starts at the first point and ends at the last (docs/schemes.md §7).
     Open {
+        /// Whether the curve starts and ends exactly at the first and last points.
         keep_ends: bool,
     },
 }
 
 impl Topology {
+    /// Whether the polygon is closed.
     pub const fn is_closed(self) -> bool {
         matches!(self, Topology::Closed)
     }
@@ -44,11 +47,14 @@ pub enum Phantom {
 /// How many extra points a rule reads before the first and after the last vertex.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Padding {
+    /// Neighbours before the first point.
     pub before: usize,
+    /// Neighbours after the last point.
     pub after: usize,
 }
 
 impl Padding {
+    /// Both together.
     pub const fn total(self) -> usize {
         self.before + self.after
     }

@@ -6,8 +6,24 @@ use crate::Point;
 /// `sweep` radians (positive counter-clockwise, `0 < |sweep| ≤ π`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Primitive {
-    Line { start: Point, end: Point },
-    Arc { start: Point, end: Point, centre: Point, sweep: f64 },
+    /// A line segment.
+    Line {
+        /// Where it starts.
+        start: Point,
+        /// Where it ends.
+        end: Point,
+    },
+    /// A circular arc.
+    Arc {
+        /// Where it starts.
+        start: Point,
+        /// Where it ends.
+        end: Point,
+        /// The centre of its circle.
+        centre: Point,
+        /// Its sweep in radians, positive counter-clockwise.
+        sweep: f64,
+    },
 }
 
 impl Primitive {
@@ -29,12 +45,14 @@ impl Primitive {
         Primitive::Arc { start, end, centre: start + left * (1.0 / curvature), sweep }
     }
 
+    /// Where the piece starts.
     pub fn start(&self) -> Point {
         match *self {
             Primitive::Line { start, .. } | Primitive::Arc { start, .. } => start,
         }
     }
 
+    /// Where the piece ends.
     pub fn end(&self) -> Point {
         match *self {
             Primitive::Line { end, .. } | Primitive::Arc { end, .. } => end,

@@ -57,7 +57,9 @@ pub fn subdivide(
 /// How a call may run: its point budget and its threads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Options {
+    /// The most points the call may make (its output, and any level before it).
     pub max_points: usize,
+    /// How many threads the call may use.
     pub threads: Threads,
 }
 

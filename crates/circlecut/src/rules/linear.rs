@@ -15,6 +15,7 @@ use crate::{fill_padding, Padding, Phantom, Point, Topology};
 /// Largest arity and largest |offset| a user rule may have: enough for any published curve scheme,
 /// small enough that a typo cannot ask for a padding of millions of points.
 pub const MAX_ARITY: usize = 16;
+/// The largest offset, either way, that a mask may read from its vertex.
 pub const MAX_OFFSET: i32 = 32;
 
 /// A linear subdivision rule. Build one with [`LinearScheme::new`]; it is immutable.
@@ -82,14 +83,17 @@ impl LinearScheme {
         Ok(LinearScheme { rules, vertex_slots, padding, dense })
     }
 
+    /// Points each edge (closed) becomes.
     pub fn arity(&self) -> usize {
         self.rules.len()
     }
 
+    /// Slots attached to a vertex rather than to an edge.
     pub fn vertex_slots(&self) -> usize {
         self.vertex_slots
     }
 
+    /// The masks, one per slot: `(offset, weight)` pairs.
     pub fn rules(&self) -> &[Vec<(i32, f64)>] {
         &self.rules
     }
