@@ -191,7 +191,9 @@ pub fn level_distance(
 }
 
 /// The largest of the per-point smallest `metric`s (a distance, or any increasing function of it)
-/// of [`level_distance`].
+/// of [`level_distance`]: the points of the finer level by the coarse edge they come from, each
+/// against that edge and its two neighbours; every coarse vertex against the `2·arity + 3` fine edges
+/// around its own points. Indices wrap (closed) or clamp (open) only near the ends.
 fn farthest(
     coarse: &[Point],
     fine: &[Point],
@@ -203,35 +205,43 @@ fn farthest(
     let (n, m) = (coarse.len(), fine.len());
     let edges_a = if closed { n } else { n - 1 };
     let edges_b = if closed { m } else { m - 1 };
-    let seg_a = |k: usize| (coarse[k], coarse[(k + 1) % n]);
-    let seg_b = |k: usize| (fine[k], fine[(k + 1) % m]);
-    let wrap = |k: isize, edges: usize| -> usize {
-        if closed {
-            k.rem_euclid(edges as isize) as usize
-        } else {
-            k.clamp(0, edges as isize - 1) as usize
-        }
+    let edge = |points: &[Point], edges: usize, k: isize| -> (Point, Point) {
+        let k = if closed { k.rem_euclid(edges as isize) as usize } else { k.clamp(0, edges as isize - 1) as usize };
+        (points[k], points[if k + 1 == points.len() { 0 } else { k + 1 }])
     };
     let mut worst = 0.0f64;
-    for (i, &p) in fine.iter().enumerate() {
-        let source = ((i as isize - offset as isize).div_euclid(arity as isize)).clamp(0, edges_a as isize - 1);
-        let best = (-1..=1)
-            .map(|shift| {
-                let (a, b) = seg_a(wrap(source + shift, edges_a));
-                metric(p, a, b)
-            })
-            .fold(f64::INFINITY, f64::min);
-        worst = worst.max(best);
+    for k in 0..edges_a {
+        // Fine point i comes from coarse edge (i − offset) / arity, clamped to the edges there are.
+        let lo = if k == 0 { 0 } else { k * arity + offset };
+        let hi = if k + 1 == edges_a { m } else { (k + 1) * arity + offset };
+        if lo >= hi.min(m) {
+            continue;
+        }
+        let k = k as isize;
+        let near = [edge(coarse, edges_a, k - 1), edge(coarse, edges_a, k), edge(coarse, edges_a, k + 1)];
+        for &p in &fine[lo..hi.min(m)] {
+            let best = near.iter().map(|&(a, b)| metric(p, a, b)).fold(f64::INFINITY, f64::min);
+            worst = worst.max(best);
+        }
     }
-    let reach = arity as isize + 1;
+    let reach = arity + 1;
     for (j, &p) in coarse.iter().enumerate() {
-        let centre = (j * arity + offset) as isize;
-        let best = (-reach..=reach)
-            .map(|shift| {
-                let (a, b) = seg_b(wrap(centre + shift, edges_b));
-                metric(p, a, b)
-            })
-            .fold(f64::INFINITY, f64::min);
+        let centre = j * arity + offset;
+        let best = if centre >= reach && centre + reach + 1 < m {
+            // Inside: fine edges centre − reach ..= centre + reach, one after another.
+            fine[centre - reach..=centre + reach + 1]
+                .windows(2)
+                .map(|w| metric(p, w[0], w[1]))
+                .fold(f64::INFINITY, f64::min)
+        } else {
+            let (centre, reach) = (centre as isize, reach as isize);
+            (-reach..=reach)
+                .map(|shift| {
+                    let (a, b) = edge(fine, edges_b, centre + shift);
+                    metric(p, a, b)
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
         worst = worst.max(best);
     }
     worst
@@ -240,7 +250,7 @@ fn farthest(
 /// The square of the distance from `p` to the segment from `a` to `b`, for moderate coordinates
 /// (no square overflows; one that underflows is far below their rounding): no square root, which
 /// costs more than the rest.
-#[inline]
+#[inline(always)]
 pub(crate) fn segment_distance_squared(p: Point, a: Point, b: Point) -> f64 {
     let (d, w) = (b - a, p - a);
     let dd = d.length_squared();
@@ -273,6 +283,70 @@ pub(crate) fn segment_distance(p: Point, a: Point, b: Point) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{subdivide, Scheme};
+
+    /// [`farthest`] as first written: every candidate edge of every point through a wrap or clamp.
+    fn farthest_everywhere(coarse: &[Point], fine: &[Point], arity: usize, closed: bool, offset: usize) -> f64 {
+        let (n, m) = (coarse.len(), fine.len());
+        let (edges_a, edges_b) = if closed { (n, m) } else { (n - 1, m - 1) };
+        let wrap = |k: isize, edges: usize| {
+            if closed {
+                k.rem_euclid(edges as isize) as usize
+            } else {
+                k.clamp(0, edges as isize - 1) as usize
+            }
+        };
+        let mut worst = 0.0f64;
+        for (i, &p) in fine.iter().enumerate() {
+            let source = ((i as isize - offset as isize).div_euclid(arity as isize)).clamp(0, edges_a as isize - 1);
+            let best = (-1..=1)
+                .map(|s| {
+                    let k = wrap(source + s, edges_a);
+                    segment_distance_squared(p, coarse[k], coarse[(k + 1) % n])
+                })
+                .fold(f64::INFINITY, f64::min);
+            worst = worst.max(best);
+        }
+        let reach = arity as isize + 1;
+        for (j, &p) in coarse.iter().enumerate() {
+            let centre = (j * arity + offset) as isize;
+            let best = (-reach..=reach)
+                .map(|s| {
+                    let k = wrap(centre + s, edges_b);
+                    segment_distance_squared(p, fine[k], fine[(k + 1) % m])
+                })
+                .fold(f64::INFINITY, f64::min);
+            worst = worst.max(best);
+        }
+        worst
+    }
+
+    /// The loop by coarse edge takes the same candidates as every point through a wrap: the same
+    /// value, bit for bit, for binary and ternary schemes, both kinds of end, short and long curves.
+    #[test]
+    fn the_distance_by_edges_is_the_distance_by_points() {
+        let mut state = 7u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for name in ["chaikin", "lian4", "dlg4", "quartic3", "lian3"] {
+            let scheme = Scheme::by_name(name).unwrap();
+            for n in [3, 4, 7, 40] {
+                let points: Vec<Point> = (0..n).map(|_| Point::new(10.0 * next(), 10.0 * next())).collect();
+                for topology in
+                    [Topology::Closed, Topology::Open { keep_ends: true }, Topology::Open { keep_ends: false }]
+                {
+                    let closed = topology.is_closed();
+                    let offset = usize::from(topology.keep_ends() && scheme.vertex_slots() == 0);
+                    let fine = subdivide(&points, &scheme, 1, topology, usize::MAX).unwrap();
+                    let fast = farthest(&points, &fine, scheme.arity(), closed, offset, segment_distance_squared);
+                    let slow = farthest_everywhere(&points, &fine, scheme.arity(), closed, offset);
+                    assert_eq!(fast.to_bits(), slow.to_bits(), "{name} on {n} points, {topology:?}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn a_level_is_at_its_own_distance_from_itself_and_short_input_is_refused() {

@@ -30,11 +30,17 @@ pub fn simplify(points: &[Point], tolerance: f64, closed: bool) -> Result<Vec<us
         return Ok((0..n).collect());
     }
     // Squares of moderate coordinates are safe and cheaper than distances (see `level_distance`).
-    let (metric, limit): (fn(Point, Point, Point) -> f64, f64) = if Frame::around(points).rescales() {
-        (segment_distance, tolerance)
+    let keep = if Frame::around(points).rescales() {
+        marked(points, closed, tolerance, segment_distance)
     } else {
-        (segment_distance_squared, tolerance * tolerance)
+        marked(points, closed, tolerance * tolerance, segment_distance_squared)
     };
+    Ok(keep.iter().enumerate().filter_map(|(i, &k)| k.then_some(i)).collect())
+}
+
+/// Which points [`simplify`] keeps, with `metric` (a distance, or its square) against `limit`.
+fn marked(points: &[Point], closed: bool, limit: f64, metric: impl Fn(Point, Point, Point) -> f64 + Copy) -> Vec<bool> {
+    let n = points.len();
     let reduce = |points: &[Point], first, last, keep: &mut [bool]| reduce(points, first, last, limit, metric, keep);
     let mut keep = vec![false; n];
     if closed {
@@ -64,7 +70,7 @@ pub fn simplify(points: &[Point], tolerance: f64, closed: bool) -> Result<Vec<us
         keep[n - 1] = true;
         reduce(points, 0, n - 1, &mut keep);
     }
-    Ok(keep.iter().enumerate().filter_map(|(i, &k)| k.then_some(i)).collect())
+    keep
 }
 
 /// Marks the points between `first` and `last` that Douglas–Peucker keeps, without recursion: those
@@ -74,7 +80,7 @@ fn reduce(
     first: usize,
     last: usize,
     limit: f64,
-    metric: fn(Point, Point, Point) -> f64,
+    metric: impl Fn(Point, Point, Point) -> f64,
     keep: &mut [bool],
 ) {
     let mut stack = vec![(first, last)];
