@@ -57,14 +57,6 @@ class Scheme:
         request: Request,
         progress: Callable[[int, int], None] | None = None,
     ) -> NDArray[np.float64]: ...
-    def subdivide_many(
-        self,
-        coords: NDArray[np.float64],
-        offsets: NDArray[np.int64],
-        closed: NDArray[np.bool_],
-        levels: int,
-        request: Request,
-    ) -> tuple[NDArray[np.float64], NDArray[np.int64]]: ...
     def smooth_many(
         self,
         coords: NDArray[np.float64],

@@ -17,7 +17,7 @@ document of any format, a GeoDataFrame).
    fails naming the curve (``raise``).
 6. Pieces are joined again; errors name the caller's curve (its label, or ``curve i``).
 
-The scheme is any circlecut scheme object (it brings its own ``_run``, ``_batch`` and ``_layout``).
+The scheme is any circlecut scheme object (it brings its own ``_run``, ``_smooth`` and ``_layout``).
 """
 
 from __future__ import annotations

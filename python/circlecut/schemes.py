@@ -72,7 +72,7 @@ def resolve_scheme(
 
 
 class _Subdivision:
-    """What every scheme object offers; subclasses define ``_run``, ``_batch`` and the metadata."""
+    """What every scheme object offers; subclasses define ``_run``, ``_smooth`` and the metadata."""
 
     __slots__ = ()
     name: str
@@ -164,18 +164,6 @@ class _Subdivision:
     ) -> NDArray[np.float64]:
         raise NotImplementedError
 
-    def _batch(
-        self,
-        coords: NDArray[np.float64],
-        offsets: NDArray[np.int64],
-        closed: NDArray[np.bool_],
-        levels: int,
-        request: _native.Request,
-    ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-        """Many curves at fixed levels (one native call for a native scheme)."""
-        out, out_offsets, _, _, _ = self._smooth(coords, offsets, closed, _with_levels(request, levels))
-        return out, out_offsets
-
     def _smooth(
         self,
         coords: NDArray[np.float64],
@@ -245,16 +233,6 @@ class Scheme(_Subdivision):
     ) -> NDArray[np.float64]:
         return self._core.subdivide(points, levels, closed, request, progress)
 
-    def _batch(
-        self,
-        coords: NDArray[np.float64],
-        offsets: NDArray[np.int64],
-        closed: NDArray[np.bool_],
-        levels: int,
-        request: _native.Request,
-    ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-        return self._core.subdivide_many(coords, offsets, closed, levels, request)
-
     def _smooth(
         self,
         coords: NDArray[np.float64],
@@ -277,11 +255,6 @@ class Scheme(_Subdivision):
 
     def __hash__(self) -> int:
         return hash(self._core)
-
-
-def _with_levels(request: _native.Request, levels: int) -> _native.Request:
-    """``request`` at this many levels."""
-    return _native.Request(request.max_points, request.threads, request.keep_ends, levels, None, None, request.thin)
 
 
 def _named(name: str, params: dict[str, float]) -> Scheme:

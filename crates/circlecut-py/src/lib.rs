@@ -148,9 +148,6 @@ fn to_array(py: Python<'_>, points: Vec<Point>) -> PyResult<Bound<'_, PyArray2<f
     circlecut::into_flat(points).into_pyarray(py).reshape([n, 2])
 }
 
-/// Curves and their offsets, as `subdivide_many` returns them.
-type Batch<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<i64>>);
-
 /// Curves, their offsets, levels and bounds, as `smooth_many` returns them.
 type Smoothed<'py> =
     (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<f64>>, usize);
@@ -379,30 +376,6 @@ impl PyScheme {
         }
         result?;
         Ok(array)
-    }
-
-    /// Many curves at once: ragged `coords` cut by `offsets`, `closed` one entry or one per curve.
-    fn subdivide_many<'py>(
-        &self,
-        py: Python<'py>,
-        coords: PyReadonlyArray2<'py, f64>,
-        offsets: PyReadonlyArray1<'py, i64>,
-        closed: PyReadonlyArray1<'py, bool>,
-        levels: usize,
-        request: &PyRequest,
-    ) -> PyResult<Batch<'py>> {
-        let (coords, offsets, closed) = guard(py, || {
-            let coords = points_of(py, &coords)?;
-            let offsets = counts(py, &offsets, "offsets")?;
-            let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
-            Ok((coords, offsets, closed))
-        })?;
-        let (scheme, options) = (&self.inner, request.options());
-        let keep_ends = request.keep_ends;
-        let (out, out_offsets) =
-            detached(py, || circlecut::subdivide_many(coords, &offsets, closed, keep_ends, scheme, levels, &options))?;
-        let out_offsets: Vec<i64> = out_offsets.into_iter().map(|o| o as i64).collect();
-        Ok((to_array(py, out)?, out_offsets.into_pyarray(py)))
     }
 
     /// A whole ragged batch as `request` says (`circlecut::smooth_many`): the curves, their offsets,
