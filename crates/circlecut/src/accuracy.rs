@@ -73,12 +73,19 @@ pub(crate) fn choose(
     // The kept first point of an open corner cutter: its level starts one point later.
     let offset = usize::from(topology.keep_ends() && scheme.vertex_slots() == 0);
     let unlimited = Options { max_points: usize::MAX, threads: options.threads };
-    let mut curve = points.to_vec();
-    let mut finer = Vec::new();
+    // A point-normal scheme's levels (which restart from the input) in the caller's coordinates.
+    let (mut curve, mut finer) = (if stepper.is_none() { points.to_vec() } else { Vec::new() }, Vec::new());
     let (mut before, mut unsettled) = (0.0f64, 0);
     for level in 0..=MAX_LEVELS.min(ceiling) {
-        let long_edges = max_segment.is_some_and(|s| longest_edge(&curve, closed) > s);
+        let longest = match &stepper {
+            Some(stepper) => stepper.to_world_length(longest_edge(stepper.current(), closed)),
+            None => longest_edge(&curve, closed),
+        };
+        let long_edges = max_segment.is_some_and(|s| longest > s);
         if tolerance.is_none() && (!long_edges || level == ceiling) {
+            if let Some(stepper) = &stepper {
+                stepper.world(false, &mut curve)?;
+            }
             return Ok(Chosen { size: curve.len(), points: curve, level, bound: 0.0 });
         }
         let size = match &stepper {
@@ -89,19 +96,27 @@ pub(crate) fn choose(
             let goal = if long_edges { "max_segment" } else { "tolerance" };
             return Err(Error::GoalOverBudget { goal, level: level + 1, size, budget: options.max_points });
         }
-        match &mut stepper {
+        let distance = match &mut stepper {
             Some(stepper) => {
                 stepper.advance(parallel)?;
-                stepper.world(&mut finer)?;
+                // Measured in the local frame, whose coordinates are moderate: squares are safe.
+                let (coarse, fine) = (stepper.previous(), stepper.current());
+                let squared = farthest(coarse, fine, scheme.arity(), closed, offset, segment_distance_squared);
+                tolerance.map(|_| stepper.to_world_length(squared.sqrt()))
             }
             // A point-normal level comes from the input again: its state is more than its points.
-            None => finer = subdivide_with(points, scheme, level + 1, topology, &unlimited)?,
-        }
-        let Some(tolerance) = tolerance else {
+            None => {
+                finer = subdivide_with(points, scheme, level + 1, topology, &unlimited)?;
+                match tolerance {
+                    Some(_) => Some(level_distance(&curve, &finer, scheme.arity(), closed, offset)?),
+                    None => None,
+                }
+            }
+        };
+        let (Some(tolerance), Some(distance)) = (tolerance, distance) else {
             std::mem::swap(&mut curve, &mut finer);
             continue;
         };
-        let distance = level_distance(&curve, &finer, scheme.arity(), closed, offset)?;
         let ratio = if before > 0.0 { (distance / before).max(SLOWEST_DECAY) } else { 0.5 };
         let bound = if ratio < UNSETTLED_DECAY { distance / (1.0 - ratio) } else { f64::INFINITY };
         unsettled = if ratio >= UNSETTLED_DECAY && level >= 3 { unsettled + 1 } else { 0 };
@@ -109,6 +124,9 @@ pub(crate) fn choose(
             return Err(Error::NotSettling { tolerance, distance, level, levels: UNSETTLED_LEVELS });
         }
         if (!long_edges && bound <= tolerance / 2.0) || level == ceiling {
+            if let Some(stepper) = &stepper {
+                stepper.world(true, &mut curve)?;
+            }
             let size = curve.len();
             if thin && max_segment.is_none() && level > 0 && size >= 3 {
                 let kept = simplify(&curve, (tolerance - bound).max(0.0), closed)?;

@@ -101,6 +101,11 @@ impl Frame {
     pub(crate) fn to_world(self, q: Point) -> Point {
         q * self.back + self.origin
     }
+
+    /// A length in the frame, in world units (exact: the scale is a power of two).
+    pub(crate) fn to_world_length(self, length: f64) -> f64 {
+        length * self.back
+    }
 }
 
 #[cfg(test)]

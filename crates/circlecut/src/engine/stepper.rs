@@ -20,8 +20,11 @@ pub(crate) struct Stepper<'a> {
     frame: Frame,
     /// The current level, padded as the rule reads it.
     ext: Vec<Point>,
+    /// After a level is made, the one before it, padded likewise.
     spare: Vec<Point>,
     len: usize,
+    /// The number of points of the level before (0 before the first is made).
+    previous_len: usize,
     level: usize,
     /// The straight runs at kept ends that a corner cutter cuts on (see [`next_stubs`]).
     stubs: usize,
@@ -39,7 +42,19 @@ impl<'a> Stepper<'a> {
         ext.extend(points.iter().map(|&p| frame.to_local(p)));
         ext.resize(pad.total() + points.len(), Point::ZERO);
         fill_padding(&mut ext, points.len(), pad, topology, scheme.phantom());
-        Ok(Stepper { points, scheme, topology, frame, ext, spare: Vec::new(), len: points.len(), level: 0, stubs: 0 })
+        let len = points.len();
+        Ok(Stepper {
+            points,
+            scheme,
+            topology,
+            frame,
+            ext,
+            spare: Vec::new(),
+            len,
+            previous_len: 0,
+            level: 0,
+            stubs: 0,
+        })
     }
 
     /// The number of points of the next level (`None` past a `usize`).
@@ -70,22 +85,44 @@ impl<'a> Stepper<'a> {
         std::mem::swap(&mut self.ext, &mut self.spare);
         let cuts_ends = self.topology.keep_ends() && self.scheme.vertex_slots() == 0 && !self.scheme.is_linear();
         self.stubs = if cuts_ends { next_stubs(self.stubs) } else { 0 };
+        self.previous_len = self.len;
         self.len = m;
         self.level += 1;
         Ok(())
     }
 
-    /// The current level in the caller's coordinates, into `out` (its contents replaced): the kept
-    /// ends exactly the input's, and refused where mapping back leaves the float64 range.
-    pub(crate) fn world(&self, out: &mut Vec<Point>) -> Result<(), Error> {
-        out.clear();
-        out.try_reserve_exact(self.len).map_err(|_| Error::Allocation { points: self.len })?;
+    /// The current level, in the local frame.
+    pub(crate) fn current(&self) -> &[Point] {
+        let before = self.scheme.padding().before;
+        &self.ext[before..before + self.len]
+    }
+
+    /// The level before the current one, in the local frame (empty before the first is made).
+    pub(crate) fn previous(&self) -> &[Point] {
+        let before = self.scheme.padding().before;
         if self.level == 0 {
+            return &[];
+        }
+        &self.spare[before..before + self.previous_len]
+    }
+
+    /// A length in the local frame, in the caller's units: the frame scales by an exact power of two.
+    pub(crate) fn to_world_length(&self, length: f64) -> f64 {
+        self.frame.to_world_length(length)
+    }
+
+    /// The current level (or, with `previous`, the one before it) in the caller's coordinates, into
+    /// `out` (its contents replaced): the kept ends exactly the input's, and refused where mapping
+    /// back leaves the float64 range.
+    pub(crate) fn world(&self, previous: bool, out: &mut Vec<Point>) -> Result<(), Error> {
+        let (level, local) = if previous { (self.level - 1, self.previous()) } else { (self.level, self.current()) };
+        out.clear();
+        out.try_reserve_exact(local.len()).map_err(|_| Error::Allocation { points: local.len() })?;
+        if level == 0 {
             out.extend_from_slice(self.points);
             return Ok(());
         }
-        let before = self.scheme.padding().before;
-        out.extend(self.ext[before..before + self.len].iter().map(|&q| self.frame.to_world(q)));
+        out.extend(local.iter().map(|&q| self.frame.to_world(q)));
         if self.topology.keep_ends() {
             let last = out.len() - 1;
             out[0] = self.points[0];
@@ -141,11 +178,16 @@ mod tests {
                     [Topology::Closed, Topology::Open { keep_ends: true }, Topology::Open { keep_ends: false }]
                 {
                     let mut stepper = Stepper::new(points, &scheme, topology).unwrap();
-                    let mut level = Vec::new();
+                    let (mut level, mut before) = (Vec::new(), Vec::new());
                     for levels in 0..=4 {
-                        stepper.world(&mut level).unwrap();
+                        stepper.world(false, &mut level).unwrap();
                         let engine = subdivide(points, &scheme, levels, topology, DEFAULT_MAX_POINTS).unwrap();
                         assert!(same(&level, &engine), "{} {topology:?} at level {levels}", info.name);
+                        if levels > 0 {
+                            stepper.world(true, &mut before).unwrap();
+                            let engine = subdivide(points, &scheme, levels - 1, topology, DEFAULT_MAX_POINTS).unwrap();
+                            assert!(same(&before, &engine), "{} {topology:?} before level {levels}", info.name);
+                        }
                         stepper.advance(false).unwrap();
                     }
                 }
