@@ -1,6 +1,7 @@
 //! Levels chosen by accuracy: [`level_distance`], how far a level lies from the next, and
 //! [`choose`], the fewest levels of one curve that reach a tolerance or a longest edge.
 
+use crate::adaptive;
 use crate::engine::stepper::Stepper;
 use crate::engine::{level_sizes, subdivide_with, Options};
 use crate::error::Error;
@@ -49,7 +50,43 @@ pub(crate) struct Chosen {
 /// `r` the last measured ratio `d_L / d_{L−1}` or [`SLOWEST_DECAY`], whichever is larger. Each level
 /// is made once, from the one before, in the curve's local frame ([`Stepper`]): the level returned is
 /// the engine's level of that count, bit for bit.
+///
+/// A curve of many spans with a tolerance (and no `max_segment`) takes its levels span by span
+/// ([`adaptive`]); the others, and a curve whose joints would leave too little of the tolerance,
+/// one level for the whole curve ([`choose_uniform`]).
 pub(crate) fn choose(
+    points: &[Point],
+    topology: Topology,
+    ceiling: usize,
+    parallel: bool,
+    choice: &Choice,
+) -> Result<Chosen, Error> {
+    let Choice { scheme, goal: Goal { tolerance, max_segment }, thin, ref options } = *choice;
+    let spans = if topology.is_closed() { points.len() } else { points.len().saturating_sub(1) };
+    if let (Some(tolerance), None) = (tolerance, max_segment) {
+        if spans >= adaptive::MIN_SPANS && !scheme.carries_normals() {
+            let stepper = Stepper::new(points, scheme, topology)?;
+            check_fineness(points, tolerance)?;
+            let ask = adaptive::Ask { scheme, tolerance, thin, ceiling, max_points: options.max_points };
+            if let Some(chosen) = adaptive::choose(points, stepper.current(), stepper.frame(), topology, &ask)? {
+                return Ok(chosen);
+            }
+        }
+    }
+    choose_uniform(points, topology, ceiling, parallel, choice)
+}
+
+/// A tolerance below what float64 can resolve at the curve's extent is refused.
+fn check_fineness(points: &[Point], tolerance: f64) -> Result<(), Error> {
+    let extent = extent(points);
+    if tolerance < FINEST_TOLERANCE * extent {
+        return Err(Error::TooFine { tolerance, extent, finest: FINEST_TOLERANCE * extent });
+    }
+    Ok(())
+}
+
+/// [`choose`] with one level for the whole curve.
+pub(crate) fn choose_uniform(
     points: &[Point],
     topology: Topology,
     ceiling: usize,
@@ -65,10 +102,7 @@ pub(crate) fn choose(
         Some(Stepper::new(points, scheme, topology)?)
     };
     if let Some(tolerance) = tolerance {
-        let extent = extent(points);
-        if tolerance < FINEST_TOLERANCE * extent {
-            return Err(Error::TooFine { tolerance, extent, finest: FINEST_TOLERANCE * extent });
-        }
+        check_fineness(points, tolerance)?;
     }
     // The kept first point of an open corner cutter: its level starts one point later.
     let offset = usize::from(topology.keep_ends() && scheme.vertex_slots() == 0);
@@ -263,6 +297,12 @@ fn farthest(
         worst = worst.max(best);
     }
     worst
+}
+
+/// [`farthest`] by squares, for the span-by-span distances' test.
+#[cfg(test)]
+pub(crate) fn farthest_squared(coarse: &[Point], fine: &[Point], arity: usize, closed: bool, offset: usize) -> f64 {
+    farthest(coarse, fine, arity, closed, offset, segment_distance_squared)
 }
 
 /// The square of the distance from `p` to the segment from `a` to `b`, for moderate coordinates

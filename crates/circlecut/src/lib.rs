@@ -37,6 +37,7 @@
 pub struct ReadmeDoctests;
 
 mod accuracy;
+mod adaptive;
 pub mod arcs;
 mod crossings;
 mod engine;

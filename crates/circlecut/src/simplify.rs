@@ -31,17 +31,68 @@ pub fn simplify(points: &[Point], tolerance: f64, closed: bool) -> Result<Vec<us
     }
     // Squares of moderate coordinates are safe and cheaper than distances (see `level_distance`).
     let keep = if Frame::around(points).rescales() {
-        marked(points, closed, tolerance, segment_distance)
+        marked(points, closed, &Limit::Same(tolerance), segment_distance)
     } else {
-        marked(points, closed, tolerance * tolerance, segment_distance_squared)
+        marked(points, closed, &Limit::Same(tolerance * tolerance), segment_distance_squared)
     };
     Ok(keep.iter().enumerate().filter_map(|(i, &k)| k.then_some(i)).collect())
 }
 
-/// Which points [`simplify`] keeps, with `metric` (a distance, or its square) against `limit`.
-fn marked(points: &[Point], closed: bool, limit: f64, metric: impl Fn(Point, Point, Point) -> f64 + Copy) -> Vec<bool> {
+/// [`simplify`] with a tolerance of each point's own (`tolerances[i]` for `points[i]`, each finite
+/// and ≥ 0): every dropped point lies within its tolerance of the segment that replaces it. The
+/// point split at is the one farthest beyond its tolerance.
+pub(crate) fn simplify_within(points: &[Point], tolerances: &[f64], closed: bool) -> Result<Vec<usize>, Error> {
+    if let Some(&bad) = tolerances.iter().find(|t| !(**t >= 0.0 && t.is_finite())) {
+        return Err(Error::BadValue { name: "tolerance", value: bad, expected: "a finite number >= 0" });
+    }
+    if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+        return Err(Error::NonFinite { index, x: points[index].x, y: points[index].y });
+    }
     let n = points.len();
-    let reduce = |points: &[Point], first, last, keep: &mut [bool]| reduce(points, first, last, limit, metric, keep);
+    if n <= 2 {
+        return Ok((0..n).collect());
+    }
+    let keep = if Frame::around(points).rescales() {
+        marked(points, closed, &Limit::Each(tolerances.to_vec()), segment_distance)
+    } else {
+        let squares = tolerances.iter().map(|t| t * t).collect();
+        marked(points, closed, &Limit::Each(squares), segment_distance_squared)
+    };
+    Ok(keep.iter().enumerate().filter_map(|(i, &k)| k.then_some(i)).collect())
+}
+
+/// How far (in the metric's units) a point may lie from the segment that replaces it.
+enum Limit {
+    Same(f64),
+    Each(Vec<f64>),
+}
+
+impl Limit {
+    /// How a point ranks among the candidates for a split: the farthest (one limit), or the farthest
+    /// beyond its own limit.
+    fn score(&self, i: usize, d: f64) -> f64 {
+        match self {
+            Limit::Same(_) => d,
+            Limit::Each(limits) => d - limits[i],
+        }
+    }
+
+    fn exceeded(&self, i: usize, d: f64) -> bool {
+        match self {
+            Limit::Same(limit) => d > *limit,
+            Limit::Each(limits) => d > limits[i],
+        }
+    }
+}
+
+/// Which points [`simplify`] keeps, with `metric` (a distance, or its square) against `limit`.
+fn marked(
+    points: &[Point],
+    closed: bool,
+    limit: &Limit,
+    metric: impl Fn(Point, Point, Point) -> f64 + Copy,
+) -> Vec<bool> {
+    let n = points.len();
     let mut keep = vec![false; n];
     if closed {
         // Two anchors far apart: the first point and the one farthest from it; each half is then open.
@@ -52,11 +103,11 @@ fn marked(points: &[Point], closed: bool, limit: f64, metric: impl Fn(Point, Poi
             .unwrap_or(1);
         keep[0] = true;
         keep[far] = true;
-        reduce(points, 0, far, &mut keep);
+        reduce(points, 0, far, |i| i, limit, metric, &mut keep);
         // The second half runs from the far point back round to the first, which is points[n] here.
         let ring: Vec<Point> = points[far..].iter().copied().chain(std::iter::once(points[0])).collect();
         let mut keep_ring = vec![false; ring.len()];
-        reduce(&ring, 0, ring.len() - 1, &mut keep_ring);
+        reduce(&ring, 0, ring.len() - 1, |k| (far + k) % n, limit, metric, &mut keep_ring);
         for (k, &kept) in keep_ring.iter().enumerate().take(ring.len() - 1) {
             keep[far + k] |= kept;
         }
@@ -68,18 +119,20 @@ fn marked(points: &[Point], closed: bool, limit: f64, metric: impl Fn(Point, Poi
     } else {
         keep[0] = true;
         keep[n - 1] = true;
-        reduce(points, 0, n - 1, &mut keep);
+        reduce(points, 0, n - 1, |i| i, limit, metric, &mut keep);
     }
     keep
 }
 
 /// Marks the points between `first` and `last` that Douglas–Peucker keeps, without recursion: those
-/// whose `metric` (a distance, or its square) from the segment that would replace them is above `limit`.
+/// whose `metric` (a distance, or its square) from the segment that would replace them is above
+/// their `limit` (`index` maps a position in `points` to the point's index there).
 fn reduce(
     points: &[Point],
     first: usize,
     last: usize,
-    limit: f64,
+    index: impl Fn(usize) -> usize,
+    limit: &Limit,
     metric: impl Fn(Point, Point, Point) -> f64,
     keep: &mut [bool],
 ) {
@@ -89,15 +142,17 @@ fn reduce(
             continue;
         }
         let (start, end) = (points[a], points[b]);
-        let (mut worst, mut at) = (-1.0, a);
+        let (mut worst, mut at, mut distance) = (f64::NEG_INFINITY, a, 0.0);
         for (i, &p) in points.iter().enumerate().take(b).skip(a + 1) {
             let d = metric(p, start, end);
-            if d > worst {
-                worst = d;
+            let score = limit.score(index(i), d);
+            if score > worst {
+                worst = score;
                 at = i;
+                distance = d;
             }
         }
-        if worst > limit {
+        if limit.exceeded(index(at), distance) {
             keep[at] = true;
             stack.push((a, at));
             stack.push((at, b));

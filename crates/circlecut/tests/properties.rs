@@ -239,3 +239,49 @@ proptest! {
         }
     }
 }
+
+/// A star-shaped polygon of `min .. max` vertices round a circle of radius 10, each radius moved by
+/// up to 3 and one vertex in `spike` pushed out by 6: sharp spots among gentle ones.
+fn star(min: usize, max: usize, spike: usize) -> impl Strategy<Value = Vec<Point>> {
+    prop::collection::vec(-3.0..3.0f64, min..max).prop_map(move |noise| {
+        let n = noise.len();
+        noise
+            .iter()
+            .enumerate()
+            .map(|(i, &dr)| {
+                let t = i as f64 / n as f64 * std::f64::consts::TAU;
+                let r = 10.0 + dr + if i % spike == 0 { 6.0 } else { 0.0 };
+                Point::new(r * t.cos(), r * t.sin())
+            })
+            .collect()
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// Levels by tolerance span by span (docs/schemes.md §11): on curves of many spans, each refined
+    /// only as deep as its own bound needs and joined to spans of other depths, the thinned output
+    /// still lies within T of the limit both ways, against a uniform level two finer than the
+    /// deepest span.
+    #[test]
+    fn spans_by_tolerance_lie_within_it_of_the_limit_both_ways(points in star(32, 48, 9), closed: bool) {
+        use circlecut::{smooth_many, Depth, Error, Goal, Request};
+        let tolerance = 0.01;
+        let topology = if closed { Topology::Closed } else { Topology::Open { keep_ends: true } };
+        let request = Request::default().with_depth(Depth::Accuracy(Goal { tolerance: Some(tolerance), max_segment: None }));
+        for name in schemes().filter(|name| !name.starts_with("lian3")) {
+            let scheme = Scheme::by_name(name).unwrap();
+            let done = match smooth_many(&points, &[0, points.len()], &[closed], &scheme, &request, None) {
+                Ok(done) => done,
+                Err(Error::Curve { error, .. }) if matches!(*error, Error::NotSettling { .. }) => continue,
+                Err(error) => panic!("{name}: {error}"),
+            };
+            let deeper = (done.levels[0] + 2).min(if scheme.arity() == 3 { 6 } else { 9 });
+            let limit = subdivide(&points, &scheme, deeper, topology, usize::MAX).unwrap();
+            let there = one_way(&done.coords, &limit, closed);
+            let back = one_way(&limit, &done.coords, closed);
+            prop_assert!(there <= tolerance && back <= tolerance, "{name}: {there} and {back} over {tolerance}");
+        }
+    }
+}

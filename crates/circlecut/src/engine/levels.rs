@@ -6,7 +6,7 @@ use crate::error::Error;
 use crate::frame::Frame;
 use crate::kernel::store::should_stream;
 use crate::kernel::threads::for_edges;
-use crate::rules::Level;
+use crate::rules::{Level, Stubs};
 use crate::{fill_padding, Point, Scheme, Topology};
 
 /// One checked curve and how it runs: its points, the scheme, the sizes of levels `0 ..= L`
@@ -157,7 +157,15 @@ fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<
         let output = &mut scratch.spare[..pad.total() + m];
         let input = &scratch.ext[..pad.total() + n];
         // Kept in the cache: the next level reads it at once.
-        let level = Level { ext: input, n, topology, frame: Frame::IDENTITY, parallel, stubs, stream: false };
+        let level = Level {
+            ext: input,
+            n,
+            topology,
+            frame: Frame::IDENTITY,
+            parallel,
+            stubs: Stubs::both(stubs),
+            stream: false,
+        };
         scheme.refine(&level, &mut output[pad.before..pad.before + m]);
         fill_padding(output, m, pad, topology, phantom);
         std::mem::swap(&mut scratch.ext, &mut scratch.spare);
@@ -175,7 +183,7 @@ fn refine_levels(job: &Job, out: &mut [Point], scratch: &mut Scratch) -> Result<
     }
     let n = sizes[last];
     let ext = &scratch.ext[..pad.total() + n];
-    scheme.refine(&Level { ext, n, topology, frame, parallel, stubs, stream: stream_out }, out);
+    scheme.refine(&Level { ext, n, topology, frame, parallel, stubs: Stubs::both(stubs), stream: stream_out }, out);
     report(levels)
 }
 
@@ -351,7 +359,7 @@ mod tests {
                         topology: Topology::Closed,
                         frame: mapped,
                         parallel: false,
-                        stubs: 0,
+                        stubs: Stubs::NONE,
                         stream: false,
                     };
                     scheme.refine(&step, &mut next);

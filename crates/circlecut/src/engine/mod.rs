@@ -24,6 +24,7 @@ pub use sizing::level_sizes;
 
 use buffers::try_zeroed;
 use check::survey;
+pub(crate) use levels::next_stubs;
 pub use levels::Progress;
 use levels::{run, Job};
 
@@ -146,7 +147,7 @@ mod tests {
     use super::*;
     use crate::frame::Frame;
     use crate::kernel::store::should_stream;
-    use crate::rules::Level;
+    use crate::rules::{Level, Stubs};
 
     /// Several levels of a long curve, whose first level reads the points directly, are the levels
     /// one at a time, bit for bit, for every linear rule and topology.
@@ -196,7 +197,7 @@ mod tests {
                     topology: Topology::Closed,
                     frame: Frame::IDENTITY,
                     parallel,
-                    stubs: 0,
+                    stubs: Stubs::NONE,
                     stream,
                 };
                 scheme.refine(&level, &mut out);

@@ -8,7 +8,7 @@ use super::check::survey;
 use super::levels::next_stubs;
 use crate::error::Error;
 use crate::frame::Frame;
-use crate::rules::Level;
+use crate::rules::{Level, Stubs};
 use crate::{fill_padding, Point, Scheme, Topology};
 
 /// A curve's current level, padded, in its local frame; [`Stepper::advance`] makes the next one.
@@ -77,7 +77,7 @@ impl<'a> Stepper<'a> {
             topology: self.topology,
             frame: Frame::IDENTITY,
             parallel,
-            stubs: self.stubs,
+            stubs: Stubs::both(self.stubs),
             stream: false,
         };
         self.scheme.refine(&level, &mut self.spare[pad.before..pad.before + m]);
@@ -104,6 +104,11 @@ impl<'a> Stepper<'a> {
             return &[];
         }
         &self.spare[before..before + self.previous_len]
+    }
+
+    /// The frame the levels are held in.
+    pub(crate) fn frame(&self) -> Frame {
+        self.frame
     }
 
     /// A length in the local frame, in the caller's units: the frame scales by an exact power of two.

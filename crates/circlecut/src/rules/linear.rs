@@ -4,7 +4,7 @@
 //! the others lie on edge `E_k`, in canonical order. One level of `chaikin` is
 //! `[(0, ¾), (1, ¼)]`, `[(0, ¼), (1, ¾)]` with no vertex slot.
 
-use super::{Level, Refine};
+use super::{Level, Refine, Stubs};
 use crate::error::Error;
 use crate::frame::Frame;
 use crate::kernel::store::{Cached, Store, Streaming};
@@ -188,7 +188,7 @@ impl LinearScheme {
             let mut ext = vec![Point::ZERO; pad.total() + n];
             ext[pad.before..pad.before + n].copy_from_slice(points);
             fill_padding(&mut ext, n, pad, topology, phantom);
-            let level = Level { ext: &ext, n, topology, frame: Frame::IDENTITY, parallel, stubs: 0, stream };
+            let level = Level { ext: &ext, n, topology, frame: Frame::IDENTITY, parallel, stubs: Stubs::NONE, stream };
             return self.refine(&level, out);
         }
         // ext index i holds P_{i - before}; edge k reads ext[k .. k + width]. `head` holds ext indices
@@ -319,7 +319,7 @@ mod tests {
                         topology,
                         frame: Frame::IDENTITY,
                         parallel: false,
-                        stubs: 0,
+                        stubs: Stubs::NONE,
                         stream: false,
                     };
                     rule.refine(&level, &mut expected);

@@ -142,8 +142,8 @@ pub(crate) fn default_edges<R: LocalRule + ?Sized>(
 /// One level of a local rule. `ext[i + 1] = P_i` for `i` in `-1 ..= n` (padding filled); `out` has
 /// exactly [`crate::engine::level_len`] points: the kept first point of a corner cutter, the points
 /// of every edge in order, those of the last vertex of an open polygon, its kept last point.
-/// `level.stubs`: how many points after the first (and before the last) of a kept-end curve lie on
-/// its straight end stubs (0: none known, as for the caller's own points).
+/// `level.stubs`: how many points after the first and before the last of a kept-end curve lie on
+/// its straight end stubs (0: none known, as for the caller's own points, or no true end there).
 pub(crate) fn refine_local<R: LocalRule + Sync>(rule: &R, level: &Level, out: &mut [Point]) {
     let Level { ext, n, topology, frame, parallel, stubs, stream } = *level;
     let (v, e) = (R::VERTEX_SLOTS, R::EDGE_SLOTS);
@@ -154,18 +154,18 @@ pub(crate) fn refine_local<R: LocalRule + Sync>(rule: &R, level: &Level, out: &m
     let first = rule.vertex(ext[0], ext[1], ext[2]);
     let span = Span { ext, n, closed, first: &first, frame };
     let (edges, tail) = out[head..].split_at_mut(n_edges * (v + e));
-    if stubs > 0 && cut_ends {
-        // Points 0 ..= stubs (and as many at the other end) lie on the straight stubs of the kept ends,
-        // so every vertex before the last of them is straight.
+    if (stubs.first > 0 || stubs.last > 0) && cut_ends {
+        // Points 0 ..= stubs.first (and stubs.last before the end) lie on the straight stubs of the
+        // kept ends, so every vertex before the last of them is straight.
         let quantity = |i: usize| {
-            if i < stubs || i + stubs >= n {
+            if i < stubs.first || i + stubs.last >= n {
                 rule.flat(ext[i], ext[i + 1], ext[i + 2])
             } else {
                 rule.vertex(ext[i], ext[i + 1], ext[i + 2])
             }
         };
-        let lo = n_edges.min(stubs);
-        let hi = n_edges.saturating_sub(stubs).max(lo);
+        let lo = n_edges.min(stubs.first);
+        let hi = n_edges.saturating_sub(stubs.last).max(lo);
         for k in (0..lo).chain(hi..n_edges) {
             let part = &mut edges[k * e..(k + 1) * e];
             rule.edge_points(ext[k + 1], ext[k + 2], &quantity(k), &quantity(k + 1), part);
@@ -210,8 +210,27 @@ pub(crate) struct Level<'a> {
     pub topology: Topology,
     pub frame: Frame,
     pub parallel: bool,
-    pub stubs: usize,
+    pub stubs: Stubs,
     pub stream: bool,
+}
+
+/// The straight runs at the two kept ends of a level that a corner cutter cuts on (see
+/// [`crate::engine::levels::next_stubs`]): points `1 ..= first` after the first point and as many
+/// before the last. A piece of a curve ([`crate::adaptive`]) has a true end on one side only.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Stubs {
+    pub first: usize,
+    pub last: usize,
+}
+
+impl Stubs {
+    /// No stubs known: the caller's own points, or a rule that does not cut on the edges.
+    pub(crate) const NONE: Stubs = Stubs { first: 0, last: 0 };
+
+    /// The same length at both ends.
+    pub(crate) fn both(length: usize) -> Stubs {
+        Stubs { first: length, last: length }
+    }
 }
 
 const fn tap(offset: i32, weight: f64) -> Tap {
