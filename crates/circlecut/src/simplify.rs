@@ -19,12 +19,7 @@ use crate::Point;
 /// # Ok::<(), circlecut::Error>(())
 /// ```
 pub fn simplify(points: &[Point], tolerance: f64, closed: bool) -> Result<Vec<usize>, Error> {
-    if !(tolerance >= 0.0 && tolerance.is_finite()) {
-        return Err(Error::BadValue { name: "tolerance", value: tolerance, expected: "a finite number >= 0" });
-    }
-    if let Some(index) = points.iter().position(|p| !p.is_finite()) {
-        return Err(Error::NonFinite { index, x: points[index].x, y: points[index].y });
-    }
+    check(points, [tolerance])?;
     let n = points.len();
     if n <= 2 {
         return Ok((0..n).collect());
@@ -42,12 +37,7 @@ pub fn simplify(points: &[Point], tolerance: f64, closed: bool) -> Result<Vec<us
 /// and ≥ 0): every dropped point lies within its tolerance of the segment that replaces it. The
 /// point split at is the one farthest beyond its tolerance.
 pub(crate) fn simplify_within(points: &[Point], tolerances: &[f64], closed: bool) -> Result<Vec<usize>, Error> {
-    if let Some(&bad) = tolerances.iter().find(|t| !(**t >= 0.0 && t.is_finite())) {
-        return Err(Error::BadValue { name: "tolerance", value: bad, expected: "a finite number >= 0" });
-    }
-    if let Some(index) = points.iter().position(|p| !p.is_finite()) {
-        return Err(Error::NonFinite { index, x: points[index].x, y: points[index].y });
-    }
+    check(points, tolerances.iter().copied())?;
     let n = points.len();
     if n <= 2 {
         return Ok((0..n).collect());
@@ -59,6 +49,17 @@ pub(crate) fn simplify_within(points: &[Point], tolerances: &[f64], closed: bool
         marked(points, closed, &Limit::Each(squares), segment_distance_squared)
     };
     Ok(keep.iter().enumerate().filter_map(|(i, &k)| k.then_some(i)).collect())
+}
+
+/// What both entries refuse: a tolerance that is not a finite number ≥ 0, a point that is not finite.
+fn check(points: &[Point], tolerances: impl IntoIterator<Item = f64>) -> Result<(), Error> {
+    if let Some(bad) = tolerances.into_iter().find(|t| !(*t >= 0.0 && t.is_finite())) {
+        return Err(Error::BadValue { name: "tolerance", value: bad, expected: "a finite number >= 0" });
+    }
+    if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+        return Err(Error::NonFinite { index, x: points[index].x, y: points[index].y });
+    }
+    Ok(())
 }
 
 /// How far (in the metric's units) a point may lie from the segment that replaces it.

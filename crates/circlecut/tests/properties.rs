@@ -219,25 +219,10 @@ proptest! {
     /// settle too slowly for a tolerance on many polygons (their caveats say so).
     #[test]
     fn levels_by_tolerance_lie_within_it_of_the_limit_both_ways(points in polygon(4, 7), closed: bool) {
-        use circlecut::{smooth_many, Depth, Error, Goal, Request};
         let extent = points.iter().fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
-        let tolerance = 0.02 * extent.max(1.0);
-        let topology = if closed { Topology::Closed } else { Topology::Open { keep_ends: true } };
-        let request = Request::default().with_depth(Depth::Accuracy(Goal { tolerance: Some(tolerance), max_segment: None }));
-        for name in schemes().filter(|name| !name.starts_with("lian3")) {
-            let scheme = Scheme::by_name(name).unwrap();
-            let done = match smooth_many(&points, &[0, points.len()], &[closed], &scheme, &request, None) {
-                Ok(done) => done,
-                Err(Error::Curve { error, .. }) if matches!(*error, Error::NotSettling { .. }) => continue,
-                Err(error) => panic!("{name}: {error}"),
-            };
-            let deeper = (done.levels[0] + 5).min(if scheme.arity() == 3 { 7 } else { 11 });
-            let limit = subdivide(&points, &scheme, deeper, topology, usize::MAX).unwrap();
-            let there = one_way(&done.coords, &limit, closed);
-            let back = one_way(&limit, &done.coords, closed);
-            prop_assert!(there <= tolerance && back <= tolerance, "{name}: {there} and {back} over {tolerance}");
-        }
+        within_tolerance(&points, closed, 0.02 * extent.max(1.0), |level, arity| (level + 5).min(if arity == 3 { 7 } else { 11 }))?;
     }
+
 }
 
 /// A star-shaped polygon of `min .. max` vertices round a circle of radius 10, each radius moved by
@@ -266,22 +251,35 @@ proptest! {
     /// deepest span.
     #[test]
     fn spans_by_tolerance_lie_within_it_of_the_limit_both_ways(points in star(32, 48, 9), closed: bool) {
-        use circlecut::{smooth_many, Depth, Error, Goal, Request};
-        let tolerance = 0.01;
-        let topology = if closed { Topology::Closed } else { Topology::Open { keep_ends: true } };
-        let request = Request::default().with_depth(Depth::Accuracy(Goal { tolerance: Some(tolerance), max_segment: None }));
-        for name in schemes().filter(|name| !name.starts_with("lian3")) {
-            let scheme = Scheme::by_name(name).unwrap();
-            let done = match smooth_many(&points, &[0, points.len()], &[closed], &scheme, &request, None) {
-                Ok(done) => done,
-                Err(Error::Curve { error, .. }) if matches!(*error, Error::NotSettling { .. }) => continue,
-                Err(error) => panic!("{name}: {error}"),
-            };
-            let deeper = (done.levels[0] + 2).min(if scheme.arity() == 3 { 6 } else { 9 });
-            let limit = subdivide(&points, &scheme, deeper, topology, usize::MAX).unwrap();
-            let there = one_way(&done.coords, &limit, closed);
-            let back = one_way(&limit, &done.coords, closed);
-            prop_assert!(there <= tolerance && back <= tolerance, "{name}: {there} and {back} over {tolerance}");
-        }
+        within_tolerance(&points, closed, 0.01, |level, arity| (level + 2).min(if arity == 3 { 6 } else { 9 }))?;
     }
+
+}
+
+/// The property of levels by tolerance: every scheme but lian3 and lian3b smooths `points` within
+/// `tolerance` of the limit both ways, measured against the uniform level `deeper(level, arity)`;
+/// or its levels do not settle, and the call says so.
+fn within_tolerance(
+    points: &[Point],
+    closed: bool,
+    tolerance: f64,
+    deeper: impl Fn(usize, usize) -> usize,
+) -> Result<(), TestCaseError> {
+    use circlecut::{smooth_many, Depth, Error, Goal, Request};
+    let topology = if closed { Topology::Closed } else { Topology::Open { keep_ends: true } };
+    let request =
+        Request::default().with_depth(Depth::Accuracy(Goal { tolerance: Some(tolerance), max_segment: None }));
+    for name in schemes().filter(|name| !name.starts_with("lian3")) {
+        let scheme = Scheme::by_name(name).unwrap();
+        let done = match smooth_many(points, &[0, points.len()], &[closed], &scheme, &request, None) {
+            Ok(done) => done,
+            Err(Error::Curve { error, .. }) if matches!(*error, Error::NotSettling { .. }) => continue,
+            Err(error) => panic!("{name}: {error}"),
+        };
+        let limit = subdivide(points, &scheme, deeper(done.levels[0], scheme.arity()), topology, usize::MAX).unwrap();
+        let there = one_way(&done.coords, &limit, closed);
+        let back = one_way(&limit, &done.coords, closed);
+        prop_assert!(there <= tolerance && back <= tolerance, "{name}: {there} and {back} over {tolerance}");
+    }
+    Ok(())
 }
