@@ -275,9 +275,17 @@ pub(crate) fn choose(
             let fine = advance(&shape, piece, &starts, &next, stubs);
             let squared = span_distances(&shape, piece, &fine, &starts, &next);
             let (s0, s1) = (piece.s0, piece.s1);
+            // A span with its neighbours in the piece: round the wrap too when the piece is a whole
+            // closed curve (a corner at P₀ also bends the last span's points near it).
+            let whole_ring = shape.closed() && s1 - s0 == spans;
             let near = |s: usize| {
                 let (lo, hi) = (s.saturating_sub(1).max(s0), (s + 2).min(s1));
-                squared[lo - s0..hi - s0].iter().copied().fold(0.0, f64::max)
+                let own = squared[lo - s0..hi - s0].iter().copied().fold(0.0, f64::max);
+                match (whole_ring, s) {
+                    (true, 0) => own.max(squared[spans - 1]),
+                    (true, s) if s + 1 == spans => own.max(squared[0]),
+                    _ => own,
+                }
             };
             for s in s0..s1 {
                 let distance = frame.to_world_length(near(s).sqrt());
@@ -373,7 +381,7 @@ pub(crate) fn choose(
     }
     // Each span's bound with the gaps of its joints; a curve whose joints use up the tolerance
     // takes uniform levels.
-    let gaps = joint_gaps(&taken, &joints, shape.closed());
+    let gaps = joint_gaps(&taken, &joints, shape.arity, shape.closed());
     let reach: Vec<f64> = (0..spans).map(|s| bounds[s] + frame.to_world_length(gaps[s].sqrt())).collect();
     if (0..spans).any(|s| gaps[s] > 0.0 && reach[s] > tolerance) {
         return Ok(None);
@@ -417,9 +425,9 @@ pub(crate) fn choose(
 
 /// The gap (squared, local frame) of each span's joints: for the joint after span `j` (`joints`: `j`
 /// and the finer level's points round it), the larger of the joint's two ends against the finer
-/// level's polyline there and each of those points against the output near the joint (three points
-/// each side, across spans where a span is short).
-fn joint_gaps(taken: &[Vec<Point>], joints: &[(usize, Vec<Point>)], closed: bool) -> Vec<f64> {
+/// level's polyline there and each of those points against the output near the joint (`2a + 2`
+/// points each side, across spans where a span is short).
+fn joint_gaps(taken: &[Vec<Point>], joints: &[(usize, Vec<Point>)], arity: usize, closed: bool) -> Vec<f64> {
     let spans = taken.len();
     let mut gaps = vec![0.0f64; spans];
     if joints.is_empty() {
@@ -442,7 +450,9 @@ fn joint_gaps(taken: &[Vec<Point>], joints: &[(usize, Vec<Point>)], closed: bool
     for (left, near) in joints {
         let right = (left + 1) % spans;
         let joint = first[right] as isize + if right == 0 { total as isize } else { 0 };
-        let output: Vec<Point> = (joint - 3..joint + 3).filter_map(at).collect();
+        // Far enough each side to reach past the finer points even where the coarser side is sparse.
+        let reach = 2 * arity as isize + 2;
+        let output: Vec<Point> = (joint - reach..joint + reach).filter_map(at).collect();
         let ends: Vec<Point> = [joint - 1, joint].into_iter().filter_map(at).collect();
         let gap = one_way(&ends, near).max(one_way(near, &output));
         gaps[*left] = gaps[*left].max(gap);
@@ -551,8 +561,9 @@ mod tests {
         }
     }
 
-    /// Span by span, the curve stays within the tolerance of a deep uniform level both ways, with
-    /// about as many points as uniform levels keep after the same thinning (not lian3 and lian3b,
+    /// Span by span, the curve stays within the tolerance of a deep uniform level both ways (no
+    /// joint leaves too little of it, not even at a corner at P₀ of a closed curve), with about as
+    /// many points as uniform levels keep after the same thinning (not lian3 and lian3b,
     /// whose levels do not settle on this curve).
     #[test]
     fn spans_by_tolerance_lie_within_it_of_a_deep_level() {
@@ -562,9 +573,18 @@ mod tests {
                 continue;
             }
             for topology in TOPOLOGIES {
-                {
+                // A rectangle sampled along its sides, a corner at P₀: straight spans next to sharp
+                // ones, and one across the wrap.
+                let rectangle: Vec<Point> = (0..40)
+                    .map(|i| match i / 10 {
+                        0 => Point::new(i as f64 * 0.4, 0.0),
+                        1 => Point::new(4.0, (i - 10) as f64 * 0.1),
+                        2 => Point::new(4.0 - (i - 20) as f64 * 0.4, 1.0),
+                        _ => Point::new(0.0, 1.0 - (i - 30) as f64 * 0.1),
+                    })
+                    .collect();
+                for points in [wavy(64, 11), rectangle] {
                     let tolerance = 1e-2;
-                    let points = wavy(64, 11);
                     let stepper = Stepper::new(&points, &scheme, topology).unwrap();
                     let ask =
                         Ask { scheme: &scheme, tolerance, thin: true, ceiling: 30, max_points: DEFAULT_MAX_POINTS };
