@@ -25,12 +25,8 @@ use crate::error::Error;
 use crate::frame::Frame;
 use crate::rules::{Level, Stubs};
 use crate::simplify::simplify_within;
-use crate::tolerance::{MAX_LEVELS, SLOWEST_DECAY, UNSETTLED_DECAY, UNSETTLED_LEVELS};
+use crate::tolerance::{MAX_LEVELS, SLOWEST_DECAY, SPAN_SHARE, UNSETTLED_DECAY, UNSETTLED_LEVELS};
 use crate::{fill_padding, Point, Scheme, Topology};
-
-/// The share of the tolerance a span's bound may take: the rest is left to the joints and to
-/// thinning, which keeps fewer points the more it is left.
-const SPAN_SHARE: f64 = 0.25;
 
 /// Curves of fewer spans take uniform levels: a piece's margins would cost more than its depth saves.
 pub(crate) const MIN_SPANS: usize = 32;

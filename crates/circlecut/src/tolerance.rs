@@ -43,6 +43,11 @@ pub const FINEST_TOLERANCE: f64 = 1e-13;
 /// this and the last measured ratio `d_L / d_{L−1}` ([`crate::Depth::Accuracy`]).
 pub const SLOWEST_DECAY: f64 = 0.25;
 
+/// The share of a tolerance that one span's bound may take when levels are chosen span by span
+/// (`crate::adaptive`): the rest is left to the joints of two depths and to thinning, which keeps
+/// fewer points the more it is left.
+pub const SPAN_SHARE: f64 = 0.25;
+
 /// A ratio of successive level distances above this means the levels have not settled yet: no
 /// bound on the distance to the limit is trusted at that level.
 pub const UNSETTLED_DECAY: f64 = 0.9;
