@@ -293,7 +293,7 @@ class FakeTerminal(io.StringIO):
 def test_the_progress_bar_shows_after_a_second_on_a_terminal_only():
     now = [0.0]
     terminal = FakeTerminal()
-    bar = cli.Progress(100, stream=terminal, clock=lambda: now[0])
+    bar = cli.Progress(stream=terminal, clock=lambda: now[0])
     bar.update(1, 4)
     assert terminal.getvalue() == ""  # fast runs show nothing
     now[0] = 1.5
@@ -301,11 +301,11 @@ def test_the_progress_bar_shows_after_a_second_on_a_terminal_only():
     bar.close()
     assert "2/4 curves" in terminal.getvalue() and terminal.getvalue().endswith("\n")
     quiet = FakeTerminal()
-    muted = cli.Progress(100, quiet=True, stream=quiet, clock=lambda: now[0] + 5)
+    muted = cli.Progress(quiet=True, stream=quiet, clock=lambda: now[0] + 5)
     muted.update(3, 4)
     assert quiet.getvalue() == ""
     pipe = io.StringIO()
-    cli.Progress(100, stream=pipe, clock=lambda: now[0] + 5).update(3, 4)
+    cli.Progress(stream=pipe, clock=lambda: now[0] + 5).update(3, 4)
     assert pipe.getvalue() == ""
 
 

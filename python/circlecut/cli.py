@@ -88,7 +88,7 @@ def _parser() -> argparse.ArgumentParser:
         "--tolerance",
         type=float,
         help="instead of --levels: within this distance of the scheme's limit curve, with the points that takes "
-        "(levels chosen curve by curve); e.g. --tolerance 0.01",
+        "(each input edge refined only as deep as it needs); e.g. --tolerance 0.01",
     )
     smooth.add_argument(
         "--max-segment",
@@ -374,7 +374,7 @@ def _smooth(args: argparse.Namespace) -> None:
         + (f"arcs within {args.tolerance}" if args.arcs else f"levels {levels or 1}"),
     )
     settings = WriteSettings(dxf_entities=args.dxf_entities, machine=machine)
-    progress = Progress(sum(len(c.points) for c in document.curves), quiet=args.quiet)
+    progress = Progress(quiet=args.quiet)
     report = Report()
     if args.arcs:
         _arcs(document, chosen, options, target, progress)
@@ -485,13 +485,10 @@ class Progress:
 
     DELAY = 1.0
 
-    def __init__(
-        self, total_points: int, quiet: bool = False, stream: TextIO | None = None, clock: Any = time.monotonic
-    ):
+    def __init__(self, quiet: bool = False, stream: TextIO | None = None, clock: Any = time.monotonic):
         self.stream = stream or sys.stderr
         self.enabled = not quiet and hasattr(self.stream, "isatty") and self.stream.isatty()
         self.clock, self.start, self.shown = clock, clock(), False
-        self.total_points = total_points
 
     def update(self, done: float, total: int) -> None:
         if not self.enabled or self.clock() - self.start < self.DELAY:

@@ -30,9 +30,9 @@ class Options:
     """How to smooth. Every field is checked when the object is made.
 
     - ``levels``: levels of subdivision (default 1 when nothing else chooses them);
-    - ``tolerance``: instead of ``levels``, the fewest levels, curve by curve, whose curve lies within
-      this distance of the scheme's limit curve (both ways), thinned to the points that needs
-      (docs/schemes.md, "Levels by accuracy");
+    - ``tolerance``: instead of ``levels``, each input edge refined only as deep as it needs for the
+      curve to lie within this distance of the scheme's limit curve (both ways), thinned to the
+      points that takes (docs/schemes.md, "Levels by accuracy");
     - ``max_segment``: instead of ``levels``, levels until no edge is longer than this (with
       ``tolerance``, both hold);
     - ``keep_ends``: open curves start and end at their first and last points (default True);

@@ -13,7 +13,7 @@
 //! - [`registry`]: every built-in scheme and its metadata; [`Scheme`]: one with parameter values;
 //! - [`subdivide`], [`subdivide_with`], [`subdivide_into`], [`subdivide_many`]: the level engine;
 //! - [`Request`] and [`smooth_many`]: a whole ragged batch planned and smoothed in one call, its
-//!   levels fixed or chosen curve by curve by accuracy ([`Depth`], [`Goal`]);
+//!   levels fixed, or chosen by accuracy span by span ([`Depth`], [`Goal`]);
 //! - [`tolerance`]: every numerical tolerance, in one place.
 //!
 //! ```
