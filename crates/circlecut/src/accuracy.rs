@@ -383,11 +383,8 @@ mod tests {
     /// value, bit for bit, for binary and ternary schemes, both kinds of end, short and long curves.
     #[test]
     fn the_distance_by_edges_is_the_distance_by_points() {
-        let mut state = 7u64;
-        let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut random = crate::testing::Lcg(7);
+        let mut next = || random.unit();
         for name in ["chaikin", "lian4", "dlg4", "quartic3", "lian3"] {
             let scheme = Scheme::by_name(name).unwrap();
             for n in [3, 4, 7, 40] {

@@ -477,11 +477,8 @@ mod tests {
     use crate::{subdivide, DEFAULT_MAX_POINTS};
 
     fn wavy(n: usize, seed: u64) -> Vec<Point> {
-        let mut state = seed;
-        let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut random = crate::testing::Lcg(seed);
+        let mut next = || random.unit();
         (0..n)
             .map(|i| {
                 let t = i as f64 / n as f64 * std::f64::consts::TAU;

@@ -206,11 +206,8 @@ mod tests {
 
     #[test]
     fn a_sweep_finds_what_all_pairs_find() {
-        let mut seed = 7u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((seed >> 33) % 1000) as f64 / 100.0
-        };
+        let mut random = crate::testing::Lcg(7);
+        let mut next = || ((random.next_u64() >> 33) % 1000) as f64 / 100.0;
         for _ in 0..20 {
             let curves: Vec<Vec<(f64, f64)>> = (0..6).map(|_| (0..5).map(|_| (next(), next())).collect()).collect();
             let refs: Vec<&[(f64, f64)]> = curves.iter().map(|c| c.as_slice()).collect();

@@ -50,6 +50,8 @@ mod request;
 mod rules;
 mod scheme;
 mod simplify;
+#[cfg(test)]
+mod testing;
 pub mod tolerance;
 mod topology;
 

@@ -311,11 +311,8 @@ mod tests {
     use crate::registry::registry;
 
     fn polygon(n: usize, seed: u64) -> Vec<Point> {
-        let mut state = seed;
-        let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut random = crate::testing::Lcg(seed);
+        let mut next = || random.unit();
         (0..n)
             .map(|i| {
                 let t = std::f64::consts::TAU * (i as f64 + 0.4 * next()) / n as f64;

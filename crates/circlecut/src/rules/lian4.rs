@@ -272,11 +272,8 @@ mod tests {
         use crate::frame::Frame;
         use crate::rules::{default_edges, LocalRule, Span};
         // Integer-grid data: repeated, collinear, reflex and hairpin vertices among convex ones.
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((seed >> 33) % 7) as f64 - 3.0
-        };
+        let mut random = crate::testing::Lcg(12345);
+        let mut next = || ((random.next_u64() >> 33) % 7) as f64 - 3.0;
         for &(n, kappa) in &[(3usize, 1.0), (700, 1.0), (1500, 0.5), (1025, 1.7)] {
             let rule = Lian4 { kappa, eps: 1e-12 };
             let mut ext: Vec<Point> = (0..n + 2).map(|_| Point::new(next(), next())).collect();

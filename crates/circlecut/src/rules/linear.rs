@@ -295,11 +295,8 @@ mod tests {
     #[test]
     fn reading_the_points_directly_equals_reading_the_padded_copy() {
         use crate::{padded, Phantom, Topology};
-        let mut seed = 99u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 10.0 - 5.0
-        };
+        let mut random = crate::testing::Lcg(99);
+        let mut next = || random.unit() * 10.0 - 5.0;
         for name in ["chaikin", "dlg4", "quintic", "quartic3"] {
             let rule = LinearScheme::builtin(name);
             for n in [2usize, 3, 7, 40, 41, 1000] {
