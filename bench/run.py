@@ -367,7 +367,8 @@ def main(argv=None):
 
     arcs = arc_rows(args.smoke)
     cluster = dask_rows(args.smoke, workdir)
-    text = report(rows, memory, scaling, maps, arcs, cluster)
+    hatch = hatch_rows(args.smoke, repeats)
+    text = report(rows, memory, scaling, maps, arcs, cluster, hatch)
     print(text)
     if not args.smoke:
         tmp = args.output + ".tmp"
@@ -481,6 +482,21 @@ def arc_rows(smoke):
         arc_time = time.perf_counter() - start
         rows.append((label, tolerance, segments, pieces, polyline_time, arc_time))
     return rows
+
+
+def hatch_rows(smoke, repeats):
+    """(g): the validity check where a sweep along x is quadratic: one MultiLineString of long zigzag
+    rows, all sharing one x-range and none crossing, smoothed (lian4, 2 levels) with the check
+    (``on_invalid="reduce"``) and without it (``"keep"``)."""
+    count = 500 if smoke else 50_000
+    x = np.linspace(0.0, 100.0, 20)
+    lines = [np.column_stack([x, r + 0.3 * (np.arange(20) % 2)]).tolist() for r in range(count)]
+    document = {"type": "MultiLineString", "coordinates": lines}
+    times = {
+        policy: median_time(lambda policy=policy: circlecut.smooth(document, "lian4", 2, on_invalid=policy), repeats)[0]
+        for policy in ("keep", "reduce")
+    }
+    return {"rows": count, "vertices": 20 * count, **times}
 
 
 def map_rows(resolution, repeats):
@@ -605,7 +621,7 @@ def _targets(rows, memory) -> list[str]:
     return lines
 
 
-def report(rows, memory, scaling, maps=None, arcs=None, cluster=None) -> str:
+def report(rows, memory, scaling, maps=None, arcs=None, cluster=None, hatch=None) -> str:
     sol = _sol(rows, "(a) 1 level")
     lines = [
         "# circlecut benchmarks",
@@ -728,6 +744,20 @@ def report(rows, memory, scaling, maps=None, arcs=None, cluster=None) -> str:
         for label, topology, t, peak in cluster["rows"]:
             mark = "" if topology == "" else ("on" if topology else "off")
             lines.append(f"| {label} | {mark} | {t:.2f} s | {single / t:.2f} | {peak / 2**20:.0f} MiB |")
+    if hatch:
+        ratio = hatch["reduce"] / hatch["keep"]
+        lines += [
+            "",
+            f"(g) The validity check on a hatch: one MultiLineString of {hatch['rows']:,} zigzag rows "
+            f"({hatch['vertices']:,} vertices) over one x-range, none crossing, lian4 at 2 levels.",
+            "",
+            "| on_invalid | median |",
+            "|---|---|",
+            f"| keep (no check) | {hatch['keep']:.2f} s |",
+            f"| reduce (checked) | {hatch['reduce']:.2f} s |",
+            "",
+            f"- checked against unchecked: {ratio:.2f}× (target ≤ 3): {'met' if ratio <= 3 else 'missed'}.",
+        ]
     peers_seen = {r["contender"] for r in rows}
     missing = [
         name

@@ -1,9 +1,12 @@
 //! [`crossings`]: which polylines of a collection cross or touch themselves or one another, for the
-//! check that smoothing keeps valid geometry valid. A sweep over the segments sorted by their
-//! smallest x, with exact orientation tests (Shewchuk's adaptive predicates, the `robust` crate).
+//! check that smoothing keeps valid geometry valid. Candidate pairs come from a packed R-tree of
+//! the segments' boxes ([`BoxTree`]), one per group, so that no layout makes the check quadratic in
+//! anything but the pairs whose boxes really overlap; each candidate gets exact orientation tests
+//! (Shewchuk's adaptive predicates, the `robust` crate).
 
 use robust::{orient2d, Coord};
 
+use crate::boxes::{Bounds, BoxTree};
 use crate::error::Error;
 use crate::Point;
 
@@ -79,44 +82,32 @@ pub fn crossings(
         info.ends.push(points.first().zip(points.last()).map_or((Point::ZERO, Point::ZERO), |(a, b)| (*a, *b)));
         info.segments.push(index);
     }
-    // One sweep per group: segments of other groups never count, and would crowd the active list
-    // (100k polygons side by side, each its own group, made the check quadratic).
-    segments.sort_unstable_by(|s, t| groups[s.curve].cmp(&groups[t.curve]).then(low_x(s).total_cmp(&low_x(t))));
+    // One tree per group: segments of other groups never count, and would only crowd the index.
+    segments.sort_by_key(|s| groups[s.curve]);
     let mut found = Vec::new();
-    let mut active: Vec<usize> = Vec::new();
-    for (k, s) in segments.iter().enumerate() {
-        if k > 0 && groups[segments[k - 1].curve] != groups[s.curve] {
-            active.clear();
-        }
-        active.retain(|&j| high_x(&segments[j]) >= low_x(s));
-        for &j in &active {
-            let t = &segments[j];
-            if !boxes_meet(s, t) {
-                continue;
-            }
+    let mut start = 0;
+    while start < segments.len() {
+        let group = groups[segments[start].curve];
+        let end =
+            start + segments[start..].iter().position(|s| groups[s.curve] != group).unwrap_or(segments.len() - start);
+        let members = &segments[start..end];
+        let boxes: Vec<Bounds> = members.iter().map(bounds).collect();
+        BoxTree::new(&boxes).pairs(|k, j| {
+            let (s, t) = (&members[k], &members[j]);
             let (i, j) = if s.curve <= t.curve { (s.curve, t.curve) } else { (t.curve, s.curve) };
-            if found.last() == Some(&(i, j)) || !meet(s, t) || allowed(s, t, &info) {
-                continue;
+            if found.last() != Some(&(i, j)) && meet(s, t) && !allowed(s, t, &info) {
+                found.push((i, j));
             }
-            found.push((i, j));
-        }
-        active.push(k);
+        });
+        start = end;
     }
     found.sort_unstable();
     found.dedup();
     Ok(found)
 }
 
-fn low_x(s: &Segment) -> f64 {
-    s.a.x.min(s.b.x)
-}
-
-fn high_x(s: &Segment) -> f64 {
-    s.a.x.max(s.b.x)
-}
-
-fn boxes_meet(s: &Segment, t: &Segment) -> bool {
-    s.a.y.min(s.b.y) <= t.a.y.max(t.b.y) && t.a.y.min(t.b.y) <= s.a.y.max(s.b.y)
+fn bounds(s: &Segment) -> Bounds {
+    [s.a.x.min(s.b.x), s.a.y.min(s.b.y), s.a.x.max(s.b.x), s.a.y.max(s.b.y)]
 }
 
 fn orient(a: Point, b: Point, c: Point) -> f64 {
@@ -205,7 +196,7 @@ mod tests {
     }
 
     #[test]
-    fn a_sweep_finds_what_all_pairs_find() {
+    fn the_index_finds_what_all_pairs_find() {
         let mut random = crate::testing::Lcg(7);
         let mut next = || ((random.next_u64() >> 33) % 1000) as f64 / 100.0;
         for _ in 0..20 {

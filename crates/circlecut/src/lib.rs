@@ -39,6 +39,7 @@ pub struct ReadmeDoctests;
 mod accuracy;
 mod adaptive;
 pub mod arcs;
+mod boxes;
 mod crossings;
 mod engine;
 mod error;
