@@ -368,7 +368,9 @@ def main(argv=None):
     arcs = arc_rows(args.smoke)
     cluster = dask_rows(args.smoke, workdir)
     hatch = hatch_rows(args.smoke, repeats)
-    text = report(rows, memory, scaling, maps, arcs, cluster, hatch)
+    with tempfile.TemporaryDirectory() as workdir:
+        covered = coverage_rows(args.smoke, workdir, 1 if args.smoke else 3)
+    text = report(rows, memory, scaling, maps, arcs, cluster, hatch, covered)
     print(text)
     if not args.smoke:
         tmp = args.output + ".tmp"
@@ -482,6 +484,55 @@ def arc_rows(smoke):
         arc_time = time.perf_counter() - start
         rows.append((label, tolerance, segments, pieces, polyline_time, arc_time))
     return rows
+
+
+def coverage_polygons(n, k=6):
+    """A jittered grid of n×n cells, each side cut into k pieces: a valid coverage whose neighbours
+    share every border point exactly (each point is made from integer lattice coordinates)."""
+    import shapely
+
+    def jitter(u, v):
+        h = np.sin(u * 12.9898 + v * 78.233) * 43758.5453
+        return (h - np.floor(h) - 0.5) * 0.3
+
+    polys = []
+    for i in range(n):
+        for j in range(n):
+            corners = [(k * i, k * j), (k * (i + 1), k * j), (k * (i + 1), k * (j + 1)), (k * i, k * (j + 1))]
+            lattice = [
+                (ax + (bx - ax) // k * m, ay + (by - ay) // k * m)
+                for s, (ax, ay) in enumerate(corners)
+                for (bx, by) in [corners[(s + 1) % 4]]
+                for m in range(k)
+            ]
+            u = np.array(lattice, dtype=float)
+            polys.append(
+                shapely.Polygon((u + np.column_stack([jitter(u[:, 0], u[:, 1]), jitter(u[:, 1], u[:, 0])])) / k)
+            )
+    return polys
+
+
+def coverage_rows(smoke, workdir, repeats):
+    """(h): a GeoParquet coverage (a jittered grid, borders shared exactly) read, smoothed (lian4, 2
+    levels) and written by the CLI in this process, against geopandas reading and writing it."""
+    import geopandas as gpd
+
+    from circlecut import cli
+
+    side = 10 if smoke else 160
+    source, target = os.path.join(workdir, "coverage.parquet"), os.path.join(workdir, "smoothed.parquet")
+    frame = gpd.GeoDataFrame({"id": np.arange(side * side)}, geometry=coverage_polygons(side), crs="EPSG:3857")
+    frame.to_parquet(source)
+    vertices = side * side * 24
+    rows = [("geopandas read + write", median_time(lambda: gpd.read_parquet(source).to_parquet(target), repeats)[0])]
+    for label, extra in (
+        ("circlecut, topology on (the default)", []),
+        ("circlecut, topology on, --on-invalid keep", ["--on-invalid", "keep"]),
+        ("circlecut, topology off", ["--no-topology"]),
+    ):
+        argv = ["smooth", source, "-o", target, "--levels", "2", "--quiet", *extra]
+        rows.append((label, median_time(lambda argv=argv: cli.main(argv), repeats)[0]))
+    return {"polygons": side * side, "vertices": vertices, "rows": rows}
 
 
 def hatch_rows(smoke, repeats):
@@ -621,7 +672,7 @@ def _targets(rows, memory) -> list[str]:
     return lines
 
 
-def report(rows, memory, scaling, maps=None, arcs=None, cluster=None, hatch=None) -> str:
+def report(rows, memory, scaling, maps=None, arcs=None, cluster=None, hatch=None, covered=None) -> str:
     sol = _sol(rows, "(a) 1 level")
     lines = [
         "# circlecut benchmarks",
@@ -757,6 +808,24 @@ def report(rows, memory, scaling, maps=None, arcs=None, cluster=None, hatch=None
             f"| reduce (checked) | {hatch['reduce']:.2f} s |",
             "",
             f"- checked against unchecked: {ratio:.2f}× (target ≤ 3): {'met' if ratio <= 3 else 'missed'}.",
+        ]
+    if covered:
+        baseline = covered["rows"][0][1]
+        lines += [
+            "",
+            f"(h) A GeoParquet coverage of {covered['polygons']:,} polygons ({covered['vertices']:,} vertices; a "
+            "jittered grid whose neighbours share every border point) read, smoothed (lian4, 2 levels) and "
+            "written by the CLI in this process, against geopandas reading and writing it.",
+            "",
+            "| run | median | against geopandas |",
+            "|---|---|---|",
+        ]
+        for label, t in covered["rows"]:
+            lines.append(f"| {label} | {t:.2f} s | {t / baseline:.1f}× |")
+        ratio = covered["rows"][1][1] / baseline
+        lines += [
+            "",
+            f"- topology on against geopandas: {ratio:.1f}× (target ≤ 3): {'met' if ratio <= 3 else 'missed'}.",
         ]
     peers_seen = {r["contender"] for r in rows}
     missing = [

@@ -68,7 +68,10 @@ UNSETTLED = ("lian3", "lian3b")
 @pytest.mark.parametrize("name", SCHEMES)
 def test_countries_by_tolerance_keep_their_borders_and_stay_small(world110, name):
     if name in UNSETTLED:
-        with pytest.raises(circlecut.NotSettlingError, match=r"\(arc \d+\): tolerance 0.05 is not reached"):
+        # The first arc that does not settle is named: either its decay is seen not to settle, or the
+        # level the bound asks for is past the point budget first.
+        unsettled = (circlecut.NotSettlingError, circlecut.GoalOverBudgetError)
+        with pytest.raises(unsettled, match=r"\(arc \d+\): tolerance (0.05 )?is not reached"):
             circlecut.smooth(world110[0], name, tolerance=0.05)
         return
     out = _check(world110, scheme=name, tolerance=0.05)

@@ -83,6 +83,21 @@ def level_distance(
     coarse: NDArray[np.float64], fine: NDArray[np.float64], arity: int, closed: bool, offset: int
 ) -> float: ...
 def crossings(
-    coords: NDArray[np.float64], offsets: NDArray[np.int64], closed: NDArray[np.bool_], groups: NDArray[np.int64]
+    coords: NDArray[np.float64],
+    offsets: NDArray[np.int64],
+    closed: NDArray[np.bool_],
+    groups: NDArray[np.int64],
+    changed: NDArray[np.bool_] | None = None,
 ) -> NDArray[np.int64]: ...
+def borders(
+    coords: NDArray[np.float64], offsets: NDArray[np.int64], closed: NDArray[np.bool_]
+) -> tuple[
+    NDArray[np.float64],
+    NDArray[np.int64],
+    NDArray[np.bool_],
+    NDArray[np.int64],
+    NDArray[np.bool_],
+    NDArray[np.int64],
+    NDArray[np.bool_],
+]: ...
 def _panic_for_test() -> None: ...

@@ -321,13 +321,21 @@ def _within(progress: Progress, done: int, total: int) -> Callable[[int, int], N
     return tell
 
 
-def crossing_pairs(curves: Sequence[Points], closed: Sequence[bool], groups: Sequence[int]) -> set[tuple[int, int]]:
+def crossing_pairs(
+    curves: Sequence[Points], closed: Sequence[bool], groups: Sequence[int], changed: Sequence[int] | None = None
+) -> set[tuple[int, int]]:
     """The pairs of curves (indices, ``i <= j``) of one group that cross or touch where they may not
-    (``circlecut::crossings``)."""
+    (``circlecut::crossings``); with ``changed`` (curve indices), only the pairs with one of them."""
     if not curves:
         return set()
     coords, offsets = _ragged(curves)
-    pairs = _native.crossings(coords, offsets, np.asarray(closed, dtype=bool), np.asarray(groups, dtype=np.int64))
+    flags = None
+    if changed is not None:
+        flags = np.zeros(len(curves), dtype=bool)
+        flags[list(changed)] = True
+    pairs = _native.crossings(
+        coords, offsets, np.asarray(closed, dtype=bool), np.asarray(groups, dtype=np.int64), flags
+    )
     return {(int(i), int(j)) for i, j in pairs}
 
 
@@ -348,8 +356,8 @@ def _keep_valid(
     levels, results = computed.levels, computed.results
     ceilings = [MAX_LEVELS] * len(jobs)
     held: set[int] = set()
+    pairs = crossing_pairs(results, flags, groups) - allowed
     while True:
-        pairs = crossing_pairs(results, flags, groups) - allowed
         offending = sorted({j for pair in pairs for j in pair if levels[j] > 0})
         if not offending:
             return held
@@ -367,6 +375,10 @@ def _keep_valid(
         for j in offending:
             if levels[j] == 0:
                 results[j] = np.ascontiguousarray(jobs[j].points, dtype=np.float64)
+        # Only the pairs of the curves just made again can have changed.
+        again = set(offending)
+        kept = {pair for pair in pairs if pair[0] not in again and pair[1] not in again}
+        pairs = kept | (crossing_pairs(results, flags, groups, changed=offending) - allowed)
 
 
 def _ragged(arrays: Sequence[Points]) -> tuple[Points, NDArray[np.int64]]:

@@ -505,7 +505,6 @@ fn tolerances(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("MAX_LEVELS", MAX_LEVELS)?;
     d.set_item("INCIRCLE_RESIDUAL", INCIRCLE_RESIDUAL)?;
     d.set_item("ZERO_LENGTH", ZERO_LENGTH)?;
-    d.set_item("NODE_ON_EDGE", NODE_ON_EDGE)?;
     d.set_item("FINEST_TOLERANCE", FINEST_TOLERANCE)?;
     d.set_item("HAIRPIN", HAIRPIN)?;
     d.set_item("SLOWEST_DECAY", SLOWEST_DECAY)?;
@@ -594,25 +593,75 @@ fn level_distance<'py>(
     detached(py, || circlecut::level_distance(coarse, fine, arity, closed, offset))
 }
 
-/// The pairs of polylines (ragged `coords` cut by `offsets`) of one group that cross or touch.
+/// The pairs of polylines (ragged `coords` cut by `offsets`) of one group that cross or touch; with
+/// `changed` (a flag per curve), only the pairs with a changed curve.
 #[pyfunction]
+#[pyo3(signature = (coords, offsets, closed, groups, changed=None))]
 fn crossings<'py>(
     py: Python<'py>,
     coords: PyReadonlyArray2<'py, f64>,
     offsets: PyReadonlyArray1<'py, i64>,
     closed: PyReadonlyArray1<'py, bool>,
     groups: PyReadonlyArray1<'py, i64>,
+    changed: Option<PyReadonlyArray1<'py, bool>>,
 ) -> PyResult<Bound<'py, PyArray2<i64>>> {
-    let (coords, offsets, closed, groups) = guard(py, || {
+    let (coords, offsets, closed, groups, changed) = guard(py, || {
         let coords = points_of(py, &coords)?;
         let offsets = counts(py, &offsets, "offsets")?;
         let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
         let groups = groups.as_slice().map_err(|_| input_error(py, "groups must be a contiguous array".into()))?;
-        Ok((coords, offsets, closed, groups.iter().map(|&g| g as u64).collect::<Vec<u64>>()))
+        let changed = match &changed {
+            Some(flags) => {
+                Some(flags.as_slice().map_err(|_| input_error(py, "changed must be a contiguous array".into()))?)
+            }
+            None => None,
+        };
+        Ok((coords, offsets, closed, groups.iter().map(|&g| g as u64).collect::<Vec<u64>>(), changed))
     })?;
-    let pairs = detached(py, || circlecut::crossings(coords, &offsets, closed, &groups))?;
+    let pairs = detached(py, || match changed {
+        Some(changed) => circlecut::crossings_of_changed(coords, &offsets, closed, &groups, changed),
+        None => circlecut::crossings(coords, &offsets, closed, &groups),
+    })?;
     let flat: Vec<i64> = pairs.iter().flat_map(|&(i, j)| [i as i64, j as i64]).collect();
     flat.into_pyarray(py).reshape([pairs.len(), 2])
+}
+
+/// The shared-border graph of the curves (ragged `coords` cut by `offsets`): the borders' vertices
+/// and offsets, which are loops, and per curve its uses (border, forward) cut by `use_offsets`, and
+/// whether it is in the graph.
+#[pyfunction]
+#[allow(clippy::type_complexity)]
+fn borders<'py>(
+    py: Python<'py>,
+    coords: PyReadonlyArray2<'py, f64>,
+    offsets: PyReadonlyArray1<'py, i64>,
+    closed: PyReadonlyArray1<'py, bool>,
+) -> PyResult<(
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<bool>>,
+)> {
+    let (coords, offsets, closed) = guard(py, || {
+        let coords = points_of(py, &coords)?;
+        let offsets = counts(py, &offsets, "offsets")?;
+        let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
+        Ok((coords, offsets, closed))
+    })?;
+    let graph = detached(py, || circlecut::borders(coords, &offsets, closed))?;
+    let wide = |values: &[usize]| values.iter().map(|&v| v as i64).collect::<Vec<i64>>().into_pyarray(py);
+    Ok((
+        to_array(py, graph.coords)?,
+        wide(&graph.offsets),
+        graph.closed.into_pyarray(py),
+        graph.uses.iter().map(|&(border, _)| border as i64).collect::<Vec<i64>>().into_pyarray(py),
+        graph.uses.iter().map(|&(_, forward)| forward).collect::<Vec<bool>>().into_pyarray(py),
+        wide(&graph.use_offsets),
+        graph.in_graph.into_pyarray(py),
+    ))
 }
 
 /// Whole numbers >= 0 from an int64 array, named by `what` and the index when one is negative.
@@ -644,6 +693,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fit_arcs, m)?)?;
     m.add_function(wrap_pyfunction!(touch_points, m)?)?;
     m.add_function(wrap_pyfunction!(crossings, m)?)?;
+    m.add_function(wrap_pyfunction!(borders, m)?)?;
     m.add_function(wrap_pyfunction!(level_distance, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     Ok(())

@@ -66,7 +66,6 @@ impl BoxTree {
 
     /// Calls `found` with every item whose box meets `query` (touching counts), in no set order.
     /// `stack` is scratch space, kept by the caller between queries.
-    #[cfg(test)]
     pub(crate) fn search(&self, query: Bounds, stack: &mut Vec<usize>, mut found: impl FnMut(usize)) {
         self.visit(query, 0, stack, |position| found(self.index[position]));
     }

@@ -16,6 +16,8 @@ use crate::Point;
 struct Segment {
     curve: usize,
     index: usize,
+    /// Where `a` is in the coordinates.
+    at: usize,
     a: Point,
     b: Point,
 }
@@ -51,37 +53,53 @@ pub fn crossings(
     closed: &[bool],
     groups: &[u64],
 ) -> Result<Vec<(usize, usize)>, Error> {
+    find(coords, offsets, closed, groups, None)
+}
+
+/// The pairs of [`crossings`] with at least one curve among the `changed` ones (one flag per curve):
+/// after some curves of a checked collection change, only their pairs need looking at again, and
+/// only their segments are queried.
+///
+/// ```
+/// use circlecut::{crossings_of_changed, Point};
+/// let coords = [Point::new(0.0, 0.0), Point::new(2.0, 2.0), Point::new(0.0, 2.0), Point::new(2.0, 0.0)];
+/// assert_eq!(crossings_of_changed(&coords, &[0, 2, 4], &[false, false], &[0, 0], &[false, true])?, vec![(0, 1)]);
+/// assert_eq!(crossings_of_changed(&coords, &[0, 2, 4], &[false, false], &[0, 0], &[false, false])?, vec![]);
+/// # Ok::<(), circlecut::Error>(())
+/// ```
+pub fn crossings_of_changed(
+    coords: &[Point],
+    offsets: &[usize],
+    closed: &[bool],
+    groups: &[u64],
+    changed: &[bool],
+) -> Result<Vec<(usize, usize)>, Error> {
+    find(coords, offsets, closed, groups, Some(changed))
+}
+
+fn find(
+    coords: &[Point],
+    offsets: &[usize],
+    closed: &[bool],
+    groups: &[u64],
+    changed: Option<&[bool]>,
+) -> Result<Vec<(usize, usize)>, Error> {
     let curves = crate::engine::check::check_offsets(offsets, coords.len())?;
-    if closed.len() != curves || groups.len() != curves {
+    if closed.len() != curves || groups.len() != curves || changed.is_some_and(|c| c.len() != curves) {
         return Err(Error::BadOffsets {
             index: 0,
             reason: format!(
-                "closed and groups need one entry per curve ({curves}), got {} and {}",
+                "closed, groups and changed need one entry per curve ({curves}), got {}, {} and {}",
                 closed.len(),
-                groups.len()
+                groups.len(),
+                changed.map_or(curves, <[bool]>::len)
             ),
         });
     }
     if let Some(index) = coords.iter().position(|p| !p.is_finite()) {
         return Err(Error::NonFinite { index, x: coords[index].x, y: coords[index].y });
     }
-    let mut segments = Vec::new();
-    let mut info = Curves { ends: Vec::with_capacity(curves), closed, segments: Vec::with_capacity(curves) };
-    for curve in 0..curves {
-        let points = &coords[offsets[curve]..offsets[curve + 1]];
-        let n = points.len();
-        let edges = if closed[curve] && n >= 3 { n } else { n.saturating_sub(1) };
-        let mut index = 0;
-        for k in 0..edges {
-            let (a, b) = (points[k], points[(k + 1) % n]);
-            if a != b {
-                segments.push(Segment { curve, index, a, b });
-                index += 1;
-            }
-        }
-        info.ends.push(points.first().zip(points.last()).map_or((Point::ZERO, Point::ZERO), |(a, b)| (*a, *b)));
-        info.segments.push(index);
-    }
+    let (mut segments, info) = segments_of(coords, offsets, closed);
     // One tree per group: segments of other groups never count, and would only crowd the index.
     segments.sort_by_key(|s| groups[s.curve]);
     let mut found = Vec::new();
@@ -92,18 +110,104 @@ pub fn crossings(
             start + segments[start..].iter().position(|s| groups[s.curve] != group).unwrap_or(segments.len() - start);
         let members = &segments[start..end];
         let boxes: Vec<Bounds> = members.iter().map(bounds).collect();
-        BoxTree::new(&boxes).pairs(|k, j| {
+        let mut test = |k: usize, j: usize| {
             let (s, t) = (&members[k], &members[j]);
             let (i, j) = if s.curve <= t.curve { (s.curve, t.curve) } else { (t.curve, s.curve) };
             if found.last() != Some(&(i, j)) && meet(s, t) && !allowed(s, t, &info) {
                 found.push((i, j));
             }
-        });
+        };
+        match changed {
+            None => BoxTree::new(&boxes).pairs(test),
+            Some(changed) => {
+                // A tree of the changed segments only (few, after a round of the validity guard),
+                // queried by every segment of the group.
+                let picked: Vec<usize> = (0..members.len()).filter(|&k| changed[members[k].curve]).collect();
+                if !picked.is_empty() {
+                    let tree = BoxTree::new(&picked.iter().map(|&k| boxes[k]).collect::<Vec<Bounds>>());
+                    let mut stack = Vec::new();
+                    for k in 0..members.len() {
+                        let both = changed[members[k].curve];
+                        tree.search(boxes[k], &mut stack, |p| {
+                            let j = picked[p];
+                            // Two changed segments: tested from the first of them only.
+                            if j != k && !(both && j < k) {
+                                test(k, j);
+                            }
+                        });
+                    }
+                }
+            }
+        }
         start = end;
     }
     found.sort_unstable();
     found.dedup();
     Ok(found)
+}
+
+/// Every segment of non-zero length, and what the contact test needs of each curve.
+fn segments_of<'a>(coords: &[Point], offsets: &[usize], closed: &'a [bool]) -> (Vec<Segment>, Curves<'a>) {
+    let curves = closed.len();
+    let mut segments = Vec::new();
+    let mut info = Curves { ends: Vec::with_capacity(curves), closed, segments: Vec::with_capacity(curves) };
+    for curve in 0..curves {
+        let points = &coords[offsets[curve]..offsets[curve + 1]];
+        let n = points.len();
+        let edges = if closed[curve] && n >= 3 { n } else { n.saturating_sub(1) };
+        let mut index = 0;
+        for k in 0..edges {
+            let (a, b) = (points[k], points[(k + 1) % n]);
+            if a != b {
+                segments.push(Segment { curve, index, at: offsets[curve] + k, a, b });
+                index += 1;
+            }
+        }
+        info.ends.push(points.first().zip(points.last()).map_or((Point::ZERO, Point::ZERO), |(a, b)| (*a, *b)));
+        info.segments.push(index);
+    }
+    (segments, info)
+}
+
+/// Where the curves' linework meets other than at a vertex of both: each such point, and the
+/// segment it lies inside (the one from coordinate `at` to the next point of its curve). An end of
+/// one segment inside another is that end; two segments crossing properly give their computed
+/// crossing point to both. Added as vertices, these points make every contact a shared vertex.
+/// The input is checked (finite, offsets) by the caller.
+pub(crate) fn contact_points(coords: &[Point], offsets: &[usize], closed: &[bool]) -> Vec<(usize, Point)> {
+    let (segments, _) = segments_of(coords, offsets, closed);
+    let boxes: Vec<Bounds> = segments.iter().map(bounds).collect();
+    let mut found = Vec::new();
+    BoxTree::new(&boxes).pairs(|k, j| {
+        let (s, t) = (&segments[k], &segments[j]);
+        let (o1, o2) = (orient(s.a, s.b, t.a), orient(s.a, s.b, t.b));
+        let (o3, o4) = (orient(t.a, t.b, s.a), orient(t.a, t.b, s.b));
+        if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+            let point = crossing_point((s.a, s.b), (t.a, t.b));
+            found.push((s.at, point));
+            found.push((t.at, point));
+            return;
+        }
+        for (end, side, on) in [(t.a, o1, s), (t.b, o2, s), (s.a, o3, t), (s.b, o4, t)] {
+            if side == 0.0 && end != on.a && end != on.b && within(end, on.a, on.b) {
+                found.push((on.at, end));
+            }
+        }
+    });
+    found
+}
+
+/// Where two segments that cross properly cross, computed from the segments as sets: the same
+/// point whichever way each runs and whichever comes first, so that two curves that share a segment
+/// get the same point from it.
+fn crossing_point(s: (Point, Point), t: (Point, Point)) -> Point {
+    let lexical = |p: &Point, q: &Point| p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y));
+    let sorted = |(a, b): (Point, Point)| if lexical(&a, &b).is_le() { (a, b) } else { (b, a) };
+    let (s, t) = (sorted(s), sorted(t));
+    let (s, t) = if lexical(&s.0, &t.0).then(lexical(&s.1, &t.1)).is_le() { (s, t) } else { (t, s) };
+    let (d, e) = (s.1 - s.0, t.1 - t.0);
+    let along = (t.0 - s.0).cross(e) / d.cross(e);
+    s.0 + d * along.clamp(0.0, 1.0)
 }
 
 fn bounds(s: &Segment) -> Bounds {
@@ -160,13 +264,18 @@ fn allowed(s: &Segment, t: &Segment, curves: &Curves) -> bool {
 mod tests {
     use super::*;
 
-    fn check(curves: &[&[(f64, f64)]], closed: &[bool]) -> Vec<(usize, usize)> {
+    fn batch(curves: &[&[(f64, f64)]]) -> (Vec<Point>, Vec<usize>) {
         let mut coords = Vec::new();
         let mut offsets = vec![0];
         for curve in curves {
             coords.extend(curve.iter().map(|&(x, y)| Point::new(x, y)));
             offsets.push(coords.len());
         }
+        (coords, offsets)
+    }
+
+    fn check(curves: &[&[(f64, f64)]], closed: &[bool]) -> Vec<(usize, usize)> {
+        let (coords, offsets) = batch(curves);
         crossings(&coords, &offsets, closed, &vec![0; curves.len()]).unwrap()
     }
 
@@ -196,6 +305,17 @@ mod tests {
     }
 
     #[test]
+    fn a_crossing_point_is_the_same_whichever_way_the_segments_run() {
+        let (a, b) = (Point::new(0.1, 0.3), Point::new(2.7, 1.9));
+        let (c, d) = (Point::new(0.2, 1.7), Point::new(2.3, 0.1));
+        let first = crossing_point((a, b), (c, d));
+        for (s, t) in [((b, a), (c, d)), ((a, b), (d, c)), ((c, d), (a, b)), ((d, c), (b, a))] {
+            assert_eq!(crossing_point(s, t), first);
+        }
+        assert!(orient(a, b, first).abs() < 1e-12 && orient(c, d, first).abs() < 1e-12);
+    }
+
+    #[test]
     fn the_index_finds_what_all_pairs_find() {
         let mut random = crate::testing::Lcg(7);
         let mut next = || ((random.next_u64() >> 33) % 1000) as f64 / 100.0;
@@ -216,6 +336,7 @@ mod tests {
                             .map(|k| Segment {
                                 curve: c,
                                 index: k,
+                                at: k,
                                 a: Point::new(curves[c][k].0, curves[c][k].1),
                                 b: Point::new(curves[c][k + 1].0, curves[c][k + 1].1),
                             })
@@ -231,6 +352,13 @@ mod tests {
                 }
             }
             assert_eq!(found, brute);
+            // Only the pairs with a changed curve, found by querying the changed curves' segments.
+            let changed: Vec<bool> = (0..6).map(|c| (c * 7 + found.len()) % 3 == 0).collect();
+            let (coords, offsets) = batch(&refs);
+            let some = crossings_of_changed(&coords, &offsets, &[false; 6], &[0; 6], &changed).unwrap();
+            let expected: Vec<(usize, usize)> =
+                brute.iter().copied().filter(|&(i, j)| changed[i] || changed[j]).collect();
+            assert_eq!(some, expected);
         }
     }
 }

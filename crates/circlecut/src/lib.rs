@@ -39,6 +39,7 @@ pub struct ReadmeDoctests;
 mod accuracy;
 mod adaptive;
 pub mod arcs;
+mod borders;
 mod boxes;
 mod crossings;
 mod engine;
@@ -57,7 +58,8 @@ pub mod tolerance;
 mod topology;
 
 pub use accuracy::{level_distance, Goal};
-pub use crossings::crossings;
+pub use borders::{borders, Borders};
+pub use crossings::{crossings, crossings_of_changed};
 pub use engine::{
     check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_reporting, subdivide_with,
     Options, Progress,

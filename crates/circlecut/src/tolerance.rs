@@ -64,12 +64,6 @@ pub const JOINT_ANGLE: f64 = 1e-9;
 /// tangent jump, about twice that angle, is below [`JOINT_ANGLE`] ([`crate::arcs::fit`]).
 pub const STRAIGHT_ARC: f64 = 1e-10;
 
-/// A node that GEOS put inside an edge of a ring (a T-junction, where a vertex of another ring lies on
-/// it) lies on that edge within this fraction of its length; the edge then runs through the node when
-/// shared borders are found (Python's `circlecut.arcgraph`, not any rule). GEOS computes such nodes
-/// to rounding, so any small multiple of it would do.
-pub const NODE_ON_EDGE: f64 = 1e-7;
-
 /// A polygon has an incircle when one circle is tangent to every edge line within this fraction of
 /// its radius (used to find and draw incircles, not by any rule).
 pub const INCIRCLE_RESIDUAL: f64 = 1e-9;

@@ -1,0 +1,540 @@
+//! [`borders`]: the shared-border graph of a collection of rings and lines (a map), so that a border
+//! two polygons share is smoothed once and both get the same points (docs/topology.md §1).
+//!
+//! Vertices are one when their coordinates are exactly equal (`-0.0` and `0.0` alike), found by
+//! hashing, in `O(n)`. A *junction* is a vertex where curves stop running together: an end of a
+//! line, or a vertex whose two neighbours are not the same pair on every curve through it (three or
+//! more neighbours, or a spike). *Borders* are the pieces of the curves between junctions; a ring
+//! with no junction on it is one closed border (a *loop*), shared whole by every ring that runs round
+//! the same vertices (an island and the lake around it).
+
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+use crate::error::Error;
+use crate::Point;
+
+/// The graph: every border's vertices (ragged), and each curve as the borders it runs along.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Borders {
+    /// The vertices of every border, one after the other; a loop does not repeat its first vertex.
+    pub coords: Vec<Point>,
+    /// Border `k` is `coords[offsets[k]..offsets[k + 1]]`.
+    pub offsets: Vec<usize>,
+    /// Whether border `k` is a loop (smoothed round); the others keep their two end junctions.
+    pub closed: Vec<bool>,
+    /// Curve `i` runs along `uses[use_offsets[i]..use_offsets[i + 1]]`: a border and whether forward.
+    pub uses: Vec<(usize, bool)>,
+    /// Where each curve's uses start, and one past the last curve's.
+    pub use_offsets: Vec<usize>,
+    /// Whether curve `i` is in the graph; a curve outside it (too few distinct points, or running
+    /// over its own border twice) has no uses and is smoothed alone.
+    pub in_graph: Vec<bool>,
+}
+
+/// The shared-border graph of the curves `coords[offsets[i]..offsets[i + 1]]`, closed where
+/// `closed[i]` (a closed curve does not repeat its first point). Repeated consecutive vertices count
+/// once. When any vertex is shared, the linework is first noded: a point where two curves meet
+/// inside a segment becomes a vertex of both. Each border's vertices come from the first curve that runs along it, in its direction; a
+/// loop starts at that curve's own first point. So a ring that shares nothing is its own loop and
+/// smooths exactly as it would alone.
+///
+/// ```
+/// use circlecut::{borders, Point};
+/// // Two unit squares side by side share the edge from (1, 0) to (1, 1).
+/// let p = |x: f64, y: f64| Point::new(x, y);
+/// let coords = [p(0.0, 0.0), p(1.0, 0.0), p(1.0, 1.0), p(0.0, 1.0), p(1.0, 0.0), p(2.0, 0.0), p(2.0, 1.0), p(1.0, 1.0)];
+/// let graph = borders(&coords, &[0, 4, 8], &[true, true])?;
+/// assert_eq!(graph.closed, [false, false, false]); // the shared edge, and each square's other three
+/// assert_eq!(graph.uses[graph.use_offsets[1]..graph.use_offsets[2]].len(), 2);
+/// # Ok::<(), circlecut::Error>(())
+/// ```
+pub fn borders(coords: &[Point], offsets: &[usize], closed: &[bool]) -> Result<Borders, Error> {
+    let curves = crate::engine::check::check_offsets(offsets, coords.len())?;
+    if closed.len() != curves {
+        return Err(Error::BadOffsets {
+            index: 0,
+            reason: format!("closed needs one entry per curve ({curves}), got {}", closed.len()),
+        });
+    }
+    if let Some(index) = coords.iter().position(|p| !p.is_finite()) {
+        return Err(Error::NonFinite { index, x: coords[index].x, y: coords[index].y });
+    }
+    if u32::try_from(coords.len()).is_err() {
+        // Vertex ids are u32: a graph of more than 4 billion vertices would not fit in memory anyway.
+        return Err(Error::Allocation { points: coords.len() });
+    }
+    // Where linework meets inside a segment (a T-junction, a crossing, an overlap), the point becomes
+    // a vertex of every curve through it, so that matching vertices sees the contact. Curves that
+    // have no vertex in common share nothing, and are left as they are: a road across a field
+    // stays two curves.
+    let shares = vertex_ids(coords).1 < coords.len();
+    let contacts = if shares { crate::crossings::contact_points(coords, offsets, closed) } else { Vec::new() };
+    let noded = (!contacts.is_empty()).then(|| with_points(coords, offsets, closed, contacts));
+    let (coords, offsets) = noded.as_ref().map_or((coords, offsets), |(c, o)| (c.as_slice(), o.as_slice()));
+    if u32::try_from(coords.len()).is_err() {
+        return Err(Error::Allocation { points: coords.len() });
+    }
+    let (ids, count) = vertex_ids(coords);
+    // Each curve as steps (vertex id, where in `coords` it came from), repeats dropped.
+    let mut walks: Vec<Vec<(u32, usize)>> = Vec::with_capacity(curves);
+    for curve in 0..curves {
+        let mut walk: Vec<(u32, usize)> = Vec::with_capacity(offsets[curve + 1] - offsets[curve]);
+        for (at, &id) in (offsets[curve]..).zip(&ids[offsets[curve]..offsets[curve + 1]]) {
+            if walk.last().is_none_or(|&(last, _)| last != id) {
+                walk.push((id, at));
+            }
+        }
+        if closed[curve] {
+            while walk.len() > 1 && walk.last().map(|w| w.0) == walk.first().map(|w| w.0) {
+                walk.pop();
+            }
+        }
+        if walk.len() < if closed[curve] { 3 } else { 2 } {
+            walk.clear();
+        }
+        walks.push(walk);
+    }
+    let junction = junctions(&walks, closed, count);
+    let mut builder = Builder {
+        coords,
+        graph: Borders { offsets: vec![0], use_offsets: vec![0], ..Borders::default() },
+        ..Builder::default()
+    };
+    for (curve, walk) in walks.iter().enumerate() {
+        let before = builder.graph.uses.len();
+        let fits = !walk.is_empty() && builder.add(walk, closed[curve], &junction);
+        if !fits {
+            builder.graph.uses.truncate(before);
+        }
+        builder.graph.in_graph.push(fits);
+        builder.graph.use_offsets.push(builder.graph.uses.len());
+    }
+    Ok(builder.graph.without_unused())
+}
+
+/// The curves with `points` added, each inside the segment that starts at its coordinate index, in
+/// order along it; a point already there is not added again.
+fn with_points(
+    coords: &[Point],
+    offsets: &[usize],
+    closed: &[bool],
+    mut points: Vec<(usize, Point)>,
+) -> (Vec<Point>, Vec<usize>) {
+    let next = |at: usize| {
+        let curve = offsets.partition_point(|&o| o <= at) - 1;
+        if at + 1 < offsets[curve + 1] {
+            at + 1
+        } else {
+            offsets[curve]
+        }
+    };
+    points.sort_unstable_by(|(i, p), (j, q)| {
+        let (a, b) = (coords[*i], coords[next(*i)]);
+        i.cmp(j).then((*p - a).dot(b - a).total_cmp(&(*q - a).dot(b - a)))
+    });
+    let mut out = Vec::with_capacity(coords.len() + points.len());
+    let mut new_offsets = vec![0];
+    let mut extra = points.into_iter().peekable();
+    for curve in 0..closed.len() {
+        for at in offsets[curve]..offsets[curve + 1] {
+            out.push(coords[at]);
+            let end = coords[next(at)];
+            while let Some(&(_, point)) = extra.peek().filter(|(k, _)| *k == at) {
+                extra.next();
+                if out.last() != Some(&point) && point != end {
+                    out.push(point);
+                }
+            }
+        }
+        new_offsets.push(out.len());
+    }
+    (out, new_offsets)
+}
+
+/// The graph as it grows, curve by curve.
+#[derive(Default)]
+struct Builder<'a> {
+    coords: &'a [Point],
+    graph: Borders,
+    /// The vertex ids of every border, beside `graph.coords`.
+    ids: Vec<u32>,
+    /// A border's first step either way (its first two vertices; its last two, reversed) → the
+    /// border, and whether that step runs it forward.
+    steps: HashMap<(u32, u32), (usize, bool), Fast>,
+    /// Each vertex of a loop → the loop, and the vertex's place in it.
+    loops: HashMap<u32, (usize, usize), Fast>,
+}
+
+impl Builder<'_> {
+    /// A curve's uses, and the borders it is the first to run along. False when it does not fit the
+    /// borders already there (it leaves one partway, or runs over its own border twice).
+    fn add(&mut self, walk: &[(u32, usize)], is_closed: bool, junction: &[bool]) -> bool {
+        let n = walk.len();
+        let start = match walk.iter().position(|&(id, _)| junction[id as usize]) {
+            Some(start) => start,
+            None if is_closed => return self.add_loop(walk),
+            None => 0, // an open curve's ends are junctions
+        };
+        // From a junction round to it again (closed), or end to end (open).
+        let total = if is_closed { n } else { n - 1 };
+        let at = |k: usize| walk[(start + k) % n];
+        let mut k = 0;
+        while k < total {
+            let mut end = k + 1;
+            while end < total && !junction[at(end).0 as usize] {
+                end += 1;
+            }
+            let piece: Vec<(u32, usize)> = (k..=end).map(at).collect();
+            if let Some(&(border, forward)) = self.steps.get(&(piece[0].0, piece[1].0)) {
+                let (lo, hi) = (self.graph.offsets[border], self.graph.offsets[border + 1]);
+                let same = hi - lo == piece.len()
+                    && piece
+                        .iter()
+                        .enumerate()
+                        .all(|(j, &(id, _))| self.ids[if forward { lo + j } else { hi - 1 - j }] == id);
+                if !same {
+                    return false;
+                }
+                self.graph.uses.push((border, forward));
+            } else {
+                let border = self.push(&piece, false);
+                let last = piece.len() - 1;
+                self.steps.insert((piece[0].0, piece[1].0), (border, true));
+                self.steps.entry((piece[last].0, piece[last - 1].0)).or_insert((border, false));
+                self.graph.uses.push((border, true));
+            }
+            k = end;
+        }
+        true
+    }
+
+    /// A closed curve with no junction on it: the loop of an earlier ring round the same vertices,
+    /// or a new loop from this curve's own first point.
+    fn add_loop(&mut self, walk: &[(u32, usize)]) -> bool {
+        let n = walk.len();
+        let Some(&(border, place)) = self.loops.get(&walk[0].0) else {
+            let border = self.push(walk, true);
+            for (place, &(id, _)) in walk.iter().enumerate() {
+                self.loops.insert(id, (border, place));
+            }
+            self.graph.uses.push((border, true));
+            return true;
+        };
+        let lo = self.graph.offsets[border];
+        if self.graph.offsets[border + 1] - lo != n {
+            return false;
+        }
+        let forward = self.ids[lo + (place + 1) % n] == walk[1].0;
+        let same = walk
+            .iter()
+            .enumerate()
+            .all(|(j, &(id, _))| self.ids[lo + if forward { (place + j) % n } else { (place + n - j) % n }] == id);
+        if same {
+            self.graph.uses.push((border, forward));
+        }
+        same
+    }
+
+    /// A new border of these steps' vertices; its index.
+    fn push(&mut self, steps: &[(u32, usize)], loop_: bool) -> usize {
+        for &(id, source) in steps {
+            self.graph.coords.push(self.coords[source]);
+            self.ids.push(id);
+        }
+        self.graph.offsets.push(self.graph.coords.len());
+        self.graph.closed.push(loop_);
+        self.graph.closed.len() - 1
+    }
+}
+
+impl Borders {
+    /// The graph without the borders no curve uses (those of a curve that did not fit), renumbered.
+    fn without_unused(self) -> Borders {
+        let mut used = vec![false; self.closed.len()];
+        for &(border, _) in &self.uses {
+            used[border] = true;
+        }
+        if used.iter().all(|&u| u) {
+            return self;
+        }
+        let mut new_index = vec![usize::MAX; used.len()];
+        let mut out = Borders { offsets: vec![0], ..Borders::default() };
+        for (border, _) in used.iter().enumerate().filter(|(_, &u)| u) {
+            new_index[border] = out.closed.len();
+            out.coords.extend_from_slice(&self.coords[self.offsets[border]..self.offsets[border + 1]]);
+            out.offsets.push(out.coords.len());
+            out.closed.push(self.closed[border]);
+        }
+        out.uses = self.uses.iter().map(|&(border, forward)| (new_index[border], forward)).collect();
+        out.use_offsets = self.use_offsets;
+        out.in_graph = self.in_graph;
+        out
+    }
+}
+
+/// An id per distinct point (exact equality, `-0.0` as `0.0`), and how many there are. By sorting
+/// rather than hashing, so that no choice of coordinates makes it slow.
+fn vertex_ids(coords: &[Point]) -> (Vec<u32>, usize) {
+    let key = |p: &Point| ((p.x + 0.0).to_bits(), (p.y + 0.0).to_bits());
+    let mut order: Vec<u32> = (0..coords.len() as u32).collect();
+    order.sort_unstable_by_key(|&k| key(&coords[k as usize]));
+    let mut ids = vec![0; coords.len()];
+    let mut count = 0;
+    for (k, &at) in order.iter().enumerate() {
+        if k > 0 && key(&coords[at as usize]) != key(&coords[order[k - 1] as usize]) {
+            count += 1;
+        }
+        ids[at as usize] = count;
+    }
+    (ids, if coords.is_empty() { 0 } else { count as usize + 1 })
+}
+
+/// Which vertices are junctions: the ends of open curves, and vertices whose pair of neighbours is
+/// not the same on every pass of a curve through them.
+fn junctions(walks: &[Vec<(u32, usize)>], closed: &[bool], count: usize) -> Vec<bool> {
+    const NONE: (u32, u32) = (u32::MAX, u32::MAX);
+    let mut pair = vec![NONE; count];
+    let mut junction = vec![false; count];
+    for (walk, &is_closed) in walks.iter().zip(closed) {
+        let n = walk.len();
+        for k in 0..n {
+            let id = walk[k].0 as usize;
+            let (before, after) = match (is_closed, k) {
+                (true, _) => (walk[(k + n - 1) % n].0, walk[(k + 1) % n].0),
+                (false, k) if k == 0 || k == n - 1 => {
+                    junction[id] = true;
+                    continue;
+                }
+                (false, k) => (walk[k - 1].0, walk[k + 1].0),
+            };
+            let neighbours = (before.min(after), before.max(after));
+            if before == after || (pair[id] != NONE && pair[id] != neighbours) {
+                junction[id] = true;
+            }
+            pair[id] = neighbours;
+        }
+    }
+    junction
+}
+
+/// A fast hash for vertex ids (Fx's multiply-rotate): the ids are small integers handed out in
+/// order, not chosen by the input, and SipHash would cost as much as the whole graph.
+#[derive(Default)]
+struct FxHasher(u64);
+
+type Fast = BuildHasherDefault<FxHasher>;
+
+impl Hasher for FxHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+
+    fn write_u64(&mut self, value: u64) {
+        self.0 = (self.0.rotate_left(5) ^ value).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn write_u32(&mut self, value: u32) {
+        self.write_u64(u64::from(value));
+    }
+
+    fn write_usize(&mut self, value: usize) {
+        self.write_u64(value as u64);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn batch(curves: &[Vec<(f64, f64)>]) -> (Vec<Point>, Vec<usize>) {
+        let mut coords = Vec::new();
+        let mut offsets = vec![0];
+        for curve in curves {
+            coords.extend(curve.iter().map(|&(x, y)| Point::new(x, y)));
+            offsets.push(coords.len());
+        }
+        (coords, offsets)
+    }
+
+    /// Curve `i` rebuilt from its borders: end to end, each junction once; closed without its last.
+    fn rebuilt(graph: &Borders, i: usize, is_closed: bool) -> Vec<Point> {
+        let mut out: Vec<Point> = Vec::new();
+        let uses = &graph.uses[graph.use_offsets[i]..graph.use_offsets[i + 1]];
+        for &(border, forward) in uses {
+            let mut points = graph.coords[graph.offsets[border]..graph.offsets[border + 1]].to_vec();
+            if !forward {
+                points.reverse();
+            }
+            let skip = usize::from(!out.is_empty() && !graph.closed[border]);
+            out.extend_from_slice(&points[skip..]);
+        }
+        if is_closed && !(uses.len() == 1 && graph.closed[uses[0].0]) {
+            out.pop();
+        }
+        out
+    }
+
+    /// Whether `a` is `b` turned round (closed) or equal (open), repeats in `b` dropped.
+    fn same_curve(a: &[Point], b: &[Point], is_closed: bool) -> bool {
+        let mut b: Vec<Point> = b.to_vec();
+        b.dedup();
+        if is_closed {
+            while b.len() > 1 && b.first() == b.last() {
+                b.pop();
+            }
+        }
+        if !is_closed || a.len() != b.len() {
+            return a == b.as_slice();
+        }
+        (0..b.len()).any(|shift| (0..b.len()).all(|k| a[k] == b[(k + shift) % b.len()]))
+    }
+
+    fn check(curves: &[Vec<(f64, f64)>], closed: &[bool]) -> Borders {
+        let (coords, offsets) = batch(curves);
+        let graph = borders(&coords, &offsets, closed).unwrap();
+        for i in 0..curves.len() {
+            assert!(graph.in_graph[i], "curve {i} left out");
+            let points = &coords[offsets[i]..offsets[i + 1]];
+            assert!(same_curve(&rebuilt(&graph, i, closed[i]), points, closed[i]), "curve {i} not rebuilt");
+        }
+        graph
+    }
+
+    #[test]
+    fn neighbours_share_their_border_once_each_way() {
+        let left = vec![(0.0, 0.0), (1.0, 0.0), (1.0, 0.5), (1.0, 1.0), (0.0, 1.0)];
+        let right = vec![(1.0, 1.0), (1.0, 0.5), (1.0, 0.0), (2.0, 0.0), (2.0, 1.0)];
+        let graph = check(&[left, right], &[true, true]);
+        assert_eq!(graph.closed, [false, false, false]);
+        let shared: Vec<usize> = (0..3).filter(|&k| graph.uses.iter().filter(|u| u.0 == k).count() == 2).collect();
+        assert_eq!(shared.len(), 1);
+        let k = shared[0];
+        assert_eq!(graph.offsets[k + 1] - graph.offsets[k], 3, "the border (1,0)–(1,0.5)–(1,1)");
+        let ways: Vec<bool> = graph.uses.iter().filter(|u| u.0 == k).map(|u| u.1).collect();
+        assert_eq!(ways, [true, false], "the first ring's direction, the second runs it backward");
+    }
+
+    #[test]
+    fn an_island_and_its_lake_share_one_loop_and_a_lone_ring_is_its_own() {
+        let island = vec![(1.0, 1.0), (2.0, 1.0), (2.0, 2.0), (1.0, 2.0)];
+        let lake: Vec<(f64, f64)> = island.iter().rev().copied().collect();
+        let far = vec![(5.0, 5.0), (6.0, 5.0), (5.5, 6.0)];
+        let graph = check(&[island.clone(), lake, far.clone()], &[true, true, true]);
+        assert_eq!(graph.closed, [true, true]);
+        assert_eq!(graph.uses, [(0, true), (0, false), (1, true)]);
+        let loop_: Vec<(f64, f64)> =
+            graph.coords[graph.offsets[1]..graph.offsets[2]].iter().map(|p| (p.x, p.y)).collect();
+        assert_eq!(loop_, far, "a ring that shares nothing keeps its own first point and order");
+        assert_eq!(graph.coords[..4].iter().map(|p| (p.x, p.y)).collect::<Vec<_>>(), island);
+    }
+
+    #[test]
+    fn lines_end_at_junctions_and_repeats_count_once() {
+        // A road from a ring's vertex outwards; the ring's vertex becomes a junction.
+        let ring = vec![(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (2.0, 2.0), (0.0, 2.0), (0.0, 0.0)];
+        let road = vec![(2.0, 0.0), (3.0, -1.0), (4.0, -1.0)];
+        let graph = check(&[ring, road], &[true, false]);
+        assert_eq!(graph.closed, [false, false]);
+        assert_eq!(graph.offsets, [0, 5, 8], "the ring from its junction round to it, then the road");
+    }
+
+    #[test]
+    fn a_vertex_on_another_curves_edge_and_a_crossing_become_vertices_of_both() {
+        // A T-junction: the right square's corner (1, 0.5) lies inside the left square's edge.
+        let left = vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+        let right = vec![(1.0, 0.5), (1.0, 0.0), (2.0, 0.0), (2.0, 0.5)];
+        let (coords, offsets) = batch(&[left, right]);
+        let graph = borders(&coords, &offsets, &[true, true]).unwrap();
+        let shared: Vec<usize> =
+            (0..graph.closed.len()).filter(|&k| graph.uses.iter().filter(|u| u.0 == k).count() == 2).collect();
+        assert_eq!(shared.len(), 1);
+        let k = shared[0];
+        let edge: Vec<(f64, f64)> =
+            graph.coords[graph.offsets[k]..graph.offsets[k + 1]].iter().map(|p| (p.x, p.y)).collect();
+        assert!(edge == [(1.0, 0.0), (1.0, 0.5)] || edge == [(1.0, 0.5), (1.0, 0.0)], "{edge:?}");
+        // Two lines crossing between their vertices, in a collection that shares a vertex (a third
+        // line goes on from the first), meet at one vertex both have.
+        let crossing = [vec![(0.0, 0.0), (2.0, 2.0)], vec![(0.0, 2.0), (2.0, 0.0)], vec![(2.0, 2.0), (3.0, 3.0)]];
+        let (coords, offsets) = batch(&crossing);
+        let graph = borders(&coords, &offsets, &[false; 3]).unwrap();
+        assert_eq!(graph.closed.len(), 5, "each crossing line in two at the crossing, and the third");
+        let ends: Vec<Point> = (0..5).map(|k| graph.coords[graph.offsets[k + 1] - 1]).collect();
+        assert!(ends.iter().filter(|&&p| p == Point::new(1.0, 1.0)).count() >= 2);
+        // Without a vertex in common, nothing is shared and nothing is noded.
+        let (coords, offsets) = batch(&crossing[..2]);
+        let graph = borders(&coords, &offsets, &[false; 2]).unwrap();
+        assert_eq!((graph.closed.len(), graph.coords.len()), (2, 4));
+    }
+
+    #[test]
+    fn curves_with_too_few_points_stay_out_and_bad_batches_are_refused() {
+        let (coords, offsets) = batch(&[vec![(0.0, 0.0), (0.0, 0.0), (1.0, 0.0)], vec![(3.0, 3.0)]]);
+        let graph = borders(&coords, &offsets, &[true, false]).unwrap();
+        assert_eq!(graph.in_graph, [false, false]);
+        assert!(graph.closed.is_empty() && graph.uses.is_empty() && graph.use_offsets == [0, 0, 0]);
+        assert!(matches!(borders(&coords, &offsets, &[true]), Err(Error::BadOffsets { .. })));
+        let nan = [Point::new(0.0, f64::NAN)];
+        assert!(matches!(borders(&nan, &[0, 1], &[false]), Err(Error::NonFinite { index: 0, .. })));
+    }
+
+    #[test]
+    fn a_grid_of_cells_in_any_direction_and_from_any_start_is_rebuilt_from_its_borders() {
+        // Cells of a 6×6 grid, some missing, each edge cut in thirds; every ring runs either way from
+        // any of its points. Borders are the cells' shared sides (and the outline's runs).
+        let mut random = crate::testing::Lcg(3);
+        for _ in 0..20 {
+            let mut curves = Vec::new();
+            let mut cells: Vec<(i32, i32)> = Vec::new();
+            for cx in 0..6 {
+                for cy in 0..6 {
+                    if random.next_u64() % 5 == 0 {
+                        continue;
+                    }
+                    cells.push((cx, cy));
+                    let corners = [(cx, cy), (cx + 1, cy), (cx + 1, cy + 1), (cx, cy + 1)];
+                    let mut ring = Vec::new();
+                    for k in 0..4 {
+                        let (a, b) = (corners[k], corners[(k + 1) % 4]);
+                        for t in 0..3 {
+                            let f = f64::from(t) / 3.0;
+                            ring.push((
+                                f64::from(a.0) + f * f64::from(b.0 - a.0),
+                                f64::from(a.1) + f * f64::from(b.1 - a.1),
+                            ));
+                        }
+                    }
+                    // The same point on both sides: thirds computed from the lower corner.
+                    for p in &mut ring {
+                        *p = ((p.0 * 3.0).round() / 3.0, (p.1 * 3.0).round() / 3.0);
+                    }
+                    if random.next_u64() % 2 == 0 {
+                        ring.reverse();
+                    }
+                    let shift = (random.next_u64() % 12) as usize;
+                    ring.rotate_left(shift);
+                    curves.push(ring);
+                }
+            }
+            let closed = vec![true; curves.len()];
+            let graph = check(&curves, &closed);
+            // Every side two cells share is one border, used by both; nothing else is used twice.
+            let mut count = vec![0; graph.closed.len()];
+            for &(border, _) in &graph.uses {
+                count[border] += 1;
+            }
+            let adjacent = (0..cells.len())
+                .flat_map(|a| (a + 1..cells.len()).map(move |b| (a, b)))
+                .filter(|&(a, b)| cells[a].0.abs_diff(cells[b].0) + cells[a].1.abs_diff(cells[b].1) == 1)
+                .count();
+            assert!(count.iter().all(|&c| c <= 2));
+            assert_eq!(count.iter().filter(|&&c| c == 2).count(), adjacent);
+        }
+    }
+}
