@@ -221,8 +221,7 @@ def _smooth_arcs(
         progress=progress,
         report=report,
     )
-    smoothed = [coords[offsets[k] : offsets[k + 1]] for k in range(len(graph.arcs))]
-    rebuilt = graph.curves(smoothed, flags)
+    rebuilt = graph.curves(coords, offsets, flags)
     alone = [i for i, curve in enumerate(rebuilt) if curve is None]
     if alone:
         coords, offsets = smooth_arrays(

@@ -30,11 +30,13 @@ Flags = Sequence[bool] | NDArray[np.bool_]
 class ArcGraph:
     """``arcs`` (vertices; a closed arc without repeating its first), which arcs are ``closed``
     (smoothed round), and per curve its ``uses``: the arcs it runs along, in order, each with
-    ``True`` when forward; ``None`` for a curve outside the graph (it is smoothed alone)."""
+    ``True`` when forward; ``None`` for a curve outside the graph (it is smoothed alone). ``native``
+    is the core's graph (``_native.Borders``), which rebuilds the curves."""
 
     arcs: list[Points]
     closed: NDArray[np.bool_]
     uses: list[list[tuple[int, bool]] | None]
+    native: _native.Borders | None = None
 
     def shares(self) -> bool:
         """Whether any arc is run along by two curves or any curve runs along two arcs."""
@@ -48,23 +50,18 @@ class ArcGraph:
                 counts[arc] += 1
         return bool((counts > 1).any())
 
-    def curves(self, smoothed: Sequence[Points], closed: Flags) -> list[Points | None]:
-        """Every curve rebuilt from its smoothed arcs (None where it is outside the graph): arcs end
-        to end, each junction once; a closed curve does not repeat its first point."""
-        out: list[Points | None] = []
-        for uses, is_closed in zip(self.uses, closed):
-            if uses is None:
-                out.append(None)
-                continue
-            pieces: list[Points] = []
-            for arc, forward in uses:
-                points = smoothed[arc] if forward else smoothed[arc][::-1]
-                pieces.append(points if self.closed[arc] or not pieces else points[1:])
-            curve = np.vstack(pieces) if pieces else np.zeros((0, 2))
-            if is_closed and not (len(uses) == 1 and self.closed[uses[0][0]]):
-                curve = curve[:-1]
-            out.append(np.ascontiguousarray(curve))
-        return out
+    def curves(self, coords: Points, offsets: NDArray[np.int64], closed: Flags) -> list[Points | None]:
+        """Every curve rebuilt from the smoothed arcs (ragged ``coords`` cut by ``offsets``), None
+        where it is outside the graph: arcs end to end, each junction once; a closed curve does not
+        repeat its first point."""
+        if self.native is None:
+            return [None] * len(self.uses)
+        points, cuts = self.native.rebuild(
+            np.ascontiguousarray(coords, dtype=np.float64),
+            np.asarray(offsets, dtype=np.int64),
+            np.asarray(closed, dtype=bool),
+        )
+        return [None if self.uses[i] is None else points[cuts[i] : cuts[i + 1]] for i in range(len(self.uses))]
 
 
 def shared_graph(
@@ -107,14 +104,20 @@ def build(curves: Sequence[Points], closed: Flags, snap: float | None = None) ->
         return ArcGraph([], np.zeros(0, dtype=bool), []), curves
     coords = np.ascontiguousarray(np.concatenate(curves))
     offsets = np.concatenate([[0], np.cumsum([len(c) for c in curves])]).astype(np.int64)
-    arc_coords, arc_offsets, loops, arcs_used, forwards, use_offsets, in_graph = _native.borders(coords, offsets, flags)
+    native = _native.Borders(coords, offsets, flags)
+    arc_coords, arc_offsets, loops = native.coords, native.offsets, native.closed
     arcs = [arc_coords[arc_offsets[k] : arc_offsets[k + 1]] for k in range(len(loops))]
     uses: list[list[tuple[int, bool]] | None] = []
-    used, ways = arcs_used.tolist(), forwards.tolist()
+    used, ways, use_offsets, in_graph = (
+        native.use_borders.tolist(),
+        native.use_forward.tolist(),
+        native.use_offsets,
+        native.in_graph,
+    )
     for i in range(len(curves)):
         lo, hi = int(use_offsets[i]), int(use_offsets[i + 1])
         uses.append(list(zip(used[lo:hi], ways[lo:hi])) if in_graph[i] else None)
-    return ArcGraph(arcs, loops, uses), curves
+    return ArcGraph(arcs, loops, uses, native), curves
 
 
 def _snapped(points: Points, snap: float, is_closed: bool) -> Points:

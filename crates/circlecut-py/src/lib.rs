@@ -626,42 +626,99 @@ fn crossings<'py>(
     flat.into_pyarray(py).reshape([pairs.len(), 2])
 }
 
-/// The shared-border graph of the curves (ragged `coords` cut by `offsets`): the borders' vertices
-/// and offsets, which are loops, and per curve its uses (border, forward) cut by `use_offsets`, and
-/// whether it is in the graph.
-#[pyfunction]
-#[allow(clippy::type_complexity)]
-fn borders<'py>(
-    py: Python<'py>,
-    coords: PyReadonlyArray2<'py, f64>,
-    offsets: PyReadonlyArray1<'py, i64>,
-    closed: PyReadonlyArray1<'py, bool>,
-) -> PyResult<(
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray1<i64>>,
-    Bound<'py, PyArray1<bool>>,
-    Bound<'py, PyArray1<i64>>,
-    Bound<'py, PyArray1<bool>>,
-    Bound<'py, PyArray1<i64>>,
-    Bound<'py, PyArray1<bool>>,
-)> {
-    let (coords, offsets, closed) = guard(py, || {
-        let coords = points_of(py, &coords)?;
-        let offsets = counts(py, &offsets, "offsets")?;
-        let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
-        Ok((coords, offsets, closed))
-    })?;
-    let graph = detached(py, || circlecut::borders(coords, &offsets, closed))?;
-    let wide = |values: &[usize]| values.iter().map(|&v| v as i64).collect::<Vec<i64>>().into_pyarray(py);
-    Ok((
-        to_array(py, graph.coords)?,
-        wide(&graph.offsets),
-        graph.closed.into_pyarray(py),
-        graph.uses.iter().map(|&(border, _)| border as i64).collect::<Vec<i64>>().into_pyarray(py),
-        graph.uses.iter().map(|&(_, forward)| forward).collect::<Vec<bool>>().into_pyarray(py),
-        wide(&graph.use_offsets),
-        graph.in_graph.into_pyarray(py),
-    ))
+/// The shared-border graph of a collection of curves (`circlecut::borders`), held by the core: its
+/// borders and uses as arrays, and the curves rebuilt from smoothed borders.
+#[pyclass(frozen, name = "Borders", module = "circlecut._native")]
+struct PyBorders {
+    inner: circlecut::Borders,
+}
+
+/// Ragged points as numpy: the coordinates and the offsets that cut them.
+type RaggedArrays<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<i64>>);
+
+fn wide(values: impl Iterator<Item = usize>) -> Vec<i64> {
+    values.map(|v| v as i64).collect()
+}
+
+#[pymethods]
+impl PyBorders {
+    /// The graph of the curves (ragged `coords` cut by `offsets`), closed where `closed`.
+    #[new]
+    fn new(
+        py: Python<'_>,
+        coords: PyReadonlyArray2<'_, f64>,
+        offsets: PyReadonlyArray1<'_, i64>,
+        closed: PyReadonlyArray1<'_, bool>,
+    ) -> PyResult<Self> {
+        let (coords, offsets, closed) = guard(py, || {
+            let coords = points_of(py, &coords)?;
+            let offsets = counts(py, &offsets, "offsets")?;
+            let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
+            Ok((coords, offsets, closed))
+        })?;
+        let inner = detached(py, || circlecut::borders(coords, &offsets, closed))?;
+        Ok(PyBorders { inner })
+    }
+
+    /// Every border's vertices, one after the other.
+    #[getter]
+    fn coords<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        to_array(py, self.inner.coords.clone())
+    }
+
+    /// Where each border starts in `coords`, and one past the last.
+    #[getter]
+    fn offsets<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        wide(self.inner.offsets.iter().copied()).into_pyarray(py)
+    }
+
+    /// Whether each border is a loop.
+    #[getter]
+    fn closed<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.inner.closed.clone().into_pyarray(py)
+    }
+
+    /// The border of each use, curve after curve.
+    #[getter]
+    fn use_borders<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        wide(self.inner.uses.iter().map(|&(border, _)| border)).into_pyarray(py)
+    }
+
+    /// Whether each use runs its border forward.
+    #[getter]
+    fn use_forward<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.inner.uses.iter().map(|&(_, forward)| forward).collect::<Vec<bool>>().into_pyarray(py)
+    }
+
+    /// Where each curve's uses start, and one past the last curve's.
+    #[getter]
+    fn use_offsets<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        wide(self.inner.use_offsets.iter().copied()).into_pyarray(py)
+    }
+
+    /// Whether each curve is in the graph.
+    #[getter]
+    fn in_graph<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.inner.in_graph.clone().into_pyarray(py)
+    }
+
+    /// Every curve rebuilt from the smoothed borders (ragged `smoothed` cut by `offsets`), ragged.
+    fn rebuild<'py>(
+        &self,
+        py: Python<'py>,
+        smoothed: PyReadonlyArray2<'py, f64>,
+        offsets: PyReadonlyArray1<'py, i64>,
+        closed: PyReadonlyArray1<'py, bool>,
+    ) -> PyResult<RaggedArrays<'py>> {
+        let (smoothed, offsets, closed) = guard(py, || {
+            let smoothed = points_of(py, &smoothed)?;
+            let offsets = counts(py, &offsets, "offsets")?;
+            let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
+            Ok((smoothed, offsets, closed))
+        })?;
+        let (points, cuts) = detached(py, || self.inner.rebuild(smoothed, &offsets, closed))?;
+        Ok((to_array(py, points)?, wide(cuts.into_iter()).into_pyarray(py)))
+    }
 }
 
 /// Whole numbers >= 0 from an int64 array, named by `what` and the index when one is negative.
@@ -685,6 +742,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<PyScheme>()?;
     m.add_class::<PyRequest>()?;
+    m.add_class::<PyBorders>()?;
     m.add_function(wrap_pyfunction!(registry, m)?)?;
     m.add_function(wrap_pyfunction!(error_templates, m)?)?;
     m.add_function(wrap_pyfunction!(padded, m)?)?;
@@ -693,7 +751,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fit_arcs, m)?)?;
     m.add_function(wrap_pyfunction!(touch_points, m)?)?;
     m.add_function(wrap_pyfunction!(crossings, m)?)?;
-    m.add_function(wrap_pyfunction!(borders, m)?)?;
     m.add_function(wrap_pyfunction!(level_distance, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     Ok(())

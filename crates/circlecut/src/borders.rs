@@ -113,6 +113,55 @@ pub fn borders(coords: &[Point], offsets: &[usize], closed: &[bool]) -> Result<B
     Ok(builder.graph.without_unused())
 }
 
+impl Borders {
+    /// Every curve rebuilt from its borders once they are smoothed (border `k`'s new points are
+    /// `smoothed[smoothed_offsets[k]..smoothed_offsets[k + 1]]`): borders end to end, each junction
+    /// once, reversed where the curve runs backward; a closed curve does not repeat its first point,
+    /// and a curve outside the graph comes out empty. Ragged, as the input was.
+    pub fn rebuild(
+        &self,
+        smoothed: &[Point],
+        smoothed_offsets: &[usize],
+        closed: &[bool],
+    ) -> Result<(Vec<Point>, Vec<usize>), Error> {
+        let borders = crate::engine::check::check_offsets(smoothed_offsets, smoothed.len())?;
+        if borders != self.closed.len() || closed.len() != self.in_graph.len() {
+            return Err(Error::BadOffsets {
+                index: 0,
+                reason: format!(
+                    "the graph has {} borders and {} curves, got {borders} smoothed borders and {} closed flags",
+                    self.closed.len(),
+                    self.in_graph.len(),
+                    closed.len()
+                ),
+            });
+        }
+        let mut out = Vec::with_capacity(smoothed.len() * 2);
+        let mut offsets = Vec::with_capacity(closed.len() + 1);
+        offsets.push(0);
+        for (curve, &is_closed) in closed.iter().enumerate() {
+            let start = out.len();
+            let uses = &self.uses[self.use_offsets[curve]..self.use_offsets[curve + 1]];
+            for &(border, forward) in uses {
+                let points = &smoothed[smoothed_offsets[border]..smoothed_offsets[border + 1]];
+                // After the first border, an open border's first point is the last one's end.
+                let skip = usize::from(out.len() > start && !self.closed[border]);
+                if forward {
+                    out.extend(points.iter().skip(skip).copied());
+                } else {
+                    out.extend(points.iter().rev().skip(skip).copied());
+                }
+            }
+            let one_loop = uses.len() == 1 && self.closed[uses[0].0];
+            if is_closed && !one_loop && out.len() > start {
+                out.pop();
+            }
+            offsets.push(out.len());
+        }
+        Ok((out, offsets))
+    }
+}
+
 /// The curves with `points` added, each inside the segment that starts at its coordinate index, in
 /// order along it; a point already there is not added again.
 fn with_points(
@@ -399,10 +448,12 @@ mod tests {
     fn check(curves: &[Vec<(f64, f64)>], closed: &[bool]) -> Borders {
         let (coords, offsets) = batch(curves);
         let graph = borders(&coords, &offsets, closed).unwrap();
+        let (again, again_offsets) = graph.rebuild(&graph.coords, &graph.offsets, closed).unwrap();
         for i in 0..curves.len() {
             assert!(graph.in_graph[i], "curve {i} left out");
             let points = &coords[offsets[i]..offsets[i + 1]];
             assert!(same_curve(&rebuilt(&graph, i, closed[i]), points, closed[i]), "curve {i} not rebuilt");
+            assert_eq!(&again[again_offsets[i]..again_offsets[i + 1]], rebuilt(&graph, i, closed[i]).as_slice());
         }
         graph
     }
