@@ -10,6 +10,12 @@ pub(crate) type Bounds = [f64; 4];
 /// Children per node: wide nodes keep the tree shallow and its arrays small.
 const NODE: usize = 16;
 
+use crate::kernel::threads::Threads;
+
+/// Trees of fewer items than this find their pairs on one thread: below it, handing work to other
+/// threads costs more than it saves.
+const PARALLEL_ITEMS: usize = 1 << 15;
+
 /// A static R-tree over a list of boxes, queried by box.
 pub(crate) struct BoxTree {
     /// Every node's box, the leaves (the items in Hilbert order) first, then each level up to the root.
@@ -73,14 +79,46 @@ impl BoxTree {
     /// Calls `found` once with every pair of items whose boxes meet (touching counts), in no set
     /// order. Leaves are taken a node (16 items) at a time: one descent finds the nodes of boxes
     /// near a whole node, which is what makes the self-join cheaper than a query per item.
+    #[cfg(test)]
     pub(crate) fn pairs(&self, mut found: impl FnMut(usize, usize)) {
+        let Some(&nodes_end) = self.level_ends.get(1) else { return };
+        self.pairs_of_nodes(self.level_ends[0]..nodes_end, &mut found);
+    }
+
+    /// What `keep` makes of every pair of items whose boxes meet (a pair it returns `None` for is
+    /// left out), in an order that depends only on the boxes. A large tree shares its leaves' nodes
+    /// among every core ([`Threads::Auto`]); the result is the same.
+    pub(crate) fn collect_pairs<T: Send>(&self, keep: impl Fn(usize, usize) -> Option<T> + Sync) -> Vec<T> {
+        use rayon::prelude::*;
+        let Some(&nodes_end) = self.level_ends.get(1) else { return Vec::new() };
         let leaves = self.level_ends[0];
-        if leaves == 0 {
-            return;
+        let run = |nodes: std::ops::Range<usize>| {
+            let mut out = Vec::new();
+            self.pairs_of_nodes(nodes, &mut |a, b| out.extend(keep(a, b)));
+            out
+        };
+        if leaves < PARALLEL_ITEMS {
+            return run(leaves..nodes_end);
         }
+        Threads::Auto.install(|parallel| {
+            if !parallel {
+                return run(leaves..nodes_end);
+            }
+            // Many more chunks than threads, so that a crowded part of the map does not hold the rest up.
+            let size = (nodes_end - leaves).div_ceil(8 * rayon::current_num_threads()).max(1);
+            let starts: Vec<usize> = (leaves..nodes_end).step_by(size).collect();
+            let parts: Vec<Vec<T>> =
+                starts.into_par_iter().map(|first| run(first..(first + size).min(nodes_end))).collect();
+            parts.into_iter().flatten().collect()
+        })
+    }
+
+    /// The pairs of [`BoxTree::pairs`] whose first item lies in one of the leaves' nodes `nodes`.
+    fn pairs_of_nodes(&self, nodes: std::ops::Range<usize>, found: &mut impl FnMut(usize, usize)) {
+        let leaves = self.level_ends[0];
         let mut stack = Vec::new();
         let mut near = Vec::new();
-        for node in leaves..self.level_ends[1] {
+        for node in nodes {
             let first = self.index[node];
             let last = (first + NODE).min(leaves);
             for p in first..last {
@@ -237,19 +275,26 @@ mod tests {
     fn pairs_are_exactly_the_boxes_that_meet_each_once() {
         let mut random = crate::testing::Lcg(5);
         let mut next = |scale: f64| ((random.next_u64() >> 11) as f64 / (1u64 << 53) as f64) * scale;
-        for n in [0, 1, 2, 16, 17, 300, 1000] {
+        for n in [0, 1, 2, 16, 17, 300, 1000, 40_000] {
+            let side = if n > 1000 { 2000.0 } else { 100.0 };
             let items: Vec<Bounds> = (0..n)
                 .map(|_| {
-                    let (x, y) = (next(100.0), next(100.0));
+                    let (x, y) = (next(side), next(side));
                     [x, y, x + next(8.0), y + next(8.0)]
                 })
                 .collect();
             let mut found = Vec::new();
             BoxTree::new(&items).pairs(|a, b| found.push((a.min(b), a.max(b))));
             let count = found.len();
+            let tree = BoxTree::new(&items);
+            let collected = tree.collect_pairs(|a, b| Some((a.min(b), a.max(b))));
+            assert_eq!(collected, found, "collected pairs (on every core when many) in the order pairs() gives them");
             found.sort_unstable();
             found.dedup();
             assert_eq!(found.len(), count, "a pair twice among {n} items");
+            if n > 1000 {
+                continue; // all pairs by brute force would take too long; the smaller sizes check it
+            }
             let brute: Vec<(usize, usize)> = (0..n)
                 .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
                 .filter(|&(a, b)| meets(items[a], items[b]))

@@ -118,7 +118,14 @@ fn find(
             }
         };
         match changed {
-            None => BoxTree::new(&boxes).pairs(test),
+            None => {
+                let tree = BoxTree::new(&boxes);
+                let pairs = tree.collect_pairs(|k, j| {
+                    let (s, t) = (&members[k], &members[j]);
+                    (meet(s, t) && !allowed(s, t, &info)).then(|| (s.curve.min(t.curve), s.curve.max(t.curve)))
+                });
+                found.extend(pairs);
+            }
             Some(changed) => {
                 // A tree of the changed segments only (few, after a round of the validity guard),
                 // queried by every segment of the group.
@@ -177,24 +184,25 @@ fn segments_of<'a>(coords: &[Point], offsets: &[usize], closed: &'a [bool]) -> (
 pub(crate) fn contact_points(coords: &[Point], offsets: &[usize], closed: &[bool]) -> Vec<(usize, Point)> {
     let (segments, _) = segments_of(coords, offsets, closed);
     let boxes: Vec<Bounds> = segments.iter().map(bounds).collect();
-    let mut found = Vec::new();
-    BoxTree::new(&boxes).pairs(|k, j| {
+    let tree = BoxTree::new(&boxes);
+    let found = tree.collect_pairs(|k, j| {
         let (s, t) = (&segments[k], &segments[j]);
         let (o1, o2) = (orient(s.a, s.b, t.a), orient(s.a, s.b, t.b));
         let (o3, o4) = (orient(t.a, t.b, s.a), orient(t.a, t.b, s.b));
+        let mut points = Vec::new();
         if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
             let point = crossing_point((s.a, s.b), (t.a, t.b));
-            found.push((s.at, point));
-            found.push((t.at, point));
-            return;
-        }
-        for (end, side, on) in [(t.a, o1, s), (t.b, o2, s), (s.a, o3, t), (s.b, o4, t)] {
-            if side == 0.0 && end != on.a && end != on.b && within(end, on.a, on.b) {
-                found.push((on.at, end));
+            points.extend([(s.at, point), (t.at, point)]);
+        } else {
+            for (end, side, on) in [(t.a, o1, s), (t.b, o2, s), (s.a, o3, t), (s.b, o4, t)] {
+                if side == 0.0 && end != on.a && end != on.b && within(end, on.a, on.b) {
+                    points.push((on.at, end));
+                }
             }
         }
+        (!points.is_empty()).then_some(points)
     });
-    found
+    found.into_iter().flatten().collect()
 }
 
 /// Where two segments that cross properly cross, computed from the segments as sets: the same
