@@ -1,6 +1,6 @@
 """The arc graph of a collection of curves, so that shared borders stay shared (docs/topology.md).
 
-The core builds it (``circlecut::borders``) by hashing vertices: *nodes* are the points where curves
+The core builds it (``circlecut::borders``) by matching vertices exactly: *nodes* are the points where curves
 stop running together (a line's ends; a vertex whose neighbours differ between the curves through
 it), and *arcs* are the pieces of the curves between nodes, each read once. Each curve is then the
 sequence of arcs it runs along, each forward or backward. A ring with no node at all is one closed

@@ -2,8 +2,8 @@
 //! two polygons share is smoothed once and both get the same points (docs/topology.md §1).
 //!
 //! Vertices are one when their coordinates are exactly equal (`-0.0` and `0.0` alike), found by
-//! hashing, in `O(n)`. A *junction* is a vertex where curves stop running together: an end of a
-//! line, or a vertex whose two neighbours are not the same pair on every curve through it (three or
+//! sorting them, in `O(n log n)` whatever the coordinates. A *junction* is a vertex where curves
+//! stop running together: an end of a line, or a vertex whose two neighbours are not the same pair on every curve through it (three or
 //! more neighbours, or a spike). *Borders* are the pieces of the curves between junctions; a ring
 //! with no junction on it is one closed border (a *loop*), shared whole by every ring that runs round
 //! the same vertices (an island and the lake around it).
