@@ -1,6 +1,7 @@
 """Public data for the tests, fetched from the npm registry the first time it is needed and cached
-under out/data (never committed): Natural Earth's countries as TopoJSON (world-atlas) and the
-bootstrap-icons SVG set. Versions are pinned, so that every run measures the same data.
+under out/data (never committed): Natural Earth's countries as TopoJSON (world-atlas), the US
+Census Bureau's counties and states as TopoJSON (us-atlas), and the bootstrap-icons SVG set.
+Versions are pinned, so that every run measures the same data.
 
 The decoding here is written for the tests, apart from circlecut's own readers: a test of a reader
 must not prepare its input with that reader.
@@ -19,7 +20,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).parents[1]
 CACHE = ROOT / "out" / "data"
-PACKAGES = {"world-atlas": "2.0.2", "bootstrap-icons": "1.13.2"}
+PACKAGES = {"world-atlas": "2.0.2", "us-atlas": "3.0.1", "bootstrap-icons": "1.13.2"}
 
 
 def package(name: str) -> Path:
@@ -49,9 +50,25 @@ def topology(resolution: str) -> dict:
     return json.loads((package("world-atlas") / f"countries-{resolution}.json").read_text())
 
 
+def us_topology(name: str) -> dict:
+    """us-atlas's ``name`` ("counties": 3,231 polygons, "states": 56) at 1:10m as parsed TopoJSON;
+    the counties file holds the states and the nation too."""
+    return json.loads((package("us-atlas") / f"{name}-10m.json").read_text())
+
+
 def countries(resolution: str) -> dict:
     """world-atlas's countries as a GeoJSON FeatureCollection, decoded from its TopoJSON here."""
-    topo = topology(resolution)
+    return features(topology(resolution), "countries")
+
+
+def us(name: str) -> dict:
+    """us-atlas's counties or states as a GeoJSON FeatureCollection, decoded from its TopoJSON here.
+    Rings that quantisation collapsed below 4 positions (a few islets) are dropped, as GeoJSON asks."""
+    return features(us_topology(name), name)
+
+
+def features(topo: dict, name: str) -> dict:
+    """The polygons of object ``name`` of a quantised TopoJSON document as a GeoJSON FeatureCollection."""
     scale, translate = topo["transform"]["scale"], topo["transform"]["translate"]
     arcs = []
     for arc in topo["arcs"]:
@@ -62,23 +79,27 @@ def countries(resolution: str) -> dict:
             points.append([x * scale[0] + translate[0], y * scale[1] + translate[1]])
         arcs.append(points)
 
-    def ring(indices: list[int]) -> list[list[float]]:
-        out: list[list[float]] = []
-        for i in indices:
-            piece = arcs[i] if i >= 0 else arcs[~i][::-1]
-            out.extend(piece if not out else piece[1:])
+    def rings(indices: list[list[int]]) -> list[list[list[float]]]:
+        out = []
+        for ring in indices:
+            points: list[list[float]] = []
+            for i in ring:
+                piece = arcs[i] if i >= 0 else arcs[~i][::-1]
+                points.extend(piece if not points else piece[1:])
+            if len(points) >= 4:
+                out.append(points)
         return out
 
-    features = []
-    for geometry in topo["objects"]["countries"]["geometries"]:
+    collection = []
+    for geometry in topo["objects"][name]["geometries"]:
         kind = geometry["type"]
         if kind == "Polygon":
-            coordinates = [ring(r) for r in geometry["arcs"]]
+            coordinates = rings(geometry["arcs"])
         elif kind == "MultiPolygon":
-            coordinates = [[ring(r) for r in polygon] for polygon in geometry["arcs"]]
+            coordinates = [kept for polygon in geometry["arcs"] if (kept := rings(polygon))]
         else:
             continue
-        features.append(
+        collection.append(
             {
                 "type": "Feature",
                 "id": geometry.get("id"),
@@ -86,7 +107,7 @@ def countries(resolution: str) -> dict:
                 "geometry": {"type": kind, "coordinates": coordinates},
             }
         )
-    return {"type": "FeatureCollection", "features": features}
+    return {"type": "FeatureCollection", "features": collection}
 
 
 def borders(resolution: str) -> dict:

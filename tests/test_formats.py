@@ -355,3 +355,37 @@ def test_an_svg_drawing_in_one_command_with_corners_kept_and_levels_by_tolerance
     corners = world([[10, 10], [40, 10], [40, 30], [10, 30]], rotation(30), LAYER)
     for corner in corners:  # the rectangle's right angles stay sharp
         assert np.hypot(*(box.points - corner).T).min() <= 1e-12 * 300
+
+
+#: A lens of two arcs between the nodes (0, 0) and (4, 0): at 3 levels dlg4 (which overshoots) takes
+#: the upper arc below the straight one, 0.016 under it (found by a seeded search and rounded).
+LENS = {
+    "type": "Topology",
+    "arcs": [[[0, 0], [2, 0], [4, 0]], [[4, 0], [3, 0.02], [2, 0.45], [1, 0.33], [0, 0]]],
+    "objects": {"lens": {"type": "Polygon", "arcs": [[0, 1]]}},
+}
+
+
+def test_topojson_arcs_are_kept_from_crossing_one_another():
+    kept = formats.read(json.dumps(LENS), "topojson")
+    circlecut.smooth(kept, "dlg4", 3, on_invalid="keep")
+    assert np.asarray(kept.curves[1].points)[1:-1, 1].min() < -0.01
+    guarded = formats.read(json.dumps(LENS), "topojson")
+    circlecut.smooth(guarded, "dlg4", 3)
+    assert np.asarray(guarded.curves[1].points)[1:-1, 1].min() > 0
+    with pytest.raises(circlecut.InputError, match=r"arc 0 \(lens: Polygon ring 0\): smoothed, it crosses arc 1"):
+        circlecut.smooth(formats.read(json.dumps(LENS), "topojson"), "dlg4", 3, on_invalid="raise")
+
+
+def test_topojson_rings_that_quantisation_collapsed_are_padded_in_geojson():
+    """A ring of one arc of two equal positions, as us-atlas's counties hold a few: written in GeoJSON
+    with the 4 positions a ring needs, as topojson-client writes it, so that every reader takes it."""
+    topology = {
+        "type": "Topology",
+        "arcs": [[[0, 0], [4, 0], [4, 4], [0, 0]], [[9, 9], [9, 9]]],
+        "objects": {"a": {"type": "MultiPolygon", "arcs": [[[0]], [[1]]]}},
+    }
+    collection = json.loads(formats.convert(formats.read(json.dumps(topology), "topojson"), "geojson"))
+    polygons = collection["features"][0]["geometry"]["coordinates"]
+    assert polygons[0][0] == [[0, 0], [4, 0], [4, 4], [0, 0]]
+    assert polygons[1][0] == [[9, 9]] * 4

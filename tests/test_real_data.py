@@ -1,5 +1,6 @@
 """circlecut on public data, as a GIS or design user would try it: Natural Earth's countries (npm
-world-atlas) and the bootstrap-icons set, fetched at test time and cached under out/data.
+world-atlas), the US Census Bureau's counties and states (npm us-atlas) and the bootstrap-icons set,
+fetched at test time and cached under out/data.
 
 What is measured is what such a user checks: shared borders still shared (GEOS's coverage validator:
 no polygon gains an invalid edge), valid polygons still valid, lines still simple and apart, files
@@ -110,6 +111,72 @@ def test_a_topology_smoothed_arc_by_arc_keeps_every_border(world110):
     assert not (defect_out & ~defect_in).any() and not (valid_in & ~valid_out).any()
     again = json.loads(document.write())
     assert len(again["arcs"]) == len(topology["arcs"]) and "transform" not in again
+
+
+@pytest.fixture(scope="module")
+def us_counties():
+    document = realdata.us("counties")
+    return document, _defects(_geometries(document))
+
+
+def _gaps(geometries):
+    """The holes of the union of a map's polygons (each made valid first): gaps between neighbours."""
+    union = shapely.union_all(shapely.make_valid(geometries))
+    return [hole for part in shapely.get_parts(union) if part.geom_type == "Polygon" for hole in part.interiors]
+
+
+@pytest.mark.parametrize("settings", [{"levels": 3}, {"tolerance": 0.05}, {"tolerance": 0.05, "keep_corners": 100}])
+def test_us_counties_keep_their_borders_beside_counties_invalid_in_the_input(us_counties, settings):
+    """3,231 counties on the GeoJSON route, 22 of them invalid as given (rings that run back along
+    themselves): no gap opens between neighbours, no valid county becomes invalid, and only the
+    invalid ones and the counties touching them gain a coverage defect (an overlap the input already
+    had, now noded; measured: 9 of them at 3 levels)."""
+    document, (defect_in, valid_in) = us_counties
+    before = _geometries(document)
+    out = circlecut.smooth(document, "lian4", **settings)
+    after = _geometries(out)
+    assert len(after) == len(before) == 3231
+    defect_out, valid_out = _defects(after)
+    new_invalid = np.flatnonzero(valid_in & ~valid_out)
+    assert new_invalid.size == 0, f"{new_invalid.size} valid counties became invalid, e.g. {new_invalid[0]}"
+    _, touching = shapely.STRtree(before).query(before[~valid_in], predicate="intersects")
+    near_invalid = np.zeros(len(before), bool)
+    near_invalid[touching] = True
+    new_defects = np.flatnonzero(defect_out & ~defect_in & ~near_invalid)
+    assert new_defects.size == 0, f"{new_defects.size} counties' borders broke, e.g. {new_defects[0]}"
+    assert len(_gaps(before)) <= 1 and len(_gaps(after)) <= len(_gaps(before))
+
+
+def test_us_counties_by_tolerance_are_kept_valid_by_the_guard_not_by_luck(us_counties):
+    document, (_, valid_in) = us_counties
+    kept = _geometries(circlecut.smooth(document, "lian4", tolerance=0.05, on_invalid="keep"))
+    assert (valid_in & ~shapely.is_valid(kept)).sum() >= 3  # measured: 7, crossing themselves or too short
+    with pytest.raises(circlecut.InputError, match=r"feature \d+: .*: smoothed, it crosses"):
+        circlecut.smooth(document, "lian4", tolerance=0.05, on_invalid="raise")
+
+
+@pytest.mark.parametrize("settings", [{"levels": 3}, {"tolerance": 0.05}])
+def test_us_states_keep_every_border(settings):
+    document = realdata.us("states")
+    _check((document, _defects(_geometries(document))), scheme="lian4", **settings)
+
+
+def test_us_counties_as_topojson_keep_every_border():
+    """The TopoJSON route: the counties before and after, both as circlecut writes them in GeoJSON
+    (rings that quantisation collapsed padded to 4 positions, as topojson-client does)."""
+    from circlecut import formats
+
+    def counties(document):
+        collection = json.loads(formats.convert(document, "geojson"))
+        return _geometries({"features": collection["features"][:3231]})
+
+    topology = json.dumps(realdata.us_topology("counties"))
+    before = counties(formats.read(topology, "topojson"))
+    document = formats.read(topology, "topojson")
+    circlecut.smooth(document, "lian4", tolerance=0.05)
+    (defect_in, valid_in), (defect_out, valid_out) = _defects(before), _defects(counties(document))
+    assert len(before) == 3231 and valid_in.sum() > 3100
+    assert not (valid_in & ~valid_out).any() and not (defect_out & ~defect_in).any()
 
 
 def test_borders_as_lines_stay_simple_and_meet_only_where_they_met():

@@ -119,17 +119,20 @@ class TopoDocument(Document):
             loop = len(arc) >= 4 and np.array_equal(arc[0], arc[-1]) and ends[i] == 2 and bool(only_rings[i])
             points = arc[:-1] if loop else arc
             label = f"arc {i}" + (f" ({first[i]})" if first[i] else "")
-            curves.append(Curve(points.copy(), loop, where=label))
+            # The arcs are one planar graph: smoothed, none may cross another (nor close a ring up).
+            curves.append(Curve(points.copy(), loop, where=label, group=0))
         return curves
 
     def _ring_curves(self) -> list[Curve]:
         curves = []
-        for _, rings, where, polygonal in self._parts:
+        for group, (_, rings, where, polygonal) in enumerate(self._parts):
             part = "ring" if polygonal else "line"
             for k, ring in enumerate(rings):
                 points = self._stitch(ring)
                 closed = polygonal and len(points) >= 4 and np.array_equal(points[0], points[-1])
-                curves.append(Curve(points[:-1] if closed else points, bool(closed), where=f"{where} {part} {k}"))
+                curves.append(
+                    Curve(points[:-1] if closed else points, bool(closed), where=f"{where} {part} {k}", group=group)
+                )
         return curves
 
     def _stitch(self, ring: list[int], arcs: list[np.ndarray] | None = None) -> np.ndarray:
@@ -191,7 +194,7 @@ class TopoDocument(Document):
         curves = iter(self.curves) if not self._topology else None
         features = []
 
-        def rings_of(rings: list[list[int]]) -> list[list[list[float]]]:
+        def rings_of(rings: list[list[int]], polygon: bool) -> list[list[list[float]]]:
             out = []
             for ring in rings:
                 if curves is not None:
@@ -200,7 +203,12 @@ class TopoDocument(Document):
                     points = np.vstack([points, points[:1]]) if curve.closed else points
                 else:
                     points = self._stitch(ring, arcs)
-                out.append(points.tolist())
+                positions = points.tolist()
+                # A ring that quantisation collapsed keeps its place, padded with its first position
+                # to the 4 GeoJSON asks for (as topojson-client does), so that readers accept it.
+                while polygon and positions and len(positions) < 4:
+                    positions.append(positions[0])
+                out.append(positions)
             return out
 
         parts = {id(g): rings for g, rings, _, _ in self._parts}
@@ -217,7 +225,7 @@ class TopoDocument(Document):
                 if transform:
                     coordinates = _decoded_position(coordinates, transform, kind == "MultiPoint")
                 return {"type": kind, "coordinates": coordinates}
-            flat = rings_of(parts[id(geometry)])
+            flat = rings_of(parts[id(geometry)], kind in ("Polygon", "MultiPolygon"))
             return {"type": kind, "coordinates": _nest_positions(flat, geometry)}
 
         for geometry in _object_geometries(self._data["objects"]):
