@@ -255,6 +255,36 @@ def test_gcode_is_read_back_by_pygcode_and_ends_where_it_starts(tmp_path):
     assert _polyline_distance(np.array(cut), _reference(), True).max() <= 0.01 + 1e-5
 
 
+@pytest.mark.parametrize(
+    "name, text",
+    [
+        (
+            "map.topojson",
+            '{"type": "Topology", "arcs": [[[0, 0], [40, 0], [50, 30], [10, 40], [0, 0]]],'
+            ' "objects": {"p\\rG0 Z-50\\r(": {"type": "Polygon", "arcs": [[0]]}}}',
+        ),
+        ("drawing.svg", '<svg xmlns="http://www.w3.org/2000/svg"><polygon id="p&#13;G0 Z-50&#13;)" points="0,0 40,0 50,30 10,40"/></svg>'),
+    ],
+)
+def test_names_from_the_input_cannot_put_a_command_into_gcode(tmp_path, name, text):
+    """A carriage return in a name would end its comment on some controllers, and the line after it
+    would run: G0 Z-50, a rapid plunge. Comments keep printable ASCII only, and no parenthesis."""
+    pygcode = pytest.importorskip("pygcode")
+    source, out = tmp_path / name, tmp_path / "out.gcode"
+    source.write_text(text)
+    result = _cli("smooth", source, "-o", out, "--arcs", "--tolerance", "0.01")
+    assert result.returncode == 0, result.stderr
+    lines = out.read_bytes().split(b"\n")
+    assert all(32 <= byte < 127 for line in lines for byte in line), "only printable ASCII"
+    comments = [line for line in lines if line.startswith(b"(")]
+    assert any(b"G0 Z-50" in line for line in comments)  # the name is kept, as a comment
+    for line in lines:
+        if line.startswith(b"("):
+            assert line.endswith(b")") and line.count(b"(") == line.count(b")") == 1
+            assert not pygcode.Line(line.decode()).block.gcodes
+    assert not any(b"Z-50" in line for line in lines if not line.startswith(b"("))
+
+
 def test_wkt_curves_name_every_arc_by_three_points_on_it(tmp_path):
     out = tmp_path / "out.wkt"
     result = _cli("smooth", _doc(tmp_path), "-o", out, "--arcs", "--tolerance", "0.01")

@@ -99,6 +99,7 @@ LAYERS = [
     {"circlecut.errors", "circlecut._native"},
     {
         "circlecut._checks",
+        "circlecut.ragged",
         "circlecut.options",
         "circlecut.accuracy",
         "circlecut.corners",

@@ -213,6 +213,43 @@ def test_many_thread_counts_leave_a_bounded_number_of_threads():
     )
 
 
+FORKED = """
+import concurrent.futures, multiprocessing, sys
+import numpy as np
+import circlecut
+
+curve = np.random.default_rng(0).normal(size=(200_000, 2))
+
+def smoothed(_):
+    return circlecut.subdivide(curve, "chaikin", 2).sum()  # large enough to run on the pool
+
+if __name__ == "__main__":
+    here = smoothed(0)  # the parent's pools start here; forked children inherit them, threadless
+    fork = multiprocessing.get_context("fork")
+    with fork.Pool(2) as pool:
+        assert pool.map(smoothed, range(4)) == [here] * 4
+    with concurrent.futures.ProcessPoolExecutor(2, mp_context=fork) as executor:
+        assert list(executor.map(smoothed, range(4))) == [here] * 4
+    print("ok")
+"""
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="fork is the default start method on Linux")
+def test_children_forked_after_the_pool_has_run_smooth_as_the_parent_does(tmp_path):
+    script = tmp_path / "forked.py"
+    script.write_text(FORKED)
+    run = subprocess.Popen(
+        [sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+    )
+    try:
+        out, err = run.communicate(timeout=120)  # a few seconds when it works; forever when it hangs
+    except subprocess.TimeoutExpired:
+        os.killpg(run.pid, signal.SIGKILL)  # the script and the children it forked
+        run.communicate()
+        pytest.fail("a child forked after the pool had run hung")
+    assert run.returncode == 0 and out.strip() == "ok", err[-2000:]
+
+
 # -- the command line against hostile input ----------------------------------------------------
 
 TRIANGLE = "[[0,0],[4,0],[0,3]]"
@@ -246,6 +283,13 @@ HOSTILE = [
     ("bad.csv", "x,y\n0,0\n4,0\na,3\n", [], "CSV line 4"),
     ("bad.topojson", '{"type":"Topology","objects":{"a":{"type":"Polygon","arcs":[[5]]}},"arcs":[]}', [], "arc"),
     ("arcs.topojson", '{"type":"Topology","objects":{},"arcs":[[[0,"x"]]]}', [], "TopoJSON"),
+    # A name with an escape sequence (it would clear the screen) is spelled out, not sent to the terminal.
+    (
+        "esc.topojson",
+        '{"type":"Topology","objects":{"\\u001b[2J":{"type":"Polygon","arcs":[[5]]}},"arcs":[]}',
+        [],
+        "\\x1b[2J: Polygon",
+    ),
     ("t1.json", TRIANGLE, ["--levels", "1e21"], "invalid int value: '1e21'"),
     ("t2.json", TRIANGLE, ["--levels", "99999999999999999999999"], "is too many: at most 64"),
     ("t3.json", TRIANGLE, ["--levels", "40"], "over the budget of 50000000 points"),
@@ -278,6 +322,7 @@ def test_hostile_input_exits_2_with_one_line_and_leaves_the_old_output(tmp_path,
     )
     assert result.returncode == 2, (result.returncode, result.stderr)
     assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr, result.stderr
+    assert result.stderr[:-1].isprintable(), repr(result.stderr)
     assert message in result.stderr, result.stderr
     assert target.read_text() == "precious" and sorted(os.listdir(tmp_path)) == sorted([name, target.name])
 

@@ -4,7 +4,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -17,6 +17,7 @@ from .document import Curve
 from .errors import BadOffsetsError, InputError
 from .options import Options
 from .pipeline import Progress, Report, smooth_arrays
+from .ragged import Ragged
 from .schemes import NonlinearScheme, Scheme, resolve_scheme
 
 SchemeLike = str | Scheme | NonlinearScheme
@@ -161,7 +162,7 @@ def smooth_collection(
     progress: Progress | None = None,
     report: Report | None = None,
     shared: bool = True,
-) -> list[NDArray[np.float64]]:
+) -> Sequence[NDArray[np.float64]]:
     """The curves of one collection (a document, a GeoDataFrame) smoothed together: when ``shared``
     (a map, whose borders are shared) and ``options.topology``, every border two or more of them
     share is smoothed once (``arcgraph``);
@@ -185,13 +186,13 @@ def smooth_collection(
         progress=progress,
         report=report,
     )
-    return [coords[offsets[k] : offsets[k + 1]] for k in range(len(curves))]
+    return Ragged(coords, offsets)
 
 
 def _smooth_arcs(
     chosen: Scheme | NonlinearScheme,
     graph: arcgraph.ArcGraph,
-    curves: Sequence[NDArray[np.float64]],
+    curves: Ragged,
     flags: NDArray[np.bool_],
     options: Options,
     labels: Sequence[str | None] | None,
@@ -199,14 +200,13 @@ def _smooth_arcs(
     on_invalid: str,
     progress: Progress | None,
     report: Report | None,
-) -> list[NDArray[np.float64]]:
+) -> Sequence[NDArray[np.float64]]:
     """The arcs of the graph smoothed once each (open ones keep their end nodes), the curves rebuilt
     from them; curves outside the graph smoothed alone."""
-    names = [labels[i] if labels is not None and labels[i] else f"curve {i}" for i in range(len(curves))]
-    arc_names: list[str | None] = [None] * len(graph.arcs)
-    for i, uses in enumerate(graph.uses):
-        for arc, _ in uses or ():
-            arc_names[arc] = arc_names[arc] or f"{names[i]} (arc {arc})"
+
+    def name(i: int) -> str:
+        return (labels[i] if labels is not None else None) or f"curve {i}"
+
     corners = arcgraph.corner_positions(graph, curves, options.corners) if options.corners is not None else None
     arc_options = options.with_(keep_ends=True, corners=None) if corners is not None else options.with_(keep_ends=True)
     coords, offsets = smooth_arrays(
@@ -214,29 +214,45 @@ def _smooth_arcs(
         graph.arcs,
         graph.closed,
         arc_options,
-        labels=arc_names,
+        labels=_ArcNames(graph.first_users(), name),
         groups=[0] * len(graph.arcs),
         corners=corners,
         on_invalid=on_invalid,
         progress=progress,
         report=report,
     )
-    rebuilt = graph.curves(coords, offsets, flags)
-    alone = [i for i, curve in enumerate(rebuilt) if curve is None]
-    if alone:
-        coords, offsets = smooth_arrays(
-            chosen,
-            [curves[i] for i in alone],
-            flags[alone],
-            options,
-            labels=[names[i] for i in alone],
-            groups=[groups[i] for i in alone],
-            on_invalid=on_invalid,
-            report=report,
-        )
-        for k, i in enumerate(alone):
-            rebuilt[i] = coords[offsets[k] : offsets[k + 1]]
-    return [r if r is not None else np.zeros((0, 2)) for r in rebuilt]
+    rebuilt, outside = graph.rebuilt(Ragged(coords, offsets), flags)
+    alone = np.flatnonzero(outside).tolist()
+    if not alone:
+        return rebuilt
+    out: list[NDArray[np.float64]] = list(rebuilt)
+    coords, offsets = smooth_arrays(
+        chosen,
+        [curves[i] for i in alone],
+        flags[alone],
+        options,
+        labels=[name(i) for i in alone],
+        groups=[groups[i] for i in alone],
+        on_invalid=on_invalid,
+        report=report,
+    )
+    for k, i in enumerate(alone):
+        out[i] = coords[offsets[k] : offsets[k + 1]]
+    return out
+
+
+class _ArcNames(Sequence[str]):
+    """Each arc's name in errors and reports, made when asked for: its first curve's, and the arc
+    (``feature 3: Polygon ring 0 (arc 17)``)."""
+
+    def __init__(self, first_users: NDArray[np.int64], name: Callable[[int], str]):
+        self._first, self._name = first_users, name
+
+    def __len__(self) -> int:
+        return len(self._first)
+
+    def __getitem__(self, arc: int) -> str:  # type: ignore[override]
+        return f"{self._name(int(self._first[arc]))} (arc {arc})"
 
 
 def smooth_curves(

@@ -14,12 +14,13 @@ direction, so a curve that shares nothing is its own arc, and smooths exactly as
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import _native
+from .ragged import Ragged
 
 Points = NDArray[np.float64]
 #: One flag per curve (closed or not).
@@ -29,50 +30,78 @@ Flags = Sequence[bool] | NDArray[np.bool_]
 @dataclass
 class ArcGraph:
     """``arcs`` (vertices; a closed arc without repeating its first), which arcs are ``closed``
-    (smoothed round), and per curve its ``uses``: the arcs it runs along, in order, each with
-    ``True`` when forward; ``None`` for a curve outside the graph (it is smoothed alone). ``native``
-    is the core's graph (``_native.Borders``), which rebuilds the curves."""
+    (smoothed round), and ``native``, the core's graph (``_native.Borders``), which says per curve
+    which arcs it runs along and rebuilds the curves."""
 
-    arcs: list[Points]
+    arcs: Ragged
     closed: NDArray[np.bool_]
-    uses: list[list[tuple[int, bool]] | None]
     native: _native.Borders | None = None
+    _uses: list[list[tuple[int, bool]] | None] | None = field(default=None, repr=False)
+
+    @property
+    def uses(self) -> list[list[tuple[int, bool]] | None]:
+        """Per curve, the arcs it runs along, in order, each with ``True`` when forward; ``None`` for a
+        curve outside the graph (it is smoothed alone)."""
+        if self._uses is None:
+            native = self.native
+            if native is None:
+                return []
+            used, ways = native.use_borders.tolist(), native.use_forward.tolist()
+            cuts, in_graph = native.use_offsets.tolist(), native.in_graph.tolist()
+            self._uses = [
+                list(zip(used[cuts[i] : cuts[i + 1]], ways[cuts[i] : cuts[i + 1]])) if in_graph[i] else None
+                for i in range(len(in_graph))
+            ]
+        return self._uses
 
     def shares(self) -> bool:
         """Whether any arc is run along by two curves or any curve runs along two arcs."""
-        counts = np.zeros(len(self.arcs), dtype=np.int64)
-        for uses in self.uses:
-            if uses is None:
-                continue
-            if len(uses) > 1:
-                return True
-            for arc, _ in uses:
-                counts[arc] += 1
-        return bool((counts > 1).any())
+        if self.native is None:
+            return False
+        if (np.diff(self.native.use_offsets) > 1).any():
+            return True
+        return bool((np.bincount(self.native.use_borders, minlength=len(self.arcs)) > 1).any())
+
+    def first_users(self) -> NDArray[np.int64]:
+        """Per arc, the first curve that runs along it (every arc has one)."""
+        native = self.native
+        if native is None:
+            return np.zeros(0, dtype=np.int64)
+        owners = np.repeat(np.arange(len(native.in_graph), dtype=np.int64), np.diff(native.use_offsets))
+        arcs, first = np.unique(native.use_borders, return_index=True)
+        out = np.zeros(len(self.arcs), dtype=np.int64)
+        out[arcs] = owners[first]
+        return out
+
+    def rebuilt(self, smoothed: Ragged, closed: Flags) -> tuple[Ragged, NDArray[np.bool_]]:
+        """Every curve rebuilt from the smoothed arcs: arcs end to end, each junction once; a closed
+        curve does not repeat its first point. A curve outside the graph comes out empty; the flags
+        say which those are."""
+        if self.native is None:
+            empty = np.zeros(len(closed) + 1, dtype=np.int64)
+            return Ragged(np.zeros((0, 2)), empty), np.ones(len(closed), dtype=bool)
+        points, cuts = self.native.rebuild(smoothed.coords, smoothed.offsets, np.asarray(closed, dtype=bool))
+        return Ragged(points, cuts), ~self.native.in_graph
 
     def curves(self, coords: Points, offsets: NDArray[np.int64], closed: Flags) -> list[Points | None]:
         """Every curve rebuilt from the smoothed arcs (ragged ``coords`` cut by ``offsets``), None
-        where it is outside the graph: arcs end to end, each junction once; a closed curve does not
-        repeat its first point."""
-        if self.native is None:
-            return [None] * len(self.uses)
-        points, cuts = self.native.rebuild(
-            np.ascontiguousarray(coords, dtype=np.float64),
-            np.asarray(offsets, dtype=np.int64),
-            np.asarray(closed, dtype=bool),
-        )
-        return [None if self.uses[i] is None else points[cuts[i] : cuts[i + 1]] for i in range(len(self.uses))]
+        where it is outside the graph (``rebuilt`` as a list)."""
+        out, alone = self.rebuilt(Ragged(coords, offsets), closed)
+        return [None if alone[i] else curve for i, curve in enumerate(out)]
 
 
 def shared_graph(
     curves: Sequence[Points], closed: Flags, topology: bool, snap: float | None
-) -> tuple[ArcGraph, list[Points]] | None:
+) -> tuple[ArcGraph, Ragged] | None:
     """The arc graph of a collection whose borders are to stay shared (``topology``), and the curves as
     it sees them; None when no border is shared (each curve then goes alone): one curve, a non-finite
     point, or a graph in which nothing is shared."""
-    if not topology or len(curves) < 2 or not all(np.isfinite(c).all() for c in curves):
+    if not topology or len(curves) < 2:
         return None
-    graph, seen = build(curves, closed, snap)
+    ragged = Ragged.of(curves)
+    if not np.isfinite(ragged.coords).all():
+        return None
+    graph, seen = build(ragged, closed, snap)
     return (graph, seen) if graph.shares() else None
 
 
@@ -93,31 +122,17 @@ def corner_positions(
     return out
 
 
-def build(curves: Sequence[Points], closed: Flags, snap: float | None = None) -> tuple[ArcGraph, list[Points]]:
+def build(curves: Sequence[Points], closed: Flags, snap: float | None = None) -> tuple[ArcGraph, Ragged]:
     """The arc graph of ``curves`` (closed ones without their repeated first point), and the curves
     as the graph sees them (rounded to the grid of ``snap`` when it is given, repeats then dropped)."""
-    curves = [np.asarray(c, dtype=np.float64).reshape(-1, 2) for c in curves]
     flags = np.asarray(closed, dtype=bool)
     if snap is not None:
-        curves = [_snapped(c, snap, bool(flags[i])) for i, c in enumerate(curves)]
-    if not curves:
-        return ArcGraph([], np.zeros(0, dtype=bool), []), curves
-    coords = np.ascontiguousarray(np.concatenate(curves))
-    offsets = np.concatenate([[0], np.cumsum([len(c) for c in curves])]).astype(np.int64)
-    native = _native.Borders(coords, offsets, flags)
-    arc_coords, arc_offsets, loops = native.coords, native.offsets, native.closed
-    arcs = [arc_coords[arc_offsets[k] : arc_offsets[k + 1]] for k in range(len(loops))]
-    uses: list[list[tuple[int, bool]] | None] = []
-    used, ways, use_offsets, in_graph = (
-        native.use_borders.tolist(),
-        native.use_forward.tolist(),
-        native.use_offsets,
-        native.in_graph,
-    )
-    for i in range(len(curves)):
-        lo, hi = int(use_offsets[i]), int(use_offsets[i + 1])
-        uses.append(list(zip(used[lo:hi], ways[lo:hi])) if in_graph[i] else None)
-    return ArcGraph(arcs, loops, uses, native), curves
+        curves = [_snapped(np.asarray(c, dtype=np.float64).reshape(-1, 2), snap, bool(flags[i])) for i, c in enumerate(curves)]
+    ragged = Ragged.of(curves)
+    if not len(ragged):
+        return ArcGraph(Ragged.of([]), np.zeros(0, dtype=bool)), ragged
+    native = _native.Borders(ragged.coords, ragged.offsets, flags)
+    return ArcGraph(Ragged(native.coords, native.offsets), native.closed, native), ragged
 
 
 def _snapped(points: Points, snap: float, is_closed: bool) -> Points:

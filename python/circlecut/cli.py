@@ -41,7 +41,7 @@ class _Parser(argparse.ArgumentParser):
     """Usage errors as one line on stderr, exit status 2."""
 
     def error(self, message: str) -> NoReturn:
-        sys.stderr.write(f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        sys.stderr.write(f"{self.prog}: error: {_printable(message)} (see {self.prog} --help)\n")
         sys.exit(2)
 
 
@@ -392,11 +392,11 @@ def _smooth(args: argparse.Namespace) -> None:
     notes = getattr(document, "notes", None)
     if notes and not args.quiet:
         left = ", ".join(f"{count} {kind}{'s' if count > 1 else ''}" for kind, count in notes.items())
-        sys.stderr.write(f"circlecut: left as they are: {left}\n")
+        sys.stderr.write(f"circlecut: left as they are: {_printable(left)}\n")
     if report.held_back and not args.quiet:
         sys.stderr.write(
             f"circlecut: {report.held_back} of {report.jobs} curves or arcs held back below their level to stay "
-            f"valid (first: {report.held_back_labels[0]})\n"
+            f"valid (first: {_printable(report.held_back_labels[0])})\n"
         )
 
 
@@ -548,8 +548,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     return 0
 
 
+def _printable(text: str) -> str:
+    """``text`` on one line that a terminal shows as it is: whitespace runs as one space, and every
+    other control character (an escape sequence from a file's names, say) spelled out (``\\x1b``)."""
+    text = " ".join(str(text).split())
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 def _fail(message: str, status: int) -> int:
-    text = " ".join(str(message).split())
+    text = _printable(message)
     try:
         sys.stderr.write(f"circlecut: {text}\n")
         sys.stderr.flush()

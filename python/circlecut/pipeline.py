@@ -37,6 +37,7 @@ from .accuracy import MAX_LEVELS
 from .corners import corner_indices, is_still, join, pieces
 from .errors import InputError, Located, TooManyPointsError, relabel
 from .options import ON_INVALID, Options
+from .ragged import Ragged
 
 #: Input points per native batch call, so that progress can be shown between calls.
 CHUNK_POINTS = 1 << 16
@@ -352,11 +353,22 @@ def _keep_valid(
     their input; returns the jobs held back. With ``raise``, the first such crossing is an error."""
     flags = [job.closed for job in jobs]
     groups = [job.group for job in jobs]
-    allowed = crossing_pairs([job.points for job in jobs], flags, groups)
     levels, results = computed.levels, computed.results
     ceilings = [MAX_LEVELS] * len(jobs)
     held: set[int] = set()
-    pairs = crossing_pairs(results, flags, groups) - allowed
+    # The contacts the input already had are allowed. They are looked up only for the curves found
+    # in a contact, which on valid data smoothed well are none: one check of the output, not two.
+    allowed: set[tuple[int, int]] = set()
+    looked_up: set[int] = set()
+
+    def new_contacts(pairs: set[tuple[int, int]]) -> set[tuple[int, int]]:
+        unknown = {k for pair in pairs for k in pair} - looked_up
+        if unknown:
+            allowed.update(crossing_pairs([job.points for job in jobs], flags, groups, changed=sorted(unknown)))
+            looked_up.update(unknown)
+        return pairs - allowed
+
+    pairs = new_contacts(crossing_pairs(results, flags, groups))
     while True:
         offending = sorted({j for pair in pairs for j in pair if levels[j] > 0})
         if not offending:
@@ -378,13 +390,11 @@ def _keep_valid(
         # Only the pairs of the curves just made again can have changed.
         again = set(offending)
         kept = {pair for pair in pairs if pair[0] not in again and pair[1] not in again}
-        pairs = kept | (crossing_pairs(results, flags, groups, changed=offending) - allowed)
+        pairs = kept | new_contacts(crossing_pairs(results, flags, groups, changed=offending))
 
 
 def _ragged(arrays: Sequence[Points]) -> tuple[Points, NDArray[np.int64]]:
-    lengths = [len(a) for a in arrays]
-    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
-    if len(arrays) == 1:
-        # One curve (the core's own new array): no copy, which for a large curve costs as much as a level.
-        return np.require(arrays[0], np.float64, ["C", "A"]), offsets
-    return (np.concatenate(arrays) if len(arrays) else np.zeros((0, 2))), offsets
+    # One curve (the core's own new array) or a Ragged already: no copy, which for a large curve
+    # costs as much as a level.
+    ragged = Ragged.of(arrays)
+    return ragged.coords, ragged.offsets

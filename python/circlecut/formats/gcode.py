@@ -8,6 +8,7 @@ a closed curve ends exactly where it starts. Written, not read.
 from __future__ import annotations
 
 import math
+import unicodedata
 from dataclasses import dataclass
 
 import numpy as np
@@ -49,7 +50,12 @@ def _n(value: float) -> str:
 
 
 def _comment(text: str) -> str:
-    return "(" + text.replace("(", "[").replace(")", "]").replace("\n", " ") + ")"
+    """``text`` as a comment no controller reads a command out of: printable ASCII only (a carriage
+    return ends the line on some controllers, and what follows it would run), accents dropped from
+    their letters, other characters as ``?``, and brackets for the parentheses that would end it."""
+    letters = "".join(c for c in unicodedata.normalize("NFKD", text) if not unicodedata.combining(c))
+    safe = "".join(c if " " <= c <= "~" else " " if c.isspace() or ord(c) < 32 else "?" for c in letters)
+    return "(" + " ".join(safe.replace("(", "[").replace(")", "]").split()) + ")"
 
 
 def read(text: str) -> Document:

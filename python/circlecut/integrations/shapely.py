@@ -17,6 +17,7 @@ kind, not in a Python loop per geometry.
 from __future__ import annotations
 
 import sys
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -25,6 +26,7 @@ from numpy.typing import NDArray
 from ..api import smooth_collection
 from ..errors import InputError, MissingDependencyError
 from ..options import Options
+from ..ragged import Ragged
 from ..schemes import resolve_scheme
 
 
@@ -103,7 +105,7 @@ def _smooth_array(geoms: NDArray[Any], how: tuple[Any, Options], labels: Any = N
     live = present.copy()
     live[present] = ~shapely.is_empty(geoms[present].astype(object))
     label = (lambda i: repr(labels[i])) if labels is not None else str
-    with_z = np.flatnonzero(live & np.array([g is not None and shapely.has_z(g) for g in geoms]))
+    with_z = np.flatnonzero(live)[shapely.has_z(geoms[live].astype(object))]
     if with_z.size:
         raise InputError(
             f"geometry {label(with_z[0])}: has z coordinates; circlecut smooths 2-D curves "
@@ -147,16 +149,15 @@ class _Family:
             keep[curve_offsets[1:] - 1] = False
             coords = coords[keep]
             curve_offsets = curve_offsets - np.arange(len(curve_offsets))
-        coords = np.ascontiguousarray(coords, dtype=np.float64)
-        self.curves = [coords[curve_offsets[i] : curve_offsets[i + 1]] for i in range(len(curve_offsets) - 1)]
+        self.curves = Ragged(coords, curve_offsets)
         self.owners = _owners(self.offsets)
         self.labels = [f"geometry {labels[g]}" for g in self.owners.tolist()]
 
-    def rebuilt(self, smoothed: list[NDArray[np.float64]]) -> NDArray[Any]:
+    def rebuilt(self, smoothed: Sequence[NDArray[np.float64]]) -> NDArray[Any]:
         shapely = _shapely()
-        lengths = np.array([len(c) for c in smoothed], dtype=np.int64)
-        coords = np.concatenate(smoothed) if smoothed else np.zeros((0, 2))
-        new_offsets = np.concatenate([[0], np.cumsum(lengths)])
+        ragged = Ragged.of(smoothed)
+        coords, new_offsets = ragged.coords, ragged.offsets
+        lengths = ragged.lengths
         if self.closed:
             # Each ring's first point again at its end, placed in one pass (np.insert costs as much
             # as the levels for many small rings).
@@ -177,7 +178,7 @@ def _smooth_families(families: list[tuple[NDArray[Any], bool, list[str]]], how: 
     cross one another); the groups of lines and of polygons are apart."""
     chosen, opts = how
     parts = [_Family(geoms, closed, labels) for geoms, closed, labels in families]
-    curves = [c for f in parts for c in f.curves]
+    curves = parts[0].curves if len(parts) == 1 else [c for f in parts for c in f.curves]
     closed = [f.closed for f in parts for _ in f.curves]
     labels: list[str | None] = [label for f in parts for label in f.labels]
     groups = [int(g) + k * (1 << 40) for k, f in enumerate(parts) for g in f.owners]

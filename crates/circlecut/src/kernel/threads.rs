@@ -58,15 +58,24 @@ fn cores() -> usize {
     *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
 }
 
-/// The pool of `threads` threads (at most the core count), started on first use.
+/// The pool of `threads` threads (at most the core count), started on first use in this process.
+/// A process forked from one that had pools inherits them without their threads (fork copies only
+/// the calling thread), and a call into such a pool would wait forever: the child starts its own,
+/// and leaves the parent's alone (dropping them would signal threads that are not there).
 fn pool(threads: usize) -> Option<Arc<rayon::ThreadPool>> {
-    static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
+    type Pools = (u32, HashMap<usize, Arc<rayon::ThreadPool>>);
+    static POOLS: OnceLock<Mutex<Pools>> = OnceLock::new();
     let mut pools = POOLS.get_or_init(Default::default).lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(pool) = pools.get(&threads) {
+    let process = std::process::id();
+    if pools.0 != process {
+        std::mem::forget(std::mem::take(&mut pools.1));
+        pools.0 = process;
+    }
+    if let Some(pool) = pools.1.get(&threads) {
         return Some(Arc::clone(pool));
     }
     let pool = Arc::new(rayon::ThreadPoolBuilder::new().num_threads(threads).build().ok()?);
-    pools.insert(threads, Arc::clone(&pool));
+    pools.1.insert(threads, Arc::clone(&pool));
     Some(pool)
 }
 
