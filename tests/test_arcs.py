@@ -263,7 +263,11 @@ def test_gcode_is_read_back_by_pygcode_and_ends_where_it_starts(tmp_path):
             '{"type": "Topology", "arcs": [[[0, 0], [40, 0], [50, 30], [10, 40], [0, 0]]],'
             ' "objects": {"p\\rG0 Z-50\\r(": {"type": "Polygon", "arcs": [[0]]}}}',
         ),
-        ("drawing.svg", '<svg xmlns="http://www.w3.org/2000/svg"><polygon id="p&#13;G0 Z-50&#13;)" points="0,0 40,0 50,30 10,40"/></svg>'),
+        (
+            "drawing.svg",
+            '<svg xmlns="http://www.w3.org/2000/svg">'
+            '<polygon id="p&#13;G0 Z-50&#13;)" points="0,0 40,0 50,30 10,40"/></svg>',
+        ),
     ],
 )
 def test_names_from_the_input_cannot_put_a_command_into_gcode(tmp_path, name, text):

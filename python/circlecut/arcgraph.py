@@ -127,7 +127,9 @@ def build(curves: Sequence[Points], closed: Flags, snap: float | None = None) ->
     as the graph sees them (rounded to the grid of ``snap`` when it is given, repeats then dropped)."""
     flags = np.asarray(closed, dtype=bool)
     if snap is not None:
-        curves = [_snapped(np.asarray(c, dtype=np.float64).reshape(-1, 2), snap, bool(flags[i])) for i, c in enumerate(curves)]
+        curves = [
+            _snapped(np.asarray(c, dtype=np.float64).reshape(-1, 2), snap, bool(flags[i])) for i, c in enumerate(curves)
+        ]
     ragged = Ragged.of(curves)
     if not len(ragged):
         return ArcGraph(Ragged.of([]), np.zeros(0, dtype=bool)), ragged

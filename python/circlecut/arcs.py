@@ -245,12 +245,13 @@ def limit_collection(
     def name(i: int) -> str:
         return (labels[i] if labels is not None else None) or f"curve {i}"
 
-    arrays = []
+    listed = []
     for i, c in enumerate(curves):
         try:
-            arrays.append(as_points(c))
+            listed.append(as_points(c))
         except InputError as exc:
             raise relabel(exc, name(i), curve=i) from None
+    arrays: Sequence[NDArray[np.float64]] = listed
     flags = np.array([bool(c) for c in closed], dtype=bool)
     done = 0
     total = len(arrays)
