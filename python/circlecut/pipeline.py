@@ -70,19 +70,119 @@ class Job:
         return Job, (self.points, self.closed, self.keep_ends, self.owner, self.group)
 
 
+class Jobs(Sequence[Job]):
+    """Every job of a call as arrays, as the core takes them: the points (one ``Ragged``), and per
+    job its closure, ends, the caller's curve and its group. Indexing gives a ``Job``."""
+
+    __slots__ = ("closed", "group", "keep_ends", "owner", "points")
+
+    def __init__(
+        self,
+        points: Ragged,
+        closed: NDArray[np.bool_],
+        keep_ends: NDArray[np.bool_],
+        owner: NDArray[np.int64],
+        group: NDArray[np.int64],
+    ):
+        self.points, self.closed, self.keep_ends, self.owner, self.group = points, closed, keep_ends, owner, group
+
+    @classmethod
+    def of(cls, jobs: Sequence[Job]) -> Jobs:
+        if isinstance(jobs, Jobs):
+            return jobs
+        return cls(
+            Ragged.of([job.points for job in jobs]),
+            np.array([job.closed for job in jobs], dtype=bool),
+            np.array([job.keep_ends for job in jobs], dtype=bool),
+            np.array([job.owner for job in jobs], dtype=np.int64),
+            np.array([job.group for job in jobs], dtype=np.int64),
+        )
+
+    def __len__(self) -> int:
+        return len(self.closed)
+
+    def __getitem__(self, j: int) -> Job:  # type: ignore[override]
+        return Job(self.points[j], bool(self.closed[j]), bool(self.keep_ends[j]), int(self.owner[j]), int(self.group[j]))
+
+
+class Results(Sequence[Points]):
+    """Every job's points: the ragged arrays the core gave for runs of consecutive jobs, and the
+    jobs made again since (the validity guard's). Indexing gives a job's points (a view)."""
+
+    def __init__(self, count: int):
+        self._count = count
+        self._runs: list[tuple[int, Ragged]] = []  # (first job, its run's points)
+        self._run_of = np.full(count, -1, dtype=np.int64)
+        self._made_again: dict[int, Points] = {}
+
+    @classmethod
+    def of(cls, arrays: Sequence[Points]) -> Results:
+        out = cls(len(arrays))
+        if len(arrays):
+            out.set_run(0, Ragged.of(arrays))
+        return out
+
+    def set_run(self, first: int, points: Ragged) -> None:
+        """Jobs ``first``, ``first + 1``, … get the curves of ``points``."""
+        self._run_of[first : first + len(points)] = len(self._runs)
+        self._runs.append((first, points))
+        for j in range(first, first + len(points)):
+            self._made_again.pop(j, None)
+
+    def __len__(self) -> int:
+        return self._count
+
+    def __getitem__(self, j: int) -> Points:  # type: ignore[override]
+        again = self._made_again.get(j)
+        if again is not None:
+            return again
+        run = int(self._run_of[j])
+        if run < 0:
+            return np.zeros((0, 2))
+        first, points = self._runs[run]
+        return points[j - first]
+
+    def __setitem__(self, j: int, points: Points) -> None:
+        self._made_again[j] = points
+
+    def ragged(self) -> Ragged:
+        """Every job's points as one array: the runs end to end when they cover the jobs in order
+        (one copy, no call per job), one job at a time otherwise."""
+        order = [first for first, _ in self._runs]
+        covered = sum(len(points) for _, points in self._runs)
+        in_order = order == sorted(order) and len(set(order)) == len(order)
+        if self._made_again or not self._runs or covered != self._count or not in_order:
+            return Ragged.of([self[j] for j in range(self._count)])
+        if len(self._runs) == 1:
+            return self._runs[0][1]
+        coords = np.concatenate([points.coords for _, points in self._runs])
+        offsets = np.zeros(self._count + 1, dtype=np.int64)
+        at = 0
+        for first, points in self._runs:
+            offsets[first + 1 : first + len(points) + 1] = points.offsets[1:] + at
+            at += len(points.coords)
+        return Ragged(coords, offsets)
+
+
 @dataclass
 class Computed:
     """Every job's result, level and bound on its distance to the limit curve (0 without a tolerance)."""
 
-    results: list[Points]
-    levels: list[int]
-    bounds: list[float]
+    results: Results
+    levels: NDArray[np.int64]
+    bounds: NDArray[np.float64]
     #: The points the budget counts: each level's size before thinning.
     counted: int = 0
 
+    def __post_init__(self) -> None:
+        if not isinstance(self.results, Results):
+            self.results = Results.of(self.results)
+        self.levels = np.asarray(self.levels, dtype=np.int64)
+        self.bounds = np.asarray(self.bounds, dtype=np.float64)
+
     @classmethod
     def empty(cls, jobs: int) -> Computed:
-        return cls([np.zeros((0, 2))] * jobs, [0] * jobs, [0.0] * jobs)
+        return cls(Results(jobs), np.zeros(jobs, dtype=np.int64), np.zeros(jobs))
 
 
 #: ``engine(chosen, jobs, ceilings, options)``: every job at most at its ceiling, in order, as
@@ -109,11 +209,9 @@ def compute_jobs(chosen: Any, jobs: list[Job], ceilings: list[int], options: Opt
         return relabel(error, f"curve {position}", curve=position) if isinstance(error, Located) else error
 
     # Arrays that crossed a process boundary may come unaligned within the message that carried them.
-    numbered = [
-        Job(np.require(job.points, np.float64, ["C", "A"]), job.closed, job.keep_ends, k, job.group)
-        for k, job in enumerate(jobs)
-    ]
-    return _compute(chosen, numbered, list(range(len(jobs))), ceilings, options, at, None)
+    numbered = Jobs.of(jobs)
+    numbered.owner = np.arange(len(numbered), dtype=np.int64)
+    return _compute(chosen, numbered, np.arange(len(numbered)), np.asarray(ceilings), options, at, None)
 
 
 def smooth_arrays(
@@ -148,31 +246,32 @@ def smooth_arrays(
         label = name(i)
         return relabel(error, label, curve=i) if label is not None and isinstance(error, Located) else error
 
-    group_of = list(range(len(curves))) if groups is None else list(groups)
+    group_of = np.arange(len(curves), dtype=np.int64) if groups is None else np.asarray(groups, dtype=np.int64)
     jobs, plans = _plan(curves, closed, options, blame, group_of, corners)
     if not options.by_accuracy:
         _check_budget(chosen, jobs, options.level_count, options.max_points)
-    ceilings = [MAX_LEVELS] * len(jobs)
+    ceilings = np.full(len(jobs), MAX_LEVELS, dtype=np.int64)
     engine = _ENGINE.get()
-    if engine is None or not jobs:
-        computed = _compute(chosen, jobs, list(range(len(jobs))), ceilings, options, blame, progress)
+    if engine is None or not len(jobs):
+        computed = _compute(chosen, jobs, np.arange(len(jobs)), ceilings, options, blame, progress)
     else:
         try:
-            computed = engine(chosen, jobs, ceilings, options)
+            computed = engine(chosen, list(jobs), ceilings.tolist(), options)
         except (InputError, MemoryError) as exc:
             position = getattr(exc, "curve", None)
-            raise blame(exc, jobs[position].owner if position is not None else jobs[0].owner) from None
-        # Arrays that crossed a process boundary may come unaligned within the message that carried them.
-        computed.results = [np.require(r, np.float64, ["C", "A"]) for r in computed.results]
-    _within_budget(computed.counted, max(computed.levels, default=0), options.max_points)
+            raise blame(exc, int(jobs.owner[position if position is not None else 0])) from None
+    _within_budget(computed.counted, int(computed.levels.max(initial=0)), options.max_points)
     results = computed.results
     held: set[int] = set()
-    if on_invalid != "keep" and jobs:
+    if on_invalid != "keep" and len(jobs):
         held = _keep_valid(chosen, jobs, computed, options, blame, on_invalid, name)
     if report is not None:
         report.jobs += len(jobs)
         report.held_back += len(held)
-        report.held_back_labels.extend(name(jobs[j].owner) or "the curve" for j in sorted(held))
+        report.held_back_labels.extend(name(int(jobs.owner[j])) or "the curve" for j in sorted(held))
+    if plans is None:  # a job per curve, in order
+        whole = results.ragged()
+        return whole.coords, whole.offsets
     joined = []
     for i, plan in enumerate(plans):
         curve = (
@@ -189,14 +288,27 @@ def _plan(
     closed: NDArray[np.bool_],
     options: Options,
     blame: Callable[[Exception, int], Exception],
-    groups: list[int],
+    groups: NDArray[np.int64],
     corners: Sequence[Sequence[int] | None] | None,
-) -> tuple[list[Job], list[Any]]:
-    """The jobs, and per curve its job or its pieces (a job index, or a still piece passed through)."""
-    jobs: list[Job] = []
+) -> tuple[Jobs, list[Any] | None]:
+    """The jobs, and per curve its job or its pieces (a job index, or a still piece passed through);
+    no plans when every curve is its own job (no corners asked for)."""
+    flags = np.asarray(closed, dtype=bool)
+    listed_corners = [options.corners] if corners is None else corners
+    if options.keep_corners is None and all(c is None for c in listed_corners):
+        count = len(curves)
+        jobs = Jobs(
+            Ragged.of(curves),
+            flags.copy(),
+            np.full(count, options.keep_ends, dtype=bool),
+            np.arange(count, dtype=np.int64),
+            groups,
+        )
+        return jobs, None
+    listed_jobs: list[Job] = []
     plans: list[Any] = []
     for i, points in enumerate(curves):
-        is_closed = bool(closed[i])
+        is_closed = bool(flags[i])
         listed = options.corners if corners is None else corners[i]
         cut = None
         # A curve with a non-finite point has no corners to find: the core refuses it, naming the point.
@@ -213,37 +325,39 @@ def _plan(
             if len(found) and len(points) >= 2:
                 cut = pieces(points, is_closed, np.asarray(found))
         if cut is None:
-            plans.append(len(jobs))
-            jobs.append(Job(points, is_closed, options.keep_ends, i, groups[i]))
+            plans.append(len(listed_jobs))
+            listed_jobs.append(Job(points, is_closed, options.keep_ends, i, int(groups[i])))
             continue
         plan: list[Any] = []
         for piece in cut:
             if is_still(piece):
                 plan.append(piece)
             else:
-                plan.append(len(jobs))
-                jobs.append(Job(piece, False, True, i, groups[i]))
+                plan.append(len(listed_jobs))
+                listed_jobs.append(Job(piece, False, True, i, int(groups[i])))
         plans.append(plan)
-    return jobs, plans
+    return Jobs.of(listed_jobs), plans
 
 
-def _check_budget(chosen: Any, jobs: list[Job], level: int, max_points: int) -> None:
+def _check_budget(chosen: Any, jobs: Jobs, level: int, max_points: int) -> None:
     """The whole call's output at ``level`` levels within the budget, before any work. A curve the core
     refuses for its own reason (too few points, say) counts as empty here: its batch call names it."""
-    sizes: dict[tuple[int, bool, bool], int] = {}
+    if not len(jobs):
+        return
+    kinds = jobs.points.lengths * 4 + jobs.closed * 2 + jobs.keep_ends  # (length, closed, ends) as one key
+    unique, counts = np.unique(kinds, return_counts=True)
     total = 0
-    for job in jobs:
-        key = (len(job.points), job.closed, job.keep_ends)
-        if key not in sizes:
-            try:
-                sizes[key] = chosen.level_sizes(key[0], level, closed=key[1], keep_ends=key[2], max_points=NATIVE_MAX)[
-                    -1
-                ]
-            except TooManyPointsError:
-                sizes[key] = NATIVE_MAX + 1
-            except InputError:
-                sizes[key] = 0
-        total += sizes[key]
+    for kind, count in zip(unique.tolist(), counts.tolist()):
+        length, is_closed, keep_ends = kind >> 2, kind & 2, kind & 1
+        try:
+            size = chosen.level_sizes(
+                length, level, closed=bool(is_closed), keep_ends=bool(keep_ends), max_points=NATIVE_MAX
+            )[-1]
+        except TooManyPointsError:
+            size = NATIVE_MAX + 1
+        except InputError:
+            size = 0
+        total += size * count
     _within_budget(total, level, max_points)
 
 
@@ -258,9 +372,9 @@ def _within_budget(total: int, most: int, max_points: int) -> None:
 
 def _compute(
     chosen: Any,
-    jobs: list[Job],
-    which: list[int],
-    ceilings: list[int],
+    jobs: Jobs,
+    which: NDArray[np.int64],
+    ceilings: NDArray[np.int64],
     options: Options,
     blame: Callable[[Exception, int], Exception],
     progress: Progress | None,
@@ -271,41 +385,52 @@ def _compute(
     with fixed levels a lone curve in a call of its own (it may stream its levels, share them among
     threads and tell progress after each)."""
     computed = computed if computed is not None else Computed.empty(len(jobs))
+    which = np.asarray(which, dtype=np.int64)
+    lengths = jobs.points.lengths
     done = 0
-    by_ends: dict[bool, list[int]] = {}
-    for j in which:
-        by_ends.setdefault(jobs[j].keep_ends, []).append(j)
-    for ends, members in sorted(by_ends.items()):
+    for ends in (False, True):
+        members = which[jobs.keep_ends[which] == ends]
+        if not len(members):
+            continue
         request = options.request(keep_ends=ends)
+        # Chunks of consecutive members, each closed once it holds CHUNK_POINTS input points.
+        sizes = np.cumsum(lengths[members])
         start = 0
         while start < len(members):
-            stop, size = start, 0
-            while stop < len(members) and (stop == start or size < CHUNK_POINTS):
-                size += len(jobs[members[stop]].points)
-                stop += 1
+            before = int(sizes[start - 1]) if start else 0
+            stop = min(int(np.searchsorted(sizes, before + CHUNK_POINTS, side="left")) + 1, len(members))
             chunk = members[start:stop]
+            first, last = int(chunk[0]), int(chunk[-1])
+            consecutive = last - first == len(chunk) - 1
             try:
                 if len(chunk) == 1 and not options.by_accuracy:
-                    j = chunk[0]
-                    level = min(options.level_count, ceilings[j])
+                    j = first
+                    level = min(options.level_count, int(ceilings[j]))
                     tell = None if progress is None else _within(progress, done, len(which))
-                    points = np.ascontiguousarray(jobs[j].points, dtype=np.float64)  # an arc may be a view
-                    computed.results[j] = chosen._run(points, level, jobs[j].closed, request, tell)
-                    computed.counted += len(computed.results[j])
+                    points = np.ascontiguousarray(jobs.points[j], dtype=np.float64)  # an arc may be a view
+                    result = chosen._run(points, level, bool(jobs.closed[j]), request, tell)
+                    computed.results[j] = result
+                    computed.counted += len(result)
                     computed.levels[j], computed.bounds[j] = level, 0.0
                 else:
-                    coords, offsets = _ragged([jobs[j].points for j in chunk])
-                    flags = np.array([jobs[j].closed for j in chunk], dtype=bool)
-                    caps = np.array([ceilings[j] for j in chunk], dtype=np.int64)
-                    out, out_offsets, levels, bounds, counted = chosen._smooth(coords, offsets, flags, request, caps)
+                    # Consecutive jobs are a view of the batch; others (a guard's round) are gathered.
+                    part = jobs.points[first : last + 1] if consecutive else Ragged.of([jobs.points[j] for j in chunk])
+                    caps = ceilings[chunk]
+                    out, out_offsets, levels, bounds, counted = chosen._smooth(
+                        part.coords, part.offsets, jobs.closed[chunk], request, caps
+                    )
                     computed.counted += counted
-                    for k, j in enumerate(chunk):
-                        computed.results[j] = out[out_offsets[k] : out_offsets[k + 1]]
-                        computed.levels[j], computed.bounds[j] = int(levels[k]), float(bounds[k])
+                    made = Ragged(out, out_offsets)
+                    if consecutive:
+                        computed.results.set_run(first, made)
+                    else:
+                        for k, j in enumerate(chunk.tolist()):
+                            computed.results[j] = made[k]
+                    computed.levels[chunk], computed.bounds[chunk] = levels, bounds
             except (InputError, MemoryError) as exc:
                 inner = getattr(exc, "curve", None)
-                at = chunk[inner] if inner is not None and inner < len(chunk) else chunk[0]
-                raise blame(exc, jobs[at].owner) from None
+                at = int(chunk[inner]) if inner is not None and inner < len(chunk) else first
+                raise blame(exc, int(jobs.owner[at])) from None
             done += len(chunk)
             start = stop
             if progress is not None:
@@ -323,11 +448,14 @@ def _within(progress: Progress, done: int, total: int) -> Callable[[int, int], N
 
 
 def crossing_pairs(
-    curves: Sequence[Points], closed: Sequence[bool], groups: Sequence[int], changed: Sequence[int] | None = None
+    curves: Sequence[Points],
+    closed: Sequence[bool] | NDArray[np.bool_],
+    groups: Sequence[int] | NDArray[np.int64],
+    changed: Sequence[int] | None = None,
 ) -> set[tuple[int, int]]:
     """The pairs of curves (indices, ``i <= j``) of one group that cross or touch where they may not
     (``circlecut::crossings``); with ``changed`` (curve indices), only the pairs with one of them."""
-    if not curves:
+    if not len(curves):
         return set()
     coords, offsets = _ragged(curves)
     flags = None
@@ -337,12 +465,12 @@ def crossing_pairs(
     pairs = _native.crossings(
         coords, offsets, np.asarray(closed, dtype=bool), np.asarray(groups, dtype=np.int64), flags
     )
-    return {(int(i), int(j)) for i, j in pairs}
+    return set(map(tuple, pairs.tolist())) if len(pairs) else set()
 
 
 def _keep_valid(
     chosen: Any,
-    jobs: list[Job],
+    jobs: Jobs,
     computed: Computed,
     options: Options,
     blame: Callable[[Exception, int], Exception],
@@ -351,10 +479,9 @@ def _keep_valid(
 ) -> set[int]:
     """Jobs that cross where their input did not are refined a level less until none does, down to
     their input; returns the jobs held back. With ``raise``, the first such crossing is an error."""
-    flags = [job.closed for job in jobs]
-    groups = [job.group for job in jobs]
+    flags, groups = jobs.closed, jobs.group
     levels, results = computed.levels, computed.results
-    ceilings = [MAX_LEVELS] * len(jobs)
+    ceilings = np.full(len(jobs), MAX_LEVELS, dtype=np.int64)
     held: set[int] = set()
     # The contacts the input already had are allowed. They are looked up only for the curves found
     # in a contact, which on valid data smoothed well are none: one check of the output, not two.
@@ -364,33 +491,33 @@ def _keep_valid(
     def new_contacts(pairs: set[tuple[int, int]]) -> set[tuple[int, int]]:
         unknown = {k for pair in pairs for k in pair} - looked_up
         if unknown:
-            allowed.update(crossing_pairs([job.points for job in jobs], flags, groups, changed=sorted(unknown)))
+            allowed.update(crossing_pairs(jobs.points, flags, groups, changed=sorted(unknown)))
             looked_up.update(unknown)
         return pairs - allowed
 
-    pairs = new_contacts(crossing_pairs(results, flags, groups))
+    pairs = new_contacts(crossing_pairs(results.ragged(), flags, groups))
     while True:
         offending = sorted({j for pair in pairs for j in pair if levels[j] > 0})
         if not offending:
             return held
         if on_invalid == "raise":
             i, j = min(pairs)
-            what = "crosses itself" if i == j else f"crosses {name(jobs[j].owner) or 'another curve'}"
+            what = "crosses itself" if i == j else f"crosses {name(int(jobs.owner[j])) or 'another curve'}"
             raise InputError(
-                f"{name(jobs[i].owner) or 'the curve'}: smoothed, it {what} (on_invalid='reduce' refines it less)",
-                curve=jobs[i].owner,
+                f"{name(int(jobs.owner[i])) or 'the curve'}: smoothed, it {what} (on_invalid='reduce' refines it less)",
+                curve=int(jobs.owner[i]),
             )
         for j in offending:
             ceilings[j] = levels[j] - 1
             held.add(j)
-        _compute(chosen, jobs, offending, ceilings, options, blame, None, computed)
+        _compute(chosen, jobs, np.array(offending, dtype=np.int64), ceilings, options, blame, None, computed)
         for j in offending:
             if levels[j] == 0:
-                results[j] = np.ascontiguousarray(jobs[j].points, dtype=np.float64)
+                results[j] = np.ascontiguousarray(jobs.points[j], dtype=np.float64)
         # Only the pairs of the curves just made again can have changed.
         again = set(offending)
         kept = {pair for pair in pairs if pair[0] not in again and pair[1] not in again}
-        pairs = kept | new_contacts(crossing_pairs(results, flags, groups, changed=offending))
+        pairs = kept | new_contacts(crossing_pairs(results.ragged(), flags, groups, changed=offending))
 
 
 def _ragged(arrays: Sequence[Points]) -> tuple[Points, NDArray[np.int64]]:

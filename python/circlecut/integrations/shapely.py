@@ -122,7 +122,8 @@ def _smooth_array(geoms: NDArray[Any], how: tuple[Any, Options], labels: Any = N
     for (family, _, chosen), smoothed in zip(present_families, rebuilt):
         out[chosen] = smoothed
         singles = chosen[kinds[chosen] == family[0]]
-        if singles.size:  # to_ragged_array answers a mix of single and multi with multis
+        # to_ragged_array answers a mix of single and multi with multis
+        if singles.size and shapely.get_type_id(out[singles[0]]) != shapely.get_type_id(geoms[singles[0]]):
             out[singles] = shapely.get_geometry(out[singles].astype(object), 0)
     for i in np.flatnonzero(live & (kinds == "GeometryCollection")):
         parts = shapely.get_parts(geoms[i])
