@@ -102,7 +102,9 @@ class Jobs(Sequence[Job]):
         return len(self.closed)
 
     def __getitem__(self, j: int) -> Job:  # type: ignore[override]
-        return Job(self.points[j], bool(self.closed[j]), bool(self.keep_ends[j]), int(self.owner[j]), int(self.group[j]))
+        return Job(
+            self.points[j], bool(self.closed[j]), bool(self.keep_ends[j]), int(self.owner[j]), int(self.group[j])
+        )
 
 
 class Results(Sequence[Points]):

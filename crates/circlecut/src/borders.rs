@@ -68,14 +68,17 @@ pub fn borders(coords: &[Point], offsets: &[usize], closed: &[bool]) -> Result<B
     // a vertex of every curve through it, so that matching vertices sees the contact. Curves that
     // have no vertex in common share nothing, and are left as they are: a road across a field
     // stays two curves.
-    let shares = vertex_ids(coords).1 < coords.len();
-    let contacts = if shares { crate::crossings::contact_points(coords, offsets, closed) } else { Vec::new() };
+    let (mut ids, mut count) = vertex_ids(coords);
+    let contacts =
+        if count < coords.len() { crate::crossings::contact_points(coords, offsets, closed) } else { Vec::new() };
     let noded = (!contacts.is_empty()).then(|| with_points(coords, offsets, closed, contacts));
     let (coords, offsets) = noded.as_ref().map_or((coords, offsets), |(c, o)| (c.as_slice(), o.as_slice()));
-    if u32::try_from(coords.len()).is_err() {
-        return Err(Error::Allocation { points: coords.len() });
+    if noded.is_some() {
+        if u32::try_from(coords.len()).is_err() {
+            return Err(Error::Allocation { points: coords.len() });
+        }
+        (ids, count) = vertex_ids(coords);
     }
-    let (ids, count) = vertex_ids(coords);
     // Each curve as steps (vertex id, where in `coords` it came from), repeats dropped.
     let mut walks: Vec<Vec<(u32, usize)>> = Vec::with_capacity(curves);
     for curve in 0..curves {
@@ -325,13 +328,17 @@ impl Borders {
 /// An id per distinct point (exact equality, `-0.0` as `0.0`), and how many there are. By sorting
 /// rather than hashing, so that no choice of coordinates makes it slow.
 fn vertex_ids(coords: &[Point]) -> (Vec<u32>, usize) {
-    let key = |p: &Point| ((p.x + 0.0).to_bits(), (p.y + 0.0).to_bits());
-    let mut order: Vec<u32> = (0..coords.len() as u32).collect();
-    order.sort_unstable_by_key(|&k| key(&coords[k as usize]));
+    // The keys beside their places, sorted in one array (no lookups into `coords` while sorting).
+    let mut order: Vec<(u64, u64, u32)> = (0..coords.len() as u32)
+        .zip(coords)
+        .map(|(at, p)| ((p.x + 0.0).to_bits(), (p.y + 0.0).to_bits(), at))
+        .collect();
+    crate::boxes::sort_large(&mut order);
     let mut ids = vec![0; coords.len()];
     let mut count = 0;
-    for (k, &at) in order.iter().enumerate() {
-        if k > 0 && key(&coords[at as usize]) != key(&coords[order[k - 1] as usize]) {
+    for k in 0..order.len() {
+        let (x, y, at) = order[k];
+        if k > 0 && (x, y) != (order[k - 1].0, order[k - 1].1) {
             count += 1;
         }
         ids[at as usize] = count;

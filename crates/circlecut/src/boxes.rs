@@ -49,7 +49,7 @@ impl BoxTree {
                 order.push((hilbert(x, y), k));
             }
         }
-        order.sort_unstable();
+        sort_large(&mut order);
         let mut boxes = Vec::with_capacity(total);
         let mut index = Vec::with_capacity(total);
         for &(_, k) in &order {
@@ -240,6 +240,17 @@ fn hilbert(x: u32, y: u32) -> u32 {
     i1 = (i1 | (i1 << 1)) & 0x5555_5555;
 
     (i1 << 1) | i0
+}
+
+/// Sorts `items` (whose order is total: no two equal), on every core when there are many
+/// ([`Threads::Auto`]); the result is the same either way.
+pub(crate) fn sort_large<T: Ord + Send>(items: &mut [T]) {
+    use rayon::prelude::*;
+    if items.len() < PARALLEL_ITEMS {
+        items.sort_unstable();
+        return;
+    }
+    Threads::Auto.install(|parallel| if parallel { items.par_sort_unstable() } else { items.sort_unstable() });
 }
 
 #[cfg(test)]

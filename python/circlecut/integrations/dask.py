@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import InputError, MissingDependencyError
 from ..options import Options
-from ..pipeline import Computed, Job, compute_jobs, computing_with
+from ..pipeline import Computed, Job, Results, compute_jobs, computing_with
 from ..schemes import resolve_scheme
 from . import shapely as shapely_integration
 
@@ -217,9 +217,9 @@ class _Cluster:
                 *[self.dask.delayed(_share)(chosen, data, options, share) for data, share in zip(work, shares)]
             )
         return Computed(
-            [result for share in done for result in share.results],
-            [level for share in done for level in share.levels],
-            [bound for share in done for bound in share.bounds],
+            Results.of([result for share in done for result in share.results]),
+            np.concatenate([share.levels for share in done]),
+            np.concatenate([share.bounds for share in done]),
             sum(share.counted for share in done),
         )
 
