@@ -289,6 +289,13 @@ def test_names_from_the_input_cannot_put_a_command_into_gcode(tmp_path, name, te
     assert not any(b"Z-50" in line for line in lines if not line.startswith(b"("))
 
 
+def test_a_depth_in_scientific_notation_is_a_number_not_an_option(tmp_path):
+    out = tmp_path / "out.gcode"
+    result = _cli("smooth", _doc(tmp_path), "-o", out, "--arcs", "--tolerance", "0.01", "--z-cut", "-1e-3")
+    assert result.returncode == 0, result.stderr
+    assert "G1 Z-0.001 " in out.read_text()
+
+
 def test_wkt_curves_name_every_arc_by_three_points_on_it(tmp_path):
     out = tmp_path / "out.wkt"
     result = _cli("smooth", _doc(tmp_path), "-o", out, "--arcs", "--tolerance", "0.01")

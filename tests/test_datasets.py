@@ -101,7 +101,8 @@ def test_a_shapefile_written_again_leaves_no_stale_files(tmp_path, countries):
         (["in.parquet", "-o", "out.json"], "read from and written to a dataset"),
         (["in.parquet", "-o", "out.parquet", "--arcs", "--tolerance", "0.1"], "have no arcs"),
         (["in.parquet", "-o", "out.parquet", "--workers", "2"], "go with --engine dask"),
-        (["in.parquet", "-o", "out.parquet", "--engine", "dask", "--workers", "0"], "at least 1"),
+        (["in.parquet", "-o", "out.parquet", "--engine", "dask", "--workers", "0"], "--workers must be from 1 to"),
+        (["in.parquet", "-o", "out.parquet", "--engine", "dask", "--workers", "10" + "0" * 19], "(4 per core), got 1"),
         (["in.json", "-o", "out.json", "--engine", "dask"], "are for datasets"),
     ],
 )

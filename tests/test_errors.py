@@ -133,3 +133,23 @@ def test_any_input_gives_an_input_error_or_finite_points(cells, levels, closed, 
     except circlecut.InputError:
         return
     assert np.isfinite(out).all()
+
+
+@pytest.mark.parametrize(
+    "settings, error, message",
+    [
+        ({"closed": "no"}, circlecut.InputError, "closed must be True or False, got 'no'"),
+        (
+            {"closed": np.array([True])},
+            circlecut.InputError,
+            r"closed must be True or False, got an array of shape \(1,\)",
+        ),
+        ({"out": np.zeros((64, 2))}, circlecut.UnknownParameterError, 'lian4 has no parameter "out"'),
+        ({"kappa": np.zeros(64)}, circlecut.InputError, r"kappa must be a real number, got an array of shape \(64,\)"),
+        ({"kappa": list(range(1000))}, circlecut.InputError, r"got \[0, 1, 2, .*\.\.\.$"),
+    ],
+)
+def test_a_wrong_argument_is_named_in_one_short_line(settings, error, message):
+    with pytest.raises(error, match=message) as caught:
+        circlecut.subdivide([[0, 0], [1, 0], [1, 1]], "lian4", 1, **settings)
+    assert "\n" not in str(caught.value) and len(str(caught.value)) < 200

@@ -269,7 +269,7 @@ LAUGHS = (
 HOSTILE = [
     ("deep.json", "[" * 100_000 + "]" * 100_000, [], "JSON: nested too deeply to read"),
     ("digits.json", "[[0,0],[1,0],[" + "9" * 5000 + ",1]]", [], "JSON: a whole number has more than"),
-    ("nan.json", "[[0,0],[1,0],[NaN,1]]", [], "NaN is not a number circlecut accepts"),
+    ("nan.json", "[[0,0],[1,0],[NaN,1]]", [], "error: JSON: NaN is not a number circlecut accepts"),
     ("huge.json", "[[0,0],[1,0],[1e999,1]]", [], "point 2 has a non-finite coordinate"),
     ("type.geojson", '{"type": {}, "coordinates": []}', [], 'must be an object with a "type" string'),
     ("deep.geojson", '{"type":"GeometryCollection","geometries":' * 3000 + "[]" + "}" * 3000, [], "nested"),

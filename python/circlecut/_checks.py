@@ -66,17 +66,35 @@ def native_count(value: int) -> int:
 def as_positive(name: str, value: Any) -> float:
     """A finite real number > 0 (``tolerance``, ``max_segment``); numpy scalars too."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
-        raise InputError(f"{name} must be a finite number > 0, got {value!r}")
+        raise InputError(f"{name} must be a finite number > 0, got {shown(value)}")
     number = float(value)
     if not (number > 0 and np.isfinite(number)):
-        raise InputError(f"{name} must be a finite number > 0, got {value!r}")
+        raise InputError(f"{name} must be a finite number > 0, got {shown(value)}")
     return number
+
+
+def shown(value: Any) -> str:
+    """``value`` as an error line shows it: its repr, or for an array its shape and type, and at
+    most 60 characters."""
+    if isinstance(value, np.ndarray) and value.ndim:
+        return f"an array of shape {value.shape} ({value.dtype})"
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def as_flag(name: str, value: Any) -> bool:
+    """``True`` or ``False`` (numpy's too): ``"no"`` is not a way to say False."""
+    if isinstance(value, (bool, np.bool_)) or (
+        isinstance(value, np.ndarray) and value.shape == () and value.dtype == bool
+    ):
+        return bool(value)
+    raise InputError(f"{name} must be True or False, got {shown(value)}")
 
 
 def as_real(scheme: str, name: str, value: Any) -> float:
     """A real parameter value; its range is checked by the core."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
-        raise InputError(f"{scheme}: parameter {name} must be a real number, got {value!r}")
+        raise InputError(f"{scheme}: parameter {name} must be a real number, got {shown(value)}")
     try:
         return float(value)
     except OverflowError:

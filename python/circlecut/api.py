@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import arcgraph
-from ._checks import as_points
+from ._checks import as_flag, as_points
 from .arcs import limit
 from .document import Curve
 from .errors import BadOffsetsError, InputError
@@ -50,9 +50,10 @@ def subdivide(
     [[0.0, 0.0], [0.5, 0.0], [1.5, 0.0], [2.0, 0.0], [2.0, 0.5], [2.0, 1.5], [2.0, 2.0]]
     """
     chosen, opts = resolve_scheme(scheme, levels, options, settings)
+    is_closed = as_flag("closed", closed)
     if arcs:
-        return limit(chosen, as_points(points), bool(closed), opts)
-    coords, _ = smooth_arrays(chosen, [as_points(points)], np.array([bool(closed)]), opts, single=True)
+        return limit(chosen, as_points(points), is_closed, opts)
+    coords, _ = smooth_arrays(chosen, [as_points(points)], np.array([is_closed]), opts, single=True)
     return coords
 
 

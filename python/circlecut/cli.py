@@ -7,6 +7,8 @@ an internal error exits 1 and asks for a report, Ctrl-C exits 130; no traceback 
 from __future__ import annotations
 
 import argparse
+import os
+import re
 import sys
 import time
 import warnings
@@ -38,7 +40,12 @@ EXAMPLES = """examples:
 
 
 class _Parser(argparse.ArgumentParser):
-    """Usage errors as one line on stderr, exit status 2."""
+    """Usage errors as one line on stderr, exit status 2; ``-1e-3`` is a number, not an option."""
+
+    def __init__(self, *args: Any, **kwargs: Any):
+        super().__init__(*args, **kwargs)
+        # argparse's own pattern knows -1 and -0.5 but not -1e-3 (a depth below the work, say).
+        self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
     def error(self, message: str) -> NoReturn:
         sys.stderr.write(f"{self.prog}: error: {_printable(message)} (see {self.prog} --help)\n")
@@ -433,8 +440,9 @@ def _smooth_dataset(args: argparse.Namespace, chosen: Any, options: Options) -> 
         )
     if args.arcs:
         raise InputError(f"{args.output}: the dataset formats have no arcs: give -o .svg, .dxf, .gcode or .wkt")
-    if args.workers is not None and args.workers < 1:
-        raise InputError(f"--workers must be at least 1, got {args.workers}")
+    most = 4 * (os.cpu_count() or 1)  # processes beyond that only wait for a core
+    if args.workers is not None and not 1 <= args.workers <= most:
+        raise InputError(f"--workers must be from 1 to {most} (4 per core), got {args.workers}")
     if args.engine != "dask" and (args.scheduler is not None or args.workers is not None):
         raise InputError("--scheduler and --workers go with --engine dask")
     with warnings.catch_warnings():
@@ -540,7 +548,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except OSError as exc:
         return _fail(f"error: {exc.strerror if exc.filename is None and exc.strerror else exc}", 2)
     except MemoryError as exc:
-        return _fail(f"error: out of memory ({exc or 'the result does not fit'})", 2)
+        return _fail(f"error: out of memory ({str(exc) or 'the result does not fit'})", 2)
     except KeyboardInterrupt:
         return _fail("interrupted", 130)
     except (InternalError, Exception) as exc:  # a bug: one line, and a request for a report

@@ -212,6 +212,8 @@ class Scheme(_Subdivision):
         """A copy with these parameters changed; each is checked against its range."""
         native = self._core
         for key, value in params.items():
+            if key not in dict(native.params):
+                native.with_param(key, 0.0)  # the core's own error for a name it does not know
             native = native.with_param(key, as_real(self.name, key, value))
         return Scheme(native)
 

@@ -34,6 +34,8 @@ def parse_json(text: str | bytes, what: str) -> Any:
         raise FormatError(f"{what}: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
     except RecursionError:
         raise FormatError(f"{what}: nested too deeply to read") from None
+    except FormatError:
+        raise  # from ``constant``: it names ``what`` already
     except ValueError as exc:
         if "integer string conversion" in str(exc):
             limit = sys.get_int_max_str_digits()
