@@ -153,3 +153,8 @@ def test_a_wrong_argument_is_named_in_one_short_line(settings, error, message):
     with pytest.raises(error, match=message) as caught:
         circlecut.subdivide([[0, 0], [1, 0], [1, 1]], "lian4", 1, **settings)
     assert "\n" not in str(caught.value) and len(str(caught.value)) < 200
+
+
+def test_a_scheme_name_that_is_not_text_the_core_can_take_is_unknown_not_a_crash():
+    with pytest.raises(circlecut.UnknownSchemeError, match=r'unknown scheme "\\ud800" \(known: chaikin'):
+        circlecut.scheme("\ud800")

@@ -301,6 +301,12 @@ HOSTILE = [
     ("t9.json", TRIANGLE, ["--keep-corners", "400"], "keep_corners"),
     ("t10.json", TRIANGLE, ["--scheme", "lian4", "--w", "0.5"], 'lian4 has no parameter "w"'),
     ("t11.json", TRIANGLE, ["--from", "xml"], "xml"),
+    (
+        "snap.geojson",
+        '{"type":"MultiLineString","coordinates":[[[1e300,0],[2e300,1e300]],[[2e300,1e300],[0,3e300]]]}',
+        ["--snap", "1e-300"],
+        "snap 1e-300 is too fine for coordinates as large as 2e+300",
+    ),
     # One budget for the whole document, not per curve or per internal chunk.
     (
         "many.json",
@@ -325,6 +331,31 @@ def test_hostile_input_exits_2_with_one_line_and_leaves_the_old_output(tmp_path,
     assert result.stderr[:-1].isprintable(), repr(result.stderr)
     assert message in result.stderr, result.stderr
     assert target.read_text() == "precious" and sorted(os.listdir(tmp_path)) == sorted([name, target.name])
+
+
+@pytest.mark.parametrize(
+    "args, redirect, message",
+    [
+        (["info", "IN", "--levels", "9" * 20], {}, "is too many: at most 64"),
+        (["smooth", "IN"], {"stdout": subprocess.DEVNULL, "close": 1}, "cannot write to standard output: it is closed"),
+        (["smooth", "-", "-o", "OUT"], {"close": 0}, "cannot read standard input: it is closed"),
+    ],
+)
+def test_closed_streams_and_huge_counts_are_one_line_not_an_internal_error(tmp_path, args, redirect, message):
+    source = tmp_path / "in.json"
+    source.write_text(TRIANGLE)
+    argv = [str(source) if a == "IN" else str(tmp_path / "out.json") if a == "OUT" else a for a in args]
+    closing = redirect.get("close")
+    # The stream closed in the child before circlecut starts, as `>&-` or `<&-` does in a shell.
+    result = subprocess.run(
+        _command() + argv,
+        stderr=subprocess.PIPE,
+        text=True,
+        timeout=60,
+        preexec_fn=(lambda: os.close(closing)) if closing is not None else None,
+    )
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.count("\n") == 1 and message in result.stderr, result.stderr
 
 
 def _target_kinds(tmp_path):

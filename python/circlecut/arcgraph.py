@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _native
+from .errors import InputError
 from .ragged import Ragged
 
 Points = NDArray[np.float64]
@@ -142,7 +143,11 @@ def _snapped(points: Points, snap: float, is_closed: bool) -> Points:
     closed curve's last points equal to its first)."""
     if not len(points):
         return points
-    rounded = np.round(points / snap) * snap
+    with np.errstate(over="ignore", invalid="ignore"):
+        rounded = np.round(points / snap) * snap
+    if not np.isfinite(rounded).all():
+        largest = float(np.abs(points).max())
+        raise InputError(f"snap {snap:g} is too fine for coordinates as large as {largest:g}: the grid overflows")
     keep = np.concatenate([[True], (np.diff(rounded, axis=0) != 0).any(axis=1)])
     rounded = rounded[keep]
     if is_closed:

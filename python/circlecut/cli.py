@@ -15,6 +15,7 @@ import warnings
 from collections.abc import Sequence
 from typing import Any, NoReturn, TextIO
 
+from ._checks import as_levels
 from ._native import __version__
 from .api import smooth_curves
 from .arcs import limit_collection
@@ -469,9 +470,9 @@ def _smooth_dataset(args: argparse.Namespace, chosen: Any, options: Options) -> 
 
 def _info(args: argparse.Namespace) -> str:
     chosen = make_scheme(args.scheme)
+    levels = as_levels(args.levels)
     document, source = _read(args)
     curves = document.curves
-    levels = args.levels
     closed = sum(bool(c.closed) for c in curves)
     sizes = [len(c.points) for c in curves]
     totals = [0] * (levels + 1)
@@ -568,7 +569,7 @@ def _fail(message: str, status: int) -> int:
     try:
         sys.stderr.write(f"circlecut: {text}\n")
         sys.stderr.flush()
-    except OSError:
+    except (OSError, AttributeError):  # stderr closed (2>&-): the status says it
         pass
     return status
 

@@ -55,7 +55,10 @@ def scheme(name: str, **params: float) -> Scheme:
     """
     if not isinstance(name, str):
         raise InputError(f"scheme name must be a string, got {name!r}")
-    return Scheme(_native.Scheme.named(name)).with_params(**params)
+    # Every scheme's name is ASCII; a lone surrogate could not even cross into the core, so the core
+    # is asked for the name spelled out, and refuses it in its own words.
+    spelled = name if name.isascii() else name.encode("ascii", "backslashreplace").decode("ascii")
+    return Scheme(_native.Scheme.named(spelled)).with_params(**params)
 
 
 def resolve_scheme(

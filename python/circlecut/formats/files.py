@@ -46,6 +46,8 @@ def parse_json(text: str | bytes, what: str) -> Any:
 def read_text(path: str) -> str:
     """The text of ``path`` (``-``: standard input), as UTF-8."""
     if path == "-":
+        if sys.stdin is None:  # started with stdin closed (<&-)
+            raise FormatError("cannot read standard input: it is closed")
         data = sys.stdin.buffer.read()
     else:
         try:
@@ -65,6 +67,8 @@ def write_atomic(path: str, text: str) -> None:
     absent nor a regular file (a folder, a device, a FIFO) is refused. The temporary file is removed
     when the write fails or the process is stopped by SIGINT or SIGTERM."""
     if path == "-":
+        if sys.stdout is None:  # started with stdout closed (>&-)
+            raise FormatError("cannot write to standard output: it is closed (give -o FILE)")
         sys.stdout.write(text)
         sys.stdout.flush()
         return
