@@ -296,6 +296,27 @@ def test_a_depth_in_scientific_notation_is_a_number_not_an_option(tmp_path):
     assert "G1 Z-0.001 " in out.read_text()
 
 
+@pytest.mark.parametrize(
+    "points, args, message",
+    [
+        ([[0, 0], [1e-7, 0], [1e-7, 1e-7]], ["--arcs", "--tolerance", "1e-9"], "smaller than the program's resolution"),
+        ([[0, 0], [1e10, 0], [1e10, 1e10]], [], "beyond 1e+09 units"),
+        (None, ["--feed", "1e-300"], "feed must be at least 1e-06"),
+        (None, ["--feed", "1e308"], "feed must be at most 1e+09"),
+        (None, ["--z-safe", "2e-7", "--z-cut", "1e-7"], "must be above z-cut (1e-07) as written"),
+    ],
+)
+def test_gcode_refuses_what_its_six_decimals_cannot_write(tmp_path, points, args, message):
+    """Checked as written: a feed of 1e-300 would be F0, a curve of 1e-7 a G3 of I0 J0, and depths 2e-7
+    and 1e-7 both Z0 (rapid moves at cutting depth)."""
+    source, out = _doc(tmp_path), tmp_path / "out.gcode"
+    if points is not None:
+        source.write_text(json.dumps([{"points": points, "closed": True}]))
+    result = _cli("smooth", source, "-o", out, *args)
+    assert result.returncode == 2 and message in result.stderr, result.stderr
+    assert not out.exists()
+
+
 def test_wkt_curves_name_every_arc_by_three_points_on_it(tmp_path):
     out = tmp_path / "out.wkt"
     result = _cli("smooth", _doc(tmp_path), "-o", out, "--arcs", "--tolerance", "0.01")

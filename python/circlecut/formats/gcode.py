@@ -17,6 +17,10 @@ from ..document import Curve, Document
 from ..errors import FormatError
 
 UNITS = {"mm": "G21", "in": "G20"}
+#: The smallest step the program writes (six decimals: a nanometre in millimetres) and the largest
+#: size: beyond it a float64 no longer holds the six decimals.
+RESOLUTION = 1e-6
+LARGEST = 1e9
 
 
 @dataclass(frozen=True)
@@ -37,10 +41,14 @@ class Machine:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value)):
                 raise FormatError(f"G-code {name.replace('_', '-')} must be a finite number, got {value!r}")
-        if not self.feed > 0:
-            raise FormatError(f"G-code feed must be > 0, got {self.feed!r}")
-        if not self.z_safe > self.z_cut:
-            raise FormatError(f"G-code z-safe ({self.z_safe:g}) must be above z-cut ({self.z_cut:g})")
+            if abs(value) > LARGEST:
+                raise FormatError(f"G-code {name.replace('_', '-')} must be at most {LARGEST:g} in size, got {value:g}")
+        if not self.feed >= RESOLUTION:
+            raise FormatError(f"G-code feed must be at least {RESOLUTION:g} (six decimals), got {self.feed!r}")
+        if not float(_n(self.z_safe)) > float(_n(self.z_cut)):
+            raise FormatError(
+                f"G-code z-safe ({self.z_safe:g}) must be above z-cut ({self.z_cut:g}) as written, to six decimals"
+            )
 
 
 def _n(value: float) -> str:
@@ -69,8 +77,13 @@ def fresh(curves: list[Curve], machine: Machine | None = None) -> str:
     for index, curve in enumerate(curves):
         spline = curve.arcs
         points = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
+        name = curve.where or f"curve {index}"
         if not np.isfinite(points).all():
-            raise FormatError(f"{curve.where or f'curve {index}'}: a point is not finite")
+            raise FormatError(f"{name}: a point is not finite")
+        if len(points) and np.abs(points).max() > LARGEST:
+            raise FormatError(f"{name}: a point is beyond {LARGEST:g} units, more than six decimals can write")
+        if len(points) > 1 and np.ptp(points, axis=0).max() < RESOLUTION:
+            raise FormatError(f"{name}: the curve is smaller than the program's resolution ({RESOLUTION:g} units)")
         start = spline.starts[0] if spline is not None and len(spline) else (points[0] if len(points) else None)
         if start is None:
             continue
@@ -85,8 +98,8 @@ def fresh(curves: list[Curve], machine: Machine | None = None) -> str:
                 x, y = spline.ends[k]
                 if spline.closed and k == len(spline) - 1:
                     x, y = spline.starts[0]  # the same text as the start: the program closes exactly
-                if spline.is_arc[k]:
-                    i, j = spline.centres[k] - spline.starts[k]
+                i, j = spline.centres[k] - spline.starts[k] if spline.is_arc[k] else (0.0, 0.0)
+                if spline.is_arc[k] and (_n(i), _n(j)) != ("0", "0"):
                     code = "G3" if spline.sweeps[k] > 0 else "G2"
                     lines.append(f"{code} X{_n(x)} Y{_n(y)} I{_n(i)} J{_n(j)}")
                 else:
