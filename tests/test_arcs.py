@@ -451,3 +451,8 @@ def test_a_map_with_arcs_is_written_with_its_borders_shared(tmp_path):
             assert all("1 0, 1 1" in line or "1 1, 1 0" in line for line in lines), "the border, straight"
     assert coordinates[0] == {"1 0", "1 1"}, "both polygons pass through the nodes"
     assert not coordinates[1], "each fitted alone, the squares share no point"
+
+
+def test_arcs_that_would_overflow_float64_are_refused_not_infinite():
+    with pytest.raises(circlecut.InputError, match="overflow float64: scale it down"):
+        circlecut.arcs.fit(np.array([[0, 0], [1e308, 1e308], [-1e308, 1e308]]), 0.1)

@@ -389,3 +389,26 @@ def test_topojson_rings_that_quantisation_collapsed_are_padded_in_geojson():
     polygons = collection["features"][0]["geometry"]["coordinates"]
     assert polygons[0][0] == [[0, 0], [4, 0], [4, 4], [0, 0]]
     assert polygons[1][0] == [[9, 9]] * 4
+
+
+def test_a_drawing_wider_than_a_float64_gets_no_view_box_and_says_so(tmp_path):
+    source = tmp_path / "huge.json"
+    source.write_text("[[1.7e308, 0], [-1.7e308, 1], [0, 1.7e308]]")
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "circlecut.cli",
+            "smooth",
+            str(source),
+            "-o",
+            str(tmp_path / "out.svg"),
+            "--levels",
+            "0",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert result.returncode == 2 and "span more than a float64 holds" in result.stderr, result.stderr
+    assert not (tmp_path / "out.svg").exists()

@@ -194,7 +194,21 @@ def fit(points: ArrayLike, tolerance: float, closed: bool = True, tangents: Arra
     """
     p = as_points(points)
     given = None if tangents is None else np.ascontiguousarray(as_points(tangents))
-    return ArcSpline(_native.fit_arcs(p, float(tolerance), bool(closed), given), closed)
+    return ArcSpline(_fitted(p, float(tolerance), bool(closed), given), closed)
+
+
+def _fitted(
+    points: NDArray[np.float64], tolerance: float, closed: bool, tangents: NDArray[np.float64] | None
+) -> NDArray[np.float64]:
+    """The core's arc pieces, refused when their centres or radii overflow float64 (a curve whose
+    points span more than about 1e308)."""
+    pieces = _native.fit_arcs(points, tolerance, closed, tangents)
+    if not np.isfinite(pieces).all():
+        largest = float(np.abs(points).max()) if len(points) else 0.0
+        raise InputError(
+            f"the arcs of a curve with coordinates as large as {largest:g} overflow float64: scale it down first"
+        )
+    return pieces
 
 
 def limit(chosen: Any, points: ArrayLike, closed: bool, options: Options) -> ArcSpline:
@@ -320,9 +334,9 @@ def _fit_limit(
     room = tolerance - bound
     if chosen.preserves == "incircle" and not chosen._layout.carries_normals and level > 0:
         at, along = _native.touch_points(curve, closed, keep_ends)
-        pieces = _native.fit_arcs(at, room, closed, along)
+        pieces = _fitted(at, room, closed, along)
     else:
-        pieces = _native.fit_arcs(curve, room, closed, None)
+        pieces = _fitted(curve, room, closed, None)
     if keep_ends and not closed and len(pieces):
         # The kept ends are the polygon's own, not their rounding through the level's arithmetic:
         # curves that meet there (a map's borders at a node) then meet exactly.

@@ -635,7 +635,10 @@ def fresh(curves: list[Curve]) -> str:
     arrays = [np.asarray(c.points, dtype=np.float64).reshape(-1, 2) for c in curves]
     every = np.vstack(arrays) if arrays else np.zeros((0, 2))
     lo, hi = (every.min(0), every.max(0)) if len(every) else (np.zeros(2), np.ones(2))
-    span = float(max((hi - lo).max(), 1e-9))
+    with np.errstate(over="ignore"):
+        span = float(max((hi - lo).max(), 1e-9))
+    if not np.isfinite(span * 1.1):  # the view box with its margin
+        raise FormatError("SVG: the curves span more than a float64 holds, so no view box fits them: scale them down")
     margin = span * 0.05
     box = [lo[0] - margin, lo[1] - margin, hi[0] - lo[0] + 2 * margin, hi[1] - lo[1] + 2 * margin]
     parts = [f'<svg xmlns="{SVG_NS}" viewBox="{" ".join(_number(v) for v in box)}">']
