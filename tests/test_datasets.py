@@ -7,8 +7,11 @@ borders run across partitions.
 """
 
 import json
+import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +24,7 @@ pytest.importorskip("pyogrio")
 
 import realdata
 from circlecut.formats import datasets
+from circlecut.formats.files import TEMP_PREFIX
 from circlecut.integrations import shapely as geo
 
 EXE = Path(sys.executable).with_name("circlecut")
@@ -114,6 +118,61 @@ def test_bad_dataset_input_exits_2_with_one_line_and_writes_nothing(tmp_path, co
     assert result.returncode == 2, result.stderr
     assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1, result.stderr
     assert not (tmp_path / "out.parquet").exists() and not (tmp_path / "out.json").exists()
+
+
+def test_an_output_name_of_255_bytes_is_written(tmp_path, countries):
+    countries.iloc[:3].to_parquet(tmp_path / "in.parquet")
+    for extension in (".parquet", ".gpkg", ".shp"):
+        name = "n" * (255 - len(extension) - (4 if extension == ".shp" else 0)) + extension  # .shp: room for .cpg
+        result = _cli("smooth", tmp_path / "in.parquet", "-o", tmp_path / name, cwd=tmp_path)
+        assert result.returncode == 0, result.stderr
+        read = geopandas.read_parquet if extension == ".parquet" else geopandas.read_file
+        assert len(read(tmp_path / name)) == 3
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
+def test_a_dataset_write_stopped_by_a_signal_leaves_the_old_dataset_and_no_staging_folder(tmp_path, countries, signum):
+    countries.to_parquet(tmp_path / "in.parquet")
+    (tmp_path / "out.gpkg").write_text("precious")
+    command = [str(EXE)] if EXE.exists() else [sys.executable, "-m", "circlecut.cli"]
+    process = subprocess.Popen(
+        [*command, "smooth", "in.parquet", "-o", "out.gpkg", "--levels", "7", "--max-points", "20000000"],
+        cwd=tmp_path,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 120
+    while not [n for n in os.listdir(tmp_path) if n.startswith(TEMP_PREFIX)]:
+        if process.poll() is not None or time.monotonic() > deadline:
+            pytest.fail(f"the write finished before it could be stopped: {process.stderr.read()}")
+        time.sleep(0.002)
+    process.send_signal(signum)
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode != 0 and "Traceback" not in stderr, stderr
+    assert (tmp_path / "out.gpkg").read_text() == "precious"
+    assert sorted(os.listdir(tmp_path)) == ["in.parquet", "out.gpkg"]
+
+
+def test_a_shapefile_is_replaced_whole_or_not_at_all(tmp_path, countries, monkeypatch):
+    old = tmp_path / "out.shp"
+    countries.iloc[:2].to_file(old)
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    real_replace, failed = os.replace, []
+
+    def failing_replace(source, target):
+        # The new .shp, the last file moved in, cannot be (once): the parts before it go back out.
+        if str(source).endswith("dataset.shp") and not failed:
+            failed.append(target)
+            raise PermissionError(13, "Permission denied")
+        return real_replace(source, target)
+
+    monkeypatch.setattr(os, "replace", failing_replace)
+    with pytest.raises(PermissionError):
+        datasets.write(countries.iloc[:5], str(old))
+    monkeypatch.undo()
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
+    datasets.write(countries.iloc[:5], str(old))
+    assert len(geopandas.read_file(old)) == 5 and not [n for n in os.listdir(tmp_path) if n.startswith(TEMP_PREFIX)]
 
 
 # -- Dask --------------------------------------------------------------------------------------------

@@ -409,7 +409,10 @@ def _start_a_long_write(tmp_path):
     return process, target
 
 
-@pytest.mark.parametrize("signum,status", [(signal.SIGINT, 130), (signal.SIGTERM, 128 + signal.SIGTERM)])
+@pytest.mark.parametrize(
+    "signum,status",
+    [(signal.SIGINT, 130), (signal.SIGTERM, 128 + signal.SIGTERM), (signal.SIGHUP, 128 + signal.SIGHUP)],
+)
 def test_a_stopped_write_leaves_no_temporary_file_and_the_old_output(tmp_path, signum, status):
     process, target = _start_a_long_write(tmp_path)
     process.send_signal(signum)

@@ -10,12 +10,12 @@ and written from one, its attribute columns and its CRS kept; circlecut smooths 
 
 from __future__ import annotations
 
+import contextlib
 import os
-import shutil
-import tempfile
 from typing import Any
 
 from ..errors import FormatError, MissingDependencyError
+from .files import staging_folder
 
 #: Extension → how it is read and written: ``parquet`` (GeoParquet), or the GDAL driver's name.
 KINDS: dict[str, str] = {
@@ -75,16 +75,16 @@ def read(path: str) -> Any:
 
 def write(frame: Any, path: str) -> None:
     """``frame`` (a GeoDataFrame) written to ``path`` in the format of its extension, atomically:
-    into a temporary file (a Shapefile: its files) beside it, then moved into place, so that a failed
-    write leaves nothing behind and never half a dataset."""
+    into a staging folder beside it (``files.staging_folder``), then moved into place, so that a
+    failed or stopped write leaves nothing behind and never half a dataset: a Shapefile's files
+    replace the old ones all together, or not at all."""
     what = kind(path, also=True)
     if what is None:
         raise FormatError(f"{path}: not a dataset circlecut writes (use {', '.join({**KINDS, **ALSO})})")
     folder = os.path.dirname(os.path.abspath(path))
     stem, extension = os.path.splitext(os.path.basename(path))
-    work = tempfile.mkdtemp(prefix=f".{stem}.", dir=folder)
-    try:
-        staged = os.path.join(work, stem + extension)
+    with staging_folder(folder) as work:
+        staged = os.path.join(work, "dataset" + extension)
         try:
             if what == "parquet":
                 frame.to_parquet(staged)
@@ -95,30 +95,50 @@ def write(frame: Any, path: str) -> None:
         except MemoryError:
             raise
         except Exception as exc:
-            raise FormatError(f"{path}: cannot write it as {what}: {_first_line(exc)}") from None
-        main = stem + extension
-        names = sorted(os.listdir(work))
-        for name in names:  # a Shapefile's other files first: no reader finds the .shp before them
-            if name != main:
-                os.replace(os.path.join(work, name), os.path.join(folder, name))
-        if what == "ESRI Shapefile":
-            for part in _SHAPEFILE_PARTS:
-                stale = os.path.join(folder, stem + part)
-                if stem + part not in names and os.path.exists(stale):
-                    os.remove(stale)  # left by an earlier dataset of that name, no longer true
-        os.replace(os.path.join(work, main), path)
-    finally:
-        shutil.rmtree(work, ignore_errors=True)
+            reason = _first_line(exc).replace(staged, path).replace(work, folder)
+            raise FormatError(f"{path}: cannot write it as {what}: {reason}") from None
+        if what != "ESRI Shapefile":
+            os.replace(staged, path)
+            return
+        _swap_in(work, folder, stem)
+
+
+def _swap_in(work: str, folder: str, stem: str) -> None:
+    """A Shapefile's staged files (``dataset.*`` in ``work``) in place of ``stem.*`` in ``folder``:
+    the old files are first moved aside (a part the new dataset lacks too, so that no stale ``.prj``
+    describes it), then the new ones in, the ``.shp`` last; a failure puts everything back."""
+    new = sorted(os.listdir(work), key=lambda name: name.endswith(".shp"))
+    parts = {os.path.splitext(name)[1] for name in new} | set(_SHAPEFILE_PARTS)
+    aside = os.path.join(work, "old")
+    os.mkdir(aside)
+    moved_aside: list[str] = []
+    moved_in: list[str] = []
+    try:
+        for part in sorted(parts):
+            if os.path.lexists(os.path.join(folder, stem + part)):
+                os.replace(os.path.join(folder, stem + part), os.path.join(aside, stem + part))
+                moved_aside.append(stem + part)
+        for name in new:
+            target = stem + os.path.splitext(name)[1]
+            os.replace(os.path.join(work, name), os.path.join(folder, target))
+            moved_in.append(target)
+    except BaseException:
+        for name in moved_in:
+            with contextlib.suppress(OSError):
+                os.remove(os.path.join(folder, name))
+        for name in moved_aside:
+            with contextlib.suppress(OSError):
+                os.replace(os.path.join(aside, name), os.path.join(folder, name))
+        raise
 
 
 def replace_directory(staged: str, path: str) -> None:
     """The directory ``staged`` moved to ``path`` (a dataset written as parts, e.g. by Dask),
     replacing what was there only once the new one is complete."""
     if os.path.isdir(path):
-        old = tempfile.mkdtemp(prefix=f".{os.path.basename(path)}.old.", dir=os.path.dirname(os.path.abspath(path)))
-        os.replace(path, os.path.join(old, "dataset"))
-        os.replace(staged, path)
-        shutil.rmtree(old, ignore_errors=True)
+        with staging_folder(os.path.dirname(os.path.abspath(path))) as old:
+            os.replace(path, os.path.join(old, "dataset"))
+            os.replace(staged, path)
     else:
         if os.path.exists(path):
             os.remove(path)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import shutil
 import signal
 import stat
 import sys
@@ -15,8 +16,9 @@ from typing import Any
 
 from ..errors import FormatError, InputError
 
-#: circlecut's temporary files are ``.circlecut-<pid>-<random>.tmp`` beside the output: a later
-#: write into the same folder removes those whose process no longer runs (killed by SIGKILL, say).
+#: circlecut's temporary files and staging folders are ``.circlecut-<pid>-<random>.tmp`` beside the
+#: output: a later write into the same folder removes those whose process no longer runs (killed by
+#: SIGKILL, say). The name is short whatever the output's, so a name of 255 bytes is written too.
 TEMP_PREFIX = ".circlecut-"
 TEMP_SUFFIX = ".tmp"
 
@@ -84,11 +86,12 @@ def write_atomic(path: str, text: str) -> None:
         raise InputError(f"cannot write {path}: it is {kind}, and circlecut only replaces regular files")
     folder = os.path.dirname(target)
     remove_stale_temporaries(folder)
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f"{TEMP_PREFIX}{os.getpid()}-", suffix=TEMP_SUFFIX, dir=folder)
-    except OSError as exc:
-        raise OSError(exc.errno, f"cannot write {path}: {exc.strerror}") from None
-    with _removed_when_stopped(tmp):
+    with _removed_when_stopped(folder=folder) as guard:  # before the file exists: none slips between
+        try:
+            fd, tmp = tempfile.mkstemp(prefix=f"{TEMP_PREFIX}{os.getpid()}-", suffix=TEMP_SUFFIX, dir=folder)
+        except OSError as exc:
+            raise OSError(exc.errno, f"cannot write {path}: {exc.strerror}") from None
+        guard.path = tmp
         try:
             with os.fdopen(fd, "w", encoding="utf-8", newline="") as handle:
                 handle.write(text)
@@ -103,18 +106,42 @@ def write_atomic(path: str, text: str) -> None:
             raise
 
 
+@contextlib.contextmanager
+def staging_folder(folder: str) -> Any:
+    """A new folder inside ``folder`` for the files of an output being written, named as circlecut's
+    temporary files are: removed when the block ends, however it ends, and on SIGINT, SIGTERM or
+    SIGHUP; a later run removes it if the process was killed."""
+    remove_stale_temporaries(folder)
+    # The handlers first: a signal between making the folder and catching it would leave the folder.
+    with _removed_when_stopped(folder=folder) as guard:
+        try:
+            work = tempfile.mkdtemp(prefix=f"{TEMP_PREFIX}{os.getpid()}-", suffix=TEMP_SUFFIX, dir=folder)
+        except OSError as exc:
+            raise OSError(exc.errno, f"cannot write into {folder or '.'}: {exc.strerror}") from None
+        guard.path = work
+        try:
+            yield work
+        finally:
+            _remove(work)
+
+
 class _removed_when_stopped:
-    """Removes ``path`` if SIGINT or SIGTERM arrives while the block runs (then stops as the signal
-    would have); the handlers before it are put back after."""
+    """Removes ``path`` (a file or a folder) if SIGINT, SIGTERM or SIGHUP arrives while the block runs
+    (then stops as the signal would have); the handlers before it are put back after."""
 
-    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+    SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
-    def __init__(self, path: str):
-        self.path = path
+    def __init__(self, path: str | None = None, folder: str | None = None):
+        self.path, self.folder = path, folder
         self.before: dict[int, Any] = {}
 
     def _stop(self, signum: int, frame: Any) -> None:
-        _remove(self.path)
+        if self.path is not None:
+            _remove(self.path)
+        if self.folder is not None:  # one made but not yet known by its name: all of this process's
+            for name in _listed(self.folder):
+                if name.startswith(f"{TEMP_PREFIX}{os.getpid()}-") and name.endswith(TEMP_SUFFIX):
+                    _remove(os.path.join(self.folder, name))
         previous = self.before.get(signum)
         if callable(previous):
             previous(signum, frame)
@@ -139,11 +166,7 @@ class _removed_when_stopped:
 def remove_stale_temporaries(folder: str) -> list[str]:
     """Removes the temporary files of circlecut processes that no longer run; returns their names."""
     removed: list[str] = []
-    try:
-        names = os.listdir(folder)
-    except OSError:
-        return removed
-    for name in names:
+    for name in _listed(folder):
         if not (name.startswith(TEMP_PREFIX) and name.endswith(TEMP_SUFFIX)):
             continue
         pid_text = name[len(TEMP_PREFIX) :].split("-", 1)[0]
@@ -152,6 +175,13 @@ def remove_stale_temporaries(folder: str) -> list[str]:
         _remove(os.path.join(folder, name))
         removed.append(name)
     return removed
+
+
+def _listed(folder: str) -> list[str]:
+    try:
+        return os.listdir(folder or ".")
+    except OSError:
+        return []
 
 
 def _running(pid: int) -> bool:
@@ -165,6 +195,9 @@ def _running(pid: int) -> bool:
 
 
 def _remove(path: str) -> None:
+    if os.path.isdir(path) and not os.path.islink(path):
+        shutil.rmtree(path, ignore_errors=True)
+        return
     with contextlib.suppress(FileNotFoundError):
         os.unlink(path)
 

@@ -17,8 +17,6 @@ from __future__ import annotations
 
 import logging
 import os
-import shutil
-import tempfile
 import warnings
 from typing import Any
 
@@ -105,6 +103,7 @@ def smooth_file(
     import distributed
 
     from ..formats import datasets
+    from ..formats.files import staging_folder
 
     cluster = None
     # A reader's warnings (NaN coordinates, say) are the workers' too; the error that follows says it once.
@@ -140,14 +139,10 @@ def smooth_file(
             raise InputError(f"{source}: cannot read it: {_first_line(exc.__cause__ or exc)}") from None
         out = smooth(ddf, chosen, options=options)
         if datasets.kind(target) == "parquet":
-            folder = os.path.dirname(os.path.abspath(target))
-            staged = tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.", dir=folder)
-            try:
+            with staging_folder(os.path.dirname(os.path.abspath(target))) as work:
+                staged = os.path.join(work, "dataset")
                 out.to_parquet(staged)
                 datasets.replace_directory(staged, target)
-            finally:
-                if os.path.exists(staged):
-                    shutil.rmtree(staged, ignore_errors=True)
         else:
             datasets.write(out.compute(), target)
     finally:
