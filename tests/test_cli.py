@@ -221,3 +221,18 @@ def test_curves_with_different_designs_are_refused():
     result = run("smooth", "-", stdin=json.dumps(curves))
     assert result.returncode == 2
     assert "carry different designs" in result.stderr
+
+
+def test_a_library_warning_is_one_line_without_its_source(monkeypatch, capsys):
+    import warnings
+
+    from circlecut import cli
+
+    def warns(args):
+        warnings.warn_explicit("a reader's note\non two lines", RuntimeWarning, "/site-packages/lib.py", 7)
+
+    monkeypatch.setattr(cli, "_run", warns)
+    assert cli.main(["schemes"]) == 0
+    err = capsys.readouterr().err
+    assert err == "circlecut: warning: a reader's note on two lines\n"
+    assert warnings.showwarning is not cli._warning_line  # put back after the command

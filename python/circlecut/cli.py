@@ -540,8 +540,10 @@ def _run(args: argparse.Namespace) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """The command; returns its exit status (0 done, 1 internal error, 2 bad input, 130 interrupted)."""
     try:
-        args = _parser().parse_args(argv)
-        _run(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _warning_line
+            args = _parser().parse_args(argv)
+            _run(args)
     except (InputError, MissingDependencyError) as exc:
         return _fail(f"error: {exc}", 2)
     except BrokenPipeError:
@@ -555,6 +557,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (InternalError, Exception) as exc:  # a bug: one line, and a request for a report
         return _fail(f"internal error: {type(exc).__name__}: {exc} (a bug: please report it with the input)", 1)
     return 0
+
+
+def _warning_line(message: Warning | str, *_: Any, **__: Any) -> None:
+    """A library's warning (pyogrio's, numpy's, GEOS's) as one line, without its file and line."""
+    try:
+        sys.stderr.write(f"circlecut: warning: {_printable(str(message))}\n")
+    except (OSError, AttributeError):
+        pass
 
 
 def _printable(text: str) -> str:
