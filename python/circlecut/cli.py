@@ -7,6 +7,7 @@ an internal error exits 1 and asks for a report, Ctrl-C exits 130; no traceback 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import re
 import sys
@@ -561,10 +562,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _warning_line(message: Warning | str, *_: Any, **__: Any) -> None:
     """A library's warning (pyogrio's, numpy's, GEOS's) as one line, without its file and line."""
-    try:
+    with contextlib.suppress(OSError, AttributeError):  # stderr closed
         sys.stderr.write(f"circlecut: warning: {_printable(str(message))}\n")
-    except (OSError, AttributeError):
-        pass
 
 
 def _printable(text: str) -> str:
