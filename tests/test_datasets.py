@@ -175,6 +175,34 @@ def test_a_shapefile_is_replaced_whole_or_not_at_all(tmp_path, countries, monkey
     assert len(geopandas.read_file(old)) == 5 and not [n for n in os.listdir(tmp_path) if n.startswith(TEMP_PREFIX)]
 
 
+def test_nothing_is_lost_without_a_word(tmp_path, countries):
+    """A cut-off .shp, a .prj GDAL cannot read, text longer than a .dbf holds, FlatGeobuf's index order:
+    each refused or warned of in one line, and rows keep their order in every format."""
+    frame = countries.assign(row=range(len(countries)), note=["x" * 300] + ["y"] * (len(countries) - 1))
+    frame.to_parquet(tmp_path / "in.parquet")
+    frame.to_file(tmp_path / "in.shp")
+    for name in ("out.fgb", "out.gpkg", "out.parquet"):
+        assert _cli("smooth", "in.parquet", "-o", name, cwd=tmp_path).returncode == 0
+        read = geopandas.read_parquet if name.endswith(".parquet") else geopandas.read_file
+        assert read(tmp_path / name)["row"].tolist() == list(range(len(countries))), name
+    result = _cli("smooth", "in.parquet", "-o", "out.shp", cwd=tmp_path)
+    assert result.returncode == 0
+    assert result.stderr == (
+        "circlecut: warning: out.shp: column 'note' has text of up to 300 bytes, and a Shapefile keeps 254: "
+        "it is cut (write .gpkg or .parquet to keep it whole)\n"
+    )
+    for part in ("shp", "shx", "dbf"):
+        (tmp_path / f"cut.{part}").write_bytes((tmp_path / f"in.{part}").read_bytes())
+    with open(tmp_path / "cut.shp", "r+b") as handle:
+        handle.truncate(os.path.getsize(tmp_path / "in.shp") - 50)
+    result = _cli("smooth", "cut.shp", "-o", "cut.gpkg", cwd=tmp_path)
+    assert result.returncode == 2 and "cut.shp: truncated or damaged: its header says" in result.stderr
+    (tmp_path / "in.prj").write_text("garbage")
+    result = _cli("smooth", "in.shp", "-o", "prj.gpkg", cwd=tmp_path)
+    assert result.returncode == 2 and "in.shp: its .prj is not a coordinate system GDAL can read" in result.stderr
+    assert not (tmp_path / "cut.gpkg").exists() and not (tmp_path / "prj.gpkg").exists()
+
+
 # -- Dask --------------------------------------------------------------------------------------------
 
 dask_geopandas = pytest.importorskip("dask_geopandas")

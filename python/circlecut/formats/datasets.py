@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import warnings
 from typing import Any
 
 from ..errors import FormatError, MissingDependencyError
@@ -61,16 +62,38 @@ def read(path: str) -> Any:
         raise FormatError(f"{path}: not a dataset circlecut reads (use {', '.join({**KINDS, **ALSO})})")
     if not os.path.exists(path):
         raise FormatError(f"{path}: no such file")
+    if what == "ESRI Shapefile":
+        _check_shapefile(path)
     try:
         if what == "parquet":
-            return geopandas.read_parquet(path)
-        return geopandas.read_file(path, engine="pyogrio")
+            frame = geopandas.read_parquet(path)
+        else:
+            frame = geopandas.read_file(path, engine="pyogrio")
     except ImportError as exc:
         raise MissingDependencyError(f"{path}: {exc}; pip install 'circlecut[gis]'") from None
     except MemoryError:
         raise
     except Exception as exc:  # the readers raise their own kinds (ArrowInvalid, DataSourceError, ...)
         raise FormatError(f"{path}: cannot read it as {what}: {_first_line(exc)}") from None
+    prj = os.path.splitext(path)[0] + ".prj"
+    if what == "ESRI Shapefile" and frame.crs is None and os.path.exists(prj) and os.path.getsize(prj):
+        raise FormatError(
+            f"{path}: its .prj is not a coordinate system GDAL can read; fix it or remove it (the data would lose it)"
+        )
+    return frame
+
+
+def _check_shapefile(path: str) -> None:
+    """Refuses a ``.shp`` shorter or longer than its header says (cut off mid-record, the last shape
+    would read as no geometry at all)."""
+    with open(path, "rb") as handle:
+        header = handle.read(100)
+    if len(header) < 100:
+        raise FormatError(f"{path}: not a Shapefile (shorter than its 100-byte header)")
+    declared = 2 * int.from_bytes(header[24:28], "big")  # the file length, in 16-bit words
+    actual = os.path.getsize(path)
+    if declared != actual:
+        raise FormatError(f"{path}: truncated or damaged: its header says {declared} bytes, the file has {actual}")
 
 
 def write(frame: Any, path: str) -> None:
@@ -88,7 +111,12 @@ def write(frame: Any, path: str) -> None:
         try:
             if what == "parquet":
                 frame.to_parquet(staged)
+            elif what == "FlatGeobuf":
+                # Without the spatial index, whose Hilbert order would reorder the rows.
+                frame.to_file(staged, driver=what, engine="pyogrio", SPATIAL_INDEX="NO")
             else:
+                if what == "ESRI Shapefile":
+                    _warn_of_long_text(frame, path)
                 frame.to_file(staged, driver=what, engine="pyogrio")
         except ImportError as exc:
             raise MissingDependencyError(f"{path}: {exc}; pip install 'circlecut[gis]'") from None
@@ -101,6 +129,21 @@ def write(frame: Any, path: str) -> None:
             os.replace(staged, path)
             return
         _swap_in(work, folder, stem)
+
+
+def _warn_of_long_text(frame: Any, path: str) -> None:
+    """A warning (one line on the command line) for each text column a Shapefile's .dbf cuts: it holds
+    at most 254 bytes a value."""
+    for column in frame.columns:
+        if column == frame.geometry.name or frame[column].dtype.kind in "biufcmM":  # not text
+            continue
+        longest = max((len(v.encode("utf-8")) for v in frame[column] if isinstance(v, str)), default=0)
+        if longest > 254:
+            warnings.warn(
+                f"{path}: column {column!r} has text of up to {longest} bytes, and a Shapefile keeps 254: "
+                "it is cut (write .gpkg or .parquet to keep it whole)",
+                stacklevel=2,
+            )
 
 
 def _swap_in(work: str, folder: str, stem: str) -> None:
