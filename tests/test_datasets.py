@@ -8,6 +8,7 @@ borders run across partitions.
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -22,6 +23,7 @@ shapely = pytest.importorskip("shapely")
 pytest.importorskip("pyarrow")
 pytest.importorskip("pyogrio")
 
+import circlecut
 import realdata
 from circlecut.formats import datasets
 from circlecut.formats.files import TEMP_PREFIX
@@ -291,6 +293,35 @@ def test_an_unknown_scheduler_is_refused_in_one_line(tmp_path, countries):
     assert result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1, result.stderr
     assert "--scheduler tcp://127.0.0.1:9: cannot reach the Dask scheduler" in result.stderr
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "address, message",
+    [
+        ("tls://10.0.0.5:8786", "circlecut connects over tcp:// (got tls://)"),
+        ("ucx://10.0.0.5:8786", "circlecut connects over tcp:// (got ucx://)"),
+        ("inproc://x", "circlecut connects over tcp:// (got inproc://)"),
+        ("tcp://127.0.0.1:99999", "give tcp://HOST:PORT, a port from 1 to 65535"),
+        ("tcp://127.0.0.1", "give tcp://HOST:PORT"),
+    ],
+)
+def test_a_scheduler_address_circlecut_cannot_use_is_refused_at_once(address, message):
+    with pytest.raises(circlecut.InputError, match=re.escape(f"--scheduler {address}: {message}")):
+        cluster_smoothing._connect(distributed, address)
+
+
+def test_a_peer_that_accepts_and_never_answers_is_given_up_on(monkeypatch):
+    import socket
+
+    monkeypatch.setattr(cluster_smoothing, "CONNECT_SECONDS", 2.0)
+    with socket.socket() as silent:
+        silent.bind(("127.0.0.1", 0))
+        silent.listen(8)
+        address = "tcp://127.0.0.1:%d" % silent.getsockname()[1]
+        started = time.monotonic()
+        with pytest.raises(circlecut.InputError, match="no answer within 2 s"):
+            cluster_smoothing._connect(distributed, address)
+        assert time.monotonic() - started < 10
 
 
 def test_a_scheduler_given_by_address_is_used(tmp_path, client, countries):

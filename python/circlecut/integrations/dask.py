@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import logging
 import os
+import threading
 import warnings
 from typing import Any
 
@@ -109,10 +110,7 @@ def smooth_file(
     # A reader's warnings (NaN coordinates, say) are the workers' too; the error that follows says it once.
     os.environ.setdefault("PYTHONWARNINGS", "ignore::RuntimeWarning")
     if scheduler is not None:
-        try:
-            client = distributed.Client(scheduler, timeout="10s")
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise InputError(f"--scheduler {scheduler}: cannot reach the Dask scheduler: {_first_line(exc)}") from None
+        client = _connect(distributed, scheduler)
     else:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # e.g. that the dashboard's usual port is taken: it takes another
@@ -149,6 +147,47 @@ def smooth_file(
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+#: Seconds to wait for a scheduler to answer: distributed's own timeout covers the connection, not
+#: a peer that accepts it and then says nothing.
+CONNECT_SECONDS = 20.0
+
+
+def _connect(distributed: Any, scheduler: str) -> Any:
+    """A client of the scheduler at ``scheduler``, or an ``InputError`` within ``CONNECT_SECONDS``."""
+    _check_address(scheduler)
+    made: dict[str, Any] = {}
+
+    def connect() -> None:
+        try:
+            made["client"] = distributed.Client(scheduler, timeout="10s")
+        except BaseException as exc:  # handed to the caller's thread below
+            made["error"] = exc
+
+    # A daemon thread: if the peer never answers, the process still ends when the command does.
+    thread = threading.Thread(target=connect, name="circlecut-connect", daemon=True)
+    thread.start()
+    thread.join(CONNECT_SECONDS)
+    where = f"--scheduler {scheduler}: cannot reach the Dask scheduler"
+    if thread.is_alive():
+        raise InputError(f"{where}: no answer within {CONNECT_SECONDS:g} s (is it a Dask scheduler?)")
+    error = made.get("error")
+    if isinstance(error, (OSError, TimeoutError, ValueError)):
+        raise InputError(f"{where}: {_first_line(error)}") from None
+    if error is not None:
+        raise error
+    return made["client"]
+
+
+def _check_address(scheduler: str) -> None:
+    """A TCP address a scheduler can have: ``tcp://host:port`` (or ``host:port``), port 1–65535."""
+    protocol, _, rest = scheduler.rpartition("://")
+    if protocol not in ("", "tcp"):
+        raise InputError(f"--scheduler {scheduler}: circlecut connects over tcp:// (got {protocol}://)")
+    host, _, port = rest.rpartition(":")
+    if not host or not port.isdigit() or not 1 <= int(port) <= 65535:
+        raise InputError(f"--scheduler {scheduler}: give tcp://HOST:PORT, a port from 1 to 65535")
 
 
 def _partitions(client: Any) -> int:
