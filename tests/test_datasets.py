@@ -317,7 +317,7 @@ def test_a_peer_that_accepts_and_never_answers_is_given_up_on(monkeypatch):
     with socket.socket() as silent:
         silent.bind(("127.0.0.1", 0))
         silent.listen(8)
-        address = "tcp://127.0.0.1:%d" % silent.getsockname()[1]
+        address = f"tcp://127.0.0.1:{silent.getsockname()[1]}"
         started = time.monotonic()
         with pytest.raises(circlecut.InputError, match="no answer within 2 s"):
             cluster_smoothing._connect(distributed, address)
