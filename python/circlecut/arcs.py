@@ -203,7 +203,9 @@ def _fitted(
     """The core's arc pieces, refused when their centres or radii overflow float64 (a curve whose
     points span more than about 1e308)."""
     pieces = _native.fit_arcs(points, tolerance, closed, tangents)
-    if not np.isfinite(pieces).all():
+    ends_and_sweeps, centres = pieces[:, [0, 1, 2, 3, 6]], pieces[:, 4:6]
+    segment = np.isnan(centres).all(axis=1) & (pieces[:, 6] == 0)  # a segment's centre is NaN
+    if not (np.isfinite(ends_and_sweeps).all() and (np.isfinite(centres).all(axis=1) | segment).all()):
         largest = float(np.abs(points).max()) if len(points) else 0.0
         raise InputError(
             f"the arcs of a curve with coordinates as large as {largest:g} overflow float64: scale it down first"
