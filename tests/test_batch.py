@@ -111,3 +111,17 @@ def test_the_budget_counts_the_whole_batch():
         circlecut.subdivide_many(coords, offsets, "chaikin", 4, max_points=100)
     with pytest.raises(circlecut.InputError, match="coords must be a list"):
         circlecut.subdivide_many(np.zeros((3, 2)), None)
+
+
+def _midpoints(prev, p, q, following, t=0.5):
+    return np.stack([p, p + t * (q - p)], 1)
+
+
+def test_a_python_rule_pickles_for_workers_and_smooths_the_same_there():
+    import pickle
+
+    rule = circlecut.NonlinearScheme("mid", 2, _midpoints, vertex_slots=1, params={"t": 0.25})
+    again = pickle.loads(pickle.dumps(rule))
+    assert (again.name, again.arity, again.vertex_slots, again.params) == ("mid", 2, 1, {"t": 0.25})
+    square = [[0, 0], [1, 0], [1, 1], [0, 1]]
+    np.testing.assert_array_equal(again.subdivide(square, 2), rule.subdivide(square, 2))

@@ -296,6 +296,20 @@ def LinearScheme(arity: int, rules: Any, *, vertex_slots: int | None = None, nam
     return Scheme(_native.Scheme.from_rules(str(name), as_count("arity", arity), masks, vertex_slots))
 
 
+def _nonlinear(
+    name: str,
+    arity: int,
+    rule: Callable[..., Any],
+    vertex_slots: int,
+    params: dict[str, float],
+    interpolating: bool,
+    preserves: str,
+) -> NonlinearScheme:
+    return NonlinearScheme(
+        name, arity, rule, vertex_slots=vertex_slots, params=params, interpolating=interpolating, preserves=preserves
+    )
+
+
 class NonlinearScheme(_Subdivision):
     """A nonlinear rule written in Python, vectorised over every neighbourhood of a level.
 
@@ -353,6 +367,20 @@ class NonlinearScheme(_Subdivision):
     @property
     def params(self) -> dict[str, float]:
         return dict(self._params)
+
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
+        # Made again from its fields (the native layout is not pickled): for Dask workers and process
+        # pools. The rule itself pickles as Python pickles functions: by name, so not a lambda.
+        fields = (
+            self.name,
+            self.arity,
+            self._rule,
+            self.vertex_slots,
+            self._params,
+            self.interpolating,
+            self.preserves,
+        )
+        return _nonlinear, fields
 
     @property
     def _layout(self) -> _native.Scheme:
