@@ -205,6 +205,18 @@ def test_nothing_is_lost_without_a_word(tmp_path, countries):
     assert not (tmp_path / "cut.gpkg").exists() and not (tmp_path / "prj.gpkg").exists()
 
 
+def test_a_dataset_output_goes_through_a_link_and_never_over_a_fifo(tmp_path, countries):
+    countries.iloc[:3].to_parquet(tmp_path / "in.parquet")
+    (tmp_path / "real.gpkg").write_text("old")
+    (tmp_path / "link.gpkg").symlink_to("real.gpkg")
+    assert _cli("smooth", "in.parquet", "-o", "link.gpkg", cwd=tmp_path).returncode == 0
+    assert (tmp_path / "link.gpkg").is_symlink() and len(geopandas.read_file(tmp_path / "real.gpkg")) == 3
+    os.mkfifo(tmp_path / "fifo.gpkg")
+    result = _cli("smooth", "in.parquet", "-o", "fifo.gpkg", cwd=tmp_path)
+    assert result.returncode == 2 and "cannot write fifo.gpkg: it is not a regular file" in result.stderr
+    assert (tmp_path / "fifo.gpkg").is_fifo()
+
+
 # -- Dask --------------------------------------------------------------------------------------------
 
 dask_geopandas = pytest.importorskip("dask_geopandas")

@@ -16,7 +16,7 @@ import warnings
 from typing import Any
 
 from ..errors import FormatError, MissingDependencyError
-from .files import staging_folder
+from .files import replaceable, staging_folder
 
 #: Extension → how it is read and written: ``parquet`` (GeoParquet), or the GDAL driver's name.
 KINDS: dict[str, str] = {
@@ -104,8 +104,9 @@ def write(frame: Any, path: str) -> None:
     what = kind(path, also=True)
     if what is None:
         raise FormatError(f"{path}: not a dataset circlecut writes (use {', '.join({**KINDS, **ALSO})})")
-    folder = os.path.dirname(os.path.abspath(path))
-    stem, extension = os.path.splitext(os.path.basename(path))
+    target, _ = replaceable(path)  # through a symbolic link; never over a FIFO or a device
+    folder = os.path.dirname(target)
+    stem, extension = os.path.splitext(os.path.basename(target))
     with staging_folder(folder) as work:
         staged = os.path.join(work, "dataset" + extension)
         try:
@@ -126,7 +127,7 @@ def write(frame: Any, path: str) -> None:
             reason = _first_line(exc).replace(staged, path).replace(work, folder)
             raise FormatError(f"{path}: cannot write it as {what}: {reason}") from None
         if what != "ESRI Shapefile":
-            os.replace(staged, path)
+            os.replace(staged, target)
             return
         _swap_in(work, folder, stem)
 

@@ -74,16 +74,7 @@ def write_atomic(path: str, text: str) -> None:
         sys.stdout.write(text)
         sys.stdout.flush()
         return
-    target = os.path.realpath(path)
-    try:
-        mode = os.stat(target).st_mode
-    except FileNotFoundError:
-        mode = None
-    except OSError as exc:
-        raise OSError(exc.errno, f"cannot write {path}: {exc.strerror}") from None
-    if mode is not None and not stat.S_ISREG(mode):
-        kind = "a folder" if stat.S_ISDIR(mode) else "not a regular file"
-        raise InputError(f"cannot write {path}: it is {kind}, and circlecut only replaces regular files")
+    target, mode = replaceable(path)
     folder = os.path.dirname(target)
     remove_stale_temporaries(folder)
     with _removed_when_stopped(folder=folder) as guard:  # before the file exists: none slips between
@@ -104,6 +95,23 @@ def write_atomic(path: str, text: str) -> None:
             if isinstance(exc, OSError):
                 raise OSError(exc.errno, f"cannot write {path}: {exc.strerror}") from None
             raise
+
+
+def replaceable(path: str, folders: bool = False) -> tuple[str, int | None]:
+    """Where writing ``path`` writes (through a symbolic link, its target) and that file's mode (None
+    if there is none yet); refuses a device, a FIFO or a socket, and a folder unless ``folders`` (a
+    dataset written as a folder of parts)."""
+    target = os.path.realpath(path)
+    try:
+        mode = os.stat(target).st_mode
+    except FileNotFoundError:
+        mode = None
+    except OSError as exc:
+        raise OSError(exc.errno, f"cannot write {path}: {exc.strerror}") from None
+    if mode is not None and not (stat.S_ISREG(mode) or (folders and stat.S_ISDIR(mode))):
+        kind = "a folder" if stat.S_ISDIR(mode) else "not a regular file"
+        raise InputError(f"cannot write {path}: it is {kind}, and circlecut only replaces regular files")
+    return target, mode
 
 
 @contextlib.contextmanager
