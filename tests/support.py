@@ -181,3 +181,23 @@ def convolve(points, vertex_slots, masks, closed=True, keep_ends=True):
     if keep_ends and vertex_slots == 0:
         out = np.vstack([p[:1], out, p[-1:]])
     return out
+
+
+def writing(command: list[str], folder, seconds: float = 60, **popen):
+    """The command started, once it has made a temporary file or staging folder in ``folder`` (so that
+    it is caught mid-write); the test fails if it ends or takes ``seconds`` before that."""
+    import os
+    import subprocess
+    import time
+
+    import pytest
+
+    from circlecut.formats.files import TEMP_PREFIX
+
+    process = subprocess.Popen(command, stderr=subprocess.PIPE, text=True, **popen)
+    deadline = time.monotonic() + seconds
+    while not [n for n in os.listdir(folder) if n.startswith(TEMP_PREFIX)]:
+        if process.poll() is not None or time.monotonic() > deadline:
+            pytest.fail(f"the write finished before it could be stopped: {process.stderr.read()}")
+        time.sleep(0.002)
+    return process

@@ -28,6 +28,7 @@ import realdata
 from circlecut.formats import datasets
 from circlecut.formats.files import TEMP_PREFIX
 from circlecut.integrations import shapely as geo
+from support import writing
 
 EXE = Path(sys.executable).with_name("circlecut")
 
@@ -137,17 +138,8 @@ def test_a_dataset_write_stopped_by_a_signal_leaves_the_old_dataset_and_no_stagi
     countries.to_parquet(tmp_path / "in.parquet")
     (tmp_path / "out.gpkg").write_text("precious")
     command = [str(EXE)] if EXE.exists() else [sys.executable, "-m", "circlecut.cli"]
-    process = subprocess.Popen(
-        [*command, "smooth", "in.parquet", "-o", "out.gpkg", "--levels", "7", "--max-points", "20000000"],
-        cwd=tmp_path,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    deadline = time.monotonic() + 120
-    while not [n for n in os.listdir(tmp_path) if n.startswith(TEMP_PREFIX)]:
-        if process.poll() is not None or time.monotonic() > deadline:
-            pytest.fail(f"the write finished before it could be stopped: {process.stderr.read()}")
-        time.sleep(0.002)
+    argv = ["smooth", "in.parquet", "-o", "out.gpkg", "--levels", "7", "--max-points", "20000000"]
+    process = writing([*command, *argv], tmp_path, seconds=120, cwd=tmp_path)
     process.send_signal(signum)
     _, stderr = process.communicate(timeout=60)
     assert process.returncode != 0 and "Traceback" not in stderr, stderr

@@ -8,7 +8,6 @@ import resource
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +17,7 @@ from hypothesis import strategies as st
 
 import circlecut
 from circlecut.formats.files import TEMP_PREFIX, TEMP_SUFFIX
-from support import SCHEMES
+from support import SCHEMES, writing
 
 SQUARE = [[0, 0], [1, 0], [1, 1], [0, 1]]
 EXE = Path(sys.executable).with_name("circlecut")
@@ -396,17 +395,8 @@ def _start_a_long_write(tmp_path):
     source, target = tmp_path / "in.json", tmp_path / "out.json"
     source.write_text(json.dumps([[np.cos(a), np.sin(a)] for a in np.linspace(0, 6, 1000)]))
     target.write_text("precious")
-    process = subprocess.Popen(
-        _command() + ["smooth", str(source), "-o", str(target), "--levels", "12", "--max-points", "10000000"],
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    deadline = time.monotonic() + 60
-    while not [n for n in os.listdir(tmp_path) if n.startswith(TEMP_PREFIX)]:
-        if process.poll() is not None or time.monotonic() > deadline:
-            pytest.fail(f"the write finished before it could be stopped: {process.stderr.read()}")
-        time.sleep(0.002)
-    return process, target
+    command = _command() + ["smooth", str(source), "-o", str(target), "--levels", "12", "--max-points", "10000000"]
+    return writing(command, tmp_path), target
 
 
 @pytest.mark.parametrize(
