@@ -84,12 +84,6 @@ class ArcGraph:
         points, cuts = self.native.rebuild(smoothed.coords, smoothed.offsets, np.asarray(closed, dtype=bool))
         return Ragged(points, cuts), ~self.native.in_graph
 
-    def curves(self, coords: Points, offsets: NDArray[np.int64], closed: Flags) -> list[Points | None]:
-        """Every curve rebuilt from the smoothed arcs (ragged ``coords`` cut by ``offsets``), None
-        where it is outside the graph (``rebuilt`` as a list)."""
-        out, alone = self.rebuilt(Ragged(coords, offsets), closed)
-        return [None if alone[i] else curve for i, curve in enumerate(out)]
-
 
 def shared_graph(
     curves: Sequence[Points], closed: Flags, topology: bool, snap: float | None

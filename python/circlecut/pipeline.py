@@ -128,8 +128,9 @@ class Results(Sequence[Points]):
         """Jobs ``first``, ``first + 1``, … get the curves of ``points``."""
         self._run_of[first : first + len(points)] = len(self._runs)
         self._runs.append((first, points))
-        for j in range(first, first + len(points)):
-            self._made_again.pop(j, None)
+        if self._made_again:  # none on the common path: no loop over every job there
+            for j in [j for j in self._made_again if first <= j < first + len(points)]:
+                del self._made_again[j]
 
     def __len__(self) -> int:
         return self._count
