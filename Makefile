@@ -4,10 +4,12 @@ VENV := .venv
 BIN := $(VENV)/bin
 export VIRTUAL_ENV := $(abspath $(VENV))
 
-# The Python tools, pinned where their output is checked (formatting, types).
-PYTHON_TOOLS := "maturin>=1.5,<2" "numpy>=1.24" "pytest>=7" "hypothesis>=6.80" "matplotlib>=3.7" "shapely>=2" \
-	"geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1" "pygcode>=0.2" "pyarrow>=14" "pyogrio>=0.7" \
-	"dask[dataframe,distributed]>=2024.1" "dask-geopandas>=0.4" "ruff==0.17.7" "mypy==2.4.1" "build>=1.2" "twine>=5"
+# What the demo needs: the build tool, the runtime package (numpy) and the plot extra.
+DEMO_TOOLS := "maturin>=1.5,<2" "numpy>=1.24" "matplotlib>=3.7"
+# What the tests and the linters need beside it, pinned where their output is checked (formatting, types).
+DEV_TOOLS := "pytest>=7" "hypothesis>=6.80" "shapely>=2" "geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1" \
+	"pygcode>=0.2" "pyarrow>=14" "pyogrio>=0.7" "dask[dataframe,distributed]>=2024.1" "dask-geopandas>=0.4" \
+	"ruff==0.17.7" "mypy==2.4.1" "build>=1.2" "twine>=5"
 # What the extension is built from: it is rebuilt only when one of these changes.
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
 PY_DIRS := python tests tools bench
@@ -18,19 +20,22 @@ PY_DIRS := python tests tools bench
 $(BIN)/maturin:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet $(PYTHON_TOOLS)
+	$(BIN)/python -m pip install --quiet $(DEMO_TOOLS)
+
+$(VENV)/.dev-tools: $(BIN)/maturin
+	$(BIN)/python -m pip install --quiet $(DEV_TOOLS)
+	@touch $@
 
 # The extension, built in place (its log is shown only when the build fails).
 $(VENV)/.native: $(BIN)/maturin $(NATIVE_SOURCES)
 	@$(BIN)/maturin develop --release --quiet > $(VENV)/native.log 2>&1 || { cat $(VENV)/native.log; exit 1; }
 	@touch $@
 
-install: $(VENV)/.native
+# The extension and every development tool (the demo needs only the first).
+install: $(VENV)/.native $(VENV)/.dev-tools
 
-demo: install web
-	$(BIN)/circlecut demo out
-	$(BIN)/circlecut gallery out/gallery --editor ../../web/dist/index.html
-	$(BIN)/circlecut findings out/findings.md
+demo: $(VENV)/.native web
+	$(BIN)/circlecut demo out --editor ../web/dist/index.html
 	@echo "the curve editor: web/dist/index.html (or make serve)"
 
 test: test-rust test-python test-web
@@ -81,7 +86,7 @@ lint-web: web/node_modules/.package-lock.json
 	cd web && npx biome ci . && npx tsc --noEmit
 
 # Rewrites what the linters would have: Rust, Python and TypeScript formatting and safe fixes.
-fmt: $(BIN)/maturin web/node_modules/.package-lock.json
+fmt: $(VENV)/.dev-tools web/node_modules/.package-lock.json
 	cargo fmt --all
 	$(BIN)/ruff check --fix --quiet $(PY_DIRS)
 	$(BIN)/ruff format --quiet $(PY_DIRS)
@@ -93,7 +98,7 @@ package: install web
 	cargo publish --dry-run -p circlecut --quiet --allow-dirty
 	rm -rf out/dist && mkdir -p out && $(BIN)/python -m build --outdir out/dist > out/build.log 2>&1 || { cat out/build.log; exit 1; }
 	$(BIN)/twine check --strict out/dist/*
-	mkdir -p out && cd web && rm -rf lib && npx tsc -p tsconfig.lib.json && npm pack --dry-run --json --loglevel=error > ../out/npm-pack.json
+	mkdir -p out && cd web && npm pack --dry-run --json --loglevel=error > ../out/npm-pack.json  # its prepack builds lib/
 	$(BIN)/python tools/check_packages.py out
 
 # Regenerates tests/vectors/, web/src/registry.ts, web/src/rules/index.ts, presets and the npm

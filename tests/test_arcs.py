@@ -180,7 +180,7 @@ def test_svg_arcs_are_read_back_by_svgelements(tmp_path):
     result = _cli("smooth", _doc(tmp_path), "-o", out, "--arcs", "--tolerance", "0.01")
     assert result.returncode == 0, result.stderr
     # The path data as written (svgelements' document parser would also map the viewBox to a viewport).
-    data = ET.fromstring(out.read_text()).find("{http://www.w3.org/2000/svg}path").get("d")
+    data = next(ET.fromstring(out.read_text()).iter("{http://www.w3.org/2000/svg}path")).get("d")
     path = svgelements.Path(data)
     arcs = [s for s in path if isinstance(s, svgelements.Arc)]
     assert len(arcs) > 4

@@ -21,13 +21,26 @@ def run(*args, stdin=""):
     return subprocess.run(command + [str(a) for a in args], input=stdin, capture_output=True, text=True, timeout=60)
 
 
-def test_schemes_prints_the_registry_as_a_table():
-    result = run("schemes")
+def test_schemes_prints_the_registry_as_a_table_that_fits_the_terminal():
+    result = subprocess.run([str(EXE), "schemes"], capture_output=True, text=True, env={**os.environ, "COLUMNS": "100"})
     assert result.returncode == 0
     lines = result.stdout.splitlines()
     assert lines[0].split()[:3] == ["name", "arity", "kind"]
-    assert [line.split()[0] for line in lines[1:]] == SCHEMES
+    rows = [line for line in lines[1:] if not line.startswith(" ")]
+    assert [line.split()[0] for line in rows] == SCHEMES
     assert "kappa=1, eps=1e-12" in next(line for line in lines if line.startswith("lian4"))
+    assert max(len(line) for line in lines) <= 100
+    # Every caveat is there, wrapped beneath its scheme.
+    text = " ".join(line.strip() for line in lines)
+    for info in circlecut.registry():
+        for caveat in info["caveats"]:
+            assert " ".join(caveat.split()) in text
+
+
+def test_schemes_json_is_the_registry():
+    result = run("schemes", "--json")
+    assert result.returncode == 0
+    assert json.loads(result.stdout) == json.loads(json.dumps(circlecut.registry()))
 
 
 def test_smooth_a_bare_list_from_stdin_to_stdout():
@@ -88,6 +101,21 @@ def test_parameters_reach_the_scheme():
 
 
 @pytest.mark.parametrize(
+    "args,message",
+    [
+        (["--max-segment", "-1"], "--max-segment must be a finite number > 0"),
+        (["--keep-corners", "400"], "--keep-corners must be an angle"),
+        (["--max-points", "3"], "over the budget of 3 points; --max-points sets the budget"),
+        (["--tolerance", "1e-3", "--max-points", "20"], "--max-points sets the budget"),
+    ],
+)
+def test_messages_name_the_command_line_flags_not_python_arguments(args, message):
+    result = run("smooth", "-", *args, stdin=json.dumps(TRIANGLE))
+    assert result.returncode == 2 and message in result.stderr, result.stderr
+    assert not any(name in result.stderr for name in ("max_segment", "keep_corners", "max_points"))
+
+
+@pytest.mark.parametrize(
     "stdin,args,message",
     [
         ("[[0,0],[1,0],[NaN,1]]", [], "NaN is not a number circlecut accepts"),
@@ -131,13 +159,25 @@ def test_unreadable_input_and_unwritable_output_are_input_errors(tmp_path):
     assert odd.returncode == 2 and "cannot tell the format" in odd.stderr
 
 
-def test_demo_writes_drawings(tmp_path):
-    result = run("demo", tmp_path / "demo")
+def test_demo_writes_drawings_the_gallery_and_the_findings_and_links_them(tmp_path):
+    import re
+
+    (tmp_path / "editor").mkdir()
+    (tmp_path / "editor" / "index.html").write_text("<!doctype html>")
+    result = run("demo", tmp_path / "demo", "--editor", "../editor/index.html")
     assert result.returncode == 0, result.stderr
     written = sorted(p.name for p in (tmp_path / "demo").iterdir())
-    assert "index.html" in written and "square.svg" in written and len(written) >= 9
+    assert {"index.html", "square.svg", "findings.md", "gallery"} <= set(written) and len(written) >= 12
     svg = (tmp_path / "demo" / "scalene_triangle.svg").read_text()
     assert svg.startswith("<svg") and svg.rstrip().endswith("</svg>") and 'stroke-dasharray="4 3"' in svg
+    # The README's headline schemes are drawn beside lian4.
+    assert "incircle_spline, 5 levels" in svg and "circle_spline, 5 levels" in svg
+    # Every page links to the others, and every link leads to a file that is there.
+    for page in (tmp_path / "demo" / "index.html", tmp_path / "demo" / "gallery" / "index.html"):
+        links = re.findall(r'<a href="([^"]+)"', page.read_text())
+        assert len(links) >= 2, page
+        for link in links:
+            assert (page.parent / link).resolve().is_file(), (page, link)
 
 
 def test_the_progress_bar_moves_within_one_long_curve():

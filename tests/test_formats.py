@@ -228,16 +228,70 @@ def test_bad_svg_names_the_element(svg, message):
         SvgDocument(svg)
 
 
-def test_a_fresh_svg_fits_its_view_box_around_the_curves():
-    root = ET.fromstring(render("svg", CURVES))
+def test_a_fresh_svg_fits_its_view_box_around_the_curves_with_y_up():
+    # svgelements, an independent reader, applies the group's flip: the view box must frame what it draws.
+    import svgelements
+
+    text = render("svg", CURVES)
+    root = ET.fromstring(text)
     x, y, w, h = map(float, root.get("viewBox").split())
-    every = np.vstack([c.points for c in CURVES])
+    drawn = [
+        np.array([[p.x, p.y] for p in path.as_points()])
+        for path in svgelements.SVG.parse(io.StringIO(text), reify=True, width=w, height=h).elements()
+        if isinstance(path, svgelements.Path)
+    ]
+    every = np.vstack(drawn)
+    # The viewport is the view box moved to the origin (same size): undo that to compare with the box.
+    every += [x, y]
     assert x < every[:, 0].min() and y < every[:, 1].min()
     assert x + w > every[:, 0].max() and y + h > every[:, 1].max()
-    assert w < 1.2 * np.ptp(every[:, 0]) + 1 and [p.get("d").endswith("Z") for p in root.findall("svg:path", NS)] == [
-        True,
-        False,
-    ]
+    assert w < 1.2 * np.ptp(every[:, 0]) + 1
+    # y up in the source, so the triangle's apex (1, 3) is drawn above its base (SVG's y points down).
+    triangle = drawn[0] + [x, y]
+    assert triangle[triangle[:, 1].argmin()].tolist() == [1, -3]
+    assert {tuple(p) for p in triangle} == {tuple(p) for p in CURVES[0].points * [1, -1]}
+    paths = list(root.iter("{http://www.w3.org/2000/svg}path"))
+    assert [p.get("d").endswith("Z") for p in paths] == [True, False]
+    assert "y points up" in text
+
+
+def test_a_fresh_svg_reads_back_in_the_source_coordinates_but_a_hand_made_flip_applies():
+    text = render("svg", CURVES)
+    assert np.array_equal(load("svg", text).curves[0].points, CURVES[0].points)
+    hand_made = text.replace(f' {formats.svg.Y_UP}="up"', "")
+    assert np.array_equal(load("svg", hand_made).curves[0].points, CURVES[0].points * [1, -1])
+
+
+@pytest.mark.parametrize("fmt", ["geojson", "topojson", "json"])
+@pytest.mark.parametrize("name", ["in.json", "in.geojson", "in.topojson"])
+def test_json_formats_are_told_by_content_whatever_the_name(tmp_path, fmt, name):
+    source = tmp_path / name
+    source.write_text(render(fmt, CURVES))
+    result = subprocess.run(
+        [str(EXE), "smooth", str(source), "-o", str(tmp_path / "out.json"), "--levels", "1"],
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 0, result.stderr
+    out = json.loads((tmp_path / "out.json").read_text())
+    # A .json output keeps the input's format (GeoJSON stays GeoJSON, a topology a topology).
+    kind = out.get("type") if isinstance(out, dict) else None
+    assert kind == {"geojson": "FeatureCollection", "topojson": "Topology", "json": None}[fmt]
+    assert len(load(fmt, json.dumps(out)).curves) == len(CURVES)
+    info = subprocess.run([str(EXE), "info", str(source)], capture_output=True, text=True)
+    named = formats.format_of(name)
+    said = fmt if named == fmt else f"{fmt} (by its content; the name says {named})"
+    assert info.stdout.startswith(f"{source}: {said}, "), info.stdout
+
+
+def test_a_named_output_format_is_kept_and_text_that_is_no_format_says_so():
+    geojson = render("geojson", CURVES)
+    result = subprocess.run([str(EXE), "smooth", "-", "--to", "json"], input=geojson, capture_output=True, text=True)
+    assert result.returncode == 0 and isinstance(json.loads(result.stdout), list)
+    result = subprocess.run([str(EXE), "smooth", "-"], input="hello world\n", capture_output=True, text=True)
+    assert result.returncode == 2 and result.stdout == ""
+    assert result.stderr.startswith("circlecut: error: standard input is not GeoJSON, TopoJSON, JSON curves, SVG")
+    assert "--from" in result.stderr and len(result.stderr.splitlines()) == 1
 
 
 def test_dxf_polylines_carry_the_closed_flag():

@@ -296,8 +296,8 @@ HOSTILE = [
     ("t5.json", TRIANGLE, ["--tolerance", "1e-300"], "tolerance 1e-300 is finer than float64 can show"),
     ("t6.json", TRIANGLE, ["--kappa", "inf"], "kappa = inf is out of range"),
     ("t7.json", TRIANGLE, ["--eps", "-1"], "eps = -1 is out of range"),
-    ("t8.json", TRIANGLE, ["--max-points", "-5"], "max_points must be a whole number >= 0"),
-    ("t9.json", TRIANGLE, ["--keep-corners", "400"], "keep_corners"),
+    ("t8.json", TRIANGLE, ["--max-points", "-5"], "--max-points must be a whole number >= 0"),
+    ("t9.json", TRIANGLE, ["--keep-corners", "400"], "--keep-corners must be an angle"),
     ("t10.json", TRIANGLE, ["--scheme", "lian4", "--w", "0.5"], 'lian4 has no parameter "w"'),
     ("t11.json", TRIANGLE, ["--from", "xml"], "xml"),
     (

@@ -50,7 +50,7 @@ def main(out: Path) -> int:
             problems.append(f"{sdist.name} is not version {version}")
     pack = json.loads((out / "npm-pack.json").read_text())[0]
     files = {f["path"] for f in pack["files"]}
-    for needed in ("lib/index.js", "lib/index.d.ts", "lib/registry.js", "package.json"):
+    for needed in ("lib/index.js", "lib/index.d.ts", "lib/registry.js", "package.json", "README.md", "LICENSE"):
         if needed not in files:
             problems.append(f"the npm package lacks {needed}")
     if pack["version"] != version:

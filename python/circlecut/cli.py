@@ -8,9 +8,12 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import json
 import os
 import re
+import shutil
 import sys
+import textwrap
 import time
 import warnings
 from collections.abc import Sequence
@@ -20,7 +23,7 @@ from ._checks import as_levels
 from ._native import __version__
 from .api import smooth_curves
 from .arcs import limit_collection
-from .errors import InputError, InternalError, MissingDependencyError
+from .errors import FormatError, InputError, InternalError, MissingDependencyError, TooManyPointsError
 from .formats import FORMATS, ReadSettings, WriteSettings, convert, datasets, detect, format_of, read, require_arcs
 from .formats.files import read_text, write_atomic
 from .formats.gcode import Machine
@@ -71,7 +74,8 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"circlecut {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    sub.add_parser("schemes", help="list the schemes, their parameters and caveats")
+    schemes = sub.add_parser("schemes", help="list the schemes, their parameters and caveats")
+    schemes.add_argument("--json", action="store_true", help="the registry as JSON, for programs")
     extensions = ", ".join(e for f in FORMATS.values() for e in f.extensions)
     formats = tuple(FORMATS)
 
@@ -245,8 +249,11 @@ def _parser() -> argparse.ArgumentParser:
     info.add_argument("--flatten-tolerance", type=float, help="SVG: flatten curved segments to this distance")
     info.add_argument("--from", dest="from_format", choices=formats, help="input format; e.g. --from csv")
 
-    demo = sub.add_parser("demo", help="draw the bundled shapes with every classic scheme as SVG")
+    demo = sub.add_parser(
+        "demo", help="draw the bundled shapes with lian4, the circle splines and the classic schemes; the gallery"
+    )
     demo.add_argument("outdir", nargs="?", default="out", help="folder to write into (default out)")
+    demo.add_argument("--editor", help="link the pages to the curve editor at this address (relative to outdir)")
 
     gallery = sub.add_parser("gallery", help="redraw every figure of the paper as SVG and PNG (needs matplotlib)")
     gallery.add_argument("outdir", help="folder to write into")
@@ -274,8 +281,12 @@ def _scheme_options(parser: argparse.ArgumentParser) -> None:
         )
 
 
-def _schemes_table() -> str:
-    rows = [("name", "arity", "kind", "interpolating", "preserves", "equations", "parameters", "caveats")]
+def _schemes_table(width: int | None = None) -> str:
+    """The registry as a table that fits ``width`` columns (the terminal's): one row per scheme, then
+    its summary, sources and caveats wrapped beneath it."""
+    width = max(width or shutil.get_terminal_size((100, 24)).columns, 40)
+    rows = [("name", "arity", "kind", "interpolating", "preserves", "parameters")]
+    notes = []
     for info in registry():
         params = ", ".join(f"{p['name']}={p['default']:g}" for p in info["params"]) or "-"
         rows.append(
@@ -285,17 +296,27 @@ def _schemes_table() -> str:
                 "linear" if info["linear"] else "nonlinear",
                 "yes" if info["interpolating"] else "no",
                 info["preserves"],
-                info["equations"],
                 params,
-                "; ".join(info["caveats"]),
             )
         )
+        equations = info["equations"]
+        source = f"the paper's equations {equations}" if equations.startswith("(") else equations
+        notes.append([f"{info['summary']} ({source})", *(f"caveat: {c}" for c in info["caveats"])])
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
-    return "\n".join("  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows) + "\n"
+    lines = ["  ".join(c.ljust(w) for c, w in zip(rows[0], widths)).rstrip()]
+    for row, note in zip(rows[1:], notes):
+        lines.append("  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip())
+        for text in note:
+            lines.extend(
+                textwrap.wrap(
+                    text, width - 1, initial_indent="    ", subsequent_indent="      ", break_on_hyphens=False
+                )
+            )
+    return "\n".join(lines) + "\n"
 
 
 def _read(args: argparse.Namespace) -> tuple[Any, str]:
-    """The input document and its format."""
+    """The input document and its format (a JSON format as its content says)."""
     known = args.from_format or (None if args.input == "-" else format_of(args.input))
     text = read_text(args.input)
     source = known or detect(text)
@@ -305,7 +326,18 @@ def _read(args: argparse.Namespace) -> tuple[Any, str]:
         topology=getattr(args, "topology", True),
         svg_curves=getattr(args, "svg_curves", "flatten"),
     )
-    return read(text, source, settings), source
+    try:
+        document = read(text, source, settings)
+    except FormatError as error:
+        if known is None and source == "csv":
+            # CSV is the last guess for text that looks like nothing else: say so, not only what
+            # the CSV reader found.
+            raise FormatError(
+                f"standard input is not GeoJSON, TopoJSON, JSON curves, SVG or DXF, and not CSV either "
+                f"({error}); name its format with --from"
+            ) from None
+        raise
+    return document, document.format or source
 
 
 def _params(args: argparse.Namespace) -> dict[str, float]:
@@ -480,8 +512,10 @@ def _info(args: argparse.Namespace) -> str:
     for curve, n in zip(curves, sizes):
         counts = chosen.level_sizes(n, levels, closed=curve.closed, keep_ends=args.keep_ends, max_points=2**62)
         totals = [t + c for t, c in zip(totals, counts)]
+    named = args.from_format or (None if args.input == "-" else format_of(args.input))
+    found = source if named in (None, source) else f"{source} (by its content; the name says {named})"
     lines = [
-        f"{args.input}: {source}, {len(curves)} curves ({closed} closed, {len(curves) - closed} open), "
+        f"{args.input}: {found}, {len(curves)} curves ({closed} closed, {len(curves) - closed} open), "
         f"{sum(sizes)} vertices" + (f" ({min(sizes)} to {max(sizes)} per curve)" if sizes else "")
     ]
     lines.append(f"points per level with {chosen.name}:")
@@ -517,7 +551,7 @@ class Progress:
 
 def _run(args: argparse.Namespace) -> None:
     if args.command == "schemes":
-        sys.stdout.write(_schemes_table())
+        sys.stdout.write(json.dumps(registry(), indent=1) + "\n" if args.json else _schemes_table())
     elif args.command == "smooth":
         _smooth(args)
     elif args.command == "info":
@@ -525,8 +559,8 @@ def _run(args: argparse.Namespace) -> None:
     elif args.command == "demo":
         from .paper.demo import write_demo
 
-        for path in write_demo(args.outdir):
-            print(path)
+        paths = write_demo(args.outdir, editor=args.editor)
+        print(f"{len(paths)} files in {args.outdir}, open {paths[-1]}")
     elif args.command == "gallery":
         from .paper.gallery import write_gallery
 
@@ -546,7 +580,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             args = _parser().parse_args(argv)
             _run(args)
     except (InputError, MissingDependencyError) as exc:
-        return _fail(f"error: {exc}", 2)
+        budget = "; --max-points sets the budget" if isinstance(exc, TooManyPointsError) else ""
+        return _fail(f"error: {_in_flags(str(exc))}{budget}", 2)
     except BrokenPipeError:
         return 0
     except OSError as exc:
@@ -558,6 +593,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (InternalError, Exception) as exc:  # a bug: one line, and a request for a report
         return _fail(f"internal error: {type(exc).__name__}: {exc} (a bug: please report it with the input)", 1)
     return 0
+
+
+def _flags() -> set[str]:
+    """The long options of every command, e.g. ``--max-segment``."""
+    found: set[str] = set()
+    for action in _parser()._actions:
+        for command in getattr(action, "choices", None) or {}:
+            sub = action.choices[command]  # type: ignore[index]
+            found.update(o for a in getattr(sub, "_actions", ()) for o in a.option_strings if o.startswith("--"))
+    return found
+
+
+def _in_flags(message: str) -> str:
+    """A message of the library's, which names its Python arguments (``max_segment``), in the words
+    of the command line (``--max-segment``): a name of two words or more that is an option."""
+    flags = _flags()
+
+    def flag(match: re.Match[str]) -> str:
+        option = "--" + match.group(0).replace("_", "-")
+        return option if option in flags else match.group(0)
+
+    return re.sub(r"(?<![\w.-])[a-z]+(?:_[a-z]+)+(?![\w(])", flag, message)
 
 
 def _warning_line(message: Warning | str, *_: Any, **__: Any) -> None:

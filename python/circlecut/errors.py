@@ -145,7 +145,7 @@ class FormatError(InputError):
 
 
 class MissingDependencyError(ImportError):
-    """An optional extra is not installed: the message says which (``pip install 'circlecut[svg]'``)."""
+    """An optional extra is not installed: the message says which (``pip install 'circlecut[dxf]'``)."""
 
     kind = "missing_dependency"
 

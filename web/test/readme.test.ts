@@ -1,10 +1,13 @@
-// The README's TypeScript examples run against the sources (`from "circlecut"` is this package).
+// The READMEs' TypeScript examples run against the sources (`from "circlecut"` is this package).
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import { expect, it } from "vitest";
 
-it("every ts block of the README runs", async () => {
-  const readme = readFileSync(join(__dirname, "..", "..", "README.md"), "utf8");
+// The project's README and the npm package's own.
+const READMES = [join(__dirname, "..", "..", "README.md"), join(__dirname, "..", "README.md")];
+
+it.each(READMES)("every ts block of %s runs", async (path) => {
+  const readme = readFileSync(path, "utf8");
   const blocks = [...readme.matchAll(/```ts\n([\s\S]*?)```/g)].map((m) => m[1]);
   expect(blocks.length).toBeGreaterThan(0);
   const folder = mkdtempSync(join(__dirname, ".readme-"));

@@ -93,7 +93,7 @@ FORMATS: dict[str, Format] = {
         Format(
             "svg",
             (".svg",),
-            "SVG: polylines, polygons, rects and paths (needs circlecut[svg]); arcs as path A commands",
+            "SVG: polylines, polygons, rects and paths; arcs as path A commands",
             lambda text, s: svg.read(text, s.flatten_tolerance, s.svg_curves),
             lambda curves, w: svg.fresh(curves),
             arcs=True,
@@ -132,14 +132,22 @@ def _known() -> str:
     return ", ".join(FORMATS)
 
 
+#: The formats written as JSON: which of them a text holds is told by its content.
+JSON_FORMATS = ("json", "geojson", "topojson")
+
+
 def format_of(path: str | None, given: str | None = None, fallback: str = "json") -> str:
-    """The format named by ``given``, else by the file's extension, else ``fallback`` (stdin/stdout)."""
+    """The format named by ``given``, else by the file's extension, else ``fallback`` (stdin/stdout).
+    A ``.json`` name says only "JSON": when ``fallback`` (the document's own format) is GeoJSON or
+    TopoJSON, that is the format, as world-atlas names its TopoJSON files ``.json``."""
     if given:
         if given not in FORMATS:
             raise FormatError(f"unknown format {given!r} (known: {_known()})")
         return given
     if path and path != "-":
         ext = os.path.splitext(path)[1].lower()
+        if ext == ".json" and fallback in JSON_FORMATS:
+            return fallback
         for fmt in FORMATS.values():
             if ext in fmt.extensions:
                 return fmt.name
@@ -177,10 +185,13 @@ def detect(text: str) -> str:
     return "json" if head.startswith("[") else "csv"
 
 
+_LEADING_TYPE = re.compile(r'\s*\{\s*"type"\s*:\s*"([A-Za-z]+)"')
+
+
 def _json_type(text: str) -> str | None:
     """The top-level "type" of a JSON object: read without parsing the document when it comes first
     (as it does in GeoJSON and TopoJSON files), else from the parsed object."""
-    match = re.match(r'\s*\{\s*"type"\s*:\s*"([A-Za-z]+)"', text)
+    match = _LEADING_TYPE.match(text)
     if match:
         return match.group(1)
     try:
@@ -190,13 +201,35 @@ def _json_type(text: str) -> str | None:
     return data.get("type") if isinstance(data, dict) and isinstance(data.get("type"), str) else None
 
 
+def json_format(text: str, fmt: str) -> str:
+    """Which JSON format ``text`` holds, when ``fmt`` (from a name or an extension) is one of them:
+    GeoJSON, TopoJSON and JSON curves are told apart by content, whatever the file is called
+    (world-atlas's TopoJSON is ``countries-110m.json``). Other formats, and text that is not JSON,
+    stay ``fmt``, so that its own reader names what is wrong."""
+    if fmt not in JSON_FORMATS:
+        return fmt
+    head = text.lstrip()[:1]
+    if head == "[":
+        return "json"
+    if head != "{":
+        return fmt
+    if fmt == "json":
+        found = detect(text)
+    else:
+        # A .geojson or .topojson name is trusted unless the first member says otherwise: a big
+        # file is not parsed twice to be sure.
+        match = _LEADING_TYPE.match(text)
+        kind = match.group(1) if match else None
+        found = "topojson" if kind == "Topology" else "geojson" if kind in GEOJSON_TYPES else fmt
+    return found if found in JSON_FORMATS else fmt
+
+
 def read(text: str, fmt: str, settings: ReadSettings | None = None) -> Document:
-    """The document in ``text``, of format ``fmt``. A ``.json`` file that holds a GeoJSON or TopoJSON
-    document (world-atlas's files, say) is read as one."""
+    """The document in ``text``, of format ``fmt``; a JSON format is told by content
+    (``json_format``), and the document's ``format`` says which it was."""
     if fmt not in FORMATS:
         raise FormatError(f"unknown format {fmt!r} (known: {_known()})")
-    if fmt == "json" and text.lstrip().startswith("{"):
-        fmt = detect(text)
+    fmt = json_format(text, fmt)
     return FORMATS[fmt].read(text, settings or ReadSettings())
 
 
@@ -258,6 +291,7 @@ __all__ = [
     "convert",
     "detect",
     "format_of",
+    "json_format",
     "read",
     "read_file",
     "require_arcs",

@@ -9,7 +9,8 @@ in their convex hull); an arc piece is short enough that its sagitta is. With ``
 a curved segment counts by its end point only, as a control polygon drawn with curves would.
 
 A path's subpaths are curves of their own, closed when they end with ``Z``. Transforms of the
-element and its groups are applied first, so that the scheme sees the drawing as it is shown; each
+element and its groups are applied first, so that the scheme sees the drawing as it is shown (but
+for the y-up group of a drawing circlecut wrote from a map or points, ``fresh``); each
 smoothed shape becomes a ``<path>`` in the same place, with its other attributes (id, class, style,
 transform …) kept and its points mapped back into its own coordinates. Everything else is kept.
 
@@ -430,6 +431,8 @@ class SvgDocument(Document):
                 continue
             label_base = f"{tag}#{element.get('id')}" if element.get("id") else None
             transform = element.get("transform")
+            if transform and parent is self._root and element.get(Y_UP) == "up" and transform == "scale(1 -1)":
+                transform = None  # a fresh drawing's flip (``fresh``): its paths hold the source's coordinates
             if transform:
                 matrix = _times(matrix, parse_transform(transform, label_base or f"<{tag}>"))
             style = {**inherited, **_style(element)}
@@ -629,9 +632,17 @@ def _arc_path_data(spline: Any, matrix: Matrix = IDENTITY, label: str = "SVG") -
     return " ".join(commands) + ("Z" if spline.closed else "")
 
 
+#: The attribute that marks a fresh drawing's flipping group (``fresh``), so that reading the
+#: drawing back gives the source's coordinates, not their mirror image.
+Y_UP = "data-circlecut-y"
+
+
 def fresh(curves: list[Curve]) -> str:
-    """A new drawing of the curves, coordinates as they are (SVG's y axis points down), in a viewBox
-    fitted around them with a margin."""
+    """A new drawing of the curves in a viewBox fitted around them with a margin. The curves come
+    from a source whose y axis points up (a map, a CAD drawing, the editor, points in a plane),
+    while SVG's points down: the paths hold the coordinates exactly, inside one ``scale(1 -1)``
+    group, so that north is at the top. The group is marked (``Y_UP``), and circlecut reads such a
+    drawing back in the source's coordinates."""
     arrays = [np.asarray(c.points, dtype=np.float64).reshape(-1, 2) for c in curves]
     every = np.vstack(arrays) if arrays else np.zeros((0, 2))
     lo, hi = (every.min(0), every.max(0)) if len(every) else (np.zeros(2), np.ones(2))
@@ -640,8 +651,12 @@ def fresh(curves: list[Curve]) -> str:
     if not np.isfinite(span * 1.1):  # the view box with its margin
         raise FormatError("SVG: the curves span more than a float64 holds, so no view box fits them: scale them down")
     margin = span * 0.05
-    box = [lo[0] - margin, lo[1] - margin, hi[0] - lo[0] + 2 * margin, hi[1] - lo[1] + 2 * margin]
-    parts = [f'<svg xmlns="{SVG_NS}" viewBox="{" ".join(_number(v) for v in box)}">']
+    box = [lo[0] - margin, -hi[1] - margin, hi[0] - lo[0] + 2 * margin, hi[1] - lo[1] + 2 * margin]
+    parts = [
+        f'<svg xmlns="{SVG_NS}" viewBox="{" ".join(_number(v) for v in box)}">',
+        "<!-- y points up, as in the source: the group below turns it the SVG way (y down) -->",
+        f'<g transform="scale(1 -1)" {Y_UP}="up">',
+    ]
     for curve, points in zip(curves, arrays):
         if len(points):
             data = _arc_path_data(curve.arcs) if curve.arcs is not None else _path_data(points, curve.closed)
@@ -649,5 +664,5 @@ def fresh(curves: list[Curve]) -> str:
                 f'<path d="{data}" fill="none" stroke="#1f5fbf" '
                 'stroke-width="1.5" vector-effect="non-scaling-stroke" stroke-linejoin="round"/>'
             )
-    parts.append("</svg>")
+    parts.append("</g>\n</svg>")
     return "\n".join(parts) + "\n"

@@ -367,8 +367,9 @@ SPLINE_CAPTION = (
 )
 
 
-def write_gallery(outdir: str, editor: str | None = None) -> list[str]:
-    """Draws every figure into ``outdir`` (SVG and PNG) and writes ``index.html``; returns the paths."""
+def write_gallery(outdir: str, editor: str | None = None, home: str | None = None) -> list[str]:
+    """Draws every figure into ``outdir`` (SVG and PNG) and writes ``index.html``, linked to the
+    curve editor at ``editor`` and to the demo's page at ``home`` when given; returns the paths."""
     os.makedirs(outdir, exist_ok=True)
     written, items = [], []
     for figure in FIGURES:
@@ -383,7 +384,9 @@ def write_gallery(outdir: str, editor: str | None = None) -> list[str]:
         f'<figcaption>{escape(caption)} <a href="{name}.png">PNG</a></figcaption></figure>'
         for name, caption in items
     )
-    link = f'<p><a href="{escape(editor)}">Open the curve editor</a></p>' if editor else ""
+    links = [(text, href) for text, href in (("The demo", home), ("Open the curve editor", editor)) if href]
+    anchors = " · ".join(f'<a href="{escape(href)}">{text}</a>' for text, href in links)
+    link = f"<nav><p>{anchors}</p></nav>" if links else ""
     index = os.path.join(outdir, "index.html")
     write_atomic(
         index,
