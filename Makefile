@@ -7,14 +7,14 @@ export VIRTUAL_ENV := $(abspath $(VENV))
 # What the demo needs: the build tool, the runtime package (numpy) and the plot extra.
 DEMO_TOOLS := "maturin>=1.5,<2" "numpy>=1.24" "matplotlib>=3.7"
 # What the tests and the linters need beside it, pinned where their output is checked (formatting, types).
-DEV_TOOLS := "pytest>=7" "hypothesis>=6.80" "shapely>=2" "geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1" \
+DEV_TOOLS := "pytest>=7" "pytest-xdist>=3" "hypothesis>=6.80" "shapely>=2" "geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1" \
 	"pygcode>=0.2" "pyarrow>=14" "pyogrio>=0.7" "dask[dataframe,distributed]>=2024.1" "dask-geopandas>=0.4" \
 	"ruff==0.17.7" "mypy==2.4.1" "build>=1.2" "twine>=5"
 # What the extension is built from: it is rebuilt only when one of these changes.
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
 PY_DIRS := python tests tools bench
 
-.PHONY: demo test test-rust test-python test-web web install vectors findings fuzz bench serve clean \
+.PHONY: demo test check test-rust test-python test-web web install vectors findings fuzz bench serve clean \
 	lint lint-rust lint-python lint-web fmt package
 
 $(BIN)/maturin:
@@ -49,8 +49,16 @@ $(POSTGIS):
 	if [ "$$(id -u)" = 0 ]; then apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql-15-postgis-3; \
 	else sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql-15-postgis-3; fi
 
+# Both cores: the tests are spread over one worker process per core.
 test-python: install $(POSTGIS)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto
+
+# The developer's loop: every suite, one case of each slow test, fewer hypothesis examples.
+check: install web /usr/bin/chromium
+	cargo test -p circlecut --quiet
+	CIRCLECUT_CHECK=1 $(BIN)/python -m pytest -n auto
+	cd web && npx tsc --noEmit && rm -rf lib && npx tsc -p tsconfig.lib.json && npx vitest run
+	cd web && CIRCLECUT_PYTHON=$(abspath $(BIN))/python npx vitest run --config vitest.e2e.config.ts
 
 # The TypeScript port and the editor: npm packages from the lock file, Debian's chromium for the
 # browser suite (installed with apt when missing; no browser download).

@@ -41,7 +41,11 @@ def package(name: str) -> Path:
         unpacked = Path(work) / "unpacked"
         with tarfile.open(tarball) as archive:
             archive.extractall(unpacked, filter="data")
-        os.replace(unpacked / "package", target)
+        try:
+            os.replace(unpacked / "package", target)
+        except OSError:
+            if not target.exists():  # not another test process that fetched it first
+                raise
     return target
 
 
@@ -135,9 +139,13 @@ def borders(resolution: str) -> dict:
     return {"type": "FeatureCollection", "features": features}
 
 
+#: `make check` (CIRCLECUT_CHECK=1) takes every SAMPLE-th icon; `make test` takes them all.
+SAMPLE = 10 if os.environ.get("CIRCLECUT_CHECK") == "1" else 1
+
+
 def icons() -> list[Path]:
-    """Every icon of bootstrap-icons."""
-    return sorted((package("bootstrap-icons") / "icons").glob("*.svg"))
+    """Every icon of bootstrap-icons (every ``SAMPLE``-th under `make check`)."""
+    return sorted((package("bootstrap-icons") / "icons").glob("*.svg"))[::SAMPLE]
 
 
 def outline(text: str):

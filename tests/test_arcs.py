@@ -65,6 +65,7 @@ def test_a_circle_is_two_half_circles_and_a_line_one_segment():
     np.testing.assert_array_equal(straight.pieces[0, :4], [0, 1, 5, -2])
 
 
+@pytest.mark.slow
 @settings(max_examples=30, deadline=None)
 @given(
     amplitudes=st.lists(st.floats(0.05, 0.6), min_size=3, max_size=3),
@@ -127,6 +128,7 @@ def test_lian4_on_a_tangential_polygon_is_its_incircle_as_two_arcs(weights, radi
     assert np.abs(spline.radii - radius).max() <= 1e-12 * size
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["lian4", "chaikin", "incircle_spline", "circle_spline", "dlg4"])
 @pytest.mark.parametrize("tolerance", [1e-2, 1e-4])
 def test_the_limit_curve_is_followed_within_the_tolerance(name, tolerance):
@@ -331,6 +333,7 @@ def test_wkt_curves_name_every_arc_by_three_points_on_it(tmp_path):
     assert _polyline_distance(coords, reference, True).max() <= 0.01
 
 
+@pytest.mark.postgres
 def test_wkt_curves_are_read_back_by_postgis(tmp_path):
     import postgis
 

@@ -4,9 +4,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 BENCH = Path(__file__).parents[1] / "bench" / "run.py"
 
 
+@pytest.mark.slow
 def test_the_harness_runs_every_workload_on_tiny_inputs():
     result = subprocess.run([sys.executable, str(BENCH), "--smoke"], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr

@@ -159,6 +159,7 @@ def test_unreadable_input_and_unwritable_output_are_input_errors(tmp_path):
     assert odd.returncode == 2 and "cannot tell the format" in odd.stderr
 
 
+@pytest.mark.slow
 def test_demo_writes_drawings_the_gallery_and_the_findings_and_links_them(tmp_path):
     import re
 

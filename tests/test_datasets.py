@@ -10,6 +10,7 @@ import json
 import os
 import re
 import signal
+import stat
 import subprocess
 import sys
 import time
@@ -169,6 +170,7 @@ def test_a_shapefile_is_replaced_whole_or_not_at_all(tmp_path, countries, monkey
     assert len(geopandas.read_file(old)) == 5 and not [n for n in os.listdir(tmp_path) if n.startswith(TEMP_PREFIX)]
 
 
+@pytest.mark.slow
 def test_nothing_is_lost_without_a_word(tmp_path, countries):
     """A cut-off .shp, a .prj GDAL cannot read, text longer than a .dbf holds, FlatGeobuf's index order:
     each refused or warned of in one line, and rows keep their order in every format."""
@@ -231,6 +233,7 @@ def client():
         yield client
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("topology", [True, False])
 @pytest.mark.parametrize(
     "settings",
@@ -255,6 +258,7 @@ def test_the_cluster_gives_the_single_machine_result_bit_for_bit(tmp_path, clien
         assert defects > 100, "smoothed alone, neighbours' borders part"
 
 
+@pytest.mark.slow
 def test_the_cli_on_a_local_cluster_writes_what_the_single_machine_writes(tmp_path, countries):
     source = tmp_path / "in.parquet"
     dask_geopandas.from_geopandas(countries, npartitions=8).to_parquet(source)
@@ -263,6 +267,13 @@ def test_the_cli_on_a_local_cluster_writes_what_the_single_machine_writes(tmp_pa
         "smooth", source, "-o", tmp_path / "there.parquet", "--levels", "2", "--engine", "dask", "--workers", "2"
     )
     assert here.returncode == 0 and there.returncode == 0, here.stderr + there.stderr
+    # Dask writes a folder of parts: the command says so, and gives it the modes a folder has.
+    parts = sorted((tmp_path / "there.parquet").iterdir())
+    assert f"there.parquet is a folder of {len(parts)} Parquet parts" in there.stderr, there.stderr
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE((tmp_path / "there.parquet").stat().st_mode) == 0o777 & ~umask
+    assert {stat.S_IMODE(p.stat().st_mode) for p in parts} == {0o666 & ~umask}
     a, b = geopandas.read_parquet(tmp_path / "here.parquet"), geopandas.read_parquet(tmp_path / "there.parquet")
     assert _identical(a, b) and a.crs == b.crs and list(b["name"]) == list(countries["name"])
     again = _cli(
@@ -273,6 +284,7 @@ def test_the_cli_on_a_local_cluster_writes_what_the_single_machine_writes(tmp_pa
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")], "no staging folder left"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("topology", [[], ["--no-topology"]], ids=["topology", "no-topology"])
 def test_a_bad_geometry_in_a_partition_is_named_by_file_partition_and_feature(tmp_path, countries, topology):
     frame = countries.copy()
@@ -290,6 +302,7 @@ def test_a_bad_geometry_in_a_partition_is_named_by_file_partition_and_feature(tm
     assert not out.exists() and not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
 
 
+@pytest.mark.slow
 def test_an_unknown_scheduler_is_refused_in_one_line(tmp_path, countries):
     countries.iloc[:3].to_parquet(tmp_path / "in.parquet")
     out = tmp_path / "out.parquet"
@@ -328,6 +341,7 @@ def test_a_peer_that_accepts_and_never_answers_is_given_up_on(monkeypatch):
         assert time.monotonic() - started < 10
 
 
+@pytest.mark.slow
 def test_a_scheduler_given_by_address_is_used(tmp_path, client, countries):
     source = tmp_path / "in.parquet"
     countries.to_parquet(source)

@@ -7,6 +7,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+import pytest
+
 import circlecut
 
 ROOT = Path(__file__).parents[1]
@@ -32,6 +35,7 @@ def test_readme_cli_example_runs():
     assert len(json.loads(result.stdout)) == 3 * 2**5  # a bare list in, a bare list out
 
 
+@pytest.mark.slow
 def test_every_command_line_example_of_the_readme_runs(tmp_path):
     """Each line of the README's command-line blocks, run as written from a copy of the clone's
     examples, exits 0 (the circlecut of this environment first on the PATH)."""
@@ -57,6 +61,17 @@ def test_every_command_line_example_of_the_readme_runs(tmp_path):
         )
         assert result.returncode == 0, f"{command}\n{result.stderr}"
         assert "Traceback" not in result.stderr, command
+    # What the SVG example's comment says: the drawing changes, and its triangle is its incircle.
+    from circlecut import formats
+    from circlecut.analysis import incircle
+
+    before = formats.read((tmp_path / "examples" / "drawing.svg").read_text(), "svg").curves[0].points
+    after = formats.read((tmp_path / "smooth.svg").read_text(), "svg").curves[0].points
+    centre, radius = incircle(before)
+    assert len(after) > 10 * len(before)
+    # Lian's level-5 polygon is tangent to the circle, so its vertices lie just outside it.
+    distance = np.hypot(*(after - centre).T)
+    assert distance.min() >= radius * (1 - 1e-9) and distance.max() < radius * (1 + 2e-3)
 
 
 def test_the_tolerance_table_of_the_docs_is_the_core_s():

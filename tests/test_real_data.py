@@ -18,6 +18,8 @@ from circlecut.formats import convert, read
 from support import SCHEMES
 
 shapely = pytest.importorskip("shapely")
+# Whole maps and icon sets: make check samples one case of each test.
+pytestmark = pytest.mark.slow
 
 
 def _geometries(document):
@@ -70,10 +72,11 @@ UNSETTLED = ("lian3", "lian3b")
 def test_countries_by_tolerance_keep_their_borders_and_stay_small(world110, name):
     if name in UNSETTLED:
         # The first arc that does not settle is named: either its decay is seen not to settle, or the
-        # level the bound asks for is past the point budget first.
+        # level the bound asks for is past the point budget first. A budget of 2 million points: the
+        # default 50 million is reached too, after about 2 minutes of levels (lian3, measured).
         unsettled = (circlecut.NotSettlingError, circlecut.GoalOverBudgetError)
         with pytest.raises(unsettled, match=r"\(arc \d+\): tolerance (0.05 )?is not reached"):
-            circlecut.smooth(world110[0], name, tolerance=0.05)
+            circlecut.smooth(world110[0], name, tolerance=0.05, max_points=2_000_000)
         return
     out = _check(world110, scheme=name, tolerance=0.05)
     before = shapely.get_num_coordinates(_geometries(world110[0])).sum()
@@ -232,7 +235,7 @@ def test_icons_are_read_and_written_within_the_flattening_tolerance(icons):
         (realdata.hausdorff(realdata.outline(formats.read(text, "svg").write()), original), name)
         for name, text, original in icons
     )
-    assert len(icons) > 2000
+    assert len(icons) > 2000 // realdata.SAMPLE
     assert worst[0] <= 1.02e-3 * 16 * np.sqrt(2), worst
 
 

@@ -399,6 +399,7 @@ def _start_a_long_write(tmp_path):
     return writing(command, tmp_path), target
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "signum,status",
     [(signal.SIGINT, 130), (signal.SIGTERM, 128 + signal.SIGTERM), (signal.SIGHUP, 128 + signal.SIGHUP)],
@@ -412,6 +413,7 @@ def test_a_stopped_write_leaves_no_temporary_file_and_the_old_output(tmp_path, s
     assert target.read_text() == "precious" and sorted(os.listdir(tmp_path)) == ["in.json", "out.json"]
 
 
+@pytest.mark.slow
 def test_a_killed_writer_s_temporary_file_is_removed_by_the_next_run(tmp_path):
     process, target = _start_a_long_write(tmp_path)
     process.kill()  # SIGKILL: nothing can clean up

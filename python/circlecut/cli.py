@@ -489,6 +489,12 @@ def _smooth_dataset(args: argparse.Namespace, chosen: Any, options: Options) -> 
                 dask_engine.smooth_file(
                     args.input, args.output, chosen, options, scheduler=args.scheduler, workers=args.workers
                 )
+                if os.path.isdir(args.output) and not args.quiet:
+                    parts = sum(name.endswith(".parquet") for name in os.listdir(args.output))
+                    sys.stderr.write(
+                        f"circlecut: {_printable(args.output)} is a folder of {parts} Parquet parts, one per "
+                        "partition, as Dask writes a dataset (geopandas and pyarrow read the folder)\n"
+                    )
                 return
             from .integrations import shapely as shapely_integration
 

@@ -307,6 +307,12 @@ describe("the editor in chromium", () => {
   it("shows every layer, the presets and the incircle, at desktop and phone widths", async () => {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     await open(page);
+    // The page fits its window: nothing below or beside it to scroll to (the sidebar scrolls itself).
+    const extent = await page.evaluate(() => {
+      const root = document.scrollingElement!;
+      return { height: root.scrollHeight, width: root.scrollWidth };
+    });
+    expect(extent).toEqual({ height: 800, width: 1280 });
     await page.selectOption("#preset", "scalene_triangle");
     for (const layer of ["levels", "vertices", "comb"]) await page.check(`#layers input[data-layer="${layer}"]`);
     for (const layer of ["control", "incircle"]) expect(await page.locator(`#canvas [data-layer="${layer}"]`).count()).toBeGreaterThan(0);
