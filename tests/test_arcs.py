@@ -220,6 +220,43 @@ def test_dxf_arcs_are_read_back_by_ezdxf(tmp_path, entities):
     assert _polyline_distance(np.array(samples), _reference(), True).max() <= 0.01 + 0.0005
 
 
+@pytest.mark.parametrize("units,code", [(None, 4), ("mm", 4), ("in", 1)])
+def test_a_dxf_declares_the_units_its_g_code_would(tmp_path, units, code):
+    # $INSUNITS 4 is millimetres, 1 inches (the DXF reference); ezdxf reads it back.
+    import ezdxf
+
+    out = tmp_path / "out.dxf"
+    result = _cli("smooth", _doc(tmp_path), "-o", out, "--levels", "2", *(["--units", units] if units else []))
+    assert result.returncode == 0, result.stderr
+    assert ezdxf.readfile(out).header["$INSUNITS"] == code
+
+
+def test_arcs_a_controller_refuses_or_runs_away_on_are_written_as_lines():
+    # The two arcs of the report: R 2.2e10 mm over a sweep of 2e-9 rad (LinuxCNC's planner and grbl
+    # make long or full circles of it), and R 0.0012 mm (LinuxCNC: "Zero-radius arc").
+    from circlecut.arcs import ArcSpline
+    from circlecut.document import Curve
+    from circlecut.formats import gcode
+
+    def arc(start, centre, sweep):
+        start, centre = np.asarray(start, float), np.asarray(centre, float)
+        c, s = math.cos(sweep), math.sin(sweep)
+        r = start - centre
+        end = centre + [c * r[0] - s * r[1], s * r[0] + c * r[1]]
+        return [*start, *end, *centre, sweep]
+
+    flat = arc([0.0, 0.0], [0.0, 2.2e10], 2e-9)  # about 44 mm long
+    tiny = arc(flat[2:4], [flat[2] + 0.0012, flat[3]], 1.0)
+    fine = arc(tiny[2:4], [tiny[2] + 5.0, tiny[3]], 0.5)
+    spline = ArcSpline(np.array([flat, tiny, fine]), closed=False)
+    program = gcode.fresh([Curve(spline.sample(), False, arcs=spline)]).splitlines()
+    moves = [line.split()[0] for line in program if line.startswith(("G1 X", "G2", "G3"))]
+    assert moves == ["G1", "G1", "G2" if fine[6] < 0 else "G3"], program
+    inches = gcode.fresh([Curve(spline.sample(), False, arcs=spline)], gcode.Machine(units="in")).splitlines()
+    # 0.0012 in is above the 0.00005 in a controller takes: an arc in inches.
+    assert [line.split()[0] for line in inches if line.startswith(("G1 X", "G2", "G3"))][1] in ("G2", "G3")
+
+
 def test_gcode_is_read_back_by_pygcode_and_ends_where_it_starts(tmp_path):
     pygcode = pytest.importorskip("pygcode")
     out = tmp_path / "out.gcode"

@@ -206,7 +206,7 @@ def _parser() -> argparse.ArgumentParser:
         "--units",
         choices=("mm", "in"),
         default="mm",
-        help="G-code: the drawing's units, G21 or G20 (default mm); e.g. --units in",
+        help="G-code and DXF: the drawing's units, G21 or G20, $INSUNITS 4 or 1 (default mm); e.g. --units in",
     )
     smooth.add_argument(
         "--feed", type=float, default=600.0, help="G-code: cutting feed per minute (default 600); e.g. --feed 800"

@@ -40,7 +40,7 @@ class ReadSettings:
 @dataclass(frozen=True)
 class WriteSettings:
     """What a writer may need beyond the curves: DXF arcs as ARC and LINE entities instead of bulges
-    (``dxf_entities``), and how a G-code program moves (``machine``)."""
+    (``dxf_entities``), and how a G-code program moves (``machine``; its units are a new DXF's too)."""
 
     dxf_entities: bool = False
     machine: gcode.Machine = field(default_factory=gcode.Machine)
@@ -103,7 +103,7 @@ FORMATS: dict[str, Format] = {
             (".dxf",),
             "DXF: LWPOLYLINE and 2-D POLYLINE (needs circlecut[dxf]); arcs as bulges or ARC entities",
             lambda text, s: dxf.read(text),
-            lambda curves, w: dxf.fresh(curves, w.dxf_entities),
+            lambda curves, w: dxf.fresh(curves, w.dxf_entities, w.machine.units),
             arcs=True,
         ),
         Format(

@@ -62,12 +62,19 @@ def read(text: str) -> DxfDocument:
     return DxfDocument(curves)
 
 
-def fresh(curves: list[Curve], entities: bool = False) -> str:
+#: DXF's ``$INSUNITS`` codes of the units circlecut writes (the G-code's ``--units``).
+INSUNITS = {"mm": 4, "in": 1}
+
+
+def fresh(curves: list[Curve], entities: bool = False, units: str = "mm") -> str:
     """A new DXF (R2010) drawing with one LWPOLYLINE per curve; a curve with arcs (``Curve.arcs``)
     has a bulge at each vertex where an arc starts (``tan(sweep / 4)``), or with ``entities`` is
-    drawn as ARC and LINE entities instead."""
+    drawn as ARC and LINE entities instead. Its ``$INSUNITS`` says ``units`` (mm or in), as the
+    G-code of the same curves does."""
+    if units not in INSUNITS:
+        raise FormatError(f"DXF units must be mm or in, got {units!r}")
     ezdxf = _ezdxf()
-    doc = ezdxf.new("R2010")
+    doc = ezdxf.new("R2010", units=INSUNITS[units])
     space = doc.modelspace()
     for curve in curves:
         spline = curve.arcs

@@ -1,5 +1,6 @@
 """G-code out (``.gcode``, ``.nc``): every curve cut once, arcs as ``G2``/``G3`` with ``I``/``J`` centre
-offsets, segments as ``G1``. A program of the XY plane (``G17``), absolute coordinates (``G90``), in
+offsets, segments as ``G1`` (and so are arcs too small or too straight for a controller:
+``SMALLEST_RADIUS``, ``SMALLEST_SWEEP``). A program of the XY plane (``G17``), absolute coordinates (``G90``), in
 millimetres (``G21``) or inches (``G20``) as the drawing's units are: for each curve a rapid move up
 to the safe height and over to its start, a feed down to the cutting depth, the cut, and back up;
 a closed curve ends exactly where it starts. Written, not read.
@@ -21,6 +22,14 @@ UNITS = {"mm": "G21", "in": "G20"}
 #: size: beyond it a float64 no longer holds the six decimals.
 RESOLUTION = 1e-6
 LARGEST = 1e9
+#: Arcs a controller refuses or runs wrongly are written as ``G1`` to their end instead. Below this
+#: radius LinuxCNC reports "Zero-radius arc" (0.00127 mm, 0.00005 in); the chord leaves the arc by
+#: less than the radius.
+SMALLEST_RADIUS = {"mm": 0.00127, "in": 0.00005}
+#: Below this sweep (radians) an arc is all but straight, and its centre lies far beyond the path:
+#: LinuxCNC's planner and grbl's float32 make long or full circles of it. The chord leaves the arc
+#: by at most sweep / 8 of its length: 1.25e-7 of it.
+SMALLEST_SWEEP = 1e-6
 
 
 @dataclass(frozen=True)
@@ -99,7 +108,12 @@ def fresh(curves: list[Curve], machine: Machine | None = None) -> str:
                 if spline.closed and k == len(spline) - 1:
                     x, y = spline.starts[0]  # the same text as the start: the program closes exactly
                 i, j = spline.centres[k] - spline.starts[k] if spline.is_arc[k] else (0.0, 0.0)
-                if spline.is_arc[k] and (_n(i), _n(j)) != ("0", "0"):
+                if (
+                    spline.is_arc[k]
+                    and (_n(i), _n(j)) != ("0", "0")
+                    and abs(spline.sweeps[k]) >= SMALLEST_SWEEP
+                    and math.hypot(i, j) >= SMALLEST_RADIUS[m.units]
+                ):
                     code = "G3" if spline.sweeps[k] > 0 else "G2"
                     lines.append(f"{code} X{_n(x)} Y{_n(y)} I{_n(i)} J{_n(j)}")
                 else:
