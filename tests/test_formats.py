@@ -466,3 +466,23 @@ def test_a_drawing_wider_than_a_float64_gets_no_view_box_and_says_so(tmp_path):
     )
     assert result.returncode == 2 and "span more than a float64 holds" in result.stderr, result.stderr
     assert not (tmp_path / "out.svg").exists()
+
+
+@pytest.mark.parametrize("form", ["points", "object", "list"])
+def test_json_is_written_in_pieces_that_join_to_the_whole_document(monkeypatch, form):
+    # Pieces of two curves and three points: every boundary case of the chunked writer, against
+    # json.dumps of the same document (compact, as circlecut writes it).
+    from circlecut.formats import jsonpoints
+
+    monkeypatch.setattr(jsonpoints, "CURVES_PER_CHUNK", 2)
+    monkeypatch.setattr(jsonpoints, "POINTS_PER_CHUNK", 3)
+    rng = np.random.default_rng(7)
+    sizes = {"points": [7], "object": [6], "list": [3, 0, 4, 2, 9, 1, 3]}[form]
+    curves = [Curve(rng.random((n, 2)) * 10, bool(k % 2), {"id": k}) for k, n in enumerate(sizes)]
+    document = jsonpoints.JsonDocument(curves, form)
+    pieces = list(document.chunks())
+    objects = [{"points": c.points.tolist(), "closed": c.closed, **c.extra} for c in curves]
+    whole = {"points": objects[0]["points"], "object": objects[0], "list": objects}[form]
+    assert "".join(pieces) == json.dumps(whole, separators=(",", ":")) + "\n"
+    assert len(pieces) > 3
+    assert formats.convert(document, "json") == "".join(pieces)

@@ -24,7 +24,17 @@ from ._native import __version__
 from .api import smooth_curves
 from .arcs import limit_collection
 from .errors import FormatError, InputError, InternalError, MissingDependencyError, TooManyPointsError
-from .formats import FORMATS, ReadSettings, WriteSettings, convert, datasets, detect, format_of, read, require_arcs
+from .formats import (
+    FORMATS,
+    ReadSettings,
+    WriteSettings,
+    convert_chunks,
+    datasets,
+    detect,
+    format_of,
+    read,
+    require_arcs,
+)
 from .formats.files import read_text, write_atomic
 from .formats.gcode import Machine
 from .options import DEFAULT_MAX_POINTS, Options
@@ -429,7 +439,9 @@ def _smooth(args: argparse.Namespace) -> None:
             shared=document.shares_borders,
         )
     progress.close()
-    write_atomic(args.output or "-", convert(document, target, args.precision, settings))
+    writing = Progress(quiet=args.quiet)
+    write_atomic(args.output or "-", convert_chunks(document, target, args.precision, settings), writing.written)
+    writing.close()
     notes = getattr(document, "notes", None)
     if notes and not args.quiet:
         left = ", ".join(f"{count} {kind}{'s' if count > 1 else ''}" for kind, count in notes.items())
@@ -546,6 +558,14 @@ class Progress:
         width = 30
         filled = int(width * done / max(total, 1))
         self.stream.write(f"\rsmoothing [{'#' * filled}{'.' * (width - filled)}] {int(done)}/{total} curves")
+        self.stream.flush()
+        self.shown = True
+
+    def written(self, characters: int) -> None:
+        """How much of the output is written: a count, as the whole is not known before."""
+        if not self.enabled or self.clock() - self.start < self.DELAY:
+            return
+        self.stream.write(f"\rwriting {characters / 1e6:,.0f} MB   ")
         self.stream.flush()
         self.shown = True
 

@@ -5,6 +5,7 @@ curves' current points in place."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -45,6 +46,11 @@ class Document:
 
     def write(self) -> str:
         raise NotImplementedError
+
+    def chunks(self) -> Iterator[str]:
+        """``write()`` in pieces that join to it: a large document is written, and can be stopped,
+        piece by piece (a format that makes its text at once gives one piece)."""
+        yield self.write()
 
     def convert(self, fmt: str) -> str | None:
         """The document as text of another format, where it knows better than the curves alone how

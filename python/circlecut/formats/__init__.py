@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -57,6 +57,9 @@ class Format:
     arcs: bool = False
     #: Whether circlecut reads it (G-code and WKT are written only).
     reads: bool = True
+    #: ``fresh`` in pieces that join to its text, where the format writes large documents (None:
+    #: one piece).
+    fresh_chunks: Callable[[list[Curve], WriteSettings], Iterator[str]] | None = None
 
 
 FORMATS: dict[str, Format] = {
@@ -68,6 +71,7 @@ FORMATS: dict[str, Format] = {
             "a list of [x, y], a curve object or a list of them",
             lambda text, s: jsonpoints.read(text, s.default_closed),
             lambda curves, w: jsonpoints.fresh(curves),
+            fresh_chunks=lambda curves, w: jsonpoints.fresh_chunks(curves),
         ),
         Format(
             "csv",
@@ -249,6 +253,15 @@ def convert(document: Document, fmt: str, precision: int | None = None, settings
     """The document as text of format ``fmt``: written back in its own format, or the curves as a
     new document of another. ``precision``: coordinates rounded to that many decimal places first
     (the shortest text that reads back to the rounded value), so that text formats stay small."""
+    return "".join(convert_chunks(document, fmt, precision, settings))
+
+
+def convert_chunks(
+    document: Document, fmt: str, precision: int | None = None, settings: WriteSettings | None = None
+) -> Iterator[str]:
+    """``convert`` in pieces that join to its text, made as they are asked for: a large document
+    is written, and Ctrl-C answered, piece by piece. What ``convert`` refuses is refused here before
+    the first piece."""
     if fmt not in FORMATS:
         raise FormatError(f"unknown format {fmt!r} (known: {_known()})")
     if precision is not None:
@@ -266,9 +279,16 @@ def convert(document: Document, fmt: str, precision: int | None = None, settings
         require_arcs(fmt)
     if document.format == fmt:
         # A DXF drawing is always written anew, with the settings' choice of arcs.
-        return document.write_with(settings.dxf_entities) if isinstance(document, dxf.DxfDocument) else document.write()
+        if isinstance(document, dxf.DxfDocument):
+            return iter([document.write_with(settings.dxf_entities)])
+        return document.chunks()
     converted = document.convert(fmt)
-    return converted if converted is not None else FORMATS[fmt].fresh(document.curves, settings)
+    if converted is not None:
+        return iter([converted])
+    chosen = FORMATS[fmt]
+    if chosen.fresh_chunks is not None:
+        return chosen.fresh_chunks(document.curves, settings)
+    return iter([chosen.fresh(document.curves, settings)])
 
 
 def write_file(
@@ -280,7 +300,7 @@ def write_file(
 ) -> None:
     """The document written atomically to ``path`` (``-``: standard output), in ``fmt`` or the
     format its extension names (its own format for standard output)."""
-    write_atomic(path, convert(document, format_of(path, fmt, fallback=document.format), precision, settings))
+    write_atomic(path, convert_chunks(document, format_of(path, fmt, fallback=document.format), precision, settings))
 
 
 __all__ = [
@@ -289,6 +309,7 @@ __all__ = [
     "ReadSettings",
     "WriteSettings",
     "convert",
+    "convert_chunks",
     "detect",
     "format_of",
     "json_format",

@@ -12,6 +12,7 @@ import signal
 import stat
 import sys
 import tempfile
+from collections.abc import Callable, Iterable
 from typing import Any
 
 from ..errors import FormatError, InputError
@@ -63,15 +64,19 @@ def read_text(path: str) -> str:
         raise FormatError(f"cannot read {path}: not UTF-8 text (byte {exc.start})") from None
 
 
-def write_atomic(path: str, text: str) -> None:
-    """Writes ``text`` to ``path`` (``-``: standard output) through a temporary file in the same
-    folder and a rename. A symbolic link is written through to its target; a path that is neither
-    absent nor a regular file (a folder, a device, a FIFO) is refused. The temporary file is removed
-    when the write fails or the process is stopped by SIGINT or SIGTERM."""
+def write_atomic(path: str, text: str | Iterable[str], progress: Callable[[int], None] | None = None) -> None:
+    """Writes ``text`` (a string, or pieces of one made as they are written) to ``path`` (``-``:
+    standard output) through a temporary file in the same folder and a rename. A symbolic link is
+    written through to its target; a path that is neither absent nor a regular file (a folder, a
+    device, a FIFO) is refused. The temporary file is removed when the write fails (a piece that
+    cannot be made, too) or the process is stopped by SIGINT or SIGTERM. ``progress`` is told the
+    characters written after each piece."""
+    pieces = [text] if isinstance(text, str) else text
     if path == "-":
         if sys.stdout is None:  # started with stdout closed (>&-)
             raise FormatError("cannot write to standard output: it is closed (give -o FILE)")
-        sys.stdout.write(text)
+        # Made whole first: a piece that fails must not leave half a document on the stream.
+        sys.stdout.write("".join(pieces))
         sys.stdout.flush()
         return
     target, mode = replaceable(path)
@@ -85,7 +90,12 @@ def write_atomic(path: str, text: str) -> None:
         guard.path = tmp
         try:
             with os.fdopen(fd, "w", encoding="utf-8", newline="") as handle:
-                handle.write(text)
+                written = 0
+                for piece in pieces:
+                    handle.write(piece)
+                    written += len(piece)
+                    if progress is not None:
+                        progress(written)
                 handle.flush()
                 os.fsync(handle.fileno())
             os.chmod(tmp, mode & 0o777 if mode is not None else _default_mode())

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import numbers
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -27,7 +28,10 @@ class JsonDocument(Document):
         self.form = form  # "points" (a bare list), "object" (one curve object) or "list" (many)
 
     def write(self) -> str:
-        return _dump(self.curves, self.form)
+        return "".join(_chunks(self.curves, self.form))
+
+    def chunks(self) -> Iterator[str]:
+        return _chunks(self.curves, self.form)
 
 
 def _point(value: Any, where: str) -> list[float]:
@@ -78,15 +82,58 @@ def _coordinates(points: Any) -> list[list[float]]:
     return array.tolist()
 
 
-def _dump(curves: list[Curve], form: str) -> str:
-    objects = [{"points": _coordinates(c.points), "closed": c.closed, **c.extra} for c in curves]
-    if form == "points" and len(objects) == 1:
-        return json.dumps(objects[0]["points"], separators=(",", ":"), allow_nan=False) + "\n"
-    body: Any = objects if form in ("list", "points") else objects[0]
+#: Curves, and points of one curve, per piece of text: a piece takes a fraction of a second, so
+#: that Ctrl-C is answered while a large document is written.
+CURVES_PER_CHUNK = 1000
+POINTS_PER_CHUNK = 100_000
+
+
+def _compact(value: Any) -> str:
     # repr(float) is the shortest text that reads back to the same float.
-    return json.dumps(body, separators=(",", ":"), allow_nan=False) + "\n"
+    return json.dumps(value, separators=(",", ":"), allow_nan=False)
+
+
+def _points_text(points: Any) -> Iterator[str]:
+    """A curve's points as a JSON list, in pieces."""
+    array = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    yield "["
+    for start in range(0, len(array), POINTS_PER_CHUNK):
+        yield ("," if start else "") + _compact(_coordinates(array[start : start + POINTS_PER_CHUNK]))[1:-1]
+    yield "]"
+
+
+def _object_text(curve: Curve) -> Iterator[str]:
+    yield '{"points":'
+    yield from _points_text(curve.points)
+    yield "," + _compact({"closed": curve.closed, **curve.extra})[1:]
+
+
+def _chunks(curves: list[Curve], form: str) -> Iterator[str]:
+    """The text of ``json.dumps`` of the curves (compact), in pieces of about a fraction of a second."""
+    if form == "points" and len(curves) == 1:
+        yield from _points_text(curves[0].points)
+    elif form in ("list", "points"):
+        yield "["
+        for start in range(0, len(curves), CURVES_PER_CHUNK):
+            block = curves[start : start + CURVES_PER_CHUNK]
+            if any(len(c.points) > POINTS_PER_CHUNK for c in block):
+                for k, curve in enumerate(block):
+                    yield "," if start + k else ""
+                    yield from _object_text(curve)
+                continue
+            objects = [{"points": _coordinates(c.points), "closed": c.closed, **c.extra} for c in block]
+            yield ("," if start else "") + _compact(objects)[1:-1]
+        yield "]"
+    else:
+        yield from _object_text(curves[0])
+    yield "\n"
 
 
 def fresh(curves: list[Curve]) -> str:
     """The curves as JSON: one curve object, or a list of them."""
-    return _dump(curves, "list" if len(curves) != 1 else "object")
+    return "".join(fresh_chunks(curves))
+
+
+def fresh_chunks(curves: list[Curve]) -> Iterator[str]:
+    """``fresh(curves)`` in pieces."""
+    return _chunks(curves, "list" if len(curves) != 1 else "object")
