@@ -486,3 +486,20 @@ def test_json_is_written_in_pieces_that_join_to_the_whole_document(monkeypatch, 
     assert "".join(pieces) == json.dumps(whole, separators=(",", ":")) + "\n"
     assert len(pieces) > 3
     assert formats.convert(document, "json") == "".join(pieces)
+
+
+def test_geojson_is_written_in_pieces_that_join_to_the_whole_document(monkeypatch):
+    from circlecut.formats import geojson
+
+    monkeypatch.setattr(geojson, "FEATURES_PER_CHUNK", 2)
+    features = [
+        {"type": "Feature", "properties": {"n": k}, "geometry": {"type": "LineString", "coordinates": [[k, 0], [k, 1]]}}
+        for k in range(5)
+    ]
+    data = {"type": "FeatureCollection", "name": "five", "features": features, "bbox": [0, 0, 4, 1]}
+    document = geojson.read(json.dumps(data))
+    pieces = list(document.chunks())
+    # The whole document as Python objects, dumped at once: what the pieces must join to.
+    assert len(pieces) > 4 and "".join(pieces) == json.dumps(document.result(), separators=(",", ":")) + "\n"
+    back = json.loads("".join(pieces))
+    assert back["bbox"] == [0, 0, 4, 1] and back["name"] == "five" and len(back["features"]) == 5

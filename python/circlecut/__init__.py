@@ -9,6 +9,20 @@ convex; the classic linear schemes and the other nonlinear schemes of the paper 
 >>> curve.shape
 (192, 2)
 
+The API (each has its own ``help``):
+
+- ``subdivide(points, scheme, levels, ...)``: one curve, an ``(n, 2)`` float64 array out; levels
+  by count, or by ``tolerance`` (within it of the limit curve) or ``max_segment``.
+- ``subdivide_many(coords, offsets, scheme, levels, ...)``: a ragged batch of curves in one call.
+- ``smooth(data, scheme, ...)``: a document of any kind (GeoJSON, shapely, GeoDataFrame, a
+  ``formats`` document) smoothed whole, shared borders kept.
+- ``scheme(name, **params)``, ``schemes()``, ``registry()``: the schemes, immutable and with their
+  metadata; ``LinearScheme`` and ``NonlinearScheme`` for rules of your own.
+- ``Options``: every setting of a call (levels, tolerance, corners, budget, threads, validity).
+- ``arcs``: the limit curve as circular arcs and segments (``ArcSpline``), for CAM and CAD.
+- Errors: ``InputError`` (a ``ValueError``) and one subclass per kind of problem, in
+  ``circlecut.errors``; ``MissingDependencyError`` for an optional extra; ``InternalError``.
+
 The package, bottom to top: ``errors``; the native core (``_native``); ``options``, ``schemes``,
 ``pipeline`` and ``api`` (arrays in, arrays out); ``document``, ``formats`` and ``integrations``
 (files and other libraries' data); ``smoothing`` and ``cli``; ``analysis`` and ``paper`` (measuring

@@ -16,6 +16,7 @@ from __future__ import annotations
 import copy
 import json
 import numbers
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -26,6 +27,10 @@ from .files import parse_json
 
 _CURVES = {"LineString": (1, False), "MultiLineString": (2, False), "Polygon": (2, True), "MultiPolygon": (3, True)}
 _PASSED = ("Point", "MultiPoint")
+
+
+#: Features per piece of written text (``GeoJsonDocument.chunks``).
+FEATURES_PER_CHUNK = 500
 
 
 class _Slot:
@@ -68,12 +73,34 @@ class GeoDocument(Document):
         return _filled(self._skeleton, self._positions)
 
     def write(self) -> str:
+        return "".join(self.chunks())
+
+    def chunks(self) -> Iterator[str]:
+        """The text in pieces of ``FEATURES_PER_CHUNK`` features (a FeatureCollection), so that Ctrl-C
+        is answered while a large map is written; the pieces join to ``json.dumps`` of the whole."""
+
         def fill(value: Any) -> Any:
             if isinstance(value, _Slot):
                 return self._positions(value.index)
             raise TypeError(f"{type(value).__name__} is not JSON")
 
-        return json.dumps(self._skeleton, default=fill, separators=(",", ":"), allow_nan=False) + "\n"
+        def dump(value: Any) -> str:
+            return json.dumps(value, default=fill, separators=(",", ":"), allow_nan=False)
+
+        skeleton = self._skeleton
+        features = skeleton.get("features") if isinstance(skeleton, dict) else None
+        if not isinstance(features, list) or len(features) <= FEATURES_PER_CHUNK:
+            yield dump(skeleton) + "\n"
+            return
+        for k, (key, value) in enumerate(skeleton.items()):
+            yield ("," if k else "{") + json.dumps(key) + ":"
+            if key != "features":
+                yield dump(value)
+                continue
+            for start in range(0, len(features), FEATURES_PER_CHUNK):
+                yield ("," if start else "[") + dump(features[start : start + FEATURES_PER_CHUNK])[1:-1]
+            yield "]"
+        yield "}\n"
 
 
 def _filled(value: Any, positions: Any) -> Any:
