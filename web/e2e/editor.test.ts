@@ -313,6 +313,20 @@ describe("the editor in chromium", () => {
       return { height: root.scrollHeight, width: root.scrollWidth };
     });
     expect(extent).toEqual({ height: 800, width: 1280 });
+    // The status line speaks of the drawing, not of the redraw's milliseconds (those are for ?debug).
+    await expect.poll(() => page.locator("#status").textContent()).toMatch(/^\d+ control points · \d+ curve points$/);
+    // lian4's own layer is listed while lian4 is drawn, and only then.
+    const cut = page.locator('#layers input[data-layer="cut"]');
+    expect(await cut.isVisible()).toBe(true);
+    await page.selectOption("#scheme", "chaikin");
+    expect(await cut.isVisible()).toBe(false);
+    await page.selectOption("#scheme", "lian4");
+    expect(await cut.isVisible()).toBe(true);
+    const debug = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    await debug.goto(`${base}?debug`);
+    await debug.waitForSelector("#canvas circle.handle");
+    await expect.poll(() => debug.locator("#status").textContent()).toMatch(/redraw \d+\.\d ms$/);
+    await debug.close();
     await page.selectOption("#preset", "scalene_triangle");
     for (const layer of ["levels", "vertices", "comb"]) await page.check(`#layers input[data-layer="${layer}"]`);
     for (const layer of ["control", "incircle"]) expect(await page.locator(`#canvas [data-layer="${layer}"]`).count()).toBeGreaterThan(0);

@@ -23,6 +23,8 @@ const stage = $("stage");
 const canvas = $("canvas") as unknown as SVGSVGElement;
 const paper = $<HTMLCanvasElement>("paint");
 const status = $("status");
+/** `?debug` in the address: the status line shows how long each redraw takes. */
+const DEBUG = new URLSearchParams(location.search).has("debug");
 const schemeSelect = $<HTMLSelectElement>("scheme");
 const paramsBox = $("params");
 const levelsInput = $<HTMLInputElement>("levels");
@@ -246,8 +248,12 @@ function syncControls(): void {
   levelsInput.value = String(live.levels);
   $("levels-value").textContent = shown === null ? String(live.levels) : `${shown} of ${live.levels}`;
   closedInput.checked = live.closed;
-  for (const box of document.querySelectorAll<HTMLInputElement>("#layers input[data-layer]"))
+  for (const box of document.querySelectorAll<HTMLInputElement>("#layers input[data-layer]")) {
     box.checked = layers[box.dataset.layer as keyof Layers];
+    // A layer of one scheme is listed only while that scheme is drawn.
+    const only = box.dataset.scheme;
+    (box.parentElement as HTMLElement).hidden = only !== undefined && only !== live.scheme;
+  }
   buildParams();
   for (const input of paramsBox.querySelectorAll<HTMLInputElement>("input")) {
     const name = input.dataset.param!;
@@ -393,7 +399,8 @@ function render(): void {
     status.textContent = result.error;
     status.classList.add("error");
   } else if (!drag && !pan) {
-    status.textContent = `${live.points.length} control points · redraw ${probe.redrawMs.toFixed(1)} ms`;
+    const points = `${live.points.length} control points · ${result.final.length} curve points`;
+    status.textContent = DEBUG ? `${points} · redraw ${probe.redrawMs.toFixed(1)} ms` : points;
     status.classList.remove("error");
   }
 }
