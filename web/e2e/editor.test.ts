@@ -313,6 +313,16 @@ describe("the editor in chromium", () => {
       return { height: root.scrollHeight, width: root.scrollWidth };
     });
     expect(extent).toEqual({ height: 800, width: 1280 });
+    // A first-run hint on the canvas, gone once the canvas is used, and not back on the next visit.
+    const hint = page.locator("#first-hint");
+    expect(await hint.isVisible()).toBe(true);
+    expect(await hint.textContent()).toContain("Click to add a point");
+    const box = (await page.locator("#canvas").boundingBox())!;
+    await page.mouse.click(box.x + box.width * 0.1, box.y + box.height * 0.9);
+    expect(await hint.isVisible()).toBe(false);
+    await page.reload();
+    await page.waitForSelector("#canvas circle.handle");
+    expect(await hint.isVisible()).toBe(false);
     // The status line speaks of the drawing, not of the redraw's milliseconds (those are for ?debug).
     await expect.poll(() => page.locator("#status").textContent()).toMatch(/^\d+ control points · \d+ curve points$/);
     // lian4's own layer is listed while lian4 is drawn, and only then.

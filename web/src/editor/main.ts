@@ -463,6 +463,26 @@ function endTouch(event: PointerEvent): void {
   }
 }
 
+// The first-run hint stays until the canvas is first used, in this browser (remembered where the
+// page may store anything: not always from disk).
+const firstHint = $("first-hint");
+const HINTED = "circlecut-hinted";
+try {
+  firstHint.hidden = localStorage.getItem(HINTED) === "1";
+} catch {
+  // storage refused: the hint shows until the canvas is used
+}
+function hideHint(): void {
+  firstHint.hidden = true;
+  try {
+    localStorage.setItem(HINTED, "1");
+  } catch {
+    // storage refused: hidden for this visit only
+  }
+}
+canvas.addEventListener("pointerdown", hideHint, { once: true });
+canvas.addEventListener("keydown", hideHint, { once: true });
+
 canvas.addEventListener("pointerdown", (event) => {
   stopPlaying();
   if (event.pointerType === "touch") {
