@@ -643,6 +643,20 @@ describe("the editor in chromium", () => {
     await page.keyboard.press("a");
     expect(await count(page)).toBe(state.points.length + 1);
     await page.close();
+
+    // Sixty presses of Add point spread the points along the curve: no two closer than a sixtieth
+    // of the shortest first edge's worth (they used to halve one edge over and over).
+    const spread = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    await open(spread, hashOf({ p: triangle, c: true, s: "lian4", k: {}, l: 4 }));
+    for (let i = 0; i < 60; i++) await spread.click("#add");
+    const points = (await drawing(spread)).points;
+    expect(points.length).toBe(63);
+    const gaps = points.map((q, i) => {
+      const r = points[(i + 1) % points.length];
+      return Math.hypot(r[0] - q[0], r[1] - q[1]);
+    });
+    expect(Math.min(...gaps)).toBeGreaterThan(0.05);
+    await spread.close();
   }, 60_000);
 
   it("marks an invalid parameter on its field with the value in use; empty is not zero; each scheme keeps its own", async () => {

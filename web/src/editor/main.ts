@@ -610,13 +610,34 @@ function removePoint(index: number): void {
   commit({ ...live, points: live.points.filter((_, i) => i !== index) });
 }
 
+/** The point the Add button put in last, while it is still selected and unmoved. */
+let lastAdded: { index: number; at: Point; count: number } | null = null;
+
 /** A point from the keyboard or the Add button: after the selected one (halfway along its edge, or a
- * step beyond an open end), else at the middle of the view by the click rule. */
+ * step beyond an open end), else at the middle of the view by the click rule. Pressed again on the
+ * point it just added, it splits the longest edge instead, so that repeated presses spread the
+ * points along the curve rather than piling them up. */
 function addPoint(): void {
   const n = live.points.length;
   let index: number;
   let at: Point;
-  if (selected !== null && selected < n && n > 1) {
+  const chained =
+    lastAdded !== null &&
+    selected === lastAdded.index &&
+    n === lastAdded.count &&
+    live.points[selected][0] === lastAdded.at[0] &&
+    live.points[selected][1] === lastAdded.at[1];
+  if (chained && n > 1) {
+    const edges = live.closed ? n : n - 1;
+    let longest = 0;
+    for (let i = 1; i < edges; i++) {
+      const [p, q, r, t] = [live.points[i], live.points[(i + 1) % n], live.points[longest], live.points[(longest + 1) % n]];
+      if (Math.hypot(q[0] - p[0], q[1] - p[1]) > Math.hypot(t[0] - r[0], t[1] - r[1])) longest = i;
+    }
+    const [p, q] = [live.points[longest], live.points[(longest + 1) % n]];
+    at = [(p[0] + q[0]) / 2, (p[1] + q[1]) / 2];
+    index = longest + 1;
+  } else if (selected !== null && selected < n && n > 1) {
     const p = live.points[selected];
     const last = selected === n - 1 && !live.closed;
     const q = live.points[last ? selected - 1 : (selected + 1) % n];
@@ -629,6 +650,7 @@ function addPoint(): void {
   if (snapInput.checked) at = snap(at, gridStep(view.scale));
   select(index, true);
   commit({ ...live, points: [...live.points.slice(0, index), at, ...live.points.slice(index)] });
+  lastAdded = { index, at, count: n + 1 };
 }
 
 function moveSelected(to: Point): void {
