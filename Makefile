@@ -46,8 +46,10 @@ test-rust:
 # PostGIS reads the WKT curves back in the tests (Debian's packages, installed with apt when missing).
 POSTGIS := /usr/share/postgresql/15/extension/postgis.control
 $(POSTGIS):
+	@start=$$(date +%s); \
 	if [ "$$(id -u)" = 0 ]; then apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql-15-postgis-3; \
-	else sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql-15-postgis-3; fi
+	else sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql-15-postgis-3; fi && \
+	echo "apt: postgresql-15-postgis-3 installed in $$(( $$(date +%s) - start )) s (a host program, apart from the test time)"
 
 # Both cores: the tests are spread over one worker process per core.
 test-python: install $(POSTGIS)
@@ -69,8 +71,10 @@ web: web/node_modules/.package-lock.json
 	cd web && npx vite build --logLevel warn
 
 /usr/bin/chromium:
+	@start=$$(date +%s); \
 	if [ "$$(id -u)" = 0 ]; then apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; \
-	else sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; fi
+	else sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; fi && \
+	echo "apt: chromium installed in $$(( $$(date +%s) - start )) s (a host program, apart from the test time)"
 
 test-web: web install /usr/bin/chromium
 	cd web && npx tsc --noEmit && rm -rf lib && npx tsc -p tsconfig.lib.json && npx vitest run
