@@ -5,14 +5,14 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import arcgraph
 from ._checks import as_flag, as_points
-from .arcs import limit
+from .arcs import ArcSpline, limit
 from .document import Curve
 from .errors import BadOffsetsError, InputError
 from .options import Options
@@ -21,6 +21,32 @@ from .ragged import Ragged
 from .schemes import NonlinearScheme, Scheme, resolve_scheme
 
 SchemeLike = str | Scheme | NonlinearScheme
+
+
+@overload
+def subdivide(
+    points: ArrayLike,
+    scheme: SchemeLike = ...,
+    levels: int | None = ...,
+    closed: bool = ...,
+    *,
+    options: Options | None = ...,
+    arcs: Literal[False] = ...,
+    **settings: Any,
+) -> NDArray[np.float64]: ...
+
+
+@overload
+def subdivide(
+    points: ArrayLike,
+    scheme: SchemeLike = ...,
+    levels: int | None = ...,
+    closed: bool = ...,
+    *,
+    options: Options | None = ...,
+    arcs: Literal[True],
+    **settings: Any,
+) -> ArcSpline: ...
 
 
 def subdivide(
@@ -32,7 +58,7 @@ def subdivide(
     options: Options | None = None,
     arcs: bool = False,
     **settings: Any,
-) -> Any:
+) -> NDArray[np.float64] | ArcSpline:
     """Subdivide one polygon; returns an ``(N, 2)`` float64 array (with ``arcs=True`` and a
     ``tolerance``: the limit curve as an ``ArcSpline`` within it, see ``circlecut.arcs``).
 
