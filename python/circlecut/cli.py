@@ -325,9 +325,14 @@ def _schemes_table(width: int | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _named_format(args: argparse.Namespace) -> str | None:
+    """The input format that --from or the file's extension names; None for standard input."""
+    return args.from_format or (None if args.input == "-" else format_of(args.input))
+
+
 def _read(args: argparse.Namespace) -> tuple[Any, str]:
     """The input document and its format (a JSON format as its content says)."""
-    known = args.from_format or (None if args.input == "-" else format_of(args.input))
+    known = _named_format(args)
     text = read_text(args.input)
     source = known or detect(text)
     settings = ReadSettings(
@@ -530,7 +535,7 @@ def _info(args: argparse.Namespace) -> str:
     for curve, n in zip(curves, sizes):
         counts = chosen.level_sizes(n, levels, closed=curve.closed, keep_ends=args.keep_ends, max_points=2**62)
         totals = [t + c for t, c in zip(totals, counts)]
-    named = args.from_format or (None if args.input == "-" else format_of(args.input))
+    named = _named_format(args)
     found = source if named in (None, source) else f"{source} (by its content; the name says {named})"
     lines = [
         f"{args.input}: {found}, {len(curves)} curves ({closed} closed, {len(curves) - closed} open), "
@@ -552,8 +557,11 @@ class Progress:
         self.enabled = not quiet and hasattr(self.stream, "isatty") and self.stream.isatty()
         self.clock, self.start, self.shown = clock, clock(), False
 
+    def _due(self) -> bool:
+        return self.enabled and self.clock() - self.start >= self.DELAY
+
     def update(self, done: float, total: int) -> None:
-        if not self.enabled or self.clock() - self.start < self.DELAY:
+        if not self._due():
             return
         width = 30
         filled = int(width * done / max(total, 1))
@@ -563,7 +571,7 @@ class Progress:
 
     def written(self, characters: int) -> None:
         """How much of the output is written: a count, as the whole is not known before."""
-        if not self.enabled or self.clock() - self.start < self.DELAY:
+        if not self._due():
             return
         self.stream.write(f"\rwriting {characters / 1e6:,.0f} MB   ")
         self.stream.flush()
