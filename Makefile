@@ -9,13 +9,13 @@ DEMO_TOOLS := "maturin>=1.5,<2" "numpy>=1.24" "matplotlib>=3.7"
 # What the tests and the linters need beside it, pinned where their output is checked (formatting, types).
 DEV_TOOLS := "pytest>=7" "pytest-xdist>=3" "hypothesis>=6.80" "shapely>=2" "geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1" \
 	"pygcode>=0.2" "pyarrow>=14" "pyogrio>=0.7" "dask[dataframe,distributed]>=2024.1" "dask-geopandas>=0.4" \
-	"ruff==0.17.7" "mypy==2.4.1" "build>=1.2" "twine>=5"
+	"ruff==0.17.7" "mypy==2.4.1" "build>=1.2" "twine>=5" "sphinx==9.0.4" "numpydoc==1.11.0"
 # What the extension is built from: it is rebuilt only when one of these changes.
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
 PY_DIRS := python tests tools bench
 
 .PHONY: demo test check test-rust test-python test-web web install vectors findings fuzz bench serve clean \
-	lint lint-rust lint-python lint-web fmt package
+	lint lint-rust lint-python lint-web fmt package docs
 
 $(BIN)/maturin:
 	$(PYTHON) -m venv $(VENV)
@@ -81,7 +81,14 @@ test-web: web install /usr/bin/chromium
 	cd web && CIRCLECUT_PYTHON=$(abspath $(BIN))/python npx vitest run --config vitest.e2e.config.ts
 
 # Every habit CI holds the code to: formatting, lints, types, docs, and generated files that are current.
-lint: lint-rust lint-python lint-web
+lint: lint-rust lint-python lint-web docs
+
+# The Python API reference (Sphinx and numpydoc, from the docstrings) into out/docs/index.html; any
+# warning fails it, and so does a public function without its Parameters, Returns or Examples.
+docs: install
+	rm -rf out/docs
+	$(BIN)/python -m sphinx -W --keep-going -q -b html docs/reference out/docs
+	@echo "the API reference: out/docs/index.html"
 
 lint-rust:
 	cargo fmt --all --check

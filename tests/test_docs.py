@@ -83,3 +83,56 @@ def test_the_tolerance_table_of_the_docs_is_the_core_s():
     for name, value in circlecut.TOLERANCES.items():
         written = table[name].strip()
         assert spelled.get(written) == value or float(written.replace(",", "")) == value, name
+
+
+REFERENCE = ROOT / "docs" / "reference"
+# What every public function and method documents (numpydoc's codes): its parameters, with types
+# and descriptions, its return value and an example. The reference build (make docs) checks the
+# same; this names what is missing without Sphinx.
+REQUIRED = {"GL08", "PR01", "PR02", "PR03", "PR07", "PR10", "RT01", "RT03", "EX01", "SS01"}
+
+
+def _reference_targets():
+    text = "\n".join(p.read_text() for p in sorted(REFERENCE.glob("*.rst")))
+    names = re.findall(r"^\.\. auto(?:function|class):: (\S+)", text, re.M)
+    current = owner = ""
+    targets = []
+    for line in text.splitlines():
+        module = re.match(r"\.\. currentmodule:: (\S+)", line)
+        if module:
+            current = module.group(1)
+        found = re.match(r"\s*\.\. auto(function|class|method):: (\S+)", line)
+        if not found:
+            continue
+        kind, name = found.groups()
+        if kind == "method":
+            targets.append(f"{owner}.{name}")
+            continue
+        full = name if "." in name and name.startswith("circlecut") else f"{current}.{name}"
+        targets.append(full)
+        if kind == "class":
+            owner = full
+    return names, targets
+
+
+def test_the_reference_covers_every_public_callable():
+    names, _ = _reference_targets()
+    documented = {n.rsplit(".", 1)[-1] for n in names}
+    errors = set(circlecut.errors.__all__)
+    public = {
+        n for n in circlecut.__all__ if callable(getattr(circlecut, n)) and n not in errors and not n.startswith("_")
+    }
+    public -= {"arcs"}  # the module, whose ArcSpline and fit have their page
+    assert public <= documented, sorted(public - documented)
+
+
+def test_every_documented_function_has_numpydoc_sections():
+    validate = pytest.importorskip("numpydoc.validate")
+    _, targets = _reference_targets()
+    assert len(targets) >= 30
+    missing = {}
+    for target in targets:
+        found = {code for code, _ in validate.validate(target)["errors"]} & REQUIRED
+        if found:
+            missing[target] = sorted(found)
+    assert not missing, missing

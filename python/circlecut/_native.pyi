@@ -56,6 +56,7 @@ class Scheme:
         closed: bool,
         request: Request,
         progress: Callable[[int, int], None] | None = None,
+        out: NDArray[np.float64] | None = None,
     ) -> NDArray[np.float64]: ...
     def smooth_many(
         self,

@@ -14,7 +14,7 @@ from . import arcgraph
 from ._checks import as_flag, as_points
 from .arcs import ArcSpline, limit
 from .document import Curve
-from .errors import BadOffsetsError, InputError
+from .errors import BadOffsetsError, BufferLengthError, InputError
 from .options import Options
 from .pipeline import Progress, Report, smooth_arrays
 from .ragged import Ragged
@@ -32,6 +32,7 @@ def subdivide(
     *,
     options: Options | None = ...,
     arcs: Literal[False] = ...,
+    out: NDArray[np.float64] | None = ...,
     **settings: Any,
 ) -> NDArray[np.float64]: ...
 
@@ -45,6 +46,7 @@ def subdivide(
     *,
     options: Options | None = ...,
     arcs: Literal[True],
+    out: None = ...,
     **settings: Any,
 ) -> ArcSpline: ...
 
@@ -57,30 +59,94 @@ def subdivide(
     *,
     options: Options | None = None,
     arcs: bool = False,
+    out: NDArray[np.float64] | None = None,
     **settings: Any,
 ) -> NDArray[np.float64] | ArcSpline:
-    """Subdivide one polygon; returns an ``(N, 2)`` float64 array (with ``arcs=True`` and a
-    ``tolerance``: the limit curve as an ``ArcSpline`` within it, see ``circlecut.arcs``).
+    """Subdivide one polygon or polyline.
 
-    ``points`` is any ``(n, 2)`` array-like of real numbers; ``scheme`` a name (see ``schemes()``) or
-    a scheme object. ``levels`` (default 1) and every other setting are those of ``circlecut.Options``
-    (``tolerance``, ``max_segment``, ``keep_ends``, ``keep_corners``, ``corners``, ``max_points``,
-    ``threads``), given as keywords or as ``options=``; the remaining keywords are the scheme's
-    parameters (``kappa``, ``eps`` for lian4, ``w`` for dlg4/lian3/lian3b). Bad input raises an
-    ``InputError`` subclass naming the problem; so does an output over the point budget.
+    Parameters
+    ----------
+    points : array_like, shape (n, 2)
+        The control polygon: real, finite coordinates.
+    scheme : str or Scheme or NonlinearScheme, default "lian4"
+        A name from ``schemes()`` or a scheme object.
+    levels : int, optional
+        Levels of subdivision (1 when neither ``tolerance`` nor ``max_segment`` chooses them).
+    closed : bool, default True
+        A closed polygon, or an open polyline.
+    options : Options, optional
+        Settings to start from; keywords in ``settings`` change them.
+    arcs : bool, default False
+        With a ``tolerance``: the limit curve as an ``ArcSpline`` within it, instead of points.
+    out : ndarray, optional
+        A writeable, C-contiguous ``(N, 2)`` float64 array of exactly the result's rows
+        (``Scheme.level_sizes`` tells them in advance) that receives the result. With fixed levels
+        and no corners the core writes straight into it; otherwise the result is copied there.
+    **settings
+        Any field of ``Options`` (``tolerance``, ``max_segment``, ``keep_ends``, ``keep_corners``,
+        ``corners``, ``max_points``, ``threads``) and the scheme's parameters (``kappa`` and ``eps``
+        for lian4, ``w`` for dlg4, lian3 and lian3b).
 
+    Returns
+    -------
+    ndarray or ArcSpline
+        The ``(N, 2)`` float64 curve (``out`` itself when given), or the ``ArcSpline`` with
+        ``arcs=True``.
+
+    Raises
+    ------
+    InputError
+        A subclass naming the problem: bad points (``NonFiniteError``, ``TooFewPointsError``), an
+        unknown scheme or parameter, a value out of range, an output over the point budget
+        (``TooManyPointsError``), an ``out`` of the wrong length (``BufferLengthError``).
+
+    Examples
+    --------
     >>> import circlecut
     >>> circlecut.subdivide([[1, 1], [-1, 1], [-1, -1], [1, -1]], "lian4", levels=3).shape
     (32, 2)
     >>> circlecut.subdivide([[0, 0], [2, 0], [2, 2]], "chaikin", 1, closed=False, corners=[1]).tolist()
     [[0.0, 0.0], [0.5, 0.0], [1.5, 0.0], [2.0, 0.0], [2.0, 0.5], [2.0, 1.5], [2.0, 2.0]]
+
+    Into a buffer of the caller's, sized by the scheme:
+
+    >>> import numpy as np
+    >>> square = [[1, 1], [-1, 1], [-1, -1], [1, -1]]
+    >>> buffer = np.empty((circlecut.scheme("lian4").level_sizes(4, 3)[-1], 2))
+    >>> circlecut.subdivide(square, "lian4", 3, out=buffer) is buffer
+    True
     """
     chosen, opts = resolve_scheme(scheme, levels, options, settings)
     is_closed = as_flag("closed", closed)
     if arcs:
+        if out is not None:
+            raise InputError("out= takes points: with arcs=True the result is an ArcSpline")
         return limit(chosen, as_points(points), is_closed, opts)
+    if out is not None:
+        return _into(out, chosen, as_points(points), is_closed, opts)
     coords, _ = smooth_arrays(chosen, [as_points(points)], np.array([is_closed]), opts, single=True)
     return coords
+
+
+def _into(
+    out: Any, chosen: Scheme | NonlinearScheme, points: NDArray[np.float64], closed: bool, opts: Options
+) -> NDArray[np.float64]:
+    """``subdivide`` into the caller's ``out``: by the core itself where one native call makes the
+    curve (a native scheme, fixed levels, no corners), else the result copied in."""
+    if not isinstance(out, np.ndarray) or out.dtype != np.float64 or out.ndim != 2:
+        array = isinstance(out, np.ndarray)
+        kind = f"an array of dtype {out.dtype}, shape {out.shape}" if array else type(out).__name__
+        raise InputError(f"out must be a float64 array of shape (n, 2), got {kind}")
+    direct = not opts.by_accuracy and opts.corners is None and opts.keep_corners is None
+    if direct and isinstance(chosen, Scheme):
+        return chosen._core.subdivide(points, opts.level_count, closed, opts.request(), None, out)
+    coords, _ = smooth_arrays(chosen, [points], np.array([closed]), opts, single=True)
+    if out.shape != coords.shape:
+        raise BufferLengthError(f"the output buffer holds {out.shape[0]} points, the result has {len(coords)}")
+    if not out.flags.writeable:
+        raise InputError("out must be a writeable array")
+    out[...] = coords
+    return out
 
 
 def subdivide_many(
@@ -93,15 +159,41 @@ def subdivide_many(
     options: Options | None = None,
     **settings: Any,
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-    """Subdivide many curves; returns ``(coords, offsets)`` of the results.
+    """Subdivide many curves in one call.
 
-    The curves are ragged arrays: ``coords`` ``(N, 2)`` holds them one after another and curve ``i``
-    is ``coords[offsets[i]:offsets[i + 1]]`` (``offsets`` has ``m + 1`` entries, from 0 to ``N``);
-    or ``coords`` is a list of ``(n_i, 2)`` arrays and ``offsets`` is left out. ``closed`` is one bool
-    or one per curve. The settings are those of ``subdivide``, curve by curve; with fixed levels the
-    curves go to the core in batch calls, and the point budget holds for the whole output. A bad
-    curve raises an error naming its index (``error.curve``).
+    Parameters
+    ----------
+    coords : array_like, shape (N, 2), or list of array_like
+        The curves one after another (curve ``i`` is ``coords[offsets[i]:offsets[i + 1]]``), or a
+        list of ``(n_i, 2)`` arrays with ``offsets`` left out.
+    offsets : array_like of int, optional
+        ``m + 1`` whole numbers from 0 to ``N`` that cut ``coords`` into ``m`` curves.
+    scheme : str or Scheme or NonlinearScheme, default "lian4"
+        A name from ``schemes()`` or a scheme object.
+    levels : int, optional
+        Levels of subdivision, as for ``subdivide``.
+    closed : bool or array_like of bool, default True
+        One flag for every curve, or one per curve.
+    options : Options, optional
+        Settings to start from; keywords in ``settings`` change them.
+    **settings
+        The settings of ``subdivide``, applied curve by curve.
 
+    Returns
+    -------
+    coords : ndarray, shape (M, 2)
+        The results one after another.
+    offsets : ndarray of int64, shape (m + 1,)
+        Where each result starts, and the end.
+
+    Raises
+    ------
+    InputError
+        As ``subdivide``; a bad curve is named by its index (``error.curve``), bad offsets by theirs
+        (``BadOffsetsError``). The point budget holds for the whole output.
+
+    Examples
+    --------
     >>> import circlecut
     >>> out, offsets = circlecut.subdivide_many([[[0, 0], [2, 0], [1, 2]], [[0, 0], [1, 1]]], None, "chaikin", 2,
     ...                                         closed=[True, False])
@@ -293,10 +385,46 @@ def smooth_curves(
     shared: bool = False,
     **settings: Any,
 ) -> None:
-    """Smooth a document's ``Curve`` objects in place (each gets its new points), as one collection
-    (``smooth_collection``: validity, and shared borders when ``shared``, as in a map); errors name a
-    curve by its ``where`` label; ``progress(done, total)`` is called as the work goes; ``report``
-    learns what was held back."""
+    """Smooth a document's ``Curve`` objects in place, as one collection.
+
+    Parameters
+    ----------
+    curves : sequence of Curve
+        The curves of a document (``circlecut.document.Curve``); each gets its new points.
+    scheme : str or Scheme or NonlinearScheme, default "lian4"
+        A name from ``schemes()`` or a scheme object.
+    levels : int, optional
+        Levels of subdivision, as for ``subdivide``.
+    options : Options, optional
+        Settings to start from; keywords in ``settings`` change them.
+    progress : callable, optional
+        ``progress(done, total)``, called as the work goes.
+    report : Report, optional
+        Learns which curves were held back to keep the geometry valid.
+    shared : bool, default False
+        Borders the curves share are smoothed once, as in a map.
+    **settings
+        The settings of ``subdivide``.
+
+    Returns
+    -------
+    None
+        The curves are changed in place.
+
+    Raises
+    ------
+    InputError
+        As ``subdivide``, naming a curve by its ``where`` label.
+
+    Examples
+    --------
+    >>> import circlecut
+    >>> from circlecut.document import Curve
+    >>> curves = [Curve([[0, 0], [4, 0], [0, 3]], closed=True)]
+    >>> circlecut.smooth_curves(curves, "chaikin", 2)
+    >>> curves[0].points.shape
+    (12, 2)
+    """
     chosen, opts = resolve_scheme(scheme, levels, options, settings)
     arrays = []
     for i, curve in enumerate(curves):

@@ -36,7 +36,26 @@ class ArcSpline:
     ``pieces`` is an ``(m, 7)`` array, per piece ``x0, y0, x1, y1, cx, cy, sweep``: its start, its end,
     the centre of an arc and its sweep in radians (positive counter-clockwise); a segment has a NaN
     centre and sweep 0. ``corners`` are the joints (indices of pieces starting there) where the tangent
-    may jump, the kept corners; everywhere else it is continuous."""
+    may jump, the kept corners; everywhere else it is continuous.
+
+    Parameters
+    ----------
+    pieces : array_like, shape (m, 7)
+        The pieces, as above.
+    closed : bool
+        Whether the last piece ends where the first starts.
+    corners : tuple of int, default ()
+        The pieces that start at a kept corner.
+
+    Examples
+    --------
+    >>> import numpy as np, circlecut
+    >>> half = circlecut.ArcSpline([[1, 0, -1, 0, 0, 0, np.pi], [-1, 0, 1, 0, np.nan, np.nan, 0]], closed=True)
+    >>> half
+    <ArcSpline: 1 arcs, 1 segments, closed>
+    >>> round(half.length(), 6)
+    5.141593
+    """
 
     __slots__ = ("closed", "corners", "pieces")
 
@@ -54,22 +73,27 @@ class ArcSpline:
 
     @property
     def starts(self) -> NDArray[np.float64]:
+        """Where each piece starts, ``(m, 2)``."""
         return self.pieces[:, 0:2]
 
     @property
     def ends(self) -> NDArray[np.float64]:
+        """Where each piece ends, ``(m, 2)``."""
         return self.pieces[:, 2:4]
 
     @property
     def centres(self) -> NDArray[np.float64]:
+        """Each arc's centre, ``(m, 2)``; NaN for a segment."""
         return self.pieces[:, 4:6]
 
     @property
     def sweeps(self) -> NDArray[np.float64]:
+        """Each arc's sweep in radians, positive counter-clockwise; 0 for a segment."""
         return self.pieces[:, 6]
 
     @property
     def is_arc(self) -> NDArray[np.bool_]:
+        """Which pieces are arcs."""
         return self.sweeps != 0
 
     @property
@@ -83,7 +107,19 @@ class ArcSpline:
         return np.tan(self.sweeps / 4)
 
     def midpoints(self) -> NDArray[np.float64]:
-        """The point halfway along each piece (what WKT's CIRCULARSTRING names an arc by)."""
+        """The point halfway along each piece.
+
+        Returns
+        -------
+        ndarray, shape (m, 2)
+            What WKT's CIRCULARSTRING names an arc by.
+
+        Examples
+        --------
+        >>> import numpy as np, circlecut
+        >>> (circlecut.ArcSpline([[1, 0, -1, 0, 0, 0, np.pi]], closed=False).midpoints().round(12) + 0.0).tolist()
+        [[0.0, 1.0]]
+        """
         return self._along(np.full(len(self), 0.5))
 
     def _along(self, t: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -95,18 +131,64 @@ class ArcSpline:
         return np.where(self.is_arc[:, None], on_arc, on_line)
 
     def piece_lengths(self) -> NDArray[np.float64]:
-        """The length of each piece: radius times sweep for an arc, the chord for a segment."""
+        """The length of each piece.
+
+        Returns
+        -------
+        ndarray, shape (m,)
+            Radius times sweep for an arc, the chord for a segment.
+
+        Examples
+        --------
+        >>> import numpy as np, circlecut
+        >>> half = circlecut.ArcSpline([[1, 0, -1, 0, 0, 0, np.pi], [-1, 0, 1, 0, np.nan, np.nan, 0]], closed=True)
+        >>> (half.piece_lengths() / [np.pi, 1]).tolist()
+        [1.0, 2.0]
+        """
         chords = np.hypot(*(self.ends - self.starts).T)
         return np.where(self.is_arc, np.nan_to_num(self.radii) * np.abs(self.sweeps), chords)
 
     def length(self) -> float:
+        """The spline's length.
+
+        Returns
+        -------
+        float
+            The sum of ``piece_lengths()``.
+
+        Examples
+        --------
+        >>> import numpy as np, circlecut
+        >>> circlecut.ArcSpline([[1, 0, -1, 0, 0, 0, np.pi]], closed=False).length() == np.pi
+        True
+        """
         return float(self.piece_lengths().sum())
 
     def sample(self, max_angle: float = math.radians(1), max_step: float | None = None) -> NDArray[np.float64]:
-        """A polyline through the spline: every piece cut into parts turning by at most ``max_angle``
-        (radians) and no longer than ``max_step`` (if given); closed, the start is not repeated.
+        """A polyline through the spline.
+
         A piece gives the same points whichever way it is run (each is evaluated from the smaller
-        of its ends), so curves that share pieces (``limit_collection``) share their samples exactly."""
+        of its ends), so curves that share pieces (``limit_collection``) share their samples exactly.
+
+        Parameters
+        ----------
+        max_angle : float, default one degree
+            Every piece is cut into parts turning by at most this many radians.
+        max_step : float, optional
+            And no longer than this.
+
+        Returns
+        -------
+        ndarray, shape (N, 2)
+            The points; closed, the start is not repeated.
+
+        Examples
+        --------
+        >>> import numpy as np, circlecut
+        >>> half = circlecut.ArcSpline([[1, 0, -1, 0, 0, 0, np.pi]], closed=False)
+        >>> (half.sample(max_angle=np.pi / 2).round(12) + 0.0).tolist()
+        [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]]
+        """
         out = []
         lengths = self.piece_lengths()
         for k in range(len(self)):
@@ -124,7 +206,25 @@ class ArcSpline:
         return np.vstack(out) if out else np.zeros((0, 2))
 
     def distance(self, points: ArrayLike) -> NDArray[np.float64]:
-        """The distance from each point to the spline."""
+        """The distance from each point to the spline.
+
+        Parameters
+        ----------
+        points : array_like, shape (n, 2)
+            The points.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            Each point's distance to the nearest piece.
+
+        Examples
+        --------
+        >>> import numpy as np, circlecut
+        >>> half = circlecut.ArcSpline([[1, 0, -1, 0, 0, 0, np.pi]], closed=False)
+        >>> half.distance([[0, 0], [0, 3]]).tolist()
+        [1.0, 2.0]
+        """
         p = as_points(points)
         best = np.full(len(p), np.inf)
         for k in range(len(self)):
@@ -147,8 +247,20 @@ class ArcSpline:
         return best
 
     def reversed(self) -> ArcSpline:
-        """The same spline run the other way: pieces in reverse order, each from its end to its start
-        (an arc's sweep negated); the same coordinates, so two curves that share it share it exactly."""
+        """The same spline run the other way.
+
+        Returns
+        -------
+        ArcSpline
+            The pieces in reverse order, each from its end to its start (an arc's sweep negated); the
+            same coordinates, so two curves that share it share it exactly.
+
+        Examples
+        --------
+        >>> import numpy as np, circlecut
+        >>> circlecut.ArcSpline([[1, 0, -1, 0, 0, 0, np.pi]], closed=False).reversed().pieces.tolist()
+        [[-1.0, 0.0, 1.0, 0.0, 0.0, 0.0, -3.141592653589793]]
+        """
         flipped = self.pieces[::-1][:, [2, 3, 0, 1, 4, 5, 6]].copy()
         flipped[:, 6] = -flipped[:, 6]
         count = len(self)
@@ -156,8 +268,21 @@ class ArcSpline:
         return ArcSpline(flipped, self.closed, tuple(corners))
 
     def tangent_jumps(self) -> NDArray[np.float64]:
-        """The angle (radians) between the tangents either side of every joint (closed: the closing
-        one too), in order of the pieces that start there."""
+        """How much the direction turns at every joint.
+
+        Returns
+        -------
+        ndarray
+            The angle (radians) between the tangents either side of every joint (closed: the closing
+            one too), in order of the pieces that start there; 0 where the spline is smooth.
+
+        Examples
+        --------
+        >>> import numpy as np, circlecut
+        >>> half = circlecut.ArcSpline([[1, 0, -1, 0, 0, 0, np.pi], [-1, 0, 1, 0, np.nan, np.nan, 0]], closed=True)
+        >>> (half.tangent_jumps() / np.pi).round(12).tolist()  # two right angles
+        [0.5, 0.5]
+        """
         ends, starts = _end_tangents(self), _start_tangents(self)
         following = np.roll(starts, -1, 0)
         count = len(self) if self.closed else len(self) - 1
@@ -183,10 +308,33 @@ def _tangents_at(spline: ArcSpline, at: NDArray[np.float64]) -> NDArray[np.float
 
 
 def fit(points: ArrayLike, tolerance: float, closed: bool = True, tangents: ArrayLike | None = None) -> ArcSpline:
-    """The arc spline within ``tolerance`` of every point of a polyline, tangent-continuous, through
-    the points where its pieces join. ``tangents`` (one unit vector per point): the directions it
-    takes there; by default those of the circle through each point and its neighbours.
+    """An arc spline through a polyline: tangent-continuous, within ``tolerance`` of every point.
 
+    Parameters
+    ----------
+    points : array_like, shape (n, 2)
+        The polyline; its pieces join at some of these points.
+    tolerance : float
+        Every point lies within this distance of the spline.
+    closed : bool, default True
+        A closed polygon, or an open polyline.
+    tangents : array_like, shape (n, 2), optional
+        One unit vector per point: the direction the spline takes there. By default that of the
+        circle through each point and its neighbours.
+
+    Returns
+    -------
+    ArcSpline
+        The arcs and segments.
+
+    Raises
+    ------
+    InputError
+        Bad points, a tangent array of another length (``BufferLengthError``), coordinates whose
+        arcs overflow float64.
+
+    Examples
+    --------
     >>> import numpy as np, circlecut
     >>> t = np.linspace(0, np.pi, 9)
     >>> circlecut.arcs.fit(np.c_[np.cos(t), np.sin(t)], 1e-9, closed=False)

@@ -27,31 +27,59 @@ DEFAULT_MAX_POINTS: int = _native.tolerances()["DEFAULT_MAX_POINTS"]
 
 @dataclass(frozen=True, repr=False)
 class Options:
-    """How to smooth. Every field is checked when the object is made.
+    """How to smooth: every setting of a call, checked when the object is made.
 
-    - ``levels``: levels of subdivision (default 1 when nothing else chooses them);
-    - ``tolerance``: instead of ``levels``, each input edge refined only as deep as it needs for the
-      curve to lie within this distance of the scheme's limit curve (both ways), thinned to the
-      points that takes (docs/schemes.md, "Levels by accuracy");
-    - ``max_segment``: instead of ``levels``, levels until no edge is longer than this (with
-      ``tolerance``, both hold);
-    - ``keep_ends``: open curves start and end at their first and last points (default True);
-    - ``keep_corners``: vertices turning by at least this many degrees stay sharp: the curve is cut
-      there into open pieces that keep their ends;
-    - ``corners``: vertex indices that stay sharp, likewise;
-    - ``max_points``: the point budget of a call (default 50 million): a larger output is refused
-      before any work;
-    - ``threads``: threads a large level may use (default every core; the result is the same);
-    - ``topology``: documents keep shared borders shared (default True): every boundary that two or
-      more rings or lines share is smoothed once, as an arc between the nodes where the sharing
-      starts and stops (``docs/topology.md``);
-    - ``snap``: vertices this close count as one when shared borders are found (rounded to a grid of
-      this size first; default None: only exactly equal vertices are shared);
-    - ``on_invalid``: what happens where smoothing would make a valid geometry invalid (a ring or
-      line crossing itself or another, arcs crossing): ``"reduce"`` refines those curves less, down to
-      leaving them as they were; ``"raise"`` names the curve; ``"keep"`` keeps what the scheme gives.
-      Default: ``"reduce"`` for documents, ``"keep"`` for arrays (``subdivide`` and
-      ``subdivide_many`` give exactly the levels asked for).
+    Options are immutable; ``with_`` returns a changed copy. Each field is also a keyword of
+    ``subdivide``, ``subdivide_many`` and ``smooth``.
+
+    Parameters
+    ----------
+    levels : int, optional
+        Levels of subdivision (1 when nothing else chooses them).
+    tolerance : float, optional
+        Instead of ``levels``: each input edge refined only as deep as it needs for the curve to lie
+        within this distance of the scheme's limit curve (both ways), thinned to the points that
+        takes (docs/schemes.md, "Levels by accuracy").
+    max_segment : float, optional
+        Instead of ``levels``: levels until no edge is longer than this (with ``tolerance``, both
+        hold).
+    keep_ends : bool, default True
+        Open curves start and end at their first and last points.
+    keep_corners : float, optional
+        Vertices turning by at least this many degrees stay sharp: the curve is cut there into open
+        pieces that keep their ends.
+    corners : sequence of int, optional
+        Vertex indices that stay sharp, likewise.
+    max_points : int, default DEFAULT_MAX_POINTS
+        The point budget of a call (50 million): a larger output is refused before any work.
+    threads : int, optional
+        Threads a large level may use (default every core; the result is the same).
+    topology : bool, default True
+        Documents keep shared borders shared: every boundary that two or more rings or lines share
+        is smoothed once, as an arc between the nodes where the sharing starts and stops
+        (docs/topology.md).
+    snap : float, optional
+        Vertices this close count as one when shared borders are found (rounded to a grid of this
+        size first; default: only exactly equal vertices are shared).
+    on_invalid : {"reduce", "raise", "keep"}, optional
+        Where smoothing would make a valid geometry invalid (a ring or line crossing itself or
+        another): ``"reduce"`` refines those curves less, down to leaving them as they were;
+        ``"raise"`` names the curve; ``"keep"`` keeps what the scheme gives. Default ``"reduce"`` for
+        documents, ``"keep"`` for arrays (``subdivide`` gives exactly the levels asked for).
+
+    Raises
+    ------
+    InputError
+        A field out of its range, or ``levels`` given with ``tolerance`` or ``max_segment``.
+
+    Examples
+    --------
+    >>> import circlecut
+    >>> fine = circlecut.Options(tolerance=1e-3, keep_corners=60)
+    >>> fine.with_(tolerance=1e-4).tolerance
+    0.0001
+    >>> circlecut.subdivide([[0, 0], [4, 0], [0, 3]], "lian4", options=fine).shape[1]
+    2
     """
 
     levels: int | None = None
@@ -97,7 +125,24 @@ class Options:
         return (base.with_(**mine) if mine else base), rest
 
     def with_(self, **changes: Any) -> Options:
-        """A copy with these fields changed (checked again)."""
+        """A copy with these fields changed.
+
+        Parameters
+        ----------
+        **changes
+            Fields of ``Options`` and their new values, checked again.
+
+        Returns
+        -------
+        Options
+            The changed copy; this object stays as it is.
+
+        Examples
+        --------
+        >>> import circlecut
+        >>> circlecut.Options(levels=2).with_(levels=4).levels
+        4
+        """
         return dataclasses.replace(self, **changes)
 
     @property

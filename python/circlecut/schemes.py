@@ -34,21 +34,71 @@ __all__ = [
 
 
 def registry() -> list[dict[str, Any]]:
-    """The core's registry: per built-in scheme its name, summary, arity, vertex slots, whether it
-    is linear and interpolating, the circle it preserves ('incircle', 'circumcircle' or 'none'), the
-    seed equations, its caveats (the data it does not suit), its masks (linear schemes) and its
-    parameters with their defaults, ranges and docs."""
+    """The core's registry of built-in schemes, the one list the CLI, the TypeScript port and the
+    editor show.
+
+    Returns
+    -------
+    list of dict
+        Per scheme: ``name``, ``summary``, ``arity``, ``vertex_slots``, ``linear``,
+        ``interpolating``, the circle it ``preserves`` (``"incircle"``, ``"circumcircle"`` or
+        ``"none"``), the seed ``equations``, its ``caveats`` (the data it does not suit), its
+        ``masks`` (linear schemes, else None) and its ``params``, each with ``name``, ``default``,
+        ``range`` and ``doc``.
+
+    Examples
+    --------
+    >>> import circlecut
+    >>> [entry["name"] for entry in circlecut.registry()][:3]
+    ['chaikin', 'dlg4', 'quintic']
+    >>> next(e for e in circlecut.registry() if e["name"] == "lian4")["preserves"]
+    'incircle'
+    """
     return _native.registry()
 
 
 def schemes() -> list[dict[str, Any]]:
-    """The registry (``registry()``), the same list the CLI, the TypeScript port and the editor show."""
+    """The built-in schemes: the same list as ``registry()``.
+
+    Returns
+    -------
+    list of dict
+        One entry per scheme, as ``registry()`` describes them.
+
+    Examples
+    --------
+    >>> import circlecut
+    >>> len(circlecut.schemes()) == len(circlecut.registry())
+    True
+    """
     return registry()
 
 
 def scheme(name: str, **params: float) -> Scheme:
-    """The built-in scheme ``name`` (see ``schemes()``) with these parameters changed.
+    """A built-in scheme by name, with these parameters changed.
 
+    Parameters
+    ----------
+    name : str
+        A name from ``schemes()``.
+    **params : float
+        The scheme's parameters (``kappa`` and ``eps`` for lian4, ``w`` for dlg4, lian3 and
+        lian3b), each checked against its range.
+
+    Returns
+    -------
+    Scheme
+        The immutable scheme object.
+
+    Raises
+    ------
+    UnknownSchemeError
+        A name that is not in the registry (the message lists the known ones).
+    UnknownParameterError, OutOfRangeError
+        A parameter the scheme does not take, or a value outside its range.
+
+    Examples
+    --------
     >>> import circlecut
     >>> circlecut.scheme("lian4", kappa=0.9)
     Scheme('lian4', kappa=0.9, eps=1e-12)
@@ -104,9 +154,32 @@ class _Subdivision:
         options: Options | None = None,
         **settings: Any,
     ) -> NDArray[np.float64]:
-        """This scheme over one polygon: an ``(N, 2)`` float64 array. ``levels`` (default 1) and every
-        other setting of ``circlecut.Options`` (``tolerance``, ``keep_corners``, ``keep_ends``,
-        ``max_points``, ``threads`` …) mean what they mean for ``circlecut.subdivide``."""
+        """This scheme over one polygon or polyline.
+
+        Parameters
+        ----------
+        points : array_like, shape (n, 2)
+            The control polygon.
+        levels : int, optional
+            Levels of subdivision (1 when neither ``tolerance`` nor ``max_segment`` chooses them).
+        closed : bool, default True
+            A closed polygon, or an open polyline.
+        options : Options, optional
+            Settings to start from; keywords in ``settings`` change them.
+        **settings
+            The settings of ``circlecut.subdivide``.
+
+        Returns
+        -------
+        ndarray, shape (N, 2)
+            The curve, float64.
+
+        Examples
+        --------
+        >>> import circlecut
+        >>> circlecut.scheme("chaikin").subdivide([[0, 0], [4, 0], [0, 4]], 1).tolist()[:2]
+        [[1.0, 0.0], [3.0, 0.0]]
+        """
         chosen, opts = resolve_scheme(self, levels, options, settings)
         coords, _ = smooth_arrays(chosen, [as_points(points)], np.array([bool(closed)]), opts, single=True)
         return coords
@@ -120,29 +193,138 @@ class _Subdivision:
         options: Options | None = None,
         **settings: Any,
     ) -> ArcSpline:
-        """This scheme's limit curve of one polygon as an arc spline within ``tolerance`` of it
-        (``circlecut.arcs.limit``); the settings (``keep_corners``, ``corners``, ``keep_ends`` …) are
-        those of ``subdivide``."""
+        """This scheme's limit curve of one polygon as circular arcs and segments.
+
+        Parameters
+        ----------
+        points : array_like, shape (n, 2)
+            The control polygon.
+        tolerance : float
+            The spline lies within this distance of the limit curve.
+        closed : bool, default True
+            A closed polygon, or an open polyline.
+        options : Options, optional
+            Settings to start from; keywords in ``settings`` change them.
+        **settings
+            ``keep_corners``, ``corners``, ``keep_ends`` and the other settings of ``subdivide``.
+
+        Returns
+        -------
+        ArcSpline
+            Tangent-continuous except at kept corners.
+
+        Examples
+        --------
+        >>> import circlecut
+        >>> circle = circlecut.scheme("lian4").arcs([[0, 0], [4, 0], [0, 3]], 1e-6)
+        >>> circle  # the triangle's incircle, as two half circles
+        <ArcSpline: 2 arcs, 0 segments, closed>
+        >>> circle.radii.round(9).tolist()
+        [1.0, 1.0]
+        """
         chosen, opts = resolve_scheme(self, None, options, {**settings, "tolerance": tolerance})
         return limit(chosen, as_points(points), bool(closed), opts)
 
     def min_points(self, *, closed: bool = True, keep_ends: bool = True) -> int:
-        """The fewest points a polygon needs: 3 closed, 2 open, more open for a high ``degree``."""
+        """The fewest points a polygon needs.
+
+        Parameters
+        ----------
+        closed : bool, default True
+            A closed polygon, or an open polyline.
+        keep_ends : bool, default True
+            Whether an open polyline keeps its ends.
+
+        Returns
+        -------
+        int
+            3 closed, 2 open, more open for a scheme of a high degree.
+
+        Examples
+        --------
+        >>> import circlecut
+        >>> circlecut.scheme("lian4").min_points(closed=False)
+        2
+        """
         return int(self._layout.min_points(bool(closed), bool(keep_ends)))
 
     def level_sizes(
         self, n: int, levels: int, *, closed: bool = True, keep_ends: bool = True, max_points: int = DEFAULT_MAX_POINTS
     ) -> list[int]:
-        """Point counts of levels 0..levels for an ``n``-point polygon (over the budget: an error)."""
+        """The point counts of levels 0 to ``levels``, without making them.
+
+        Parameters
+        ----------
+        n : int
+            The control polygon's points.
+        levels : int
+            The last level.
+        closed : bool, default True
+            A closed polygon, or an open polyline.
+        keep_ends : bool, default True
+            Whether an open polyline keeps its ends.
+        max_points : int, default DEFAULT_MAX_POINTS
+            The point budget.
+
+        Returns
+        -------
+        list of int
+            ``levels + 1`` counts, the input's first: the size of an ``out=`` buffer is the last.
+
+        Raises
+        ------
+        TooManyPointsError
+            A level over the point budget.
+
+        Examples
+        --------
+        >>> import circlecut
+        >>> circlecut.scheme("lian4").level_sizes(4, 3)
+        [4, 8, 16, 32]
+        """
         request = Options(keep_ends=keep_ends, max_points=max_points).request()
         return self._layout.level_sizes(native_count(as_count("n", n)), as_levels(levels), bool(closed), request)
 
     def step(self, points: ArrayLike, closed: bool = True, *, keep_ends: bool = True) -> NDArray[np.float64]:
-        """One level."""
+        """One level of subdivision.
+
+        Parameters
+        ----------
+        points : array_like, shape (n, 2)
+            The control polygon.
+        closed : bool, default True
+            A closed polygon, or an open polyline.
+        keep_ends : bool, default True
+            Whether an open polyline keeps its ends.
+
+        Returns
+        -------
+        ndarray, shape (N, 2)
+            The next level, float64.
+
+        Examples
+        --------
+        >>> import circlecut
+        >>> circlecut.scheme("chaikin").step([[0, 0], [4, 0]], closed=False).tolist()
+        [[0.0, 0.0], [1.0, 0.0], [3.0, 0.0], [4.0, 0.0]]
+        """
         return self._run(as_points(points), 1, bool(closed), Options(keep_ends=keep_ends).request())
 
     def info(self) -> dict[str, Any]:
-        """Name, arity, linear, interpolating, preserves and parameter values."""
+        """What the scheme is.
+
+        Returns
+        -------
+        dict
+            ``name``, ``arity``, ``vertex_slots``, ``linear``, ``interpolating``, ``preserves`` and
+            the parameter values (``params``).
+
+        Examples
+        --------
+        >>> import circlecut
+        >>> circlecut.NonlinearScheme("mid", 2, lambda a, p, q, b: p, vertex_slots=1).info()["arity"]
+        2
+        """
         return {
             "name": self.name,
             "arity": self.arity,
@@ -186,8 +368,26 @@ class _Subdivision:
 
 
 class Scheme(_Subdivision):
-    """A scheme run by the native core: a built-in one (``circlecut.scheme(name)``) or a linear rule
-    of the user's (``circlecut.LinearScheme``)."""
+    """A scheme run by the native core: a built-in one or a linear rule of the user's.
+
+    Made by ``circlecut.scheme(name)`` or ``circlecut.LinearScheme``, not by hand. Immutable:
+    ``with_params`` returns a changed copy; equal schemes hash alike, and a scheme pickles by what
+    makes it (for worker processes).
+
+    Parameters
+    ----------
+    native : circlecut._native.Scheme
+        The core's scheme object.
+
+    Examples
+    --------
+    >>> import circlecut
+    >>> lian4 = circlecut.scheme("lian4")
+    >>> lian4.with_params(kappa=0.5) == lian4
+    False
+    >>> lian4.name, lian4.arity, lian4.preserves
+    ('lian4', 2, 'incircle')
+    """
 
     __slots__ = ("_core",)
     _core: _native.Scheme
@@ -212,7 +412,29 @@ class Scheme(_Subdivision):
         return dict(self._core.params)
 
     def with_params(self, **params: float) -> Scheme:
-        """A copy with these parameters changed; each is checked against its range."""
+        """A copy with these parameters changed.
+
+        Parameters
+        ----------
+        **params : float
+            The scheme's parameters, each checked against its range.
+
+        Returns
+        -------
+        Scheme
+            The changed copy; this scheme stays as it is.
+
+        Raises
+        ------
+        UnknownParameterError, OutOfRangeError
+            A parameter the scheme does not take, or a value outside its range.
+
+        Examples
+        --------
+        >>> import circlecut
+        >>> circlecut.scheme("lian4").with_params(kappa=0.5).params["kappa"]
+        0.5
+        """
         native = self._core
         for key, value in params.items():
             if key not in dict(native.params):
@@ -221,8 +443,21 @@ class Scheme(_Subdivision):
         return Scheme(native)
 
     def info(self) -> dict[str, Any]:
-        """The registry entry of a built-in scheme (summary, equations, caveats, parameter ranges and
-        docs) with this scheme's values; the same fields, as far as known, for a user's linear scheme."""
+        """What the scheme is, from the registry.
+
+        Returns
+        -------
+        dict
+            A built-in scheme's registry entry (summary, equations, caveats, parameter ranges and
+            docs) with this scheme's ``values``; for a user's linear scheme, the same fields as far
+            as known, with its ``rules``.
+
+        Examples
+        --------
+        >>> import circlecut
+        >>> circlecut.scheme("lian4", kappa=0.9).info()["values"]["kappa"]
+        0.9
+        """
         if self._core.builtin:
             entry = next(d for d in _native.registry() if d["name"] == self.name)
             return {**entry, "values": self.params}
@@ -273,11 +508,31 @@ def _linear(arity: int, rules: Any, vertex_slots: int, name: str) -> Scheme:
 def LinearScheme(arity: int, rules: Any, *, vertex_slots: int | None = None, name: str = "linear") -> Scheme:
     """A linear scheme from data, run by the native kernel.
 
-    ``rules`` has one mask per output slot, a list of ``(offset, weight)`` with offsets relative to
-    vertex ``P_k``. The first ``vertex_slots`` slots are attached to the vertex, the rest lie on edge
-    ``E_k`` in order; ``None`` counts the leading slots centred on the vertex. Each mask's weights
-    must sum to 1.
+    Parameters
+    ----------
+    arity : int
+        Points made per input vertex and level.
+    rules : sequence of sequence of (int, float)
+        One mask per output slot: ``(offset, weight)`` pairs with offsets relative to vertex
+        ``P_k``. Each mask's weights must sum to 1.
+    vertex_slots : int, optional
+        The first slots, attached to the vertex; the rest lie on edge ``E_k`` in order. By default
+        the leading slots centred on the vertex are counted.
+    name : str, default "linear"
+        How the scheme is named in errors and ``info()``.
 
+    Returns
+    -------
+    Scheme
+        A scheme like the built-in linear ones.
+
+    Raises
+    ------
+    BadRuleError
+        Masks that are not pairs, weights that do not sum to 1, offsets beyond the kernel's reach.
+
+    Examples
+    --------
     >>> import circlecut
     >>> chaikin = circlecut.LinearScheme(2, [[(0, 0.75), (1, 0.25)], [(0, 0.25), (1, 0.75)]])
     >>> chaikin.subdivide([[0, 0], [4, 0], [4, 4]]).tolist()[:2]
@@ -313,12 +568,36 @@ def _nonlinear(
 class NonlinearScheme(_Subdivision):
     """A nonlinear rule written in Python, vectorised over every neighbourhood of a level.
 
-    ``rule(prev, p, q, following, **params)`` gets four ``(m, 2)`` arrays, row ``k`` being
-    ``P_{k-1}, P_k, P_{k+1}, P_{k+2}`` around edge ``E_k``, and returns an ``(m, arity, 2)`` array:
-    per row the ``vertex_slots`` points attached to ``P_k``, then the points on ``E_k``. Open
-    polygons get mirror phantom ends as the built-in nonlinear schemes do; the last vertex's points
-    come from a row whose ``q`` and ``following`` are phantoms.
+    Open polygons get mirror phantom ends as the built-in nonlinear schemes do; the last vertex's
+    points come from a row whose ``q`` and ``following`` are phantoms.
 
+    Parameters
+    ----------
+    name : str
+        How the scheme is named in errors and ``info()``.
+    arity : int
+        Points made per input vertex and level (at least 2).
+    rule : callable
+        ``rule(prev, p, q, following, **params)`` gets four ``(m, 2)`` arrays, row ``k`` being
+        ``P_{k-1}, P_k, P_{k+1}, P_{k+2}`` around edge ``E_k``, and returns an ``(m, arity, 2)``
+        array: per row the ``vertex_slots`` points attached to ``P_k``, then the points on ``E_k``.
+        A rule defined at module level pickles (for worker processes); a lambda does not.
+    vertex_slots : int, default 0
+        Slots attached to the vertex (fewer than ``arity``).
+    params : dict of str to float, optional
+        The rule's parameters and their values, passed to it as keywords.
+    interpolating : bool, default False
+        Whether the rule keeps the input's points.
+    preserves : str, default "none"
+        The circle it reproduces: ``"incircle"``, ``"circumcircle"`` or ``"none"``.
+
+    Raises
+    ------
+    InputError
+        An arity below 2, too many vertex slots, a rule that is not callable.
+
+    Examples
+    --------
     >>> import numpy as np, circlecut
     >>> midpoints = circlecut.NonlinearScheme("mid", 2, lambda a, p, q, b: np.stack([p, (p + q) / 2], 1),
     ...                                       vertex_slots=1)
@@ -387,6 +666,26 @@ class NonlinearScheme(_Subdivision):
         return self._sizes
 
     def with_params(self, **params: float) -> NonlinearScheme:
+        """A copy with these parameters changed.
+
+        Parameters
+        ----------
+        **params : float
+            Values for parameters the scheme was made with.
+
+        Returns
+        -------
+        NonlinearScheme
+            The changed copy; this scheme stays as it is.
+
+        Examples
+        --------
+        >>> import numpy as np, circlecut
+        >>> def toward(a, p, q, b, t=0.5):
+        ...     return np.stack([p, p + t * (q - p)], 1)
+        >>> circlecut.NonlinearScheme("toward", 2, toward, vertex_slots=1, params={"t": 0.5}).with_params(t=0.25).params
+        {'t': 0.25}
+        """
         unknown = sorted(set(params) - set(self._params))
         if unknown:
             known = ", ".join(self._params) or "no parameters"

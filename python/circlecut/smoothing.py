@@ -25,9 +25,38 @@ def smooth(
     progress: Progress | None = None,
     **settings: Any,
 ) -> Any:
-    """Every curve of ``data`` smoothed; the settings are those of ``circlecut.Options`` and the
-    scheme's parameters.
+    """Smooth every curve of a document of any kind, shared borders kept.
 
+    Parameters
+    ----------
+    data : Document or dict or shapely geometry or GeoSeries or GeoDataFrame
+        A ``circlecut.formats`` document (smoothed in place), GeoJSON as a dict, or Shapely and
+        GeoPandas data (the ``geo`` extra); a list or object array of geometries too.
+    scheme : str or Scheme or NonlinearScheme, default "lian4"
+        A name from ``schemes()`` or a scheme object.
+    levels : int, optional
+        Levels of subdivision, as for ``subdivide``.
+    options : Options, optional
+        Settings to start from; keywords in ``settings`` change them.
+    progress : callable, optional
+        ``progress(done, total)``, called as the work goes (documents and GeoJSON).
+    **settings
+        The settings of ``subdivide``, and ``topology``, ``snap`` and ``on_invalid`` (default
+        ``"reduce"``: a curve that smoothing would make invalid is refined less).
+
+    Returns
+    -------
+    object
+        The same kind of data: the document itself, new GeoJSON, new geometries.
+
+    Raises
+    ------
+    InputError
+        Naming the feature, ring or geometry at fault; ``MissingDependencyError`` for Shapely data
+        without the extra.
+
+    Examples
+    --------
     >>> import circlecut
     >>> line = {"type": "LineString", "coordinates": [[0, 0], [1, 1], [2, 0]]}
     >>> len(circlecut.smooth(line, "chaikin", 2)["coordinates"])

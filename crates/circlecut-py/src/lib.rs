@@ -143,6 +143,28 @@ fn empty_points(py: Python<'_>, n: usize) -> Result<Bound<'_, PyArray2<f64>>, Fa
     Ok(array.cast_into::<PyArray2<f64>>().map_err(PyErr::from)?)
 }
 
+/// The caller's `out=` array, if it can take `rows` points as it is: writeable, C-contiguous,
+/// `(rows, 2)` float64, and not borrowed (the input array itself, say).
+fn caller_buffer<'py>(
+    py: Python<'py>,
+    array: Bound<'py, PyArray2<f64>>,
+    rows: usize,
+) -> Result<Bound<'py, PyArray2<f64>>, Failure> {
+    if array.shape()[1] != 2 {
+        return Err(input_error(py, format!("out must have shape (n, 2), got {:?}", array.shape())));
+    }
+    if !array.is_c_contiguous() {
+        return Err(input_error(py, "out must be a C-contiguous array".into()));
+    }
+    if array.shape()[0] != rows {
+        return Err(Error::BufferLength { expected: rows, got: array.shape()[0] }.into());
+    }
+    if array.try_readwrite().is_err() {
+        return Err(input_error(py, "out must be a writeable array other than the input".into()));
+    }
+    Ok(array)
+}
+
 fn to_array(py: Python<'_>, points: Vec<Point>) -> PyResult<Bound<'_, PyArray2<f64>>> {
     let n = points.len();
     circlecut::into_flat(points).into_pyarray(py).reshape([n, 2])
@@ -334,10 +356,12 @@ impl PyScheme {
         })
     }
 
-    /// `levels` levels of one curve, into an array numpy allocates.
+    /// `levels` levels of one curve, into an array numpy allocates, or into `out` (a writeable,
+    /// C-contiguous `(N, 2)` float64 array of exactly the result's rows, not the input itself).
     /// `progress(done, levels)`, if given, is called after each level; an exception it raises stops
     /// the call between levels and is raised again.
-    #[pyo3(signature = (points, levels, closed, request, progress=None))]
+    #[pyo3(signature = (points, levels, closed, request, progress=None, out=None))]
+    #[allow(clippy::too_many_arguments)] // the Python signature: numpy's `out=` beside the call's own
     fn subdivide<'py>(
         &self,
         py: Python<'py>,
@@ -346,14 +370,20 @@ impl PyScheme {
         closed: bool,
         request: &PyRequest,
         progress: Option<Py<PyAny>>,
+        out: Option<Bound<'py, PyArray2<f64>>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (scheme, topology, options) = (&self.inner, topology(closed, request.keep_ends), request.options());
         let (points, array) = guard(py, || {
             let points = points_of(py, &points)?;
             let sizes = circlecut::level_sizes(scheme, points.len(), levels, topology, options.max_points)?;
-            Ok((points, empty_points(py, sizes[levels])?))
+            let array = match out {
+                None => empty_points(py, sizes[levels])?,
+                Some(array) => caller_buffer(py, array, sizes[levels])?,
+            };
+            Ok((points, array))
         })?;
-        // SAFETY: the array is new and not shared with Python code while the core fills it.
+        // SAFETY: the array is new, or the caller's buffer checked to be writeable, contiguous and
+        // not borrowed elsewhere (so not the input); no Python code runs while the core fills it.
         let flat =
             unsafe { array.as_slice_mut() }.map_err(|_| PyRuntimeError::new_err("output array is not contiguous"))?;
         let out =

@@ -141,9 +141,34 @@ JSON_FORMATS = ("json", "geojson", "topojson")
 
 
 def format_of(path: str | None, given: str | None = None, fallback: str = "json") -> str:
-    """The format named by ``given``, else by the file's extension, else ``fallback`` (stdin/stdout).
-    A ``.json`` name says only "JSON": when ``fallback`` (the document's own format) is GeoJSON or
-    TopoJSON, that is the format, as world-atlas names its TopoJSON files ``.json``."""
+    """The format a file's name gives.
+
+    Parameters
+    ----------
+    path : str or None
+        The file's name; ``-`` or None is standard input or output.
+    given : str, optional
+        A format named outright (``--from``, ``--to``), which wins.
+    fallback : str, default "json"
+        The format without a name, and what a ``.json`` name means when it is GeoJSON or TopoJSON
+        (a document's own format: world-atlas names its TopoJSON files ``.json``).
+
+    Returns
+    -------
+    str
+        A key of ``FORMATS``.
+
+    Raises
+    ------
+    FormatError
+        An unknown format, or an extension that names none.
+
+    Examples
+    --------
+    >>> from circlecut import formats
+    >>> formats.format_of("roads.geojson"), formats.format_of("countries.json", fallback="topojson")
+    ('geojson', 'topojson')
+    """
     if given:
         if given not in FORMATS:
             raise FormatError(f"unknown format {given!r} (known: {_known()})")
@@ -175,7 +200,24 @@ GEOJSON_TYPES = (
 
 
 def detect(text: str) -> str:
-    """The format of a document by its look: SVG, DXF, TopoJSON, GeoJSON, JSON curves, else CSV."""
+    """The format of a document by its look.
+
+    Parameters
+    ----------
+    text : str
+        The document.
+
+    Returns
+    -------
+    str
+        ``"svg"``, ``"dxf"``, ``"topojson"``, ``"geojson"``, ``"json"``, else ``"csv"``.
+
+    Examples
+    --------
+    >>> from circlecut import formats
+    >>> formats.detect('{"type": "Topology", "objects": {}, "arcs": []}'), formats.detect("0,0\\n1,0")
+    ('topojson', 'csv')
+    """
     head = text.lstrip()[:4096]
     if head.startswith("<"):
         return "svg"
@@ -229,8 +271,37 @@ def json_format(text: str, fmt: str) -> str:
 
 
 def read(text: str, fmt: str, settings: ReadSettings | None = None) -> Document:
-    """The document in ``text``, of format ``fmt``; a JSON format is told by content
-    (``json_format``), and the document's ``format`` says which it was."""
+    """Read a document from text.
+
+    Parameters
+    ----------
+    text : str
+        The document.
+    fmt : str
+        A key of ``FORMATS``; GeoJSON, TopoJSON and JSON curves are told apart by content
+        (``json_format``), and the document's ``format`` says which it was.
+    settings : ReadSettings, optional
+        How some formats are read (SVG end points, DXF layers).
+
+    Returns
+    -------
+    Document
+        Its ``curves`` (smoothed in place by ``circlecut.smooth``) and ``write()``, the document in
+        its own format with the curves' current points.
+
+    Raises
+    ------
+    FormatError
+        An unknown format, or text that is not of it, naming the line, feature or element.
+
+    Examples
+    --------
+    >>> import circlecut
+    >>> from circlecut import formats
+    >>> drawing = formats.read('<svg xmlns="http://www.w3.org/2000/svg"><polygon points="0,0 40,0 0,30"/></svg>', "svg")
+    >>> len(circlecut.smooth(drawing, "lian4", 2).curves[0].points)
+    12
+    """
     if fmt not in FORMATS:
         raise FormatError(f"unknown format {fmt!r} (known: {_known()})")
     fmt = json_format(text, fmt)
@@ -238,7 +309,36 @@ def read(text: str, fmt: str, settings: ReadSettings | None = None) -> Document:
 
 
 def read_file(path: str, fmt: str | None = None, settings: ReadSettings | None = None) -> Document:
-    """The document at ``path`` (``-``: standard input), its format from ``fmt`` or the extension."""
+    """Read a document from a file.
+
+    Parameters
+    ----------
+    path : str
+        The file; ``-`` is standard input.
+    fmt : str, optional
+        Its format; by default the one its extension names (``format_of``).
+    settings : ReadSettings, optional
+        How some formats are read.
+
+    Returns
+    -------
+    Document
+        As ``read`` gives it.
+
+    Raises
+    ------
+    FormatError
+        As ``read``; ``InputError`` for a file that cannot be read.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from circlecut import formats
+    >>> path = os.path.join(tempfile.mkdtemp(), "triangle.csv")
+    >>> _ = open(path, "w").write("0,0\\n4,0\\n0,3\\n")
+    >>> formats.read_file(path).curves[0].points
+    [[0.0, 0.0], [4.0, 0.0], [0.0, 3.0]]
+    """
     return read(read_text(path), format_of(path, fmt), settings)
 
 
@@ -250,9 +350,38 @@ def require_arcs(fmt: str) -> None:
 
 
 def convert(document: Document, fmt: str, precision: int | None = None, settings: WriteSettings | None = None) -> str:
-    """The document as text of format ``fmt``: written back in its own format, or the curves as a
-    new document of another. ``precision``: coordinates rounded to that many decimal places first
-    (the shortest text that reads back to the rounded value), so that text formats stay small."""
+    """A document as text of a format.
+
+    Parameters
+    ----------
+    document : Document
+        What ``read`` gave, smoothed or not.
+    fmt : str
+        A key of ``FORMATS``: its own format writes the document back with everything else it
+        held; another makes a new document of the curves.
+    precision : int, optional
+        Coordinates rounded to this many decimal places first (0 to 17; the shortest text that
+        reads back to the rounded value), so that text formats stay small.
+    settings : WriteSettings, optional
+        How some formats are written (DXF entities, G-code machine settings).
+
+    Returns
+    -------
+    str
+        The text.
+
+    Raises
+    ------
+    FormatError
+        An unknown format, a bad precision, arcs for a format that has none.
+
+    Examples
+    --------
+    >>> from circlecut import formats
+    >>> print(formats.convert(formats.read("[[0.25, 0], [1, 0.5]]", "json"), "csv", precision=1), end="")
+    0.2,0.0
+    1.0,0.5
+    """
     return "".join(convert_chunks(document, fmt, precision, settings))
 
 
@@ -298,8 +427,41 @@ def write_file(
     precision: int | None = None,
     settings: WriteSettings | None = None,
 ) -> None:
-    """The document written atomically to ``path`` (``-``: standard output), in ``fmt`` or the
-    format its extension names (its own format for standard output)."""
+    """Write a document to a file atomically: the whole new file, or the old one untouched.
+
+    Parameters
+    ----------
+    document : Document
+        What ``read`` gave, smoothed or not.
+    path : str
+        The file; ``-`` is standard output.
+    fmt : str, optional
+        The format; by default the one the extension names (the document's own for standard
+        output, and for a ``.json`` name when it is GeoJSON or TopoJSON).
+    precision : int, optional
+        Coordinates rounded to this many decimal places first.
+    settings : WriteSettings, optional
+        How some formats are written.
+
+    Returns
+    -------
+    None
+        The file is written.
+
+    Raises
+    ------
+    FormatError
+        As ``convert``; ``InputError`` for a file that cannot be written (nothing is left behind).
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from circlecut import formats
+    >>> path = os.path.join(tempfile.mkdtemp(), "line.geojson")
+    >>> formats.write_file(formats.read('{"points": [[0, 0], [1, 1]], "closed": false}', "json"), path)
+    >>> formats.read_file(path).format
+    'geojson'
+    """
     write_atomic(path, convert_chunks(document, format_of(path, fmt, fallback=document.format), precision, settings))
 
 

@@ -60,10 +60,44 @@ class Where:
 def smooth(
     ddf: Any, scheme: Any = "lian4", levels: int | None = None, *, options: Options | None = None, **settings: Any
 ) -> Any:
-    """``ddf`` (a dask-geopandas GeoDataFrame) with every line and ring smoothed, as a new one with
-    the same partitions, columns and CRS; the settings are those of ``circlecut.Options``. Lazy with
-    topology off; with it on, the smoothing is done here (the driver gathers the geometry) and the
-    result's partitions only put it back in place."""
+    """A dask-geopandas GeoDataFrame with every line and ring smoothed (the ``dask`` extra).
+
+    Lazy with topology off. With it on, the smoothing is done here (the driver gathers the
+    geometry) and the result's partitions only put it back in place.
+
+    Parameters
+    ----------
+    ddf : dask_geopandas.GeoDataFrame
+        The data.
+    scheme : str or Scheme or NonlinearScheme, default "lian4"
+        A name from ``schemes()`` or a scheme object.
+    levels : int, optional
+        Levels of subdivision, as for ``subdivide``.
+    options : Options, optional
+        Settings to start from; keywords in ``settings`` change them.
+    **settings
+        The settings of ``circlecut.smooth``.
+
+    Returns
+    -------
+    dask_geopandas.GeoDataFrame
+        A new one with the same partitions, columns and CRS.
+
+    Raises
+    ------
+    InputError
+        Data that is not a dask-geopandas GeoDataFrame; a bad geometry, named by its index and
+        partition.
+
+    Examples
+    --------
+    >>> import dask_geopandas, geopandas, shapely
+    >>> from circlecut.integrations.dask import smooth
+    >>> frame = geopandas.GeoDataFrame(geometry=[shapely.box(0, 0, 1, 1)] * 4)
+    >>> lazy = smooth(dask_geopandas.from_geopandas(frame, npartitions=2), "chaikin", 2, topology=False)
+    >>> [len(g.exterior.coords) for g in lazy.compute().geometry]
+    [17, 17, 17, 17]
+    """
     dask, dask_geopandas = _dask()
     chosen, opts = resolve_scheme(scheme, levels, options, settings)
     if not isinstance(ddf, dask_geopandas.GeoDataFrame):
@@ -96,10 +130,48 @@ def smooth_file(
     scheduler: str | None = None,
     workers: int | None = None,
 ) -> None:
-    """The dataset ``source`` smoothed into ``target`` on a cluster: the one at ``scheduler``, or a
-    ``distributed.LocalCluster`` of ``workers`` processes (default one per core), one thread each.
-    GeoParquet is read by partitions (its files and row groups), written by partitions into a
-    directory moved into place when complete; the GDAL formats are read and written on the driver."""
+    """A dataset file smoothed into another on a Dask cluster (the CLI's ``--engine dask``).
+
+    GeoParquet is read by partitions (its files and row groups) and written by partitions into a
+    folder moved into place when complete; the GDAL formats are read and written on the driver.
+
+    Parameters
+    ----------
+    source : str
+        The dataset to read (GeoParquet, GeoPackage, FlatGeobuf, Shapefile).
+    target : str
+        Where to write; a GeoParquet target becomes a folder of part files.
+    chosen : Scheme or NonlinearScheme
+        The scheme.
+    options : Options
+        The settings.
+    scheduler : str, optional
+        The address of a running scheduler (``tcp://host:8786``).
+    workers : int, optional
+        Without a scheduler: a ``distributed.LocalCluster`` of this many processes (default one
+        per core), one thread each.
+
+    Returns
+    -------
+    None
+        The target is written.
+
+    Raises
+    ------
+    InputError
+        A source that cannot be read, a scheduler that does not answer, a bad geometry.
+
+    Examples
+    --------
+    >>> import os, tempfile, geopandas, shapely, circlecut
+    >>> from circlecut.integrations.dask import smooth_file
+    >>> folder = tempfile.mkdtemp()
+    >>> source, target = os.path.join(folder, "in.parquet"), os.path.join(folder, "out.parquet")
+    >>> geopandas.GeoDataFrame(geometry=[shapely.box(0, 0, 1, 1)]).to_parquet(source)
+    >>> smooth_file(source, target, circlecut.scheme("chaikin"), circlecut.Options(levels=2), workers=1)
+    >>> [len(g.exterior.coords) for g in geopandas.read_parquet(target).geometry]
+    [17]
+    """
     _, dask_geopandas = _dask()
     import distributed
 

@@ -52,9 +52,40 @@ def is_geometry(obj: Any) -> bool:
 def smooth(
     obj: Any, scheme: Any = "lian4", levels: int | None = None, *, options: Options | None = None, **settings: Any
 ) -> Any:
-    """``obj`` with every line and ring subdivided; ``levels`` and the settings are those of
-    ``circlecut.Options`` (and the scheme's parameters). A bad geometry raises ``InputError``
-    naming its index (its label in a GeoSeries)."""
+    """Shapely or GeoPandas data with every line and ring subdivided (the ``geo`` extra).
+
+    Parameters
+    ----------
+    obj : shapely geometry or array_like of geometries or GeoSeries or GeoDataFrame
+        Lines, rings, polygons with holes, their multi forms and collections; None and empty
+        geometries pass through.
+    scheme : str or Scheme or NonlinearScheme, default "lian4"
+        A name from ``schemes()`` or a scheme object.
+    levels : int, optional
+        Levels of subdivision, as for ``subdivide``.
+    options : Options, optional
+        Settings to start from; keywords in ``settings`` change them.
+    **settings
+        The settings of ``circlecut.smooth``.
+
+    Returns
+    -------
+    object
+        New data of the same kind: a geometry, an object array, a GeoSeries or GeoDataFrame with
+        its index, CRS and other columns.
+
+    Raises
+    ------
+    InputError
+        A bad geometry, named by its index (its label in a GeoSeries), or z coordinates.
+
+    Examples
+    --------
+    >>> import shapely
+    >>> from circlecut.integrations.shapely import smooth
+    >>> round(smooth(shapely.Polygon([(0, 0), (4, 0), (0, 3)]), "lian4", levels=8).area, 4)  # pi r², r = 1
+    3.1416
+    """
     shapely = _shapely()
     chosen, opts = resolve_scheme(scheme, levels, options, settings)
     how = (chosen, opts)
