@@ -16,6 +16,7 @@ import pytest
 import circlecut
 from circlecut import cli, formats, smooth_curves
 from circlecut.document import Curve
+from circlecut.formats.files import read_text
 from circlecut.formats.svg import SvgDocument
 
 #: The formats circlecut reads and writes; G-code and WKT it only writes.
@@ -361,6 +362,28 @@ def test_the_progress_bar_shows_after_a_second_on_a_terminal_only():
     pipe = io.StringIO()
     cli.Progress(stream=pipe, clock=lambda: now[0] + 5).update(3, 4)
     assert pipe.getvalue() == ""
+
+
+def test_the_progress_line_covers_reading_and_says_when_a_large_parse_begins(tmp_path):
+    now = [0.0]
+    terminal = FakeTerminal()
+    line = cli.Progress(stream=terminal, clock=lambda: now[0])
+    line.read(16_000_000, 300_000_000)
+    line.parsing(1000)
+    assert terminal.getvalue() == ""  # a fast read shows nothing
+    line.parsing(cli.Progress.LARGE)  # a parse that cannot report: said at once
+    assert terminal.getvalue().endswith("reading 20 MB: parsing it   ")
+    now[0] = 1.5
+    line.read(48_000_000, 300_000_000)
+    assert "reading 48 of 300 MB" in terminal.getvalue()
+    line.read(5_000_000, None)  # standard input: no total
+    assert terminal.getvalue().endswith("reading 5 MB   ")
+    # read_text tells the bytes read, piece by piece, up to the file's size.
+    path = tmp_path / "in.csv"
+    path.write_text("0,0\n" * 1000)
+    told = []
+    assert read_text(str(path), lambda done, total: told.append((done, total))) == "0,0\n" * 1000
+    assert told[-1] == (4000, 4000)
 
 
 def test_every_smooth_option_has_an_example_in_its_help():

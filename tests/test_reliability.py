@@ -2,12 +2,14 @@
 points; a refused allocation is a MemoryError and the process lives; a bounded number of threads;
 and from the command line, one line and exit 2, no traceback, no file left, the old output untouched."""
 
+import contextlib
 import json
 import os
 import resource
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -425,3 +427,35 @@ def test_a_killed_writer_s_temporary_file_is_removed_by_the_next_run(tmp_path):
     )
     assert result.returncode == 0, result.stderr
     assert sorted(os.listdir(tmp_path)) == ["in.json", "out.json"]
+
+
+@pytest.mark.slow
+def test_ctrl_c_while_a_large_input_is_parsed_ends_the_command_at_once(tmp_path):
+    """The parse of a large JSON file is one native call that does not return to Python before it
+    is done (seconds for 25 MB, half a minute for 300 MB); Ctrl-C answers within a second all the
+    same, and leaves nothing behind."""
+    import pty
+
+    curve = '{"points":[[0.1,0.2],[1.5,0.25],[0.75,1.125]],"name":"a triangle"}'
+    source, target = tmp_path / "in.json", tmp_path / "out.json"
+    source.write_text("[" + ",".join([curve] * 400_000) + "]")  # 27 MB
+    main, terminal = pty.openpty()  # a terminal, so that the progress line shows the parse begin
+    command = _command() + ["smooth", str(source), "-o", str(target)]
+    process = subprocess.Popen(command, stderr=terminal, stdout=subprocess.DEVNULL)
+    os.close(terminal)
+    seen = b""
+    deadline = time.monotonic() + 60
+    while b"parsing" not in seen and time.monotonic() < deadline:
+        seen += os.read(main, 4096)
+    assert b"reading 27 MB: parsing it" in seen, seen
+    time.sleep(0.3)  # into the parse itself, which takes seconds
+    sent = time.monotonic()
+    process.send_signal(signal.SIGINT)
+    process.wait(timeout=60)
+    answered = time.monotonic() - sent
+    with contextlib.suppress(OSError):
+        seen += os.read(main, 4096)
+    os.close(main)
+    assert process.returncode == 130 and b"circlecut: interrupted" in seen, seen
+    assert answered < 1.0, f"Ctrl-C answered after {answered:.2f} s"
+    assert sorted(os.listdir(tmp_path)) == ["in.json"]

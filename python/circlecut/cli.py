@@ -12,13 +12,16 @@ import json
 import os
 import re
 import shutil
+import signal
 import sys
 import textwrap
+import threading
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from typing import Any, NoReturn, TextIO
 
+from . import _native
 from ._checks import as_levels
 from ._native import __version__
 from .api import smooth_curves
@@ -331,9 +334,43 @@ def _named_format(args: argparse.Namespace) -> str | None:
 
 
 def _read(args: argparse.Namespace) -> tuple[Any, str]:
-    """The input document and its format (a JSON format as its content says)."""
+    """The input document and its format (a JSON format as its content says), with a progress line
+    for a large input; Ctrl-C while it is read ends the command at once (``_only_reading``)."""
+    progress = Progress(quiet=getattr(args, "quiet", False))
+    with _only_reading():
+        document, source = _parse(args, progress)
+    progress.close()
+    return document, source
+
+
+#: Whether Ctrl-C may end the command at once while it only reads (the command line itself, not
+#: ``main(argv)`` called from Python).
+_EXIT_AT_ONCE = False
+
+
+@contextlib.contextmanager
+def _only_reading() -> Iterator[None]:
+    """While the command has only read, Ctrl-C ends it at once with status 130: also inside a long
+    native call that does not return to Python between its steps (the parse of a 300 MB JSON file
+    takes half a minute), as nothing is yet written. Python's handler is back afterwards."""
+    previous = signal.getsignal(signal.SIGINT)
+    at_once = (
+        _EXIT_AT_ONCE
+        and threading.current_thread() is threading.main_thread()
+        and previous is signal.default_int_handler
+        and _native.exit_on_interrupt("circlecut: interrupted\n")
+    )
+    try:
+        yield
+    finally:
+        if at_once:
+            signal.signal(signal.SIGINT, previous)
+
+
+def _parse(args: argparse.Namespace, progress: Progress) -> tuple[Any, str]:
     known = _named_format(args)
-    text = read_text(args.input)
+    text = read_text(args.input, progress.read)
+    progress.parsing(len(text))
     source = known or detect(text)
     settings = ReadSettings(
         default_closed=not args.open,
@@ -569,6 +606,27 @@ class Progress:
         self.stream.flush()
         self.shown = True
 
+    #: Text of this many characters or more takes long enough to parse that the line says so at once.
+    LARGE = 20_000_000
+
+    def read(self, done: int, total: int | None) -> None:
+        """How much of the input is read, in bytes (``total`` None: standard input)."""
+        if not self._due():
+            return
+        whole = f" of {total / 1e6:,.0f}" if total is not None else ""
+        self.stream.write(f"\rreading {done / 1e6:,.0f}{whole} MB   ")
+        self.stream.flush()
+        self.shown = True
+
+    def parsing(self, characters: int) -> None:
+        """The input read, its parse begins: said at once when it is large, as the parse itself
+        cannot report."""
+        if not (self.enabled and (characters >= self.LARGE or self._due())):
+            return
+        self.stream.write(f"\rreading {characters / 1e6:,.0f} MB: parsing it   ")
+        self.stream.flush()
+        self.shown = True
+
     def written(self, characters: int) -> None:
         """How much of the output is written: a count, as the whole is not known before."""
         if not self._due():
@@ -608,6 +666,8 @@ def _run(args: argparse.Namespace) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """The command; returns its exit status (0 done, 1 internal error, 2 bad input, 130 interrupted)."""
+    global _EXIT_AT_ONCE
+    _EXIT_AT_ONCE = argv is None
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _warning_line

@@ -767,6 +767,44 @@ fn _panic_for_test(py: Python<'_>) -> PyResult<()> {
     detached(py, || -> Result<(), Error> { panic!("a test of the panic guard") })
 }
 
+/// The line `exit_on_interrupt` writes, kept where a signal handler may read it.
+#[cfg(unix)]
+static INTERRUPTED: std::sync::OnceLock<Box<[u8]>> = std::sync::OnceLock::new();
+
+#[cfg(unix)]
+extern "C" fn exit_interrupted(_: libc::c_int) {
+    if let Some(line) = INTERRUPTED.get() {
+        // SAFETY: write(2) and _exit(2) are async-signal-safe; `line` is initialised and never freed.
+        unsafe { libc::write(2, line.as_ptr().cast(), line.len()) };
+    }
+    // SAFETY: as above; nothing is left to flush or clean up while a command has only read.
+    unsafe { libc::_exit(130) };
+}
+
+/// Until Python's handler is put back (`signal.signal`), SIGINT writes `line` to stderr and ends
+/// the process with status 130 at once, even inside a long call that never returns to Python (the
+/// parse of a large JSON file). For a command that has only read so far: nothing is left half
+/// done. Returns whether it is in place (not on platforms without POSIX signals).
+#[pyfunction]
+fn exit_on_interrupt(line: &str) -> bool {
+    #[cfg(unix)]
+    {
+        let _ = INTERRUPTED.set(line.as_bytes().to_vec().into_boxed_slice());
+        // SAFETY: a zeroed sigaction is valid; the handler only calls async-signal-safe functions.
+        unsafe {
+            let mut action: libc::sigaction = std::mem::zeroed();
+            action.sa_sigaction = exit_interrupted as *const () as libc::sighandler_t;
+            libc::sigemptyset(&mut action.sa_mask);
+            libc::sigaction(libc::SIGINT, &action, std::ptr::null_mut()) == 0
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = line;
+        false
+    }
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
@@ -782,6 +820,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(touch_points, m)?)?;
     m.add_function(wrap_pyfunction!(crossings, m)?)?;
     m.add_function(wrap_pyfunction!(level_distance, m)?)?;
+    m.add_function(wrap_pyfunction!(exit_on_interrupt, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     Ok(())
 }

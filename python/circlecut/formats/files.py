@@ -46,22 +46,57 @@ def parse_json(text: str | bytes, what: str) -> Any:
         raise FormatError(f"{what}: {exc}"[:200]) from None
 
 
-def read_text(path: str) -> str:
-    """The text of ``path`` (``-``: standard input), as UTF-8."""
+#: Bytes read per piece: the progress line moves, and Ctrl-C is answered, between pieces.
+READ_CHUNK = 16 * 1024 * 1024
+
+
+def read_text(path: str, progress: Callable[[int, int | None], None] | None = None) -> str:
+    """The text of ``path`` (``-``: standard input), as UTF-8, read in pieces; ``progress(done,
+    total)`` is told the bytes read after each (``total`` None when the size is not known)."""
     if path == "-":
         if sys.stdin is None:  # started with stdin closed (<&-)
             raise FormatError("cannot read standard input: it is closed")
-        data = sys.stdin.buffer.read()
+        data = _read_all(sys.stdin.buffer, None, progress)
     else:
         try:
             with open(path, "rb") as handle:
-                data = handle.read()
+                info = os.fstat(handle.fileno())
+                data = _read_all(handle, info.st_size if stat.S_ISREG(info.st_mode) else None, progress)
         except OSError as exc:
             raise OSError(exc.errno, f"cannot read {path}: {exc.strerror}") from None
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise FormatError(f"cannot read {path}: not UTF-8 text (byte {exc.start})") from None
+
+
+def _read_all(handle: Any, size: int | None, progress: Callable[[int, int | None], None] | None) -> bytes | bytearray:
+    """Every byte of ``handle``: into one buffer of the file's size when it is known (no second
+    copy), else piece by piece."""
+    if size is not None:
+        buffer = bytearray(size)
+        view, done = memoryview(buffer), 0
+        while done < size:
+            got = handle.readinto(view[done : done + READ_CHUNK])
+            if not got:
+                break
+            done += got
+            if progress is not None:
+                progress(done, size)
+        view.release()
+        rest = handle.read()  # a file that grew while it was read
+        return buffer[:done] + rest if done < size or rest else buffer
+    pieces = []
+    done = 0
+    while True:
+        piece = handle.read(READ_CHUNK)
+        if not piece:
+            break
+        pieces.append(piece)
+        done += len(piece)
+        if progress is not None:
+            progress(done, None)
+    return b"".join(pieces)
 
 
 def write_atomic(path: str, text: str | Iterable[str], progress: Callable[[int], None] | None = None) -> None:

@@ -48,9 +48,21 @@ def _point(value: Any, where: str) -> list[float]:
     raise FormatError(f"{where} must be [x, y] with two numbers, got {json.dumps(value)[:60]}")
 
 
-def _points(value: Any, where: str) -> list[list[float]]:
+#: What a JSON number parses to (bools are ints in Python, and are not numbers here).
+_NUMBERS = (int, float)
+
+
+def _points(value: Any, where: str) -> Any:
     if not isinstance(value, list):
         raise FormatError(f"{where}: points must be a list of [x, y], got {type(value).__name__}")
+    # Parsed JSON holds exactly int, float, bool, str, None, list and dict, so exact type tests
+    # suffice; the array is made by numpy in one pass. Anything else takes the point-by-point path,
+    # which names the point at fault.
+    if all(type(p) is list and len(p) == 2 and type(p[0]) in _NUMBERS and type(p[1]) in _NUMBERS for p in value):
+        try:
+            return np.array(value, dtype=np.float64).reshape(-1, 2)
+        except OverflowError:
+            pass
     return [_point(p, f"{where}: point {i}") for i, p in enumerate(value)]
 
 
