@@ -372,6 +372,43 @@ describe("the editor in chromium", () => {
     await page.close();
   }, 60_000);
 
+  it("has one control set: every menu, field and button alike, every scheme's name whole in the menu", async () => {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    await open(page);
+    const looks = await page.evaluate(() =>
+      [...document.querySelectorAll<HTMLElement>("#controls select, #controls input[type=text], #controls button, #controls label.file")]
+        .filter((e) => e.offsetParent !== null)
+        .map((e) => {
+          const style = getComputedStyle(e);
+          return {
+            id: e.id || e.textContent,
+            height: e.getBoundingClientRect().height,
+            radius: style.borderTopLeftRadius,
+            size: style.fontSize,
+          };
+        }),
+    );
+    expect(looks.length).toBeGreaterThan(10);
+    for (const look of looks) expect({ ...look, id: "" }).toEqual({ ...looks[0], id: "" });
+    // The menu names the schemes; each name fits the menu's width beside its arrow.
+    const menu = await page.evaluate(() => {
+      const select = document.querySelector<HTMLSelectElement>("#scheme")!;
+      const style = getComputedStyle(select);
+      const context = document.createElement("canvas").getContext("2d")!;
+      context.font = `${style.fontWeight} ${style.fontSize} ${style.fontFamily}`;
+      const room = select.clientWidth - Number.parseFloat(style.paddingLeft) - Number.parseFloat(style.paddingRight);
+      return [...select.options].map((o) => ({ text: o.text, value: o.value, fits: context.measureText(o.text).width <= room }));
+    });
+    expect(menu.map((o) => o.value)).toEqual(SCHEMES.map((s) => s.name));
+    for (const option of menu) expect(option).toEqual({ text: option.value, value: option.value, fits: true });
+    // The chosen scheme's summary is the line under the menu.
+    for (const name of ["lian4", "chaikin", "incircle_spline"]) {
+      await page.selectOption("#scheme", name);
+      expect(await page.locator("#scheme-summary").textContent()).toBe(SCHEMES.find((s) => s.name === name)!.summary);
+    }
+    await page.close();
+  }, 60_000);
+
   it("measures the redraw for 20 control points at 8 levels", async () => {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     const ring = Array.from({ length: 20 }, (_, k) => {

@@ -118,7 +118,13 @@ function load(): void {
   history = new History(initial);
   live = initial;
   kept[live.scheme] = live.params;
-  for (const info of schemes()) schemeSelect.add(new Option(`${info.name} — ${info.summary}`, info.name));
+  // The menu names the schemes; the chosen one's summary is the line under it (a summary in
+  // every option would be cut off at the sidebar's width).
+  for (const info of schemes()) {
+    const option = new Option(info.name, info.name);
+    option.title = info.summary;
+    schemeSelect.add(option);
+  }
   for (const preset of presets.presets) $<HTMLSelectElement>("preset").add(new Option(preset.label, preset.name));
   levelsInput.max = String(MAX_LEVELS);
   resize();
@@ -203,6 +209,7 @@ function buildParams(): void {
   if (paramsBox.dataset.for === `${info.name}:${wanted}`) return;
   paramsBox.dataset.for = `${info.name}:${wanted}`;
   for (const name of Object.keys(invalid)) delete invalid[name];
+  $("scheme-summary").textContent = info.summary;
   $("caveats").replaceChildren(
     ...info.caveats.map((caveat) => {
       const item = document.createElement("li");
@@ -237,7 +244,10 @@ function buildParams(): void {
         tryCommit({ ...live, params: { ...live.params, [p.name]: read.value } });
       });
       const symbol = paramLabel(p.name);
-      label.append(`${symbol === p.name ? symbol : `${symbol} (${p.name})`} — ${p.range.text}`, input, note);
+      const range = document.createElement("span");
+      range.className = "range-text";
+      range.textContent = p.range.text;
+      label.append(symbol === p.name ? symbol : `${symbol} (${p.name})`, range, input, note);
       return label;
     }),
   );
