@@ -15,7 +15,7 @@ NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.to
 PY_DIRS := python tests tools bench
 
 .PHONY: demo test check test-rust test-python test-web web install vectors findings fuzz bench serve clean \
-	lint lint-rust lint-python lint-web fmt package docs
+	lint lint-rust lint-python lint-web fmt package docs postgres
 
 $(BIN)/maturin:
 	$(PYTHON) -m venv $(VENV)
@@ -51,8 +51,39 @@ $(POSTGIS):
 	else sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql-15-postgis-3; fi && \
 	echo "apt: postgresql-15-postgis-3 installed in $$(( $$(date +%s) - start )) s (a host program, apart from the test time)"
 
+# The PostgreSQL extension (crates/circlecut-pg, `CREATE EXTENSION circlecut`): cargo-pgrx and the
+# build under target/, against Debian's PostgreSQL 15 (its headers and libclang from apt), installed
+# into that server's folders. The extension builds only when its sources or the core's change.
+PG_CONFIG := /usr/bin/pg_config
+PG_HEADERS := /usr/include/postgresql/15/server/postgres.h
+PGRX := target/tools/bin/cargo-pgrx
+PGRX_ENV := PGRX_HOME=$(abspath target/pgrx) CARGO_TARGET_DIR=$(abspath target/pg)
+PG_SOURCES := $(shell find crates/circlecut/src crates/circlecut-pg/src -name '*.rs') crates/circlecut/Cargo.toml \
+	crates/circlecut-pg/Cargo.toml crates/circlecut-pg/Cargo.lock crates/circlecut-pg/circlecut.control
+PG_EXTENSION := /usr/share/postgresql/15/extension/circlecut.control
+SUDO := $(if $(filter 0,$(shell id -u)),,sudo)
+
+$(PG_HEADERS):
+	@start=$$(date +%s); \
+	$(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql-server-dev-15 libclang-dev && \
+	echo "apt: postgresql-server-dev-15 and libclang-dev installed in $$(( $$(date +%s) - start )) s (a host program's headers, apart from the test time)"
+
+$(PGRX):
+	cargo install --locked --quiet cargo-pgrx@0.18.1 --root target/tools
+
+target/pg/.installed: $(PGRX) $(PG_HEADERS) $(POSTGIS) $(PG_SOURCES)
+	@mkdir -p target/pgrx
+	@test -f target/pgrx/config.toml || $(PGRX_ENV) $(PGRX) pgrx init --pg15 $(PG_CONFIG) > /dev/null
+	cd crates/circlecut-pg && $(PGRX_ENV) ../../$(PGRX) pgrx package --pg-config $(PG_CONFIG) > $(abspath target/pg/package.log) 2>&1 \
+		|| { cat $(abspath target/pg/package.log); exit 1; }
+	$(SUDO) cp -r target/pg/release/circlecut-pg15/usr/. /usr/
+	@touch $@
+	@echo "postgres: the circlecut extension is installed (CREATE EXTENSION circlecut; after postgis)"
+
+postgres: target/pg/.installed
+
 # Both cores: the tests are spread over one worker process per core.
-test-python: install $(POSTGIS)
+test-python: install $(POSTGIS) postgres
 	$(BIN)/python -m pytest -n auto
 
 # The developer's loop: every suite, one case of each slow test, fewer hypothesis examples.
@@ -92,6 +123,7 @@ docs: install
 
 lint-rust:
 	cargo fmt --all --check
+	cargo fmt --manifest-path crates/circlecut-pg/Cargo.toml --check
 	cargo clippy --workspace --all-targets --quiet -- -D warnings
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p circlecut --quiet
 
@@ -107,6 +139,7 @@ lint-web: web/node_modules/.package-lock.json
 # Rewrites what the linters would have: Rust, Python and TypeScript formatting and safe fixes.
 fmt: $(VENV)/.dev-tools web/node_modules/.package-lock.json
 	cargo fmt --all
+	cargo fmt --manifest-path crates/circlecut-pg/Cargo.toml
 	$(BIN)/ruff check --fix --quiet $(PY_DIRS)
 	$(BIN)/ruff format --quiet $(PY_DIRS)
 	cd web && npx biome check --write .

@@ -10,7 +10,8 @@
 - ``web/src/registry.ts``: the registry, tolerances, error messages and version as a typed module;
 - ``web/src/rules/index.ts``: each nonlinear scheme's TypeScript rule, by name;
 - ``web/src/presets.json``: the paper's shapes for the editor;
-- the ``version`` of ``web/package.json``: the one version, the crate's.
+- the ``version`` of ``web/package.json`` and of ``crates/circlecut-pg/Cargo.toml``: the one
+  version, the crate's.
 
 ``--check`` writes nothing and exits 1 if any of these files differs from what it would write.
 """
@@ -260,6 +261,12 @@ def package_json(text: str) -> str:
     return re.sub(r'"version": "[^"]*"', f'"version": "{circlecut.__version__}"', text, count=1)
 
 
+def extension_toml(text: str) -> str:
+    """crates/circlecut-pg/Cargo.toml with the crate's version (the extension's own workspace cannot
+    inherit it): the version PostgreSQL's ALTER EXTENSION sees."""
+    return re.sub(r'(?m)^version = "[^"]*"', f'version = "{circlecut.__version__}"', text, count=1)
+
+
 def _json(data: Any) -> str:
     return json.dumps(data, indent=1, allow_nan=False) + "\n"
 
@@ -275,6 +282,9 @@ def outputs(outdir: str) -> dict[str, str]:
     package = os.path.join(web, "package.json")
     with open(package, encoding="utf-8") as handle:
         files[package] = package_json(handle.read())
+    extension = os.path.join(ROOT, "crates", "circlecut-pg", "Cargo.toml")
+    with open(extension, encoding="utf-8") as handle:
+        files[extension] = extension_toml(handle.read())
     return files
 
 

@@ -41,6 +41,7 @@ mod adaptive;
 pub mod arcs;
 mod borders;
 mod boxes;
+mod corners;
 mod crossings;
 mod engine;
 mod error;
@@ -59,6 +60,7 @@ mod topology;
 
 pub use accuracy::{level_distance, Goal};
 pub use borders::{borders, Borders};
+pub use corners::{corner_indices, corner_pieces, is_still, join_pieces, turning_degrees};
 pub use crossings::{crossings, crossings_of_changed};
 pub use engine::{
     check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_reporting, subdivide_with,

@@ -1,0 +1,255 @@
+//! circlecut inside PostgreSQL: `CREATE EXTENSION circlecut;` (after PostGIS) gives
+//! `circlecut_smooth(geometry, ...)` and `circlecut_schemes()`. Geometry crosses as EWKB (the SQL
+//! wrappers call `ST_AsEWKB` and `ST_GeomFromEWKB`); the curves of one geometry go to the core in
+//! one ragged batch. Every error is a PostgreSQL error in the core's words, never a crash.
+
+use circlecut_core::{
+    corner_indices, corner_pieces, is_still, join_pieces, registry, smooth_many, Depth, Error, Goal, Point, Request,
+    Scheme, Threads,
+};
+use pgrx::prelude::*;
+use pgrx::JsonB;
+
+mod wkb;
+
+use wkb::{Geometry, Shape};
+
+pgrx::pg_module_magic!();
+
+/// A PostgreSQL error with SQLSTATE 22023 (invalid parameter value); it does not return.
+fn refuse(message: String) -> ! {
+    ereport!(ERROR, PgSqlErrorCode::ERRCODE_INVALID_PARAMETER_VALUE, message);
+}
+
+/// How the geometry is smoothed: the scheme, the core's request and the corners to keep.
+struct Plan {
+    scheme: Scheme,
+    request: Request,
+    keep_corners: Option<f64>,
+}
+
+fn plan(
+    scheme: &str,
+    levels: Option<i32>,
+    tolerance: Option<f64>,
+    keep_corners: Option<f64>,
+    params: Option<JsonB>,
+) -> Result<Plan, String> {
+    let mut chosen = Scheme::by_name(scheme).map_err(|e| e.to_string())?;
+    if let Some(JsonB(params)) = params {
+        let serde_json::Value::Object(params) = params else {
+            return Err(format!("params must be a JSON object of numbers, e.g. '{{\"kappa\": 0.9}}', got {params}"));
+        };
+        for (name, value) in params {
+            let Some(value) = value.as_f64() else {
+                return Err(format!("params: {name} must be a number, got {value}"));
+            };
+            chosen = chosen.with_param(&name, value).map_err(|e| e.to_string())?;
+        }
+    }
+    let depth = match (levels, tolerance) {
+        (Some(_), Some(_)) => return Err("give levels, or tolerance to choose them, not both".into()),
+        (Some(levels), None) => {
+            Depth::Levels(usize::try_from(levels).map_err(|_| format!("levels must be 0 or more, got {levels}"))?)
+        }
+        (None, Some(tolerance)) => Depth::Accuracy(Goal { tolerance: Some(tolerance), max_segment: None }),
+        (None, None) => Depth::Levels(1),
+    };
+    // One thread per call: PostgreSQL's parallel query spreads the rows over its own workers.
+    let request = Request { threads: Threads::Fixed(1), ..Request::default() }.with_depth(depth);
+    request.check().map_err(|e| e.to_string())?;
+    if let Some(angle) = keep_corners.filter(|a| !(*a > 0.0 && *a <= 180.0)) {
+        return Err(format!("keep_corners must be an angle in degrees in (0, 180], got {angle}"));
+    }
+    Ok(Plan { scheme: chosen, request, keep_corners })
+}
+
+/// One curve of the geometry: its points (a ring without its closing point), whether closed, and
+/// how errors name it.
+struct Curve {
+    points: Vec<Point>,
+    closed: bool,
+    name: String,
+}
+
+fn collect(shape: &Shape, name: &str, curves: &mut Vec<Curve>) {
+    let points = |ps: &[[f64; 2]]| ps.iter().map(|&[x, y]| Point::new(x, y)).collect::<Vec<_>>();
+    match shape {
+        Shape::Point(_) => {}
+        Shape::LineString(line) if !line.is_empty() => {
+            curves.push(Curve { points: points(line), closed: false, name: format!("{name}line") })
+        }
+        Shape::LineString(_) => {}
+        Shape::Polygon(rings) => {
+            for (k, ring) in rings.iter().enumerate() {
+                let open =
+                    if ring.len() > 1 && ring[0] == ring[ring.len() - 1] { &ring[..ring.len() - 1] } else { ring };
+                curves.push(Curve { points: points(open), closed: true, name: format!("{name}ring {k}") });
+            }
+        }
+        Shape::Multi(_, parts) => {
+            for (k, part) in parts.iter().enumerate() {
+                collect(part, &format!("{name}part {k}: "), curves);
+            }
+        }
+    }
+}
+
+fn rebuild(shape: &Shape, smoothed: &mut impl Iterator<Item = Vec<Point>>) -> Shape {
+    let pairs = |ps: Vec<Point>| ps.into_iter().map(|p| [p.x, p.y]).collect::<Vec<_>>();
+    match shape {
+        Shape::Point(p) => Shape::Point(*p),
+        Shape::LineString(line) if line.is_empty() => Shape::LineString(Vec::new()),
+        Shape::LineString(_) => Shape::LineString(pairs(smoothed.next().unwrap_or_default())),
+        Shape::Polygon(rings) => Shape::Polygon(
+            rings
+                .iter()
+                .map(|_| {
+                    let mut ring = pairs(smoothed.next().unwrap_or_default());
+                    if let Some(&first) = ring.first() {
+                        ring.push(first); // a ring closes
+                    }
+                    ring
+                })
+                .collect(),
+        ),
+        Shape::Multi(kind, parts) => Shape::Multi(*kind, parts.iter().map(|p| rebuild(p, smoothed)).collect()),
+    }
+}
+
+/// Every curve of `geometry` smoothed as `plan` says, in one batch.
+fn smooth(geometry: &Geometry, plan: &Plan) -> Result<Geometry, String> {
+    let mut curves = Vec::new();
+    collect(&geometry.shape, "", &mut curves);
+    // The jobs: each curve whole, or its pieces between kept corners (open, keeping their ends).
+    let mut coords = Vec::new();
+    let mut offsets = vec![0];
+    let mut closed = Vec::new();
+    let mut owners = Vec::new();
+    let mut layouts = Vec::with_capacity(curves.len());
+    for (i, curve) in curves.iter().enumerate() {
+        let mut job = |points: &[Point], is_closed: bool| {
+            coords.extend_from_slice(points);
+            offsets.push(coords.len());
+            closed.push(is_closed);
+            owners.push(i);
+        };
+        let found = match plan.keep_corners {
+            Some(angle) if !curve.points.is_empty() && curve.points.iter().all(|p| p.is_finite()) => {
+                corner_indices(&curve.points, curve.closed, Some(angle), &[])
+                    .map_err(|e| format!("{}: {e}", curve.name))?
+            }
+            _ => Vec::new(),
+        };
+        if found.is_empty() || curve.points.len() < 2 {
+            job(&curve.points, curve.closed);
+            layouts.push(None);
+            continue;
+        }
+        let pieces = corner_pieces(&curve.points, curve.closed, &found);
+        let mut layout = Vec::with_capacity(pieces.len());
+        for piece in pieces {
+            if is_still(&piece) {
+                layout.push(Some(piece));
+            } else {
+                job(&piece, false);
+                layout.push(None);
+            }
+        }
+        layouts.push(Some(layout));
+    }
+    let done = smooth_many(&coords, &offsets, &closed, &plan.scheme, &plan.request, None).map_err(|e| match e {
+        Error::Curve { index, error } => format!("{}: {error}", curves[owners[index]].name),
+        other => other.to_string(),
+    })?;
+    let mut results = (0..closed.len()).map(|j| done.coords[done.offsets[j]..done.offsets[j + 1]].to_vec());
+    let mut smoothed = Vec::with_capacity(curves.len());
+    for (curve, layout) in curves.iter().zip(layouts) {
+        match layout {
+            None => smoothed.push(results.next().unwrap_or_default()),
+            Some(layout) => {
+                let parts: Vec<Vec<Point>> = layout
+                    .into_iter()
+                    .map(|still| still.unwrap_or_else(|| results.next().unwrap_or_default()))
+                    .collect();
+                smoothed.push(join_pieces(&parts, curve.closed));
+            }
+        }
+    }
+    let shape = rebuild(&geometry.shape, &mut smoothed.into_iter());
+    Ok(Geometry { srid: geometry.srid, shape })
+}
+
+/// The geometry (EWKB) with every line and ring smoothed; the user-facing `circlecut_smooth` takes
+/// and returns `geometry` through this.
+#[pg_extern(immutable, parallel_safe)]
+fn circlecut_smooth_ewkb(
+    ewkb: Option<&[u8]>,
+    scheme: Option<&str>,
+    levels: Option<i32>,
+    tolerance: Option<f64>,
+    keep_corners: Option<f64>,
+    params: Option<JsonB>,
+) -> Option<Vec<u8>> {
+    let ewkb = ewkb?;
+    let result = plan(scheme.unwrap_or("lian4"), levels, tolerance, keep_corners, params).and_then(|plan| {
+        let geometry = wkb::read(ewkb).map_err(|e| format!("the geometry {e}"))?;
+        smooth(&geometry, &plan)
+    });
+    match result {
+        Ok(geometry) => Some(wkb::write(&geometry)),
+        Err(message) => refuse(format!("circlecut_smooth: {message}")),
+    }
+}
+
+/// The built-in schemes: the registry the Python package, the CLI and the editor show.
+#[pg_extern(immutable, parallel_safe)]
+fn circlecut_schemes() -> TableIterator<
+    'static,
+    (
+        name!(name, String),
+        name!(summary, String),
+        name!(linear, bool),
+        name!(interpolating, bool),
+        name!(preserves, String),
+        name!(params, JsonB),
+    ),
+> {
+    let rows = registry().iter().map(|info| {
+        let params = info
+            .params
+            .iter()
+            .map(|p| {
+                (p.name.to_string(), serde_json::json!({"default": p.default, "range": p.range.text, "doc": p.doc}))
+            })
+            .collect::<serde_json::Map<_, _>>();
+        (
+            info.name.to_string(),
+            info.summary.to_string(),
+            info.is_linear(),
+            info.interpolating,
+            info.preserves.as_str().to_string(),
+            JsonB(serde_json::Value::Object(params)),
+        )
+    });
+    TableIterator::new(rows.collect::<Vec<_>>())
+}
+
+pgrx::extension_sql!(
+    r#"
+CREATE FUNCTION circlecut_smooth(
+    geom geometry,
+    scheme text DEFAULT 'lian4',
+    levels int DEFAULT NULL,
+    tolerance float8 DEFAULT NULL,
+    keep_corners float8 DEFAULT NULL,
+    params jsonb DEFAULT NULL
+) RETURNS geometry
+LANGUAGE sql IMMUTABLE PARALLEL SAFE
+AS $$ SELECT ST_GeomFromEWKB(circlecut_smooth_ewkb(ST_AsEWKB(geom), scheme, levels, tolerance, keep_corners, params)) $$;
+COMMENT ON FUNCTION circlecut_smooth(geometry, text, int, float8, float8, jsonb) IS
+    'Every line and ring of geom smoothed by a circlecut scheme (lian4 by default): levels, or a tolerance to the limit curve; corners turning by keep_corners degrees or more stay sharp.';
+"#,
+    name = "circlecut_smooth",
+    requires = [circlecut_smooth_ewkb]
+);

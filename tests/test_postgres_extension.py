@@ -1,0 +1,136 @@
+"""The PostgreSQL extension (`make postgres`), in a throwaway PostGIS server: CREATE EXTENSION
+circlecut; every scheme equals the Python API bit for bit, the SRID is kept, NULL and empty pass
+through, bad input is a PostgreSQL error in the core's words (the server lives on), and a parallel
+plan gives the same rows as a serial one."""
+
+import os
+
+import numpy as np
+import pytest
+
+import circlecut
+
+pytestmark = pytest.mark.postgres
+
+shapely = pytest.importorskip("shapely")
+postgis = pytest.importorskip("postgis")
+
+CONTROL = "/usr/share/postgresql/15/extension/circlecut.control"
+POLYGON = "POLYGON((0 0, 10 0, 10 6, 0 6, 0 0), (2 2, 4 2, 3 4, 2 2))"
+LINE = "LINESTRING(0 0, 3 1, 5 4, 9 4)"
+
+
+@pytest.fixture(scope="module")
+def sql():
+    if not os.path.exists(CONTROL):
+        pytest.skip("the extension is not installed: make postgres builds and installs it")
+    with postgis.server() as run:
+        run("CREATE EXTENSION circlecut;")
+        yield run
+
+
+def geometry(sql, expression):
+    """The geometry an SQL expression gives, read from its WKB by shapely (an independent reader)."""
+    return shapely.from_wkb(bytes.fromhex(sql(f"SELECT encode(ST_AsBinary({expression}), 'hex');")))
+
+
+def rings_of(polygon):
+    return [np.asarray(polygon.exterior.coords)] + [np.asarray(r.coords) for r in polygon.interiors]
+
+
+def expected_ring(ring, *args, **settings):
+    smoothed = circlecut.subdivide(ring[:-1], *args, closed=True, **settings)
+    return np.vstack([smoothed, smoothed[:1]])
+
+
+def test_the_schemes_are_the_registry_s(sql):
+    rows = sql("SELECT name, preserves FROM circlecut_schemes();").splitlines()
+    assert [r.split("|") for r in rows] == [[e["name"], e["preserves"]] for e in circlecut.registry()]
+    kappa = sql("SELECT params->'kappa'->>'default' FROM circlecut_schemes() WHERE name = 'lian4';")
+    lian4 = next(e for e in circlecut.registry() if e["name"] == "lian4")
+    assert float(kappa) == next(p["default"] for p in lian4["params"] if p["name"] == "kappa")
+
+
+@pytest.mark.parametrize("name", [e["name"] for e in circlecut.registry()])
+def test_every_scheme_equals_the_python_api_bit_for_bit(sql, name):
+    got = geometry(sql, f"circlecut_smooth(ST_GeomFromText('{POLYGON}'), '{name}', 3)")
+    for ring, smoothed in zip(rings_of(shapely.from_wkt(POLYGON)), rings_of(got)):
+        np.testing.assert_array_equal(smoothed, expected_ring(ring, name, 3))
+    line = geometry(sql, f"circlecut_smooth(ST_GeomFromText('{LINE}'), '{name}', 2)")
+    points = np.asarray(shapely.from_wkt(LINE).coords)
+    np.testing.assert_array_equal(np.asarray(line.coords), circlecut.subdivide(points, name, 2, closed=False))
+
+
+def test_tolerance_parameters_and_kept_corners_equal_the_python_api(sql):
+    ring = np.asarray(shapely.from_wkt(POLYGON).exterior.coords)
+    cases = [
+        ("'lian4', tolerance => 1e-4", {"tolerance": 1e-4}),
+        ("'lian4', 4, params => '{\"kappa\": 0.5}'", {"levels": 4, "kappa": 0.5}),
+        ("'chaikin', 3, keep_corners => 60", {"levels": 3, "keep_corners": 60}),
+        ("'dlg4', 3, keep_corners => 100", {"levels": 3, "keep_corners": 100}),
+    ]
+    for arguments, settings_ in cases:
+        got = geometry(sql, f"circlecut_smooth(ST_GeomFromText('{POLYGON}'), {arguments})")
+        scheme = arguments.split(",")[0].strip("'")
+        np.testing.assert_array_equal(np.asarray(got.exterior.coords), expected_ring(ring, scheme, **settings_))
+
+
+def test_the_srid_multi_geometries_null_and_empty_pass_through(sql):
+    multi = "MULTIPOLYGON(((0 0, 4 0, 0 3, 0 0)), ((10 10, 14 10, 10 13, 10 10)))"
+    assert sql(f"SELECT ST_SRID(circlecut_smooth(ST_GeomFromText('{multi}', 4326)));") == "4326"
+    assert sql(f"SELECT ST_GeometryType(circlecut_smooth(ST_GeomFromText('{multi}', 4326)));") == "ST_MultiPolygon"
+    got = geometry(sql, f"circlecut_smooth(ST_GeomFromText('{multi}'), 'lian4', 8)")
+    for part, centre in zip(got.geoms, [(1, 1), (11, 11)]):  # each triangle's curve is its incircle
+        assert abs(part.area - np.pi) < 1e-3 and part.centroid.distance(shapely.Point(centre)) < 1e-3
+    assert sql("SELECT circlecut_smooth(NULL::geometry) IS NULL;") == "t"
+    for empty in ["LINESTRING EMPTY", "POLYGON EMPTY", "GEOMETRYCOLLECTION EMPTY", "POINT(1 2)"]:
+        same = f"SELECT ST_Equals(circlecut_smooth(ST_GeomFromText('{empty}')), ST_GeomFromText('{empty}'))"
+        assert sql(f"{same} OR ST_IsEmpty(circlecut_smooth(ST_GeomFromText('{empty}')));") == "t", empty
+
+
+@pytest.mark.parametrize(
+    "call,message",
+    [
+        (f"circlecut_smooth(ST_GeomFromText('{LINE}'), 'nope')", "unknown scheme"),
+        (f"circlecut_smooth(ST_GeomFromText('{LINE}'), 'lian4', -1)", "levels must be 0 or more, got -1"),
+        (f"circlecut_smooth(ST_GeomFromText('{LINE}'), 'lian4', 2, 1e-3)", "not both"),
+        (f"circlecut_smooth(ST_GeomFromText('{LINE}'), 'lian4', 99)", "levels"),
+        (f"circlecut_smooth(ST_GeomFromText('{LINE}'), 'lian4', tolerance => -1)", "tolerance"),
+        (f"circlecut_smooth(ST_GeomFromText('{LINE}'), 'lian4', keep_corners => 200)", "keep_corners"),
+        (f"circlecut_smooth(ST_GeomFromText('{LINE}'), params => '{{\"kappa\": -1}}')", "kappa"),
+        (f"circlecut_smooth(ST_GeomFromText('{LINE}'), params => '[1]')", "params must be a JSON object"),
+        (f"circlecut_smooth(ST_GeomFromText('{LINE}'), params => '{{\"w\": 0.1}}')", "no parameter"),
+        ("circlecut_smooth(ST_GeomFromText('LINESTRING Z(0 0 1, 1 1 1, 2 0 1)'))", "z or m coordinates"),
+        (
+            "circlecut_smooth(ST_Collect(ST_MakePoint(5, 5), ST_MakePolygon(ST_MakeLine(ARRAY[ST_MakePoint(0, 0), "
+            "ST_MakePoint('NaN', 1), ST_MakePoint(1, 0), ST_MakePoint(0, 0)]))))",
+            "part 1: ring 0: point 1 has a non-finite coordinate",
+        ),
+        ("circlecut_smooth(ST_MakeLine(ST_MakePoint(0, 0), ST_MakePoint('Infinity', 1)))", "line: point 1"),
+        ("circlecut_smooth(ST_GeomFromText('CIRCULARSTRING(0 0, 1 1, 2 0)'))", "curved geometry"),
+        (f"circlecut_smooth(ST_GeomFromText('{LINE}'), 'chaikin', 30)", "points"),
+    ],
+)
+def test_bad_input_is_an_error_in_the_core_s_words_and_the_server_lives_on(sql, call, message):
+    with pytest.raises(RuntimeError) as error:
+        sql(f"\\set VERBOSITY verbose\nSELECT {call};")
+    text = str(error.value)
+    assert "22023" in text and message in text, text
+    assert sql("SELECT 1;") == "1"
+
+
+def test_a_parallel_plan_gives_the_rows_of_a_serial_one(sql):
+    sql(
+        "DROP TABLE IF EXISTS shapes; CREATE TABLE shapes AS SELECT id, ST_Buffer(ST_MakePoint(id % 100, id / 100), "
+        "0.4, 2) AS geom FROM generate_series(0, 19999) AS id; ANALYZE shapes;"
+    )
+    smoothed = "encode(ST_AsEWKB(circlecut_smooth(geom, 'lian4', 2)), 'hex')"
+    digest = f"SELECT md5(string_agg({smoothed}, '' ORDER BY id)) FROM shapes"
+    serial = sql(f"SET max_parallel_workers_per_gather = 0; {digest};")
+    forced = (
+        "SET parallel_setup_cost = 0; SET parallel_tuple_cost = 0; SET min_parallel_table_scan_size = 0; "
+        "SET max_parallel_workers_per_gather = 2; "
+    )
+    plan = sql(f"{forced} EXPLAIN {digest};")
+    assert "Gather" in plan, plan
+    assert sql(f"{forced} {digest};") == serial
