@@ -134,3 +134,79 @@ def test_a_parallel_plan_gives_the_rows_of_a_serial_one(sql):
     plan = sql(f"{forced} EXPLAIN {digest};")
     assert "Gather" in plan, plan
     assert sql(f"{forced} {digest};") == serial
+
+
+GRID = """
+CREATE OR REPLACE FUNCTION lattice(i int, j int) RETURNS geometry LANGUAGE sql IMMUTABLE AS
+    $$ SELECT ST_MakePoint(i + 0.2 * sin(3 * j + i), j + 0.2 * cos(2 * i + j)) $$;
+DROP TABLE IF EXISTS grid;
+CREATE TABLE grid AS SELECT i * 10 + j AS id, ST_MakePolygon(ST_MakeLine(ARRAY[
+    lattice(i, j), lattice(i + 1, j), lattice(i + 1, j + 1), lattice(i, j + 1), lattice(i, j)])) AS geom
+FROM generate_series(0, 9) AS i, generate_series(0, 9) AS j;
+"""
+
+
+def test_a_coverage_keeps_its_shared_borders_bit_for_bit(sql):
+    sql(GRID)  # 100 jittered quadrilaterals, every inner edge shared by two of them
+    measure = (
+        "SELECT count(*), sum(ST_Area(g)) - ST_Area(ST_Union(g)), ST_NumGeometries(ST_Union(g)), "
+        "ST_NumInteriorRings(ST_GeometryN(ST_Union(g), 1)), bool_and(ST_IsValid(g)) FROM ({}) AS s;"
+    )
+    together = "SELECT circlecut_smooth_coverage(geom, 'lian4', 3) OVER () AS g FROM grid"
+    count, overlap, parts, holes, valid = sql(measure.format(together)).split("|")
+    assert (count, parts, holes, valid) == ("100", "1", "0", "t") and abs(float(overlap)) < 1e-9
+    # Alone, each quadrilateral shrinks away from its neighbours: the union falls apart.
+    alone = sql(measure.format("SELECT circlecut_smooth(geom, 'lian4', 3) AS g FROM grid")).split("|")
+    assert int(alone[2]) > 50
+    # Neighbours share the smoothed border's points exactly: the same float64s on both sides.
+    rows = sql(
+        "SELECT id, encode(ST_AsBinary(g), 'hex') FROM (SELECT id, circlecut_smooth_coverage(geom, 'lian4', 3) "
+        "OVER () AS g FROM grid) AS s ORDER BY id;"
+    ).splitlines()
+    points = {
+        int(i): {tuple(p) for p in np.asarray(shapely.from_wkb(bytes.fromhex(h)).exterior.coords)}
+        for i, h in (r.split("|") for r in rows)
+    }
+    for i in range(100):
+        for j in (i + 1, i + 10):  # the neighbour above and the one to the right
+            if j < 100 and (j != i + 1 or i % 10 != 9):
+                assert len(points[i] & points[j]) >= 2**3 + 1, (i, j)
+
+
+def test_a_coverage_by_partitions_nulls_and_errors(sql):
+    sql(GRID + "INSERT INTO grid VALUES (100, NULL);")
+    by_halves = (
+        "SELECT count(*), count(g) FROM (SELECT circlecut_smooth_coverage(geom, 'chaikin', 2) "
+        "OVER (PARTITION BY id / 50) AS g FROM grid) AS s;"
+    )
+    assert sql(by_halves) == "101|100"
+    with pytest.raises(RuntimeError, match=r"22023.*unknown scheme"):
+        sql("\\set VERBOSITY verbose\nSELECT circlecut_smooth_coverage(geom, 'nope') OVER () FROM grid;")
+    assert sql("SELECT 1;") == "1"
+
+
+@pytest.mark.slow
+def test_world_atlas_countries_stay_valid_and_keep_every_shared_border(sql):
+    """The 177 countries of world-atlas (1:110m, from npm), loaded with ST_GeomFromGeoJSON: smoothed as a
+    coverage, no country becomes invalid (five are invalid in the data itself, and stay so), and every
+    pair of neighbours still shares a border."""
+    import json
+
+    import realdata
+
+    features = [f for f in realdata.countries("110m")["features"] if f["geometry"]]
+    values = ",".join(f"({i}, ST_GeomFromGeoJSON('{json.dumps(f['geometry'])}'))" for i, f in enumerate(features))
+    sql(f"DROP TABLE IF EXISTS world; CREATE TABLE world (id int, geom geometry); INSERT INTO world VALUES {values};")
+    invalid = "SELECT coalesce(string_agg(id::text, ',' ORDER BY id), '') FROM {} WHERE NOT ST_IsValid({})"
+    smoothed = "(SELECT id, circlecut_smooth_coverage(geom, 'lian4', 3) OVER () AS g FROM world) AS s"
+    assert sql(invalid.format(smoothed, "g")) == sql(invalid.format("world", "geom"))
+    shares = "ST_Length(ST_Intersection(ST_Boundary({0}.{1}), ST_Boundary({2}.{1}))) > 0"
+    neighbours = sql(
+        f"WITH s AS (SELECT id, circlecut_smooth_coverage(geom, 'lian4', 3) OVER () AS g FROM world), "
+        "p AS (SELECT a.id AS a, b.id AS b FROM world a JOIN world b "
+        f"ON a.id < b.id AND {shares.format('a', 'geom', 'b')}) "
+        f"SELECT count(*), count(*) FILTER (WHERE {shares.format('sa', 'g', 'sb')}) "
+        "FROM p JOIN s AS sa ON sa.id = p.a JOIN s AS sb ON sb.id = p.b;"
+    )
+    pairs, kept = neighbours.split("|")
+    assert int(pairs) > 300 and kept == pairs

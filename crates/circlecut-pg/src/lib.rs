@@ -4,12 +4,13 @@
 //! one ragged batch. Every error is a PostgreSQL error in the core's words, never a crash.
 
 use circlecut_core::{
-    corner_indices, corner_pieces, is_still, join_pieces, registry, smooth_many, Depth, Error, Goal, Point, Request,
-    Scheme, Threads,
+    borders, corner_indices, corner_pieces, is_still, join_pieces, registry, smooth_many, Depth, Error, Goal, Point,
+    Request, Scheme, Threads,
 };
 use pgrx::prelude::*;
 use pgrx::JsonB;
 
+mod coverage;
 mod wkb;
 
 use wkb::{Geometry, Shape};
@@ -117,11 +118,9 @@ fn rebuild(shape: &Shape, smoothed: &mut impl Iterator<Item = Vec<Point>>) -> Sh
     }
 }
 
-/// Every curve of `geometry` smoothed as `plan` says, in one batch.
-fn smooth(geometry: &Geometry, plan: &Plan) -> Result<Geometry, String> {
-    let mut curves = Vec::new();
-    collect(&geometry.shape, "", &mut curves);
-    // The jobs: each curve whole, or its pieces between kept corners (open, keeping their ends).
+/// The curves smoothed as `plan` says, in one batch: each curve whole, or its pieces between kept
+/// corners (open, keeping their ends), joined again.
+fn smooth_curves(curves: &[Curve], plan: &Plan) -> Result<Vec<Vec<Point>>, String> {
     let mut coords = Vec::new();
     let mut offsets = vec![0];
     let mut closed = Vec::new();
@@ -176,8 +175,66 @@ fn smooth(geometry: &Geometry, plan: &Plan) -> Result<Geometry, String> {
             }
         }
     }
-    let shape = rebuild(&geometry.shape, &mut smoothed.into_iter());
-    Ok(Geometry { srid: geometry.srid, shape })
+    Ok(smoothed)
+}
+
+/// Every curve of `geometry` smoothed alone (as ST_ChaikinSmoothing does), in one batch.
+fn smooth(geometry: &Geometry, plan: &Plan) -> Result<Geometry, String> {
+    let mut curves = Vec::new();
+    collect(&geometry.shape, "", &mut curves);
+    let smoothed = smooth_curves(&curves, plan)?;
+    Ok(Geometry { srid: geometry.srid, shape: rebuild(&geometry.shape, &mut smoothed.into_iter()) })
+}
+
+/// The geometries of a coverage smoothed together: every border that two or more of their rings
+/// and lines share is smoothed once, between the junctions where the sharing starts and stops, so
+/// that it stays shared bit for bit; a curve that shares nothing is smoothed alone.
+fn smooth_coverage(geometries: &[Option<Geometry>], plan: &Plan) -> Result<Vec<Option<Geometry>>, String> {
+    let mut curves = Vec::new();
+    for (row, geometry) in geometries.iter().enumerate() {
+        if let Some(geometry) = geometry {
+            collect(&geometry.shape, &format!("row {}: ", row + 1), &mut curves);
+        }
+    }
+    let mut coords = Vec::new();
+    let mut offsets = vec![0];
+    for curve in &curves {
+        coords.extend_from_slice(&curve.points);
+        offsets.push(coords.len());
+    }
+    let closed: Vec<bool> = curves.iter().map(|c| c.closed).collect();
+    let graph = borders(&coords, &offsets, &closed).map_err(|e| e.to_string())?;
+    let border_curves: Vec<Curve> = (0..graph.closed.len())
+        .map(|k| Curve {
+            points: graph.coords[graph.offsets[k]..graph.offsets[k + 1]].to_vec(),
+            closed: graph.closed[k],
+            name: format!("border {k}"),
+        })
+        .collect();
+    let smoothed_borders = smooth_curves(&border_curves, plan)?;
+    let mut flat = Vec::new();
+    let mut cuts = vec![0];
+    for border in &smoothed_borders {
+        flat.extend_from_slice(border);
+        cuts.push(flat.len());
+    }
+    let (points, rebuilt) = graph.rebuild(&flat, &cuts, &closed).map_err(|e| e.to_string())?;
+    let outside: Vec<usize> = (0..curves.len()).filter(|&i| !graph.in_graph[i]).collect();
+    let alone: Vec<Curve> = outside
+        .iter()
+        .map(|&i| Curve { points: curves[i].points.clone(), closed: curves[i].closed, name: curves[i].name.clone() })
+        .collect();
+    let mut alone_smoothed = smooth_curves(&alone, plan)?.into_iter();
+    let mut smoothed: Vec<Vec<Point>> =
+        (0..curves.len()).map(|i| points[rebuilt[i]..rebuilt[i + 1]].to_vec()).collect();
+    for &i in &outside {
+        smoothed[i] = alone_smoothed.next().unwrap_or_default();
+    }
+    let mut each = smoothed.into_iter();
+    Ok(geometries
+        .iter()
+        .map(|g| g.as_ref().map(|g| Geometry { srid: g.srid, shape: rebuild(&g.shape, &mut each) }))
+        .collect())
 }
 
 /// The geometry (EWKB) with every line and ring smoothed; the user-facing `circlecut_smooth` takes
