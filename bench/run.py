@@ -220,6 +220,10 @@ def postgis(row, workloads, workdir):
             return done.stdout.strip()
 
         sql("CREATE EXTENSION postgis")
+        # circlecut's own extension (make postgres), in the same server, beside ST_ChaikinSmoothing.
+        extension = os.path.exists("/usr/share/postgresql/15/extension/circlecut.control")
+        if extension:
+            sql("CREATE EXTENSION circlecut")
         for label, curves, levels, closed in workloads:
             path = os.path.join(workdir, "geometries.wkt")
             with open(path, "w") as handle:
@@ -234,13 +238,20 @@ def postgis(row, workloads, workdir):
                 "UPDATE g SET geom = ST_GeomFromText(wkt)"
             )
             sql("VACUUM ANALYZE g")  # not inside the transaction of a multi-statement -c
-            query = f"SELECT sum(ST_NPoints(ST_ChaikinSmoothing(geom, {levels}))) FROM g"
-            times = []
-            for _ in range(3):
-                plan = json.loads(sql(f"EXPLAIN (ANALYZE, TIMING OFF, FORMAT JSON) {query}"))
-                times.append(plan[0]["Execution Time"] / 1e3)
-            points = int(sql(query)) - (len(curves) if closed else 0)  # a ring repeats its first vertex
-            row(label, "PostGIS ST_ChaikinSmoothing", statistics.median(times), points)
+            calls = [("PostGIS ST_ChaikinSmoothing", f"ST_ChaikinSmoothing(geom, {levels})")]
+            if extension:
+                calls += [
+                    (f"circlecut_smooth {name}, in PostgreSQL", f"circlecut_smooth(geom, '{name}', {levels})")
+                    for name in ("chaikin", "lian4")
+                ]
+            for contender, call in calls:
+                query = f"SELECT sum(ST_NPoints({call})) FROM g"
+                times = []
+                for _ in range(3):
+                    plan = json.loads(sql(f"EXPLAIN (ANALYZE, TIMING OFF, FORMAT JSON) {query}"))
+                    times.append(plan[0]["Execution Time"] / 1e3)
+                points = int(sql(query)) - (len(curves) if closed else 0)  # a ring repeats its first vertex
+                row(label, contender, statistics.median(times), points)
     finally:
         subprocess.run(as_postgres + [f"{PG_BIN}/pg_ctl", "-D", data, "-m", "fast", "-w", "stop"], capture_output=True)
 
@@ -664,6 +675,15 @@ def _targets(rows, memory) -> list[str]:
                 f"{what}, against PostGIS",
                 seconds[workload, postgis] / seconds[workload, contender],
                 target,
+                "higher",
+            )
+    for workload, what in ((five, "1M ring, 5 levels"), (batch, "100k × 8 polygons, 3 levels")):
+        inside = (workload, "circlecut_smooth chaikin, in PostgreSQL")
+        if (workload, postgis) in seconds and inside in seconds:
+            line(
+                f"circlecut_smooth chaikin in SQL, {what}, against ST_ChaikinSmoothing",
+                seconds[workload, postgis] / seconds[inside],
+                1,
                 "higher",
             )
     for (name, levels), (used, needed) in memory.items():

@@ -210,3 +210,23 @@ def test_world_atlas_countries_stay_valid_and_keep_every_shared_border(sql):
     )
     pairs, kept = neighbours.split("|")
     assert int(pairs) > 300 and kept == pairs
+
+
+def test_the_examples_of_docs_postgres_run(sql):
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).parents[1] / "docs" / "postgres.md").read_text()
+    block = re.search(r"```sql\n(.*?)```", text, re.S).group(1)
+    sql(
+        GRID
+        + "DROP TABLE IF EXISTS roads, parcels, countries; "
+        + f"CREATE TABLE roads AS SELECT ST_GeomFromText('{LINE}') AS geom; "
+        + "CREATE TABLE parcels AS SELECT geom FROM grid; "
+        + "CREATE TABLE countries AS SELECT id, id % 3 AS region, geom FROM grid;"
+    )
+    statements = [s.strip() for s in re.sub(r"--[^\n]*", "", block).split(";") if s.strip()]
+    assert len(statements) >= 8
+    for statement in statements:
+        if not statement.startswith("CREATE EXTENSION"):  # the fixture made it
+            assert sql(statement + ";"), statement

@@ -148,7 +148,7 @@ pub unsafe extern "C-unwind" fn circlecut_smooth_coverage_window(fcinfo: pg_sys:
         let results = crate::plan(&scheme, levels, tolerance, keep_corners, params)
             .and_then(|plan| crate::smooth_coverage(&geometries, &plan))
             .unwrap_or_else(|message| crate::refuse(format!("circlecut_smooth_coverage: {message}")));
-        let packed = pack(&results.iter().map(|g| g.as_ref().map(wkb::write)).collect::<Vec<_>>());
+        let packed = pack(&results);
         // SAFETY: the first call in the partition allocates `packed.len()` bytes in its memory.
         let memory = unsafe { WinGetPartitionLocalMemory(winobj, packed.len()) } as *mut u8;
         // SAFETY: `memory` holds `packed.len()` bytes, which nothing else uses.

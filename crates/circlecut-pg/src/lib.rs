@@ -13,7 +13,7 @@ use pgrx::JsonB;
 mod coverage;
 mod wkb;
 
-use wkb::{Geometry, Shape};
+use wkb::{Geometry, Shape, Writer};
 
 pgrx::pg_module_magic!();
 
@@ -96,31 +96,49 @@ fn collect(shape: &Shape, name: &str, curves: &mut Vec<Curve>) {
     }
 }
 
-fn rebuild(shape: &Shape, smoothed: &mut impl Iterator<Item = Vec<Point>>) -> Shape {
-    let pairs = |ps: Vec<Point>| ps.into_iter().map(|p| [p.x, p.y]).collect::<Vec<_>>();
+/// The geometry written as EWKB with its curves' new points, `smoothed` giving them in the order
+/// `collect` found the curves; a ring closes again (its first point repeated).
+fn write_smoothed<'a>(
+    shape: &Shape,
+    srid: Option<i32>,
+    smoothed: &mut impl Iterator<Item = &'a [Point]>,
+    out: &mut Writer,
+) {
+    let mut points = |out: &mut Writer, closes: bool| {
+        let curve = smoothed.next().unwrap_or_default();
+        let close = closes && !curve.is_empty();
+        out.u32((curve.len() + usize::from(close)) as u32);
+        for p in curve.iter().chain(curve.first().filter(|_| close)) {
+            out.bytes.extend_from_slice(&p.x.to_le_bytes());
+            out.bytes.extend_from_slice(&p.y.to_le_bytes());
+        }
+    };
     match shape {
-        Shape::Point(p) => Shape::Point(*p),
-        Shape::LineString(line) if line.is_empty() => Shape::LineString(Vec::new()),
-        Shape::LineString(_) => Shape::LineString(pairs(smoothed.next().unwrap_or_default())),
-        Shape::Polygon(rings) => Shape::Polygon(
-            rings
-                .iter()
-                .map(|_| {
-                    let mut ring = pairs(smoothed.next().unwrap_or_default());
-                    if let Some(&first) = ring.first() {
-                        ring.push(first); // a ring closes
-                    }
-                    ring
-                })
-                .collect(),
-        ),
-        Shape::Multi(kind, parts) => Shape::Multi(*kind, parts.iter().map(|p| rebuild(p, smoothed)).collect()),
+        Shape::LineString(line) if !line.is_empty() => {
+            out.header(wkb::LINESTRING, srid);
+            points(out, false);
+        }
+        Shape::Polygon(rings) => {
+            out.header(wkb::POLYGON, srid);
+            out.u32(rings.len() as u32);
+            for _ in rings {
+                points(out, true);
+            }
+        }
+        Shape::Multi(kind, parts) => {
+            out.header(*kind, srid);
+            out.u32(parts.len() as u32);
+            for part in parts {
+                write_smoothed(part, None, smoothed, out);
+            }
+        }
+        other => out.shape(other, srid), // points and empty lines, as they were
     }
 }
 
 /// The curves smoothed as `plan` says, in one batch: each curve whole, or its pieces between kept
 /// corners (open, keeping their ends), joined again.
-fn smooth_curves(curves: &[Curve], plan: &Plan) -> Result<Vec<Vec<Point>>, String> {
+fn smooth_curves(curves: &[Curve], plan: &Plan) -> Result<(Vec<Point>, Vec<usize>), String> {
     let mut coords = Vec::new();
     let mut offsets = vec![0];
     let mut closed = Vec::new();
@@ -161,35 +179,45 @@ fn smooth_curves(curves: &[Curve], plan: &Plan) -> Result<Vec<Vec<Point>>, Strin
         Error::Curve { index, error } => format!("{}: {error}", curves[owners[index]].name),
         other => other.to_string(),
     })?;
-    let mut results = (0..closed.len()).map(|j| done.coords[done.offsets[j]..done.offsets[j + 1]].to_vec());
-    let mut smoothed = Vec::with_capacity(curves.len());
+    if layouts.iter().all(Option::is_none) {
+        return Ok((done.coords, done.offsets)); // a job per curve, in order
+    }
+    let mut results = (0..closed.len()).map(|j| &done.coords[done.offsets[j]..done.offsets[j + 1]]);
+    let (mut coords, mut cuts) = (Vec::new(), vec![0]);
     for (curve, layout) in curves.iter().zip(layouts) {
         match layout {
-            None => smoothed.push(results.next().unwrap_or_default()),
+            None => coords.extend_from_slice(results.next().unwrap_or_default()),
             Some(layout) => {
                 let parts: Vec<Vec<Point>> = layout
                     .into_iter()
-                    .map(|still| still.unwrap_or_else(|| results.next().unwrap_or_default()))
+                    .map(|still| still.unwrap_or_else(|| results.next().unwrap_or_default().to_vec()))
                     .collect();
-                smoothed.push(join_pieces(&parts, curve.closed));
+                coords.extend(join_pieces(&parts, curve.closed));
             }
         }
+        cuts.push(coords.len());
     }
-    Ok(smoothed)
+    Ok((coords, cuts))
 }
 
-/// Every curve of `geometry` smoothed alone (as ST_ChaikinSmoothing does), in one batch.
-fn smooth(geometry: &Geometry, plan: &Plan) -> Result<Geometry, String> {
+fn slices<'a>(coords: &'a [Point], offsets: &'a [usize]) -> impl Iterator<Item = &'a [Point]> {
+    offsets.windows(2).map(move |w| &coords[w[0]..w[1]])
+}
+
+/// Every curve of `geometry` smoothed alone (as ST_ChaikinSmoothing does), in one batch, as EWKB.
+fn smooth(geometry: &Geometry, plan: &Plan) -> Result<Vec<u8>, String> {
     let mut curves = Vec::new();
     collect(&geometry.shape, "", &mut curves);
-    let smoothed = smooth_curves(&curves, plan)?;
-    Ok(Geometry { srid: geometry.srid, shape: rebuild(&geometry.shape, &mut smoothed.into_iter()) })
+    let (coords, offsets) = smooth_curves(&curves, plan)?;
+    let mut out = Writer::default();
+    write_smoothed(&geometry.shape, geometry.srid, &mut slices(&coords, &offsets), &mut out);
+    Ok(out.bytes)
 }
 
 /// The geometries of a coverage smoothed together: every border that two or more of their rings
 /// and lines share is smoothed once, between the junctions where the sharing starts and stops, so
 /// that it stays shared bit for bit; a curve that shares nothing is smoothed alone.
-fn smooth_coverage(geometries: &[Option<Geometry>], plan: &Plan) -> Result<Vec<Option<Geometry>>, String> {
+fn smooth_coverage(geometries: &[Option<Geometry>], plan: &Plan) -> Result<Vec<Option<Vec<u8>>>, String> {
     let mut curves = Vec::new();
     for (row, geometry) in geometries.iter().enumerate() {
         if let Some(geometry) = geometry {
@@ -211,29 +239,34 @@ fn smooth_coverage(geometries: &[Option<Geometry>], plan: &Plan) -> Result<Vec<O
             name: format!("border {k}"),
         })
         .collect();
-    let smoothed_borders = smooth_curves(&border_curves, plan)?;
-    let mut flat = Vec::new();
-    let mut cuts = vec![0];
-    for border in &smoothed_borders {
-        flat.extend_from_slice(border);
-        cuts.push(flat.len());
-    }
+    let (flat, cuts) = smooth_curves(&border_curves, plan)?;
     let (points, rebuilt) = graph.rebuild(&flat, &cuts, &closed).map_err(|e| e.to_string())?;
     let outside: Vec<usize> = (0..curves.len()).filter(|&i| !graph.in_graph[i]).collect();
     let alone: Vec<Curve> = outside
         .iter()
         .map(|&i| Curve { points: curves[i].points.clone(), closed: curves[i].closed, name: curves[i].name.clone() })
         .collect();
-    let mut alone_smoothed = smooth_curves(&alone, plan)?.into_iter();
-    let mut smoothed: Vec<Vec<Point>> =
-        (0..curves.len()).map(|i| points[rebuilt[i]..rebuilt[i + 1]].to_vec()).collect();
-    for &i in &outside {
-        smoothed[i] = alone_smoothed.next().unwrap_or_default();
-    }
-    let mut each = smoothed.into_iter();
+    let (alone_coords, alone_offsets) = smooth_curves(&alone, plan)?;
+    let mut alone_smoothed = slices(&alone_coords, &alone_offsets);
+    let each: Vec<&[Point]> = (0..curves.len())
+        .map(|i| {
+            if graph.in_graph[i] {
+                &points[rebuilt[i]..rebuilt[i + 1]]
+            } else {
+                alone_smoothed.next().unwrap_or_default()
+            }
+        })
+        .collect();
+    let mut each = each.into_iter();
     Ok(geometries
         .iter()
-        .map(|g| g.as_ref().map(|g| Geometry { srid: g.srid, shape: rebuild(&g.shape, &mut each) }))
+        .map(|g| {
+            g.as_ref().map(|g| {
+                let mut out = Writer::default();
+                write_smoothed(&g.shape, g.srid, &mut each, &mut out);
+                out.bytes
+            })
+        })
         .collect())
 }
 
@@ -254,7 +287,7 @@ fn circlecut_smooth_ewkb(
         smooth(&geometry, &plan)
     });
     match result {
-        Ok(geometry) => Some(wkb::write(&geometry)),
+        Ok(ewkb) => Some(ewkb),
         Err(message) => refuse(format!("circlecut_smooth: {message}")),
     }
 }

@@ -183,10 +183,3 @@ impl Writer {
         }
     }
 }
-
-/// The geometry as EWKB.
-pub fn write(geometry: &Geometry) -> Vec<u8> {
-    let mut writer = Writer::default();
-    writer.shape(&geometry.shape, geometry.srid);
-    writer.bytes
-}
