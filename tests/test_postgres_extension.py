@@ -230,3 +230,45 @@ def test_the_examples_of_docs_postgres_run(sql):
     for statement in statements:
         if not statement.startswith("CREATE EXTENSION"):  # the fixture made it
             assert sql(statement + ";"), statement
+
+
+def arc_points(sql, expression):
+    """The control points of a curved geometry in order (ST_DumpPoints), each read back exactly."""
+    rows = sql(f"SELECT ST_X(geom), ST_Y(geom) FROM ST_DumpPoints({expression});").splitlines()
+    return np.array([[float(v) for v in row.split("|")] for row in rows])
+
+
+def test_arcs_are_the_python_package_s_and_postgis_reads_them(sql):
+    triangle = "ST_GeomFromText('POLYGON((0 0, 4 0, 0 3, 0 0))', 4326)"
+    kind = sql(f"SELECT ST_GeometryType(circlecut_arcs({triangle}, 1e-6)), ST_SRID(circlecut_arcs({triangle}, 1e-6));")
+    assert kind == "ST_CurvePolygon|4326"
+    on_circle = arc_points(sql, f"circlecut_arcs({triangle}, 1e-6)")
+    assert np.abs(np.hypot(*(on_circle - 1).T) - 1).max() < 1e-12  # the incircle, as arcs
+    for name, tolerance in [("lian4", 1e-3), ("chaikin", 1e-2), ("incircle_spline", 1e-4)]:
+        ring = np.asarray(shapely.from_wkt(POLYGON).exterior.coords)[:-1]
+        spline = circlecut.scheme(name).arcs(ring, tolerance)
+        got = arc_points(sql, f"ST_ExteriorRing(circlecut_arcs(ST_GeomFromText('{POLYGON}'), {tolerance}, '{name}'))")
+        # Each arc by its start, its midpoint and its end; a straight run by its points.
+        expected = []
+        for k in range(len(spline)):
+            if k == 0 or spline.is_arc[k] != spline.is_arc[k - 1]:
+                expected.append(spline.starts[k])
+            if spline.is_arc[k]:
+                expected.append(spline.midpoints()[k])
+            expected.append(spline.starts[0] if k == len(spline) - 1 else spline.ends[k])
+        np.testing.assert_allclose(got, np.array(expected), rtol=0, atol=1e-12)
+        # PostGIS reads the curves: a valid polygon within the tolerance of the smooth curve.
+        smooth = f"circlecut_smooth(ST_GeomFromText('{POLYGON}'), '{name}', 10)"
+        curved = f"ST_CurveToLine(circlecut_arcs(ST_GeomFromText('{POLYGON}'), {tolerance}, '{name}'), 1e-6, 1, 1)"
+        valid, distance = sql(f"SELECT ST_IsValid({curved}), ST_HausdorffDistance({curved}, {smooth});").split("|")
+        assert valid == "t" and float(distance) <= tolerance, (name, distance)
+    line = sql(f"SELECT ST_GeometryType(circlecut_arcs(ST_GeomFromText('{LINE}'), 1e-3));")
+    assert line in ("ST_CompoundCurve", "ST_CircularString")
+    multi = "ST_GeomFromText('MULTIPOLYGON(((0 0, 10 0, 10 6, 0 6, 0 0)))')"
+    assert sql(f"SELECT ST_AsText(circlecut_arcs({multi}, 1e-2, 'chaikin', 60));") == (
+        "MULTISURFACE(CURVEPOLYGON(COMPOUNDCURVE((0 0,10 0,10 6,0 6,0 0))))"  # every corner kept: straight
+    )
+    for bad, message in [("NULL", "need a tolerance"), ("0", "tolerance"), ("'NaN'", "tolerance")]:
+        with pytest.raises(RuntimeError, match="22023") as error:
+            sql(f"\\set VERBOSITY verbose\nSELECT circlecut_arcs(ST_GeomFromText('{LINE}'), {bad});")
+        assert message in str(error.value)

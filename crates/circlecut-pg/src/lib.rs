@@ -10,6 +10,7 @@ use circlecut_core::{
 use pgrx::prelude::*;
 use pgrx::JsonB;
 
+mod arcs;
 mod coverage;
 mod wkb;
 
@@ -292,6 +293,27 @@ fn circlecut_smooth_ewkb(
     }
 }
 
+/// The geometry (EWKB) with every line and ring as arcs within `tolerance` of the scheme's limit
+/// curve; the user-facing `circlecut_arcs` takes and returns `geometry` through this.
+#[pg_extern(immutable, parallel_safe)]
+fn circlecut_arcs_ewkb(
+    ewkb: Option<&[u8]>,
+    tolerance: Option<f64>,
+    scheme: Option<&str>,
+    keep_corners: Option<f64>,
+    params: Option<JsonB>,
+) -> Option<Vec<u8>> {
+    let ewkb = ewkb?;
+    let Some(tolerance) = tolerance else {
+        refuse("circlecut_arcs: arcs need a tolerance: the distance they may keep from the limit curve".into())
+    };
+    let result = plan(scheme.unwrap_or("lian4"), None, Some(tolerance), keep_corners, params).and_then(|plan| {
+        let geometry = wkb::read(ewkb).map_err(|e| format!("the geometry {e}"))?;
+        arcs::arcs(&geometry, &plan.scheme, tolerance, plan.keep_corners)
+    });
+    result.unwrap_or_else(|message| refuse(format!("circlecut_arcs: {message}"))).into()
+}
+
 /// The built-in schemes: the registry the Python package, the CLI and the editor show.
 #[pg_extern(immutable, parallel_safe)]
 fn circlecut_schemes() -> TableIterator<
@@ -342,4 +364,22 @@ COMMENT ON FUNCTION circlecut_smooth(geometry, text, int, float8, float8, jsonb)
 "#,
     name = "circlecut_smooth",
     requires = [circlecut_smooth_ewkb]
+);
+
+pgrx::extension_sql!(
+    r#"
+CREATE FUNCTION circlecut_arcs(
+    geom geometry,
+    tolerance float8,
+    scheme text DEFAULT 'lian4',
+    keep_corners float8 DEFAULT NULL,
+    params jsonb DEFAULT NULL
+) RETURNS geometry
+LANGUAGE sql IMMUTABLE PARALLEL SAFE
+AS $$ SELECT ST_GeomFromEWKB(circlecut_arcs_ewkb(ST_AsEWKB(geom), tolerance, scheme, keep_corners, params)) $$;
+COMMENT ON FUNCTION circlecut_arcs(geometry, float8, text, float8, jsonb) IS
+    'The limit curve of every line and ring of geom as circular arcs and segments within tolerance of it: CIRCULARSTRING, COMPOUNDCURVE, CURVEPOLYGON, MULTICURVE, MULTISURFACE.';
+"#,
+    name = "circlecut_arcs",
+    requires = [circlecut_arcs_ewkb]
 );
