@@ -12,7 +12,7 @@ DEV_TOOLS := "pytest>=7" "pytest-xdist>=3" "hypothesis>=6.80" "shapely>=2" "geop
 	"ruff==0.17.7" "mypy==2.4.1" "build>=1.2" "twine>=5" "sphinx==9.0.4" "numpydoc==1.11.0"
 # What the extension is built from: it is rebuilt only when one of these changes.
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml
-PY_DIRS := python tests tools bench
+PY_DIRS := python tests tools bench hosts
 
 .PHONY: demo test check test-rust test-python test-web web install vectors findings fuzz bench serve clean \
 	lint lint-rust lint-python lint-web fmt package docs postgres
@@ -82,8 +82,14 @@ target/pg/.installed: $(PGRX) $(PG_HEADERS) $(POSTGIS) $(PG_SOURCES)
 
 postgres: target/pg/.installed
 
+# Inkscape, whose Python and inkex run the extension in hosts/inkscape (Debian's package).
+/usr/bin/inkscape:
+	@start=$$(date +%s); \
+	$(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq inkscape && \
+	echo "apt: inkscape installed in $$(( $$(date +%s) - start )) s (a host program, apart from the test time)"
+
 # Both cores: the tests are spread over one worker process per core.
-test-python: install $(POSTGIS) postgres
+test-python: install $(POSTGIS) postgres /usr/bin/inkscape
 	$(BIN)/python -m pytest -n auto
 
 # The developer's loop: every suite, one case of each slow test, fewer hypothesis examples.

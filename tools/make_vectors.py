@@ -10,6 +10,7 @@
 - ``web/src/registry.ts``: the registry, tolerances, error messages and version as a typed module;
 - ``web/src/rules/index.ts``: each nonlinear scheme's TypeScript rule, by name;
 - ``web/src/presets.json``: the paper's shapes for the editor;
+- ``hosts/inkscape/circlecut_smooth.inx``: the Inkscape extension's dialog, its schemes the registry's;
 - the ``version`` of ``web/package.json`` and of ``crates/circlecut-pg/Cargo.toml``: the one
   version, the crate's.
 
@@ -261,6 +262,40 @@ def package_json(text: str) -> str:
     return re.sub(r'"version": "[^"]*"', f'"version": "{circlecut.__version__}"', text, count=1)
 
 
+def inkscape_inx() -> str:
+    """The Inkscape extension's dialog (hosts/inkscape/circlecut_smooth.inx): every scheme of the
+    registry, by name and summary."""
+    from xml.sax.saxutils import escape
+
+    options = "\n".join(
+        f'            <option value="{info["name"]}">{escape(info["name"])}: {escape(info["summary"])}</option>'
+        for info in sorted(circlecut.schemes(), key=lambda info: info["name"] != "lian4")  # lian4 first: the default
+    )
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<!-- Written by tools/make_vectors.py from the registry (make vectors): do not edit by hand. -->
+<inkscape-extension xmlns="http://www.inkscape.org/namespace/inkscape/extension">
+    <name>Smooth (circlecut)</name>
+    <id>org.circlecut.smooth</id>
+    <param name="scheme" type="optiongroup" appearance="combo" gui-text="Scheme:">
+{options}
+    </param>
+    <param name="levels" type="int" min="0" max="10" gui-text="Levels:">4</param>
+    <param name="tolerance" type="float" min="0" max="1000" precision="4" gui-text="Tolerance (0: by levels):">0</param>
+    <param name="keep_corners" type="float" min="0" max="180" precision="1" gui-text="Keep corners of at least (degrees, 0: none):">0</param>
+    <param name="arcs" type="bool" gui-text="Arcs (needs a tolerance)">false</param>
+    <effect needs-live-preview="true">
+        <object-type>path</object-type>
+        <effects-menu>
+            <submenu name="Modify Path"/>
+        </effects-menu>
+    </effect>
+    <script>
+        <command location="inx" interpreter="python">circlecut_smooth.py</command>
+    </script>
+</inkscape-extension>
+"""
+
+
 def extension_toml(text: str) -> str:
     """crates/circlecut-pg/Cargo.toml with the crate's version (the extension's own workspace cannot
     inherit it): the version PostgreSQL's ALTER EXTENSION sees."""
@@ -282,6 +317,7 @@ def outputs(outdir: str) -> dict[str, str]:
     package = os.path.join(web, "package.json")
     with open(package, encoding="utf-8") as handle:
         files[package] = package_json(handle.read())
+    files[os.path.join(ROOT, "hosts", "inkscape", "circlecut_smooth.inx")] = inkscape_inx()
     extension = os.path.join(ROOT, "crates", "circlecut-pg", "Cargo.toml")
     with open(extension, encoding="utf-8") as handle:
         files[extension] = extension_toml(handle.read())
