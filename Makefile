@@ -15,7 +15,7 @@ NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.to
 PY_DIRS := python tests tools bench hosts
 
 .PHONY: demo test check test-rust test-python test-web web install vectors findings fuzz bench serve clean \
-	lint lint-rust lint-python lint-web fmt package docs postgres
+	lint lint-rust lint-python lint-web fmt package docs postgres qgis-plugin
 
 $(BIN)/maturin:
 	$(PYTHON) -m venv $(VENV)
@@ -72,7 +72,7 @@ $(PGRX):
 	cargo install --locked --quiet cargo-pgrx@0.18.1 --root target/tools
 
 target/pg/.installed: $(PGRX) $(PG_HEADERS) $(POSTGIS) $(PG_SOURCES)
-	@mkdir -p target/pgrx
+	@mkdir -p target/pgrx target/pg
 	@test -f target/pgrx/config.toml || $(PGRX_ENV) $(PGRX) pgrx init --pg15 $(PG_CONFIG) > /dev/null
 	cd crates/circlecut-pg && $(PGRX_ENV) ../../$(PGRX) pgrx package --pg-config $(PG_CONFIG) > $(abspath target/pg/package.log) 2>&1 \
 		|| { cat $(abspath target/pg/package.log); exit 1; }
@@ -88,8 +88,18 @@ postgres: target/pg/.installed
 	$(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq inkscape && \
 	echo "apt: inkscape installed in $$(( $$(date +%s) - start )) s (a host program, apart from the test time)"
 
+# QGIS, whose qgis_process runs the plugin's algorithms headless (Debian's packages).
+/usr/bin/qgis_process:
+	@start=$$(date +%s); \
+	$(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq qgis python3-qgis && \
+	echo "apt: qgis installed in $$(( $$(date +%s) - start )) s (a host program, apart from the test time)"
+
+# The QGIS plugin as a zip that carries the circlecut package (Plugins → Install from ZIP).
+qgis-plugin: $(VENV)/.native
+	$(BIN)/python tools/qgis_plugin.py out/circlecut-qgis.zip
+
 # Both cores: the tests are spread over one worker process per core.
-test-python: install $(POSTGIS) postgres /usr/bin/inkscape
+test-python: install $(POSTGIS) postgres /usr/bin/inkscape /usr/bin/qgis_process
 	$(BIN)/python -m pytest -n auto
 
 # The developer's loop: every suite, one case of each slow test, fewer hypothesis examples.

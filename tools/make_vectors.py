@@ -281,7 +281,8 @@ def inkscape_inx() -> str:
     </param>
     <param name="levels" type="int" min="0" max="10" gui-text="Levels:">4</param>
     <param name="tolerance" type="float" min="0" max="1000" precision="4" gui-text="Tolerance (0: by levels):">0</param>
-    <param name="keep_corners" type="float" min="0" max="180" precision="1" gui-text="Keep corners of at least (degrees, 0: none):">0</param>
+    <param name="keep_corners" type="float" min="0" max="180" precision="1"
+           gui-text="Keep corners of at least (degrees, 0: none):">0</param>
     <param name="arcs" type="bool" gui-text="Arcs (needs a tolerance)">false</param>
     <effect needs-live-preview="true">
         <object-type>path</object-type>

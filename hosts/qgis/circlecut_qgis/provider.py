@@ -1,0 +1,263 @@
+"""The Processing provider ``circlecut`` and its algorithms ``circlecut:smooth`` and ``circlecut:arcs``.
+
+Every layer's features go to circlecut as one GeoJSON collection, so that borders the polygons share
+are smoothed once and stay shared (``topology``), and polygons stay valid; attributes, the CRS and
+the geometry type are kept."""
+
+import json
+
+from qgis.core import (
+    QgsFeature,
+    QgsFeatureSink,
+    QgsGeometry,
+    QgsProcessing,
+    QgsProcessingAlgorithm,
+    QgsProcessingException,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterEnum,
+    QgsProcessingParameterFeatureSink,
+    QgsProcessingParameterFeatureSource,
+    QgsProcessingParameterNumber,
+    QgsProcessingProvider,
+    QgsWkbTypes,
+)
+
+try:
+    import circlecut
+    from circlecut.formats import wkt
+except ImportError:  # said in the algorithm's error, where a user sees it
+    circlecut = None
+
+NAMES = [s["name"] for s in circlecut.schemes()] if circlecut else ["lian4"]
+DEFAULT = NAMES.index("lian4") if "lian4" in NAMES else 0
+
+
+def _require():
+    if circlecut is None:
+        raise QgsProcessingException(
+            "the circlecut package is missing: reinstall the plugin from its zip (it carries the package), "
+            "or install circlecut for QGIS's Python"
+        )
+
+
+class _Base(QgsProcessingAlgorithm):
+    INPUT, SCHEME, LEVELS, TOLERANCE, KEEP_CORNERS, TOPOLOGY, OUTPUT = (
+        "INPUT",
+        "SCHEME",
+        "LEVELS",
+        "TOLERANCE",
+        "KEEP_CORNERS",
+        "TOPOLOGY",
+        "OUTPUT",
+    )
+
+    def group(self):
+        return "Smoothing"
+
+    def groupId(self):
+        return "smoothing"
+
+    def createInstance(self):
+        return type(self)()
+
+    def add_common(self, levels=True):
+        self.addParameter(
+            QgsProcessingParameterFeatureSource(
+                self.INPUT, "Input layer", [QgsProcessing.TypeVectorLine, QgsProcessing.TypeVectorPolygon]
+            )
+        )
+        self.addParameter(QgsProcessingParameterEnum(self.SCHEME, "Scheme", options=NAMES, defaultValue=DEFAULT))
+        if levels:
+            self.addParameter(
+                QgsProcessingParameterNumber(
+                    self.LEVELS, "Levels", QgsProcessingParameterNumber.Integer, 3, False, 0, 12
+                )
+            )
+        self.addParameter(
+            QgsProcessingParameterNumber(
+                self.TOLERANCE,
+                "Tolerance to the limit curve (0: by levels)" if levels else "Tolerance to the limit curve",
+                QgsProcessingParameterNumber.Double,
+                0.0 if levels else 0.001,
+                False,
+                0.0,
+            )
+        )
+        self.addParameter(
+            QgsProcessingParameterNumber(
+                self.KEEP_CORNERS,
+                "Keep corners of at least (degrees, 0: none)",
+                QgsProcessingParameterNumber.Double,
+                0.0,
+                False,
+                0.0,
+                180.0,
+            )
+        )
+        self.addParameter(QgsProcessingParameterBoolean(self.TOPOLOGY, "Keep shared borders shared", True))
+
+    def settings(self, parameters, context, levels=True):
+        chosen = {"topology": self.parameterAsBool(parameters, self.TOPOLOGY, context)}
+        tolerance = self.parameterAsDouble(parameters, self.TOLERANCE, context)
+        if tolerance > 0:
+            chosen["tolerance"] = tolerance
+        elif levels:
+            chosen["levels"] = self.parameterAsInt(parameters, self.LEVELS, context)
+        corners = self.parameterAsDouble(parameters, self.KEEP_CORNERS, context)
+        if corners > 0:
+            chosen["keep_corners"] = corners
+        return NAMES[self.parameterAsEnum(parameters, self.SCHEME, context)], chosen
+
+    def collection(self, source):
+        features = list(source.getFeatures())
+
+        def geometry(feature):
+            return json.loads(feature.geometry().asJson(17)) if feature.hasGeometry() else None
+
+        data = {
+            "type": "FeatureCollection",
+            "features": [{"type": "Feature", "properties": {}, "geometry": geometry(f)} for f in features],
+        }
+        return features, data
+
+
+class SmoothAlgorithm(_Base):
+    def name(self):
+        return "smooth"
+
+    def displayName(self):
+        return "Smooth (circlecut)"
+
+    def shortHelpString(self):
+        return (
+            "Smooths lines and polygons by subdivision: lian4 (a tangential polygon becomes its incircle), Chaikin "
+            "and the other schemes of circlecut, by levels or within a tolerance of the limit curve. Borders that "
+            "polygons share stay shared; polygons stay valid; attributes and the CRS are kept."
+        )
+
+    def initAlgorithm(self, config=None):
+        self.add_common()
+        self.addParameter(QgsProcessingParameterFeatureSink(self.OUTPUT, "Smoothed"))
+
+    def processAlgorithm(self, parameters, context, feedback):
+        _require()
+        source = self.parameterAsSource(parameters, self.INPUT, context)
+        scheme, chosen = self.settings(parameters, context)
+        features, data = self.collection(source)
+        try:
+            smoothed = circlecut.smooth(data, scheme, **chosen)
+        except circlecut.InputError as error:
+            raise QgsProcessingException(str(error)) from None
+        sink, dest = self.parameterAsSink(
+            parameters, self.OUTPUT, context, source.fields(), source.wkbType(), source.sourceCrs()
+        )
+        for feature, new in zip(features, smoothed["features"]):
+            out = QgsFeature(feature)
+            if new["geometry"] is not None:
+                geometry = QgsGeometry.fromWkt(_wkt(new["geometry"]))
+                if QgsWkbTypes.isMultiType(source.wkbType()):
+                    geometry.convertToMultiType()
+                out.setGeometry(geometry)
+            sink.addFeature(out, QgsFeatureSink.FastInsert)
+            if feedback.isCanceled():
+                break
+        return {self.OUTPUT: dest}
+
+
+def _ring(points):
+    return "(" + ", ".join(f"{x!r} {y!r}" for x, y, *_ in points) + ")"
+
+
+def _wkt(geometry):
+    """GeoJSON lines and polygons as WKT, every coordinate exactly."""
+    kind, c = geometry["type"], geometry["coordinates"]
+    if kind == "LineString":
+        return f"LINESTRING{_ring(c)}"
+    if kind == "MultiLineString":
+        return "MULTILINESTRING(" + ", ".join(_ring(line) for line in c) + ")"
+    if kind == "Polygon":
+        return "POLYGON(" + ", ".join(_ring(r) for r in c) + ")"
+    if kind == "MultiPolygon":
+        return "MULTIPOLYGON(" + ", ".join("(" + ", ".join(_ring(r) for r in p) + ")" for p in c) + ")"
+    raise QgsProcessingException(f"circlecut smooths lines and polygons, not {kind}")
+
+
+class ArcsAlgorithm(_Base):
+    def name(self):
+        return "arcs"
+
+    def displayName(self):
+        return "Smooth into arcs (circlecut)"
+
+    def shortHelpString(self):
+        return (
+            "The limit curve of every line and ring as circular arcs and segments within the tolerance: curved "
+            "geometries (CircularString, CompoundCurve, CurvePolygon), for CAD and CAM."
+        )
+
+    def initAlgorithm(self, config=None):
+        self.add_common(levels=False)
+        self.addParameter(QgsProcessingParameterFeatureSink(self.OUTPUT, "Arcs"))
+
+    def processAlgorithm(self, parameters, context, feedback):
+        _require()
+        source = self.parameterAsSource(parameters, self.INPUT, context)
+        scheme, chosen = self.settings(parameters, context, levels=False)
+        if "tolerance" not in chosen:
+            raise QgsProcessingException("arcs need a tolerance: the distance they may keep from the limit curve")
+        chosen.pop("topology")
+        features, _ = self.collection(source)
+        curved = QgsWkbTypes.curveType(QgsWkbTypes.flatType(source.wkbType()))
+        if QgsWkbTypes.isMultiType(source.wkbType()):
+            curved = QgsWkbTypes.multiType(curved)
+        sink, dest = self.parameterAsSink(parameters, self.OUTPUT, context, source.fields(), curved, source.sourceCrs())
+        chosen_scheme = circlecut.scheme(scheme)
+        for feature in features:
+            out = QgsFeature(feature)
+            if feature.hasGeometry():
+                try:
+                    out.setGeometry(QgsGeometry.fromWkt(_arcs_wkt(feature.geometry(), chosen_scheme, chosen)))
+                except circlecut.InputError as error:
+                    raise QgsProcessingException(f"feature {feature.id()}: {error}") from None
+            sink.addFeature(out, QgsFeatureSink.FastInsert)
+        return {self.OUTPUT: dest}
+
+
+def _arcs_wkt(geometry, scheme, chosen):
+    """Every part's lines and rings as arcs, as curved WKT (circlecut's WKT writer)."""
+    import numpy as np
+
+    tolerance = chosen["tolerance"]
+    rest = {k: v for k, v in chosen.items() if k != "tolerance"}
+
+    def curve(points, closed):
+        p = np.array([[q.x(), q.y()] for q in points])
+        spline = scheme.arcs(p[:-1] if closed else p, tolerance, closed, **rest)
+        if len(spline):
+            return wkt._curve_text(spline)
+        return "(" + ", ".join(f"{x!r} {y!r}" for x, y in p.tolist()) + ")"  # no arcs: as it was
+
+    if geometry.type() == QgsWkbTypes.LineGeometry:
+        lines = geometry.asMultiPolyline() if geometry.isMultipart() else [geometry.asPolyline()]
+        parts = [curve(line, False) for line in lines]
+        if geometry.isMultipart():
+            return f"MULTICURVE({', '.join(parts)})"
+        return f"LINESTRING{parts[0]}" if parts[0].startswith("(") else parts[0]
+    polygons = geometry.asMultiPolygon() if geometry.isMultipart() else [geometry.asPolygon()]
+    parts = ["CURVEPOLYGON(" + ", ".join(curve(ring, True) for ring in polygon) + ")" for polygon in polygons]
+    return f"MULTISURFACE({', '.join(parts)})" if geometry.isMultipart() else parts[0]
+
+
+class CirclecutProvider(QgsProcessingProvider):
+    def id(self):
+        return "circlecut"
+
+    def name(self):
+        return "circlecut"
+
+    def longName(self):
+        return f"circlecut {circlecut.__version__ if circlecut else ''}".strip()
+
+    def loadAlgorithms(self):
+        self.addAlgorithm(SmoothAlgorithm())
+        self.addAlgorithm(ArcsAlgorithm())
