@@ -114,3 +114,53 @@ def test_bad_settings_fail_with_the_library_s_message(qgis, tmp_path):
     _, source = countries(tmp_path)
     done = qgis("run", "circlecut:arcs", "--", f"INPUT={source}", "TOLERANCE=0", f"OUTPUT={tmp_path / 'x.gpkg'}")
     assert done.returncode != 0 and "need a tolerance" in done.stdout + done.stderr
+
+
+RENDER = """
+import os
+import sys
+from qgis.core import QgsApplication, QgsVectorLayer, QgsMapSettings, QgsMapRendererSequentialJob, QgsRectangle
+from qgis.core import QgsFillSymbol
+from qgis.PyQt.QtCore import QSize
+from qgis.PyQt.QtGui import QColor
+
+app = QgsApplication([], False)
+app.initQgis()
+before = QgsVectorLayer(sys.argv[1], "before", "ogr")
+after = QgsVectorLayer(sys.argv[2], "after", "ogr")
+grey = {"color": "0,0,0,0", "outline_color": "150,150,150", "outline_style": "dash"}
+red = {"color": "255,235,205,180", "outline_color": "198,40,40", "outline_width": "0.5"}
+before.renderer().setSymbol(QgsFillSymbol.createSimple(grey))
+after.renderer().setSymbol(QgsFillSymbol.createSimple(red))
+settings = QgsMapSettings()
+settings.setLayers([before, after])
+settings.setBackgroundColor(QColor(255, 255, 255))
+settings.setOutputSize(QSize(900, 600))
+settings.setExtent(QgsRectangle(-12, 35, 30, 60))
+job = QgsMapRendererSequentialJob(settings)
+job.start()
+job.waitForFinished()
+ok = job.renderedImage().save(sys.argv[3], "png")
+os._exit(0 if ok else 1)  # QGIS 3.22's exitQgis() can crash on the way out, after the work is done
+"""
+
+
+def test_qgis_draws_the_smoothed_map(qgis, tmp_path):
+    """QGIS's own renderer draws Europe before (grey) and after (red) circlecut:smooth
+    (out/qgis-map.png; docs/qgis.png after review)."""
+    _, source = countries(tmp_path)
+    target = tmp_path / "smoothed.gpkg"
+    done = qgis("run", "circlecut:smooth", "--", f"INPUT={source}", "SCHEME=4", "LEVELS=3", f"OUTPUT={target}")
+    assert done.returncode == 0, done.stdout + done.stderr
+    picture = ROOT / "out" / "qgis-map.png"
+    picture.parent.mkdir(exist_ok=True)
+    picture.unlink(missing_ok=True)
+    env = {**os.environ, "QT_QPA_PLATFORM": "offscreen", "HOME": str(tmp_path), "PYTHONPATH": ""}
+    drawn = subprocess.run(
+        ["/usr/bin/python3", "-c", RENDER, str(source), str(target), str(picture)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
+    assert drawn.returncode == 0 and picture.stat().st_size > 20_000, drawn.stderr
