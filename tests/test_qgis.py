@@ -93,6 +93,27 @@ def test_smooth_keeps_attributes_crs_order_and_shared_borders_and_equals_the_lib
     assert len(neighbours) > 200 and kept == len(neighbours)
 
 
+def test_scheme_parameters_come_from_the_registry(qgis, tmp_path):
+    frame, source = countries(tmp_path)
+    target = tmp_path / "kappa.gpkg"
+    scheme = [s["name"] for s in circlecut.schemes()].index("lian4")
+    done = qgis(
+        "run", "circlecut:smooth", "--", f"INPUT={source}", f"SCHEME={scheme}", "LEVELS=2", "PARAM_KAPPA=0.5",
+        "PARAM_W=0.1", "TOPOLOGY=false", f"OUTPUT={target}",
+    )  # fmt: skip
+    assert done.returncode == 0, done.stdout + done.stderr
+    help_text = qgis("help", "circlecut:smooth").stdout
+    for info in circlecut.schemes():
+        for param in info["params"]:
+            assert f"PARAM_{param['name'].upper()}" in help_text
+    expected = circlecut.smooth(json.loads(frame.to_json()), "lian4", 2, kappa=0.5, topology=False)  # w: not lian4's
+    for got, want in zip(geopandas.read_file(target).geometry, expected["features"]):
+        want = shapely.geometry.shape(want["geometry"])
+        if want.geom_type == "Polygon":
+            want = shapely.MultiPolygon([want])
+        assert shapely.equals_exact(shapely.normalize(got), shapely.normalize(want), 1e-9)
+
+
 def test_arcs_write_curved_geometry(qgis, tmp_path):
     _, source = countries(tmp_path)
     target = tmp_path / "arcs.gpkg"

@@ -30,6 +30,12 @@ except ImportError:  # said in the algorithm's error, where a user sees it
 
 NAMES = [s["name"] for s in circlecut.schemes()] if circlecut else ["lian4"]
 DEFAULT = NAMES.index("lian4") if "lian4" in NAMES else 0
+# Every scheme parameter of the registry, once (w is dlg4's, lian3's and lian3b's): an optional
+# setting each, passed to the chosen scheme when it takes it.
+PARAMS = {}
+for _info in circlecut.schemes() if circlecut else []:
+    for _param in _info["params"]:
+        PARAMS.setdefault(_param["name"], {**_param, "schemes": []})["schemes"].append(_info["name"])
 
 
 def _require():
@@ -95,6 +101,11 @@ class _Base(QgsProcessingAlgorithm):
             )
         )
         self.addParameter(QgsProcessingParameterBoolean(self.TOPOLOGY, "Keep shared borders shared", True))
+        for name, param in PARAMS.items():
+            number = QgsProcessingParameterNumber
+            kind = number.Integer if param["range"]["integer"] else number.Double
+            label = f"{name} ({', '.join(param['schemes'])}; default {param['default']:g}): {param['doc']}"
+            self.addParameter(number(f"PARAM_{name.upper()}", label, kind, None, True))
 
     def settings(self, parameters, context, levels=True):
         chosen = {"topology": self.parameterAsBool(parameters, self.TOPOLOGY, context)}
@@ -106,7 +117,12 @@ class _Base(QgsProcessingAlgorithm):
         corners = self.parameterAsDouble(parameters, self.KEEP_CORNERS, context)
         if corners > 0:
             chosen["keep_corners"] = corners
-        return NAMES[self.parameterAsEnum(parameters, self.SCHEME, context)], chosen
+        scheme = NAMES[self.parameterAsEnum(parameters, self.SCHEME, context)]
+        for name, param in PARAMS.items():
+            key = f"PARAM_{name.upper()}"
+            if scheme in param["schemes"] and parameters.get(key) is not None:
+                chosen[name] = self.parameterAsDouble(parameters, key, context)
+        return scheme, chosen
 
     def collection(self, source):
         features = list(source.getFeatures())
