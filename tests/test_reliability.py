@@ -441,7 +441,14 @@ def test_ctrl_c_while_a_large_input_is_parsed_ends_the_command_at_once(tmp_path)
     source.write_text("[" + ",".join([curve] * 400_000) + "]")  # 27 MB
     main, terminal = pty.openpty()  # a terminal, so that the progress line shows the parse begin
     command = _command() + ["smooth", str(source), "-o", str(target)]
-    process = subprocess.Popen(command, stderr=terminal, stdout=subprocess.DEVNULL)
+    # As from a terminal: SIGINT not ignored. A background job, or a test runner's worker, starts its
+    # children with SIGINT ignored, and circlecut leaves an ignored SIGINT ignored.
+    process = subprocess.Popen(
+        command,
+        stderr=terminal,
+        stdout=subprocess.DEVNULL,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     os.close(terminal)
     seen = b""
     deadline = time.monotonic() + 60
