@@ -250,7 +250,7 @@ def _arcs_wkt(geometry, scheme, chosen):
         p = np.array([[q.x(), q.y()] for q in points])
         spline = scheme.arcs(p[:-1] if closed else p, tolerance, closed, **rest)
         if len(spline):
-            return wkt._curve_text(spline)
+            return wkt.curve_text(spline)
         return "(" + ", ".join(f"{x!r} {y!r}" for x, y in p.tolist()) + ")"  # no arcs: as it was
 
     if geometry.type() == QgsWkbTypes.LineGeometry:

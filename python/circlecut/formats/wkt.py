@@ -28,7 +28,7 @@ def read(text: str) -> Document:
     raise FormatError("WKT is written, not read: give curves (.json, .csv), a map (.geojson) or a drawing")
 
 
-def _curve_text(spline: Any) -> str:
+def curve_text(spline: Any) -> str:
     """An arc spline as a CIRCULARSTRING or a COMPOUNDCURVE of its straight and circular runs."""
     mids = spline.midpoints()
     ends = spline.ends.copy()
@@ -57,7 +57,7 @@ def fresh(curves: list[Curve]) -> str:
             raise FormatError(f"{curve.where or f'curve {index}'}: a point is not finite")
         spline = curve.arcs
         if spline is not None and len(spline):
-            text = _curve_text(spline)
+            text = curve_text(spline)
             lines.append(f"CURVEPOLYGON({text})" if spline.closed else text)
         elif curve.closed and len(points) >= 3:
             ring = np.vstack([points, points[:1]])
