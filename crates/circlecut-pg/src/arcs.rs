@@ -90,7 +90,8 @@ fn point(out: &mut Writer, p: Point) {
 
 /// A CIRCULARSTRING when every piece is an arc (each by its start, its midpoint and its end), else a
 /// COMPOUNDCURVE of its straight and circular runs; a closed curve ends exactly where it starts.
-fn write_curve(out: &mut Writer, pieces: &[Primitive], closed: bool) {
+/// `srid` goes on the outermost header.
+fn write_curve(out: &mut Writer, pieces: &[Primitive], closed: bool, srid: Option<i32>) {
     let start = pieces[0].start();
     let end_of = |k: usize| if closed && k + 1 == pieces.len() { start } else { pieces[k].end() };
     let is_arc = |p: &Primitive| matches!(p, Primitive::Arc { .. });
@@ -106,21 +107,21 @@ fn write_curve(out: &mut Writer, pieces: &[Primitive], closed: bool) {
         }
         run.push(end_of(k));
     }
-    let run_of = |out: &mut Writer, (arc, points): &(bool, Vec<Point>)| {
-        out.header(if *arc { CIRCULARSTRING } else { wkb::LINESTRING }, None);
+    let run_of = |out: &mut Writer, (arc, points): &(bool, Vec<Point>), srid: Option<i32>| {
+        out.header(if *arc { CIRCULARSTRING } else { wkb::LINESTRING }, srid);
         out.u32(points.len() as u32);
         for &p in points {
             point(out, p);
         }
     };
     if runs.len() == 1 && runs[0].0 {
-        run_of(out, &runs[0]);
+        run_of(out, &runs[0], srid);
         return;
     }
-    out.header(COMPOUNDCURVE, None);
+    out.header(COMPOUNDCURVE, srid);
     out.u32(runs.len() as u32);
     for run in &runs {
-        run_of(out, run);
+        run_of(out, run, None);
     }
 }
 
@@ -131,32 +132,24 @@ pub fn write_arcs<'a>(
     fitted: &mut impl Iterator<Item = &'a Vec<Primitive>>,
     out: &mut Writer,
 ) {
-    let header = |out: &mut Writer, kind: u32| {
-        let start = out.bytes.len();
-        out.header(kind, srid);
-        start
-    };
     match shape {
         Shape::LineString(line) if !line.is_empty() => {
             let pieces = fitted.next().map_or(&[][..], |p| p.as_slice());
             if pieces.is_empty() {
                 out.shape(shape, srid);
             } else {
-                // The curve's own header carries the SRID: rewrite it after.
-                let mut inner = Writer::default();
-                write_curve(&mut inner, pieces, false);
-                with_srid(out, &inner.bytes, srid);
+                write_curve(out, pieces, false, srid);
             }
         }
         Shape::Polygon(rings) => {
-            header(out, CURVEPOLYGON);
+            out.header(CURVEPOLYGON, srid);
             out.u32(rings.len() as u32);
             for ring in rings {
                 let pieces = fitted.next().map_or(&[][..], |p| p.as_slice());
                 if pieces.is_empty() {
                     out.shape(&Shape::LineString(ring.clone()), None);
                 } else {
-                    write_curve(out, pieces, true);
+                    write_curve(out, pieces, true, None);
                 }
             }
         }
@@ -166,7 +159,7 @@ pub fn write_arcs<'a>(
                 wkb::MULTIPOLYGON => MULTISURFACE,
                 other => other,
             };
-            header(out, kind);
+            out.header(kind, srid);
             out.u32(parts.len() as u32);
             for part in parts {
                 write_arcs(part, None, fitted, out);
@@ -174,13 +167,6 @@ pub fn write_arcs<'a>(
         }
         other => out.shape(other, srid),
     }
-}
-
-/// One geometry's WKB, its header given the SRID.
-fn with_srid(out: &mut Writer, inner: &[u8], srid: Option<i32>) {
-    let kind = u32::from_le_bytes([inner[1], inner[2], inner[3], inner[4]]);
-    out.header(kind, srid);
-    out.bytes.extend_from_slice(&inner[5..]);
 }
 
 /// Every curve of `geometry` (EWKB) as arcs within `tolerance` of its limit curve, as EWKB.
