@@ -68,9 +68,10 @@ $(PG_HEADERS):
 	$(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq postgresql-server-dev-15 libclang-dev && \
 	echo "apt: postgresql-server-dev-15 and libclang-dev installed in $$(( $$(date +%s) - start )) s (a host program's headers, apart from the test time)"
 
-# A debug build: cargo-pgrx only drives the build, and compiles in half the time unoptimised.
+# A debug build without debug info: cargo-pgrx only drives the build, and compiles in half the time
+# unoptimised (96 s here, against 120 s with debug info).
 $(PGRX):
-	cargo install --debug --locked --quiet cargo-pgrx@0.18.1 --root target/tools
+	CARGO_PROFILE_DEV_DEBUG=0 cargo install --debug --locked --quiet cargo-pgrx@0.18.1 --root target/tools
 
 target/pg/.installed: $(PGRX) $(PG_HEADERS) $(POSTGIS) $(PG_SOURCES)
 	@mkdir -p target/pgrx target/pg

@@ -4,6 +4,8 @@ own code: reference geometry, reference rules, and the tests' tolerances (all he
 from __future__ import annotations
 
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 
@@ -138,20 +140,96 @@ def literal_construction(prev, p, q, nxt):
     return cut(p, e).astype(float), cut(q, -e).astype(float)
 
 
-#: The linear masks as docs/schemes.md §2 writes them: (vertex slots, [slot masks as {offset: weight}]).
-SPEC_MASKS = {
-    "chaikin": (0, [{0: 3 / 4, 1: 1 / 4}, {0: 1 / 4, 1: 3 / 4}]),
-    "dlg4": (1, [{0: 1.0}, {-1: -1 / 16, 0: 9 / 16, 1: 9 / 16, 2: -1 / 16}]),
-    "quintic": (1, [{-1: 3 / 16, 0: 5 / 8, 1: 3 / 16}, {-1: 1 / 32, 0: 15 / 32, 1: 15 / 32, 2: 1 / 32}]),
-    "quartic3": (
-        1,
-        [
-            {-1: 5 / 27, 0: 17 / 27, 1: 5 / 27},
-            {-1: 5 / 81, 0: 5 / 9, 1: 10 / 27, 2: 1 / 81},
-            {-1: 1 / 81, 0: 10 / 27, 1: 5 / 9, 2: 5 / 81},
-        ],
-    ),
-}
+def registry_masks(name: str) -> tuple[int, list[dict[int, float]]]:
+    """A linear scheme's masks as its registry entry gives them, at its parameters' defaults:
+    (vertex slots, [slot masks as {offset: weight}]); a weight is ``a + b·w`` for its parameter ``w``."""
+    info = REGISTRY[name]
+    w = info["params"][0]["default"] if info["params"] else 0.0
+    return info["vertex_slots"], [{int(o): a + b * w for o, a, b in slot} for slot in info["masks"]]
+
+
+def doc_masks() -> dict[str, tuple[int, list[dict[int, float]]]]:
+    """The linear masks as docs/schemes.md §2's table writes them, parsed from its formulas
+    (``3/16 P_{k−1} + 5/8 P_k``, ``−w(P_{k−1} + P_{k+2}) + (½ + w)(P_k + P_{k+1})``, …), with each
+    parameter at the default the row states: the contract, read independently of the code."""
+    text = (Path(__file__).parents[1] / "docs" / "schemes.md").read_text()
+    section = text.split("## 2. Linear schemes")[1].split("\n## ")[0]
+    out = {}
+    for row in re.findall(r"^\| `(\w+)` (.*)$", section, re.M):
+        name, rest = row
+        cells = [c.strip() for c in rest.split("|")]
+        # cells: name's tail (equations, parameter and its default), vertex slot, edge slots, limit
+        default = re.search(r"tension `(\w)`, default (\d+)/(\d+)", cells[0])
+        params = {default[1]: int(default[2]) / int(default[3])} if default else {}
+        vertex = [] if cells[1] == "none" else re.findall(r"`([^`]+)`", cells[1])
+        edges = re.findall(r"`([^`]+)`", cells[2])
+        out[name] = (len(vertex), [_linear_form(f, params) for f in vertex + edges])
+    return out
+
+
+_FRACTIONS = {"¼": 0.25, "½": 0.5, "¾": 0.75}
+_TOKEN = re.compile(r"\s*(\d+/\d+|\d+|[¼½¾]|[a-z]|P_k|P_\{k[−+]\d\}|[()+−])")
+
+
+def _linear_form(formula: str, params: dict[str, float]) -> dict[int, float]:
+    """``formula``, a weighted sum of ``P_{k+o}``, as {o: weight} (a scalar is the key None)."""
+    tokens = _TOKEN.findall(formula)
+    assert "".join(tokens) == formula.replace(" ", ""), f"unparsed: {formula!r}"
+    at = 0
+
+    def peek() -> str | None:
+        return tokens[at] if at < len(tokens) else None
+
+    def take() -> str:
+        nonlocal at
+        at += 1
+        return tokens[at - 1]
+
+    def add(a: dict, b: dict, sign: float = 1.0) -> dict:
+        return {k: a.get(k, 0.0) + sign * b.get(k, 0.0) for k in a.keys() | b.keys()}
+
+    def times(a: dict, b: dict) -> dict:
+        scalar, other = (a, b) if set(a) == {None} else (b, a)
+        assert set(scalar) == {None}, f"a product of two points in {formula!r}"
+        return {k: scalar[None] * v for k, v in other.items()}
+
+    def factor() -> dict:
+        token = take()
+        if token == "(":
+            inner = expression()
+            assert take() == ")"
+            return inner
+        if token == "P_k":
+            return {0: 1.0}
+        if token.startswith("P_{"):
+            return {int(token[4:-1].replace("−", "-")): 1.0}
+        if token in _FRACTIONS:
+            return {None: _FRACTIONS[token]}
+        if token in params:
+            return {None: params[token]}
+        numerator, _, denominator = token.partition("/")
+        return {None: int(numerator) / int(denominator or 1)}
+
+    def term() -> dict:
+        sign = 1.0
+        if peek() == "−":
+            take()
+            sign = -1.0
+        value = factor()
+        while peek() not in (None, "+", "−", ")"):
+            value = times(value, factor())
+        return {k: sign * v for k, v in value.items()}
+
+    def expression() -> dict:
+        value = term()
+        while peek() in ("+", "−"):
+            sign = -1.0 if take() == "−" else 1.0
+            value = add(value, term(), sign)
+        return value
+
+    form = expression()
+    assert at == len(tokens) and None not in form, f"not a weighted sum of points: {formula!r}"
+    return form
 
 
 def convolve(points, vertex_slots, masks, closed=True, keep_ends=True):

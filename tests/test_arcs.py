@@ -32,17 +32,47 @@ def _both_ways(spline: ArcSpline, curve: np.ndarray, closed: bool) -> float:
 
 
 def _polyline_distance(points: np.ndarray, line: np.ndarray, closed: bool) -> np.ndarray:
-    a = line
+    """Each point's distance to the polyline ``line`` (closed: with its closing segment), exactly.
+
+    The candidates of a point are the segments whose boxes come within ``reach`` of it (an R-tree
+    of the boxes); a segment outside is farther than its box, so once a point's nearest candidate
+    lies within ``reach`` no other segment is nearer. ``reach`` starts at twice the typical segment
+    and grows for the points that found none within it."""
+    import shapely
+
+    a = line if closed else line[:-1]
     b = np.roll(line, -1, 0) if closed else line[1:]
-    a = a if closed else line[:-1]
     best = np.full(len(points), np.inf)
-    for start in range(0, len(a), 2048):
-        pa, pb = a[start : start + 2048], b[start : start + 2048]
-        e = pb - pa
-        t = np.clip(((points[:, None] - pa[None]) * e[None]).sum(-1) / np.maximum((e * e).sum(-1), 1e-300), 0, 1)
-        near = pa[None] + t[..., None] * e[None]
-        best = np.minimum(best, np.hypot(*(points[:, None] - near).transpose(2, 0, 1)).min(1))
+    if not len(a) or not len(points):
+        return best
+    e = b - a
+    reach = max(2 * float(np.median(np.hypot(*e.T))), 1e-300)
+    low, high = np.minimum(a, b), np.maximum(a, b)
+    tree = shapely.STRtree(shapely.box(low[:, 0], low[:, 1], high[:, 0], high[:, 1]))
+    todo = np.arange(len(points))
+    while todo.size:
+        which, segment = tree.query(shapely.points(points[todo]), predicate="dwithin", distance=reach)
+        p, pa, pe = points[todo[which]], a[segment], e[segment]
+        t = np.clip(((p - pa) * pe).sum(-1) / np.maximum((pe * pe).sum(-1), 1e-300), 0, 1)
+        np.minimum.at(best, todo[which], np.hypot(*(p - (pa + t[:, None] * pe)).T))
+        todo = todo[~(best[todo] <= reach)]
+        reach *= 4
     return best
+
+
+def test_the_polyline_distance_of_these_tests_is_the_brute_force_one():
+    rng = np.random.default_rng(3)
+    for k in range(60):
+        line = np.cumsum(rng.normal(size=(int(rng.integers(3, 60)), 2)), 0)
+        if k % 3 == 0:
+            line = np.round(line)  # axis-parallel and repeated points: boxes of no width
+        points = rng.normal(size=(int(rng.integers(1, 80)), 2)) * 5
+        for closed in (True, False):
+            a, b = (line, np.roll(line, -1, 0)) if closed else (line[:-1], line[1:])
+            e = b - a
+            t = np.clip(((points[:, None] - a) * e).sum(-1) / np.maximum((e * e).sum(-1), 1e-300), 0, 1)
+            brute = np.hypot(*(points[:, None] - (a + t[..., None] * e)).transpose(2, 0, 1)).min(1)
+            assert np.abs(_polyline_distance(points, line, closed) - brute).max() <= 1e-12
 
 
 def _diameter(points: np.ndarray) -> float:
@@ -249,10 +279,10 @@ def test_arcs_a_controller_refuses_or_runs_away_on_are_written_as_lines():
     tiny = arc(flat[2:4], [flat[2] + 0.0012, flat[3]], 1.0)
     fine = arc(tiny[2:4], [tiny[2] + 5.0, tiny[3]], 0.5)
     spline = ArcSpline(np.array([flat, tiny, fine]), closed=False)
-    program = gcode.fresh([Curve(spline.sample(), False, arcs=spline)]).splitlines()
+    program = gcode.write_curves([Curve(spline.sample(), False, arcs=spline)]).splitlines()
     moves = [line.split()[0] for line in program if line.startswith(("G1 X", "G2", "G3"))]
     assert moves == ["G1", "G1", "G2" if fine[6] < 0 else "G3"], program
-    inches = gcode.fresh([Curve(spline.sample(), False, arcs=spline)], gcode.Machine(units="in")).splitlines()
+    inches = gcode.write_curves([Curve(spline.sample(), False, arcs=spline)], gcode.Machine(units="in")).splitlines()
     # 0.0012 in is above the 0.00005 in a controller takes: an arc in inches.
     assert [line.split()[0] for line in inches if line.startswith(("G1 X", "G2", "G3"))][1] in ("G2", "G3")
 

@@ -1,5 +1,5 @@
 """The README's examples are tests: every Python block runs, and its stdin CLI example works; the docs'
-tolerance table is the core's."""
+threshold table is the core's."""
 
 import json
 import re
@@ -74,13 +74,13 @@ def test_every_command_line_example_of_the_readme_runs(tmp_path):
     assert distance.min() >= radius * (1 - 1e-9) and distance.max() < radius * (1 + 2e-3)
 
 
-def test_the_tolerance_table_of_the_docs_is_the_core_s():
+def test_the_threshold_table_of_the_docs_is_the_core_s():
     text = (ROOT / "docs" / "schemes.md").read_text()
-    section = re.split(r"^## \d+\. Tolerances$", text, flags=re.M)[1]
+    section = re.split(r"^## \d+\. Thresholds$", text, flags=re.M)[1]
     table = dict(re.findall(r"^\| `([A-Z_]+)` \| ([^|]+) \|", section, re.M))
     spelled = {"2⁻²⁵⁰": 2.0**-250}
-    assert set(table) == set(circlecut.TOLERANCES)
-    for name, value in circlecut.TOLERANCES.items():
+    assert set(table) == set(circlecut.THRESHOLDS)
+    for name, value in circlecut.THRESHOLDS.items():
         written = table[name].strip()
         assert spelled.get(written) == value or float(written.replace(",", "")) == value, name
 

@@ -158,3 +158,39 @@ def test_a_wrong_argument_is_named_in_one_short_line(settings, error, message):
 def test_a_scheme_name_that_is_not_text_the_core_can_take_is_unknown_not_a_crash():
     with pytest.raises(circlecut.UnknownSchemeError, match=r'unknown scheme "\\ud800" \(known: chaikin'):
         circlecut.scheme("\ud800")
+
+
+def test_errors_are_data_and_their_message_is_rendered_from_it():
+    import pickle
+
+    coords = np.array([[0, 0], [1, 0], [0, 1], [0, 0], [2, 0], [np.inf, 1]], dtype=float)
+    with pytest.raises(circlecut.NonFiniteError) as caught:
+        circlecut.subdivide_many(coords, [0, 3, 6], "lian4", 1)
+    error = caught.value
+    # The core's fields, not text to parse: the kind, the curve, the point, and each value.
+    assert (error.kind, error.curve, error.index) == ("non_finite", 1, 2)
+    assert error.values == {"index": "2", "x": "inf", "y": "1"}
+    assert error.detail == "point 2 has a non-finite coordinate (inf, 1)"
+    assert str(error) == f"curve 1: {error.detail}"
+    # Placed anew by a caller, the detail and the values stay; no text is stripped or re-parsed.
+    placed = circlecut.errors.relabel(error, "feature 4: Polygon ring 0", 9)
+    assert str(placed) == f"feature 4: Polygon ring 0: {error.detail}" and placed.curve == 9
+    in_file = circlecut.errors.in_source(placed, "map.geojson")
+    assert str(in_file) == f"map.geojson: feature 4: Polygon ring 0: {error.detail}"
+    assert type(in_file) is circlecut.NonFiniteError and in_file.values == error.values
+    # Every field survives pickling (an error raised on a Dask worker).
+    again = pickle.loads(pickle.dumps(in_file))
+    assert (type(again), str(again), again.values, again.index) == (type(in_file), str(in_file), error.values, 2)
+
+
+def test_a_document_names_the_curve_by_its_label_once():
+    document = circlecut.formats.read(
+        '{"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 0]]}}',
+        "geojson",
+    )
+    document.curves[0].points = np.array([[0.0, 0.0], [np.nan, 0.0]])
+    with pytest.raises(circlecut.NonFiniteError) as caught:
+        circlecut.smooth_curves(document.curves, "lian4", 1)
+    message = str(caught.value)
+    assert message.count(document.curves[0].where) == 1 and "curve 0" not in message, message
+    assert caught.value.index == 1

@@ -29,7 +29,7 @@ def load(fmt, text):
 
 
 def render(fmt, curves):
-    return formats.FORMATS[fmt].fresh(curves, formats.WriteSettings())
+    return formats.FORMATS[fmt].write_curves(curves, formats.WriteSettings())
 
 
 EXE = Path(sys.executable).with_name("circlecut")

@@ -31,8 +31,10 @@ def test_every_core_error_kind_has_its_class():
     kinds = [kind for kind, _ in _native.error_templates() if kind != "curve"]
     assert sorted(kinds) == sorted(errors.KINDS)
     for kind in kinds:
-        made = errors.from_core(kind, "message", 3, 7)
+        made = errors.from_core(kind, "a {thing} at {where}", {"thing": "problem", "where": "x"}, 3, 7)
         assert (made.kind, made.index, made.curve) == (kind, 3, 7)
+        assert (made.detail, str(made)) == ("a problem at x", "curve 7: a problem at x")
+        assert made.values == {"thing": "problem", "where": "x"}
         assert isinstance(made, errors.InputError) or kind in ("allocation", "interrupted")
     assert issubclass(errors.AllocationError, MemoryError)
     assert not issubclass(errors.InternalError, ValueError)
@@ -104,9 +106,9 @@ LAYERS = [
         "circlecut.accuracy",
         "circlecut.corners",
         "circlecut.pipeline",
-        "circlecut.schemes",
+        "circlecut.subdivision",
         "circlecut.api",
-        "circlecut.arcgraph",
+        "circlecut.bordergraph",
         "circlecut.arcs",
         "circlecut.document",
     },
@@ -135,4 +137,70 @@ def test_imports_go_down_the_layers():
 def test_formats_only_convert():
     for path in (PACKAGE / "formats").glob("*.py"):
         imported = _imports(path)
-        assert not {"circlecut.api", "circlecut.pipeline", "circlecut.schemes"} & imported, path.name
+        assert not {"circlecut.api", "circlecut.pipeline", "circlecut.subdivision"} & imported, path.name
+
+
+CORE = ROOT / "crates" / "circlecut" / "src"
+
+
+def _core_module(path: Path) -> str:
+    """The core's top-level module a file belongs to (``rules`` for ``rules/lian4.rs``)."""
+    parts = path.relative_to(CORE).with_suffix("").parts
+    return parts[0]
+
+
+def _core_uses() -> dict[str, set[str]]:
+    """Per top-level module of the core, the other modules its shipped code (not its unit tests,
+    not its comments) uses: through ``crate::module`` paths and through the names lib.rs re-exports."""
+    lib = (CORE / "lib.rs").read_text()
+    exported = {}
+    for module, names in re.findall(r"^pub use (\w+)(?:::\w+)*::\{?([^;}]*)\}?;", lib, re.M | re.S):
+        for name in re.findall(r"\w+", names):
+            exported[name] = module
+    modules = {_core_module(p) for p in CORE.rglob("*.rs")} - {"lib"}
+    uses: dict[str, set[str]] = {m: set() for m in modules}
+    for path in CORE.rglob("*.rs"):
+        module = _core_module(path)
+        if module == "lib":
+            continue
+        code = re.split(r"\n#\[cfg\(test\)\]\n(?:pub\(crate\) )?mod tests", path.read_text())[0]
+        code = "\n".join(line for line in code.splitlines() if not line.lstrip().startswith("//"))
+        found = set(re.findall(r"\bcrate::(\w+)", code))
+        for group in re.findall(r"\buse crate::\{([^;]*)\};", code, re.S):
+            found |= set(re.findall(r"(?<![:\w])(\w+)", group))
+        named = {exported.get(name, name) for name in found}
+        uses[module] |= {m for m in named if m in modules and m != module}
+    return uses
+
+
+def _dependency_rows() -> list[tuple[set[str], set[str] | None]]:
+    """CONTRIBUTING's rows for the core: (its modules, the modules it may use; None: any)."""
+    text = (ROOT / "CONTRIBUTING.md").read_text()
+    rows = []
+    for first, may_use in re.findall(r"^\| (`crates/circlecut/src/[^|]*) \| [^|]* \| ([^|]*) \|$", text, re.M):
+        folder = re.match(r"`crates/circlecut/src/(\w*)/?`", first)
+        listed = set(re.findall(r"`(\w+)\.rs`", first))
+        modules = listed | ({folder[1]} if folder and folder[1] else set())
+        if "(the rest)" in first:
+            modules = {"*"}
+        rows.append((modules, None if "everything" in may_use else set(re.findall(r"`(\w+)`", may_use))))
+    return rows
+
+
+def test_the_core_uses_only_what_contributing_says():
+    rows = _dependency_rows()
+    assert len(rows) >= 5, "CONTRIBUTING.md's table has the core's rows"
+    placed = set().union(*(m for m, _ in rows)) - {"*"}
+    wrong = []
+    for module, used in sorted(_core_uses().items()):
+        row = next((r for r in rows if module in r[0]), None) or next(r for r in rows if "*" in r[0])
+        modules, allowed = row
+        if allowed is None:
+            # The rest may use anything but may not be used by the rows below it.
+            continue
+        for target in sorted(used - modules - allowed):
+            wrong.append(f"{module} uses {target}")
+    for modules, allowed in rows:
+        for target in (allowed or set()) - placed:
+            wrong.append(f"CONTRIBUTING lets {sorted(modules)} use {target}, which has no row of its own")
+    assert wrong == []

@@ -7,6 +7,9 @@ no polygon gains an invalid edge), valid polygons still valid, lines still simpl
 small under a tolerance, and drawings that still look like themselves.
 """
 
+import copy
+import dataclasses
+import functools
 import json
 
 import numpy as np
@@ -75,7 +78,7 @@ def test_countries_by_tolerance_keep_their_borders_and_stay_small(world110, name
         # level the bound asks for is past the point budget first. A budget of 2 million points: the
         # default 50 million is reached too, after about 2 minutes of levels (lian3, measured).
         unsettled = (circlecut.NotSettlingError, circlecut.GoalOverBudgetError)
-        with pytest.raises(unsettled, match=r"\(arc \d+\): tolerance (0.05 )?is not reached"):
+        with pytest.raises(unsettled, match=r"\(border \d+\): tolerance (0.05 )?is not reached"):
             circlecut.smooth(world110[0], name, tolerance=0.05, max_points=2_000_000)
         return
     out = _check(world110, scheme=name, tolerance=0.05)
@@ -222,18 +225,26 @@ def test_tolerance_gives_few_points_within_it_of_the_limit_on_real_arcs():
 
 @pytest.fixture(scope="module")
 def icons():
-    """Every icon's name and text, with svgelements' outline of the original (computed once)."""
-    return [(path.name, path.read_text(), realdata.outline(path.read_text())) for path in realdata.icons()]
+    """Every icon's name and text."""
+    return [(path.name, path.read_text()) for path in realdata.icons()]
+
+
+@functools.cache
+def _icon_as_read(text):
+    """circlecut's reading of an icon and its curves as lines, read once per test process (the tests
+    below smooth copies of its curves)."""
+    from circlecut import formats
+
+    document = formats.read(text, "svg")
+    return document, shapely.MultiLineString([_ring(c) for c in document.curves]) if document.curves else None
 
 
 def test_icons_are_read_and_written_within_the_flattening_tolerance(icons):
     """circlecut's reading of each icon, written back as paths and read by svgelements, lies within the
     flattening tolerance (1/1000 of the 16 × 16 viewBox's diagonal) of svgelements' reading of it."""
-    from circlecut import formats
-
     worst = max(
-        (realdata.hausdorff(realdata.outline(formats.read(text, "svg").write()), original), name)
-        for name, text, original in icons
+        (realdata.hausdorff(realdata.outline(_icon_as_read(text)[0].write()), realdata.outline(text)), name)
+        for name, text in icons
     )
     assert len(icons) > 2000 // realdata.SAMPLE
     assert worst[0] <= 1.02e-3 * 16 * np.sqrt(2), worst
@@ -243,14 +254,13 @@ def _smoothing_errors(icons, **settings):
     """Per icon: how far the smoothed curves lie from the curves as read (both in drawing units), as a
     fraction of the icon's 16 units. With the test above, the distance to the original outline is at
     most this plus the flattening tolerance, 1.4e-3 of 16."""
-    from circlecut import formats
-
     errors = []
-    for name, text, _ in icons:
-        document = formats.read(text, "svg")
-        if not document.curves:
+    for name, text in icons:
+        read, before = _icon_as_read(text)
+        if before is None:
             continue
-        before = shapely.MultiLineString([_ring(c) for c in document.curves])
+        document = copy.copy(read)
+        document.curves = [dataclasses.replace(c) for c in read.curves]
         circlecut.smooth(document, **settings)
         after = shapely.MultiLineString([_ring(c) for c in document.curves])
         errors.append((realdata.hausdorff(after, before) / 16, name))

@@ -124,7 +124,7 @@ def test_counts_beyond_the_core_word_are_typed_errors_or_no_limit():
 
 
 def test_a_tolerance_finer_than_float64_shows_is_refused_at_once():
-    finest = circlecut.TOLERANCES["FINEST_TOLERANCE"]
+    finest = circlecut.THRESHOLDS["FINEST_TOLERANCE"]
     big = np.array(SQUARE) * 1e6
     with pytest.raises(circlecut.errors.BadValueError, match=r"tolerance 1e-08 is finer than float64 can show"):
         circlecut.subdivide(big, "lian4", tolerance=1e-8)

@@ -16,10 +16,11 @@ from support import (
     PAIR_DEGREE,
     ROUNDING,
     SCHEMES,
-    SPEC_MASKS,
     VERTEX_SLOTS,
     convolve,
+    doc_masks,
     lian4_weights_paper,
+    registry_masks,
     regular,
     turn_sines,
 )
@@ -33,7 +34,7 @@ polygons = st.lists(st.tuples(coordinate, coordinate), min_size=3, max_size=9).m
 @settings(max_examples=25, deadline=None)
 @given(p=polygons)
 def test_linear_schemes_are_their_mask_convolution(name, closed, keep_ends, p):
-    v, masks = SPEC_MASKS[name]
+    v, masks = registry_masks(name)
     expected = p
     for _ in range(3):
         expected = convolve(expected, v, masks, closed, keep_ends)
@@ -281,10 +282,6 @@ def test_registry_lists_every_scheme_with_its_metadata():
     assert list(infos) == SCHEMES
     assert infos["lian4"]["preserves"] == "incircle" and not infos["lian4"]["linear"]
     assert {p["name"]: p["default"] for p in infos["lian4"]["params"]} == {"kappa": 1.0, "eps": 1e-12}
-    assert [n for n, i in infos.items() if i["interpolating"]] == ["dlg4", "lian3", "sabin_dodgson"]
-    circumcircle = {"lian3", "lian3b", "sabin_dodgson", "circle_spline"}
-    assert {n for n, i in infos.items() if i["preserves"] == "circumcircle"} == circumcircle
-    assert {n for n, i in infos.items() if i["preserves"] == "incircle"} == {"lian4", "incircle_spline"}
     assert infos["quartic3"]["arity"] == 3 and infos["lian3"]["arity"] == 3
     for name, info in infos.items():
         scheme = circlecut.scheme(name)
@@ -294,6 +291,47 @@ def test_registry_lists_every_scheme_with_its_metadata():
     assert circlecut.scheme("lian4", kappa=0.5).info()["values"]["kappa"] == 0.5
     custom = circlecut.LinearScheme(2, [[(0, 0.75), (1, 0.25)], [(0, 0.25), (1, 0.75)]], name="mine").info()
     assert custom["name"] == "mine" and custom["linear"] and custom["rules"][1] == [(0, 0.25), (1, 0.75)]
+
+
+def test_the_registry_masks_are_the_docs_masks():
+    # Each linear scheme's entry (what the convolution test above replays) against docs/schemes.md §2.
+    written = doc_masks()
+    assert sorted(written) == sorted(LINEAR), "every linear scheme has its row in docs/schemes.md §2"
+    for name in LINEAR:
+        (v, masks), (doc_v, doc) = registry_masks(name), written[name]
+        assert v == doc_v, name
+        assert len(masks) == len(doc), name
+        for slot, doc_slot in zip(masks, doc):
+            assert {o for o, w in slot.items() if w} == {o for o, w in doc_slot.items() if w}, name
+            assert all(abs(slot.get(o, 0.0) - w) < 1e-15 for o, w in doc_slot.items()), name
+
+
+# A convex pentagon with no incircle and no circumcircle; points of the unit circle at uneven angles
+# (no gap of 160° or more, which sabin_dodgson's caveat excludes); the 3-4-5 triangle, whose incircle
+# has centre (1, 1) and radius 1.
+PENTAGON = np.array([[0.0, 0.0], [3.0, -0.5], [4.5, 1.5], [2.5, 3.5], [-0.5, 2.0]])
+_DEGREES = np.radians([0.0, 50.0, 130.0, 200.0, 290.0])
+ON_UNIT_CIRCLE = np.column_stack([np.cos(_DEGREES), np.sin(_DEGREES)])
+TRIANGLE = np.array([[0.0, 0.0], [4.0, 0.0], [0.0, 3.0]])
+
+
+@pytest.mark.parametrize("name", SCHEMES)
+def test_a_scheme_interpolates_exactly_when_its_entry_says_so(name):
+    curve = circlecut.subdivide(PENTAGON, name, 3)
+    gaps = [float(np.hypot(*(curve - p).T).min()) for p in PENTAGON]
+    if circlecut.scheme(name).interpolating:
+        assert max(gaps) < 1e-12
+    else:
+        assert max(gaps) > 1e-3
+
+
+@pytest.mark.parametrize("name", SCHEMES)
+def test_a_scheme_keeps_circles_exactly_as_its_entry_says(name):
+    preserves = next(i["preserves"] for i in circlecut.schemes() if i["name"] == name)
+    on_circle = np.hypot(*circlecut.subdivide(ON_UNIT_CIRCLE, name, 5).T)
+    toward_incircle = np.hypot(*(circlecut.subdivide(TRIANGLE, name, 8) - 1.0).T) - 1.0
+    assert (np.abs(on_circle - 1).max() < 1e-9) == (preserves == "circumcircle"), np.abs(on_circle - 1).max()
+    assert (np.abs(toward_incircle).max() < 1e-3) == (preserves == "incircle"), np.abs(toward_incircle).max()
 
 
 def test_schemes_are_immutable_and_with_params_makes_a_new_one():

@@ -172,7 +172,7 @@ export const VERSION = {json.dumps(circlecut.__version__)};
 
 export const SCHEMES: readonly SchemeInfo[] = {_ts(schemes, camel=True)};
 
-export const TOLERANCES = {_ts(circlecut.TOLERANCES)} as const;
+export const THRESHOLDS = {_ts(circlecut.THRESHOLDS)} as const;
 
 /** Every error kind of the core and its message: `{{field}}` stands for the field's text. */
 export const MESSAGES = {_ts(templates)} as const;

@@ -23,7 +23,7 @@ The API (each has its own ``help``):
 - Errors: ``InputError`` (a ``ValueError``) and one subclass per kind of problem, in
   ``circlecut.errors``; ``MissingDependencyError`` for an optional extra; ``InternalError``.
 
-The package, bottom to top: ``errors``; the native core (``_native``); ``options``, ``schemes``,
+The package, bottom to top: ``errors``; the native core (``_native``); ``options``, ``subdivision``,
 ``pipeline`` and ``api`` (arrays in, arrays out); ``document``, ``formats`` and ``integrations``
 (files and other libraries' data); ``smoothing`` and ``cli``; ``analysis`` and ``paper`` (measuring
 curves, the paper's figures).
@@ -35,6 +35,7 @@ from .api import smooth_curves, subdivide, subdivide_many
 from .arcs import ArcSpline
 from .errors import (
     AllocationError,
+    BadCornerError,
     BadOffsetsError,
     BadParameterError,
     BadRuleError,
@@ -55,14 +56,15 @@ from .errors import (
     UnknownSchemeError,
 )
 from .options import DEFAULT_MAX_POINTS, Options
-from .schemes import TOLERANCES, LinearScheme, NonlinearScheme, Scheme, registry, scheme, schemes
 from .smoothing import smooth
+from .subdivision import THRESHOLDS, LinearScheme, NonlinearScheme, Scheme, registry, scheme, schemes
 
 __all__ = [
     "DEFAULT_MAX_POINTS",
-    "TOLERANCES",
+    "THRESHOLDS",
     "AllocationError",
     "ArcSpline",
+    "BadCornerError",
     "BadOffsetsError",
     "BadParameterError",
     "BadRuleError",

@@ -9,11 +9,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _native
-from .errors import InputError, NonFiniteError, TooManyLevelsError
+from .errors import KINDS, InputError, NonFiniteError, render
 
 #: The largest count the native core takes (a usize): larger budgets mean "no limit".
 NATIVE_MAX = 2**64 - 1
-MAX_LEVELS: int = _native.tolerances()["MAX_LEVELS"]
+MAX_LEVELS: int = _native.thresholds()["MAX_LEVELS"]
 _TEMPLATES = dict(_native.error_templates())
 
 
@@ -54,7 +54,7 @@ def as_levels(value: Any) -> int:
     still hold the number (the core's word size would not), in the core's words."""
     levels = as_count("levels", value)
     if levels > MAX_LEVELS:
-        raise TooManyLevelsError(_TEMPLATES["too_many_levels"].format(levels=levels, max=MAX_LEVELS))
+        raise core_error("too_many_levels", levels=levels, max=MAX_LEVELS)
     return levels
 
 
@@ -109,3 +109,14 @@ def as_finite_points(points: Any, what: str = "points") -> NDArray[np.float64]:
         x, y = array[bad[0]]
         raise NonFiniteError(f"{what}: point {bad[0]} has a non-finite coordinate ({x}, {y})", index=int(bad[0]))
     return array
+
+
+def core_error(kind: str, **fields: object) -> InputError:
+    """The core's error of this kind, for a check made in Python: its message is rendered from the
+    core's own template, numbers as ``%g`` writes them (as the core does)."""
+    values = {
+        k: v if isinstance(v, str) else format(v, "g") if isinstance(v, float) else str(v) for k, v in fields.items()
+    }
+    cls = KINDS.get(kind, InputError)
+    made = cls(render(_TEMPLATES[kind], values), values=values)
+    return made if isinstance(made, InputError) else InputError(made.detail, values=values)

@@ -14,8 +14,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _native
-from ._checks import NATIVE_MAX
-from .errors import KINDS, InputError, relabel
+from ._checks import NATIVE_MAX, core_error
+from .errors import InputError, relabel
 
 if TYPE_CHECKING:
     from .options import Options
@@ -24,12 +24,12 @@ if TYPE_CHECKING:
 #: to the limit curve, and the points the budget counted (as ``circlecut::Smoothed``).
 Smoothed = tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64], NDArray[np.float64], int]
 
-_TOLERANCES = _native.tolerances()
-MAX_LEVELS: int = int(_TOLERANCES["MAX_LEVELS"])
-FINEST_TOLERANCE: float = float(_TOLERANCES["FINEST_TOLERANCE"])
-SLOWEST_DECAY: float = float(_TOLERANCES["SLOWEST_DECAY"])
-UNSETTLED_DECAY: float = float(_TOLERANCES["UNSETTLED_DECAY"])
-UNSETTLED_LEVELS: int = int(_TOLERANCES["UNSETTLED_LEVELS"])
+_THRESHOLDS = _native.thresholds()
+MAX_LEVELS: int = int(_THRESHOLDS["MAX_LEVELS"])
+FINEST_TOLERANCE: float = float(_THRESHOLDS["FINEST_TOLERANCE"])
+SLOWEST_DECAY: float = float(_THRESHOLDS["SLOWEST_DECAY"])
+UNSETTLED_DECAY: float = float(_THRESHOLDS["UNSETTLED_DECAY"])
+UNSETTLED_LEVELS: int = int(_THRESHOLDS["UNSETTLED_LEVELS"])
 
 
 def level_distance(
@@ -61,18 +61,6 @@ def choose_level(chosen: Any, points: NDArray[np.float64], closed: bool, options
     return int(levels[0]), float(bounds[0])
 
 
-def _refused(kind: str, **fields: object) -> InputError:
-    """The core's error of this kind, its message rendered from the core's own template."""
-    template = dict(_native.error_templates())[kind]
-    message = template.format(**{k: v if isinstance(v, str) else _general(v) for k, v in fields.items()})
-    cls = KINDS.get(kind, InputError)
-    return cls(message) if issubclass(cls, InputError) else InputError(message)
-
-
-def _general(value: object) -> str:
-    return format(value, "g") if isinstance(value, float) else str(value)
-
-
 def smooth_in_python(
     chosen: Any,
     coords: NDArray[np.float64],
@@ -95,7 +83,7 @@ def smooth_in_python(
             else:
                 curve, level, bound, size = _choose(chosen, points, flag, request, ceiling)
         except InputError as exc:
-            raise relabel(exc, f"curve {i}", curve=i) from None
+            raise relabel(exc, None, i) from None
         results.append(curve)
         levels.append(level)
         bounds.append(bound)
@@ -122,7 +110,7 @@ def _choose(
         extent = 2 * float((points.max(axis=0) / 2 - points.min(axis=0) / 2).max())  # halved: no overflow
         if tolerance < FINEST_TOLERANCE * extent:
             finest = format(FINEST_TOLERANCE * extent, ".2g")
-            raise _refused("too_fine", tolerance=tolerance, extent=extent, finest=finest, fraction=FINEST_TOLERANCE)
+            raise core_error("too_fine", tolerance=tolerance, extent=extent, finest=finest, fraction=FINEST_TOLERANCE)
     offset = 1 if (not closed and request.keep_ends and chosen.vertex_slots == 0) else 0
     unlimited = _native.Request(NATIVE_MAX, request.threads, request.keep_ends)
     curve, before, unsettled = points, 0.0, 0
@@ -133,7 +121,7 @@ def _choose(
         size = chosen._layout.level_sizes(len(curve), 1, closed, unlimited)[-1]
         if size > budget:
             goal = "max_segment" if long_edges else "tolerance"
-            raise _refused("goal_over_budget", goal=goal, level=level + 1, size=size, budget=budget)
+            raise core_error("goal_over_budget", goal=goal, level=level + 1, size=size, budget=budget)
         finer = chosen._run(curve, 1, closed, unlimited)
         if tolerance is None:
             curve = finer
@@ -144,11 +132,11 @@ def _choose(
         unsettled = unsettled + 1 if ratio >= UNSETTLED_DECAY and level >= 3 else 0
         if unsettled >= UNSETTLED_LEVELS and bound > tolerance / 2:
             moved = format(distance, ".3g")
-            raise _refused("not_settling", tolerance=tolerance, distance=moved, level=level, levels=UNSETTLED_LEVELS)
+            raise core_error("not_settling", tolerance=tolerance, distance=moved, level=level, levels=UNSETTLED_LEVELS)
         if (not long_edges and bound <= tolerance / 2) or level == ceiling:
             size = len(curve)
             if request.thin and max_segment is None and level > 0 and size >= 3:
                 curve = np.ascontiguousarray(curve[_native.simplify(curve, max(tolerance - bound, 0.0), closed)])
             return curve, level, bound, size
         curve, before = finer, distance
-    raise _refused("too_many_levels", levels=MAX_LEVELS + 1, max=MAX_LEVELS)
+    raise core_error("too_many_levels", levels=MAX_LEVELS + 1, max=MAX_LEVELS)

@@ -15,8 +15,8 @@ from numpy.typing import ArrayLike
 
 from ._checks import as_finite_points as as_points
 from .errors import InputError
-from .schemes import TOLERANCES
-from .schemes import scheme as make_scheme
+from .subdivision import THRESHOLDS
+from .subdivision import scheme as make_scheme
 
 __all__ = [
     "Smoothness",
@@ -42,7 +42,7 @@ def _neighbours(p: np.ndarray, closed: bool) -> tuple[np.ndarray, np.ndarray, np
 
 
 def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+    return np.asarray(u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0])
 
 
 def turn_sines(points: ArrayLike, closed: bool = True) -> np.ndarray:
@@ -51,14 +51,14 @@ def turn_sines(points: ArrayLike, closed: bool = True) -> np.ndarray:
     prev, mid, nxt = _neighbours(as_points(points), closed)
     u, v = mid - prev, nxt - mid
     lengths = np.hypot(*u.T) * np.hypot(*v.T)
-    return np.divide(_cross(u, v), lengths, out=np.zeros(len(mid)), where=lengths > 0)
+    return np.asarray(np.divide(_cross(u, v), lengths, out=np.zeros(len(mid)), where=lengths > 0))
 
 
 def turning_angles(points: ArrayLike, closed: bool = True) -> np.ndarray:
     """Unsigned turning angle θ ∈ [0, π] at each vertex (interior vertices of an open polygon)."""
     prev, mid, nxt = _neighbours(as_points(points), closed)
     u, v = mid - prev, nxt - mid
-    return np.arctan2(np.abs(_cross(u, v)), np.einsum("ij,ij->i", u, v))
+    return np.asarray(np.arctan2(np.abs(_cross(u, v)), np.einsum("ij,ij->i", u, v)))
 
 
 def arc_length(points: ArrayLike, closed: bool = True) -> np.ndarray:
@@ -73,7 +73,7 @@ def curvature(points: ArrayLike, closed: bool = True) -> np.ndarray:
     prev, mid, nxt = _neighbours(as_points(points), closed)
     a, b, c = np.hypot(*(mid - prev).T), np.hypot(*(nxt - mid).T), np.hypot(*(nxt - prev).T)
     den = a * b * c
-    return np.divide(2 * _cross(mid - prev, nxt - mid), den, out=np.zeros(len(mid)), where=den > 0)
+    return np.asarray(np.divide(2 * _cross(mid - prev, nxt - mid), den, out=np.zeros(len(mid)), where=den > 0))
 
 
 def curvature_comb(points: ArrayLike, scale: float = 1.0, closed: bool = True) -> tuple[np.ndarray, np.ndarray]:
@@ -149,7 +149,7 @@ def incircle(points: ArrayLike) -> tuple[np.ndarray, float] | None:
     system = np.column_stack([normal, -np.ones(len(p))])
     solution, *_ = np.linalg.lstsq(system, rhs, rcond=None)
     centre, r = solution[:2], float(solution[2])
-    if not r > 0 or np.abs(system @ solution - rhs).max() > TOLERANCES["INCIRCLE_RESIDUAL"] * r:
+    if not r > 0 or np.abs(system @ solution - rhs).max() > THRESHOLDS["INCIRCLE_RESIDUAL"] * r:
         return None
     return centre, r
 
@@ -190,11 +190,16 @@ class Smoothness:
     curvature_max: np.ndarray
     curvature_min: np.ndarray
     curvature_bounded: bool
-    params: dict = field(default_factory=dict)
+    params: dict[str, float] = field(default_factory=dict)
 
 
 def smoothness(
-    scheme, polygon, levels: int = 7, closed: bool = True, orders=(1, 2, 3, 4, 5, 6), **params
+    scheme: Any,
+    polygon: ArrayLike,
+    levels: int = 7,
+    closed: bool = True,
+    orders: tuple[int, ...] = (1, 2, 3, 4, 5, 6),
+    **params: float,
 ) -> Smoothness:
     """Subdivide level by level and measure how the curve settles (see ``Smoothness``). Open curves
     are measured away from their ends (the middle 80%), where the end rules do not reach."""
@@ -205,7 +210,7 @@ def smoothness(
     for _ in range(levels):
         curves.append(chosen.step(curves[-1], closed))
 
-    def inner(p):
+    def inner(p: np.ndarray) -> np.ndarray:
         if closed:
             return p
         cut = len(p) // 10

@@ -10,15 +10,15 @@ from typing import Any, Literal, overload
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import arcgraph
+from . import bordergraph
 from ._checks import as_flag, as_points
 from .arcs import ArcSpline, limit
 from .document import Curve
-from .errors import BadOffsetsError, BufferLengthError, InputError
+from .errors import BadOffsetsError, BufferLengthError, InputError, relabel
 from .options import Options
 from .pipeline import Progress, Report, smooth_arrays
 from .ragged import Ragged
-from .schemes import NonlinearScheme, Scheme, resolve_scheme
+from .subdivision import NonlinearScheme, Scheme, resolve_scheme
 
 SchemeLike = str | Scheme | NonlinearScheme
 
@@ -284,16 +284,16 @@ def smooth_collection(
 ) -> Sequence[NDArray[np.float64]]:
     """The curves of one collection (a document, a GeoDataFrame) smoothed together: when ``shared``
     (a map, whose borders are shared) and ``options.topology``, every border two or more of them
-    share is smoothed once (``arcgraph``);
+    share is smoothed once (``bordergraph``);
     geometry that smoothing would make invalid is handled as ``options.on_invalid`` says (default
     ``reduce``). ``groups`` says which curves make one geometry (they may not cross one another)."""
     flags = np.array([bool(c) for c in closed], dtype=bool)
     own = list(range(len(curves))) if groups is None else list(groups)
     on_invalid = options.on_invalid or "reduce"
-    found = arcgraph.shared_graph(curves, flags, shared and options.topology, options.snap)
+    found = bordergraph.shared_graph(curves, flags, shared and options.topology, options.snap)
     if found is not None:
         graph, seen = found
-        return _smooth_arcs(chosen, graph, seen, flags, options, labels, own, on_invalid, progress, report)
+        return _smooth_borders(chosen, graph, seen, flags, options, labels, own, on_invalid, progress, report)
     coords, offsets = smooth_arrays(
         chosen,
         curves,
@@ -308,9 +308,9 @@ def smooth_collection(
     return Ragged(coords, offsets)
 
 
-def _smooth_arcs(
+def _smooth_borders(
     chosen: Scheme | NonlinearScheme,
-    graph: arcgraph.ArcGraph,
+    graph: bordergraph.BorderGraph,
     curves: Ragged,
     flags: NDArray[np.bool_],
     options: Options,
@@ -320,21 +320,23 @@ def _smooth_arcs(
     progress: Progress | None,
     report: Report | None,
 ) -> Sequence[NDArray[np.float64]]:
-    """The arcs of the graph smoothed once each (open ones keep their end nodes), the curves rebuilt
+    """The borders of the graph smoothed once each (open ones keep their end nodes), the curves rebuilt
     from them; curves outside the graph smoothed alone."""
 
     def name(i: int) -> str:
         return (labels[i] if labels is not None else None) or f"curve {i}"
 
-    corners = arcgraph.corner_positions(graph, curves, options.corners) if options.corners is not None else None
-    arc_options = options.with_(keep_ends=True, corners=None) if corners is not None else options.with_(keep_ends=True)
+    corners = bordergraph.corner_positions(graph, curves, options.corners) if options.corners is not None else None
+    border_options = (
+        options.with_(keep_ends=True, corners=None) if corners is not None else options.with_(keep_ends=True)
+    )
     coords, offsets = smooth_arrays(
         chosen,
-        graph.arcs,
+        graph.borders,
         graph.closed,
-        arc_options,
-        labels=_ArcNames(graph.first_users(), name),
-        groups=[0] * len(graph.arcs),
+        border_options,
+        labels=_BorderNames(graph.first_users(), name),
+        groups=[0] * len(graph.borders),
         corners=corners,
         on_invalid=on_invalid,
         progress=progress,
@@ -360,9 +362,9 @@ def _smooth_arcs(
     return out
 
 
-class _ArcNames(Sequence[str]):
-    """Each arc's name in errors and reports, made when asked for: its first curve's, and the arc
-    (``feature 3: Polygon ring 0 (arc 17)``)."""
+class _BorderNames(Sequence[str]):
+    """Each border's name in errors and reports, made when asked for: its first curve's, and the
+    border (``feature 3: Polygon ring 0 (border 17)``)."""
 
     def __init__(self, first_users: NDArray[np.int64], name: Callable[[int], str]):
         self._first, self._name = first_users, name
@@ -370,8 +372,8 @@ class _ArcNames(Sequence[str]):
     def __len__(self) -> int:
         return len(self._first)
 
-    def __getitem__(self, arc: int) -> str:  # type: ignore[override]
-        return f"{self._name(int(self._first[arc]))} (arc {arc})"
+    def __getitem__(self, border: int) -> str:  # type: ignore[override]
+        return f"{self._name(int(self._first[border]))} (border {border})"
 
 
 def smooth_curves(
@@ -431,7 +433,7 @@ def smooth_curves(
         try:
             arrays.append(as_points(curve.points))
         except InputError as exc:
-            raise InputError(f"{curve.where or f'curve {i}'}: {exc}", curve=i, label=curve.where) from None
+            raise relabel(exc, curve.where, i) from None
     groups = [curve.group if curve.group is not None else -1 - i for i, curve in enumerate(curves)]
     results = smooth_collection(
         chosen,

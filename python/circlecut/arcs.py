@@ -21,9 +21,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _native, arcgraph
+from . import _native, bordergraph
 from ._checks import as_points, as_positive
-from .corners import corner_indices, is_still, pieces
+from .corners import corner_indices, is_one_point, pieces
 from .errors import InputError, relabel
 from .options import Options
 
@@ -94,7 +94,7 @@ class ArcSpline:
     @property
     def is_arc(self) -> NDArray[np.bool_]:
         """Which pieces are arcs."""
-        return self.sweeps != 0
+        return np.asarray(self.sweeps != 0)
 
     @property
     def radii(self) -> NDArray[np.float64]:
@@ -287,7 +287,7 @@ class ArcSpline:
         following = np.roll(starts, -1, 0)
         count = len(self) if self.closed else len(self) - 1
         a, b = ends[:count], following[:count]
-        return np.abs(np.arctan2(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0], (a * b).sum(1)))
+        return np.asarray(np.abs(np.arctan2(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0], (a * b).sum(1))), dtype=np.float64)
 
 
 def _start_tangents(spline: ArcSpline) -> NDArray[np.float64]:
@@ -304,7 +304,7 @@ def _tangents_at(spline: ArcSpline, at: NDArray[np.float64]) -> NDArray[np.float
     r = at - np.nan_to_num(spline.centres)
     left = np.column_stack([-r[:, 1], r[:, 0]]) / np.maximum(np.hypot(*r.T), 1e-300)[:, None]
     arc = left * np.sign(spline.sweeps)[:, None]
-    return np.where(spline.is_arc[:, None], arc, line)
+    return np.asarray(np.where(spline.is_arc[:, None], arc, line), dtype=np.float64)
 
 
 def fit(points: ArrayLike, tolerance: float, closed: bool = True, tangents: ArrayLike | None = None) -> ArcSpline:
@@ -382,7 +382,7 @@ def limit(chosen: Any, points: ArrayLike, closed: bool, options: Options) -> Arc
     corners: list[int] = []
     for piece in pieces(p, closed, np.asarray(found)):
         corners.append(sum(len(part) for part in parts))
-        if is_still(piece):
+        if is_one_point(piece):
             continue
         parts.append(_fit_limit(chosen, piece, False, True, options, tolerance).pieces)
     joined = np.vstack(parts) if parts else np.zeros((0, 7))
@@ -400,7 +400,7 @@ def limit_collection(
     progress: Progress | None = None,
 ) -> list[ArcSpline]:
     """Every curve's limit arc spline (``limit``), as one collection: when ``shared`` (a map) and
-    ``options.topology``, every border two or more curves run along is fitted once (``arcgraph``, as
+    ``options.topology``, every border two or more curves run along is fitted once (``bordergraph``, as
     ``smooth_collection`` smooths it once) and each curve is made of those splines, forward or
     reversed, so neighbours share exactly the same arcs. Where a curve passes from one border to
     the next (a node of the graph) the tangent may jump: the joint is one of its ``corners``.
@@ -420,19 +420,19 @@ def limit_collection(
     done = 0
     total = len(arrays)
     out: list[ArcSpline | None] = [None] * len(arrays)
-    found = arcgraph.shared_graph(arrays, flags, shared and options.topology, options.snap)
+    found = bordergraph.shared_graph(arrays, flags, shared and options.topology, options.snap)
     if found is not None:
         graph, seen = found
-        positions = arcgraph.corner_positions(graph, arrays, options.corners)
-        runs = {arc: i for i in reversed(range(len(graph.uses))) for arc, _ in graph.uses[i] or ()}
+        positions = bordergraph.corner_positions(graph, arrays, options.corners)
+        runs = {border: i for i in reversed(range(len(graph.uses))) for border, _ in graph.uses[i] or ()}
         fitted = []
-        for k, arc in enumerate(graph.arcs):
+        for k, border in enumerate(graph.borders):
             hits = positions[k]
-            arc_options = options.with_(keep_ends=True, corners=tuple(hits) if hits else None)
+            border_options = options.with_(keep_ends=True, corners=tuple(hits) if hits else None)
             try:
-                fitted.append(limit(chosen, arc, bool(graph.closed[k]), arc_options))
+                fitted.append(limit(chosen, border, bool(graph.closed[k]), border_options))
             except InputError as exc:
-                raise relabel(exc, f"{name(runs.get(k, 0))} (arc {k})", curve=runs.get(k)) from None
+                raise relabel(exc, f"{name(runs.get(k, 0))} (border {k})", runs.get(k)) from None
         for i, uses in enumerate(graph.uses):
             if uses is not None:
                 out[i] = _joined([fitted[a] if forward else fitted[a].reversed() for a, forward in uses], flags[i])

@@ -26,7 +26,7 @@ from ._checks import as_levels
 from ._native import __version__
 from .api import smooth_curves
 from .arcs import limit_collection
-from .errors import FormatError, InputError, InternalError, MissingDependencyError, TooManyPointsError
+from .errors import FormatError, InputError, InternalError, MissingDependencyError, TooManyPointsError, in_source
 from .formats import (
     FORMATS,
     ReadSettings,
@@ -42,8 +42,8 @@ from .formats.files import read_text, write_atomic
 from .formats.gcode import Machine
 from .options import DEFAULT_MAX_POINTS, Options
 from .pipeline import Report
-from .schemes import registry
-from .schemes import scheme as make_scheme
+from .subdivision import registry
+from .subdivision import scheme as make_scheme
 
 EXAMPLES = """examples:
   circlecut smooth square.json -o round.json --scheme lian4 --levels 6
@@ -555,10 +555,9 @@ def _smooth_dataset(args: argparse.Namespace, chosen: Any, options: Options) -> 
             frame = datasets.read(args.input)
             datasets.write(shapely_integration.smooth(frame, chosen, options=options), args.output)
         except InputError as exc:
-            message = str(exc)
-            if message.startswith((args.input, args.output, "--scheduler")):
+            if exc.source is not None:
                 raise
-            raise type(exc)(f"{args.input}: {message}", index=exc.index, curve=exc.curve) from None
+            raise in_source(exc, args.input) from None
 
 
 def _info(args: argparse.Namespace) -> str:

@@ -12,68 +12,63 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import NDArray
 
-from .errors import InputError
+from . import _native
+from ._checks import core_error
+from .errors import InputError, relabel
+from .ragged import Ragged
 
 
-def turning_degrees(points: np.ndarray, closed: bool) -> np.ndarray:
+def turning_degrees(points: np.ndarray, closed: bool) -> NDArray[np.float64]:
     """The turning angle at every vertex in degrees; 0 where it is not defined (the ends of an open
-    curve, a curve of one distinct point)."""
-    n = len(points)
-    angles = np.zeros(n)
-    if n < 3:
-        return angles
-    # Scaled by a power of two (exactly) so that differences, and their products, neither overflow
-    # near the largest float64 nor underflow near the smallest.
-    largest = float(np.abs(points).max())
-    if largest > 0:
-        points = np.ldexp(points, -np.frexp(largest)[1])
-    # Runs of repeated points count as one vertex: the turn is measured between distinct neighbours.
-    step = np.diff(np.vstack([points, points[:1]]) if closed else points, axis=0)
-    moves = np.flatnonzero(np.any(step != 0, axis=1))  # edge i runs from point i to point i + 1
-    if len(moves) < 2:
-        return angles
-    incoming, outgoing = step[moves[:-1]], step[moves[1:]]
-    at = moves[1:]  # the vertex where edge moves[k] ends and the next moving edge starts
-    if closed:
-        incoming, outgoing = np.vstack([step[moves[-1:]], incoming]), np.vstack([step[moves[:1]], outgoing])
-        at = np.concatenate([moves[:1], at])
-    cross = incoming[:, 0] * outgoing[:, 1] - incoming[:, 1] * outgoing[:, 0]
-    dot = np.einsum("ij,ij->i", incoming, outgoing)
-    angles[at % n] = np.degrees(np.arctan2(np.abs(cross), dot))
-    return angles
+    curve, a curve of one distinct point). The core's (``circlecut::turning_degrees``)."""
+    return _native.turning_degrees(np.require(points, np.float64, ["C", "A"]).reshape(-1, 2), bool(closed))
 
 
 def corner_indices(
     points: np.ndarray, closed: bool, keep_corners: float | None = None, corners: Sequence[int] | None = None
-) -> np.ndarray:
+) -> NDArray[np.int64]:
     """The sorted indices of the vertices that stay sharp: those turning by at least ``keep_corners``
     degrees and those listed in ``corners``. A corner inside a run of repeated points marks the whole
     run, so that no piece starts or ends on a zero-length edge."""
-    n = len(points)
-    marked = np.zeros(n, dtype=bool)
-    if keep_corners is not None:
-        if isinstance(keep_corners, bool) or not isinstance(keep_corners, (int, float)) or not 0 < keep_corners <= 180:
-            raise InputError(f"keep_corners must be an angle in degrees in (0, 180], got {keep_corners!r}")
-        marked |= turning_degrees(points, closed) >= keep_corners
-    if corners is not None:
-        listed = np.asarray(corners)
-        if listed.ndim != 1 or (listed.size and listed.dtype.kind not in "iu"):
-            raise InputError(f"corners must be a list of vertex indices, got {corners!r}"[:120])
-        for i, index in enumerate(listed.tolist()):
-            if not 0 <= index < n:
-                raise InputError(f"corners: entry {i} is {index}, not a vertex index of a curve of {n} points")
-        marked[listed.astype(np.int64)] = True
-    if not closed:
-        marked[[0, -1]] = True
-    # Spread each mark over its run of repeated points (for a closed curve, round the seam too).
-    run = np.concatenate([[0], np.cumsum(np.any(points[1:] != points[:-1], axis=1))])
-    if closed and run[-1] > 0 and np.all(points[-1] == points[0]):
-        run[run == run[-1]] = 0
-    marked_run = np.zeros(run.max() + 1, dtype=bool)
-    np.logical_or.at(marked_run, run, marked)
-    marked = marked_run[run]
-    return np.flatnonzero(marked)
+    curve = Ragged.of([np.asarray(points, dtype=np.float64).reshape(-1, 2)])
+    try:
+        found, _ = corners_of(curve, [closed], keep_corners, corners)
+    except InputError as exc:
+        raise relabel(exc, exc.label, None) from None  # one curve: not "curve 0"
+    return found
+
+
+def corners_of(
+    curves: Ragged,
+    closed: Sequence[bool] | NDArray[np.bool_],
+    keep_corners: float | None,
+    corners: Sequence[int] | Sequence[Sequence[int] | None] | None,
+    per_curve: bool = False,
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Every curve's corners in one call to the core (``circlecut::corners_of_batch``), as a ragged
+    array of indices (values, offsets): curve ``i``'s are ``values[offsets[i]:offsets[i + 1]]``.
+    ``corners`` is one list for every curve, or with ``per_curve`` a list (or None) per curve. A
+    curve with a non-finite point has none; an error names its curve (``curve N``)."""
+    flags = np.ascontiguousarray(closed, dtype=bool)
+    cuts: NDArray[np.int64] | None = None
+    if per_curve and corners is not None:
+        lists = [np.asarray(c if c is not None else [], dtype=np.int64) for c in corners]
+        cuts = np.zeros(len(lists) + 1, dtype=np.int64)
+        np.cumsum([len(c) for c in lists], out=cuts[1:])
+        values = np.concatenate(lists) if lists else np.zeros(0, dtype=np.int64)
+    else:
+        values = np.asarray(corners if corners is not None else [], dtype=np.int64)
+    if (values < 0).any():
+        # An index the core's unsigned indices cannot hold: refused here in the core's words.
+        at = int(np.flatnonzero(values < 0)[0])
+        curve = 0 if cuts is None else int(np.searchsorted(cuts, at, side="right") - 1)
+        entry = at if cuts is None else at - int(cuts[curve])
+        points = int(curves.offsets[curve + 1] - curves.offsets[curve])
+        error = core_error("bad_corner", entry=entry, value=int(values[at]), points=points)
+        raise relabel(error, None, curve)
+    return _native.corners(curves.coords, curves.offsets, flags, keep_corners, values, cuts)
 
 
 def pieces(points: np.ndarray, closed: bool, corners: np.ndarray) -> list[np.ndarray]:
@@ -88,7 +83,7 @@ def pieces(points: np.ndarray, closed: bool, corners: np.ndarray) -> list[np.nda
     return [points[a : b + 1] for a, b in zip(corners[:-1], corners[1:])]
 
 
-def is_still(piece: np.ndarray) -> bool:
+def is_one_point(piece: np.ndarray) -> bool:
     """A piece of one repeated point: passed through, not smoothed."""
     return bool(np.all(piece == piece[:1]))
 

@@ -17,28 +17,61 @@ This module imports nothing of circlecut's, so that the native module can raise 
 
 from __future__ import annotations
 
+import copy
+import re
+
+#: A ``{field}`` of a message template.
+_FIELD = re.compile(r"\{(\w+)\}")
+
 
 class Located(Exception):
-    """What every error of circlecut's carries: ``kind``, and where it is (``index``, ``curve``,
-    ``label``; each None when unknown)."""
+    """What every error of circlecut's carries: ``kind``; the problem in words (``detail``) and, for
+    an error of the core, the fields its message is rendered from (``values``, each as text); and
+    where it is (``index``, ``curve``, ``label``, ``source``; each None when unknown).
+
+    The message is rendered from them: ``source``, then ``label`` (or ``curve N`` when a batch's
+    curve has no label), then ``detail``, joined by ``": "``.
+    """
 
     kind: str = "error"
 
     def __init__(
-        self, message: str = "", *, index: int | None = None, curve: int | None = None, label: str | None = None
+        self,
+        detail: str = "",
+        *,
+        index: int | None = None,
+        curve: int | None = None,
+        label: str | None = None,
+        values: dict[str, str] | None = None,
+        source: str | None = None,
     ):
-        super().__init__(message)
+        super().__init__(detail)
+        self.detail = detail
         self.index = index
         self.curve = curve
         self.label = label
+        self.values = dict(values or {})
+        self.source = source
+
+    def __str__(self) -> str:
+        where = self.label if self.label is not None else None if self.curve is None else f"curve {self.curve}"
+        return ": ".join(part for part in (self.source, where, self.detail) if part is not None)
 
     def __reduce__(self) -> tuple[object, ...]:
-        # Where it is survives pickling (an error raised in a worker process, e.g. Dask's).
-        return _rebuilt, (type(self), str(self), self.index, self.curve, self.label)
+        # Every field survives pickling (an error raised in a worker process, e.g. Dask's).
+        return _rebuilt, (type(self), self.detail, self.index, self.curve, self.label, self.values, self.source)
 
 
-def _rebuilt(cls: type[Located], message: str, index: int | None, curve: int | None, label: str | None) -> Located:
-    return cls(message, index=index, curve=curve, label=label)
+def _rebuilt(
+    cls: type[Located],
+    detail: str,
+    index: int | None,
+    curve: int | None,
+    label: str | None,
+    values: dict[str, str],
+    source: str | None,
+) -> Located:
+    return cls(detail, index=index, curve=curve, label=label, values=values, source=source)
 
 
 class InputError(Located, ValueError):
@@ -99,6 +132,12 @@ class BadOffsetsError(InputError):
     """Offsets that do not cut a batch's coordinates into curves."""
 
     kind = "bad_offsets"
+
+
+class BadCornerError(InputError):
+    """A corner listed for a curve that is not one of its vertices."""
+
+    kind = "bad_corner"
 
 
 class BufferLengthError(InputError):
@@ -182,6 +221,7 @@ KINDS: dict[str, type[Located]] = {
         TooManyLevelsError,
         OutOfRangeError,
         BadOffsetsError,
+        BadCornerError,
         BufferLengthError,
         TooManyPointsError,
         AllocationError,
@@ -194,23 +234,37 @@ KINDS: dict[str, type[Located]] = {
 }
 
 
-def relabel(error: Located, label: str, curve: int | None = None) -> Located:
-    """The same error about the curve a caller calls ``label`` (``curve`` its index there): the
-    batch's ``curve N: `` prefix, if any, gives way to the label."""
-    message, inner = str(error), error.curve
-    if inner is not None and message.startswith(f"curve {inner}: "):
-        message = message[len(f"curve {inner}: ") :]
-    return type(error)(f"{label}: {message}", index=error.index, curve=curve, label=label)
+def relabel(error: Located, label: str | None, curve: int | None) -> Located:
+    """The same error (its class, detail, values and index) about the curve a caller calls
+    ``label`` (``curve`` its index there)."""
+    placed = copy.copy(error)
+    placed.label, placed.curve = label, curve
+    return placed
 
 
-def from_core(kind: str, message: str, index: int | None, curve: int | None) -> Located:
-    """The exception for an error of the core (called by the native module)."""
+def in_source(error: Located, source: str) -> Located:
+    """The same error, in the file (or the setting) ``source``."""
+    placed = copy.copy(error)
+    placed.source = source
+    return placed
+
+
+def render(template: str, values: dict[str, str]) -> str:
+    """``template`` with every ``{field}`` replaced by its text in ``values`` (one left as it is
+    when ``values`` lacks it)."""
+    return _FIELD.sub(lambda m: values.get(m[1], m[0]), template)
+
+
+def from_core(kind: str, template: str, values: dict[str, str], index: int | None, curve: int | None) -> Located:
+    """The exception for an error of the core (called by the native module): its message is
+    rendered from the kind's template and the error's fields."""
     cls = KINDS.get(kind, InputError)
-    return cls(message, index=index, curve=curve)
+    return cls(render(template, values), index=index, curve=curve, values=values)
 
 
 __all__ = [
     "AllocationError",
+    "BadCornerError",
     "BadOffsetsError",
     "BadParameterError",
     "BadRuleError",

@@ -22,7 +22,7 @@ from . import _native
 from ._checks import as_count, as_levels, as_positive, native_count
 from .errors import InputError
 
-DEFAULT_MAX_POINTS: int = _native.tolerances()["DEFAULT_MAX_POINTS"]
+DEFAULT_MAX_POINTS: int = _native.thresholds()["DEFAULT_MAX_POINTS"]
 
 
 @dataclass(frozen=True, repr=False)

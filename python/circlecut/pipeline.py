@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 from . import _native
 from ._checks import NATIVE_MAX
 from .accuracy import MAX_LEVELS
-from .corners import corner_indices, is_still, join, pieces
+from .corners import corners_of, is_one_point, join, pieces
 from .errors import InputError, Located, TooManyPointsError, relabel
 from .options import ON_INVALID, Options
 from .ragged import Ragged
@@ -209,7 +209,7 @@ def compute_jobs(chosen: Any, jobs: list[Job], ceilings: list[int], options: Opt
     position in ``jobs`` (``curve N: ...``)."""
 
     def at(error: Exception, position: int) -> Exception:
-        return relabel(error, f"curve {position}", curve=position) if isinstance(error, Located) else error
+        return relabel(error, None, position) if isinstance(error, Located) else error
 
     # Arrays that crossed a process boundary may come unaligned within the message that carried them.
     numbered = Jobs.of(jobs)
@@ -245,29 +245,29 @@ def smooth_arrays(
         label = labels[i] if labels is not None else None
         return label or f"curve {i}"
 
-    def blame(error: Exception, i: int) -> Exception:
+    def about_curve(error: Exception, i: int) -> Exception:
         label = name(i)
-        return relabel(error, label, curve=i) if label is not None and isinstance(error, Located) else error
+        return relabel(error, label, i) if label is not None and isinstance(error, Located) else error
 
     group_of = np.arange(len(curves), dtype=np.int64) if groups is None else np.asarray(groups, dtype=np.int64)
-    jobs, plans = _plan(curves, closed, options, blame, group_of, corners)
+    jobs, plans = _plan(curves, closed, options, about_curve, group_of, corners)
     if not options.by_accuracy:
         _check_budget(chosen, jobs, options.level_count, options.max_points)
     ceilings = np.full(len(jobs), MAX_LEVELS, dtype=np.int64)
     engine = _ENGINE.get()
     if engine is None or not len(jobs):
-        computed = _compute(chosen, jobs, np.arange(len(jobs)), ceilings, options, blame, progress)
+        computed = _compute(chosen, jobs, np.arange(len(jobs)), ceilings, options, about_curve, progress)
     else:
         try:
             computed = engine(chosen, list(jobs), ceilings.tolist(), options)
         except (InputError, MemoryError) as exc:
             position = getattr(exc, "curve", None)
-            raise blame(exc, int(jobs.owner[position if position is not None else 0])) from None
+            raise about_curve(exc, int(jobs.owner[position if position is not None else 0])) from None
     _within_budget(computed.counted, int(computed.levels.max(initial=0)), options.max_points)
     results = computed.results
     held: set[int] = set()
     if on_invalid != "keep" and len(jobs):
-        held = _keep_valid(chosen, jobs, computed, options, blame, on_invalid, name)
+        held = _keep_valid(chosen, jobs, computed, options, about_curve, on_invalid, name)
     if report is not None:
         report.jobs += len(jobs)
         report.held_back += len(held)
@@ -290,7 +290,7 @@ def _plan(
     curves: Sequence[Points],
     closed: NDArray[np.bool_],
     options: Options,
-    blame: Callable[[Exception, int], Exception],
+    about_curve: Callable[[Exception, int], Exception],
     groups: NDArray[np.int64],
     corners: Sequence[Sequence[int] | None] | None,
 ) -> tuple[Jobs, list[Any] | None]:
@@ -308,32 +308,39 @@ def _plan(
             groups,
         )
         return jobs, None
+    wanted = [
+        options.keep_corners is not None or (options.corners if corners is None else corners[i]) is not None
+        for i in range(len(curves))
+    ]
+    if not options.keep_ends:
+        for i in np.flatnonzero(np.array(wanted, dtype=bool) & ~flags).tolist():
+            error = InputError(
+                "corners cut a curve into pieces that keep their ends: "
+                "keep_ends=False does not go with keep_corners or corners"
+            )
+            raise about_curve(error, i)
+    # Every curve's corners in one call to the core; a curve with a non-finite point gets none (the
+    # core refuses it when it is smoothed, naming the point).
+    ragged = Ragged.of(curves)
+    try:
+        found, cuts = corners_of(
+            ragged, flags, options.keep_corners, options.corners if corners is None else corners, corners is not None
+        )
+    except InputError as exc:
+        raise about_curve(relabel(exc, exc.label, None), exc.curve or 0) from None
     listed_jobs: list[Job] = []
     plans: list[Any] = []
-    for i, points in enumerate(curves):
+    for i, points in enumerate(ragged):
         is_closed = bool(flags[i])
-        listed = options.corners if corners is None else corners[i]
-        cut = None
-        # A curve with a non-finite point has no corners to find: the core refuses it, naming the point.
-        if (options.keep_corners is not None or listed is not None) and np.isfinite(points).all():
-            try:
-                if not is_closed and not options.keep_ends:
-                    raise InputError(
-                        "corners cut a curve into pieces that keep their ends: "
-                        "keep_ends=False does not go with keep_corners or corners"
-                    )
-                found: Any = corner_indices(points, is_closed, options.keep_corners, listed) if len(points) else []
-            except InputError as exc:
-                raise blame(exc, i) from None
-            if len(found) and len(points) >= 2:
-                cut = pieces(points, is_closed, np.asarray(found))
+        own = found[cuts[i] : cuts[i + 1]]
+        cut = pieces(points, is_closed, own) if wanted[i] and len(own) and len(points) >= 2 else None
         if cut is None:
             plans.append(len(listed_jobs))
             listed_jobs.append(Job(points, is_closed, options.keep_ends, i, int(groups[i])))
             continue
         plan: list[Any] = []
         for piece in cut:
-            if is_still(piece):
+            if is_one_point(piece):
                 plan.append(piece)
             else:
                 plan.append(len(listed_jobs))
@@ -379,7 +386,7 @@ def _compute(
     which: NDArray[np.int64],
     ceilings: NDArray[np.int64],
     options: Options,
-    blame: Callable[[Exception, int], Exception],
+    about_curve: Callable[[Exception, int], Exception],
     progress: Progress | None,
     computed: Computed | None = None,
 ) -> Computed:
@@ -433,7 +440,7 @@ def _compute(
             except (InputError, MemoryError) as exc:
                 inner = getattr(exc, "curve", None)
                 at = int(chunk[inner]) if inner is not None and inner < len(chunk) else first
-                raise blame(exc, int(jobs.owner[at])) from None
+                raise about_curve(exc, int(jobs.owner[at])) from None
             done += len(chunk)
             start = stop
             if progress is not None:
@@ -476,7 +483,7 @@ def _keep_valid(
     jobs: Jobs,
     computed: Computed,
     options: Options,
-    blame: Callable[[Exception, int], Exception],
+    about_curve: Callable[[Exception, int], Exception],
     on_invalid: str,
     name: Callable[[int], str | None],
 ) -> set[int]:
@@ -507,13 +514,14 @@ def _keep_valid(
             i, j = min(pairs)
             what = "crosses itself" if i == j else f"crosses {name(int(jobs.owner[j])) or 'another curve'}"
             raise InputError(
-                f"{name(int(jobs.owner[i])) or 'the curve'}: smoothed, it {what} (on_invalid='reduce' refines it less)",
+                f"smoothed, it {what} (on_invalid='reduce' refines it less)",
                 curve=int(jobs.owner[i]),
+                label=name(int(jobs.owner[i])) or "the curve",
             )
         for j in offending:
             ceilings[j] = levels[j] - 1
             held.add(j)
-        _compute(chosen, jobs, np.array(offending, dtype=np.int64), ceilings, options, blame, None, computed)
+        _compute(chosen, jobs, np.array(offending, dtype=np.int64), ceilings, options, about_curve, None, computed)
         for j in offending:
             if levels[j] == 0:
                 results[j] = np.ascontiguousarray(jobs.points[j], dtype=np.float64)

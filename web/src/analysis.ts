@@ -1,7 +1,7 @@
 /** What the editor draws beside the curve: the incircle of a control polygon that has one, and the
  * discrete curvature of a curve (for its comb). */
 
-import { TOLERANCES } from "./tolerance.js";
+import { THRESHOLDS } from "./thresholds.js";
 import { cross, length, type Point, sub } from "./vec.js";
 
 export interface Circle {
@@ -43,7 +43,7 @@ export function incircle(points: Point[]): Circle | null {
   const radius = distanceToLine(centre, points[0], points[1]);
   const size = Math.max(...points.map((r) => length(sub(r, points[0]))));
   for (let i = 0; i < n; i++) {
-    if (Math.abs(distanceToLine(centre, points[i], points[(i + 1) % n]) - radius) > TOLERANCES.INCIRCLE_RESIDUAL * size) return null;
+    if (Math.abs(distanceToLine(centre, points[i], points[(i + 1) % n]) - radius) > THRESHOLDS.INCIRCLE_RESIDUAL * size) return null;
   }
   return { centre, radius };
 }

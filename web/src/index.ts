@@ -6,5 +6,5 @@ export { InputError } from "./errors.js";
 export { type ParamInfo, type ParamRange, type Preserves, VERSION } from "./registry.js";
 export { inRange, type Params, Scheme, type SchemeInfo, schemes } from "./scheme.js";
 export { levelSizes, type Options, subdivide, subdivideLevels } from "./subdivide.js";
-export { TOLERANCES } from "./tolerance.js";
+export { THRESHOLDS } from "./thresholds.js";
 export type { Point } from "./vec.js";

@@ -1,7 +1,7 @@
 /** Linear schemes as data: per output slot a mask of (offset, weight) pairs, run as dense windows. */
 
 import { InputError } from "./errors.js";
-import { WEIGHT_SUM } from "./tolerance.js";
+import { WEIGHT_SUM } from "./thresholds.js";
 import type { Padding } from "./topology.js";
 import type { Point } from "./vec.js";
 

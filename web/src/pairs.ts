@@ -2,7 +2,7 @@
  * circle-average schemes share (docs/schemes.md §6). The same arithmetic, in the same order, as the
  * core's rules/circle_average.rs and rules/lane_riesenfeld.rs, so that both give the same points. */
 
-import { HAIRPIN } from "./tolerance.js";
+import { HAIRPIN } from "./thresholds.js";
 import { cross, type Point } from "./vec.js";
 
 /** A point of a level and the unit normal of the curve there (on its right-hand side). */

@@ -344,7 +344,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
   },
 ];
 
-export const TOLERANCES = {
+export const THRESHOLDS = {
   TURN_SINE: 1e-12,
   WEIGHT_SUM: 1e-12,
   VERTEX_SLOT_CENTROID: 1e-12,
@@ -379,6 +379,7 @@ export const MESSAGES = {
   allocation: "cannot allocate memory for {points} points ({bytes} bytes)",
   bad_value: "{name} = {value} is out of range, expected {expected}",
   interrupted: "stopped by the caller after {levels} levels",
+  bad_corner: "corners: entry {entry} is {value}, not a vertex index of a curve of {points} points",
   too_fine: "tolerance {tolerance} is finer than float64 can show on a curve {extent} across (at least {finest}, {fraction} of it)",
   goal_over_budget: "{goal} is not reached within the point budget: level {level} would have {size} points, over the budget of {budget}",
   not_settling: "tolerance {tolerance} is not reached: the levels do not settle (from one level to the next the curve moves {distance} at level {level}, as much as {levels} levels before)",

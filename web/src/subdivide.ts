@@ -7,7 +7,7 @@ import type { LinearRule } from "./linear.js";
 import type { LocalRule } from "./local.js";
 import { levelPairs, stepLen } from "./pairs.js";
 import { type Params, Scheme } from "./scheme.js";
-import { DEFAULT_MAX_POINTS, MAX_LEVELS } from "./tolerance.js";
+import { DEFAULT_MAX_POINTS, MAX_LEVELS } from "./thresholds.js";
 import { padded } from "./topology.js";
 import type { Point } from "./vec.js";
 

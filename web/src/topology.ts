@@ -1,6 +1,6 @@
 /** Closed and open polygons, and the phantom vertices beyond an open polygon's ends (docs/schemes.md). */
 
-import { ZERO_LENGTH } from "./tolerance.js";
+import { ZERO_LENGTH } from "./thresholds.js";
 import { add, dot, length, lengthSquared, type Point, scale, sub } from "./vec.js";
 
 export type Phantom = "straight" | "mirror";

@@ -7,7 +7,7 @@
 
 use circlecut_core::arcs::{fit, touch_points, Primitive};
 use circlecut_core::{
-    corner_indices, corner_pieces, is_still, smooth_many, Depth, Goal, Point, Preserves, Request, Scheme, Threads,
+    corner_indices, corner_pieces, is_one_point, smooth_many, Depth, Goal, Point, Preserves, Request, Scheme, Threads,
     Topology,
 };
 
@@ -76,7 +76,7 @@ fn curve_arcs(
     }
     let mut out = Vec::new();
     for piece in corner_pieces(&curve.points, curve.closed, &found) {
-        if !is_still(&piece) {
+        if !is_one_point(&piece) {
             out.extend(fit_limit(scheme, &piece, false, tolerance)?);
         }
     }

@@ -4,8 +4,8 @@
 //! one ragged batch. Every error is a PostgreSQL error in the core's words, never a crash.
 
 use circlecut_core::{
-    borders, corner_indices, corner_pieces, is_still, join_pieces, registry, smooth_many, Depth, Error, Goal, Point,
-    Request, Scheme, Threads,
+    borders, corner_indices, corner_pieces, is_one_point, join_pieces, registry, smooth_many, Depth, Error, Goal,
+    Point, Request, Scheme, Threads,
 };
 use pgrx::prelude::*;
 use pgrx::JsonB;
@@ -167,7 +167,7 @@ fn smooth_curves(curves: &[Curve], plan: &Plan) -> Result<(Vec<Point>, Vec<usize
         let pieces = corner_pieces(&curve.points, curve.closed, &found);
         let mut layout = Vec::with_capacity(pieces.len());
         for piece in pieces {
-            if is_still(&piece) {
+            if is_one_point(&piece) {
                 layout.push(Some(piece));
             } else {
                 job(&piece, false);

@@ -48,8 +48,9 @@ fn quiet_panics() {
 fn core_error(py: Python<'_>, error: &Error) -> PyErr {
     let made = (|| -> PyResult<PyErr> {
         let errors = py.import("circlecut.errors")?;
-        let value =
-            errors.call_method1("from_core", (error.kind(), error.to_string(), error.index(), error.curve()))?;
+        let (template, values) = error.parts();
+        let values = values.into_iter().collect::<std::collections::HashMap<_, _>>();
+        let value = errors.call_method1("from_core", (error.kind(), template, values, error.index(), error.curve()))?;
         Ok(PyErr::from_value(value))
     })();
     made.unwrap_or_else(|e| e)
@@ -523,10 +524,10 @@ fn padded<'py>(
     to_array(py, out)
 }
 
-/// The library's tolerances and limits, by name.
+/// The library's thresholds and limits, by name.
 #[pyfunction]
-fn tolerances(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    use circlecut::tolerance::*;
+fn thresholds(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    use circlecut::thresholds::*;
     let d = PyDict::new(py);
     d.set_item("TURN_SINE", TURN_SINE)?;
     d.set_item("WEIGHT_SUM", WEIGHT_SUM)?;
@@ -654,6 +655,52 @@ fn crossings<'py>(
     })?;
     let flat: Vec<i64> = pairs.iter().flat_map(|&(i, j)| [i as i64, j as i64]).collect();
     flat.into_pyarray(py).reshape([pairs.len(), 2])
+}
+
+/// The turning angle at every vertex in degrees (`circlecut::turning_degrees`).
+#[pyfunction]
+fn turning_degrees<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'py, f64>,
+    closed: bool,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let points = guard(py, || points_of(py, &points))?;
+    Ok(circlecut::turning_degrees(points, closed).into_pyarray(py))
+}
+
+/// Indices per curve as one ragged array: values and offsets.
+type RaggedIndices<'py> = (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>);
+
+/// The corners of every curve of a ragged batch (`circlecut::corners_of_batch`): indices into each
+/// curve, as a ragged array (values, offsets); `listed` the corners asked for, one list for all or
+/// (with `listed_offsets`) one per curve.
+#[pyfunction]
+#[pyo3(signature = (coords, offsets, closed, keep_corners, listed, listed_offsets=None))]
+fn corners<'py>(
+    py: Python<'py>,
+    coords: PyReadonlyArray2<'py, f64>,
+    offsets: PyReadonlyArray1<'py, i64>,
+    closed: PyReadonlyArray1<'py, bool>,
+    keep_corners: Option<f64>,
+    listed: PyReadonlyArray1<'py, i64>,
+    listed_offsets: Option<PyReadonlyArray1<'py, i64>>,
+) -> PyResult<RaggedIndices<'py>> {
+    let (coords, offsets, closed, listed, listed_offsets) = guard(py, || {
+        let coords = points_of(py, &coords)?;
+        let offsets = counts(py, &offsets, "offsets")?;
+        let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
+        let listed = counts(py, &listed, "corners")?;
+        let listed_offsets = match &listed_offsets {
+            Some(cuts) => Some(counts(py, cuts, "corner offsets")?),
+            None => None,
+        };
+        Ok((coords, offsets, closed, listed, listed_offsets))
+    })?;
+    let (found, cuts) = detached(py, || {
+        circlecut::corners_of_batch(coords, &offsets, closed, keep_corners, &listed, listed_offsets.as_deref())
+    })?;
+    let as_i64 = |v: Vec<usize>| v.into_iter().map(|i| i as i64).collect::<Vec<_>>().into_pyarray(py);
+    Ok((as_i64(found), as_i64(cuts)))
 }
 
 /// The shared-border graph of a collection of curves (`circlecut::borders`), held by the core: its
@@ -814,11 +861,13 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(registry, m)?)?;
     m.add_function(wrap_pyfunction!(error_templates, m)?)?;
     m.add_function(wrap_pyfunction!(padded, m)?)?;
-    m.add_function(wrap_pyfunction!(tolerances, m)?)?;
+    m.add_function(wrap_pyfunction!(thresholds, m)?)?;
     m.add_function(wrap_pyfunction!(simplify, m)?)?;
     m.add_function(wrap_pyfunction!(fit_arcs, m)?)?;
     m.add_function(wrap_pyfunction!(touch_points, m)?)?;
     m.add_function(wrap_pyfunction!(crossings, m)?)?;
+    m.add_function(wrap_pyfunction!(corners, m)?)?;
+    m.add_function(wrap_pyfunction!(turning_degrees, m)?)?;
     m.add_function(wrap_pyfunction!(level_distance, m)?)?;
     m.add_function(wrap_pyfunction!(exit_on_interrupt, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;

@@ -7,7 +7,7 @@ use crate::engine::{level_sizes, subdivide_with, Options};
 use crate::error::Error;
 use crate::frame::Frame;
 use crate::simplify::simplify;
-use crate::tolerance::{FINEST_TOLERANCE, MAX_LEVELS, SLOWEST_DECAY, UNSETTLED_DECAY, UNSETTLED_LEVELS};
+use crate::thresholds::{FINEST_TOLERANCE, MAX_LEVELS, SLOWEST_DECAY, UNSETTLED_DECAY, UNSETTLED_LEVELS};
 use crate::{Point, Scheme, Topology};
 
 /// What levels chosen by accuracy must reach: a distance to the limit curve, a longest edge, or both.

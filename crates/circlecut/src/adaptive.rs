@@ -25,7 +25,7 @@ use crate::error::Error;
 use crate::frame::Frame;
 use crate::rules::{Level, Stubs};
 use crate::simplify::simplify_within;
-use crate::tolerance::{MAX_LEVELS, SLOWEST_DECAY, SPAN_SHARE, UNSETTLED_DECAY, UNSETTLED_LEVELS};
+use crate::thresholds::{MAX_LEVELS, SLOWEST_DECAY, SPAN_SHARE, UNSETTLED_DECAY, UNSETTLED_LEVELS};
 use crate::{fill_padding, Point, Scheme, Topology};
 
 /// Curves of fewer spans take uniform levels: a piece's margins would cost more than its depth saves.

@@ -82,8 +82,7 @@ pub fn corner_indices(
     }
     for (i, &index) in corners.iter().enumerate() {
         if index >= n {
-            let reason = format!("corners: entry {i} is {index}, not a vertex index of a curve of {n} points");
-            return Err(Error::BadOffsets { index: i, reason });
+            return Err(Error::BadCorner { entry: i, value: index, points: n });
         }
         marked[index] = true;
     }
@@ -110,6 +109,58 @@ pub fn corner_indices(
     Ok((0..n).filter(|&i| marked_run[run[i]]).collect())
 }
 
+/// The corners of every curve of a ragged batch (curve `i` is `coords[offsets[i]..offsets[i + 1]]`,
+/// closed as `closed[i]`, or `closed[0]` for all): those of [`corner_indices`], as one ragged array
+/// of indices into each curve. `listed` gives the corners asked for by index: one list for every
+/// curve, or (with `listed_offsets`) a list per curve. A curve with a non-finite point gets none (the
+/// smoothing that follows refuses it, naming the point). An error names its curve.
+///
+/// ```
+/// use circlecut::{corners_of_batch, Point};
+/// let l = [Point::new(0.0, 0.0), Point::new(2.0, 0.0), Point::new(2.0, 2.0)];
+/// let coords = [l, l].concat();
+/// let (corners, offsets) = corners_of_batch(&coords, &[0, 3, 6], &[false, true], Some(60.0), &[], None)?;
+/// assert_eq!((corners, offsets), (vec![0, 1, 2, 0, 1, 2], vec![0, 3, 6]));
+/// # Ok::<(), circlecut::Error>(())
+/// ```
+pub fn corners_of_batch(
+    coords: &[Point],
+    offsets: &[usize],
+    closed: &[bool],
+    keep_corners: Option<f64>,
+    listed: &[usize],
+    listed_offsets: Option<&[usize]>,
+) -> Result<(Vec<usize>, Vec<usize>), Error> {
+    let curves = offsets.len().saturating_sub(1);
+    crate::engine::check::check_offsets(offsets, coords.len())?;
+    if closed.len() != 1 && closed.len() != curves {
+        let reason = format!("{} closed flags for {curves} curves (give one, or one per curve)", closed.len());
+        return Err(Error::BadOffsets { index: 0, reason });
+    }
+    if let Some(cuts) = listed_offsets {
+        if cuts.len() != curves + 1 {
+            let reason = format!("{} corner list offsets for {curves} curves (one more than the curves)", cuts.len());
+            return Err(Error::BadOffsets { index: 0, reason });
+        }
+        crate::engine::check::check_offsets(cuts, listed.len())?;
+    }
+    let mut found = Vec::new();
+    let mut cuts = Vec::with_capacity(curves + 1);
+    cuts.push(0);
+    for i in 0..curves {
+        let points = &coords[offsets[i]..offsets[i + 1]];
+        let own = listed_offsets.map_or(listed, |c| &listed[c[i]..c[i + 1]]);
+        if points.iter().all(|p| p.x.is_finite() && p.y.is_finite()) {
+            let is_closed = closed[if closed.len() == 1 { 0 } else { i }];
+            let corners = corner_indices(points, is_closed, keep_corners, own)
+                .map_err(|error| Error::Curve { index: i, error: Box::new(error) })?;
+            found.extend(corners);
+        }
+        cuts.push(found.len());
+    }
+    Ok((found, cuts))
+}
+
 /// The open pieces between consecutive corners, each from one corner to the next, both included.
 /// A closed curve's pieces go round from its first corner back to it; a closed curve without
 /// corners is not cut (one piece, the curve itself).
@@ -128,7 +179,7 @@ pub fn corner_pieces(points: &[Point], closed: bool, corners: &[usize]) -> Vec<V
 }
 
 /// Whether a piece is one repeated point: passed through, not smoothed.
-pub fn is_still(piece: &[Point]) -> bool {
+pub fn is_one_point(piece: &[Point]) -> bool {
     piece.iter().all(|&p| p == piece[0])
 }
 

@@ -53,13 +53,15 @@ pub enum Error {
     UnknownScheme {
         /// The name given.
         name: String,
+        /// The registry's names.
+        known: Vec<&'static str>,
     },
     /// A user-defined rule that cannot be a subdivision rule.
     BadRule {
         /// Why, in words.
         reason: String,
     },
-    /// More levels than [`crate::tolerance::MAX_LEVELS`].
+    /// More levels than [`crate::thresholds::MAX_LEVELS`].
     TooManyLevels {
         /// The levels asked for.
         levels: usize,
@@ -114,6 +116,15 @@ pub enum Error {
         value: f64,
         /// Its range, in words.
         expected: &'static str,
+    },
+    /// A corner listed for a curve that is not one of its vertices.
+    BadCorner {
+        /// Its place in the list.
+        entry: usize,
+        /// The index given.
+        value: usize,
+        /// The curve's points.
+        points: usize,
     },
     /// The caller's progress callback asked to stop (after `levels` levels).
     Interrupted {
@@ -175,6 +186,7 @@ pub const TEMPLATES: &[(&str, &str)] = &[
     ("allocation", "cannot allocate memory for {points} points ({bytes} bytes)"),
     ("bad_value", "{name} = {value} is out of range, expected {expected}"),
     ("interrupted", "stopped by the caller after {levels} levels"),
+    ("bad_corner", "corners: entry {entry} is {value}, not a vertex index of a curve of {points} points"),
     (
         "too_fine",
         "tolerance {tolerance} is finer than float64 can show on a curve {extent} across (at least {finest}, {fraction} of it)",
@@ -209,6 +221,7 @@ impl Error {
             Error::Allocation { .. } => "allocation",
             Error::BadValue { .. } => "bad_value",
             Error::Interrupted { .. } => "interrupted",
+            Error::BadCorner { .. } => "bad_corner",
             Error::TooFine { .. } => "too_fine",
             Error::GoalOverBudget { .. } => "goal_over_budget",
             Error::NotSettling { .. } => "not_settling",
@@ -242,6 +255,22 @@ impl Error {
         }
     }
 
+    /// The innermost error's message template (of [`TEMPLATES`]) and the text of every field it
+    /// names: what a binding renders the message from, with the curve and its own label around it.
+    ///
+    /// ```
+    /// use circlecut::Error;
+    /// let error = Error::Curve { index: 2, error: Box::new(Error::OutOfRange { index: 7 }) };
+    /// let (template, values) = error.parts();
+    /// assert!(template.starts_with("output point {index}"));
+    /// assert_eq!(values, vec![("index", "7".to_string())]);
+    /// assert_eq!(error.to_string(), format!("curve 2: {}", template.replace("{index}", "7")));
+    /// ```
+    pub fn parts(&self) -> (&'static str, Vec<(&'static str, String)>) {
+        let inner = self.innermost();
+        (inner.template(), inner.fields())
+    }
+
     /// The fields the template of this kind names, as text.
     fn fields(&self) -> Vec<(&'static str, String)> {
         match self {
@@ -267,10 +296,7 @@ impl Error {
                 };
                 vec![("scheme", scheme.clone()), ("name", name.clone()), ("known", known)]
             }
-            Error::UnknownScheme { name } => {
-                let names: Vec<&str> = crate::registry().iter().map(|i| i.name).collect();
-                vec![("name", name.clone()), ("known", names.join(", "))]
-            }
+            Error::UnknownScheme { name, known } => vec![("name", name.clone()), ("known", known.join(", "))],
             Error::BadRule { reason } => vec![("reason", reason.clone())],
             Error::TooManyLevels { levels, max } => vec![("levels", levels.to_string()), ("max", max.to_string())],
             Error::OutOfRange { index } => vec![("index", index.to_string())],
@@ -290,11 +316,14 @@ impl Error {
                 vec![("name", name.to_string()), ("value", value.to_string()), ("expected", expected.to_string())]
             }
             Error::Interrupted { levels } => vec![("levels", levels.to_string())],
+            Error::BadCorner { entry, value, points } => {
+                vec![("entry", entry.to_string()), ("value", value.to_string()), ("points", points.to_string())]
+            }
             Error::TooFine { tolerance, extent, finest } => vec![
                 ("tolerance", general(*tolerance, 6)),
                 ("extent", general(*extent, 6)),
                 ("finest", general(*finest, 2)),
-                ("fraction", general(crate::tolerance::FINEST_TOLERANCE, 6)),
+                ("fraction", general(crate::thresholds::FINEST_TOLERANCE, 6)),
             ],
             Error::GoalOverBudget { goal, level, size, budget } => vec![
                 ("goal", goal.to_string()),
@@ -406,7 +435,7 @@ mod tests {
                 expected: "a finite number > 0",
             },
             Error::UnknownParameter { scheme: "chaikin".into(), name: "w".into(), known: vec![] },
-            Error::UnknownScheme { name: "nope".into() },
+            Error::UnknownScheme { name: "nope".into(), known: vec!["chaikin", "lian4"] },
             Error::BadRule { reason: "slot 1 has no pair".into() },
             Error::TooManyLevels { levels: 99, max: 64 },
             Error::OutOfRange { index: 7 },
@@ -416,6 +445,7 @@ mod tests {
             Error::Allocation { points: 1 << 40 },
             Error::BadValue { name: "tolerance", value: -1.0, expected: "a finite number >= 0" },
             Error::Interrupted { levels: 2 },
+            Error::BadCorner { entry: 1, value: 9, points: 4 },
             Error::TooFine { tolerance: 1e-300, extent: 4.0, finest: 8e-13 },
             Error::GoalOverBudget { goal: "tolerance", level: 8, size: Some(1024), budget: 1000 },
             Error::NotSettling { tolerance: 0.05, distance: 0.3312, level: 5, levels: 3 },

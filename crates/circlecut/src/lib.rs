@@ -14,7 +14,7 @@
 //! - [`subdivide`], [`subdivide_with`], [`subdivide_into`], [`subdivide_many`]: the level engine;
 //! - [`Request`] and [`smooth_many`]: a whole ragged batch planned and smoothed in one call, its
 //!   levels fixed, or chosen by accuracy span by span ([`Depth`], [`Goal`]);
-//! - [`tolerance`]: every numerical tolerance, in one place.
+//! - [`thresholds`]: every numerical threshold and limit, in one place.
 //!
 //! ```
 //! use circlecut::{subdivide, Point, Scheme, Topology, DEFAULT_MAX_POINTS};
@@ -55,12 +55,12 @@ mod scheme;
 mod simplify;
 #[cfg(test)]
 mod testing;
-pub mod tolerance;
+pub mod thresholds;
 mod topology;
 
 pub use accuracy::{level_distance, Goal};
 pub use borders::{borders, Borders};
-pub use corners::{corner_indices, corner_pieces, is_still, join_pieces, turning_degrees};
+pub use corners::{corner_indices, corner_pieces, corners_of_batch, is_one_point, join_pieces, turning_degrees};
 pub use crossings::{crossings, crossings_of_changed};
 pub use engine::{
     check_points, level_sizes, padded, subdivide, subdivide_into, subdivide_many, subdivide_reporting, subdivide_with,
@@ -74,5 +74,5 @@ pub use request::{smooth_many, Depth, Request, Smoothed};
 pub use rules::linear::{LinearScheme, MAX_ARITY, MAX_OFFSET};
 pub use scheme::Scheme;
 pub use simplify::simplify;
-pub use tolerance::{DEFAULT_MAX_POINTS, MAX_LEVELS};
+pub use thresholds::{DEFAULT_MAX_POINTS, MAX_LEVELS};
 pub use topology::{fill_padding, phantom_after, phantom_before, Padding, Phantom, Topology};

@@ -107,12 +107,12 @@ impl Mul<f64> for Point {
 
 /// The turn at `p` between the edges from `prev` and to `next`, from unit vectors so that no product
 /// of lengths can leave the float64 range: `(sin θ, cos θ, |u|, |v|)` with sign of the sine positive
-/// for a left turn; `None` when an edge is shorter than [`crate::tolerance::ZERO_LENGTH`].
+/// for a left turn; `None` when an edge is shorter than [`crate::thresholds::ZERO_LENGTH`].
 #[inline]
 pub(crate) fn unit_turn(prev: Point, p: Point, next: Point) -> Option<(f64, f64, f64, f64)> {
     let (u, v) = (p - prev, next - p);
     let (lu, lv) = (u.length(), v.length());
-    if !(lu >= crate::tolerance::ZERO_LENGTH && lv >= crate::tolerance::ZERO_LENGTH) {
+    if !(lu >= crate::thresholds::ZERO_LENGTH && lv >= crate::thresholds::ZERO_LENGTH) {
         return None;
     }
     let (u, v) = (u * (1.0 / lu), v * (1.0 / lv));

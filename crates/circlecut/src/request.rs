@@ -6,7 +6,7 @@ use crate::engine::check::check_offsets;
 use crate::engine::{subdivide_many, Options};
 use crate::error::Error;
 use crate::kernel::threads::Threads;
-use crate::tolerance::{DEFAULT_MAX_POINTS, MAX_LEVELS};
+use crate::thresholds::{DEFAULT_MAX_POINTS, MAX_LEVELS};
 use crate::{Point, Scheme, Topology};
 
 /// How deep every curve of a request is refined.

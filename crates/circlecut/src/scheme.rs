@@ -38,7 +38,10 @@ enum Rule {
 impl Scheme {
     /// The built-in scheme `name` with its default parameters.
     pub fn by_name(name: &str) -> Result<Scheme, Error> {
-        let info = lookup(name).ok_or_else(|| Error::UnknownScheme { name: name.to_string() })?;
+        let info = lookup(name).ok_or_else(|| Error::UnknownScheme {
+            name: name.to_string(),
+            known: crate::registry().iter().map(|i| i.name).collect(),
+        })?;
         let params: Vec<_> = info.params.iter().map(|p| (p.name, p.default)).collect();
         Ok(Scheme { name: info.name.to_string(), builtin: Some(info), rule: build(info, &params)?, params })
     }

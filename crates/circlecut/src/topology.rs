@@ -114,7 +114,7 @@ pub fn phantom_after(points: &[Point], phantom: Phantom) -> Point {
 /// when the segment has no length (then the bisector is undefined).
 fn reflect_in_bisector(q: Point, a: Point, b: Point) -> Point {
     let d = b - a;
-    if d.length() < crate::tolerance::ZERO_LENGTH {
+    if d.length() < crate::thresholds::ZERO_LENGTH {
         return a * 2.0 - b;
     }
     let dd = d.length_squared();

@@ -1,6 +1,6 @@
 """The file formats: one registry of readers and writers over one model (``circlecut.document``).
 Each format only converts: ``read`` turns text into a ``Document`` of ``Curve`` objects, the
-document's ``write()`` gives it back with the curves' current points, and ``fresh(curves)`` writes
+document's ``write()`` gives it back with the curves' current points, and ``write_curves(curves)`` writes
 the curves as a new document of that format. Smoothing is elsewhere (``circlecut.smooth``).
 
 >>> from circlecut import formats
@@ -52,14 +52,14 @@ class Format:
     extensions: tuple[str, ...]
     summary: str
     read: Callable[[str, ReadSettings], Document]
-    fresh: Callable[[list[Curve], WriteSettings], str]
+    write_curves: Callable[[list[Curve], WriteSettings], str]
     #: Whether the format has arcs of its own (``Curve.arcs`` written as arcs).
     arcs: bool = False
     #: Whether circlecut reads it (G-code and WKT are written only).
     reads: bool = True
-    #: ``fresh`` in pieces that join to its text, where the format writes large documents (None:
+    #: ``write_curves`` in pieces that join to its text, where the format writes large documents (None:
     #: one piece).
-    fresh_chunks: Callable[[list[Curve], WriteSettings], Iterator[str]] | None = None
+    write_curves_chunks: Callable[[list[Curve], WriteSettings], Iterator[str]] | None = None
 
 
 FORMATS: dict[str, Format] = {
@@ -70,36 +70,36 @@ FORMATS: dict[str, Format] = {
             (".json",),
             "a list of [x, y], a curve object or a list of them",
             lambda text, s: jsonpoints.read(text, s.default_closed),
-            lambda curves, w: jsonpoints.fresh(curves),
-            fresh_chunks=lambda curves, w: jsonpoints.fresh_chunks(curves),
+            lambda curves, w: jsonpoints.write_curves(curves),
+            write_curves_chunks=lambda curves, w: jsonpoints.write_curves_chunks(curves),
         ),
         Format(
             "csv",
             (".csv",),
             "x,y rows, a blank line between curves",
             lambda text, s: csvpoints.read(text, s.default_closed),
-            lambda curves, w: csvpoints.fresh(curves),
+            lambda curves, w: csvpoints.write_curves(curves),
         ),
         Format(
             "geojson",
             (".geojson",),
             "GeoJSON: lines open, polygon rings closed",
             lambda text, s: geojson.read(text),
-            lambda curves, w: geojson.fresh(curves),
+            lambda curves, w: geojson.write_curves(curves),
         ),
         Format(
             "topojson",
             (".topojson",),
             "TopoJSON: every arc once, so shared borders stay shared",
             lambda text, s: topojson.read(text, s.topology),
-            lambda curves, w: topojson.fresh(curves),
+            lambda curves, w: topojson.write_curves(curves),
         ),
         Format(
             "svg",
             (".svg",),
             "SVG: polylines, polygons, rects and paths; arcs as path A commands",
             lambda text, s: svg.read(text, s.flatten_tolerance, s.svg_curves),
-            lambda curves, w: svg.fresh(curves),
+            lambda curves, w: svg.write_curves(curves),
             arcs=True,
         ),
         Format(
@@ -107,7 +107,7 @@ FORMATS: dict[str, Format] = {
             (".dxf",),
             "DXF: LWPOLYLINE and 2-D POLYLINE (needs circlecut[dxf]); arcs as bulges or ARC entities",
             lambda text, s: dxf.read(text),
-            lambda curves, w: dxf.fresh(curves, w.dxf_entities, w.machine.units),
+            lambda curves, w: dxf.write_curves(curves, w.dxf_entities, w.machine.units),
             arcs=True,
         ),
         Format(
@@ -115,7 +115,7 @@ FORMATS: dict[str, Format] = {
             (".gcode", ".nc"),
             "G-code (written only): G1 segments, G2/G3 arcs",
             lambda text, s: gcode.read(text),
-            lambda curves, w: gcode.fresh(curves, w.machine),
+            lambda curves, w: gcode.write_curves(curves, w.machine),
             arcs=True,
             reads=False,
         ),
@@ -124,7 +124,7 @@ FORMATS: dict[str, Format] = {
             (".wkt",),
             "WKT (written only): one geometry per curve; arcs as CIRCULARSTRING and COMPOUNDCURVE",
             lambda text, s: wkt.read(text),
-            lambda curves, w: wkt.fresh(curves),
+            lambda curves, w: wkt.write_curves(curves),
             arcs=True,
             reads=False,
         ),
@@ -415,9 +415,9 @@ def convert_chunks(
     if converted is not None:
         return iter([converted])
     chosen = FORMATS[fmt]
-    if chosen.fresh_chunks is not None:
-        return chosen.fresh_chunks(document.curves, settings)
-    return iter([chosen.fresh(document.curves, settings)])
+    if chosen.write_curves_chunks is not None:
+        return chosen.write_curves_chunks(document.curves, settings)
+    return iter([chosen.write_curves(document.curves, settings)])
 
 
 def write_file(

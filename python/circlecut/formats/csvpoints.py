@@ -20,7 +20,7 @@ class CsvDocument(Document):
     format = "csv"
 
     def write(self) -> str:
-        return fresh(self.curves)
+        return write_curves(self.curves)
 
 
 def read(text: str, default_closed: bool = True) -> CsvDocument:
@@ -49,7 +49,7 @@ def read(text: str, default_closed: bool = True) -> CsvDocument:
     return CsvDocument(curves)
 
 
-def fresh(curves: list[Curve]) -> str:
+def write_curves(curves: list[Curve]) -> str:
     out = io.StringIO()
     for i, curve in enumerate(curves):
         if i:

@@ -59,9 +59,9 @@ def read(path: str) -> Any:
     geopandas = _geopandas()
     what = kind(path, also=True)
     if what is None:
-        raise FormatError(f"{path}: not a dataset circlecut reads (use {', '.join({**KINDS, **ALSO})})")
+        raise FormatError(f"not a dataset circlecut reads (use {', '.join({**KINDS, **ALSO})})", source=path)
     if not os.path.exists(path):
-        raise FormatError(f"{path}: no such file")
+        raise FormatError("no such file", source=path)
     if what == "ESRI Shapefile":
         _check_shapefile(path)
     try:
@@ -74,11 +74,12 @@ def read(path: str) -> Any:
     except MemoryError:
         raise
     except Exception as exc:  # the readers raise their own kinds (ArrowInvalid, DataSourceError, ...)
-        raise FormatError(f"{path}: cannot read it as {what}: {_first_line(exc)}") from None
+        raise FormatError(f"cannot read it as {what}: {_first_line(exc)}", source=path) from None
     prj = os.path.splitext(path)[0] + ".prj"
     if what == "ESRI Shapefile" and frame.crs is None and os.path.exists(prj) and os.path.getsize(prj):
         raise FormatError(
-            f"{path}: its .prj is not a coordinate system GDAL can read; fix it or remove it (the data would lose it)"
+            "its .prj is not a coordinate system GDAL can read; fix it or remove it (the data would lose it)",
+            source=path,
         )
     return frame
 
@@ -89,11 +90,11 @@ def _check_shapefile(path: str) -> None:
     with open(path, "rb") as handle:
         header = handle.read(100)
     if len(header) < 100:
-        raise FormatError(f"{path}: not a Shapefile (shorter than its 100-byte header)")
+        raise FormatError("not a Shapefile (shorter than its 100-byte header)", source=path)
     declared = 2 * int.from_bytes(header[24:28], "big")  # the file length, in 16-bit words
     actual = os.path.getsize(path)
     if declared != actual:
-        raise FormatError(f"{path}: truncated or damaged: its header says {declared} bytes, the file has {actual}")
+        raise FormatError(f"truncated or damaged: its header says {declared} bytes, the file has {actual}", source=path)
 
 
 def write(frame: Any, path: str) -> None:
@@ -103,7 +104,7 @@ def write(frame: Any, path: str) -> None:
     replace the old ones all together, or not at all."""
     what = kind(path, also=True)
     if what is None:
-        raise FormatError(f"{path}: not a dataset circlecut writes (use {', '.join({**KINDS, **ALSO})})")
+        raise FormatError(f"not a dataset circlecut writes (use {', '.join({**KINDS, **ALSO})})", source=path)
     target, _ = replaceable(path)  # through a symbolic link; never over a FIFO or a device
     folder = os.path.dirname(target)
     stem, extension = os.path.splitext(os.path.basename(target))
@@ -125,7 +126,7 @@ def write(frame: Any, path: str) -> None:
             raise
         except Exception as exc:
             reason = _first_line(exc).replace(staged, path).replace(work, folder)
-            raise FormatError(f"{path}: cannot write it as {what}: {reason}") from None
+            raise FormatError(f"cannot write it as {what}: {reason}", source=path) from None
         if what != "ESRI Shapefile":
             os.replace(staged, target)
             return

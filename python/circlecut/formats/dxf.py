@@ -29,10 +29,10 @@ class DxfDocument(Document):
     format = "dxf"
 
     def write(self) -> str:
-        return fresh(self.curves)
+        return write_curves(self.curves)
 
     def write_with(self, entities: bool) -> str:
-        return fresh(self.curves, entities)
+        return write_curves(self.curves, entities)
 
 
 def read(text: str) -> DxfDocument:
@@ -66,7 +66,7 @@ def read(text: str) -> DxfDocument:
 INSUNITS = {"mm": 4, "in": 1}
 
 
-def fresh(curves: list[Curve], entities: bool = False, units: str = "mm") -> str:
+def write_curves(curves: list[Curve], entities: bool = False, units: str = "mm") -> str:
     """A new DXF (R2010) drawing with one LWPOLYLINE per curve; a curve with arcs (``Curve.arcs``)
     has a bulge at each vertex where an arc starts (``tan(sweep / 4)``), or with ``entities`` is
     drawn as ARC and LINE entities instead. Its ``$INSUNITS`` says ``units`` (mm or in), as the

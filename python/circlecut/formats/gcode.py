@@ -79,7 +79,7 @@ def read(text: str) -> Document:
     raise FormatError("G-code is written, not read: give a drawing (.svg, .dxf), curves (.json, .csv) or a map")
 
 
-def fresh(curves: list[Curve], machine: Machine | None = None) -> str:
+def write_curves(curves: list[Curve], machine: Machine | None = None) -> str:
     """The program cutting every curve, in order."""
     m = machine or Machine()
     lines = [_comment(m.header), _comment(f"{len(curves)} curves, units {m.units}"), f"G17 G90 {UNITS[m.units]}"]

@@ -33,7 +33,7 @@ _PASSED = ("Point", "MultiPoint")
 FEATURES_PER_CHUNK = 500
 
 
-class _Slot:
+class _CurvePlace:
     """Where a curve's positions go back into the document."""
 
     __slots__ = ("index",)
@@ -80,7 +80,7 @@ class GeoDocument(Document):
         is answered while a large map is written; the pieces join to ``json.dumps`` of the whole."""
 
         def fill(value: Any) -> Any:
-            if isinstance(value, _Slot):
+            if isinstance(value, _CurvePlace):
                 return self._positions(value.index)
             raise TypeError(f"{type(value).__name__} is not JSON")
 
@@ -106,7 +106,7 @@ class GeoDocument(Document):
 def _filled(value: Any, positions: Any) -> Any:
     """A copy of the skeleton with every slot filled: containers copied, everything else shared
     (the skeleton's own values are already copies of the caller's)."""
-    if isinstance(value, _Slot):
+    if isinstance(value, _CurvePlace):
         return positions(value.index)
     if isinstance(value, dict):
         return {k: _filled(v, positions) for k, v in value.items()}
@@ -188,7 +188,7 @@ def _next_group(curves: list[Curve]) -> int:
     return 0 if last is None else last + 1
 
 
-def _curve(positions: list[Any], closed: bool, where: str, curves: list[Curve], group: int) -> _Slot:
+def _curve(positions: list[Any], closed: bool, where: str, curves: list[Curve], group: int) -> _CurvePlace:
     for i, p in enumerate(positions):
         if not (isinstance(p, list) and all(isinstance(c, numbers.Real) and not isinstance(c, bool) for c in p)):
             raise FormatError(f"{where}: position {i} must be an array of numbers, got {json.dumps(p)[:40]}")
@@ -212,10 +212,10 @@ def _curve(positions: list[Any], closed: bool, where: str, curves: list[Curve], 
     except OverflowError:
         raise FormatError(f"{where}: a coordinate is too large for a float64") from None
     curves.append(Curve(points, closed, where=where, group=group))
-    return _Slot(len(curves) - 1)
+    return _CurvePlace(len(curves) - 1)
 
 
-def fresh(curves: list[Curve]) -> str:
+def write_curves(curves: list[Curve]) -> str:
     """A FeatureCollection of the curves: closed ones as Polygons, open ones as LineStrings."""
     features = []
     for curve in curves:

@@ -141,11 +141,11 @@ def _chunks(curves: list[Curve], form: str) -> Iterator[str]:
     yield "\n"
 
 
-def fresh(curves: list[Curve]) -> str:
+def write_curves(curves: list[Curve]) -> str:
     """The curves as JSON: one curve object, or a list of them."""
-    return "".join(fresh_chunks(curves))
+    return "".join(write_curves_chunks(curves))
 
 
-def fresh_chunks(curves: list[Curve]) -> Iterator[str]:
-    """``fresh(curves)`` in pieces."""
+def write_curves_chunks(curves: list[Curve]) -> Iterator[str]:
+    """``write_curves(curves)`` in pieces."""
     return _chunks(curves, "list" if len(curves) != 1 else "object")

@@ -10,7 +10,7 @@ a curved segment counts by its end point only, as a control polygon drawn with c
 
 A path's subpaths are curves of their own, closed when they end with ``Z``. Transforms of the
 element and its groups are applied first, so that the scheme sees the drawing as it is shown (but
-for the y-up group of a drawing circlecut wrote from a map or points, ``fresh``); each
+for the y-up group of a drawing circlecut wrote from a map or points, ``write_curves``); each
 smoothed shape becomes a ``<path>`` in the same place, with its other attributes (id, class, style,
 transform …) kept and its points mapped back into its own coordinates. Everything else is kept.
 
@@ -242,7 +242,7 @@ class _Path:
         """Appends one segment; returns the new position and the control point a smooth curve mirrors."""
 
         def point(k: int) -> NDArray[np.float64]:
-            return base + np.array(values[k : k + 2])
+            return np.asarray(base + np.array(values[k : k + 2]), dtype=np.float64)
 
         if upper == "M":
             self.segments.append(("M", point(0)))
@@ -276,10 +276,16 @@ class _Path:
 def _rect_path(x: float, y: float, w: float, h: float, rx: float, ry: float) -> list[tuple[Any, ...]]:
     """The segments of a rect, its corners rounded by arcs of radii rx, ry (SVG's rules)."""
     rx, ry = min(rx, w / 2), min(ry, h / 2)
-    p = lambda px, py: np.array([px, py], dtype=np.float64)  # noqa: E731
+
+    def p(px: float, py: float) -> NDArray[np.float64]:
+        return np.array([px, py], dtype=np.float64)
+
     if rx <= 0 or ry <= 0:
         return [("M", p(x, y)), ("L", p(x + w, y)), ("L", p(x + w, y + h)), ("L", p(x, y + h)), ("Z",)]
-    arc = lambda end: ("A", rx, ry, 0.0, False, True, end)  # noqa: E731
+
+    def arc(end: NDArray[np.float64]) -> tuple[Any, ...]:
+        return ("A", rx, ry, 0.0, False, True, end)
+
     return [
         ("M", p(x + rx, y)),
         ("L", p(x + w - rx, y)),
@@ -432,7 +438,7 @@ class SvgDocument(Document):
             label_base = f"{tag}#{element.get('id')}" if element.get("id") else None
             transform = element.get("transform")
             if transform and parent is self._root and element.get(Y_UP) == "up" and transform == "scale(1 -1)":
-                transform = None  # a fresh drawing's flip (``fresh``): its paths hold the source's coordinates
+                transform = None  # a new drawing's flip (``write_curves``): its paths hold the source's coordinates
             if transform:
                 matrix = _times(matrix, parse_transform(transform, label_base or f"<{tag}>"))
             style = {**inherited, **_style(element)}
@@ -516,7 +522,7 @@ class SvgDocument(Document):
         start_local = np.zeros(2)
 
         def world(p: NDArray[np.float64]) -> NDArray[np.float64]:
-            return _apply(matrix, p[None], label)[0]
+            return np.asarray(_apply(matrix, p[None], label)[0], dtype=np.float64)
 
         for seg in segments:
             kind = seg[0]
@@ -632,12 +638,12 @@ def _arc_path_data(spline: Any, matrix: Matrix = IDENTITY, label: str = "SVG") -
     return " ".join(commands) + ("Z" if spline.closed else "")
 
 
-#: The attribute that marks a fresh drawing's flipping group (``fresh``), so that reading the
+#: The attribute that marks a new drawing's flipping group (``write_curves``), so that reading the
 #: drawing back gives the source's coordinates, not their mirror image.
 Y_UP = "data-circlecut-y"
 
 
-def fresh(curves: list[Curve]) -> str:
+def write_curves(curves: list[Curve]) -> str:
     """A new drawing of the curves in a viewBox fitted around them with a margin. The curves come
     from a source whose y axis points up (a map, a CAD drawing, the editor, points in a plane),
     while SVG's points down: the paths hold the coordinates exactly, inside one ``scale(1 -1)``

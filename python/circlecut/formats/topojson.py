@@ -368,7 +368,7 @@ def read(data: Any, topology: bool = True) -> TopoDocument:
     return TopoDocument(data, topology)
 
 
-def fresh(curves: list[Curve]) -> str:
+def write_curves(curves: list[Curve]) -> str:
     """A topology of the curves, each its own arc: closed ones as Polygons, open ones as LineStrings."""
     arcs, geometries = [], []
     for i, curve in enumerate(curves):

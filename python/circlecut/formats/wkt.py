@@ -48,7 +48,7 @@ def curve_text(spline: Any) -> str:
     return f"COMPOUNDCURVE({', '.join(parts)})"
 
 
-def fresh(curves: list[Curve]) -> str:
+def write_curves(curves: list[Curve]) -> str:
     """One geometry per curve, one per line."""
     lines = []
     for index, curve in enumerate(curves):

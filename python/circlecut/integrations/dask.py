@@ -4,7 +4,7 @@ with the same result, bit for bit, as ``integrations.shapely.smooth`` gives on o
 - With ``topology`` off, every partition is smoothed where it lies (``map_partitions``), through the
   batch API; nothing but the result leaves the workers.
 - With ``topology`` on (the default), borders may be shared across partitions, so the driver
-  gathers the geometry column, builds the arc graph of the whole dataset once (``arcgraph``) and
+  gathers the geometry column, builds the border graph of the whole dataset once (``bordergraph``) and
   sends the arcs, which are independent, to the workers in shares of about ``TASK_POINTS`` points;
   validity and the rings are settled on the driver, and each partition gets its smoothed geometry
   back. The driver's memory bounds it: every vertex of the dataset, with the graph, is held there.
@@ -23,10 +23,10 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InputError, MissingDependencyError
+from ..errors import InputError, MissingDependencyError, relabel
 from ..options import Options
 from ..pipeline import Computed, Job, Results, compute_jobs, computing_with
-from ..schemes import resolve_scheme
+from ..subdivision import resolve_scheme
 from . import shapely as shapely_integration
 
 #: Input points per task sent to a worker: big enough that a task's work outweighs its sending.
@@ -197,7 +197,7 @@ def smooth_file(
     try:
         kind = datasets.kind(source)
         if not os.path.exists(source):
-            raise InputError(f"{source}: no such file")
+            raise InputError("no such file", source=source)
         try:
             if kind == "parquet":
                 ddf = dask_geopandas.read_parquet(source)
@@ -206,7 +206,7 @@ def smooth_file(
         except InputError:
             raise
         except Exception as exc:
-            raise InputError(f"{source}: cannot read it: {_first_line(exc.__cause__ or exc)}") from None
+            raise InputError(f"cannot read it: {_first_line(exc.__cause__ or exc)}", source=source) from None
         out = smooth(ddf, chosen, options=options)
         if datasets.kind(target) == "parquet":
             with staging_folder(os.path.dirname(os.path.abspath(target))) as work:
@@ -241,12 +241,15 @@ def _connect(distributed: Any, scheduler: str) -> Any:
     thread = threading.Thread(target=connect, name="circlecut-connect", daemon=True)
     thread.start()
     thread.join(CONNECT_SECONDS)
-    where = f"--scheduler {scheduler}: cannot reach the Dask scheduler"
+    where = f"--scheduler {scheduler}"
     if thread.is_alive():
-        raise InputError(f"{where}: no answer within {CONNECT_SECONDS:g} s (is it a Dask scheduler?)")
+        raise InputError(
+            f"cannot reach the Dask scheduler: no answer within {CONNECT_SECONDS:g} s (is it a Dask scheduler?)",
+            source=where,
+        )
     error = made.get("error")
     if isinstance(error, (OSError, TimeoutError, ValueError)):
-        raise InputError(f"{where}: {_first_line(error)}") from None
+        raise InputError(f"cannot reach the Dask scheduler: {_first_line(error)}", source=where) from None
     if error is not None:
         raise error
     return made["client"]
@@ -256,10 +259,10 @@ def _check_address(scheduler: str) -> None:
     """A TCP address a scheduler can have: ``tcp://host:port`` (or ``host:port``), port 1–65535."""
     protocol, _, rest = scheduler.rpartition("://")
     if protocol not in ("", "tcp"):
-        raise InputError(f"--scheduler {scheduler}: circlecut connects over tcp:// (got {protocol}://)")
+        raise InputError(f"circlecut connects over tcp:// (got {protocol}://)", source=f"--scheduler {scheduler}")
     host, _, port = rest.rpartition(":")
     if not host or not port.isdigit() or not 1 <= int(port) <= 65535:
-        raise InputError(f"--scheduler {scheduler}: give tcp://HOST:PORT, a port from 1 to 65535")
+        raise InputError("give tcp://HOST:PORT, a port from 1 to 65535", source=f"--scheduler {scheduler}")
 
 
 def _partitions(client: Any) -> int:
@@ -337,10 +340,7 @@ def _share(chosen: Any, work: tuple[list[Job], list[int]], options: Options, pos
     try:
         return compute_jobs(chosen, jobs, ceilings, options)
     except InputError as exc:
-        inner = exc.curve
-        at = positions[inner] if inner is not None else positions[0]
-        message = str(exc).removeprefix(f"curve {inner}: ")
-        raise type(exc)(f"curve {at}: {message}", index=exc.index, curve=at) from None
+        raise relabel(exc, None, positions[exc.curve if exc.curve is not None else 0]) from None
 
 
 __all__ = ["TASK_POINTS", "Where", "smooth", "smooth_file"]

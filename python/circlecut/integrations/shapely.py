@@ -27,7 +27,7 @@ from ..api import smooth_collection
 from ..errors import InputError, MissingDependencyError
 from ..options import Options
 from ..ragged import Ragged
-from ..schemes import resolve_scheme
+from ..subdivision import resolve_scheme
 
 
 def _shapely() -> Any:
@@ -88,7 +88,7 @@ def smooth(
     """
     shapely = _shapely()
     chosen, opts = resolve_scheme(scheme, levels, options, settings)
-    how = (chosen, opts)
+    scheme_and_options = (chosen, opts)
     geopandas = sys.modules.get("geopandas")
     if geopandas is not None and isinstance(obj, geopandas.GeoDataFrame):
         out = obj.copy()
@@ -96,10 +96,10 @@ def smooth(
         out[column] = smooth(obj.geometry, chosen, options=opts)
         return out
     if geopandas is not None and isinstance(obj, geopandas.GeoSeries):
-        values = _smooth_array(np.asarray(obj.array, dtype=object), how, labels=obj.index.tolist())
+        values = _smooth_array(np.asarray(obj.array, dtype=object), scheme_and_options, labels=obj.index.tolist())
         return geopandas.GeoSeries(values, index=obj.index, crs=obj.crs, name=obj.name)
     if isinstance(obj, shapely.Geometry):
-        return _smooth_array(np.array([obj], dtype=object), how)[0]
+        return _smooth_array(np.array([obj], dtype=object), scheme_and_options)[0]
     try:
         array = np.asarray(obj, dtype=object)
     except (TypeError, ValueError):
@@ -109,16 +109,16 @@ def smooth(
             f"expected a shapely geometry, a 1-d array or list of them, a GeoSeries or a GeoDataFrame, "
             f"got {type(obj).__name__}"
         )
-    return _smooth_array(array, how)
+    return _smooth_array(array, scheme_and_options)
 
 
 _LINES = ("LineString", "MultiLineString")
 _POLYGONS = ("Polygon", "MultiPolygon")
 
 
-def _smooth_array(geoms: NDArray[Any], how: tuple[Any, Options], labels: Any = None) -> NDArray[Any]:
+def _smooth_array(geoms: NDArray[Any], scheme_and_options: tuple[Any, Options], labels: Any = None) -> NDArray[Any]:
     shapely = _shapely()
-    out = geoms.copy()
+    out: NDArray[Any] = geoms.copy()
     present = np.array([g is not None for g in geoms], dtype=bool)
     kinds = np.full(len(geoms), "", dtype=object)
     kinds[present] = shapely.get_type_id(geoms[present].astype(object))
@@ -148,7 +148,8 @@ def _smooth_array(geoms: NDArray[Any], how: tuple[Any, Options], labels: Any = N
     ]
     present_families = [f for f in families if f[2].size]
     rebuilt = _smooth_families(
-        [(geoms[chosen], closed, [label(i) for i in chosen]) for _, closed, chosen in present_families], how
+        [(geoms[chosen], closed, [label(i) for i in chosen]) for _, closed, chosen in present_families],
+        scheme_and_options,
     )
     for (family, _, chosen), smoothed in zip(present_families, rebuilt):
         out[chosen] = smoothed
@@ -159,10 +160,10 @@ def _smooth_array(geoms: NDArray[Any], how: tuple[Any, Options], labels: Any = N
     for i in np.flatnonzero(live & (kinds == "GeometryCollection")):
         parts = shapely.get_parts(geoms[i])
         out[i] = shapely.geometrycollections(
-            list(_smooth_array(parts, how, labels=[f"{label(i)} part {k}" for k in range(len(parts))]))
+            list(_smooth_array(parts, scheme_and_options, labels=[f"{label(i)} part {k}" for k in range(len(parts))]))
         )
     for i in np.flatnonzero(live & (kinds == "LinearRing")):
-        ring = _smooth_families([(np.array([shapely.Polygon(geoms[i])]), True, [label(i)])], how)[0][0]
+        ring = _smooth_families([(np.array([shapely.Polygon(geoms[i])]), True, [label(i)])], scheme_and_options)[0][0]
         out[i] = shapely.get_exterior_ring(ring)
     return out
 
@@ -201,14 +202,16 @@ class _Family:
             rings[shifted[1:] - 1] = coords[new_offsets[:-1]] if len(coords) else rings[shifted[1:] - 1]
             coords, new_offsets = rings, shifted
         parts = (new_offsets.astype(self.offsets[0].dtype), *self.offsets[1:])
-        return shapely.from_ragged_array(self.kind, coords, parts)
+        return np.asarray(shapely.from_ragged_array(self.kind, coords, parts), dtype=object)
 
 
-def _smooth_families(families: list[tuple[NDArray[Any], bool, list[str]]], how: tuple[Any, Options]) -> list[Any]:
+def _smooth_families(
+    families: list[tuple[NDArray[Any], bool, list[str]]], scheme_and_options: tuple[Any, Options]
+) -> list[Any]:
     """Lines and polygons smoothed as one collection (so that they keep the borders they share), each
     family rebuilt with its parts' structure. The rings of one geometry make a group (they may not
     cross one another); the groups of lines and of polygons are apart."""
-    chosen, opts = how
+    chosen, opts = scheme_and_options
     parts = [_Family(geoms, closed, labels) for geoms, closed, labels in families]
     curves = parts[0].curves if len(parts) == 1 else [c for f in parts for c in f.curves]
     closed = [f.closed for f in parts for _ in f.curves]

@@ -56,7 +56,7 @@ def _panel(panel: Panel, x0: float, y0: float, size: float) -> str:
     scale = (size - 24) / span
     centre = (lo + hi) / 2
 
-    def xy(p):
+    def xy(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return (
             x0 + size / 2 + (p[..., 0] - centre[0]) * scale,
             y0 + 22 + size / 2 - 11 - (p[..., 1] - centre[1]) * scale,
@@ -68,7 +68,7 @@ def _panel(panel: Panel, x0: float, y0: float, size: float) -> str:
     for c, r in panel.circles:
         cx, cy = xy(np.asarray(c))
         out.append(
-            f'<circle cx="{_fmt(cx)}" cy="{_fmt(cy)}" r="{_fmt(r * scale)}" fill="none" '
+            f'<circle cx="{_fmt(float(cx))}" cy="{_fmt(float(cy))}" r="{_fmt(r * scale)}" fill="none" '
             f'stroke="#d33" stroke-width="0.8" stroke-dasharray="4 3"/>'
         )
     for layer in panel.layers:

@@ -5,8 +5,10 @@ it comes from the run that wrote it."""
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._native import __version__
 from ..analysis import (
@@ -20,8 +22,8 @@ from ..analysis import (
 )
 from ..api import subdivide
 from ..formats.files import write_atomic
-from ..schemes import LinearScheme, schemes
-from ..schemes import scheme as make_scheme
+from ..subdivision import LinearScheme, schemes
+from ..subdivision import scheme as make_scheme
 from . import shapes as ex
 
 NAMES = [info["name"] for info in schemes()]
@@ -38,11 +40,11 @@ def _levels(name: str, binary: int) -> int:
     return binary - 2 if make_scheme(name).arity == 3 else binary
 
 
-def _circumcircle(points):
+def _circumcircle(points: ArrayLike) -> tuple[np.ndarray, float]:
     return fit_circle(points)  # exact for points on one circle
 
 
-def circle_table() -> tuple[list[str], dict]:
+def circle_table() -> tuple[list[str], dict[str, Any]]:
     rows, worst = [], {}
     tri_in, tri_out = incircle(ex.SCALENE_TRIANGLE), _circumcircle(ex.SCALENE_TRIANGLE)
     assert tri_in is not None  # every triangle has an incircle
@@ -64,7 +66,7 @@ def circle_table() -> tuple[list[str], dict]:
     return rows, worst
 
 
-def smoothness_table(polygon, label: str) -> tuple[list[str], dict]:
+def smoothness_table(polygon: ArrayLike, label: str) -> tuple[list[str], dict[str, Any]]:
     rows, figures = [], {}
     for name in NAMES:
         levels = _levels(name, 8)
@@ -99,17 +101,17 @@ def theorem1_bounds(samples: int = 4000, seed: int = 7) -> tuple[float, float]:
     return lo, hi
 
 
-def _diameter(points) -> float:
+def _diameter(points: ArrayLike) -> float:
     points = np.asarray(points, dtype=float)
     return float(np.max(np.hypot(*(points[:, None] - points[None]).reshape(-1, 2).T)))
 
 
-def _outside_square(curve) -> float:
+def _outside_square(curve: np.ndarray) -> float:
     """How far a curve reaches past the square [-1, 1]², relative to its diagonal."""
     return float(max(0.0, np.max(np.abs(curve)) - 1.0) / _diameter(ex.SQUARE))
 
 
-def _beyond_edges(curve, polygon) -> float:
+def _beyond_edges(curve: np.ndarray, polygon: np.ndarray) -> float:
     """How far a curve reaches past the edge lines of a convex counter-clockwise polygon, per diameter."""
     p, q = polygon, np.roll(polygon, -1, 0)
     edge = q - p
@@ -118,7 +120,7 @@ def _beyond_edges(curve, polygon) -> float:
     return float(max(0.0, reach) / _diameter(polygon))
 
 
-def _hausdorff(a, b) -> float:
+def _hausdorff(a: np.ndarray, b: np.ndarray) -> float:
     d = np.hypot(*(a[:, None] - b[None]).reshape(-1, 2).T).reshape(len(a), len(b))
     return float(max(d.min(0).max(), d.min(1).max()))
 
@@ -129,12 +131,12 @@ def _folds_on_a_line(w: float) -> bool:
     return bool(np.any(np.diff(subdivide(line, "lian3", 1, closed=False, w=w)[:, 0]) < 0))
 
 
-def _circle_samples(degrees) -> np.ndarray:
+def _circle_samples(degrees: ArrayLike) -> np.ndarray:
     angles = np.radians(np.asarray(degrees, dtype=float))
     return np.column_stack([np.cos(angles), np.sin(angles)])
 
 
-def caveat_rows(circle: dict, quad: dict) -> list[str]:
+def caveat_rows(circle: dict[str, Any], quad: dict[str, Any]) -> list[str]:
     """One row per registry caveat, each with the measurement behind it."""
     side = 2.0  # of ex.SQUARE
     corner_gap = {
@@ -267,13 +269,13 @@ CIRCLE_SPLINE_SHAPES = (
 )
 
 
-def curvature_jump(curve) -> float:
+def curvature_jump(curve: np.ndarray) -> float:
     """The largest change of the discrete curvature between neighbouring vertices of a closed curve."""
     k = curvature(curve)
     return float(np.abs(k - np.roll(k, 1)).max())
 
 
-def incircle_spline_table() -> tuple[list[str], dict]:
+def incircle_spline_table() -> tuple[list[str], dict[tuple[str, str], Any]]:
     """lian4 against incircle_spline (and circle_spline) at levels 6, 8 and 10 on the three shapes:
     largest curvature, largest neighbour jump, the last jump ratio; how far apart the limit shapes are."""
     rows, figures = [], {}
@@ -296,7 +298,7 @@ def incircle_spline_table() -> tuple[list[str], dict]:
     return rows, figures
 
 
-def circle_average_circles() -> dict:
+def circle_average_circles() -> dict[str, Any]:
     """The circle errors of the circle-average schemes over 12 (incircle) and 10 (samples) levels."""
     rng = np.random.default_rng(11)
     tangential, samples = 0.0, 0.0
@@ -318,9 +320,9 @@ def circle_average_circles() -> dict:
     return {"tangential": tangential, "samples": samples, "open arc": open_arc}
 
 
-def winding_number(curve, centre) -> float:
+def winding_number(curve: np.ndarray, centre: ArrayLike) -> float:
     a = np.unwrap(np.arctan2(*(np.vstack([curve, curve[:1]]) - centre).T[::-1]))
-    return (a[-1] - a[0]) / (2 * math.pi)
+    return float((a[-1] - a[0]) / (2 * math.pi))
 
 
 def build() -> str:

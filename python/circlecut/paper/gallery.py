@@ -10,13 +10,15 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from html import escape
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..analysis import arc_length, curvature, curvature_comb, incircle
 from ..errors import MissingDependencyError
 from ..formats.files import write_atomic
-from ..schemes import scheme as make_scheme
+from ..subdivision import scheme as make_scheme
 from . import shapes as ex
 
 
@@ -27,7 +29,7 @@ class Panel:
     scheme: str
     levels: tuple[int, ...]
     closed: bool = True
-    params: dict = field(default_factory=dict)
+    params: dict[str, float] = field(default_factory=dict)
     mark_level: int | None = None  # draw the vertices of this level
     incircle: bool = True
 
@@ -40,7 +42,7 @@ class Figure:
     columns: int = 2
 
 
-def _p(title, points, scheme, *levels, **kw):
+def _p(title: str, points: ArrayLike, scheme: str, *levels: int, **kw: Any) -> Panel:
     return Panel(title, np.asarray(points, dtype=float), scheme, tuple(levels), **kw)
 
 
@@ -185,7 +187,7 @@ FIGURES: tuple[Figure, ...] = (
 )
 
 
-def _pyplot():
+def _pyplot() -> Any:
     try:
         import matplotlib
 
@@ -196,7 +198,7 @@ def _pyplot():
     return plt
 
 
-def _draw_panel(ax, panel: Panel):
+def _draw_panel(ax: Any, panel: Panel) -> None:
     ax.set_title(panel.title, fontsize=9)
     ax.set_aspect("equal")
     ax.axis("off")
@@ -217,13 +219,13 @@ def _draw_panel(ax, panel: Panel):
         ax.plot(*marks.T, "o", color="#c0392b", ms=2.5)
 
 
-def _circle_patch(centre, r):
+def _circle_patch(centre: np.ndarray, r: float) -> Any:
     from matplotlib.patches import Circle
 
-    return Circle(centre, r, fill=False, ls=":", lw=1.0, color="#d33")
+    return Circle((float(centre[0]), float(centre[1])), r, fill=False, ls=":", lw=1.0, color="#d33")
 
 
-def _save(fig, outdir: str, name: str) -> list[str]:
+def _save(fig: Any, outdir: str, name: str) -> list[str]:
     import io
 
     paths = []
@@ -236,7 +238,7 @@ def _save(fig, outdir: str, name: str) -> list[str]:
     return paths
 
 
-def _finish(fig, outdir: str, name: str) -> list[str]:
+def _finish(fig: Any, outdir: str, name: str) -> list[str]:
     """Lays the figure out, saves it as SVG and PNG, and closes it."""
     fig.tight_layout()
     paths = _save(fig, outdir, name)
@@ -244,7 +246,7 @@ def _finish(fig, outdir: str, name: str) -> list[str]:
     return paths
 
 
-def _write_bytes_atomic(path: str, data: bytes):
+def _write_bytes_atomic(path: str, data: bytes) -> None:
     tmp = f"{path}.tmp-{os.getpid()}"
     with open(tmp, "wb") as handle:
         handle.write(data)

@@ -4,6 +4,7 @@ it does not (each says which). Closed unless the name says open."""
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 def regular(n: int, radius: float = 1.0, phase: float = 0.0, step: int = 1) -> np.ndarray:
@@ -13,7 +14,7 @@ def regular(n: int, radius: float = 1.0, phase: float = 0.0, step: int = 1) -> n
     return radius * np.column_stack([np.cos(angles), np.sin(angles)])
 
 
-def tangential(angles, center=(0.0, 0.0), radius: float = 1.0) -> np.ndarray:
+def tangential(angles: ArrayLike, center: ArrayLike = (0.0, 0.0), radius: float = 1.0) -> np.ndarray:
     """The polygon whose edges touch the circle at the given tangent-point angles (increasing, each gap
     below π): vertex ``i`` is where the tangents at ``angles[i-1]`` and ``angles[i]`` meet."""
     a = np.asarray(angles, dtype=float)
@@ -22,7 +23,8 @@ def tangential(angles, center=(0.0, 0.0), radius: float = 1.0) -> np.ndarray:
     half = np.where(half < 0, half + np.pi, half)
     mid = np.where(a - prev < 0, mid + np.pi, mid)
     r = radius / np.cos(half)
-    return np.asarray(center) + np.column_stack([r * np.cos(mid), r * np.sin(mid)])
+    vertices: np.ndarray = np.asarray(center, dtype=float) + np.column_stack([r * np.cos(mid), r * np.sin(mid)])
+    return vertices
 
 
 SQUARE = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])

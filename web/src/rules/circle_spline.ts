@@ -2,7 +2,7 @@
  * circle through it and its neighbours (docs/schemes.md §6); the core's rules/circle_spline.rs. */
 
 import type { Pair, PairRule } from "../pairs.js";
-import { ZERO_LENGTH } from "../tolerance.js";
+import { ZERO_LENGTH } from "../thresholds.js";
 import { length, type Point, rightNormal, scale, sub } from "../vec.js";
 import type { Params } from "./index.js";
 

@@ -2,7 +2,7 @@
  * circle tangent to it and its neighbours (docs/schemes.md §6); the core's rules/incircle_spline.rs. */
 
 import type { Pair, PairRule } from "../pairs.js";
-import { TURN_SINE } from "../tolerance.js";
+import { TURN_SINE } from "../thresholds.js";
 import { lerp, type Point, rightNormal, sub } from "../vec.js";
 import { directionOfRun, unit } from "./circle_spline.js";
 import type { Params } from "./index.js";

@@ -2,7 +2,7 @@
  * circle through three consecutive vertices (22)–(23), in a chord form without circumcentres. */
 
 import type { LocalRule } from "../local.js";
-import { TURN_SINE, ZERO_LENGTH } from "../tolerance.js";
+import { TURN_SINE, ZERO_LENGTH } from "../thresholds.js";
 import { add, lerp, type Point, scale, sub, unitTurn } from "../vec.js";
 import type { Params } from "./index.js";
 

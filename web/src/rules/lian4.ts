@@ -2,7 +2,7 @@
  * docs/schemes.md, with the adaptive Chaikin fallback. No trigonometry: `ω = tR/((R + κ)(t_k + t_{k+1}))`. */
 
 import type { LocalRule } from "../local.js";
-import { ZERO_LENGTH } from "../tolerance.js";
+import { ZERO_LENGTH } from "../thresholds.js";
 import { cross, dot, lengthSquared, lerp, type Point, sub } from "../vec.js";
 import type { Params } from "./index.js";
 

@@ -1,7 +1,7 @@
 /** `ratbez`: the rational-Bézier corner cutting (16)–(18), `s = sin(β/2)/(1 + sin(β/2))`. */
 
 import type { LocalRule } from "../local.js";
-import { ZERO_LENGTH } from "../tolerance.js";
+import { ZERO_LENGTH } from "../thresholds.js";
 import { lerp, type Point, unitTurn } from "../vec.js";
 
 function halfInteriorSine(prev: Point, p: Point, next: Point): number {

@@ -2,7 +2,7 @@
  * linear 4-point rule only where a length is zero or the point would not be finite (docs/schemes.md §5). */
 
 import type { LocalRule } from "../local.js";
-import { ZERO_LENGTH } from "../tolerance.js";
+import { ZERO_LENGTH } from "../thresholds.js";
 import { add, length, type Point, rightNormal, scale, sub, unitTurn } from "../vec.js";
 
 interface Bend {

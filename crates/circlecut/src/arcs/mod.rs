@@ -23,8 +23,8 @@ use crate::topology::{phantom_after, phantom_before, Padding, Phantom};
 use crate::{Point, Topology};
 use biarc::biarc;
 
-pub use crate::tolerance::JOINT_ANGLE;
-use crate::tolerance::STRAIGHT_ARC as STRAIGHT;
+pub use crate::thresholds::JOINT_ANGLE;
+use crate::thresholds::STRAIGHT_ARC as STRAIGHT;
 
 /// The arc spline within `tolerance` of `points` (every point at most that far from it), through
 /// the points where its pieces meet, tangent-continuous at every joint (and, closed, where it

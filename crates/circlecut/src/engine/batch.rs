@@ -1,12 +1,12 @@
 //! Many curves in one call: one check pass, one budget for the whole output, one output buffer, and
 //! the curves shared among threads (or each curve's levels, when there are few curves).
 
-use super::buffers::{try_zeroed, Scratch};
 use super::check::{check_offsets, check_points};
 use super::levels::{run, Job};
 use super::{level_sizes, Options};
 use crate::error::Error;
 use crate::frame::Frame;
+use crate::kernel::buffers::{try_zeroed, Scratch};
 use crate::{Point, Scheme, Topology};
 
 /// Many curves in one call. Curve `i` is `coords[offsets[i]..offsets[i + 1]]`, closed when

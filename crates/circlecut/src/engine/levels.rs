@@ -1,9 +1,9 @@
 //! The level loop of one checked curve: every level in the curve's local frame between the two
 //! scratch buffers, the last one mapped back as it is stored into the caller's output.
 
-use super::buffers::{try_with_capacity, Scratch};
 use crate::error::Error;
 use crate::frame::Frame;
+use crate::kernel::buffers::{try_with_capacity, Scratch};
 use crate::kernel::store::should_stream;
 use crate::kernel::threads::for_edges;
 use crate::rules::{Level, Stubs};

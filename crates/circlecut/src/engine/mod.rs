@@ -10,7 +10,6 @@
 //! - [`batch`]: many curves in one call.
 
 pub(crate) mod batch;
-pub(crate) mod buffers;
 pub(crate) mod check;
 pub(crate) mod levels;
 mod pairs;
@@ -22,7 +21,7 @@ pub use check::check_points;
 pub(crate) use sizing::level_len;
 pub use sizing::level_sizes;
 
-use buffers::try_zeroed;
+use crate::kernel::buffers::{self, try_zeroed};
 use check::survey;
 pub(crate) use levels::next_stubs;
 pub use levels::Progress;
@@ -30,7 +29,7 @@ use levels::{run, Job};
 
 use crate::error::Error;
 use crate::kernel::threads::Threads;
-use crate::tolerance::DEFAULT_MAX_POINTS;
+use crate::thresholds::DEFAULT_MAX_POINTS;
 use crate::{fill_padding, Padding, Phantom, Point, Scheme, Topology};
 
 /// Applies `levels` levels of `scheme` to `points`.
@@ -143,9 +142,9 @@ pub fn padded(points: &[Point], topology: Topology, pad: Padding, phantom: Phant
 
 #[cfg(test)]
 mod tests {
-    use super::buffers::zeroed;
     use super::*;
     use crate::frame::Frame;
+    use crate::kernel::buffers::zeroed;
     use crate::kernel::store::should_stream;
     use crate::rules::{Level, Stubs};
 

@@ -4,9 +4,9 @@
 //! where the last one needs it, so the largest level of pairs but one is never stored; only the last
 //! level's points are kept, mapped back out of the curve's frame, into the caller's output.
 
-use super::buffers::try_zeroed;
 use super::levels::Job;
 use crate::error::Error;
+use crate::kernel::buffers::try_zeroed;
 use crate::rules::circle_average::Pair;
 use crate::rules::lane_riesenfeld::{level, PairRule, Source};
 use crate::rules::LOCAL_PADDING;
@@ -20,7 +20,7 @@ pub(crate) fn run(job: &Job, rule: &dyn PairRule, out: &mut [Point]) -> Result<(
         _ => Ok(()),
     };
     let (n, levels, pad) = (points.len(), sizes.len() - 1, LOCAL_PADDING);
-    let mut ext = super::buffers::try_with_capacity(pad.total() + n)?;
+    let mut ext = crate::kernel::buffers::try_with_capacity(pad.total() + n)?;
     ext.resize(pad.before, Point::ZERO);
     ext.extend(points.iter().map(|&p| frame.to_local(p)));
     ext.resize(pad.total() + n, Point::ZERO);

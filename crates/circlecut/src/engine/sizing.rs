@@ -2,7 +2,7 @@
 //! size is computed with checked arithmetic: a size that does not fit a `usize` is over any budget.
 
 use crate::error::Error;
-use crate::tolerance::MAX_LEVELS;
+use crate::thresholds::MAX_LEVELS;
 use crate::{Scheme, Topology};
 
 /// The size of one level's output: `a·n` closed; open, `v` points per vertex and `a − v` per edge,

@@ -3,11 +3,11 @@
 //! [`super::levels`] keeps them, so level `L` mapped out of the frame is [`super::subdivide`] with `L`
 //! levels, bit for bit, and no level is made twice.
 
-use super::buffers::{try_with_capacity, try_zeroed};
 use super::check::survey;
 use super::levels::next_stubs;
 use crate::error::Error;
 use crate::frame::Frame;
+use crate::kernel::buffers::{try_with_capacity, try_zeroed};
 use crate::rules::{Level, Stubs};
 use crate::{fill_padding, Point, Scheme, Topology};
 

@@ -2,6 +2,7 @@
 //! ([`store`]), and the one macro that compiles a loop for the widest vectors the CPU has
 //! ([`with_widest_vectors!`]). The rules say what to compute; this module says how it runs.
 
+pub(crate) mod buffers;
 pub(crate) mod store;
 pub(crate) mod threads;
 

@@ -72,7 +72,7 @@ mod tests {
 
     #[test]
     fn both_stores_write_the_same_point() {
-        let mut points = crate::engine::buffers::zeroed(STREAM_MIN_BYTES / 16);
+        let mut points = crate::kernel::buffers::zeroed(STREAM_MIN_BYTES / 16);
         let stream = should_stream(&points);
         for (i, slot) in points.iter_mut().enumerate().take(1000) {
             let p = Point::new(i as f64, -0.5 * i as f64);

@@ -8,8 +8,8 @@
 //! `c = |n0 + n1| / 2 = cos(θ/2)` and `s = n0 × n = sin(θ/2)`, `tan(θ/4) = s / (1 + c)`: one square
 //! root, one division and no trigonometric call, and no cancellation anywhere below a hairpin.
 
-use crate::engine::buffers::Zeroable;
-use crate::tolerance::HAIRPIN;
+use crate::kernel::buffers::Zeroable;
+use crate::thresholds::HAIRPIN;
 use crate::Point;
 
 /// A point of a level and the unit normal the curve has there (on its right-hand side).

@@ -9,7 +9,7 @@
 
 use super::circle_average::Pair;
 use super::lane_riesenfeld::PairRule;
-use crate::tolerance::ZERO_LENGTH;
+use crate::thresholds::ZERO_LENGTH;
 use crate::{Point, Topology};
 
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -12,7 +12,7 @@ use super::circle_average::Pair;
 use super::circle_spline::{direction_of_run, unit};
 use super::lane_riesenfeld::PairRule;
 use super::lian4::{Lian4, Turn};
-use crate::tolerance::TURN_SINE;
+use crate::thresholds::TURN_SINE;
 use crate::{Point, Topology};
 
 #[derive(Clone, Copy, Debug, PartialEq)]

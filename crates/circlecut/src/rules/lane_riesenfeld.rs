@@ -17,7 +17,7 @@ use rayon::prelude::*;
 use super::circle_average::{circle_average, Pair};
 use crate::kernel::threads::PARALLEL_MIN_POINTS;
 use crate::kernel::with_widest_vectors;
-use crate::tolerance::HAIRPIN;
+use crate::thresholds::HAIRPIN;
 use crate::{Point, Topology};
 
 /// The largest degree a scheme may have (docs/schemes.md: 2 … 7).

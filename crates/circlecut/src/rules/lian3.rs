@@ -11,7 +11,7 @@
 
 use super::LocalRule;
 use crate::point::unit_turn;
-use crate::tolerance::TURN_SINE;
+use crate::thresholds::TURN_SINE;
 use crate::Point;
 
 /// Both schemes: `TERNARY` keeps every vertex between the two new points of its edges (`lian3`),

@@ -10,7 +10,7 @@
 use super::{default_edges, LocalRule, Span};
 use crate::kernel::store::{Cached, Store, Streaming};
 use crate::kernel::with_widest_vectors;
-use crate::tolerance::ZERO_LENGTH;
+use crate::thresholds::ZERO_LENGTH;
 use crate::Point;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -290,7 +290,7 @@ mod tests {
                     default_edges(&rule, &span, start..end, &mut plain);
                     for stream in [false, true] {
                         // Streaming stores need 16-byte aligned points: the system allocator's blocks are.
-                        let mut block = crate::engine::buffers::zeroed(2 * (end - start));
+                        let mut block = crate::kernel::buffers::zeroed(2 * (end - start));
                         assert_eq!(block.as_ptr() as usize % 16, 0);
                         rule.edges(&span, start..end, &mut block, stream);
                         crate::kernel::store::fence();

@@ -9,7 +9,7 @@ use crate::error::Error;
 use crate::frame::Frame;
 use crate::kernel::store::{Cached, Store, Streaming};
 use crate::kernel::threads::for_edges;
-use crate::tolerance::{VERTEX_SLOT_CENTROID, WEIGHT_SUM};
+use crate::thresholds::{VERTEX_SLOT_CENTROID, WEIGHT_SUM};
 use crate::{fill_padding, Padding, Phantom, Point, Topology};
 
 /// Largest arity and largest |offset| a user rule may have: enough for any published curve scheme,

@@ -245,7 +245,7 @@ const KAPPA: ParamInfo = ParamInfo {
 };
 const EPS: ParamInfo = ParamInfo {
     name: "eps",
-    default: crate::tolerance::TURN_SINE,
+    default: crate::thresholds::TURN_SINE,
     range: Range::ZERO_TO_ONE,
     doc: "a vertex turns only when |sin θ| > eps; edges without two same-way turns take Chaikin's rule",
 };

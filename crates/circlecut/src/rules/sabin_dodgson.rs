@@ -4,7 +4,7 @@
 
 use super::LocalRule;
 use crate::point::unit_turn;
-use crate::tolerance::ZERO_LENGTH;
+use crate::thresholds::ZERO_LENGTH;
 use crate::Point;
 
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -18,12 +18,12 @@ from .errors import BadRuleError, InputError, NonFiniteError
 from .options import DEFAULT_MAX_POINTS, Options
 from .pipeline import smooth_arrays
 
-#: Every tolerance and limit of the core (documented in crates/circlecut/src/tolerance.rs).
-TOLERANCES: dict[str, float] = _native.tolerances()
+#: Every threshold and limit of the core (documented in crates/circlecut/src/thresholds.rs).
+THRESHOLDS: dict[str, float] = _native.thresholds()
 
 __all__ = [
     "DEFAULT_MAX_POINTS",
-    "TOLERANCES",
+    "THRESHOLDS",
     "LinearScheme",
     "NonlinearScheme",
     "Scheme",
@@ -283,7 +283,10 @@ class _Subdivision:
         [4, 8, 16, 32]
         """
         request = Options(keep_ends=keep_ends, max_points=max_points).request()
-        return self._layout.level_sizes(native_count(as_count("n", n)), as_levels(levels), bool(closed), request)
+        sizes: list[int] = self._layout.level_sizes(
+            native_count(as_count("n", n)), as_levels(levels), bool(closed), request
+        )
+        return sizes
 
     def step(self, points: ArrayLike, closed: bool = True, *, keep_ends: bool = True) -> NDArray[np.float64]:
         """One level of subdivision.

@@ -1,14 +1,14 @@
-"""The arc graph of a collection of curves, so that shared borders stay shared (docs/topology.md).
+"""The border graph of a collection of curves, so that shared borders stay shared (docs/topology.md).
 
 The core builds it (``circlecut::borders``) by matching vertices exactly: *nodes* are the points where curves
 stop running together (a line's ends; a vertex whose neighbours differ between the curves through
-it), and *arcs* are the pieces of the curves between nodes, each read once. Each curve is then the
-sequence of arcs it runs along, each forward or backward. A ring with no node at all is one closed
-arc, shared whole by the polygons it bounds (an island and the lake around it, say).
+it), and *borders* are the pieces of the curves between nodes, each read once. Each curve is then the
+sequence of borders it runs along, each forward or backward. A ring with no node at all is one closed
+border, shared whole by the polygons it bounds (an island and the lake around it, say).
 
 Vertices count as shared when they are exactly equal, after rounding them to a grid of ``snap`` when
-one is given. Each arc's vertices come from the first curve that runs along it, in that curve's
-direction, so a curve that shares nothing is its own arc, and smooths exactly as it does alone.
+one is given. Each border's vertices come from the first curve that runs along it, in that curve's
+direction, so a curve that shares nothing is its own border, and smooths exactly as it does alone.
 """
 
 from __future__ import annotations
@@ -29,19 +29,19 @@ Flags = Sequence[bool] | NDArray[np.bool_]
 
 
 @dataclass
-class ArcGraph:
-    """``arcs`` (vertices; a closed arc without repeating its first), which arcs are ``closed``
+class BorderGraph:
+    """``borders`` (vertices; a closed border without repeating its first), which borders are ``closed``
     (smoothed round), and ``native``, the core's graph (``_native.Borders``), which says per curve
-    which arcs it runs along and rebuilds the curves."""
+    which borders it runs along and rebuilds the curves."""
 
-    arcs: Ragged
+    borders: Ragged
     closed: NDArray[np.bool_]
     native: _native.Borders | None = None
     _uses: list[list[tuple[int, bool]] | None] | None = field(default=None, repr=False)
 
     @property
     def uses(self) -> list[list[tuple[int, bool]] | None]:
-        """Per curve, the arcs it runs along, in order, each with ``True`` when forward; ``None`` for a
+        """Per curve, the borders it runs along, in order, each with ``True`` when forward; ``None`` for a
         curve outside the graph (it is smoothed alone)."""
         if self._uses is None:
             native = self.native
@@ -56,26 +56,26 @@ class ArcGraph:
         return self._uses
 
     def shares(self) -> bool:
-        """Whether any arc is run along by two curves or any curve runs along two arcs."""
+        """Whether any border is run along by two curves or any curve runs along two borders."""
         if self.native is None:
             return False
         if (np.diff(self.native.use_offsets) > 1).any():
             return True
-        return bool((np.bincount(self.native.use_borders, minlength=len(self.arcs)) > 1).any())
+        return bool((np.bincount(self.native.use_borders, minlength=len(self.borders)) > 1).any())
 
     def first_users(self) -> NDArray[np.int64]:
-        """Per arc, the first curve that runs along it (every arc has one)."""
+        """Per border, the first curve that runs along it (every border has one)."""
         native = self.native
         if native is None:
             return np.zeros(0, dtype=np.int64)
         owners = np.repeat(np.arange(len(native.in_graph), dtype=np.int64), np.diff(native.use_offsets))
-        arcs, first = np.unique(native.use_borders, return_index=True)
-        out = np.zeros(len(self.arcs), dtype=np.int64)
-        out[arcs] = owners[first]
+        used, first = np.unique(native.use_borders, return_index=True)
+        out = np.zeros(len(self.borders), dtype=np.int64)
+        out[used] = owners[first]
         return out
 
     def rebuilt(self, smoothed: Ragged, closed: Flags) -> tuple[Ragged, NDArray[np.bool_]]:
-        """Every curve rebuilt from the smoothed arcs: arcs end to end, each junction once; a closed
+        """Every curve rebuilt from the smoothed borders: borders end to end, each junction once; a closed
         curve does not repeat its first point. A curve outside the graph comes out empty; the flags
         say which those are."""
         if self.native is None:
@@ -87,8 +87,8 @@ class ArcGraph:
 
 def shared_graph(
     curves: Sequence[Points], closed: Flags, topology: bool, snap: float | None
-) -> tuple[ArcGraph, Ragged] | None:
-    """The arc graph of a collection whose borders are to stay shared (``topology``), and the curves as
+) -> tuple[BorderGraph, Ragged] | None:
+    """The border graph of a collection whose borders are to stay shared (``topology``), and the curves as
     it sees them; None when no border is shared (each curve then goes alone): one curve, a non-finite
     point, or a graph in which nothing is shared."""
     if not topology or len(curves) < 2:
@@ -101,24 +101,24 @@ def shared_graph(
 
 
 def corner_positions(
-    graph: ArcGraph, curves: Sequence[Points], corners: Sequence[int] | None
+    graph: BorderGraph, curves: Sequence[Points], corners: Sequence[int] | None
 ) -> list[list[int] | None]:
-    """``corners`` (vertex indices of every curve) as positions on the arcs: an arc vertex is a corner
-    where it is one of a curve that runs along the arc."""
+    """``corners`` (vertex indices of every curve) as positions on the borders: a border vertex is a
+    corner where it is one of a curve that runs along the border."""
     marked: set[tuple[float, float]] = set()
     for points in curves:
         for index in corners or ():
             if 0 <= index < len(points):
                 marked.add((float(points[index][0]), float(points[index][1])))
     out: list[list[int] | None] = []
-    for arc in graph.arcs:
-        hits = [k for k, (x, y) in enumerate(arc.tolist()) if (x, y) in marked]
+    for border in graph.borders:
+        hits = [k for k, (x, y) in enumerate(border.tolist()) if (x, y) in marked]
         out.append(hits or None)
     return out
 
 
-def build(curves: Sequence[Points], closed: Flags, snap: float | None = None) -> tuple[ArcGraph, Ragged]:
-    """The arc graph of ``curves`` (closed ones without their repeated first point), and the curves
+def build(curves: Sequence[Points], closed: Flags, snap: float | None = None) -> tuple[BorderGraph, Ragged]:
+    """The border graph of ``curves`` (closed ones without their repeated first point), and the curves
     as the graph sees them (rounded to the grid of ``snap`` when it is given, repeats then dropped)."""
     flags = np.asarray(closed, dtype=bool)
     if snap is not None:
@@ -127,9 +127,9 @@ def build(curves: Sequence[Points], closed: Flags, snap: float | None = None) ->
         ]
     ragged = Ragged.of(curves)
     if not len(ragged):
-        return ArcGraph(Ragged.of([]), np.zeros(0, dtype=bool)), ragged
+        return BorderGraph(Ragged.of([]), np.zeros(0, dtype=bool)), ragged
     native = _native.Borders(ragged.coords, ragged.offsets, flags)
-    return ArcGraph(Ragged(native.coords, native.offsets), native.closed, native), ragged
+    return BorderGraph(Ragged(native.coords, native.offsets), native.closed, native), ragged
 
 
 def _snapped(points: Points, snap: float, is_closed: bool) -> Points:

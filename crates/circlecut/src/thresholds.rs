@@ -1,6 +1,7 @@
-//! Every numerical tolerance of circlecut, in one place.
+//! Every numerical threshold and limit of circlecut, in one place.
 //!
-//! The rules are exact formulas; the tolerances below only decide which branch of a rule applies to
+//! These are not the `tolerance` a caller gives (a distance to the limit curve). The rules are
+//! exact formulas; the thresholds below only decide which branch of a rule applies to
 //! (nearly) degenerate data. They are scale-free: each compares a sine or a ratio, never a length.
 
 /// Default `ε` of `lian4`: a vertex counts as turning only when `|sin θ| > ε`, where `θ` is its
