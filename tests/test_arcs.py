@@ -526,3 +526,11 @@ def test_a_map_with_arcs_is_written_with_its_borders_shared(tmp_path):
 def test_arcs_that_would_overflow_float64_are_refused_not_infinite():
     with pytest.raises(circlecut.InputError, match="overflow float64: scale it down"):
         circlecut.arcs.fit(np.array([[0, 0], [1e308, 1e308], [-1e308, 1e308]]), 0.1)
+
+
+@pytest.mark.parametrize("tolerance", ["0.1", True, None, [0.1]])
+def test_a_tolerance_that_is_not_a_number_is_refused_in_one_line(tolerance):
+    with pytest.raises(circlecut.InputError, match="tolerance must be a finite number > 0, got"):
+        circlecut.arcs.fit([[0, 0], [1, 0], [1, 1]], tolerance)
+    with pytest.raises(circlecut.errors.BadValueError, match="tolerance = 0 is out of range"):
+        circlecut.arcs.fit([[0, 0], [1, 0], [1, 1]], 0)

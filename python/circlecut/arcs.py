@@ -15,6 +15,7 @@ greedily); ``limit`` fits a scheme's limit curve itself, refining as far as the 
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -22,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _native, bordergraph
-from ._checks import as_points, as_positive
+from ._checks import as_flag, as_points, as_positive, shown
 from .corners import corner_indices, is_one_point, pieces
 from .errors import InputError, relabel
 from .options import Options
@@ -342,7 +343,10 @@ def fit(points: ArrayLike, tolerance: float, closed: bool = True, tangents: Arra
     """
     p = as_points(points)
     given = None if tangents is None else np.ascontiguousarray(as_points(tangents))
-    return ArcSpline(_fitted(p, float(tolerance), bool(closed), given), closed)
+    if isinstance(tolerance, (bool, np.bool_)) or not isinstance(tolerance, numbers.Real):
+        raise InputError(f"tolerance must be a finite number > 0, got {shown(tolerance)}")
+    # A number out of range is refused by the core, in its words.
+    return ArcSpline(_fitted(p, float(tolerance), as_flag("closed", closed), given), bool(closed))
 
 
 def _fitted(

@@ -1,6 +1,8 @@
 /** What the editor draws beside the curve: the incircle of a control polygon that has one, and the
  * discrete curvature of a curve (for its comb). */
 
+import { asBool, asPoints, show } from "./check.js";
+import { InputError } from "./errors.js";
 import { THRESHOLDS } from "./thresholds.js";
 import { cross, length, type Point, sub } from "./vec.js";
 
@@ -18,6 +20,7 @@ function distanceToLine(c: Point, a: Point, b: Point): number {
  * the bisectors at two vertices meet at its centre, and every edge must be at the same distance from
  * it (within INCIRCLE_RESIDUAL of the polygon's size). */
 export function incircle(points: Point[]): Circle | null {
+  asPoints(points, 0, true);
   const n = points.length;
   if (n < 3) return null;
   let sign = 0;
@@ -52,6 +55,10 @@ export function incircle(points: Point[]): Circle | null {
  * where two of the three points coincide), with the unit normal it is measured along; with `every`,
  * only at points 0, every, 2·every, … (a comb needs no more teeth than pixels). */
 export function curvature(points: Point[], closed: boolean, every = 1): { kappa: number[]; normal: Point[] } {
+  asPoints(points, 0, asBool("closed", closed, true));
+  if (typeof every !== "number" || !(every >= 1) || !Number.isFinite(every)) {
+    throw new InputError(`every must be a number >= 1, got ${show(every)}`);
+  }
   const n = points.length;
   const kappa: number[] = [];
   const normal: Point[] = [];

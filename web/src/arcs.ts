@@ -2,7 +2,8 @@
  * tolerance of its points (docs/arcs.md). The core's arcs/ (primitive.rs, biarc.rs, mod.rs), operation
  * for operation, held to the golden vectors of tests/vectors/arcs/. */
 
-import { InputError } from "./errors.js";
+import { asBool, asPoints, asPositive } from "./check.js";
+import { fail, InputError } from "./errors.js";
 import { frameAround, toLocal, toWorld } from "./frame.js";
 import { circleTangent } from "./rules/circle_spline.js";
 import { IncircleSpline } from "./rules/incircle_spline.js";
@@ -282,15 +283,20 @@ function estimateTangents(points: Point[], closed: boolean): Point[] {
 
 /** The arc spline within `tolerance` of every point; `tangents` (unit, one per point) or estimated. */
 export function fitArcs(points: Point[], tolerance: number, closed: boolean, tangents?: Point[]): Piece[] {
-  if (!(tolerance > 0 && Number.isFinite(tolerance)))
-    throw new InputError(`tolerance = ${tolerance} is out of range, expected a finite number > 0`);
-  points.forEach((p, i) => {
-    if (!(Number.isFinite(p[0]) && Number.isFinite(p[1])))
-      throw new InputError(`point ${i} has a non-finite coordinate (${p[0]}, ${p[1]})`);
-  });
-  const needed = closed ? 3 : 2;
-  if (points.length < needed)
-    throw new InputError(`${closed ? "a closed" : "an open"} polygon needs at least ${needed} points, got ${points.length}`);
+  // A number out of range is the core's bad_value, in its words; anything else is not a number.
+  if (typeof tolerance !== "number") asPositive("tolerance", tolerance);
+  if (!(tolerance > 0 && Number.isFinite(tolerance))) {
+    throw fail("bad_value", { name: "tolerance", value: tolerance, expected: "a finite number > 0" });
+  }
+  const isClosed = asBool("closed", closed, true);
+  asPoints(points, isClosed ? 3 : 2, isClosed);
+  if (tangents !== undefined) {
+    asPoints(tangents, points.length, false);
+    if (tangents.length !== points.length) {
+      throw new InputError(`tangents must have one per point (${points.length}), got ${tangents.length}`);
+    }
+  }
+  closed = isClosed;
   const frame = frameAround(points);
   const local: Point[] = [];
   const given: Point[] = [];
@@ -326,6 +332,9 @@ export function fitArcs(points: Point[], tolerance: number, closed: boolean, tan
 
 /** The touch points of a corner cutter's polygon with its edges' corner circles, and the tangents there. */
 export function touchPoints(points: Point[], closed: boolean, keepEnds: boolean): { at: Point[]; along: Point[] } {
+  const isClosed = asBool("closed", closed, true);
+  asBool("keepEnds", keepEnds, true);
+  asPoints(points, isClosed ? 3 : 2, isClosed);
   const frame = frameAround(points);
   const local = points.map((p) => toLocal(frame, p));
   const ext = padded(local, closed, { before: 1, after: 1 }, "mirror");

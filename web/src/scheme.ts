@@ -2,7 +2,8 @@
  * The names, arities, masks, parameters, defaults and ranges come from the core's registry
  * (registry.ts, generated), and each nonlinear scheme's rule from rules/. */
 
-import { fail } from "./errors.js";
+import { asParams, show } from "./check.js";
+import { fail, InputError } from "./errors.js";
 import { LinearRule, type Mask } from "./linear.js";
 import type { LocalRule } from "./local.js";
 import type { PairRule } from "./pairs.js";
@@ -45,6 +46,7 @@ export class Scheme {
   }
 
   static named(name: string, params: Params = {}): Scheme {
+    if (typeof name !== "string") throw new InputError(`scheme must be a name, got ${show(name)}`);
     const info = SCHEMES.find((s) => s.name === name);
     if (!info) throw fail("unknown_scheme", { name, known: SCHEMES.map((s) => s.name).join(", ") });
     const defaults = Object.fromEntries(info.params.map((q) => [q.name, q.default]));
@@ -54,7 +56,7 @@ export class Scheme {
   /** A copy with these parameters changed, each checked against its range. */
   withParams(params: Params): Scheme {
     const next: Record<string, number> = { ...this.params };
-    for (const [key, value] of Object.entries(params)) {
+    for (const [key, value] of Object.entries(asParams(params))) {
       const spec = this.info.params.find((q) => q.name === key);
       if (!spec) {
         const known = this.info.params.map((q) => q.name);
@@ -64,7 +66,10 @@ export class Scheme {
           known: known.length ? `it takes: ${known.join(", ")}` : "it takes no parameters",
         });
       }
-      if (typeof value !== "number" || !inRange(spec.range, value)) {
+      if (typeof value !== "number") {
+        throw new InputError(`${this.name}: parameter ${key} must be a real number, got ${show(value)}`);
+      }
+      if (!inRange(spec.range, value)) {
         throw fail("bad_parameter", { scheme: this.name, name: key, value, expected: spec.range.text });
       }
       next[key] = value;

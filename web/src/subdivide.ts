@@ -1,13 +1,13 @@
 /** The level loop: validation once at the boundary, every level in the local frame, the last one
  * mapped back, the kept ends the input's own points. The same contract as the core (docs/schemes.md). */
 
+import { asCount, asLevels, asOptions, asParams, asPoints, show } from "./check.js";
 import { fail, InputError } from "./errors.js";
 import { type Frame, frameAround, toLocal, toWorld } from "./frame.js";
 import type { LinearRule } from "./linear.js";
 import type { LocalRule } from "./local.js";
 import { levelPairs, stepLen } from "./pairs.js";
 import { type Params, Scheme } from "./scheme.js";
-import { DEFAULT_MAX_POINTS, MAX_LEVELS } from "./thresholds.js";
 import { padded } from "./topology.js";
 import type { Point } from "./vec.js";
 
@@ -21,7 +21,10 @@ export interface Options {
 
 /** Point counts of levels `0 ..= levels` for an `n`-point polygon; an error over the budget. */
 export function levelSizes(scheme: Scheme, n: number, levels: number, options: Options = {}): number[] {
-  const { closed = true, keepEnds = true, maxPoints = DEFAULT_MAX_POINTS } = options;
+  if (!(scheme instanceof Scheme)) throw new InputError(`scheme must be a Scheme, got ${show(scheme)}`);
+  asCount("n", n);
+  asLevels(levels);
+  const { closed, keepEnds, maxPoints } = asOptions(options);
   const a = scheme.arity;
   const v = scheme.vertexSlots;
   const pairs = scheme.rule.kind === "pairs" ? scheme.rule.rule : null;
@@ -43,23 +46,6 @@ export function levelSizes(scheme: Scheme, n: number, levels: number, options: O
     sizes.push(size);
   }
   return sizes;
-}
-
-function checkPoints(points: unknown, closed: boolean): Point[] {
-  if (!Array.isArray(points)) throw new InputError("points must be an array of [x, y]");
-  points.forEach((p, i) => {
-    if (!Array.isArray(p) || p.length !== 2 || typeof p[0] !== "number" || typeof p[1] !== "number") {
-      throw new InputError(`point ${i} must be [x, y] with two numbers, got ${JSON.stringify(p)}`);
-    }
-    if (!Number.isFinite(p[0]) || !Number.isFinite(p[1])) {
-      throw fail("non_finite", { index: i, x: p[0], y: p[1] });
-    }
-  });
-  const needed = closed ? 3 : 2;
-  if (points.length < needed) {
-    throw fail("too_few_points", { topology: closed ? "a closed" : "an open", needed, got: points.length });
-  }
-  return points as Point[];
 }
 
 /** `levels` levels of `scheme` (a name or a Scheme) over `points`; returns a new array of points. */
@@ -85,13 +71,16 @@ export function subdivideLevels(
 }
 
 function run(points: Point[], scheme: string | Scheme, levels: number, options: Options, params: Params, every: boolean): Point[][] {
-  const chosen =
-    typeof scheme === "string" ? Scheme.named(scheme, params) : Object.keys(params).length ? scheme.withParams(params) : scheme;
-  const { closed = true, keepEnds = true } = options;
-  const input = checkPoints(points, closed);
-  if (!Number.isInteger(levels) || levels < 0) throw new InputError(`levels must be a whole number >= 0, got ${levels}`);
-  if (levels > MAX_LEVELS) throw fail("too_many_levels", { levels, max: MAX_LEVELS });
-  levelSizes(chosen, input.length, levels, options);
+  const given = asParams(params);
+  let chosen: Scheme;
+  if (typeof scheme === "string") chosen = Scheme.named(scheme, given as Params);
+  else if (scheme instanceof Scheme) chosen = Object.keys(given).length ? scheme.withParams(given as Params) : scheme;
+  else throw new InputError(`scheme must be a name or a Scheme, got ${show(scheme)}`);
+  const checked = asOptions(options);
+  const { closed, keepEnds } = checked;
+  const input = asPoints(points, closed ? 3 : 2, closed);
+  asLevels(levels);
+  levelSizes(chosen, input.length, levels, checked);
   const copy = input.map((p): Point => [p[0], p[1]]);
   if (levels === 0) return [copy];
   const frame = frameAround(input);
