@@ -8,8 +8,11 @@ more. Every input that ever failed is kept in ``tests/corpus/`` and replayed by
 
 import contextlib
 import copy
+import functools
 import json
 import os
+import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -263,6 +266,63 @@ def test_dxf(points, closed, cut):
     text = stream.getvalue()
     check_document(text, "dxf", levels=2)
     check_document(text[: len(text) * cut // 400], "dxf", levels=1)  # cut anywhere
+
+
+#: One small dataset in each GIS format circlecut reads, written once per test process.
+DATASET_KINDS = (".parquet", ".gpkg", ".fgb", ".shp", ".geojson")
+
+
+@functools.cache
+def _dataset_bytes(extension: str) -> dict[str, bytes]:
+    """Every file of a small dataset (three polygons with an attribute) as the format writes it."""
+    geopandas = pytest.importorskip("geopandas")
+    shapely = pytest.importorskip("shapely")
+    from circlecut.formats import datasets
+
+    frame = geopandas.GeoDataFrame(
+        {"name": ["a", "b", "c"]},
+        geometry=[
+            shapely.Polygon([(0, 0), (4, 0), (4, 3)]),
+            shapely.Polygon([(5, 0), (6, 1), (7, 0)]),
+            shapely.Polygon([(10, 10), (14, 10), (14, 13), (10, 13)]),
+        ],
+        crs="EPSG:4326",
+    )
+    with tempfile.TemporaryDirectory() as folder:
+        datasets.write(frame, str(Path(folder) / f"source{extension}"))
+        return {p.suffix: p.read_bytes() for p in Path(folder).iterdir() if p.stem == "source"}
+
+
+@pytest.mark.gis
+@FUZZ
+@given(
+    st.sampled_from(DATASET_KINDS),
+    st.one_of(st.none(), st.floats(0, 1)),
+    st.lists(st.tuples(st.floats(0, 1, exclude_max=True), st.integers(0, 255)), max_size=8),
+    SETTINGS,
+)
+def test_damaged_datasets(tmp_path_factory, extension, cut, flips, settings_):
+    """A dataset cut short or with bytes changed, in each format: read and smoothed it gives a typed
+    error or a dataset that is written back; nothing else."""
+    from circlecut.formats import datasets
+    from circlecut.integrations.shapely import smooth
+
+    files = _dataset_bytes(extension)
+    folder = tmp_path_factory.mktemp("damaged")
+    main = bytearray(files[extension])
+    if cut is not None:
+        main = main[: int(cut * len(main))]
+    for where, value in flips:
+        if main:
+            main[int(where * len(main))] = value
+    for suffix, data in files.items():
+        (folder / f"in{suffix}").write_bytes(bytes(main) if suffix == extension else data)
+    with contextlib.suppress(circlecut.InputError), warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # GDAL and pyogrio warn of what they skip; the result is checked
+        frame = datasets.read(str(folder / f"in{extension}"))
+        smoothed = smooth(frame, **settings_)
+        datasets.write(smoothed, str(folder / "out.parquet"))
+        assert len(datasets.read(str(folder / "out.parquet"))) == len(frame)
 
 
 @FUZZ
