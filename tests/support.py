@@ -279,3 +279,13 @@ def writing(command: list[str], folder, seconds: float = 60, **popen):
             pytest.fail(f"the write finished before it could be stopped: {process.stderr.read()}")
         time.sleep(0.002)
     return process
+
+
+def slow_midpoints(prev, p, q, following, seconds=0.2):
+    """A Python rule (midpoints, with the vertices kept) that takes ``seconds`` per call: a run on a
+    cluster that lasts long enough to be interrupted. Defined here, at module level, so that worker
+    processes unpickle it."""
+    import time
+
+    time.sleep(seconds)
+    return np.stack([p, (p + q) / 2], 1)

@@ -350,3 +350,98 @@ def test_a_scheduler_given_by_address_is_used(tmp_path, client, countries):
     )
     assert result.returncode == 0, result.stderr
     assert _identical(geopandas.read_parquet(tmp_path / "out.parquet"), geo.smooth(countries, "lian4", 1))
+
+
+@pytest.fixture
+def external_cluster(tmp_path):
+    """A scheduler and one worker, each a process of its own as on a real cluster (the worker without
+    a nanny, so that one killed stays dead); yields their processes and the scheduler's address."""
+    dask = Path(sys.executable).with_name("dask")
+    file = tmp_path / "scheduler.json"
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parent)}  # the workers unpickle support's rule
+    quiet = {"env": env, "stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    scheduler = subprocess.Popen(
+        [dask, "scheduler", "--scheduler-file", file, "--port", "0", "--dashboard-address", ":0"], **quiet
+    )
+    worker = subprocess.Popen(
+        [dask, "worker", "--scheduler-file", file, "--nthreads", "1", "--no-nanny", "--dashboard-address", ":0"],
+        **quiet,
+    )
+    try:
+        deadline = time.monotonic() + 60
+        while not file.exists() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        time.sleep(0.5)  # the file is written before it is complete
+        address = json.loads(file.read_text())["address"]
+        with distributed.Client(address, timeout="30s") as client:
+            client.wait_for_workers(1, timeout=60)
+        yield {"scheduler": scheduler, "worker": worker, "address": address}
+    finally:
+        for process in (worker, scheduler):
+            process.kill()
+            process.wait()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "killed, message",
+    [
+        # Killed with its task, or before the task reached it (then the cluster has no worker).
+        ("worker", r"the Dask cluster (lost the workers running the job|has had no worker for 3 s \(.*)"),
+        ("scheduler", r"the Dask scheduler stopped answering"),
+    ],
+)
+def test_a_cluster_that_dies_mid_run_ends_it_in_one_line_leaving_nothing(
+    tmp_path, external_cluster, capfd, monkeypatch, killed, message
+):
+    import threading
+
+    from support import slow_midpoints
+
+    monkeypatch.setattr(cluster_smoothing, "NO_WORKER_SECONDS", 3.0)
+    source, target = tmp_path / "in.parquet", tmp_path / "out.parquet"
+    geopandas.GeoDataFrame(geometry=[shapely.box(3 * i, 0, 3 * i + 1, 1) for i in range(40)]).to_parquet(source)
+    rule = circlecut.NonlinearScheme("slow", 2, slow_midpoints, vertex_slots=1)  # 0.2 s a curve: 8 s of work
+    ended = {}
+
+    def run():
+        try:
+            cluster_smoothing.smooth_file(
+                str(source), str(target), rule, circlecut.Options(levels=1), scheduler=external_cluster["address"]
+            )
+        except BaseException as error:
+            ended["error"] = error
+
+    thread = threading.Thread(target=run)
+    started = time.monotonic()
+    thread.start()
+    time.sleep(2)
+    external_cluster[killed].kill()
+    thread.join(60)
+    assert not thread.is_alive(), "the run waits on a dead cluster"
+    assert time.monotonic() - started < 40
+    error = ended.get("error")
+    assert isinstance(error, circlecut.InputError), repr(error)
+    assert re.fullmatch(re.escape(f"--scheduler {external_cluster['address']}: ") + message, str(error)), str(error)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["in.parquet", "scheduler.json"], "nothing is left behind"
+    assert "distributed" not in capfd.readouterr().err, "distributed's own log lines reach the terminal"
+
+
+def test_a_cluster_without_workers_is_given_up_on(tmp_path, monkeypatch):
+    import logging
+
+    monkeypatch.setattr(cluster_smoothing, "NO_WORKER_SECONDS", 2.0)
+    source = tmp_path / "in.parquet"
+    geopandas.GeoDataFrame(geometry=[shapely.box(0, 0, 1, 1)]).to_parquet(source)
+    with distributed.LocalCluster(n_workers=0, dashboard_address=":0", silence_logs=logging.CRITICAL) as cluster:
+        started = time.monotonic()
+        with pytest.raises(circlecut.InputError, match="the Dask cluster has had no worker for 2 s"):
+            cluster_smoothing.smooth_file(
+                str(source),
+                str(tmp_path / "out.parquet"),
+                circlecut.scheme("chaikin"),
+                circlecut.Options(levels=1),
+                scheduler=cluster.scheduler_address,
+            )
+        assert time.monotonic() - started < 20
+    assert [p.name for p in tmp_path.iterdir()] == ["in.parquet"]

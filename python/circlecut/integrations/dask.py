@@ -15,10 +15,13 @@ The levels run on whatever scheduler Dask has (a ``distributed.Client`` when one
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import threading
+import time
 import warnings
+from concurrent.futures import CancelledError
 from typing import Any
 
 import numpy as np
@@ -175,9 +178,6 @@ def smooth_file(
     _, dask_geopandas = _dask()
     import distributed
 
-    from ..formats import datasets
-    from ..formats.files import staging_folder
-
     cluster = None
     # A reader's warnings (NaN coordinates, say) are the workers' too; the error that follows says it once.
     os.environ.setdefault("PYTHONWARNINGS", "ignore::RuntimeWarning")
@@ -194,36 +194,135 @@ def smooth_file(
                 silence_logs=logging.CRITICAL,
             )
         client = distributed.Client(cluster)
+    where = f"--scheduler {scheduler}" if scheduler is not None else "the local Dask cluster"
+    # distributed logs every lost connection at length, each module to its own logger; the run's
+    # error says it in one line.
+    names = ["distributed", *(n for n in logging.root.manager.loggerDict if n.startswith("distributed."))]
+    levels = {name: logging.getLogger(name).level for name in names}
+    for name in names:
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)
     try:
-        kind = datasets.kind(source)
-        if not os.path.exists(source):
-            raise InputError("no such file", source=source)
-        try:
-            if kind == "parquet":
-                ddf = dask_geopandas.read_parquet(source)
-            else:
-                ddf = dask_geopandas.from_geopandas(datasets.read(source), npartitions=_partitions(client))
-        except InputError:
-            raise
-        except Exception as exc:
-            raise InputError(f"cannot read it: {_first_line(exc.__cause__ or exc)}", source=source) from None
-        out = smooth(ddf, chosen, options=options)
-        if datasets.kind(target) == "parquet":
-            with staging_folder(os.path.dirname(os.path.abspath(target))) as work:
-                staged = os.path.join(work, "dataset")
-                out.to_parquet(staged)
-                datasets.replace_directory(staged, target)
-        else:
-            datasets.write(out.compute(), target)
+        with _Watch(client, where) as watch:
+            try:
+                _smooth_on(client, dask_geopandas, source, target, chosen, options)
+            except Exception as exc:
+                failure = watch.failed(exc)
+                if failure is None:
+                    raise
+                raise failure from None
     finally:
-        client.close()
+        for name, level in levels.items():
+            logging.getLogger(name).setLevel(level)
+        with contextlib.suppress(Exception):
+            client.close()
         if cluster is not None:
-            cluster.close()
+            with contextlib.suppress(Exception):
+                cluster.close()
+
+
+def _smooth_on(client: Any, dask_geopandas: Any, source: str, target: str, chosen: Any, options: Options) -> None:
+    """``smooth_file``'s run on a connected client."""
+    from ..formats import datasets
+    from ..formats.files import staging_folder
+
+    kind = datasets.kind(source)
+    if not os.path.exists(source):
+        raise InputError("no such file", source=source)
+    try:
+        if kind == "parquet":
+            ddf = dask_geopandas.read_parquet(source)
+        else:
+            ddf = dask_geopandas.from_geopandas(datasets.read(source), npartitions=_partitions(client))
+    except InputError:
+        raise
+    except Exception as exc:
+        raise InputError(f"cannot read it: {_first_line(exc.__cause__ or exc)}", source=source) from None
+    out = smooth(ddf, chosen, options=options)
+    if datasets.kind(target) == "parquet":
+        with staging_folder(os.path.dirname(os.path.abspath(target))) as work:
+            staged = os.path.join(work, "dataset")
+            out.to_parquet(staged)
+            datasets.replace_directory(staged, target)
+    else:
+        datasets.write(out.compute(), target)
 
 
 #: Seconds to wait for a scheduler to answer: distributed's own timeout covers the connection, not
 #: a peer that accepts it and then says nothing.
 CONNECT_SECONDS = 20.0
+
+#: Seconds a run waits on a cluster that has no worker (every one stopped, or none ever came) before
+#: it gives up: a worker's nanny restarts it within a few seconds, a cluster without one waits for
+#: ever. The scheduler is asked every ``WATCH_SECONDS``.
+NO_WORKER_SECONDS = 30.0
+WATCH_SECONDS = 1.0
+
+
+class _Watch:
+    """A thread that watches the cluster while a run waits on it: when the scheduler has had no
+    worker for ``NO_WORKER_SECONDS``, or stops answering, it says why (``reason``) and closes the
+    client, which ends the run's wait; ``failed`` then gives the run's error as one line."""
+
+    def __init__(self, client: Any, where: str):
+        self.client, self.where = client, where
+        self.reason: str | None = None
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._watch, name="circlecut-watch", daemon=True)
+
+    def __enter__(self) -> _Watch:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join(WATCH_SECONDS + CONNECT_SECONDS)
+
+    def _watch(self) -> None:
+        alone_since: float | None = None
+        while not self._stop.wait(WATCH_SECONDS):
+            try:
+                workers = len(self.client.nthreads())
+            except Exception:  # the scheduler is gone: the run's own wait fails too
+                if not self._stop.is_set():
+                    self._give_up("the Dask scheduler stopped answering")
+                return
+            now = time.monotonic()
+            alone_since = None if workers else alone_since if alone_since is not None else now
+            if alone_since is not None and now - alone_since >= NO_WORKER_SECONDS:
+                self._give_up(
+                    f"the Dask cluster has had no worker for {NO_WORKER_SECONDS:g} s (every one stopped, "
+                    "or none joined): start workers, or run without --scheduler"
+                )
+                return
+
+    def _give_up(self, reason: str) -> None:
+        self.reason = reason
+        with contextlib.suppress(Exception):
+            self.client.close(timeout=WATCH_SECONDS)
+
+    def failed(self, error: BaseException) -> InputError | None:
+        """The run's error as one line, when the cluster is why it failed (None: another error,
+        which is circlecut's own or a bug)."""
+        if isinstance(error, InputError):
+            return None
+        if self.reason is None:
+            from distributed.scheduler import KilledWorker
+
+            # Distributed's own ways of failing a wait: a task cancelled or lost with its worker, a
+            # worker killed by its task more than the scheduler allows, a connection gone.
+            if not isinstance(error, (CancelledError, KilledWorker, OSError, TimeoutError)):
+                return None
+            try:
+                workers = len(self.client.nthreads())
+            except Exception:
+                self.reason = "the Dask scheduler stopped answering"
+            else:
+                self.reason = (
+                    "the Dask cluster lost the workers running the job"
+                    if not workers or not isinstance(error, KilledWorker)
+                    else f"a Dask worker died running the job ({_first_line(error)})"
+                )
+        return InputError(self.reason, source=self.where)
 
 
 def _connect(distributed: Any, scheduler: str) -> Any:
