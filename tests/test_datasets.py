@@ -427,7 +427,9 @@ def test_a_cluster_that_dies_mid_run_ends_it_in_one_line_leaving_nothing(
     assert "distributed" not in capfd.readouterr().err, "distributed's own log lines reach the terminal"
 
 
-def test_a_cluster_without_workers_is_given_up_on(tmp_path, monkeypatch):
+def test_a_cluster_without_workers_is_given_up_on(tmp_path, monkeypatch, client):
+    # `client`, another cluster's with workers, is this process's current client: the run must still
+    # go to the scheduler it was given.
     import logging
 
     monkeypatch.setattr(cluster_smoothing, "NO_WORKER_SECONDS", 2.0)

@@ -466,3 +466,20 @@ def test_ctrl_c_while_a_large_input_is_parsed_ends_the_command_at_once(tmp_path)
     assert process.returncode == 130 and b"circlecut: interrupted" in seen, seen
     assert answered < 1.0, f"Ctrl-C answered after {answered:.2f} s"
     assert sorted(os.listdir(tmp_path)) == ["in.json"]
+
+
+def test_the_validity_check_is_not_quadratic_on_a_hatch():
+    """Long zigzag rows sharing one x-range, none crossing: a sweep along x would compare every pair
+    (10^10 for these 100,000 segments' worth of rows at 2 levels: hours); the check must end within
+    its bound, and finds nothing to hold back."""
+    script = """
+import numpy as np, circlecut
+x = np.linspace(0.0, 100.0, 20)
+rows = [np.column_stack([x, r + 0.3 * (np.arange(20) % 2)]).tolist() for r in range(50_000)]
+out = circlecut.smooth({"type": "MultiLineString", "coordinates": rows}, "lian4", 2, on_invalid="reduce")
+print(len(out["coordinates"]), sum(len(r) for r in out["coordinates"]))
+"""
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    rows, points = map(int, done.stdout.split())
+    assert rows == 50_000 and points == 50_000 * circlecut.scheme("lian4").level_sizes(20, 2, closed=False)[-1]

@@ -202,7 +202,8 @@ def smooth_file(
     for name in names:
         logging.getLogger(name).setLevel(logging.CRITICAL + 1)
     try:
-        with _Watch(client, where) as watch:
+        # This client runs the work, whichever other one the process has made current.
+        with _Watch(client, where) as watch, client.as_current():
             try:
                 _smooth_on(client, dask_geopandas, source, target, chosen, options)
             except Exception as exc:
