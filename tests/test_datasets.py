@@ -447,3 +447,34 @@ def test_a_cluster_without_workers_is_given_up_on(tmp_path, monkeypatch, client)
             )
         assert time.monotonic() - started < 20
     assert [p.name for p in tmp_path.iterdir()] == ["in.parquet"]
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_a_local_dask_run_ends_it_in_one_line_leaving_nothing(tmp_path, countries):
+    """Ctrl-C while the workers smooth: the command ends with its one line, exit 130, and no staging
+    folder; no traceback of distributed's unread tasks. Measured alone: 0.7–0.9 s from the signal to
+    the exit; the bound leaves room for a loaded test machine."""
+    countries.to_parquet(tmp_path / "in.parquet")
+    command = [str(EXE)] if EXE.exists() else [sys.executable, "-m", "circlecut.cli"]
+    argv = ["smooth", "in.parquet", "-o", "out.parquet", "--engine", "dask", "--workers", "2", "--levels", "8"]
+    process = subprocess.Popen(
+        [*command, *argv, "--max-points", "100000000"],
+        cwd=tmp_path,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),  # as from a terminal
+    )
+    deadline = time.monotonic() + 120
+    while process.poll() is None and time.monotonic() < deadline:
+        if any(name.startswith(TEMP_PREFIX) for name in os.listdir(tmp_path)):
+            break  # the workers are writing the parts
+        time.sleep(0.05)
+    assert process.poll() is None, "the run ended before it could be interrupted"
+    time.sleep(0.5)
+    sent = time.monotonic()
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=60)
+    answered = time.monotonic() - sent
+    assert process.returncode == 130 and stderr == "circlecut: interrupted\n", stderr
+    assert answered < 2.0, f"Ctrl-C answered after {answered:.2f} s"
+    assert sorted(os.listdir(tmp_path)) == ["in.parquet"]

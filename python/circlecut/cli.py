@@ -538,7 +538,13 @@ def _smooth_dataset(args: argparse.Namespace, chosen: Any, options: Options) -> 
         warnings.simplefilter("ignore", RuntimeWarning)
         try:
             if args.engine == "dask":
+                import logging
+
                 from .integrations import dask as dask_engine
+
+                # Ctrl-C leaves distributed's pending tasks unread, and asyncio would print each one's
+                # traceback as the process ends: the command's own line says it was interrupted.
+                logging.getLogger("asyncio").setLevel(logging.CRITICAL + 1)
 
                 dask_engine.smooth_file(
                     args.input, args.output, chosen, options, scheduler=args.scheduler, workers=args.workers
