@@ -478,3 +478,16 @@ def test_ctrl_c_during_a_local_dask_run_ends_it_in_one_line_leaving_nothing(tmp_
     assert process.returncode == 130 and stderr == "circlecut: interrupted\n", stderr
     assert answered < 2.0, f"Ctrl-C answered after {answered:.2f} s"
     assert sorted(os.listdir(tmp_path)) == ["in.parquet"]
+
+
+def test_a_write_error_names_the_output_not_the_staging_folder(tmp_path, countries, monkeypatch):
+    def failing(self, path, *args, **kwargs):
+        raise OSError(f"{path}: No space left on device")  # as GDAL words it, with the file it wrote
+
+    monkeypatch.setattr(geopandas.GeoDataFrame, "to_file", failing)
+    target = tmp_path / "out.gpkg"
+    with pytest.raises(circlecut.FormatError) as caught:
+        datasets.write(countries.iloc[:3], str(target))
+    message = str(caught.value)
+    assert message == f"{target}: cannot write it as GPKG: {target}: No space left on device", message
+    assert TEMP_PREFIX not in message and os.listdir(tmp_path) == []
