@@ -352,6 +352,10 @@ def main(argv=None):
                     row(label, f"circlecut {name}, batch, {threads} thread{'s' if threads > 1 else ''}", t, len(out))
             t, out = median_time(lambda: numpy_chaikin(coords, levels, closed, len(offsets) - 1), repeats)
             row(label, "numpy chaikin (np.roll, batched)", t, len(out))
+            if closed:
+                # The same points as one ring: what the batch costs beyond the work itself.
+                t, out = median_time(lambda: circlecut.subdivide(coords, "lian4", levels, threads=1), repeats)
+                row(label, "circlecut lian4, the same points as one ring, 1 thread", t, len(out))
 
         if not args.smoke:
             peers(row, a, workdir, rng, repeats)
@@ -686,6 +690,14 @@ def _targets(rows, memory) -> list[str]:
                 1,
                 "higher",
             )
+    one, two = (seconds.get((batch, f"circlecut lian4, batch, {n}")) for n in ("1 thread", "2 threads"))
+    ring = seconds.get((batch, "circlecut lian4, the same points as one ring, 1 thread"))
+    if one and ring:
+        line(
+            "lian4, 100k × 8 polygons through the batch, against one ring of the same points", one / ring, 1.5, "lower"
+        )
+    if one and two:
+        line("lian4, 100k × 8 polygons through the batch, 2 threads against 1", one / two, 1.6, "higher")
     for (name, levels), (used, needed) in memory.items():
         if levels == 5:
             line(f"peak memory of {name} at 5 levels, against input + output", used / needed, 1.3, "lower")
