@@ -3,8 +3,9 @@
 //!
 //! A vertex's turning angle is the angle between the directions into and out of it, from its
 //! nearest distinct neighbours (repeated points do not hide a corner): 0° straight on, 180° a
-//! hairpin. The ends of an open curve are corners already. The rule is the Python package's
-//! (`circlecut.corners`) operation for operation, so both find the same corners.
+//! hairpin. The ends of an open curve are corners already. The Python package
+//! (`circlecut.corners`) and the PostgreSQL extension both ask these functions, so every entry
+//! point finds the same corners.
 
 use crate::error::Error;
 use crate::Point;
