@@ -1,6 +1,7 @@
 """Public data for the tests, fetched from the npm registry the first time it is needed and cached
 under out/data (never committed): Natural Earth's countries as TopoJSON (world-atlas), the US
-Census Bureau's counties and states as TopoJSON (us-atlas), and the bootstrap-icons SVG set.
+Census Bureau's counties and states as TopoJSON (us-atlas), the bootstrap-icons SVG set, and the
+Roboto font (roboto-fontface, read with fontTools).
 Versions are pinned, so that every run measures the same data.
 
 The decoding here is written for the tests, apart from circlecut's own readers: a test of a reader
@@ -20,7 +21,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).parents[1]
 CACHE = ROOT / "out" / "data"
-PACKAGES = {"world-atlas": "2.0.2", "us-atlas": "3.0.1", "bootstrap-icons": "1.13.2"}
+PACKAGES = {"world-atlas": "2.0.2", "us-atlas": "3.0.1", "bootstrap-icons": "1.13.2", "roboto-fontface": "0.10.0"}
 
 
 def package(name: str) -> Path:
@@ -146,6 +147,47 @@ SAMPLE = 10 if os.environ.get("CIRCLECUT_CHECK") == "1" else 1
 def icons() -> list[Path]:
     """Every icon of bootstrap-icons (every ``SAMPLE``-th under `make check`)."""
     return sorted((package("bootstrap-icons") / "icons").glob("*.svg"))[::SAMPLE]
+
+
+def glyph(character: str, per_curve: int = 8) -> list:
+    """The contours of Roboto Regular's glyph for ``character``, in font units (2048 to the em), as
+    closed polygons: its lines as they are, each quadratic Bézier at ``per_curve`` points. The
+    on-curve points where a contour turns sharply stay corners of the polygon."""
+    import numpy as np
+    from fontTools.pens.basePen import BasePen
+    from fontTools.ttLib import TTFont
+
+    font = TTFont(package("roboto-fontface") / "fonts" / "roboto" / "Roboto-Regular.woff")
+    glyphs = font.getGlyphSet()
+    contours: list = []
+
+    class Flattening(BasePen):
+        def _moveTo(self, p):
+            contours.append([p])
+
+        def _lineTo(self, p):
+            contours[-1].append(p)
+
+        def _qCurveToOne(self, control, p):
+            a, b, c = (np.array(q, dtype=float) for q in (contours[-1][-1], control, p))
+            for t in np.linspace(0, 1, per_curve + 1)[1:]:
+                contours[-1].append(tuple((1 - t) ** 2 * a + 2 * t * (1 - t) * b + t**2 * c))
+
+        def _curveToOne(self, c1, c2, p):
+            a, b, c, d = (np.array(q, dtype=float) for q in (contours[-1][-1], c1, c2, p))
+            for t in np.linspace(0, 1, per_curve + 1)[1:]:
+                contours[-1].append(
+                    tuple((1 - t) ** 3 * a + 3 * t * (1 - t) ** 2 * b + 3 * t**2 * (1 - t) * c + t**3 * d)
+                )
+
+    glyphs[font.getBestCmap()[ord(character)]].draw(Flattening(glyphs))
+    polygons = []
+    for contour in contours:
+        ring = np.array(contour, dtype=float)
+        if len(ring) > 1 and np.array_equal(ring[0], ring[-1]):
+            ring = ring[:-1]
+        polygons.append(ring)
+    return polygons
 
 
 def outline(text: str):

@@ -287,41 +287,113 @@ def test_arcs_a_controller_refuses_or_runs_away_on_are_written_as_lines():
     assert [line.split()[0] for line in inches if line.startswith(("G1 X", "G2", "G3"))][1] in ("G2", "G3")
 
 
-def test_gcode_is_read_back_by_pygcode_and_ends_where_it_starts(tmp_path):
-    pygcode = pytest.importorskip("pygcode")
-    out = tmp_path / "out.gcode"
-    result = _cli("smooth", _doc(tmp_path), "-o", out, "--arcs", "--tolerance", "0.01", "--feed", "800")
-    assert result.returncode == 0, result.stderr
-    text = out.read_text()
-    assert "G17 G90 G21" in text and text.rstrip().endswith("M2")
+def _cut(text: str, sag: float) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+    """The path a G-code program cuts (at negative Z), as pygcode's interpreter reads it and this
+    test samples it: each G2/G3 around the centre the program gives, at steps whose chords keep
+    within ``sag`` of the arc (the end point at the radius the controller measures from the
+    start). Also where the cut starts and where the machine ends."""
+    import pygcode
+
     machine = pygcode.Machine()
     cut, start = [], None
     for line in text.splitlines():
         block = pygcode.Line(line).block
         if not block.gcodes:
             continue
-        before = machine.pos.vector
+        before = np.array(machine.pos.vector, dtype=float)
         machine.process_block(block)
-        after = machine.pos.vector
+        after = np.array(machine.pos.vector, dtype=float)
         codes = {str(g.word) for g in block.gcodes}
         if {"G02", "G03"} & codes:
             g = next(g for g in block.gcodes if str(g.word) in ("G02", "G03"))
-            centre = np.array([before[0] + g.I, before[1] + g.J])
-            r0, r1 = np.hypot(*(np.array(before[:2]) - centre)), np.hypot(*(np.array(after[:2]) - centre))
-            assert abs(r0 - r1) <= 1e-5
+            centre = before[:2] + [g.I or 0.0, g.J or 0.0]
+            r0, r1 = np.hypot(*(before[:2] - centre)), np.hypot(*(after[:2] - centre))
+            assert abs(r0 - r1) <= 1e-5 * max(1.0, r0)
             a0 = math.atan2(before[1] - centre[1], before[0] - centre[0])
             a1 = math.atan2(after[1] - centre[1], after[0] - centre[0])
             sweep = (a1 - a0) % (2 * math.pi) if str(g.word) == "G03" else -((a0 - a1) % (2 * math.pi))
-            cut += [
-                [centre[0] + r0 * math.cos(a0 + sweep * s), centre[1] + r0 * math.sin(a0 + sweep * s)]
-                for s in np.linspace(0, 1, 30)
-            ]
-        elif "G01" in codes and before[2] == after[2]:
-            cut += [list(before[:2]), list(after[:2])]
+            step = 2 * math.acos(max(-1.0, 1 - sag / r0)) if sag < r0 else math.pi
+            s = np.linspace(0, 1, max(2, math.ceil(abs(sweep) / step) + 1))
+            radius = r0 + (r1 - r0) * s  # the spiral a controller makes of a radius mismatch
+            cut.append(np.c_[centre[0] + radius * np.cos(a0 + sweep * s), centre[1] + radius * np.sin(a0 + sweep * s)])
+        elif "G01" in codes and before[2] == after[2] and after[2] < 0:
+            cut.append(np.array([before[:2], after[:2]]))
         if "G01" in codes and after[2] < 0 and start is None:
             start = after[:2]
-    assert start is not None and np.allclose(machine.pos.vector[:2], start, atol=0)
-    assert _polyline_distance(np.array(cut), _reference(), True).max() <= 0.01 + 1e-5
+    return np.vstack(cut), start, np.array(machine.pos.vector[:2], dtype=float)
+
+
+def test_gcode_is_read_back_by_pygcode_and_ends_where_it_starts(tmp_path):
+    pytest.importorskip("pygcode")
+    out = tmp_path / "out.gcode"
+    result = _cli("smooth", _doc(tmp_path), "-o", out, "--arcs", "--tolerance", "0.01", "--feed", "800")
+    assert result.returncode == 0, result.stderr
+    text = out.read_text()
+    assert "G17 G90 G21" in text and text.rstrip().endswith("M2")
+    assert "(within 0.01 of the curves: 6 decimals" in text
+    cut, start, end = _cut(text, 1e-5)
+    assert start is not None and np.allclose(end, start, atol=0)
+    assert _polyline_distance(cut, _reference(), True).max() <= 0.01
+
+
+def _thin_and_random_cases():
+    rng = np.random.default_rng(20261224)
+    cases = []
+    for aspect in (10, 100, 1000):
+        rectangle = np.array([[0, 0], [aspect, 0], [aspect, 1], [0, 1]], dtype=float)
+        cases += [pytest.param(rectangle, rel, id=f"1:{aspect}-{rel:g}") for rel in (1e-1, 1e-2, 1e-3, 1e-4, 1e-6)]
+    for k in range(6):
+        n = int(rng.integers(3, 12))
+        angles, radii = np.sort(rng.uniform(0, 2 * np.pi, n)), rng.uniform(0.2, 1, n)
+        polygon = np.c_[radii * np.cos(angles), radii * np.sin(angles)] * 40
+        cases += [pytest.param(polygon, rel, id=f"random{k}-{rel:g}") for rel in (1e-2, 1e-4, 1e-5)]
+    return cases
+
+
+@pytest.mark.parametrize("polygon, relative", _thin_and_random_cases())
+def test_the_written_program_is_within_the_tolerance_of_the_limit_curve(polygon, relative):
+    """Thin rectangles (aspect up to 1:1000) and random polygons, T from 1e-1 to 1e-6 of their size:
+    the program as the G-code interpreter reads it, sampled here, against a reference within T/20
+    of the limit (its level's bound, tests/test_levels.py), both ways: within T − T/20 of it."""
+    pytest.importorskip("pygcode")
+    from circlecut.document import Curve
+    from circlecut.formats import gcode
+
+    tolerance = relative * float(np.ptp(polygon, axis=0).max())
+    spline = circlecut.subdivide(polygon, "lian4", arcs=True, tolerance=tolerance)
+    reference = circlecut.subdivide(polygon, "lian4", tolerance=tolerance / 10)
+    text = gcode.write_curves([Curve(spline.sample(), True, arcs=spline)], gcode.Machine(tolerance=tolerance))
+    cut, start, end = _cut(text, tolerance / 1000)
+    assert np.array_equal(start, end)
+    assert _polyline_distance(cut, reference, True).max() <= tolerance * 0.95
+    assert _polyline_distance(reference, cut, False).max() <= tolerance * 0.95
+    # Tangent-continuous, but where the tolerance is as wide as the shape (a rectangle 1 wide): a line
+    # there and back is within it.
+    if tolerance < 0.25:
+        assert spline.tangent_jumps().max() <= JOINT
+
+
+@pytest.mark.parametrize("character", ["@", "&", "g", "R"])
+@pytest.mark.parametrize("tolerance", [0.5, 0.02])
+def test_a_font_glyph_with_kept_corners_is_within_the_tolerance_as_written(character, tolerance):
+    """Roboto's glyphs (in font units, 2048 to the em), corners of 30° and more kept: each contour's
+    program against its limit curve, as above."""
+    pytest.importorskip("pygcode")
+    pytest.importorskip("fontTools")
+    import realdata
+    from circlecut.document import Curve
+    from circlecut.formats import gcode
+
+    for contour in realdata.glyph(character):
+        spline = circlecut.subdivide(contour, "lian4", arcs=True, tolerance=tolerance, keep_corners=30)
+        reference = circlecut.subdivide(contour, "lian4", tolerance=tolerance / 10, keep_corners=30)
+        text = gcode.write_curves([Curve(spline.sample(), True, arcs=spline)], gcode.Machine(tolerance=tolerance))
+        cut, _, _ = _cut(text, tolerance / 1000)
+        assert _polyline_distance(cut, reference, True).max() <= tolerance * 0.95
+        assert _polyline_distance(reference, cut, False).max() <= tolerance * 0.95
+        corners = set(spline.corners)
+        smooth = [j for k, j in enumerate(spline.tangent_jumps()) if (k + 1) % len(spline) not in corners]
+        assert max(smooth, default=0.0) <= JOINT
 
 
 @pytest.mark.parametrize(
@@ -368,7 +440,7 @@ def test_a_depth_in_scientific_notation_is_a_number_not_an_option(tmp_path):
 @pytest.mark.parametrize(
     "points, args, message",
     [
-        ([[0, 0], [1e-7, 0], [1e-7, 1e-7]], ["--arcs", "--tolerance", "1e-9"], "smaller than the program's resolution"),
+        ([[0, 0], [1e-7, 0], [1e-7, 1e-7]], ["--levels", "2"], "smaller than the program's resolution (1e-06 units)"),
         ([[0, 0], [1e10, 0], [1e10, 1e10]], [], "beyond 1e+09 units"),
         (None, ["--feed", "1e-300"], "feed must be at least 1e-06"),
         (None, ["--feed", "1e308"], "feed must be at most 1e+09"),
@@ -376,8 +448,9 @@ def test_a_depth_in_scientific_notation_is_a_number_not_an_option(tmp_path):
     ],
 )
 def test_gcode_refuses_what_its_six_decimals_cannot_write(tmp_path, points, args, message):
-    """Checked as written: a feed of 1e-300 would be F0, a curve of 1e-7 a G3 of I0 J0, and depths 2e-7
-    and 1e-7 both Z0 (rapid moves at cutting depth)."""
+    """Checked as written: a feed of 1e-300 would be F0, a curve of 1e-7 a G1 to where it starts,
+    and depths 2e-7 and 1e-7 both Z0 (rapid moves at cutting depth). Six decimals are the least a
+    program has (more within a fine tolerance)."""
     source, out = _doc(tmp_path), tmp_path / "out.gcode"
     if points is not None:
         source.write_text(json.dumps([{"points": points, "closed": True}]))

@@ -77,6 +77,9 @@ def simplify(points: NDArray[np.float64], tolerance: float, closed: bool) -> NDA
 def fit_arcs(
     points: NDArray[np.float64], tolerance: float, closed: bool, tangents: NDArray[np.float64] | None = None
 ) -> NDArray[np.float64]: ...
+def fit_level(
+    level: NDArray[np.float64], closed: bool, keep_ends: bool, room: float, through: str
+) -> tuple[NDArray[np.float64], int]: ...
 def touch_points(
     points: NDArray[np.float64], closed: bool, keep_ends: bool
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...

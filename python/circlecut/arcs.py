@@ -30,6 +30,10 @@ from .options import Options
 
 Progress = Callable[[int, int], None]
 
+#: The share of an arc spline's tolerance left for writing it (the core's ``WRITTEN_SHARE``): a
+#: writer that moves the path by at most this much of the tolerance keeps the curve within it.
+WRITTEN_SHARE = float(_native.thresholds()["WRITTEN_SHARE"])
+
 
 class ArcSpline:
     """Segments and arcs one after another, each starting where the one before ends.
@@ -354,7 +358,10 @@ def _fitted(
 ) -> NDArray[np.float64]:
     """The core's arc pieces, refused when their centres or radii overflow float64 (a curve whose
     points span more than about 1e308)."""
-    pieces = _native.fit_arcs(points, tolerance, closed, tangents)
+    return _finite(_native.fit_arcs(points, tolerance, closed, tangents), points)
+
+
+def _finite(pieces: NDArray[np.float64], points: NDArray[np.float64]) -> NDArray[np.float64]:
     ends_and_sweeps, centres = pieces[:, [0, 1, 2, 3, 6]], pieces[:, 4:6]
     segment = np.isnan(centres).all(axis=1) & (pieces[:, 6] == 0)  # a segment's centre is NaN
     if not (np.isfinite(ends_and_sweeps).all() and (np.isfinite(centres).all(axis=1) | segment).all()):
@@ -476,21 +483,28 @@ def _joined(parts: Sequence[ArcSpline], closed: bool) -> ArcSpline:
     return ArcSpline(joined, closed, tuple(sorted({c for c in corners if c < len(joined)})))
 
 
+def _through(chosen: Any, level: int) -> str:
+    """The points of a level its arcs pass through (``circlecut::arcs::Through``): a curve within
+    the tolerance as it is (level 0), its own points (through points on its edges, the arcs of a
+    narrow polygon between two of a map's borders could take the same line)."""
+    if chosen._layout.carries_normals or level == 0:
+        return "points"  # its levels lie on the circles it keeps
+    return "touch_points" if chosen.preserves == "incircle" else "midpoints"
+
+
 def _fit_limit(
     chosen: Any, points: NDArray[np.float64], closed: bool, keep_ends: bool, options: Options, tolerance: float
 ) -> ArcSpline:
-    request = options.with_(levels=None, tolerance=tolerance).request(keep_ends, thin=False)
+    # The level and the arcs share all of the tolerance but the share left for writing them: the
+    # level is within its bound (at most half of that) of the limit, the arcs take the rest.
+    goal = tolerance * (1 - WRITTEN_SHARE)
+    request = options.with_(levels=None, tolerance=goal).request(keep_ends, thin=False)
     offsets = np.array([0, len(points)], dtype=np.int64)
     flags = np.array([closed])
     curve, _, levels, bounds, _ = chosen._smooth(np.ascontiguousarray(points), offsets, flags, request)
-    level, bound = int(levels[0]), float(bounds[0])
-    # The level is within `bound` (at most half the tolerance) of the limit: the arcs may take the rest.
-    room = tolerance - bound
-    if chosen.preserves == "incircle" and not chosen._layout.carries_normals and level > 0:
-        at, along = _native.touch_points(curve, closed, keep_ends)
-        pieces = _fitted(at, room, closed, along)
-    else:
-        pieces = _fitted(curve, room, closed, None)
+    room = goal - float(bounds[0])
+    found, _ = _native.fit_level(curve, closed, keep_ends, room, _through(chosen, int(levels[0])))
+    pieces = _finite(found, curve)
     if keep_ends and not closed and len(pieces):
         # The kept ends are the polygon's own, not their rounding through the level's arithmetic:
         # curves that meet there (a map's borders at a node) then meet exactly.

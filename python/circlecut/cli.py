@@ -465,6 +465,7 @@ def _smooth(args: argparse.Namespace) -> None:
         z_cut=args.z_cut,
         header=f"circlecut {__version__}: {name}, "
         + (f"arcs within {args.tolerance}" if args.arcs else f"levels {levels or 1}"),
+        tolerance=args.tolerance if args.arcs else None,
     )
     settings = WriteSettings(dxf_entities=args.dxf_entities, machine=machine)
     progress = Progress(quiet=args.quiet)

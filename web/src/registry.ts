@@ -360,6 +360,7 @@ export const THRESHOLDS = {
   UNSETTLED_LEVELS: 3,
   JOINT_ANGLE: 1e-09,
   STRAIGHT_ARC: 1e-10,
+  WRITTEN_SHARE: 0.1,
 } as const;
 
 /** Every error kind of the core and its message: `{field}` stands for the field's text. */

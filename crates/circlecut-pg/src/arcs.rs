@@ -5,7 +5,7 @@
 //! rest of points on that level's curve (for a corner cutter that keeps incircles, its touch points
 //! with their tangents).
 
-use circlecut_core::arcs::{fit, touch_points, Primitive};
+use circlecut_core::arcs::{fit_goal, fit_level, Primitive, Through};
 use circlecut_core::{
     corner_indices, corner_pieces, is_one_point, smooth_many, Depth, Goal, Point, Preserves, Request, Scheme, Threads,
     Topology,
@@ -22,21 +22,24 @@ const MULTISURFACE: u32 = 12;
 
 /// The arcs of one open or closed piece of a curve.
 fn fit_limit(scheme: &Scheme, points: &[Point], closed: bool, tolerance: f64) -> Result<Vec<Primitive>, String> {
+    // The level and the arcs share all of the tolerance but the share left for writing them.
+    let tolerance = fit_goal(tolerance);
     let goal = Goal { tolerance: Some(tolerance), max_segment: None };
     let request =
         Request { thin: false, threads: Threads::Fixed(1), ..Request::default() }.with_depth(Depth::Accuracy(goal));
     let done = smooth_many(points, &[0, points.len()], &[closed], scheme, &request, None).map_err(|e| e.to_string())?;
     let (level, bound) = (done.levels[0], done.bounds[0]);
-    // The level is within `bound` (at most half the tolerance) of the limit: the arcs take the rest.
-    let room = tolerance - bound;
+    // The level is within `bound` (at most half of that) of the limit: the arcs take the rest.
     let topology = if closed { Topology::Closed } else { Topology::Open { keep_ends: true } };
-    let mut pieces = if scheme.preserves() == Preserves::Incircle && !scheme.carries_normals() && level > 0 {
-        let (at, along) = touch_points(&done.coords, topology).map_err(|e| e.to_string())?;
-        fit(&at, Some(&along), closed, room)
+    // A curve within the tolerance as it is (level 0): through its own points, as the Python package.
+    let through = if scheme.carries_normals() || level == 0 {
+        Through::Points
+    } else if scheme.preserves() == Preserves::Incircle {
+        Through::TouchPoints
     } else {
-        fit(&done.coords, None, closed, room)
-    }
-    .map_err(|e| e.to_string())?;
+        Through::Midpoints
+    };
+    let mut pieces = fit_level(&done.coords, topology, tolerance - bound, through).map_err(|e| e.to_string())?.pieces;
     if !closed && !pieces.is_empty() {
         // The kept ends are the polygon's own, not their rounding through the level's arithmetic.
         let last = pieces.len() - 1;

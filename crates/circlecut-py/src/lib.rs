@@ -544,6 +544,7 @@ fn thresholds(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("UNSETTLED_LEVELS", UNSETTLED_LEVELS)?;
     d.set_item("JOINT_ANGLE", JOINT_ANGLE)?;
     d.set_item("STRAIGHT_ARC", STRAIGHT_ARC)?;
+    d.set_item("WRITTEN_SHARE", WRITTEN_SHARE)?;
     Ok(d)
 }
 
@@ -579,6 +580,37 @@ fn fit_arcs<'py>(
         Ok((points_of(py, &points)?, tangents))
     })?;
     let pieces = detached(py, || circlecut::arcs::fit(points, tangents, closed, tolerance))?;
+    pieces_array(py, &pieces)
+}
+
+/// The arc spline of a level within `room` of its polyline (`circlecut::arcs::fit_level`), as
+/// `fit_arcs` returns it, and how many of its steps fell back on the polyline.
+#[pyfunction]
+fn fit_level<'py>(
+    py: Python<'py>,
+    level: PyReadonlyArray2<'py, f64>,
+    closed: bool,
+    keep_ends: bool,
+    room: f64,
+    through: &str,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, usize)> {
+    use circlecut::arcs::Through;
+    let through = match through {
+        "points" => Through::Points,
+        "touch_points" => Through::TouchPoints,
+        "midpoints" => Through::Midpoints,
+        _ => {
+            return Err(PyRuntimeError::new_err(format!(
+                "through must be points, touch_points or midpoints, got {through:?}"
+            )))
+        }
+    };
+    let level = guard(py, || points_of(py, &level))?;
+    let fit = detached(py, || circlecut::arcs::fit_level(level, topology(closed, keep_ends), room, through))?;
+    Ok((pieces_array(py, &fit.pieces)?, fit.fallbacks))
+}
+
+fn pieces_array<'py>(py: Python<'py>, pieces: &[circlecut::arcs::Primitive]) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let flat: Vec<f64> = pieces
         .iter()
         .flat_map(|piece| match *piece {
@@ -865,6 +897,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simplify, m)?)?;
     m.add_function(wrap_pyfunction!(fit_arcs, m)?)?;
     m.add_function(wrap_pyfunction!(touch_points, m)?)?;
+    m.add_function(wrap_pyfunction!(fit_level, m)?)?;
     m.add_function(wrap_pyfunction!(crossings, m)?)?;
     m.add_function(wrap_pyfunction!(corners, m)?)?;
     m.add_function(wrap_pyfunction!(turning_degrees, m)?)?;

@@ -65,6 +65,11 @@ pub const JOINT_ANGLE: f64 = 1e-9;
 /// tangent jump, about twice that angle, is below [`JOINT_ANGLE`] ([`crate::arcs::fit`]).
 pub const STRAIGHT_ARC: f64 = 1e-10;
 
+/// The share of an arc spline's tolerance left for writing it: the level's distance to the limit
+/// and the arcs' to the level take the rest ([`crate::arcs::fit_goal`]), so a file whose numbers
+/// move the path by at most this share of the tolerance still holds the curve within it.
+pub const WRITTEN_SHARE: f64 = 0.1;
+
 /// A polygon has an incircle when one circle is tangent to every edge line within this fraction of
 /// its radius (used to find and draw incircles, not by any rule).
 pub const INCIRCLE_RESIDUAL: f64 = 1e-9;

@@ -49,6 +49,154 @@ pub fn fit(
     closed: bool,
     tolerance: f64,
 ) -> Result<Vec<Primitive>, Error> {
+    check(points, tangents, closed, tolerance)?;
+    let knots = vec![true; points.len()];
+    Ok(fitted(points, &knots, tangents, closed, tolerance, Follow::Points)?.0)
+}
+
+/// The arc spline within `tolerance` of the polyline through `points`, both ways: every point of
+/// the spline at most that far from the polyline and every point of the polyline from the spline.
+/// Otherwise as [`fit`]; where no arc or biarc between two neighbours stays that close, the spline
+/// takes the segment between them, and its tangent jumps there.
+///
+/// ```
+/// use circlecut::arcs::{fit, fit_polyline};
+/// use circlecut::Point;
+/// // A square's corners lie on one circle, but its edges are far from that circle.
+/// let square = [Point::new(1.0, 1.0), Point::new(-1.0, 1.0), Point::new(-1.0, -1.0), Point::new(1.0, -1.0)];
+/// assert_eq!(fit(&square, None, true, 1e-3)?.len(), 2);
+/// assert_eq!(fit_polyline(&square, None, true, 1e-3)?.len(), 4);
+/// # Ok::<(), circlecut::Error>(())
+/// ```
+pub fn fit_polyline(
+    points: &[Point],
+    tangents: Option<&[Point]>,
+    closed: bool,
+    tolerance: f64,
+) -> Result<Vec<Primitive>, Error> {
+    check(points, tangents, closed, tolerance)?;
+    let knots = vec![true; points.len()];
+    Ok(fitted(points, &knots, tangents, closed, tolerance, Follow::Path)?.0)
+}
+
+/// The distance from a limit curve that its level and the arcs fitted to that level share, for the
+/// spline to be within `tolerance` of the limit once written: all but the share left for writing
+/// ([`crate::thresholds::WRITTEN_SHARE`]). The level is chosen within half of it; the arcs take
+/// the rest, which is then at least the level's distance, as the arcs of a polygon's incircle need
+/// to pass its touch points' corners.
+pub fn fit_goal(tolerance: f64) -> f64 {
+    tolerance * (1.0 - crate::thresholds::WRITTEN_SHARE)
+}
+
+/// The arc spline of a level of a subdivision curve ([`fit_level`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LevelArcs {
+    /// The pieces.
+    pub pieces: Vec<Primitive>,
+    /// How many times no arc or biarc between two neighbouring points kept the room, so that the
+    /// spline took the level's own polyline there, its corners rounded within the room (through
+    /// touch points, whose tangents are their edges', still tangent-continuous; otherwise its
+    /// tangent may jump at the two points).
+    pub fallbacks: usize,
+}
+
+/// Which points of a level an arc spline of it passes through ([`fit_level`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Through {
+    /// The level's own points, with the tangents of the circles through them and their neighbours:
+    /// for schemes whose levels lie on the circles they keep (`circle_spline`, `incircle_spline`).
+    Points,
+    /// On every edge the point where the circle tangent to it and its two neighbours touches it,
+    /// along the edge ([`touch_points`]): a corner cutter that keeps incircles (`lian4`), whose
+    /// polygon with an incircle then gives exactly that circle.
+    TouchPoints,
+    /// The midpoint of every edge, along the edge: every other scheme (Chaikin's limit passes
+    /// through them with those tangents).
+    Midpoints,
+}
+
+/// The arc spline of a level of a subdivision curve, within `room` of the level's polyline both
+/// ways, so within `room` plus the level's own distance of the limit curve, through the points
+/// `through` names. Through points on the edges, along them, it is tangent-continuous everywhere:
+/// where no arc or biarc follows the level, the level's corner is rounded within the room.
+///
+/// ```
+/// use circlecut::arcs::{fit_level, Through};
+/// use circlecut::{subdivide, Point, Scheme, Topology};
+/// let square = [Point::new(1.0, 1.0), Point::new(-1.0, 1.0), Point::new(-1.0, -1.0), Point::new(1.0, -1.0)];
+/// let level = subdivide(&square, &Scheme::by_name("lian4").unwrap(), 3, Topology::Closed, 1 << 20)?;
+/// let arcs = fit_level(&level, Topology::Closed, 1e-2, Through::TouchPoints)?;
+/// assert_eq!((arcs.pieces.len(), arcs.fallbacks), (2, 0)); // the incircle
+/// # Ok::<(), circlecut::Error>(())
+/// ```
+pub fn fit_level(level: &[Point], topology: Topology, room: f64, through: Through) -> Result<LevelArcs, Error> {
+    let closed = topology == Topology::Closed;
+    let on_edges = match through {
+        Through::Points => None,
+        Through::TouchPoints => Some(touch_points(level, topology)?),
+        Through::Midpoints => Some(midpoints(level, topology)?),
+    };
+    let (pieces, fallbacks) = if let Some((at, along)) = on_edges {
+        // The points lie on the level's edges: the polyline through them and the corners between
+        // is the level's own. Point k is on edge (k, k + 1); with kept ends the level's ends come
+        // first and last, with no corner between them and their edge's point.
+        let kept = matches!(topology, Topology::Open { keep_ends: true }) as usize;
+        let mut path = Vec::with_capacity(2 * at.len());
+        let mut knots = Vec::with_capacity(2 * at.len());
+        for (k, &p) in at.iter().enumerate() {
+            path.push(p);
+            knots.push(true);
+            let last = k + 1 == at.len();
+            if k >= kept && (closed || (!last && k + 1 + kept < at.len())) {
+                path.push(level[(k - kept + 1) % level.len()]);
+                knots.push(false);
+            }
+        }
+        check(&path, None, closed, room)?;
+        fitted(&path, &knots, Some(&along), closed, room, Follow::Path)?
+    } else {
+        check(level, None, closed, room)?;
+        fitted(level, &vec![true; level.len()], None, closed, room, Follow::Path)?
+    };
+    Ok(LevelArcs { pieces, fallbacks })
+}
+
+/// The midpoint of every edge of `points` and the edge's direction, laid out as [`touch_points`]
+/// lays out its points (open with kept ends, the two ends too, along their edges).
+fn midpoints(points: &[Point], topology: Topology) -> Result<(Vec<Point>, Vec<Point>), Error> {
+    crate::engine::check_points(points, topology)?;
+    let n = points.len();
+    let edges = if topology == Topology::Closed { n } else { n - 1 };
+    let direction = |k: usize| {
+        let d = points[(k + 1) % n] - points[k];
+        let length = d.length();
+        if length > 0.0 {
+            d * (1.0 / length)
+        } else {
+            Point::new(1.0, 0.0)
+        }
+    };
+    let mut at: Vec<Point> = (0..edges).map(|k| points[k].lerp(points[(k + 1) % n], 0.5)).collect();
+    let mut along: Vec<Point> = (0..edges).map(direction).collect();
+    if topology == (Topology::Open { keep_ends: true }) {
+        at.insert(0, points[0]);
+        along.insert(0, direction(0));
+        at.push(points[n - 1]);
+        along.push(direction(n - 2));
+    }
+    Ok((at, along))
+}
+
+/// What a fit keeps within its tolerance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Follow {
+    /// The given points.
+    Points,
+    /// The polyline through them, both ways.
+    Path,
+}
+
+fn check(points: &[Point], tangents: Option<&[Point]>, closed: bool, tolerance: f64) -> Result<(), Error> {
     if !(tolerance > 0.0 && tolerance.is_finite()) {
         return Err(Error::BadValue { name: "tolerance", value: tolerance, expected: "a finite number > 0" });
     }
@@ -67,39 +215,82 @@ pub fn fit(
             });
         }
     }
-    let frame = Frame::around(points);
-    // One point per run of repeated points, with its tangent.
-    let mut local: Vec<Point> = Vec::new();
-    let mut given: Vec<Point> = Vec::new();
-    for (i, &p) in points.iter().enumerate() {
-        let q = frame.to_local(p);
-        if local.last() != Some(&q) {
-            local.push(q);
-            given.extend(tangents.map(|t| t[i]));
-        }
-    }
     let needed = if closed { 3 } else { 2 };
     if points.len() < needed {
         return Err(Error::TooFewPoints { needed, got: points.len(), closed });
     }
-    if closed && local.len() > 1 && local.first() == local.last() {
-        local.pop();
-        given.truncate(local.len());
-    }
-    // Repeated points that leave one point have no pieces; two points, the segment (there and back).
-    match local.len() {
-        1 => return Ok(Vec::new()),
-        2 => {
-            let (a, b) = (frame.to_world(local[0]), frame.to_world(local[1]));
-            let there = Primitive::Line { start: a, end: b };
-            return Ok(if closed { vec![there, Primitive::Line { start: b, end: a }] } else { vec![there] });
+    Ok(())
+}
+
+/// The fit of `path`, whose pieces join only at its knots (`knots[k]`: point `k` is one);
+/// `tangents`, one per knot in order, or `None` for the circles' through neighbouring knots.
+fn fitted(
+    path: &[Point],
+    knots: &[bool],
+    tangents: Option<&[Point]>,
+    closed: bool,
+    tolerance: f64,
+    follow: Follow,
+) -> Result<(Vec<Primitive>, usize), Error> {
+    let frame = Frame::around(path);
+    // One point per run of repeated points (a knot where one of them is), with its tangent.
+    let mut local: Vec<Point> = Vec::new();
+    let mut is_knot: Vec<bool> = Vec::new();
+    let mut given: Vec<Option<Point>> = Vec::new();
+    let mut knot = 0;
+    for (i, &p) in path.iter().enumerate() {
+        let q = frame.to_local(p);
+        let tangent = if knots[i] { tangents.map(|t| t[knot]) } else { None };
+        knot += knots[i] as usize;
+        if local.last() == Some(&q) {
+            let last = local.len() - 1;
+            if knots[i] && !is_knot[last] {
+                is_knot[last] = true;
+                given[last] = tangent;
+            }
+            continue;
         }
-        _ => {}
+        local.push(q);
+        is_knot.push(knots[i]);
+        given.push(tangent);
+    }
+    if closed && local.len() > 1 && local.first() == local.last() {
+        let last = local.len() - 1;
+        if is_knot[last] && !is_knot[0] {
+            is_knot[0] = true;
+            given[0] = given[last];
+        }
+        local.pop();
+        is_knot.pop();
+        given.pop();
+    }
+    let at: Vec<usize> = (0..local.len()).filter(|&k| is_knot[k]).collect();
+    let points: Vec<Point> = at.iter().map(|&k| local[k]).collect();
+    // Repeated points that leave one knot have no pieces; two knots, the polyline between them.
+    if points.len() <= 2 {
+        if points.len() < 2 {
+            return Ok((Vec::new(), 0));
+        }
+        let mut around: Vec<Point> = local[at[0]..].iter().chain(&local[..at[0]]).copied().collect();
+        if !closed {
+            around.truncate(local.len() - at[0]);
+        }
+        if closed {
+            around.push(around[0]);
+        }
+        let lines =
+            around.windows(2).map(|w| Primitive::Line { start: frame.to_world(w[0]), end: frame.to_world(w[1]) });
+        return Ok((lines.collect(), 0));
     }
     let scale = frame.to_local(Point::new(tolerance, 0.0)).x - frame.to_local(Point::ZERO).x;
-    let tangents = if tangents.is_some() { given } else { estimate_tangents(&local, closed) };
-    let pieces = Fitter { points: &local, tangents: &tangents, closed, tolerance: scale }.run();
-    Ok(pieces.into_iter().map(|piece| to_world(piece.primitive, frame)).collect())
+    let tangents = match tangents {
+        Some(_) => at.iter().map(|&k| given[k].unwrap_or(Point::new(1.0, 0.0))).collect(),
+        None => estimate_tangents(&points, closed),
+    };
+    let fitter =
+        Fitter { path: &local, knots: &at, points: &points, tangents: &tangents, closed, tolerance: scale, follow };
+    let (pieces, fallbacks) = fitter.run();
+    Ok((pieces.into_iter().map(|piece| to_world(piece.primitive, frame)).collect(), fallbacks))
 }
 
 /// Points on the curve a corner cutter's polygon touches, with its tangents there: on every edge the
@@ -155,11 +346,27 @@ struct Piece {
     last: usize,
 }
 
+/// The pieces of one step of the fit, from knot `first` to knot `last`.
+struct Step {
+    pieces: Vec<Primitive>,
+    first: usize,
+    last: usize,
+    /// The direction the spline left `first` in.
+    leaving: Point,
+    /// Whether the step is one arc (which arrives in its own direction, not the point's).
+    single_arc: bool,
+}
+
 struct Fitter<'a> {
+    /// The polyline, without repeated points.
+    path: &'a [Point],
+    /// Where in it the knots are: the points pieces may join at.
+    knots: &'a [usize],
     points: &'a [Point],
     tangents: &'a [Point],
     closed: bool,
     tolerance: f64,
+    follow: Follow,
 }
 
 impl Fitter<'_> {
@@ -171,6 +378,14 @@ impl Fitter<'_> {
         self.tangents[i % self.points.len()]
     }
 
+    /// Whether `chain`, pieces end to end from knot `first` to knot `last`, keeps the tolerance.
+    fn holds(&self, chain: &[Primitive], first: usize, last: usize) -> bool {
+        match self.follow {
+            Follow::Points => self.covers(chain, first + 1, last),
+            Follow::Path => self.follows(chain, first, last),
+        }
+    }
+
     /// The points a piece answers for are all within the tolerance of it.
     fn covers(&self, primitives: &[Primitive], first: usize, last: usize) -> bool {
         (first..=last).all(|k| {
@@ -179,11 +394,120 @@ impl Fitter<'_> {
         })
     }
 
+    /// Where knot `i` is in the path unrolled past its end (a closed path's knot `i + m` is knot
+    /// `i` once round).
+    fn unrolled(&self, i: usize) -> usize {
+        let m = self.knots.len();
+        self.knots[i % m] + (i / m) * self.path.len()
+    }
+
+    /// `chain` and the path from knot `first` to knot `last` are within the tolerance of each
+    /// other, both ways. Each vertex of the path between is matched to its nearest point of the
+    /// chain past the previous vertex's, at most the tolerance away. Between two matched points the
+    /// chain is within its parts' sagittas of the polyline of the matched points and the joints
+    /// between, whose points are in turn within the largest of their distances (the vertices' and
+    /// the joints' from the path's segment) of that segment, point for point: the sum of the two
+    /// bounds the distance both ways.
+    fn follows(&self, chain: &[Primitive], first: usize, last: usize) -> bool {
+        let (from, to) = (self.unrolled(first), self.unrolled(last));
+        let n = self.path.len();
+        let (mut at, mut previous, mut previous_gap) = (0.0, self.path[from % n], 0.0f64);
+        for u in from + 1..=to {
+            let vertex = self.path[u % n];
+            // The chain ends at the last knot itself.
+            let (s, gap) = if u == to { (chain.len() as f64, 0.0) } else { nearest(chain, vertex, at) };
+            // A NaN gap (a degenerate piece) keeps nothing.
+            if gap.is_nan() || gap > self.tolerance {
+                return false;
+            }
+            let (sagitta, joints) = span_deviation(chain, at, s, previous, vertex);
+            if sagitta + joints.max(gap).max(previous_gap) > self.tolerance {
+                return false;
+            }
+            (at, previous, previous_gap) = (s, vertex, gap);
+        }
+        true
+    }
+
+    /// The path from knot `i` to knot `j`, each corner between rounded by the largest arc tangent
+    /// to its two segments that stays within the tolerance of the corner and takes at most half of
+    /// a segment between two corners: tangent-continuous, and it leaves and arrives along the
+    /// path's first and last segments.
+    fn path_between(&self, i: usize, j: usize) -> Vec<Primitive> {
+        let n = self.path.len();
+        let vertices: Vec<Point> = (self.unrolled(i)..=self.unrolled(j)).map(|u| self.path[u % n]).collect();
+        let mut pieces = Vec::new();
+        let mut from = vertices[0];
+        for k in 1..vertices.len() - 1 {
+            let (a, v, c) = (vertices[k - 1], vertices[k], vertices[k + 1]);
+            let (into, out) = (v - a, c - v);
+            let (before, after) = (into.length(), out.length());
+            let turn = into.cross(out).atan2(into.dot(out)).abs();
+            let half = |length: f64, end: bool| if end { length } else { length / 2.0 };
+            // The fillet of radius ρ sits ρ (sec(φ/2) − 1) inside the corner, its ends ρ tan(φ/2) from it.
+            let within = self.tolerance * (turn / 2.0).tan() / (1.0 / (turn / 2.0).cos() - 1.0);
+            let reach = half(before, k == 1).min(half(after, k + 2 == vertices.len())).min(within);
+            if !(turn > JOINT_ANGLE && turn < std::f64::consts::PI - JOINT_ANGLE && reach > 0.0) {
+                pieces.push(Primitive::Line { start: from, end: v });
+                from = v;
+                continue;
+            }
+            let (u, w) = (into * (1.0 / before), out * (1.0 / after));
+            let (enter, leave) = (v - u * reach, v + w * reach);
+            if enter != from {
+                pieces.push(Primitive::Line { start: from, end: enter });
+            }
+            pieces.push(Primitive::from_tangent(enter, u, leave, STRAIGHT));
+            from = leave;
+        }
+        let last = vertices[vertices.len() - 1];
+        if from != last || pieces.is_empty() {
+            pieces.push(Primitive::Line { start: from, end: last });
+        }
+        pieces
+    }
+
+    /// `path`, the path on from knot `i`, entered along `tangent` where it starts in another
+    /// direction: a biarc from the start onto its first segment, as near the start as keeps the
+    /// tolerance, then the rest of that segment. As it is where no such biarc does.
+    fn turned_onto(&self, tangent: Point, mut path: Vec<Primitive>, i: usize) -> Vec<Primitive> {
+        let Some(&Primitive::Line { start, end }) = path.first() else { return path };
+        let along = path[0].start_tangent();
+        if angle(tangent, along) <= JOINT_ANGLE {
+            return path;
+        }
+        let mut share = 0.5;
+        for _ in 0..40 {
+            let onto = start.lerp(end, share);
+            if let Some(turn) = biarc(start, tangent, onto, along, STRAIGHT) {
+                let chain = [turn[0], turn[1], Primitive::Line { start: onto, end }];
+                let keeps = if path.len() == 1 {
+                    self.follows(&chain, i, i + 1)
+                } else {
+                    self.follows_span(&chain, start, end)
+                };
+                if keeps {
+                    path.splice(0..1, chain.into_iter().filter(|p| p.length() > 0.0));
+                    return path;
+                }
+            }
+            share /= 2.0;
+        }
+        path
+    }
+
+    /// `chain` and the segment `a`–`b` it runs along (from `a` to `b`) within the tolerance of
+    /// each other, both ways.
+    fn follows_span(&self, chain: &[Primitive], a: Point, b: Point) -> bool {
+        let (sagitta, joints) = span_deviation(chain, 0.0, chain.len() as f64, a, b);
+        sagitta + joints <= self.tolerance
+    }
+
     /// The biarc from point `i` (leaving along `tangent`) to point `j` if it passes within the
     /// tolerance of every point between.
     fn biarc(&self, i: usize, tangent: Point, j: usize) -> Option<Vec<Primitive>> {
         let pieces = biarc(self.point(i), tangent, self.point(j), self.tangent(j), STRAIGHT)?;
-        self.covers(&pieces, i + 1, j).then(|| pieces.to_vec())
+        self.holds(&pieces, i, j).then(|| pieces.to_vec())
     }
 
     /// The one arc from point `i` (leaving along `tangent`) to point `j` if it passes within the
@@ -196,7 +520,7 @@ impl Fitter<'_> {
             Primitive::Line { .. } => true,
         };
         let arrives = !closing || angle(arc.end_tangent(), self.tangent(j)) <= JOINT_ANGLE;
-        (sweep_ok && arrives && self.covers(&[arc], i + 1, j)).then(|| vec![arc])
+        (sweep_ok && arrives && self.holds(&[arc], i, j)).then(|| vec![arc])
     }
 
     /// The farthest `j` in `i + 1 ..= reach` for which `attempt(j)` gives pieces (galloping, then
@@ -233,47 +557,74 @@ impl Fitter<'_> {
         Some(best)
     }
 
-    fn run(&self) -> Vec<Piece> {
+    /// The pieces, and how many steps fell back on the path between two neighbouring knots.
+    fn run(&self) -> (Vec<Piece>, usize) {
         let n = self.points.len();
+        let mut fallbacks = 0;
         // Closed, the spline ends where it starts, at point n (= point 0).
         let end = if self.closed { n } else { n - 1 };
-        let mut pieces = Vec::new();
+        let mut steps: Vec<Step> = Vec::new();
         let (mut i, mut tangent) = (0, self.tangent(0));
+        // Where a single arc is not tried again: it arrived in a direction no piece could go on from.
+        let mut biarc_only = None;
         while i < end {
             // At most n − 1 points ahead, so that no piece joins a point to itself.
             let reach = end.min(i + n - 1);
             // One arc on from the tangent the spline has here, or a biarc to a point's own tangent,
             // whichever reaches farther (the arc on a tie: one piece, not two).
             let closing = self.closed;
-            let by_arc = self.farthest(i, reach, |j| self.arc(i, tangent, j, closing && j == end));
+            let by_arc = match biarc_only == Some(i) {
+                true => None,
+                false => self.farthest(i, reach, |j| self.arc(i, tangent, j, closing && j == end)),
+            };
             let by_biarc = self.farthest(i, reach, |j| self.biarc(i, tangent, j));
-            let (good, found) = match (by_arc, by_biarc) {
+            let ((good, found), single_arc) = match (by_arc, by_biarc) {
                 (Some(a), Some(b)) => {
                     if a.0 >= b.0 {
-                        a
+                        (a, true)
                     } else {
-                        b
+                        (b, false)
                     }
                 }
-                (Some(a), None) => a,
-                (None, Some(b)) => b,
-                // Two neighbours always get a piece: a segment where neither fits.
-                (None, None) => (i + 1, vec![Primitive::Line { start: self.point(i), end: self.point(i + 1) }]),
-            };
-            for &primitive in &found {
-                if primitive.length() > 0.0 {
-                    pieces.push(Piece { primitive, first: i, last: good });
+                (Some(a), None) => (a, true),
+                (None, Some(b)) => (b, false),
+                // Two neighbours always get a piece: the path between them where neither fits.
+                (None, None) => {
+                    // A single arc before may have arrived here in a direction nothing goes on from
+                    // within the path's tolerance (it keeps the points, not the curve's direction):
+                    // that step is taken again as a biarc, which arrives along this point's tangent.
+                    if let Some(last) = steps.last().filter(|s| self.follow == Follow::Path && s.single_arc) {
+                        if biarc_only != Some(last.first) {
+                            (i, tangent, biarc_only) = (last.first, last.leaving, Some(last.first));
+                            steps.pop();
+                            continue;
+                        }
+                    }
+                    fallbacks += 1;
+                    ((i + 1, self.turned_onto(tangent, self.path_between(i, i + 1), i)), false)
                 }
-            }
+            };
+            let leaving = tangent;
             tangent = found.last().map_or(self.tangent(good), |p| p.end_tangent());
+            let found: Vec<Primitive> = found.into_iter().filter(|p| p.length() > 0.0).collect();
+            if !found.is_empty() {
+                steps.push(Step { pieces: found, first: i, last: good, leaving, single_arc });
+            }
             i = good;
         }
-        let merged = self.merge(pieces);
-        if self.closed {
-            self.one_circle(&merged).unwrap_or(merged)
-        } else {
-            merged
-        }
+        let merged = match self.follow {
+            Follow::Points => self.merge(
+                steps
+                    .into_iter()
+                    .flat_map(|s| {
+                        s.pieces.into_iter().map(move |primitive| Piece { primitive, first: s.first, last: s.last })
+                    })
+                    .collect(),
+            ),
+            Follow::Path => self.merge_steps(steps),
+        };
+        let pieces = if self.closed { self.one_circle(&merged).unwrap_or(merged) } else { merged };
+        (pieces, fallbacks)
     }
 
     /// Neighbouring pieces joined into one wherever the one piece stays within the tolerance of both
@@ -281,7 +632,7 @@ impl Fitter<'_> {
     fn merge(&self, pieces: Vec<Piece>) -> Vec<Piece> {
         let mut out: Vec<Piece> = Vec::with_capacity(pieces.len());
         for piece in pieces {
-            if let Some(last) = out.last_mut() {
+            if let Some(last) = out.last() {
                 let (a, b) = (last.primitive, piece.primitive);
                 let joined = Primitive::from_tangent(a.start(), a.start_tangent(), b.end(), STRAIGHT);
                 let half_turn = match joined {
@@ -292,6 +643,7 @@ impl Fitter<'_> {
                     && angle(joined.end_tangent(), b.end_tangent()) <= JOINT_ANGLE
                     && self.covers(&[joined], last.first, piece.last)
                 {
+                    let last = out.last_mut().expect("a last piece was just read");
                     *last = Piece { primitive: joined, first: last.first, last: piece.last };
                     continue;
                 }
@@ -299,6 +651,35 @@ impl Fitter<'_> {
             out.push(piece);
         }
         out
+    }
+
+    /// Neighbouring steps (the pieces from one knot to another) joined into one arc or segment
+    /// wherever it follows the path between their knots, turns by at most a half turn, and leaves
+    /// in the second's direction. Whole steps only: a piece that starts or ends at a biarc's joint
+    /// has no knot there to measure the path from.
+    fn merge_steps(&self, steps: Vec<Step>) -> Vec<Piece> {
+        let mut out: Vec<Step> = Vec::with_capacity(steps.len());
+        for step in steps {
+            if let Some(last) = out.last_mut() {
+                let (a, b) = (last.pieces[0], step.pieces[step.pieces.len() - 1]);
+                let joined = Primitive::from_tangent(a.start(), a.start_tangent(), b.end(), STRAIGHT);
+                let half_turn = match joined {
+                    Primitive::Arc { sweep, .. } => sweep.abs() <= std::f64::consts::PI,
+                    Primitive::Line { .. } => true,
+                };
+                if half_turn
+                    && angle(joined.end_tangent(), b.end_tangent()) <= JOINT_ANGLE
+                    && self.follows(&[joined], last.first, step.last)
+                {
+                    *last = Step { pieces: vec![joined], first: last.first, last: step.last, ..*last };
+                    continue;
+                }
+            }
+            out.push(step);
+        }
+        out.into_iter()
+            .flat_map(|s| s.pieces.into_iter().map(move |primitive| Piece { primitive, first: s.first, last: s.last }))
+            .collect()
     }
 
     /// A closed spline of arcs of one circle, as two half circles of the circle fitted to the points.
@@ -331,9 +712,39 @@ impl Fitter<'_> {
             Primitive::Arc { start, end: opposite, centre, sweep: half },
             Primitive::Arc { start: opposite, end: start, centre, sweep: half },
         ];
-        self.covers(&halves, 0, self.points.len() - 1)
+        self.holds(&halves, 0, self.points.len())
             .then(|| halves.iter().map(|&primitive| Piece { primitive, first: 0, last: self.points.len() }).collect())
     }
+}
+
+/// The point of `chain` nearest to `p` at or past position `from` (piece `k` spans positions
+/// `k ..= k + 1`), and its distance from `p`.
+fn nearest(chain: &[Primitive], p: Point, from: f64) -> (f64, f64) {
+    let mut best = (chain.len() as f64, f64::INFINITY);
+    for (k, piece) in chain.iter().enumerate().skip(from.floor() as usize) {
+        let (t, distance) = piece.nearest_from(p, (from - k as f64).max(0.0));
+        if distance < best.1 {
+            best = (k as f64 + t, distance);
+        }
+    }
+    best
+}
+
+/// For the part of `chain` between positions `from` and `to`: the largest sagitta of its pieces'
+/// parts, and the largest distance of a joint strictly between from the segment `a`–`b`.
+fn span_deviation(chain: &[Primitive], from: f64, to: f64, a: Point, b: Point) -> (f64, f64) {
+    let (mut sagitta, mut joints) = (0.0f64, 0.0f64);
+    for (k, piece) in chain.iter().enumerate().skip(from.floor() as usize) {
+        let (low, high) = ((from - k as f64).max(0.0), (to - k as f64).min(1.0));
+        if high < low {
+            break;
+        }
+        sagitta = sagitta.max(piece.sagitta(high - low));
+        if (k + 1) as f64 > from && ((k + 1) as f64) < to {
+            joints = joints.max(crate::accuracy::segment_distance(piece.end(), a, b));
+        }
+    }
+    (sagitta, joints)
 }
 
 /// The angle between two unit vectors.
@@ -457,6 +868,70 @@ mod tests {
         let spline = fit(&at, Some(&along), true, 1e-9).unwrap();
         assert_eq!(spline.len(), 2);
         assert!(spline.iter().all(|p| matches!(*p, Primitive::Arc { centre, .. } if centre.length() < 1e-14)));
+    }
+
+    /// Points every `step` along the spline and along the polyline, and the distances of each from
+    /// the other: the two-way distance, to the sampling's own error.
+    fn two_way(spline: &[Primitive], polyline: &[Point], closed: bool, step: f64) -> f64 {
+        let segments: Vec<Primitive> = (0..if closed { polyline.len() } else { polyline.len() - 1 })
+            .map(|k| Primitive::Line { start: polyline[k], end: polyline[(k + 1) % polyline.len()] })
+            .collect();
+        let sampled = |pieces: &[Primitive]| -> Vec<Point> {
+            pieces
+                .iter()
+                .flat_map(|p| {
+                    let n = (p.length() / step).ceil().max(1.0) as usize;
+                    (0..=n).map(move |k| p.at(k as f64 / n as f64))
+                })
+                .collect()
+        };
+        let (a, b) = (sampled(spline), sampled(&segments));
+        worst_distance(&segments, &a).max(worst_distance(spline, &b))
+    }
+
+    #[test]
+    fn a_level_is_followed_within_the_room_both_ways_and_tangent_continuously() {
+        // Thin rectangles, whose lian4 curves turn sharply at the short ends, and a spiky polygon.
+        let lian4 = crate::Scheme::by_name("lian4").unwrap();
+        let spiky = [
+            Point::new(0.66, 0.74),
+            Point::new(0.28, 0.93),
+            Point::new(-0.06, 0.80),
+            Point::new(-0.13, 0.67),
+            Point::new(-0.41, 0.28),
+            Point::new(-0.39, 0.12),
+            Point::new(-0.97, 0.09),
+            Point::new(0.0, -0.66),
+        ];
+        let thin = [Point::new(0.0, 0.0), Point::new(10.0, 0.0), Point::new(10.0, 1.0), Point::new(0.0, 1.0)];
+        for polygon in [thin.to_vec(), spiky.to_vec()] {
+            let level = crate::subdivide(&polygon, &lian4, 7, Topology::Closed, 1 << 22).unwrap();
+            for room in [1e-2, 1e-3] {
+                for through in [Through::TouchPoints, Through::Midpoints, Through::Points] {
+                    let fit = fit_level(&level, Topology::Closed, room, through).unwrap();
+                    // Sampled at a quarter of the room: the samples' distances are exact, their largest
+                    // at most the true one.
+                    let away = two_way(&fit.pieces, &level, true, room / 4.0);
+                    assert!(away <= room * (1.0 + 1e-9), "{room} {through:?}: {away}");
+                    if through != Through::Points {
+                        assert_tangent_continuous(&fit.pieces, true);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_corner_no_biarc_follows_is_rounded_within_the_room() {
+        // Two touch points either side of a right-angled corner, too close for a biarc within 1e-3:
+        // the polyline there, its corner rounded by an arc tangent to both edges.
+        let level = [Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(1.0, 1.0), Point::new(0.0, 1.0)];
+        let fit = fit_level(&level, Topology::Closed, 1e-3, Through::TouchPoints).unwrap();
+        assert!(fit.fallbacks > 0);
+        assert_tangent_continuous(&fit.pieces, true);
+        assert!(two_way(&fit.pieces, &level, true, 1e-4) <= 1e-3 * (1.0 + 1e-9));
+        // The square's incircle would do for its points, not for its edges.
+        assert_eq!(fit_polyline(&level, None, true, 1e-3).unwrap().len(), 4);
     }
 
     #[test]

@@ -126,6 +126,50 @@ impl Primitive {
         }
     }
 
+    /// The point of the piece from `t_min` of the way along on that is nearest to `p`: its share of
+    /// the way along and its distance from `p`.
+    pub(crate) fn nearest_from(&self, p: Point, t_min: f64) -> (f64, f64) {
+        match *self {
+            Primitive::Line { start, end } => {
+                let d = end - start;
+                let length_squared = d.length_squared();
+                let t =
+                    if length_squared > 0.0 { ((p - start).dot(d) / length_squared).clamp(t_min, 1.0) } else { 1.0 };
+                (t, (p - start.lerp(end, t)).length())
+            }
+            Primitive::Arc { start, centre, sweep, .. } => {
+                let (r, q) = (start - centre, p - centre);
+                let mut angle = r.cross(q).atan2(r.dot(q)) * sweep.signum();
+                if angle < 0.0 {
+                    angle += std::f64::consts::TAU;
+                }
+                let t = angle / sweep.abs();
+                if (t_min..=1.0).contains(&t) {
+                    return (t, (q.length() - r.length()).abs());
+                }
+                // Beyond the range the distance grows with the angle from p's own: an end is nearest.
+                let (low, high) = ((p - self.at(t_min)).length(), (p - self.end()).length());
+                if low <= high {
+                    (t_min, low)
+                } else {
+                    (1.0, high)
+                }
+            }
+        }
+    }
+
+    /// How far a part of the piece, `share` of it long, is at most from its chord: an arc's
+    /// sagitta `r (1 − cos(θ/2)) = 2 r sin²(θ/4)` for the part's sweep `θ` (≤ π), 0 for a segment.
+    pub(crate) fn sagitta(&self, share: f64) -> f64 {
+        match *self {
+            Primitive::Line { .. } => 0.0,
+            Primitive::Arc { start, centre, sweep, .. } => {
+                let quarter = (sweep.abs() * share / 4.0).sin();
+                2.0 * (start - centre).length() * quarter * quarter
+            }
+        }
+    }
+
     /// DXF's bulge of the piece: `tan(sweep / 4)`, 0 for a segment.
     pub fn bulge(&self) -> f64 {
         match *self {
