@@ -57,7 +57,7 @@ pub fn fit(
 /// The arc spline within `tolerance` of the polyline through `points`, both ways: every point of
 /// the spline at most that far from the polyline and every point of the polyline from the spline.
 /// Otherwise as [`fit`]; where no arc or biarc between two neighbours stays that close, the spline
-/// takes the segment between them, and its tangent jumps there.
+/// takes the segment between them, turning onto it by a biarc near its start.
 ///
 /// ```
 /// use circlecut::arcs::{fit, fit_polyline};
@@ -65,7 +65,9 @@ pub fn fit(
 /// // A square's corners lie on one circle, but its edges are far from that circle.
 /// let square = [Point::new(1.0, 1.0), Point::new(-1.0, 1.0), Point::new(-1.0, -1.0), Point::new(1.0, -1.0)];
 /// assert_eq!(fit(&square, None, true, 1e-3)?.len(), 2);
-/// assert_eq!(fit_polyline(&square, None, true, 1e-3)?.len(), 4);
+/// // Its edges, each corner turned by arcs within 1e-3 of it.
+/// let edges = fit_polyline(&square, None, true, 1e-3)?;
+/// assert!(edges.len() >= 4 && edges.iter().all(|p| p.radius().map_or(true, |r| r < 1e-2)));
 /// # Ok::<(), circlecut::Error>(())
 /// ```
 pub fn fit_polyline(
@@ -930,8 +932,9 @@ mod tests {
         assert!(fit.fallbacks > 0);
         assert_tangent_continuous(&fit.pieces, true);
         assert!(two_way(&fit.pieces, &level, true, 1e-4) <= 1e-3 * (1.0 + 1e-9));
-        // The square's incircle would do for its points, not for its edges.
-        assert_eq!(fit_polyline(&level, None, true, 1e-3).unwrap().len(), 4);
+        // The square's circumcircle would do for its points, not for its edges.
+        let edges = fit_polyline(&level, None, true, 1e-3).unwrap();
+        assert!(two_way(&edges, &level, true, 1e-4) <= 1e-3 * (1.0 + 1e-9));
     }
 
     #[test]
