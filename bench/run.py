@@ -607,7 +607,9 @@ def native_crossings(call) -> int:
     from circlecut import pipeline
 
     count = [0]
-    smooth, crossings, subdivide = circlecut.Scheme._smooth, pipeline._native.crossings, circlecut.Scheme._run
+    native = pipeline._native
+    collection, crossings = native.smooth_collection, native.crossings
+    smooth, subdivide = circlecut.Scheme._smooth, circlecut.Scheme._run
 
     def counted(function):
         def wrapper(*args, **kwargs):
@@ -617,11 +619,12 @@ def native_crossings(call) -> int:
         return wrapper
 
     circlecut.Scheme._smooth, circlecut.Scheme._run = counted(smooth), counted(subdivide)
-    pipeline._native.crossings = counted(crossings)
+    native.smooth_collection, native.crossings = counted(collection), counted(crossings)
     try:
         call()
     finally:
-        circlecut.Scheme._smooth, circlecut.Scheme._run, pipeline._native.crossings = smooth, subdivide, crossings
+        circlecut.Scheme._smooth, circlecut.Scheme._run = smooth, subdivide
+        native.smooth_collection, native.crossings = collection, crossings
     return count[0]
 
 

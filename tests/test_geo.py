@@ -89,15 +89,17 @@ def test_geoseries_and_geodataframes_keep_index_crs_name_and_columns():
     assert len(smoothed.geometry.iloc[0].exterior.coords) > len(COUNTRY.exterior.coords)
 
 
-def test_one_native_batch_call_whatever_the_number_of_geometries(monkeypatch):
+def test_one_native_call_whatever_the_number_of_geometries(monkeypatch):
+    from circlecut import pipeline
+
     calls = []
-    real = circlecut.Scheme._smooth
+    real = pipeline._native.smooth_collection
 
-    def counting(self, coords, offsets, *args):
-        calls.append(len(offsets) - 1)
-        return real(self, coords, offsets, *args)
+    def counting(scheme, collection, *args):
+        calls.append(collection.curves)
+        return real(scheme, collection, *args)
 
-    monkeypatch.setattr(circlecut.Scheme, "_smooth", counting)
+    monkeypatch.setattr(pipeline._native, "smooth_collection", counting)
     geoms = [COUNTRY] * 500 + [RIVER] * 300 + [ISLANDS] * 200
     # Each copy shares every vertex with the others: without topology, every ring and line is a curve.
     geo.smooth(geoms, "lian4", 2, topology=False)

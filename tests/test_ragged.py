@@ -1,9 +1,8 @@
-"""Many curves in one array (circlecut.ragged), and the pipeline's results kept that way."""
+"""Many curves in one array (circlecut.ragged)."""
 
 import numpy as np
 import pytest
 
-from circlecut.pipeline import Results
 from circlecut.ragged import Ragged
 
 
@@ -41,20 +40,3 @@ def test_empty_curves_of_any_shape_and_no_curves_at_all():
     assert ragged.offsets.tolist() == [0, 0, 2, 3] and ragged[2].tolist() == [[3.0, 4.0]]
     with pytest.raises(ValueError, match="2 coordinates"):
         Ragged(np.zeros((4, 3)), np.array([0, 4]))
-
-
-def test_results_made_again_replace_their_run_and_come_out_in_order():
-    first, second = Ragged.of(_curves([2, 3], 1)), Ragged.of(_curves([1, 4], 2))
-    results = Results(4)
-    results.set_run(0, first)
-    results.set_run(2, second)
-    whole = results.ragged()
-    assert whole.offsets.tolist() == [0, 2, 5, 6, 10]
-    np.testing.assert_array_equal(whole.coords, np.concatenate([first.coords, second.coords]))
-    again = np.full((7, 2), 9.0)
-    results[1] = again
-    assert results.ragged().offsets.tolist() == [0, 2, 9, 10, 14]
-    np.testing.assert_array_equal(results[1], again)
-    results.set_run(1, Ragged.of([np.zeros((1, 2))]))  # a later run wins over a job made again
-    assert results.ragged().lengths.tolist() == [2, 1, 1, 4]
-    assert len(Results(3)[0]) == 0 and Results(0).ragged().offsets.tolist() == [0]

@@ -329,23 +329,24 @@ def test_arcs_of_a_map_keep_every_shared_border_and_stay_valid(world110, name, t
 
 @pytest.mark.parametrize("topology", [True, False])
 def test_a_map_by_tolerance_crosses_into_the_core_a_few_times_whatever_its_curves(world50, monkeypatch, topology):
-    """The core plans every curve's level: the 50m countries (1,600 rings, 3,000 borders) by tolerance
-    take a few native requests per kind of end, not a few per curve, and the crossing checks that keep
-    them valid."""
+    """The core plans every curve's level, and keeps the map valid: the 50m countries (1,600 rings,
+    3,000 borders) by tolerance take one native call per collection smoothed (the borders, and the
+    rings that share none), not one per curve."""
     from circlecut import pipeline
 
     calls = []
-    smooth, crossings = circlecut.Scheme._smooth, pipeline._native.crossings
+    smooth, crossings = pipeline._native.smooth_collection, pipeline._native.crossings
 
-    def counting_smooth(self, *args, **kwargs):
-        calls.append("smooth_many")
-        return smooth(self, *args, **kwargs)
+    def counting_smooth(scheme, collection, *args):
+        calls.append(("smooth_collection", collection.curves))
+        return smooth(scheme, collection, *args)
 
     def counting_crossings(*args):
-        calls.append("crossings")
+        calls.append(("crossings", len(args[1]) - 1))
         return crossings(*args)
 
-    monkeypatch.setattr(circlecut.Scheme, "_smooth", counting_smooth)
+    monkeypatch.setattr(pipeline._native, "smooth_collection", counting_smooth)
     monkeypatch.setattr(pipeline._native, "crossings", counting_crossings)
     circlecut.smooth(world50[0], "lian4", tolerance=1e-3, topology=topology)
-    assert 2 <= len(calls) <= 60, calls
+    assert 1 <= len(calls) <= 2 and all(kind == "smooth_collection" for kind, _ in calls), calls
+    assert sum(curves for _, curves in calls) > 1000, calls

@@ -20,6 +20,8 @@ class Request:
     tolerance: float | None
     max_segment: float | None
     thin: bool
+    keep_corners: float | None
+    on_invalid: str
     def __init__(
         self,
         max_points: int,
@@ -30,6 +32,8 @@ class Request:
         max_segment: float | None = None,
         thin: bool = True,
     ) -> None: ...
+    def with_plan(self, keep_corners: float | None = None, on_invalid: str = "keep") -> Request: ...
+    def with_keep_ends(self, keep_ends: bool) -> Request: ...
 
 class Scheme:
     name: str
@@ -93,6 +97,29 @@ def crossings(
     groups: NDArray[np.int64],
     changed: NDArray[np.bool_] | None = None,
 ) -> NDArray[np.int64]: ...
+
+CHUNK_POINTS: int
+
+class Collection:
+    def __init__(
+        self,
+        coords: NDArray[np.float64],
+        offsets: NDArray[np.int64],
+        closed: NDArray[np.bool_],
+        groups: NDArray[np.int64] | None = None,
+        corners: NDArray[np.int64] | None = None,
+        corner_offsets: NDArray[np.int64] | None = None,
+    ) -> None: ...
+    @property
+    def curves(self) -> int: ...
+
+def smooth_collection(
+    scheme: Scheme,
+    collection: Collection,
+    request: Request,
+    runner: tuple[Callable[..., Any], int] | None = None,
+    progress: Callable[[float, int], Any] | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64], NDArray[np.float64], int, NDArray[np.int64]]: ...
 def turning_degrees(points: NDArray[np.float64], closed: bool) -> NDArray[np.float64]: ...
 def corners(
     coords: NDArray[np.float64],

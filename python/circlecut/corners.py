@@ -52,23 +52,41 @@ def corners_of(
     ``corners`` is one list for every curve, or with ``per_curve`` a list (or None) per curve. A
     curve with a non-finite point has none; an error names its curve (``curve N``)."""
     flags = np.ascontiguousarray(closed, dtype=bool)
+    values, cuts = listed_corners(corners, per_curve, curves)
+    return _native.corners(
+        curves.coords,
+        curves.offsets,
+        flags,
+        keep_corners,
+        values if values is not None else np.zeros(0, np.int64),
+        cuts,
+    )
+
+
+def listed_corners(
+    corners: Sequence[int] | Sequence[Sequence[int] | None] | None, per_curve: bool, curves: Ragged
+) -> tuple[NDArray[np.int64] | None, NDArray[np.int64] | None]:
+    """Corners listed by index as the core takes them: the values (None: none listed) and, with
+    ``per_curve`` (a list or None per curve), where each curve's start. A negative index, which the
+    core's unsigned indices cannot hold, is refused here in the core's words."""
+    if corners is None:
+        return None, None
     cuts: NDArray[np.int64] | None = None
-    if per_curve and corners is not None:
+    if per_curve:
         lists = [np.asarray(c if c is not None else [], dtype=np.int64) for c in corners]
         cuts = np.zeros(len(lists) + 1, dtype=np.int64)
         np.cumsum([len(c) for c in lists], out=cuts[1:])
         values = np.concatenate(lists) if lists else np.zeros(0, dtype=np.int64)
     else:
-        values = np.asarray(corners if corners is not None else [], dtype=np.int64)
+        values = np.asarray(corners, dtype=np.int64).reshape(-1)
     if (values < 0).any():
-        # An index the core's unsigned indices cannot hold: refused here in the core's words.
         at = int(np.flatnonzero(values < 0)[0])
         curve = 0 if cuts is None else int(np.searchsorted(cuts, at, side="right") - 1)
         entry = at if cuts is None else at - int(cuts[curve])
-        points = int(curves.offsets[curve + 1] - curves.offsets[curve])
+        points = int(curves.offsets[curve + 1] - curves.offsets[curve]) if len(curves) else 0
         error = core_error("bad_corner", entry=entry, value=int(values[at]), points=points)
         raise relabel(error, None, curve)
-    return _native.corners(curves.coords, curves.offsets, flags, keep_corners, values, cuts)
+    return np.ascontiguousarray(values), cuts
 
 
 def pieces(points: np.ndarray, closed: bool, corners: np.ndarray) -> list[np.ndarray]:

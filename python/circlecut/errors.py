@@ -177,6 +177,19 @@ class NotSettlingError(InputError):
     kind = "not_settling"
 
 
+class CrossingError(InputError):
+    """Smoothed, a curve crosses itself or another where its input did not (``on_invalid="raise"``);
+    ``values["other_curve"]`` is the other curve, when there is one."""
+
+    kind = "crosses"
+
+
+class CornersNeedEndsError(InputError):
+    """Kept corners asked of an open curve that does not keep its ends (``keep_ends=False``)."""
+
+    kind = "corners_need_ends"
+
+
 class FormatError(InputError):
     """A document circlecut cannot read: the message names the element, feature or line."""
 
@@ -230,6 +243,8 @@ KINDS: dict[str, type[Located]] = {
         TooFineError,
         GoalOverBudgetError,
         NotSettlingError,
+        CrossingError,
+        CornersNeedEndsError,
     )
 }
 
@@ -270,6 +285,8 @@ __all__ = [
     "BadRuleError",
     "BadValueError",
     "BufferLengthError",
+    "CornersNeedEndsError",
+    "CrossingError",
     "FormatError",
     "GoalOverBudgetError",
     "InputError",

@@ -177,6 +177,22 @@ class Options:
         return f"Options({', '.join(changed)})"
 
 
+def native_request(
+    max_points: int,
+    threads: int | None,
+    keep_ends: bool,
+    levels: int | None,
+    tolerance: float | None,
+    max_segment: float | None,
+    thin: bool,
+    keep_corners: float | None,
+    on_invalid: str,
+) -> _native.Request:
+    """The core's request of these fields (how a pickled one is made again)."""
+    request = _native.Request(max_points, threads, keep_ends, levels, tolerance, max_segment, thin)
+    return request.with_plan(keep_corners, on_invalid)
+
+
 #: What ``on_invalid`` may be.
 ON_INVALID = ("reduce", "raise", "keep")
 

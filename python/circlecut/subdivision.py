@@ -134,6 +134,8 @@ class _Subdivision:
     linear: bool
     interpolating: bool
     preserves: str
+    #: Whether the core runs the rule itself (else the core asks ``_smooth`` for every batch).
+    _rules_in_core: bool = False
 
     def __setattr__(self, name: str, value: Any) -> None:
         raise AttributeError(f"{type(self).__name__} is immutable: use with_params(...) for a changed copy")
@@ -393,6 +395,7 @@ class Scheme(_Subdivision):
     """
 
     __slots__ = ("_core",)
+    _rules_in_core = True
     _core: _native.Scheme
 
     def __init__(self, native: _native.Scheme):

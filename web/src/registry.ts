@@ -383,6 +383,8 @@ export const MESSAGES = {
   bad_corner: "corners: entry {entry} is {value}, not a vertex index of a curve of {points} points",
   too_fine: "tolerance {tolerance} is finer than float64 can show on a curve {extent} across (at least {finest}, {fraction} of it)",
   goal_over_budget: "{goal} is not reached within the point budget: level {level} would have {size} points, over the budget of {budget}",
+  crosses: "smoothed, it crosses {other} (on_invalid='reduce' refines it less)",
+  corners_need_ends: "corners cut a curve into pieces that keep their ends: keep_ends=False does not go with keep_corners or corners",
   not_settling: "tolerance {tolerance} is not reached: the levels do not settle (from one level to the next the curve moves {distance} at level {level}, as much as {levels} levels before)",
 } as const;
 

@@ -4,8 +4,7 @@
 //! one ragged batch. Every error is a PostgreSQL error in the core's words, never a crash.
 
 use circlecut_core::{
-    borders, corner_indices, corner_pieces, is_one_point, join_pieces, registry, smooth_many, Depth, Error, Goal,
-    Point, Request, Scheme, Threads,
+    borders, registry, smooth_collection, Collection, Depth, Error, Goal, OnInvalid, Point, Request, Scheme, Threads,
 };
 use pgrx::prelude::*;
 use pgrx::JsonB;
@@ -58,7 +57,11 @@ fn plan(
         (None, None) => Depth::Levels(1),
     };
     // One thread per call: PostgreSQL's parallel query spreads the rows over its own workers.
-    let request = Request { threads: Threads::Fixed(1), ..Request::default() }.with_depth(depth);
+    // Geometry that smoothing would make invalid is refined less (as circlecut's Python package
+    // does by default).
+    let request =
+        Request { threads: Threads::Fixed(1), keep_corners, on_invalid: OnInvalid::Reduce, ..Request::default() }
+            .with_depth(depth);
     request.check().map_err(|e| e.to_string())?;
     if let Some(angle) = keep_corners.filter(|a| !(*a > 0.0 && *a <= 180.0)) {
         return Err(format!("keep_corners must be an angle in degrees in (0, 180], got {angle}"));
@@ -137,68 +140,31 @@ fn write_smoothed<'a>(
     }
 }
 
-/// The curves smoothed as `plan` says, in one batch: each curve whole, or its pieces between kept
-/// corners (open, keeping their ends), joined again.
-fn smooth_curves(curves: &[Curve], plan: &Plan) -> Result<(Vec<Point>, Vec<usize>), String> {
+/// The curves smoothed as `plan` says, in one call to the core (`smooth_collection`): each curve
+/// whole, or its pieces between kept corners, joined again; curves of one group (`groups`) that
+/// smoothing would make cross where their input did not are refined less until they do not.
+fn smooth_curves(curves: &[Curve], groups: &[u64], plan: &Plan) -> Result<(Vec<Point>, Vec<usize>), String> {
     let mut coords = Vec::new();
     let mut offsets = vec![0];
-    let mut closed = Vec::new();
-    let mut owners = Vec::new();
-    let mut layouts = Vec::with_capacity(curves.len());
-    for (i, curve) in curves.iter().enumerate() {
-        let mut job = |points: &[Point], is_closed: bool| {
-            coords.extend_from_slice(points);
-            offsets.push(coords.len());
-            closed.push(is_closed);
-            owners.push(i);
-        };
-        let found = match plan.keep_corners {
-            Some(angle) if !curve.points.is_empty() && curve.points.iter().all(|p| p.is_finite()) => {
-                corner_indices(&curve.points, curve.closed, Some(angle), &[])
-                    .map_err(|e| format!("{}: {e}", curve.name))?
-            }
-            _ => Vec::new(),
-        };
-        if found.is_empty() || curve.points.len() < 2 {
-            job(&curve.points, curve.closed);
-            layouts.push(None);
-            continue;
-        }
-        let pieces = corner_pieces(&curve.points, curve.closed, &found);
-        let mut layout = Vec::with_capacity(pieces.len());
-        for piece in pieces {
-            if is_one_point(&piece) {
-                layout.push(Some(piece));
-            } else {
-                job(&piece, false);
-                layout.push(None);
-            }
-        }
-        layouts.push(Some(layout));
+    for curve in curves {
+        coords.extend_from_slice(&curve.points);
+        offsets.push(coords.len());
     }
-    let done = smooth_many(&coords, &offsets, &closed, &plan.scheme, &plan.request, None).map_err(|e| match e {
-        Error::Curve { index, error } => format!("{}: {error}", curves[owners[index]].name),
-        other => other.to_string(),
-    })?;
-    if layouts.iter().all(Option::is_none) {
-        return Ok((done.coords, done.offsets)); // a job per curve, in order
-    }
-    let mut results = (0..closed.len()).map(|j| &done.coords[done.offsets[j]..done.offsets[j + 1]]);
-    let (mut coords, mut cuts) = (Vec::new(), vec![0]);
-    for (curve, layout) in curves.iter().zip(layouts) {
-        match layout {
-            None => coords.extend_from_slice(results.next().unwrap_or_default()),
-            Some(layout) => {
-                let parts: Vec<Vec<Point>> = layout
-                    .into_iter()
-                    .map(|still| still.unwrap_or_else(|| results.next().unwrap_or_default().to_vec()))
-                    .collect();
-                coords.extend(join_pieces(&parts, curve.closed));
-            }
-        }
-        cuts.push(coords.len());
-    }
-    Ok((coords, cuts))
+    let closed: Vec<bool> = curves.iter().map(|c| c.closed).collect();
+    let collection = Collection {
+        coords: &coords,
+        offsets: &offsets,
+        closed: &closed,
+        groups: Some(groups),
+        ..Collection::default()
+    };
+    let done = smooth_collection(&collection, &plan.scheme, &plan.scheme, &plan.request, &|_, _| true).map_err(
+        |e| match e {
+            Error::Curve { index, error } => format!("{}: {error}", curves[index].name),
+            other => other.to_string(),
+        },
+    )?;
+    Ok((done.coords, done.offsets))
 }
 
 fn slices<'a>(coords: &'a [Point], offsets: &'a [usize]) -> impl Iterator<Item = &'a [Point]> {
@@ -209,7 +175,8 @@ fn slices<'a>(coords: &'a [Point], offsets: &'a [usize]) -> impl Iterator<Item =
 fn smooth(geometry: &Geometry, plan: &Plan) -> Result<Vec<u8>, String> {
     let mut curves = Vec::new();
     collect(&geometry.shape, "", &mut curves);
-    let (coords, offsets) = smooth_curves(&curves, plan)?;
+    // The rings and lines of one geometry may not come to cross one another.
+    let (coords, offsets) = smooth_curves(&curves, &vec![0; curves.len()], plan)?;
     let mut out = Writer::default();
     write_smoothed(&geometry.shape, geometry.srid, &mut slices(&coords, &offsets), &mut out);
     Ok(out.bytes)
@@ -220,9 +187,11 @@ fn smooth(geometry: &Geometry, plan: &Plan) -> Result<Vec<u8>, String> {
 /// that it stays shared bit for bit; a curve that shares nothing is smoothed alone.
 fn smooth_coverage(geometries: &[Option<Geometry>], plan: &Plan) -> Result<Vec<Option<Vec<u8>>>, String> {
     let mut curves = Vec::new();
+    let mut rows = Vec::new();
     for (row, geometry) in geometries.iter().enumerate() {
         if let Some(geometry) = geometry {
             collect(&geometry.shape, &format!("row {}: ", row + 1), &mut curves);
+            rows.resize(curves.len(), row as u64);
         }
     }
     let mut coords = Vec::new();
@@ -240,14 +209,16 @@ fn smooth_coverage(geometries: &[Option<Geometry>], plan: &Plan) -> Result<Vec<O
             name: format!("border {k}"),
         })
         .collect();
-    let (flat, cuts) = smooth_curves(&border_curves, plan)?;
+    // No border may come to cross another: they are the rings of the whole coverage.
+    let (flat, cuts) = smooth_curves(&border_curves, &vec![0; border_curves.len()], plan)?;
     let (points, rebuilt) = graph.rebuild(&flat, &cuts, &closed).map_err(|e| e.to_string())?;
     let outside: Vec<usize> = (0..curves.len()).filter(|&i| !graph.in_graph[i]).collect();
     let alone: Vec<Curve> = outside
         .iter()
         .map(|&i| Curve { points: curves[i].points.clone(), closed: curves[i].closed, name: curves[i].name.clone() })
         .collect();
-    let (alone_coords, alone_offsets) = smooth_curves(&alone, plan)?;
+    let alone_rows: Vec<u64> = outside.iter().map(|&i| rows[i]).collect();
+    let (alone_coords, alone_offsets) = smooth_curves(&alone, &alone_rows, plan)?;
     let mut alone_smoothed = slices(&alone_coords, &alone_offsets);
     let each: Vec<&[Point]> = (0..curves.len())
         .map(|i| {

@@ -12,7 +12,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::{Mutex, Once};
 
 use circlecut::{
-    Depth, Error, Goal, LinearScheme, Options, Padding, Phantom, Point, Request, Scheme, SchemeInfo, Threads, Topology,
+    Depth, Error, Goal, LinearScheme, OnInvalid, Options, Padding, Phantom, Point, Request, Scheme, SchemeInfo,
+    Threads, Topology,
 };
 use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
@@ -180,6 +181,7 @@ type Smoothed<'py> =
 /// `levels`, or the fewest levels that reach `tolerance` and/or `max_segment` (thinned to the points
 /// a tolerance needs unless `thin` is false).
 #[pyclass(frozen, name = "Request", module = "circlecut._native")]
+#[derive(Clone)]
 struct PyRequest {
     #[pyo3(get)]
     max_points: usize,
@@ -195,6 +197,10 @@ struct PyRequest {
     max_segment: Option<f64>,
     #[pyo3(get)]
     thin: bool,
+    #[pyo3(get)]
+    keep_corners: Option<f64>,
+    #[pyo3(get)]
+    on_invalid: &'static str,
 }
 
 #[pymethods]
@@ -210,7 +216,64 @@ impl PyRequest {
         max_segment: Option<f64>,
         thin: bool,
     ) -> Self {
-        PyRequest { max_points, threads, keep_ends, levels, tolerance, max_segment, thin }
+        PyRequest {
+            max_points,
+            threads,
+            keep_ends,
+            levels,
+            tolerance,
+            max_segment,
+            thin,
+            keep_corners: None,
+            on_invalid: "keep",
+        }
+    }
+
+    /// The request with these corners kept (`keep_corners`, degrees) and `on_invalid` policy
+    /// (`keep`, `reduce` or `raise`) for a whole collection.
+    #[pyo3(signature = (keep_corners=None, on_invalid="keep"))]
+    fn with_plan(&self, keep_corners: Option<f64>, on_invalid: &str) -> PyResult<Self> {
+        let on_invalid = match on_invalid {
+            "keep" => "keep",
+            "reduce" => "reduce",
+            "raise" => "raise",
+            other => {
+                return Err(PyRuntimeError::new_err(format!("on_invalid must be keep, reduce or raise, got {other:?}")))
+            }
+        };
+        Ok(PyRequest { keep_corners, on_invalid, ..self.clone() })
+    }
+
+    /// Pickled by its fields (for worker processes, e.g. Dask's), made again by
+    /// `circlecut.options.native_request`.
+    #[allow(clippy::type_complexity)] // the request's fields, as `native_request` takes them
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(
+        Bound<'py, PyAny>,
+        (usize, Option<usize>, bool, Option<usize>, Option<f64>, Option<f64>, bool, Option<f64>, &'static str),
+    )> {
+        let make = py.import("circlecut.options")?.getattr("native_request")?;
+        Ok((
+            make,
+            (
+                self.max_points,
+                self.threads,
+                self.keep_ends,
+                self.levels,
+                self.tolerance,
+                self.max_segment,
+                self.thin,
+                self.keep_corners,
+                self.on_invalid,
+            ),
+        ))
+    }
+
+    /// The same request with open curves keeping their ends or not.
+    fn with_keep_ends(&self, keep_ends: bool) -> Self {
+        PyRequest { keep_ends, ..self.clone() }
     }
 }
 
@@ -234,7 +297,130 @@ impl PyRequest {
             thin: self.thin,
             max_points: self.max_points,
             threads: self.threads(),
+            keep_corners: self.keep_corners,
+            on_invalid: match self.on_invalid {
+                "reduce" => OnInvalid::Reduce,
+                "raise" => OnInvalid::Raise,
+                _ => OnInvalid::Keep,
+            },
         }
+    }
+}
+
+/// A collection as `smooth_collection` takes it: the curves (ragged `coords` cut by `offsets`, one
+/// `closed` flag or one per curve), which may not cross one another (`groups`, one per curve), and
+/// the corners kept by index (one list for all, or with `corner_offsets` one per curve).
+#[pyclass(frozen, name = "Collection", module = "circlecut._native")]
+struct PyCollection {
+    coords: Py<PyArray2<f64>>,
+    offsets: Py<PyArray1<i64>>,
+    closed: Py<PyArray1<bool>>,
+    groups: Option<Py<PyArray1<i64>>>,
+    corners: Option<Py<PyArray1<i64>>>,
+    corner_offsets: Option<Py<PyArray1<i64>>>,
+}
+
+#[pymethods]
+impl PyCollection {
+    #[new]
+    #[pyo3(signature = (coords, offsets, closed, groups=None, corners=None, corner_offsets=None))]
+    fn new(
+        coords: Py<PyArray2<f64>>,
+        offsets: Py<PyArray1<i64>>,
+        closed: Py<PyArray1<bool>>,
+        groups: Option<Py<PyArray1<i64>>>,
+        corners: Option<Py<PyArray1<i64>>>,
+        corner_offsets: Option<Py<PyArray1<i64>>>,
+    ) -> Self {
+        PyCollection { coords, offsets, closed, groups, corners, corner_offsets }
+    }
+
+    /// How many curves it holds.
+    #[getter]
+    fn curves(&self, py: Python<'_>) -> usize {
+        self.offsets.bind(py).len().saturating_sub(1)
+    }
+}
+
+/// A collection smoothed: curves, offsets, levels, bounds, jobs and the curves held back.
+type CollectionSmoothed<'py> = (
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<f64>>,
+    usize,
+    Bound<'py, PyArray1<i64>>,
+);
+
+/// A caller's runner in Python (`smooth(coords, offsets, closed, request, ceilings)`, as
+/// `Scheme.smooth_many`): its exception is kept in `raised`, and the core told to stop.
+struct PythonRunner<'a> {
+    smooth: &'a Py<PyAny>,
+    chunk: usize,
+    request: &'a PyRequest,
+    raised: &'a Mutex<Option<PyErr>>,
+}
+
+impl circlecut::Runner for PythonRunner<'_> {
+    fn smooth_many(
+        &self,
+        coords: &[Point],
+        offsets: &[usize],
+        closed: &[bool],
+        request: &Request,
+        ceilings: &[usize],
+    ) -> Result<circlecut::Smoothed, Error> {
+        let made = Python::attach(|py| -> PyResult<circlecut::Smoothed> {
+            let points = to_array(py, coords.to_vec())?;
+            let asked = Py::new(py, self.request.with_keep_ends(request.keep_ends))?;
+            let done = self.smooth.call1(
+                py,
+                (
+                    points,
+                    wide(offsets.iter().copied()).into_pyarray(py),
+                    closed.to_vec().into_pyarray(py),
+                    asked,
+                    wide(ceilings.iter().copied()).into_pyarray(py),
+                ),
+            )?;
+            #[allow(clippy::type_complexity)] // the tuple `smooth_many` returns
+            let (out, out_offsets, levels, bounds, counted): (
+                PyReadonlyArray2<'_, f64>,
+                PyReadonlyArray1<'_, i64>,
+                PyReadonlyArray1<'_, i64>,
+                PyReadonlyArray1<'_, f64>,
+                usize,
+            ) = done.extract(py)?;
+            let unsigned = |a: &PyReadonlyArray1<'_, i64>| -> PyResult<Vec<usize>> {
+                a.as_array()
+                    .iter()
+                    .map(|&v| usize::try_from(v).map_err(|_| PyRuntimeError::new_err("a runner gave a negative count")))
+                    .collect()
+            };
+            let flat = out.as_array();
+            let coords = flat.rows().into_iter().map(|r| Point::new(r[0], r[1])).collect();
+            Ok(circlecut::Smoothed {
+                coords,
+                offsets: unsigned(&out_offsets)?,
+                levels: unsigned(&levels)?,
+                bounds: bounds.as_array().to_vec(),
+                counted,
+            })
+        });
+        made.map_err(|error| {
+            let curve =
+                Python::attach(|py| error.value(py).getattr("curve").ok().and_then(|c| c.extract::<usize>().ok()));
+            *self.raised.lock().unwrap_or_else(|e| e.into_inner()) = Some(error);
+            let stopped = Error::Interrupted { levels: 0 };
+            match curve {
+                Some(index) => Error::Curve { index, error: Box::new(stopped) },
+                None => stopped,
+            }
+        })
+    }
+
+    fn chunk_points(&self) -> usize {
+        self.chunk
     }
 }
 
@@ -656,6 +842,110 @@ fn level_distance<'py>(
     detached(py, || circlecut::level_distance(coarse, fine, arity, closed, offset))
 }
 
+/// A whole collection smoothed by `scheme` as `request` says (`circlecut::smooth_collection`): kept
+/// corners, levels, the budget and the validity policy decided in the core, in one call. Its
+/// levels are made by this scheme, or by `runner = (smooth, chunk_points)`: `smooth(coords,
+/// offsets, closed, request, ceilings)` returns what `smooth_many` does (a rule written in
+/// Python, a cluster), for batches of about `chunk_points` input points. `progress(done, jobs)`
+/// is told between batches; an exception it (or the runner) raises, Ctrl-C too, stops the call
+/// and is raised again. Returns the curves, offsets, each curve's level and bound, how many jobs
+/// there were and the curve of each job held back.
+#[pyfunction]
+#[pyo3(signature = (scheme, collection, request, runner=None, progress=None))]
+fn smooth_collection<'py>(
+    py: Python<'py>,
+    scheme: &PyScheme,
+    collection: &PyCollection,
+    request: &PyRequest,
+    runner: Option<(Py<PyAny>, usize)>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<CollectionSmoothed<'py>> {
+    let raised: Mutex<Option<PyErr>> = Mutex::new(None);
+    let keep = |error: PyErr| *raised.lock().unwrap_or_else(|e| e.into_inner()) = Some(error);
+    let (coords, offsets, closed) = (
+        collection.coords.bind(py).readonly(),
+        collection.offsets.bind(py).readonly(),
+        collection.closed.bind(py).readonly(),
+    );
+    let groups = collection.groups.as_ref().map(|g| g.bind(py).readonly());
+    let corners = collection.corners.as_ref().map(|c| c.bind(py).readonly());
+    let cuts = collection.corner_offsets.as_ref().map(|c| c.bind(py).readonly());
+    let (coords, offsets, closed, groups, corners, cuts) = guard(py, || {
+        let groups = match &groups {
+            Some(g) => Some(
+                g.as_slice()
+                    .map_err(|_| input_error(py, "groups must be a contiguous array".into()))?
+                    .iter()
+                    .map(|&g| g as u64)
+                    .collect::<Vec<u64>>(),
+            ),
+            None => None,
+        };
+        let corners = match &corners {
+            Some(c) => Some(counts(py, c, "corners")?),
+            None => None,
+        };
+        let cuts = match &cuts {
+            Some(c) => Some(counts(py, c, "corner offsets")?),
+            None => None,
+        };
+        let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
+        Ok((points_of(py, &coords)?, counts(py, &offsets, "offsets")?, closed, groups, corners, cuts))
+    })?;
+    let tell = |done: f64, jobs: usize| -> bool {
+        Python::attach(|py| {
+            let told = py.check_signals().and_then(|()| match &progress {
+                Some(callback) => callback.call1(py, (done, jobs)).map(drop),
+                None => Ok(()),
+            });
+            told.map_err(keep).is_ok()
+        })
+    };
+    let python_runner =
+        runner.as_ref().map(|(smooth, chunk)| PythonRunner { smooth, chunk: *chunk, request, raised: &raised });
+    let work = || {
+        let collection = circlecut::Collection {
+            coords,
+            offsets: &offsets,
+            closed,
+            groups: groups.as_deref(),
+            corners: corners.as_deref(),
+            corner_offsets: cuts.as_deref(),
+        };
+        let runner: &dyn circlecut::Runner = match &python_runner {
+            Some(runner) => runner,
+            None => &scheme.inner,
+        };
+        circlecut::smooth_collection(&collection, &scheme.inner, runner, &request.request(), &tell)
+    };
+    let done = match py.detach(|| catch_unwind(AssertUnwindSafe(work))) {
+        Ok(done) => done,
+        Err(_) => return Err(panicked(py)),
+    };
+    if let Some(error) = raised.lock().unwrap_or_else(|e| e.into_inner()).take() {
+        // The runner's or the callback's own exception, about the curve the core placed it at.
+        let curve = done.as_ref().err().and_then(Error::curve);
+        return match curve {
+            Some(curve) if error.value(py).hasattr("curve").unwrap_or(false) => {
+                let placed =
+                    py.import("circlecut.errors")?.call_method1("relabel", (error.value(py), py.None(), curve))?;
+                Err(PyErr::from_value(placed))
+            }
+            _ => Err(error),
+        };
+    }
+    let done = done.map_err(|error| core_error(py, &error))?;
+    let held: Vec<i64> = wide(done.held_back.into_iter());
+    Ok((
+        to_array(py, done.coords)?,
+        wide(done.offsets.into_iter()).into_pyarray(py),
+        wide(done.levels.into_iter()).into_pyarray(py),
+        done.bounds.into_pyarray(py),
+        done.jobs,
+        held.into_pyarray(py),
+    ))
+}
+
 /// The pairs of polylines (ragged `coords` cut by `offsets`) of one group that cross or touch; with
 /// `changed` (a flag per curve), only the pairs with a changed curve.
 #[pyfunction]
@@ -890,6 +1180,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyScheme>()?;
     m.add_class::<PyRequest>()?;
     m.add_class::<PyBorders>()?;
+    m.add_class::<PyCollection>()?;
     m.add_function(wrap_pyfunction!(registry, m)?)?;
     m.add_function(wrap_pyfunction!(error_templates, m)?)?;
     m.add_function(wrap_pyfunction!(padded, m)?)?;
@@ -899,6 +1190,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(touch_points, m)?)?;
     m.add_function(wrap_pyfunction!(fit_level, m)?)?;
     m.add_function(wrap_pyfunction!(crossings, m)?)?;
+    m.add_function(wrap_pyfunction!(smooth_collection, m)?)?;
+    m.add("CHUNK_POINTS", circlecut::CHUNK_POINTS)?;
     m.add_function(wrap_pyfunction!(corners, m)?)?;
     m.add_function(wrap_pyfunction!(turning_degrees, m)?)?;
     m.add_function(wrap_pyfunction!(level_distance, m)?)?;

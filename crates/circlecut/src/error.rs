@@ -152,6 +152,15 @@ pub enum Error {
         /// The point budget.
         budget: usize,
     },
+    /// Smoothed, the curve crosses itself (`other` is `None`) or the curve `other` where its input
+    /// did not ([`crate::OnInvalid::Raise`]).
+    Crosses {
+        /// The other curve it crosses, if not itself.
+        other: Option<usize>,
+    },
+    /// Kept corners cut a curve into pieces that keep their ends, which an open curve that does not
+    /// keep its ends cannot be.
+    CornersNeedEnds,
     /// A tolerance that a curve's levels do not reach: from `level` on the curve moves `distance` from
     /// one level to the next, as much as `levels` levels before.
     NotSettling {
@@ -195,6 +204,11 @@ pub const TEMPLATES: &[(&str, &str)] = &[
         "goal_over_budget",
         "{goal} is not reached within the point budget: level {level} would have {size} points, over the budget of {budget}",
     ),
+    ("crosses", "smoothed, it crosses {other} (on_invalid='reduce' refines it less)"),
+    (
+        "corners_need_ends",
+        "corners cut a curve into pieces that keep their ends: keep_ends=False does not go with keep_corners or corners",
+    ),
     (
         "not_settling",
         "tolerance {tolerance} is not reached: the levels do not settle (from one level to the next the curve moves {distance} at level {level}, as much as {levels} levels before)",
@@ -225,6 +239,8 @@ impl Error {
             Error::TooFine { .. } => "too_fine",
             Error::GoalOverBudget { .. } => "goal_over_budget",
             Error::NotSettling { .. } => "not_settling",
+            Error::Crosses { .. } => "crosses",
+            Error::CornersNeedEnds => "corners_need_ends",
         }
     }
 
@@ -331,6 +347,13 @@ impl Error {
                 ("size", size.map_or_else(|| format!("more than {}", usize::MAX), |s| s.to_string())),
                 ("budget", budget.to_string()),
             ],
+            Error::Crosses { other } => {
+                let named = other.map_or_else(|| "itself".to_string(), |curve| format!("curve {curve}"));
+                let mut fields = vec![("other", named)];
+                fields.extend(other.map(|curve| ("other_curve", curve.to_string())));
+                fields
+            }
+            Error::CornersNeedEnds => Vec::new(),
             Error::NotSettling { tolerance, distance, level, levels } => vec![
                 ("tolerance", general(*tolerance, 6)),
                 ("distance", general(*distance, 3)),

@@ -41,6 +41,7 @@ mod adaptive;
 pub mod arcs;
 mod borders;
 mod boxes;
+mod collection;
 mod corners;
 mod crossings;
 mod engine;
@@ -60,6 +61,7 @@ mod topology;
 
 pub use accuracy::{level_distance, Goal};
 pub use borders::{borders, Borders};
+pub use collection::{smooth_collection, Collection, CollectionProgress, OnInvalid, Runner, Smoothing, CHUNK_POINTS};
 pub use corners::{corner_indices, corner_pieces, corners_of_batch, is_one_point, join_pieces, turning_degrees};
 pub use crossings::{crossings, crossings_of_changed};
 pub use engine::{

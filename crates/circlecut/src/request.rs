@@ -2,6 +2,7 @@
 //! [`smooth_many`], which plans and runs a whole ragged batch of curves in one call.
 
 use crate::accuracy::{choose, Choice, Chosen, Goal};
+use crate::collection::OnInvalid;
 use crate::engine::check::check_offsets;
 use crate::engine::{subdivide_many, Options};
 use crate::error::Error;
@@ -22,7 +23,9 @@ pub enum Depth {
 
 /// A smoothing request: how deep, whether open curves keep their ends, whether a tolerance drops the
 /// points it does not need (`thin`; an arc fitter takes the whole level instead), the point budget
-/// of the whole call and the threads it may use.
+/// of the whole call, the threads it may use and, for a whole collection
+/// ([`crate::smooth_collection`]), which corners stay sharp and what becomes of curves that
+/// smoothing makes cross.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Request {
     /// How deep every curve is refined.
@@ -35,6 +38,10 @@ pub struct Request {
     pub max_points: usize,
     /// How many threads the call may use.
     pub threads: Threads,
+    /// Vertices turning by at least this many degrees stay sharp ([`crate::smooth_collection`]).
+    pub keep_corners: Option<f64>,
+    /// What becomes of curves that smoothing makes cross ([`crate::smooth_collection`]).
+    pub on_invalid: OnInvalid,
 }
 
 impl Default for Request {
@@ -45,6 +52,8 @@ impl Default for Request {
             thin: true,
             max_points: DEFAULT_MAX_POINTS,
             threads: Threads::Auto,
+            keep_corners: None,
+            on_invalid: OnInvalid::Keep,
         }
     }
 }

@@ -28,7 +28,7 @@ import numpy as np
 
 from ..errors import InputError, MissingDependencyError, relabel
 from ..options import Options
-from ..pipeline import Computed, Job, Results, compute_jobs, computing_with
+from ..pipeline import computing_with
 from ..subdivision import resolve_scheme
 from . import shapely as shapely_integration
 
@@ -400,47 +400,67 @@ def _client() -> Any:
 
 
 class _Cluster:
-    """The pipeline's engine: jobs in shares of about ``TASK_POINTS`` points, one task each, in
-    the order of the jobs (``pipeline.compute_jobs`` on the workers); on a distributed cluster each
-    share is sent to the workers as data, not inside the task graph."""
+    """The pipeline's engine: a batch of jobs in shares of about ``TASK_POINTS`` points, one task
+    each, made as ``chosen._smooth`` makes them, in the order of the jobs; on a distributed cluster
+    each share is sent to the workers as data, not inside the task graph."""
 
     def __init__(self, dask: Any, client: Any = None):
         self.dask, self.client = dask, client
 
-    def __call__(self, chosen: Any, jobs: list[Job], ceilings: list[int], options: Options) -> Computed:
-        shares: list[list[int]] = [[]]
-        size = 0
-        for j, job in enumerate(jobs):
-            if shares[-1] and size + len(job.points) > TASK_POINTS:
-                shares.append([])
-                size = 0
-            shares[-1].append(j)
-            size += len(job.points)
-        work = [([jobs[j] for j in share], [ceilings[j] for j in share]) for share in shares]
+    def __call__(
+        self,
+        chosen: Any,
+        coords: np.ndarray,
+        offsets: np.ndarray,
+        closed: np.ndarray,
+        request: Any,
+        ceilings: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+        # Shares of consecutive jobs, each closed once it holds TASK_POINTS input points.
+        sizes = np.cumsum(np.diff(offsets))
+        cuts = [0]
+        while cuts[-1] < len(sizes):
+            before = int(sizes[cuts[-1] - 1]) if cuts[-1] else 0
+            cuts.append(min(int(np.searchsorted(sizes, before + TASK_POINTS, side="left")) + 1, len(sizes)))
+        work = [
+            (
+                np.ascontiguousarray(coords[offsets[a] : offsets[b]]),
+                np.ascontiguousarray(offsets[a : b + 1] - offsets[a]),
+                np.ascontiguousarray(closed[a:b]),
+                np.ascontiguousarray(ceilings[a:b]),
+            )
+            for a, b in zip(cuts[:-1], cuts[1:])
+        ]
         if self.client is not None:
             sent = self.client.scatter(work)
-            futures = [self.client.submit(_share, chosen, data, options, share) for data, share in zip(sent, shares)]
+            futures = [self.client.submit(_share, chosen, data, request, a) for data, a in zip(sent, cuts)]
             done = self.client.gather(futures)
         else:
             done = self.dask.compute(
-                *[self.dask.delayed(_share)(chosen, data, options, share) for data, share in zip(work, shares)]
+                *[self.dask.delayed(_share)(chosen, data, request, a) for data, a in zip(work, cuts)]
             )
-        return Computed(
-            Results.of([result for share in done for result in share.results]),
-            np.concatenate([share.levels for share in done]),
-            np.concatenate([share.bounds for share in done]),
-            sum(share.counted for share in done),
+        if not done:
+            return np.zeros((0, 2)), np.zeros(1, dtype=np.int64), np.zeros(0, np.int64), np.zeros(0), 0
+        starts = np.cumsum([0] + [len(share[0]) for share in done])
+        out_offsets = np.concatenate([[0]] + [share[1][1:] + at for share, at in zip(done, starts)])
+        return (
+            np.concatenate([share[0] for share in done]),
+            out_offsets.astype(np.int64),
+            np.concatenate([share[2] for share in done]),
+            np.concatenate([share[3] for share in done]),
+            sum(int(share[4]) for share in done),
         )
 
 
-def _share(chosen: Any, work: tuple[list[Job], list[int]], options: Options, positions: list[int]) -> Computed:
+def _share(chosen: Any, work: tuple[np.ndarray, ...], request: Any, first: int) -> tuple[Any, ...]:
     """A share of the jobs, on a worker, which chooses their levels itself; an error names the job by
-    its position among all of them."""
-    jobs, ceilings = work
+    its place among all of them."""
+    # Arrays that crossed a process boundary may come unaligned within the message that carried them.
+    coords, offsets, closed, ceilings = (np.require(a, requirements=["C", "A"]) for a in work)
     try:
-        return compute_jobs(chosen, jobs, ceilings, options)
+        return tuple(chosen._smooth(coords, offsets, closed, request, ceilings))
     except InputError as exc:
-        raise relabel(exc, None, positions[exc.curve if exc.curve is not None else 0]) from None
+        raise relabel(exc, None, first + (exc.curve if exc.curve is not None else 0)) from None
 
 
 __all__ = ["TASK_POINTS", "Where", "smooth", "smooth_file"]
