@@ -63,14 +63,14 @@ pub(crate) fn choose(
 ) -> Result<Chosen, Error> {
     let Choice { scheme, goal: Goal { tolerance, max_segment }, thin, ref options } = *choice;
     let spans = if topology.is_closed() { points.len() } else { points.len().saturating_sub(1) };
-    if let (Some(tolerance), None) = (tolerance, max_segment) {
-        if spans >= adaptive::MIN_SPANS && !scheme.carries_normals() {
-            let stepper = Stepper::new(points, scheme, topology)?;
+    if spans >= adaptive::MIN_SPANS && !scheme.carries_normals() {
+        let stepper = Stepper::new(points, scheme, topology)?;
+        if let Some(tolerance) = tolerance {
             check_fineness(points, tolerance)?;
-            let ask = adaptive::Ask { scheme, tolerance, thin, ceiling, max_points: options.max_points };
-            if let Some(chosen) = adaptive::choose(points, stepper.current(), stepper.frame(), topology, &ask)? {
-                return Ok(chosen);
-            }
+        }
+        let ask = adaptive::Ask { scheme, tolerance, max_segment, thin, ceiling, max_points: options.max_points };
+        if let Some(chosen) = adaptive::choose(points, stepper.current(), stepper.frame(), topology, &ask)? {
+            return Ok(chosen);
         }
     }
     choose_uniform(points, topology, ceiling, parallel, choice)

@@ -1,5 +1,6 @@
-//! Levels by tolerance span by span: each edge of the input (a *span*) is refined only as deep as
-//! its own bound needs (docs/schemes.md, "Levels by accuracy").
+//! Levels by accuracy span by span: each edge of the input (a *span*) is refined only as deep as
+//! its own bound needs, and (with a `max_segment`) until its own edges are short enough
+//! (docs/schemes.md, "Levels by accuracy").
 //!
 //! A local rule makes a point of the next level from a fixed neighbourhood of the level before, so
 //! a run of neighbouring spans, held with a margin of points on each side ([`Piece`]), makes its
@@ -10,14 +11,16 @@
 //!    distance between the two levels (its own points against the other level, as
 //!    [`crate::level_distance`] measures a whole curve) gives its bound, `d / (1 − r)` with `r` its
 //!    own last ratio (at least [`SLOWEST_DECAY`]). A span is done at the first level whose bound,
-//!    and its neighbours', is within `tolerance / 2`.
+//!    and its neighbours', is within `tolerance / 2`, and whose edges are no longer than
+//!    `max_segment`.
 //! 2. **Make.** The depths are graded (neighbours differ by at most one level), and each span's
 //!    points are taken from its level as the runs descend again. Where two depths meet, the gap
 //!    between the joint and the finer level there is measured and added to the bound.
 //!
-//! The chosen points are thinned (Douglas–Peucker) within what the bound leaves of the tolerance.
-//! A curve whose joints would use up the tolerance (never seen on real data, but not excluded) is
-//! left to the uniform levels of [`crate::accuracy`].
+//! With a tolerance alone, the chosen points are thinned (Douglas–Peucker) within what the bound
+//! leaves of it. A curve whose joints would use up the tolerance, or join two depths by an edge
+//! longer than `max_segment` (never seen on real data, but not excluded), is left to the uniform
+//! levels of [`crate::accuracy`].
 
 use crate::accuracy::{segment_distance_squared, Chosen};
 use crate::engine::next_stubs;
@@ -226,14 +229,16 @@ fn runs(s0: usize, s1: usize, keep: impl Fn(usize) -> bool) -> Vec<(usize, usize
 /// What [`choose`] needs besides the curve.
 pub(crate) struct Ask<'a> {
     pub scheme: &'a Scheme,
-    pub tolerance: f64,
+    pub tolerance: Option<f64>,
+    pub max_segment: Option<f64>,
     pub thin: bool,
     pub ceiling: usize,
     pub max_points: usize,
 }
 
 /// The points of a checked curve (`local`: in its `frame`) span by span within `tolerance` of the
-/// limit curve; `None` when a joint leaves too little of the tolerance (the caller takes uniform levels).
+/// limit curve and with no edge longer than `max_segment` (either may be absent); `None` when a joint
+/// leaves too little of the tolerance or is too long (the caller takes uniform levels).
 pub(crate) fn choose(
     points: &[Point],
     local: &[Point],
@@ -241,7 +246,7 @@ pub(crate) fn choose(
     topology: Topology,
     ask: &Ask,
 ) -> Result<Option<Chosen>, Error> {
-    let Ask { scheme, tolerance, thin, ceiling, max_points } = *ask;
+    let Ask { scheme, tolerance, max_segment, thin, ceiling, max_points } = *ask;
     let shape = Shape::new(scheme, topology, points.len());
     let spans = shape.spans;
     let mut starts: Vec<usize> = (0..spans).chain([points.len()]).collect();
@@ -255,7 +260,9 @@ pub(crate) fn choose(
     let mut pieces = vec![first_piece(&shape, local, &starts)];
     let (mut stubs, mut done_points) = (0, 0usize);
     let top = MAX_LEVELS.min(ceiling);
-    let goal = tolerance * SPAN_SHARE;
+    let goal = tolerance.map_or(f64::INFINITY, |t| t * SPAN_SHARE);
+    let longest = max_segment.unwrap_or(f64::INFINITY);
+    let mut long_left = false;
     for level in 0..=top {
         if pieces.is_empty() {
             break;
@@ -264,8 +271,10 @@ pub(crate) fn choose(
         let active: usize = pieces.iter().flat_map(|p| p.s0..p.s1).map(|s| next[s + 1] - next[s]).sum();
         let size = done_points.checked_add(active);
         if size.is_none_or(|size| size > max_points) {
-            return Err(Error::GoalOverBudget { goal: "tolerance", level: level + 1, size, budget: max_points });
+            let goal = if long_left || tolerance.is_none() { "max_segment" } else { "tolerance" };
+            return Err(Error::GoalOverBudget { goal, level: level + 1, size, budget: max_points });
         }
+        long_left = false;
         let mut deeper = Vec::new();
         for piece in &pieces {
             let fine = advance(&shape, piece, &starts, &next, stubs);
@@ -283,15 +292,25 @@ pub(crate) fn choose(
                     _ => own,
                 }
             };
+            // A span's own edges at this level, to the first point of the next span.
+            let last = starts[spans] as isize - 1;
+            let long = |s: usize| {
+                let (lo, hi) = (starts[s] as isize, starts[s + 1] as isize);
+                (lo..hi)
+                    .filter(|&i| shape.closed() || i < last)
+                    .any(|i| frame.to_world_length((piece.at(i + 1) - piece.at(i)).length()) > longest)
+            };
             for s in s0..s1 {
                 let distance = frame.to_world_length(near(s).sqrt());
                 let ratio = if before[s] > 0.0 { (distance / before[s]).max(SLOWEST_DECAY) } else { 0.5 };
                 let bound = if ratio < UNSETTLED_DECAY { distance / (1.0 - ratio) } else { f64::INFINITY };
                 unsettled[s] = if ratio >= UNSETTLED_DECAY && level >= 3 { unsettled[s] + 1 } else { 0 };
-                if unsettled[s] >= UNSETTLED_LEVELS && bound > goal {
+                if let Some(tolerance) = tolerance.filter(|_| unsettled[s] >= UNSETTLED_LEVELS && bound > goal) {
                     return Err(Error::NotSettling { tolerance, distance, level, levels: UNSETTLED_LEVELS });
                 }
-                if bound <= goal || level == ceiling {
+                let too_long = max_segment.is_some() && long(s);
+                long_left |= too_long;
+                if (bound <= goal && !too_long) || level == ceiling {
                     depth[s] = level;
                     bounds[s] = bound;
                     done_points += starts[s + 1] - starts[s];
@@ -328,16 +347,85 @@ pub(crate) fn choose(
             }
         }
     };
-    grade(&mut depth);
-    let deepest = depth.iter().copied().max().unwrap_or(0);
+    // With a max_segment, a span whose edge to its neighbour's first point (which a finer level
+    // moves) is too long goes a level deeper, until no edge is.
+    let mut deeper_rounds = 0;
+    let (mut curve, taken, reach, bound, size, deepest) = loop {
+        grade(&mut depth);
+        let deepest = depth.iter().copied().max().unwrap_or(0);
+        let (taken, joints) = take(&shape, local, &depth)?;
+        // Each span's bound with the gaps of its joints; a curve whose joints use up the tolerance
+        // takes uniform levels.
+        let gaps = joint_gaps(&taken, &joints, shape.arity, shape.closed());
+        let reach: Vec<f64> = (0..spans).map(|s| bounds[s] + frame.to_world_length(gaps[s].sqrt())).collect();
+        if let Some(tolerance) = tolerance {
+            if (0..spans).any(|s| gaps[s] > 0.0 && reach[s] > tolerance) {
+                return Ok(None);
+            }
+        }
+        let bound = if tolerance.is_some() { reach.iter().copied().fold(0.0, f64::max) } else { 0.0 };
 
-    // Pass 2: each span's points from its level, and the gap at every joint of two levels.
-    let mut starts: Vec<usize> = (0..spans).chain([points.len()]).collect();
+        let size: usize = taken.iter().map(Vec::len).sum();
+        let mut curve = Vec::new();
+        curve.try_reserve_exact(size).map_err(|_| Error::Allocation { points: size })?;
+        for (s, span) in taken.iter().enumerate() {
+            if depth[s] == 0 {
+                // Level 0 is the caller's own points, exactly.
+                let end = if s + 1 == spans { points.len() } else { s + 1 };
+                curve.extend_from_slice(&points[s..end]);
+            } else {
+                curve.extend(span.iter().map(|&q| frame.to_world(q)));
+            }
+        }
+        if topology.keep_ends() {
+            let last = curve.len() - 1;
+            curve[0] = points[0];
+            curve[last] = points[points.len() - 1];
+        }
+        if frame.rescales() {
+            if let Some(index) = curve.iter().position(|p| !p.is_finite()) {
+                return Err(Error::OutOfRange { index });
+            }
+        }
+        let long = max_segment.map_or_else(Vec::new, |m| long_joints(&curve, &taken, &depth, topology.is_closed(), m));
+        if long.is_empty() {
+            break (curve, taken, reach, bound, size, deepest);
+        }
+        deeper_rounds += 1;
+        if deeper_rounds > MAX_LEVELS || long.iter().any(|&s| depth[s] >= ceiling.min(MAX_LEVELS)) {
+            return Ok(None); // a ceiling holds an edge too long: uniform levels stop there as well
+        }
+        for s in long {
+            depth[s] += 1;
+        }
+    };
+    if let Some(tolerance) = tolerance.filter(|_| thin && max_segment.is_none() && deepest > 0 && size >= 3) {
+        // Each point may move by what its span's bound leaves of the tolerance.
+        let slack: Vec<f64> = taken
+            .iter()
+            .zip(&reach)
+            .flat_map(|(span, &r)| std::iter::repeat_n((tolerance - r).max(0.0), span.len()))
+            .collect();
+        let kept = simplify_within(&curve, &slack, topology.is_closed())?;
+        curve = kept.into_iter().map(|i| curve[i]).collect();
+    }
+    Ok(Some(Chosen { points: curve, level: deepest, bound, size }))
+}
+
+/// Each joint of two depths: the span before it, and the finer level's points round it.
+type Joints = Vec<(usize, Vec<Point>)>;
+
+/// Pass 2 of [`choose`]: each span's points from its level (`depth`, graded), descending again,
+/// and at every joint of two depths the span before it and the finer level's points there.
+fn take(shape: &Shape, local: &[Point], depth: &[usize]) -> Result<(Vec<Vec<Point>>, Joints), Error> {
+    let spans = shape.spans;
+    let deepest = depth.iter().copied().max().unwrap_or(0);
+    let mut starts: Vec<usize> = (0..spans).chain([local.len()]).collect();
     let mut taken: Vec<Vec<Point>> = vec![Vec::new(); spans];
-    let mut pieces = vec![first_piece(&shape, local, &starts)];
+    let mut pieces = vec![first_piece(shape, local, &starts)];
     let mut stubs = 0;
     // Each joint of two depths: the span before it, and the finer level's points there.
-    let mut joints: Vec<(usize, Vec<Point>)> = Vec::new();
+    let mut joints: Joints = Vec::new();
     for level in 0..=deepest {
         let mut deeper = Vec::new();
         for piece in &pieces {
@@ -363,7 +451,7 @@ pub(crate) fn choose(
             }
             let parts = runs(piece.s0, piece.s1, |s| depth[s] > level);
             for (t0, t1) in parts {
-                let part = piece.part(&shape, t0, t1, &starts);
+                let part = piece.part(shape, t0, t1, &starts);
                 deeper.push(part);
             }
         }
@@ -371,52 +459,36 @@ pub(crate) fn choose(
             break;
         }
         let next = shape.next_starts(&starts).ok_or(Error::Allocation { points: usize::MAX })?;
-        pieces = deeper.iter().map(|piece| advance(&shape, piece, &starts, &next, stubs)).collect();
+        pieces = deeper.iter().map(|piece| advance(shape, piece, &starts, &next, stubs)).collect();
         starts = next;
-        stubs = stubs_after(stubs);
+        stubs = if shape.cuts_ends { next_stubs(stubs) } else { 0 };
     }
-    // Each span's bound with the gaps of its joints; a curve whose joints use up the tolerance
-    // takes uniform levels.
-    let gaps = joint_gaps(&taken, &joints, shape.arity, shape.closed());
-    let reach: Vec<f64> = (0..spans).map(|s| bounds[s] + frame.to_world_length(gaps[s].sqrt())).collect();
-    if (0..spans).any(|s| gaps[s] > 0.0 && reach[s] > tolerance) {
-        return Ok(None);
-    }
-    let bound = reach.iter().copied().fold(0.0, f64::max);
+    Ok((taken, joints))
+}
 
-    let size: usize = taken.iter().map(Vec::len).sum();
-    let mut curve = Vec::new();
-    curve.try_reserve_exact(size).map_err(|_| Error::Allocation { points: size })?;
+/// The spans to take a level deeper so that no edge of `curve` (its spans' points `taken`, one after
+/// another) is longer than `max_segment`: of each such edge, the shallower span of its two ends.
+fn long_joints(curve: &[Point], taken: &[Vec<Point>], depth: &[usize], closed: bool, max_segment: f64) -> Vec<usize> {
+    let mut span_of = Vec::with_capacity(curve.len());
     for (s, span) in taken.iter().enumerate() {
-        if depth[s] == 0 {
-            // Level 0 is the caller's own points, exactly.
-            let end = if s + 1 == spans { points.len() } else { s + 1 };
-            curve.extend_from_slice(&points[s..end]);
-        } else {
-            curve.extend(span.iter().map(|&q| frame.to_world(q)));
-        }
+        span_of.extend(std::iter::repeat_n(s, span.len()));
     }
-    if topology.keep_ends() {
-        let last = curve.len() - 1;
-        curve[0] = points[0];
-        curve[last] = points[points.len() - 1];
-    }
-    if frame.rescales() {
-        if let Some(index) = curve.iter().position(|p| !p.is_finite()) {
-            return Err(Error::OutOfRange { index });
-        }
-    }
-    if thin && deepest > 0 && size >= 3 {
-        // Each point may move by what its span's bound leaves of the tolerance.
-        let slack: Vec<f64> = taken
-            .iter()
-            .zip(&reach)
-            .flat_map(|(span, &r)| std::iter::repeat_n((tolerance - r).max(0.0), span.len()))
-            .collect();
-        let kept = simplify_within(&curve, &slack, topology.is_closed())?;
-        curve = kept.into_iter().map(|i| curve[i]).collect();
-    }
-    Ok(Some(Chosen { points: curve, level: deepest, bound, size }))
+    let n = curve.len();
+    let edges = if closed { n } else { n.saturating_sub(1) };
+    let mut out: Vec<usize> = (0..edges)
+        .filter(|&i| (curve[(i + 1) % n] - curve[i]).length() > max_segment)
+        .map(|i| {
+            let (s, t) = (span_of[i], span_of[(i + 1) % n]);
+            if depth[t] < depth[s] {
+                t
+            } else {
+                s
+            }
+        })
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
 }
 
 /// The gap (squared, local frame) of each span's joints: for the joint after span `j` (`joints`: `j`
@@ -579,8 +651,14 @@ mod tests {
                 for points in [wavy(64, 11), rectangle] {
                     let tolerance = 1e-2;
                     let stepper = Stepper::new(&points, &scheme, topology).unwrap();
-                    let ask =
-                        Ask { scheme: &scheme, tolerance, thin: true, ceiling: 30, max_points: DEFAULT_MAX_POINTS };
+                    let ask = Ask {
+                        scheme: &scheme,
+                        tolerance: Some(tolerance),
+                        max_segment: None,
+                        thin: true,
+                        ceiling: 30,
+                        max_points: DEFAULT_MAX_POINTS,
+                    };
                     let Some(chosen) = choose(&points, stepper.current(), stepper.frame(), topology, &ask).unwrap()
                     else {
                         panic!("{} {topology:?} {tolerance}: joints use up the tolerance", info.name);
@@ -609,6 +687,60 @@ mod tests {
                         chosen.points.len(),
                         uniform.points.len()
                     );
+                }
+            }
+        }
+    }
+
+    /// With a `max_segment`, each span goes as deep as its own edges need: a ring of short edges
+    /// with one long one has no edge longer, and fewer points than one level for the whole ring;
+    /// with a tolerance as well, it is also within the tolerance of a deep level both ways.
+    #[test]
+    fn spans_by_max_segment_go_as_deep_as_their_own_edges_need() {
+        let mut points = wavy(64, 5);
+        points.truncate(48); // the closing edge is long, the others short
+        for name in ["lian4", "chaikin", "dlg4", "quintic"] {
+            let scheme = Scheme::by_name(name).unwrap();
+            for topology in TOPOLOGIES {
+                for tolerance in [None, Some(1e-2)] {
+                    let max_segment = 0.2;
+                    let stepper = Stepper::new(&points, &scheme, topology).unwrap();
+                    let ask = Ask {
+                        scheme: &scheme,
+                        tolerance,
+                        max_segment: Some(max_segment),
+                        thin: true,
+                        ceiling: 30,
+                        max_points: DEFAULT_MAX_POINTS,
+                    };
+                    let chosen = choose(&points, stepper.current(), stepper.frame(), topology, &ask).unwrap();
+                    let chosen = chosen.unwrap_or_else(|| panic!("{name} {topology:?}: a joint is too long"));
+                    let closed = topology.is_closed();
+                    assert!(crate::accuracy::longest_edge(&chosen.points, closed) <= max_segment, "{name}");
+                    let choice = Choice {
+                        scheme: &scheme,
+                        goal: Goal { tolerance, max_segment: Some(max_segment) },
+                        thin: true,
+                        options: Options { max_points: DEFAULT_MAX_POINTS, ..Options::default() },
+                    };
+                    let uniform = choose_uniform(&points, topology, 30, false, &choice).unwrap();
+                    assert!(
+                        chosen.points.len() < uniform.points.len(),
+                        "{name} {topology:?} {tolerance:?}: {} points, uniform levels {}",
+                        chosen.points.len(),
+                        uniform.points.len()
+                    );
+                    if let Some(tolerance) = tolerance {
+                        let deep = subdivide(&points, &scheme, chosen.level + 2, topology, 1 << 26).unwrap();
+                        let there = hausdorff_one_way(&chosen.points, &deep, closed);
+                        let back = hausdorff_one_way(&deep, &chosen.points, closed);
+                        assert!(
+                            there <= tolerance && back <= tolerance,
+                            "{name} {topology:?}: {there:.3e} / {back:.3e}"
+                        );
+                    } else {
+                        assert_eq!(chosen.bound, 0.0);
+                    }
                 }
             }
         }
