@@ -48,7 +48,7 @@ def test_index_shows_every_figure_with_its_caption(gallery):
 
 
 def test_findings_fill_every_section(tmp_path):
-    from circlecut.paper.findings import write_findings
+    from circlecut.paper.findings import EVIDENCE, write_findings
 
     text = (tmp_path / "f.md").read_text() if write_findings(str(tmp_path / "f.md")) else ""
     for heading in (
@@ -65,5 +65,6 @@ def test_findings_fill_every_section(tmp_path):
         for caveat in info["caveats"]:
             assert f"| {info['name']} | {caveat} | " in caveats, (info["name"], caveat)
     assert "nan" not in text.lower().replace("nasri", "")
+    assert {e for info in circlecut.schemes() for e in info["evidence"]} <= set(EVIDENCE)
     # three tables of figures, one caveat and the three shapes beside incircle_spline
     assert text.count("| lian4 |") == 7

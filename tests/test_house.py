@@ -25,6 +25,10 @@ def test_every_registered_scheme_has_its_files(name):
         assert (ROOT / "web" / "src" / "rules" / f"{name}.ts").exists(), "the TypeScript rule"
         assert f'"./{name}.js"' in (ROOT / "web" / "src" / "rules" / "index.ts").read_text()
     assert info["caveats"], "the registry entry says which data the scheme does not suit"
+    from circlecut.paper.findings import EVIDENCE
+
+    for caveat, evidence in zip(info["caveats"], info["evidence"], strict=True):
+        assert evidence in EVIDENCE, f"caveat {caveat!r}: its evidence {evidence!r} is no measurement of the findings"
 
 
 def test_every_core_error_kind_has_its_class():

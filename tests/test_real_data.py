@@ -66,9 +66,10 @@ def test_countries_keep_their_shared_borders_and_stay_valid(world110, name, leve
     _check(world110, scheme=name, levels=levels)
 
 
-#: Schemes whose levels do not settle on some country rings (their registry caveats say so): measured on
-#: Alaska's ring at 110m, the distance from one level to the next stays near 0.33° from level 3 on.
-UNSETTLED = ("lian3", "lian3b")
+#: Schemes whose levels do not settle on some country rings: those whose registry caveats say so (their
+#: evidence is ``not_settling``, this test). On Alaska's ring at 110m, the distance from one level to the
+#: next stays near 0.33° from level 3 on.
+UNSETTLED = tuple(info["name"] for info in circlecut.schemes() if "not_settling" in info["evidence"])
 
 
 @pytest.mark.parametrize("name", SCHEMES)

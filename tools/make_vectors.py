@@ -164,6 +164,7 @@ export interface SchemeInfo {{
   readonly preserves: Preserves;
   readonly equations: string;
   readonly caveats: readonly string[];
+  readonly evidence: readonly string[];
   readonly masks: readonly (readonly Tap[])[] | null;
   readonly params: readonly ParamInfo[];
 }}

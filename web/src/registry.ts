@@ -33,6 +33,7 @@ export interface SchemeInfo {
   readonly preserves: Preserves;
   readonly equations: string;
   readonly caveats: readonly string[];
+  readonly evidence: readonly string[];
   readonly masks: readonly (readonly Tap[])[] | null;
   readonly params: readonly ParamInfo[];
 }
@@ -50,6 +51,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     preserves: "none",
     equations: "(1)-(2)",
     caveats: ["reproduces no circle: a regular polygon's curve is not round"],
+    evidence: ["roundness"],
     masks: [
       [
         [0, 0.75, 0.0],
@@ -72,6 +74,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     preserves: "none",
     equations: "(3)-(4)",
     caveats: ["overshoots: the curve bulges past the control polygon's edges, most beside sharp corners"],
+    evidence: ["overshoot"],
     masks: [
       [
         [0, 1.0, 0.0],
@@ -109,6 +112,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     preserves: "none",
     equations: "(5)-(6)",
     caveats: ["shrinks most: the curve stays far from the control polygon's corners (a third of a square's side)"],
+    evidence: ["corner_gap"],
     masks: [
       [
         [-1, 0.1875, 0.0],
@@ -134,6 +138,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     preserves: "none",
     equations: "(7)-(9)",
     caveats: ["shrinks: the curve stays away from the control polygon's corners"],
+    evidence: ["corner_gap"],
     masks: [
       [
         [-1, 0.18518518518518517, 0.0],
@@ -165,6 +170,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     preserves: "incircle",
     equations: "(25)-(29)",
     caveats: ["G1 only on general data: the curvature jumps where neighbouring corners' circles meet"],
+    evidence: ["curvature_jumps"],
     masks: null,
     params: [
       {
@@ -205,6 +211,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     preserves: "none",
     equations: "(16)-(18)",
     caveats: ["not circular-invariant: where a polygon's turns differ (a scalene triangle) its curve leaves the incircle"],
+    evidence: ["leaves_incircle"],
     masks: null,
     params: [],
   },
@@ -218,6 +225,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     preserves: "none",
     equations: "(19)-(21)",
     caveats: ["asymmetric as printed: the reversed polygon gives another curve"],
+    evidence: ["reversal"],
     masks: null,
     params: [],
   },
@@ -231,6 +239,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     preserves: "circumcircle",
     equations: "(22)",
     caveats: ["folds at w >= 1/4: an edge between two much shorter ones gets new points that cross", "does not settle on data with sharp reversals: on Alaska's 110m outline the distance between levels stays near 0.33 degrees from level 3 on, so a tolerance there is never reached"],
+    evidence: ["folds", "not_settling"],
     masks: null,
     params: [
       {
@@ -258,6 +267,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     preserves: "circumcircle",
     equations: "(23)",
     caveats: ["does not settle on data with sharp reversals: on Alaska's 110m outline the distance between levels stays near 0.3 degrees from level 3 on, so a tolerance there is never reached"],
+    evidence: ["not_settling"],
     masks: null,
     params: [
       {
@@ -285,6 +295,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     preserves: "circumcircle",
     equations: "Sabin & Dodgson 2005 (not in the paper)",
     caveats: ["keeps samples of a circle on it only where consecutive samples are less than 180 degrees apart"],
+    evidence: ["circle_gaps"],
     masks: null,
     params: [],
   },
@@ -298,6 +309,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     preserves: "circumcircle",
     equations: "Lipovetsky & Dyn 2016 circle average (not in the paper)",
     caveats: ["for points on the curve, not a control polygon: a polygon with an incircle does not become that circle", "where two normals are within 1e-8 radians of opposite (a hairpin) the average is the linear one"],
+    evidence: ["not_incircle", "hairpin"],
     masks: null,
     params: [
       {
@@ -325,6 +337,7 @@ export const SCHEMES: readonly SchemeInfo[] = [
     preserves: "incircle",
     equations: "Lipovetsky & Dyn 2016 circle average on lian4's steps 1-3 (not in the paper)",
     caveats: ["for a control polygon the curve touches: samples of a circle do not stay on it", "no corner cutter: where an edge's touch point and its neighbour's lie unevenly far from their corner, the curve passes beyond the edge", "where two normals are within 1e-8 radians of opposite (a hairpin) the average is the linear one"],
+    evidence: ["off_circle", "beyond_edges", "hairpin"],
     masks: null,
     params: [
       {

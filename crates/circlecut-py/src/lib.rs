@@ -657,7 +657,8 @@ fn info_dict<'py>(py: Python<'py>, info: &SchemeInfo) -> PyResult<Bound<'py, PyD
     d.set_item("interpolating", info.interpolating)?;
     d.set_item("preserves", info.preserves.as_str())?;
     d.set_item("equations", info.equations)?;
-    d.set_item("caveats", info.caveats.to_vec())?;
+    d.set_item("caveats", info.caveats.iter().map(|c| c.text).collect::<Vec<_>>())?;
+    d.set_item("evidence", info.caveats.iter().map(|c| c.evidence).collect::<Vec<_>>())?;
     let masks = info.masks().map(|masks| {
         masks.iter().map(|m| m.iter().map(|t| (t.offset, t.weight, t.slope)).collect::<Vec<_>>()).collect::<Vec<_>>()
     });

@@ -71,7 +71,7 @@ pub use engine::{
 pub use error::{Error, TEMPLATES};
 pub use kernel::threads::{Threads, PARALLEL_MIN_POINTS};
 pub use point::{as_points, as_points_mut, into_flat, Point};
-pub use registry::{lookup, registry, ParamInfo, Preserves, Range, SchemeInfo, Tap};
+pub use registry::{lookup, registry, Caveat, ParamInfo, Preserves, Range, SchemeInfo, Tap};
 pub use request::{smooth_many, Depth, Request, Smoothed};
 pub use rules::linear::{LinearScheme, MAX_ARITY, MAX_OFFSET};
 pub use scheme::Scheme;

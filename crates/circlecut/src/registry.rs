@@ -138,9 +138,19 @@ pub struct SchemeInfo {
     pub equations: &'static str,
     /// Its parameters, in order.
     pub params: &'static [ParamInfo],
-    /// What the scheme does badly, measured (`docs/findings.md`): which data it does not suit.
-    pub caveats: &'static [&'static str],
+    /// What the scheme does badly, each with the measurement that shows it (`docs/findings.md`).
+    pub caveats: &'static [Caveat],
     pub(crate) rule: RuleSpec,
+}
+
+/// What a scheme does badly: which data it does not suit, in words, and the measurement that shows it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Caveat {
+    /// What it does badly, in words.
+    pub text: &'static str,
+    /// The measurement that shows it: a key of `circlecut.paper.findings.EVIDENCE`, which writes
+    /// its row of `docs/findings.md` (a test checks every caveat has one).
+    pub evidence: &'static str,
 }
 
 impl SchemeInfo {

@@ -111,7 +111,7 @@ def _outside_square(curve: np.ndarray) -> float:
     return float(max(0.0, np.max(np.abs(curve)) - 1.0) / _diameter(ex.SQUARE))
 
 
-def _beyond_edges(curve: np.ndarray, polygon: np.ndarray) -> float:
+def _reach_beyond(curve: np.ndarray, polygon: np.ndarray) -> float:
     """How far a curve reaches past the edge lines of a convex counter-clockwise polygon, per diameter."""
     p, q = polygon, np.roll(polygon, -1, 0)
     edge = q - p
@@ -125,10 +125,11 @@ def _hausdorff(a: np.ndarray, b: np.ndarray) -> float:
     return float(max(d.min(0).max(), d.min(1).max()))
 
 
-def _folds_on_a_line(w: float) -> bool:
-    """lian3 at level 1 on a straight edge between two edges a hundredth of its length: out of order?"""
+def _folds_on_a_line(w: float, name: str = "lian3") -> bool:
+    """A scheme of tension ``w`` at level 1 on a straight edge between two edges a hundredth of its
+    length: out of order?"""
     line = np.array([[-0.01, 0.0], [0.0, 0.0], [1.0, 0.0], [1.01, 0.0]])
-    return bool(np.any(np.diff(subdivide(line, "lian3", 1, closed=False, w=w)[:, 0]) < 0))
+    return bool(np.any(np.diff(subdivide(line, name, 1, closed=False, w=w)[:, 0]) < 0))
 
 
 def _circle_samples(degrees: ArrayLike) -> np.ndarray:
@@ -136,126 +137,134 @@ def _circle_samples(degrees: ArrayLike) -> np.ndarray:
     return np.column_stack([np.cos(angles), np.sin(angles)])
 
 
-def caveat_rows(circle: dict[str, Any], quad: dict[str, Any]) -> list[str]:
-    """One row per registry caveat, each with the measurement behind it."""
+def _roundness(name: str, context: dict[str, Any]) -> str:
+    values = {n: radial_deviation(c, *fit_circle(c)) for n in (3, 4, 6) for c in [subdivide(ex.regular(n), name, 6)]}
+    return "radial deviation from the best-fitting circle after 6 levels: " + ", ".join(
+        f"{n}-gon {_e(v)}" for n, v in values.items()
+    )
+
+
+def _overshoot(name: str, context: dict[str, Any]) -> str:
+    reach = {n: _outside_square(subdivide(ex.SQUARE, n, 6)) for n in dict.fromkeys((name, "chaikin", "lian4"))}
+    return "reach past the square's edges after 6 levels, per diagonal: " + ", ".join(
+        f"{n} {_e(v)}" for n, v in reach.items()
+    )
+
+
+def _corner_gap(name: str, context: dict[str, Any]) -> str:
     side = 2.0  # of ex.SQUARE
-    corner_gap = {
+    gap = {
         n: float(np.min(np.hypot(*(subdivide(ex.SQUARE, n, _levels(n, 6)) - ex.SQUARE[0]).T)) / side)
-        for n in ("chaikin", "quintic", "quartic3", "lian4")
+        for n in dict.fromkeys((name, "chaikin", "lian4"))
     }
-    reach = {n: _outside_square(subdivide(ex.SQUARE, n, 6)) for n in ("chaikin", "dlg4", "lian4")}
+    figures = ", ".join(f"{n} {v:.3f}" for n, v in gap.items())
+    return f"distance of the curve from a square's corner, per side: {figures}"
+
+
+def _curvature_jumps(name: str, context: dict[str, Any]) -> str:
+    k = context["quad"][name].curvature_max
+    return "largest curvature on the quadrilateral at levels 5–8: " + ", ".join(f"{v:.3f}" for v in k[-4:])
+
+
+def _leaves_incircle(name: str, context: dict[str, Any]) -> str:
+    regular, scalene = context["circle"][name][:2]
+    return f"tangency after 6 levels: scalene triangle {_e(scalene)}, regular polygons {_e(regular)}"
+
+
+def _reversal(name: str, context: dict[str, Any]) -> str:
     q = ex.QUADRILATERAL
-    reversal = {n: _hausdorff(subdivide(q, n, 6), subdivide(q[::-1], n, 6)) / _diameter(q) for n in ("nasri", "lian4")}
-    folds = {w: _folds_on_a_line(w) for w in (0.24, 0.25, 0.26)}
+    apart = {
+        n: _hausdorff(subdivide(q, n, 6), subdivide(q[::-1], n, 6)) / _diameter(q)
+        for n in dict.fromkeys((name, "lian4"))
+    }
+    figures = ", ".join(f"{n} {_e(v)}" for n, v in apart.items())
+    what = "Hausdorff distance between the curves of the quadrilateral and of its reversal, 6 levels, per diameter"
+    return f"{what}: {figures}"
+
+
+def _folds(name: str, context: dict[str, Any]) -> str:
+    folds = {w: _folds_on_a_line(w, name) for w in (0.24, 0.25, 0.26)}
+    return "a straight edge between two of a hundredth its length, level 1, new points out of order: " + ", ".join(
+        f"w = {w:g} {'yes' if f else 'no'}" for w, f in folds.items()
+    )
+
+
+def _not_settling(name: str, context: dict[str, Any]) -> str:
+    return "measured on world-atlas 110m by the real-data tests (tests/test_real_data.py, `UNSETTLED`)"
+
+
+def _circle_gaps(name: str, context: dict[str, Any]) -> str:
     gaps = {
-        label: radial_deviation(subdivide(_circle_samples(degrees), "sabin_dodgson", 5), [0, 0], 1.0)
+        label: radial_deviation(subdivide(_circle_samples(degrees), name, 5), [0, 0], 1.0)
         for label, degrees in (("largest gap 160°", (0, 100, 200)), ("largest gap 240°", (0, 60, 120)))
     }
-    roundness = {
-        n: radial_deviation(c, *fit_circle(c)) for n in (3, 4, 6) for c in [subdivide(ex.regular(n), "chaikin", 6)]
-    }
-    k = quad["lian4"].curvature_max
-    caveats = {info["name"]: info["caveats"] for info in schemes()}
-    needle = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1e-9]])
-    hairpin = {
-        n: float(np.abs(c[:, 1]).max()) if np.isfinite(c).all() else math.inf
-        for n in ("circle_spline", "incircle_spline")
-        for c in [subdivide(needle, n, 6)]
-    }
+    return "radial deviation of three samples of the unit circle after 5 levels: " + ", ".join(
+        f"{label} {_e(v)}" for label, v in gaps.items()
+    )
+
+
+def _not_incircle(name: str, context: dict[str, Any]) -> str:
+    incircle, _, through = context["circle"][name][:3]
+    return (
+        f"after 6 levels on regular polygons: distance from the incircle {_e(incircle)}, from the circle through "
+        f"the vertices {_e(through)}"
+    )
+
+
+def _hairpin(name: str, context: dict[str, Any]) -> str:
+    curve = subdivide(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1e-9]]), name, 6)
+    off = float(np.abs(curve[:, 1]).max()) if np.isfinite(curve).all() else math.inf
+    return (
+        "the needle (0, 0), (1, 0), (0, 1e-9), whose tip and base have opposite normals, after 6 levels: every "
+        f"point finite, at most {_e(off)} off the x axis (the circle through its three points is huge)"
+    )
+
+
+def _off_circle(name: str, context: dict[str, Any]) -> str:
     samples = _circle_samples([0, 40, 100, 130, 200, 290])
-    off_circle = {
-        n: radial_deviation(subdivide(samples, n, 6), [0, 0], 1.0) for n in ("circle_spline", "incircle_spline")
-    }
+    off = {n: radial_deviation(subdivide(samples, n, 6), [0, 0], 1.0) for n in dict.fromkeys((name, "circle_spline"))}
+    return "six irregular samples of the unit circle, 6 levels, distance from it: " + ", ".join(
+        f"{n} {_e(v)}" for n, v in off.items()
+    )
+
+
+def _beyond_edges(name: str, context: dict[str, Any]) -> str:
     beyond = {
-        (label, n): _beyond_edges(subdivide(polygon, n, 8), polygon)
+        (label, n): _reach_beyond(subdivide(polygon, n, 8), polygon)
         for label, polygon in (("quadrilateral", ex.QUADRILATERAL), ("irregular hexagon", ex.IRREGULAR_HEXAGON))
-        for n in ("lian4", "incircle_spline")
+        for n in dict.fromkeys((name, "lian4"))
     }
+    return "reach past the edge lines of convex polygons after 8 levels, per diameter: " + "; ".join(
+        f"{label}: {n} {_e(v)}" for (label, n), v in beyond.items()
+    )
 
-    def row(name: str, index: int, measured: str) -> str:
-        return f"| {name} | {caveats[name][index]} | {measured} |"
 
+#: The measurement behind each kind of caveat, by the name a registry entry gives it
+#: (``Caveat.evidence``): ``measure(scheme, context)`` is the text of its row in the findings.
+EVIDENCE = {
+    "roundness": _roundness,
+    "overshoot": _overshoot,
+    "corner_gap": _corner_gap,
+    "curvature_jumps": _curvature_jumps,
+    "leaves_incircle": _leaves_incircle,
+    "reversal": _reversal,
+    "folds": _folds,
+    "not_settling": _not_settling,
+    "circle_gaps": _circle_gaps,
+    "not_incircle": _not_incircle,
+    "hairpin": _hairpin,
+    "off_circle": _off_circle,
+    "beyond_edges": _beyond_edges,
+}
+
+
+def caveat_rows(circle: dict[str, Any], quad: dict[str, Any]) -> list[str]:
+    """One row per registry caveat, with the measurement its entry names (``EVIDENCE``)."""
+    context = {"circle": circle, "quad": quad}
     return [
-        row(
-            "chaikin",
-            0,
-            "radial deviation from the best-fitting circle after 6 levels: "
-            + ", ".join(f"{n}-gon {_e(v)}" for n, v in roundness.items()),
-        ),
-        row(
-            "dlg4",
-            0,
-            "reach past the square's edges after 6 levels, per diagonal: "
-            + ", ".join(f"{n} {_e(v)}" for n, v in reach.items()),
-        ),
-        row(
-            "quintic",
-            0,
-            "distance of the curve from a square's corner, per side: "
-            + ", ".join(f"{n} {v:.3f}" for n, v in corner_gap.items()),
-        ),
-        row("quartic3", 0, f"the same: quartic3 {corner_gap['quartic3']:.3f} (chaikin {corner_gap['chaikin']:.3f})"),
-        row(
-            "lian4",
-            0,
-            "largest curvature on the quadrilateral at levels 5–8: " + ", ".join(f"{v:.3f}" for v in k[-4:]),
-        ),
-        row(
-            "ratbez",
-            0,
-            f"tangency after 6 levels: scalene triangle {_e(circle['ratbez'][1])}, regular polygons "
-            f"{_e(circle['ratbez'][0])}",
-        ),
-        row(
-            "nasri",
-            0,
-            "Hausdorff distance between the curves of the quadrilateral and of its reversal, 6 levels, per "
-            "diameter: " + ", ".join(f"{n} {_e(v)}" for n, v in reversal.items()),
-        ),
-        row(
-            "lian3",
-            0,
-            "a straight edge between two of a hundredth its length, level 1, new points out of order: "
-            + ", ".join(f"w = {w:g} {'yes' if f else 'no'}" for w, f in folds.items()),
-        ),
-        row("lian3", 1, "measured on world-atlas 110m by the real-data tests (tests/test_real_data.py)"),
-        row("lian3b", 0, "the same test"),
-        row(
-            "sabin_dodgson",
-            0,
-            "radial deviation of three samples of the unit circle after 5 levels: "
-            + ", ".join(f"{label} {_e(v)}" for label, v in gaps.items()),
-        ),
-        row(
-            "circle_spline",
-            0,
-            f"after 6 levels on regular polygons: distance from the incircle {_e(circle['circle_spline'][0])}, "
-            f"from the circle through the vertices {_e(circle['circle_spline'][2])}",
-        ),
-        row(
-            "circle_spline",
-            1,
-            "the needle (0, 0), (1, 0), (0, 1e-9), whose tip and base have opposite normals, after 6 levels: "
-            f"every point finite, at most {_e(hairpin['circle_spline'])} off the x axis (the circle through "
-            "its three points is huge)",
-        ),
-        row(
-            "incircle_spline",
-            0,
-            "six irregular samples of the unit circle, 6 levels, distance from it: incircle_spline "
-            f"{_e(off_circle['incircle_spline'])}, circle_spline {_e(off_circle['circle_spline'])}",
-        ),
-        row(
-            "incircle_spline",
-            1,
-            "reach past the edge lines of convex polygons after 8 levels, per diameter: "
-            + "; ".join(f"{label}: {n} {_e(v)}" for (label, n), v in beyond.items()),
-        ),
-        row(
-            "incircle_spline",
-            2,
-            f"the needle (0, 0), (1, 0), (0, 1e-9), 6 levels: at most {_e(hairpin['incircle_spline'])} off the x axis",
-        ),
+        f"| {info['name']} | {caveat} | {EVIDENCE[evidence](info['name'], context)} |"
+        for info in schemes()
+        for caveat, evidence in zip(info["caveats"], info["evidence"])
     ]
 
 

@@ -27,7 +27,7 @@ use std::sync::Arc;
 
 use crate::frame::Frame;
 use crate::kernel::threads::for_edges;
-use crate::registry::{ParamInfo, Preserves, Range, RuleSpec, SchemeInfo, Tap};
+use crate::registry::{Caveat, ParamInfo, Preserves, Range, RuleSpec, SchemeInfo, Tap};
 use crate::{Padding, Point, Topology};
 
 /// One level of a rule, as the engine calls it: a linear rule or any [`LocalRule`].
@@ -264,6 +264,10 @@ const DEGREE: ParamInfo = ParamInfo {
     doc: "the B-spline degree m with linear averages: m - 1 averaging passes per level (3: cubic)",
 };
 
+const fn caveat(text: &'static str, evidence: &'static str) -> Caveat {
+    Caveat { text, evidence }
+}
+
 const fn tension(default: f64, doc: &'static str) -> ParamInfo {
     ParamInfo { name: "w", default, range: Range::OPEN_UNIT, doc }
 }
@@ -279,7 +283,9 @@ pub(crate) static REGISTRY: &[SchemeInfo] = &[
         preserves: Preserves::Nothing,
         equations: "(1)-(2)",
         params: &[],
-        caveats: &["reproduces no circle: a regular polygon's curve is not round"],
+        caveats: &[
+            caveat("reproduces no circle: a regular polygon's curve is not round", "roundness"),
+        ],
         rule: RuleSpec::Linear(&[&[tap(0, 0.75), tap(1, 0.25)], &[tap(0, 0.25), tap(1, 0.75)]]),
     },
     SchemeInfo {
@@ -291,7 +297,9 @@ pub(crate) static REGISTRY: &[SchemeInfo] = &[
         preserves: Preserves::Nothing,
         equations: "(3)-(4)",
         params: &[tension(1.0 / 16.0, "tension w of the 4-point rule")],
-        caveats: &["overshoots: the curve bulges past the control polygon's edges, most beside sharp corners"],
+        caveats: &[
+            caveat("overshoots: the curve bulges past the control polygon's edges, most beside sharp corners", "overshoot"),
+        ],
         rule: RuleSpec::Linear(&[
             &[tap(0, 1.0)],
             &[
@@ -311,7 +319,9 @@ pub(crate) static REGISTRY: &[SchemeInfo] = &[
         preserves: Preserves::Nothing,
         equations: "(5)-(6)",
         params: &[],
-        caveats: &["shrinks most: the curve stays far from the control polygon's corners (a third of a square's side)"],
+        caveats: &[
+            caveat("shrinks most: the curve stays far from the control polygon's corners (a third of a square's side)", "corner_gap"),
+        ],
         rule: RuleSpec::Linear(&[
             &[tap(-1, 3.0 / 16.0), tap(0, 5.0 / 8.0), tap(1, 3.0 / 16.0)],
             &[tap(-1, 1.0 / 32.0), tap(0, 15.0 / 32.0), tap(1, 15.0 / 32.0), tap(2, 1.0 / 32.0)],
@@ -326,7 +336,9 @@ pub(crate) static REGISTRY: &[SchemeInfo] = &[
         preserves: Preserves::Nothing,
         equations: "(7)-(9)",
         params: &[],
-        caveats: &["shrinks: the curve stays away from the control polygon's corners"],
+        caveats: &[
+            caveat("shrinks: the curve stays away from the control polygon's corners", "corner_gap"),
+        ],
         rule: RuleSpec::Linear(&[
             &[tap(-1, 5.0 / 27.0), tap(0, 17.0 / 27.0), tap(1, 5.0 / 27.0)],
             &[tap(-1, 5.0 / 81.0), tap(0, 5.0 / 9.0), tap(1, 10.0 / 27.0), tap(2, 1.0 / 81.0)],
@@ -342,7 +354,9 @@ pub(crate) static REGISTRY: &[SchemeInfo] = &[
         preserves: Preserves::Incircle,
         equations: "(25)-(29)",
         params: &[KAPPA, EPS],
-        caveats: &["G1 only on general data: the curvature jumps where neighbouring corners' circles meet"],
+        caveats: &[
+            caveat("G1 only on general data: the curvature jumps where neighbouring corners' circles meet", "curvature_jumps"),
+        ],
         rule: RuleSpec::Local(|p| local(lian4::Lian4 { kappa: p[0], eps: p[1] })),
     },
     SchemeInfo {
@@ -355,7 +369,7 @@ pub(crate) static REGISTRY: &[SchemeInfo] = &[
         equations: "(16)-(18)",
         params: &[],
         caveats: &[
-            "not circular-invariant: where a polygon's turns differ (a scalene triangle) its curve leaves the incircle",
+            caveat("not circular-invariant: where a polygon's turns differ (a scalene triangle) its curve leaves the incircle", "leaves_incircle"),
         ],
         rule: RuleSpec::Local(|_| local(ratbez::RatBez)),
     },
@@ -368,7 +382,9 @@ pub(crate) static REGISTRY: &[SchemeInfo] = &[
         preserves: Preserves::Nothing,
         equations: "(19)-(21)",
         params: &[],
-        caveats: &["asymmetric as printed: the reversed polygon gives another curve"],
+        caveats: &[
+            caveat("asymmetric as printed: the reversed polygon gives another curve", "reversal"),
+        ],
         rule: RuleSpec::Local(|_| local(nasri::Nasri)),
     },
     SchemeInfo {
@@ -381,9 +397,9 @@ pub(crate) static REGISTRY: &[SchemeInfo] = &[
         equations: "(22)",
         params: &[tension(0.2, "tension w: where the parallel lines start on each edge")],
         caveats: &[
-            "folds at w >= 1/4: an edge between two much shorter ones gets new points that cross",
-            "does not settle on data with sharp reversals: on Alaska's 110m outline the distance between levels \
-             stays near 0.33 degrees from level 3 on, so a tolerance there is never reached",
+            caveat("folds at w >= 1/4: an edge between two much shorter ones gets new points that cross", "folds"),
+            caveat("does not settle on data with sharp reversals: on Alaska's 110m outline the distance between levels \
+             stays near 0.33 degrees from level 3 on, so a tolerance there is never reached", "not_settling"),
         ],
         rule: RuleSpec::Local(|p| local(lian3::Lian3::<true> { w: p[0] })),
     },
@@ -396,8 +412,10 @@ pub(crate) static REGISTRY: &[SchemeInfo] = &[
         preserves: Preserves::Circumcircle,
         equations: "(23)",
         params: &[tension(0.2, "tension w: where the parallel lines start on each edge")],
-        caveats: &["does not settle on data with sharp reversals: on Alaska's 110m outline the distance between \
-                    levels stays near 0.3 degrees from level 3 on, so a tolerance there is never reached"],
+        caveats: &[
+            caveat("does not settle on data with sharp reversals: on Alaska's 110m outline the distance between \
+                    levels stays near 0.3 degrees from level 3 on, so a tolerance there is never reached", "not_settling"),
+        ],
         rule: RuleSpec::Local(|p| local(lian3::Lian3::<false> { w: p[0] })),
     },
     SchemeInfo {
@@ -409,7 +427,9 @@ pub(crate) static REGISTRY: &[SchemeInfo] = &[
         preserves: Preserves::Circumcircle,
         equations: "Sabin & Dodgson 2005 (not in the paper)",
         params: &[],
-        caveats: &["keeps samples of a circle on it only where consecutive samples are less than 180 degrees apart"],
+        caveats: &[
+            caveat("keeps samples of a circle on it only where consecutive samples are less than 180 degrees apart", "circle_gaps"),
+        ],
         rule: RuleSpec::Local(|_| local(sabin_dodgson::SabinDodgson)),
     },
     SchemeInfo {
@@ -423,8 +443,8 @@ pub(crate) static REGISTRY: &[SchemeInfo] = &[
         equations: "Lipovetsky & Dyn 2016 circle average (not in the paper)",
         params: &[DEGREE],
         caveats: &[
-            "for points on the curve, not a control polygon: a polygon with an incircle does not become that circle",
-            "where two normals are within 1e-8 radians of opposite (a hairpin) the average is the linear one",
+            caveat("for points on the curve, not a control polygon: a polygon with an incircle does not become that circle", "not_incircle"),
+            caveat("where two normals are within 1e-8 radians of opposite (a hairpin) the average is the linear one", "hairpin"),
         ],
         rule: RuleSpec::Pairs(|p| Arc::new(circle_spline::CircleSpline { degree: p[0] as usize })),
     },
@@ -439,10 +459,10 @@ pub(crate) static REGISTRY: &[SchemeInfo] = &[
         equations: "Lipovetsky & Dyn 2016 circle average on lian4's steps 1-3 (not in the paper)",
         params: &[DEGREE],
         caveats: &[
-            "for a control polygon the curve touches: samples of a circle do not stay on it",
-            "no corner cutter: where an edge's touch point and its neighbour's lie unevenly far from their \
-             corner, the curve passes beyond the edge",
-            "where two normals are within 1e-8 radians of opposite (a hairpin) the average is the linear one",
+            caveat("for a control polygon the curve touches: samples of a circle do not stay on it", "off_circle"),
+            caveat("no corner cutter: where an edge's touch point and its neighbour's lie unevenly far from their \
+             corner, the curve passes beyond the edge", "beyond_edges"),
+            caveat("where two normals are within 1e-8 radians of opposite (a hairpin) the average is the linear one", "hairpin"),
         ],
         rule: RuleSpec::Pairs(|p| Arc::new(incircle_spline::IncircleSpline { degree: p[0] as usize })),
     },
