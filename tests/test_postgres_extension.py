@@ -177,26 +177,26 @@ def test_a_coverage_keeps_its_shared_borders_bit_for_bit(sql):
 PIERCED = "POLYGON((0 0, 10 0, 10 6, 0 6, 0 0), (2 2, 8 2, 9.9 0.1, 2 2))"
 
 
-def test_valid_geometry_stays_valid_as_the_python_package_keeps_it(sql):
-    """A polygon that smoothing would make invalid comes out valid, alone and in a coverage, equal to
-    the Python package's (its default ``on_invalid="reduce"``) bit for bit; kept as made, it is not."""
+def test_a_coverage_stays_valid_as_the_python_package_keeps_it(sql):
+    """A polygon that smoothing would make invalid comes out valid from the coverage function, equal to
+    the Python package's (its default ``on_invalid="reduce"``) bit for bit; ``circlecut_smooth``, as
+    ``ST_ChaikinSmoothing``, keeps it as made (``circlecut.subdivide`` of each ring), which is not."""
     from circlecut.integrations import shapely as geo
 
     polygon = shapely.from_wkt(PIERCED)
-    assert not geo.smooth(polygon, "dlg4", 3, on_invalid="keep").is_valid
-    expected = geo.smooth(polygon, "dlg4", 3)
-    assert expected.is_valid
-    alone = geometry(sql, f"circlecut_smooth(ST_GeomFromText('{PIERCED}'), 'dlg4', 3)")
-    assert (
-        alone.is_valid and sql(f"SELECT ST_IsValid(circlecut_smooth(ST_GeomFromText('{PIERCED}'), 'dlg4', 3));") == "t"
+    kept, expected = geo.smooth(polygon, "dlg4", 3, on_invalid="keep"), geo.smooth(polygon, "dlg4", 3)
+    assert not kept.is_valid and expected.is_valid
+    together = geometry(
+        sql,
+        f"(SELECT circlecut_smooth_coverage(geom, 'dlg4', 3) OVER () FROM (SELECT ST_GeomFromText('{PIERCED}') "
+        "AS geom) AS t)",
     )
-    for got, want in zip(rings_of(alone), rings_of(expected)):
+    assert together.is_valid
+    for got, want in zip(rings_of(together), rings_of(expected), strict=True):
         np.testing.assert_array_equal(got, want)
-    together = sql(
-        f"SELECT ST_IsValid(g) FROM (SELECT circlecut_smooth_coverage(geom, 'dlg4', 3) OVER () AS g "
-        f"FROM (SELECT ST_GeomFromText('{PIERCED}') AS geom) AS t) AS s;"
-    )
-    assert together == "t"
+    alone = geometry(sql, f"circlecut_smooth(ST_GeomFromText('{PIERCED}'), 'dlg4', 3)")
+    for got, want in zip(rings_of(alone), rings_of(kept), strict=True):
+        np.testing.assert_array_equal(got, want)
 
 
 def test_a_coverage_by_partitions_nulls_and_errors(sql):

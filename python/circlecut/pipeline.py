@@ -94,6 +94,19 @@ def smooth_arrays(
         label = labels[i] if labels is not None else None
         return label or f"curve {i}"
 
+    lone = single and not options.by_accuracy and options.corners is None and options.keep_corners is None
+    if lone and corners is None and report is None and chosen._rules_in_core and _ENGINE.get() is None:
+        # One curve at fixed levels into an array numpy allocates (memory it reuses between calls):
+        # nothing to plan, and the core tells progress after each level.
+        points = np.ascontiguousarray(curves[0], dtype=np.float64)
+        tell = None if progress is None else (lambda level, levels: progress(level / levels, 1))
+        try:
+            coords = chosen._run(points, options.level_count, bool(closed[0]), options.request(), tell)
+        except (InputError, MemoryError) as exc:
+            if not isinstance(exc, Located):
+                raise
+            raise _placed(exc, name) from None
+        return coords, np.array([0, len(coords)], dtype=np.int64)
     ragged = Ragged.of(curves)
     flags = np.ascontiguousarray(np.broadcast_to(np.asarray(closed, dtype=bool), (len(ragged),)))
     per_curve = corners is not None

@@ -57,8 +57,8 @@ fn plan(
         (None, None) => Depth::Levels(1),
     };
     // One thread per call: PostgreSQL's parallel query spreads the rows over its own workers.
-    // Geometry that smoothing would make invalid is refined less (as circlecut's Python package
-    // does by default).
+    // In a coverage, geometry that smoothing would make invalid is refined less (as circlecut's
+    // Python package does by default).
     let request =
         Request { threads: Threads::Fixed(1), keep_corners, on_invalid: OnInvalid::Reduce, ..Request::default() }
             .with_depth(depth);
@@ -143,7 +143,12 @@ fn write_smoothed<'a>(
 /// The curves smoothed as `plan` says, in one call to the core (`smooth_collection`): each curve
 /// whole, or its pieces between kept corners, joined again; curves of one group (`groups`) that
 /// smoothing would make cross where their input did not are refined less until they do not.
-fn smooth_curves(curves: &[Curve], groups: &[u64], plan: &Plan) -> Result<(Vec<Point>, Vec<usize>), String> {
+fn smooth_curves(
+    curves: &[Curve],
+    groups: &[u64],
+    scheme: &Scheme,
+    request: &Request,
+) -> Result<(Vec<Point>, Vec<usize>), String> {
     let mut coords = Vec::new();
     let mut offsets = vec![0];
     for curve in curves {
@@ -158,12 +163,10 @@ fn smooth_curves(curves: &[Curve], groups: &[u64], plan: &Plan) -> Result<(Vec<P
         groups: Some(groups),
         ..Collection::default()
     };
-    let done = smooth_collection(&collection, &plan.scheme, &plan.scheme, &plan.request, &|_, _| true).map_err(
-        |e| match e {
-            Error::Curve { index, error } => format!("{}: {error}", curves[index].name),
-            other => other.to_string(),
-        },
-    )?;
+    let done = smooth_collection(&collection, scheme, scheme, request, &|_, _| true).map_err(|e| match e {
+        Error::Curve { index, error } => format!("{}: {error}", curves[index].name),
+        other => other.to_string(),
+    })?;
     Ok((done.coords, done.offsets))
 }
 
@@ -175,8 +178,10 @@ fn slices<'a>(coords: &'a [Point], offsets: &'a [usize]) -> impl Iterator<Item =
 fn smooth(geometry: &Geometry, plan: &Plan) -> Result<Vec<u8>, String> {
     let mut curves = Vec::new();
     collect(&geometry.shape, "", &mut curves);
-    // The rings and lines of one geometry may not come to cross one another.
-    let (coords, offsets) = smooth_curves(&curves, &vec![0; curves.len()], plan)?;
+    // As ST_ChaikinSmoothing, without the validity check (which costs more than the smoothing):
+    // `circlecut.subdivide` of each ring and line, bit for bit.
+    let request = Request { on_invalid: OnInvalid::Keep, ..plan.request };
+    let (coords, offsets) = smooth_curves(&curves, &vec![0; curves.len()], &plan.scheme, &request)?;
     let mut out = Writer::default();
     write_smoothed(&geometry.shape, geometry.srid, &mut slices(&coords, &offsets), &mut out);
     Ok(out.bytes)
@@ -210,7 +215,7 @@ fn smooth_coverage(geometries: &[Option<Geometry>], plan: &Plan) -> Result<Vec<O
         })
         .collect();
     // No border may come to cross another: they are the rings of the whole coverage.
-    let (flat, cuts) = smooth_curves(&border_curves, &vec![0; border_curves.len()], plan)?;
+    let (flat, cuts) = smooth_curves(&border_curves, &vec![0; border_curves.len()], &plan.scheme, &plan.request)?;
     let (points, rebuilt) = graph.rebuild(&flat, &cuts, &closed).map_err(|e| e.to_string())?;
     let outside: Vec<usize> = (0..curves.len()).filter(|&i| !graph.in_graph[i]).collect();
     let alone: Vec<Curve> = outside
@@ -218,7 +223,7 @@ fn smooth_coverage(geometries: &[Option<Geometry>], plan: &Plan) -> Result<Vec<O
         .map(|&i| Curve { points: curves[i].points.clone(), closed: curves[i].closed, name: curves[i].name.clone() })
         .collect();
     let alone_rows: Vec<u64> = outside.iter().map(|&i| rows[i]).collect();
-    let (alone_coords, alone_offsets) = smooth_curves(&alone, &alone_rows, plan)?;
+    let (alone_coords, alone_offsets) = smooth_curves(&alone, &alone_rows, &plan.scheme, &plan.request)?;
     let mut alone_smoothed = slices(&alone_coords, &alone_offsets);
     let each: Vec<&[Point]> = (0..curves.len())
         .map(|i| {

@@ -727,6 +727,7 @@ fn thresholds(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("HAIRPIN", HAIRPIN)?;
     d.set_item("SLOWEST_DECAY", SLOWEST_DECAY)?;
     d.set_item("SPAN_SHARE", SPAN_SHARE)?;
+    d.set_item("SEGMENT_SHARE", SEGMENT_SHARE)?;
     d.set_item("UNSETTLED_DECAY", UNSETTLED_DECAY)?;
     d.set_item("UNSETTLED_LEVELS", UNSETTLED_LEVELS)?;
     d.set_item("JOINT_ANGLE", JOINT_ANGLE)?;

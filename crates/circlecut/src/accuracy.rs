@@ -68,7 +68,8 @@ pub(crate) fn choose(
         if let Some(tolerance) = tolerance {
             check_fineness(points, tolerance)?;
         }
-        let ask = adaptive::Ask { scheme, tolerance, max_segment, thin, ceiling, max_points: options.max_points };
+        let max_points = options.max_points;
+        let ask = adaptive::Ask { scheme, tolerance, max_segment, thin, ceiling, max_points, parallel };
         if let Some(chosen) = adaptive::choose(points, stepper.current(), stepper.frame(), topology, &ask)? {
             return Ok(chosen);
         }

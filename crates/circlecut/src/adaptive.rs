@@ -28,7 +28,7 @@ use crate::error::Error;
 use crate::frame::Frame;
 use crate::rules::{Level, Stubs};
 use crate::simplify::simplify_within;
-use crate::thresholds::{MAX_LEVELS, SLOWEST_DECAY, SPAN_SHARE, UNSETTLED_DECAY, UNSETTLED_LEVELS};
+use crate::thresholds::{MAX_LEVELS, SEGMENT_SHARE, SLOWEST_DECAY, SPAN_SHARE, UNSETTLED_DECAY, UNSETTLED_LEVELS};
 use crate::{fill_padding, Point, Scheme, Topology};
 
 /// Curves of fewer spans take uniform levels: a piece's margins would cost more than its depth saves.
@@ -208,6 +208,41 @@ fn span_distances(shape: &Shape, coarse: &Piece, fine: &Piece, starts: &[usize],
         .collect()
 }
 
+/// Spans per share of a long piece, which threads make side by side.
+const SHARE_SPANS: usize = 1024;
+
+/// The pieces with every long one cut into shares of about [`SHARE_SPANS`] spans (each with its own
+/// margins), in order. A share's points are the piece's, bit for bit, so the cut changes no result.
+fn shares(shape: &Shape, pieces: Vec<Piece>, starts: &[usize]) -> Vec<Piece> {
+    if pieces.iter().all(|p| p.s1 - p.s0 < 2 * SHARE_SPANS) {
+        return pieces;
+    }
+    let mut out = Vec::with_capacity(pieces.len());
+    for piece in pieces {
+        if piece.s1 - piece.s0 < 2 * SHARE_SPANS {
+            out.push(piece);
+            continue;
+        }
+        let mut t0 = piece.s0;
+        while t0 < piece.s1 {
+            let t1 = if piece.s1 - t0 < 2 * SHARE_SPANS { piece.s1 } else { t0 + SHARE_SPANS };
+            out.push(piece.part(shape, t0, t1, starts));
+            t0 = t1;
+        }
+    }
+    out
+}
+
+/// `make` of every piece, in order: side by side on the caller's threads when `parallel`.
+fn each<T: Send>(parallel: bool, pieces: &[Piece], make: impl Fn(&Piece) -> T + Sync + Send) -> Vec<T> {
+    if parallel && pieces.len() > 1 {
+        use rayon::prelude::*;
+        pieces.par_iter().map(make).collect()
+    } else {
+        pieces.iter().map(make).collect()
+    }
+}
+
 /// Maximal runs of spans in `s0 .. s1` for which `keep` holds.
 fn runs(s0: usize, s1: usize, keep: impl Fn(usize) -> bool) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
@@ -234,6 +269,8 @@ pub(crate) struct Ask<'a> {
     pub thin: bool,
     pub ceiling: usize,
     pub max_points: usize,
+    /// Whether the pieces of a level may be made side by side by the caller's threads.
+    pub parallel: bool,
 }
 
 /// The points of a checked curve (`local`: in its `frame`) span by span within `tolerance` of the
@@ -246,7 +283,7 @@ pub(crate) fn choose(
     topology: Topology,
     ask: &Ask,
 ) -> Result<Option<Chosen>, Error> {
-    let Ask { scheme, tolerance, max_segment, thin, ceiling, max_points } = *ask;
+    let Ask { scheme, tolerance, max_segment, thin, ceiling, max_points, parallel } = *ask;
     let shape = Shape::new(scheme, topology, points.len());
     let spans = shape.spans;
     let mut starts: Vec<usize> = (0..spans).chain([points.len()]).collect();
@@ -261,7 +298,7 @@ pub(crate) fn choose(
     let (mut stubs, mut done_points) = (0, 0usize);
     let top = MAX_LEVELS.min(ceiling);
     let goal = tolerance.map_or(f64::INFINITY, |t| t * SPAN_SHARE);
-    let longest = max_segment.unwrap_or(f64::INFINITY);
+    let longest = max_segment.map_or(f64::INFINITY, |m| m * SEGMENT_SHARE);
     let mut long_left = false;
     for level in 0..=top {
         if pieces.is_empty() {
@@ -275,23 +312,37 @@ pub(crate) fn choose(
             return Err(Error::GoalOverBudget { goal, level: level + 1, size, budget: max_points });
         }
         long_left = false;
-        let mut deeper = Vec::new();
-        for piece in &pieces {
+        let pieces_now = if parallel { shares(&shape, pieces, &starts) } else { pieces };
+        let measured = each(parallel, &pieces_now, |piece| {
             let fine = advance(&shape, piece, &starts, &next, stubs);
             let squared = span_distances(&shape, piece, &fine, &starts, &next);
-            let (s0, s1) = (piece.s0, piece.s1);
-            // A span with its neighbours in the piece: round the wrap too when the piece is a whole
-            // closed curve (a corner at P₀ also bends the last span's points near it).
-            let whole_ring = shape.closed() && s1 - s0 == spans;
-            let near = |s: usize| {
-                let (lo, hi) = (s.saturating_sub(1).max(s0), (s + 2).min(s1));
-                let own = squared[lo - s0..hi - s0].iter().copied().fold(0.0, f64::max);
-                match (whole_ring, s) {
-                    (true, 0) => own.max(squared[spans - 1]),
-                    (true, s) if s + 1 == spans => own.max(squared[0]),
-                    _ => own,
+            (fine, squared)
+        });
+        // Each span's distance, for its neighbours: a span takes those of its neighbours still
+        // going on at this level (the runs of them, not the shares a run was cut into), and round
+        // the wrap too when all of a closed curve's spans go on (a corner at P₀ also bends the last
+        // span's points near it).
+        let mut squared_of = vec![f64::NAN; spans];
+        for (piece, (_, squared)) in pieces_now.iter().zip(&measured) {
+            squared_of[piece.s0..piece.s1].copy_from_slice(squared);
+        }
+        let whole_ring = shape.closed() && squared_of.iter().all(|d| !d.is_nan());
+        let near = |s: usize| {
+            let mut worst = squared_of[s];
+            for t in [s.checked_sub(1), Some(s + 1).filter(|&t| t < spans)].into_iter().flatten() {
+                if !squared_of[t].is_nan() {
+                    worst = worst.max(squared_of[t]);
                 }
-            };
+            }
+            match (whole_ring, s) {
+                (true, 0) => worst.max(squared_of[spans - 1]),
+                (true, s) if s + 1 == spans => worst.max(squared_of[0]),
+                _ => worst,
+            }
+        };
+        let mut deeper = Vec::new();
+        for (piece, (fine, _)) in pieces_now.iter().zip(&measured) {
+            let (s0, s1) = (piece.s0, piece.s1);
             // A span's own edges at this level, to the first point of the next span.
             let last = starts[spans] as isize - 1;
             let long = |s: usize| {
@@ -310,7 +361,9 @@ pub(crate) fn choose(
                 }
                 let too_long = max_segment.is_some() && long(s);
                 long_left |= too_long;
-                if (bound <= goal && !too_long) || level == ceiling {
+                // Without a tolerance the bound decides nothing (on a circle it is rounding's noise).
+                let near_enough = tolerance.is_none() || bound <= goal;
+                if (near_enough && !too_long) || level == ceiling {
                     depth[s] = level;
                     bounds[s] = bound;
                     done_points += starts[s + 1] - starts[s];
@@ -353,7 +406,7 @@ pub(crate) fn choose(
     let (mut curve, taken, reach, bound, size, deepest) = loop {
         grade(&mut depth);
         let deepest = depth.iter().copied().max().unwrap_or(0);
-        let (taken, joints) = take(&shape, local, &depth)?;
+        let (taken, joints) = take(&shape, local, &depth, parallel)?;
         // Each span's bound with the gaps of its joints; a curve whose joints use up the tolerance
         // takes uniform levels.
         let gaps = joint_gaps(&taken, &joints, shape.arity, shape.closed());
@@ -417,7 +470,7 @@ type Joints = Vec<(usize, Vec<Point>)>;
 
 /// Pass 2 of [`choose`]: each span's points from its level (`depth`, graded), descending again,
 /// and at every joint of two depths the span before it and the finer level's points there.
-fn take(shape: &Shape, local: &[Point], depth: &[usize]) -> Result<(Vec<Vec<Point>>, Joints), Error> {
+fn take(shape: &Shape, local: &[Point], depth: &[usize], parallel: bool) -> Result<(Vec<Vec<Point>>, Joints), Error> {
     let spans = shape.spans;
     let deepest = depth.iter().copied().max().unwrap_or(0);
     let mut starts: Vec<usize> = (0..spans).chain([local.len()]).collect();
@@ -459,7 +512,8 @@ fn take(shape: &Shape, local: &[Point], depth: &[usize]) -> Result<(Vec<Vec<Poin
             break;
         }
         let next = shape.next_starts(&starts).ok_or(Error::Allocation { points: usize::MAX })?;
-        pieces = deeper.iter().map(|piece| advance(shape, piece, &starts, &next, stubs)).collect();
+        let deeper = if parallel { shares(shape, deeper, &starts) } else { deeper };
+        pieces = each(parallel, &deeper, |piece| advance(shape, piece, &starts, &next, stubs));
         starts = next;
         stubs = if shape.cuts_ends { next_stubs(stubs) } else { 0 };
     }
@@ -467,7 +521,8 @@ fn take(shape: &Shape, local: &[Point], depth: &[usize]) -> Result<(Vec<Vec<Poin
 }
 
 /// The spans to take a level deeper so that no edge of `curve` (its spans' points `taken`, one after
-/// another) is longer than `max_segment`: of each such edge, the shallower span of its two ends.
+/// another) is longer than `max_segment`: of each such edge, the shallower span of its two ends and
+/// the run of spans as deep round it (the joint would only move along the run, a span at a time).
 fn long_joints(curve: &[Point], taken: &[Vec<Point>], depth: &[usize], closed: bool, max_segment: f64) -> Vec<usize> {
     let mut span_of = Vec::with_capacity(curve.len());
     for (s, span) in taken.iter().enumerate() {
@@ -475,7 +530,7 @@ fn long_joints(curve: &[Point], taken: &[Vec<Point>], depth: &[usize], closed: b
     }
     let n = curve.len();
     let edges = if closed { n } else { n.saturating_sub(1) };
-    let mut out: Vec<usize> = (0..edges)
+    let out: Vec<usize> = (0..edges)
         .filter(|&i| (curve[(i + 1) % n] - curve[i]).length() > max_segment)
         .map(|i| {
             let (s, t) = (span_of[i], span_of[(i + 1) % n]);
@@ -486,9 +541,26 @@ fn long_joints(curve: &[Point], taken: &[Vec<Point>], depth: &[usize], closed: b
             }
         })
         .collect();
-    out.sort_unstable();
-    out.dedup();
-    out
+    let spans = depth.len();
+    let mut marked = vec![false; spans];
+    for s in out {
+        let step = |k: usize, forward: bool| match (forward, closed) {
+            (true, _) if k + 1 < spans => Some(k + 1),
+            (false, _) if k > 0 => Some(k - 1),
+            (true, true) => Some(0),
+            (false, true) => Some(spans - 1),
+            _ => None,
+        };
+        marked[s] = true;
+        for forward in [true, false] {
+            let mut at = s;
+            while let Some(k) = step(at, forward).filter(|&k| depth[k] == depth[s] && !marked[k]) {
+                marked[k] = true;
+                at = k;
+            }
+        }
+    }
+    (0..spans).filter(|&s| marked[s]).collect()
 }
 
 /// The gap (squared, local frame) of each span's joints: for the joint after span `j` (`joints`: `j`
@@ -658,6 +730,7 @@ mod tests {
                         thin: true,
                         ceiling: 30,
                         max_points: DEFAULT_MAX_POINTS,
+                        parallel: false,
                     };
                     let Some(chosen) = choose(&points, stepper.current(), stepper.frame(), topology, &ask).unwrap()
                     else {
@@ -712,6 +785,7 @@ mod tests {
                         thin: true,
                         ceiling: 30,
                         max_points: DEFAULT_MAX_POINTS,
+                        parallel: false,
                     };
                     let chosen = choose(&points, stepper.current(), stepper.frame(), topology, &ask).unwrap();
                     let chosen = chosen.unwrap_or_else(|| panic!("{name} {topology:?}: a joint is too long"));
@@ -742,6 +816,48 @@ mod tests {
                         assert_eq!(chosen.bound, 0.0);
                     }
                 }
+            }
+        }
+    }
+
+    /// A long curve's pieces cut into shares and made side by side give the points made in one
+    /// piece, bit for bit: by tolerance and by `max_segment`, closed and open.
+    #[test]
+    fn shares_made_side_by_side_change_nothing() {
+        let n = 3 * SHARE_SPANS + 77;
+        let points: Vec<Point> = (0..n)
+            .map(|i| {
+                let t = i as f64 / n as f64 * std::f64::consts::TAU;
+                let r = 3.0 + 0.2 * (5.0 * t).sin() + if i % 97 == 0 { 0.05 } else { 0.0 };
+                Point::new(r * t.cos(), r * t.sin())
+            })
+            .collect();
+        let scheme = Scheme::by_name("lian4").unwrap();
+        for topology in TOPOLOGIES {
+            for (tolerance, max_segment) in [(Some(1e-5), None), (None, Some(2e-3)), (Some(1e-4), Some(5e-3))] {
+                let stepper = Stepper::new(&points, &scheme, topology).unwrap();
+                let run = |parallel| {
+                    let ask = Ask {
+                        scheme: &scheme,
+                        tolerance,
+                        max_segment,
+                        thin: true,
+                        ceiling: 30,
+                        max_points: DEFAULT_MAX_POINTS,
+                        parallel,
+                    };
+                    let chosen = choose(&points, stepper.current(), stepper.frame(), topology, &ask).unwrap();
+                    chosen.unwrap_or_else(|| panic!("{topology:?} {tolerance:?} {max_segment:?}: uniform levels"))
+                };
+                let (alone, side_by_side) = (run(false), run(true));
+                assert_eq!(alone.level, side_by_side.level, "{topology:?} {tolerance:?} {max_segment:?}");
+                assert_eq!(alone.bound.to_bits(), side_by_side.bound.to_bits());
+                assert!(alone
+                    .points
+                    .iter()
+                    .zip(&side_by_side.points)
+                    .all(|(a, b)| a.x.to_bits() == b.x.to_bits() && a.y.to_bits() == b.y.to_bits()));
+                assert_eq!(alone.points.len(), side_by_side.points.len());
             }
         }
     }

@@ -22,6 +22,7 @@ use crate::crossings::{crossings, crossings_of_changed};
 use crate::engine::check::check_offsets;
 use crate::engine::{level_sizes, subdivide_reporting};
 use crate::error::Error;
+use crate::kernel::buffers::try_zeroed;
 use crate::request::{smooth_many, Depth, Request, Smoothed};
 use crate::thresholds::MAX_LEVELS;
 use crate::{Point, Scheme, Topology};
@@ -139,9 +140,8 @@ impl Runner for Scheme {
         let topology = topology(closed, request.keep_ends);
         let options = crate::Options { max_points: request.max_points, threads: request.threads };
         let size = level_sizes(self, points.len(), levels, topology, request.max_points)?[levels];
-        let mut out = Vec::new();
-        out.try_reserve_exact(size).map_err(|_| Error::Allocation { points: size })?;
-        out.resize(size, Point::new(0.0, 0.0));
+        // Zeroed by the system, not written twice: a large curve's fresh pages cost as much as a level.
+        let mut out = try_zeroed(size)?;
         subdivide_reporting(points, self, levels, topology, &options, &mut out, progress)?;
         Ok(out)
     }

@@ -49,6 +49,11 @@ pub const SLOWEST_DECAY: f64 = 0.25;
 /// fewer points the more it is left.
 pub const SPAN_SHARE: f64 = 0.25;
 
+/// The share of a `max_segment` that one span's own edges may take when levels are chosen span by
+/// span (`crate::adaptive`): the segment that joins it to a finer neighbour may be longer than either
+/// side's edges (by a quarter of an edge for Chaikin's cuts).
+pub const SEGMENT_SHARE: f64 = 0.8;
+
 /// A ratio of successive level distances above this means the levels have not settled yet: no
 /// bound on the distance to the limit is trusted at that level.
 pub const UNSETTLED_DECAY: f64 = 0.9;
