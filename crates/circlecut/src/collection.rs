@@ -15,6 +15,7 @@
 //!    or the call fails naming the first.
 //! 6. The pieces are joined again.
 
+use std::borrow::Cow;
 use std::collections::{BTreeSet, HashMap, HashSet};
 
 use crate::corners::{corner_pieces, corners_of_batch, is_one_point, join_pieces};
@@ -153,16 +154,17 @@ pub type CollectionProgress<'a> = &'a (dyn Fn(f64, usize) -> bool + Sync);
 
 /// The jobs of a call: the curves or their pieces, one after another, with their ends, closure,
 /// the curve each comes from and its group.
-struct Jobs {
-    coords: Vec<Point>,
-    offsets: Vec<usize>,
+struct Jobs<'a> {
+    /// The caller's own points when every curve is its own job; the pieces' otherwise.
+    coords: Cow<'a, [Point]>,
+    offsets: Cow<'a, [usize]>,
     closed: Vec<bool>,
     keep_ends: Vec<bool>,
     owner: Vec<usize>,
     group: Vec<u64>,
 }
 
-impl Jobs {
+impl Jobs<'_> {
     fn points(&self, j: usize) -> &[Point] {
         &self.coords[self.offsets[j]..self.offsets[j + 1]]
     }
@@ -172,8 +174,9 @@ impl Jobs {
     }
 
     fn push(&mut self, points: &[Point], closed: bool, keep_ends: bool, owner: usize, group: u64) {
-        self.coords.extend_from_slice(points);
-        self.offsets.push(self.coords.len());
+        self.coords.to_mut().extend_from_slice(points);
+        let end = self.coords.len();
+        self.offsets.to_mut().push(end);
         self.closed.push(closed);
         self.keep_ends.push(keep_ends);
         self.owner.push(owner);
@@ -367,20 +370,24 @@ fn closed_at(closed: &[bool], i: usize) -> bool {
 }
 
 /// The jobs, and per curve its plan (`None`: every curve is its own job, in order).
-fn plan(collection: &Collection<'_>, curves: usize, request: &Request) -> Result<(Jobs, Option<Vec<Plan>>), Error> {
+fn plan<'a>(
+    collection: &Collection<'a>,
+    curves: usize,
+    request: &Request,
+) -> Result<(Jobs<'a>, Option<Vec<Plan>>), Error> {
     let Collection { coords, offsets, closed, groups, corners, corner_offsets } = *collection;
     let group = |i: usize| groups.map_or(i as u64, |g| g[i]);
     let mut jobs = Jobs {
-        coords: Vec::new(),
-        offsets: vec![0],
+        coords: Cow::Owned(Vec::new()),
+        offsets: Cow::Owned(vec![0]),
         closed: Vec::with_capacity(curves),
         keep_ends: Vec::with_capacity(curves),
         owner: Vec::with_capacity(curves),
         group: Vec::with_capacity(curves),
     };
     if request.keep_corners.is_none() && corners.is_none() {
-        jobs.coords = coords.to_vec();
-        jobs.offsets = offsets.to_vec();
+        jobs.coords = Cow::Borrowed(coords);
+        jobs.offsets = Cow::Borrowed(offsets);
         for i in 0..curves {
             jobs.closed.push(closed_at(closed, i));
             jobs.keep_ends.push(request.keep_ends);
@@ -426,7 +433,7 @@ fn plan(collection: &Collection<'_>, curves: usize, request: &Request) -> Result
 
 /// The whole call's output at `levels` levels within the budget, before any work. A job the runner
 /// refuses for its own reason (too few points, say) counts as empty here: its batch names it.
-fn check_budget(jobs: &Jobs, scheme: &Scheme, levels: usize, budget: usize) -> Result<(), Error> {
+fn check_budget(jobs: &Jobs<'_>, scheme: &Scheme, levels: usize, budget: usize) -> Result<(), Error> {
     let mut sizes: HashMap<(usize, bool, bool), Option<usize>> = HashMap::new();
     let mut total = Some(0usize);
     for j in 0..jobs.len() {
@@ -449,7 +456,7 @@ fn check_budget(jobs: &Jobs, scheme: &Scheme, levels: usize, budget: usize) -> R
 /// The jobs `which` (in order), each at most at its ceiling: a batch per kind of end and chunk,
 /// told to `progress` after each.
 fn make(
-    jobs: &Jobs,
+    jobs: &Jobs<'_>,
     which: &[usize],
     ceilings: &[usize],
     runner: &dyn Runner,
@@ -517,15 +524,20 @@ fn make(
     Ok(())
 }
 
-/// The jobs of `chunk` as one batch, with their ceilings.
-fn gathered(jobs: &Jobs, chunk: &[usize], ceilings: &[usize]) -> (Vec<Point>, Vec<usize>, Vec<bool>, Vec<usize>) {
+/// The jobs of `chunk` as one batch (a slice of the jobs' points when they follow one another), with
+/// their ceilings.
+fn gathered<'j>(
+    jobs: &'j Jobs<'_>,
+    chunk: &[usize],
+    ceilings: &[usize],
+) -> (Cow<'j, [Point]>, Vec<usize>, Vec<bool>, Vec<usize>) {
     let first = chunk[0];
     let consecutive = chunk.windows(2).all(|w| w[1] == w[0] + 1);
     let (coords, offsets) = if consecutive {
         let base = jobs.offsets[first];
         let end = jobs.offsets[first + chunk.len()];
         let offsets = jobs.offsets[first..=first + chunk.len()].iter().map(|o| o - base).collect();
-        (jobs.coords[base..end].to_vec(), offsets)
+        (Cow::Borrowed(&jobs.coords[base..end]), offsets)
     } else {
         let mut coords = Vec::new();
         let mut offsets = vec![0];
@@ -533,7 +545,7 @@ fn gathered(jobs: &Jobs, chunk: &[usize], ceilings: &[usize]) -> (Vec<Point>, Ve
             coords.extend_from_slice(jobs.points(j));
             offsets.push(coords.len());
         }
-        (coords, offsets)
+        (Cow::Owned(coords), offsets)
     };
     let closed = chunk.iter().map(|&j| jobs.closed[j]).collect();
     let caps = chunk.iter().map(|&j| ceilings[j]).collect();
@@ -544,7 +556,7 @@ fn gathered(jobs: &Jobs, chunk: &[usize], ceilings: &[usize]) -> (Vec<Point>, Ve
 /// to their input; returns the jobs held back, in order. With [`OnInvalid::Raise`], the first such
 /// crossing is an error.
 fn keep_valid(
-    jobs: &Jobs,
+    jobs: &Jobs<'_>,
     runner: &dyn Runner,
     request: &Request,
     policy: OnInvalid,
