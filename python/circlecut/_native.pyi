@@ -130,14 +130,40 @@ def corners(
     listed_offsets: NDArray[np.int64] | None = None,
 ) -> tuple[NDArray[np.int64], NDArray[np.int64]]: ...
 
+#: A part's vertex summary: keys (n, 2), junction (n,), neighbours (n, 4), visits (n,).
+VertexSummary = tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.float64], NDArray[np.int64]]
+
+def vertex_summary(
+    coords: NDArray[np.float64],
+    offsets: NDArray[np.int64],
+    closed: NDArray[np.bool_],
+    nearby: NDArray[np.float64] | None = None,
+    noded: bool | None = None,
+) -> VertexSummary: ...
+def shares_a_vertex(coords: NDArray[np.float64], nearby: NDArray[np.float64] | None = None) -> bool: ...
+def merge_summaries(
+    summaries: list[VertexSummary],
+) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]: ...
+
 class Borders:
-    def __init__(self, coords: NDArray[np.float64], offsets: NDArray[np.int64], closed: NDArray[np.bool_]) -> None: ...
+    def __init__(
+        self,
+        coords: NDArray[np.float64],
+        offsets: NDArray[np.int64],
+        closed: NDArray[np.bool_],
+        junctions: NDArray[np.float64] | None = None,
+        shared: NDArray[np.float64] | None = None,
+        nearby: NDArray[np.float64] | None = None,
+        noded: bool | None = None,
+    ) -> None: ...
     @property
     def coords(self) -> NDArray[np.float64]: ...
     @property
     def offsets(self) -> NDArray[np.int64]: ...
     @property
     def closed(self) -> NDArray[np.bool_]: ...
+    @property
+    def touches(self) -> bool: ...
     @property
     def use_borders(self) -> NDArray[np.int64]: ...
     @property

@@ -281,16 +281,18 @@ def smooth_collection(
     progress: Progress | None = None,
     report: Report | None = None,
     shared: bool = True,
+    known: bordergraph.Known | None = None,
 ) -> Sequence[NDArray[np.float64]]:
     """The curves of one collection (a document, a GeoDataFrame) smoothed together: when ``shared``
     (a map, whose borders are shared) and ``options.topology``, every border two or more of them
-    share is smoothed once (``bordergraph``);
+    share is smoothed once (``bordergraph``; ``known``: the collection is one part of a map, and this is
+    what the other parts say);
     geometry that smoothing would make invalid is handled as ``options.on_invalid`` says (default
     ``reduce``). ``groups`` says which curves make one geometry (they may not cross one another)."""
     flags = np.array([bool(c) for c in closed], dtype=bool)
     own = list(range(len(curves))) if groups is None else list(groups)
     on_invalid = options.on_invalid or "reduce"
-    found = bordergraph.shared_graph(curves, flags, shared and options.topology, options.snap)
+    found = bordergraph.shared_graph(curves, flags, shared and options.topology, options.snap, known)
     if found is not None:
         graph, seen = found
         return _smooth_borders(chosen, graph, seen, flags, options, labels, own, on_invalid, progress, report)

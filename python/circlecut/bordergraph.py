@@ -7,8 +7,12 @@ sequence of borders it runs along, each forward or backward. A ring with no node
 border, shared whole by the polygons it bounds (an island and the lake around it, say).
 
 Vertices count as shared when they are exactly equal, after rounding them to a grid of ``snap`` when
-one is given. Each border's vertices come from the first curve that runs along it, in that curve's
-direction, so a curve that shares nothing is its own border, and smooths exactly as it does alone.
+one is given. Each border runs in a canonical direction that depends on its points alone, so that
+a map cut into parts (``integrations.dask``) smooths a border two parts hold to the same points in
+both: each part says what it sees of its vertices (``summary``), the summaries are merged by
+vertex (``_native.merge_summaries``, any split of the vertices apart), and each part builds its
+graph ``Known`` what the others see. A ring that shares nothing is its own loop, from its own first
+point, and smooths exactly as it does alone.
 """
 
 from __future__ import annotations
@@ -26,6 +30,22 @@ from .ragged import Ragged
 Points = NDArray[np.float64]
 #: One flag per curve (closed or not).
 Flags = Sequence[bool] | NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class Known:
+    """What the other parts of a map say of one part's vertices: those that are ``junctions`` of the
+    whole map, those more than one curve of it runs through (``shared``), each ``(k, 2)``, whether
+    the whole map shares any vertex (``map_shares``: its curves then go through the graph, as they
+    would on one machine), the other parts' segments that may meet the part's (``nearby``,
+    ``(m, 4)``), and whether the whole map has a vertex in common between curves (``noded``: it is
+    then noded where they meet)."""
+
+    junctions: Points
+    shared: Points
+    map_shares: bool
+    nearby: Points
+    noded: bool
 
 
 @dataclass
@@ -56,12 +76,8 @@ class BorderGraph:
         return self._uses
 
     def shares(self) -> bool:
-        """Whether any border is run along by two curves or any curve runs along two borders."""
-        if self.native is None:
-            return False
-        if (np.diff(self.native.use_offsets) > 1).any():
-            return True
-        return bool((np.bincount(self.native.use_borders, minlength=len(self.borders)) > 1).any())
+        """Whether any vertex is run through more than once (by two curves, or twice by one)."""
+        return self.native is not None and self.native.touches
 
     def first_users(self) -> NDArray[np.int64]:
         """Per border, the first curve that runs along it (every border has one)."""
@@ -86,18 +102,58 @@ class BorderGraph:
 
 
 def shared_graph(
-    curves: Sequence[Points], closed: Flags, topology: bool, snap: float | None
+    curves: Sequence[Points], closed: Flags, topology: bool, snap: float | None, known: Known | None = None
 ) -> tuple[BorderGraph, Ragged] | None:
     """The border graph of a collection whose borders are to stay shared (``topology``), and the curves as
     it sees them; None when no border is shared (each curve then goes alone): one curve, a non-finite
-    point, or a graph in which nothing is shared."""
-    if not topology or len(curves) < 2:
+    point, or a graph in which nothing is shared. For a part of a map, what the other parts say
+    (``known``) decides whether anything is shared."""
+    if not topology or len(curves) < (2 if known is None else 1):
         return None
     ragged = Ragged.of(curves)
     if not np.isfinite(ragged.coords).all():
         return None
-    graph, seen = build(ragged, closed, snap)
-    return (graph, seen) if graph.shares() else None
+    graph, seen = build(ragged, closed, snap, known)
+    shares = graph.shares() if known is None else known.map_shares
+    return (graph, seen) if shares else None
+
+
+def summary(
+    curves: Sequence[Points], closed: Flags, snap: float | None, nearby: Points, noded: bool
+) -> _native.VertexSummary | None:
+    """What one part of a map says of its vertices, as ``build`` sees them, noded (when the whole map
+    is) where the other parts' ``nearby`` segments meet them; None when a point is not finite (the
+    part's smoothing then names it)."""
+    flags = np.asarray(closed, dtype=bool)
+    ragged = Ragged.of(_snapped_all(curves, flags, snap))
+    if not np.isfinite(ragged.coords).all() or not np.isfinite(nearby).all():
+        return None
+    return _native.vertex_summary(ragged.coords, ragged.offsets, flags, nearby, noded)
+
+
+def shares_a_vertex(curves: Sequence[Points], closed: Flags, snap: float | None, nearby: Points) -> bool:
+    """Whether one part of a map has a vertex twice, or one that ends another part's ``nearby``
+    segment (the whole map is noded when any part does)."""
+    ragged = Ragged.of(_snapped_all(curves, np.asarray(closed, dtype=bool), snap))
+    finite = np.isfinite(nearby).all(axis=1)
+    return _native.shares_a_vertex(ragged.coords, np.ascontiguousarray(nearby[finite]))
+
+
+def segments(curves: Sequence[Points], closed: Flags, snap: float | None) -> Points:
+    """Every segment of the curves as ``build`` sees them, ``(n, 4)``: ``x0, y0, x1, y1`` (a closed
+    curve's last to its first too)."""
+    flags = np.asarray(closed, dtype=bool)
+    ragged = Ragged.of(_snapped_all(curves, flags, snap))
+    coords, cuts = ragged.coords, np.asarray(ragged.offsets, dtype=np.int64)
+    if not len(coords):
+        return np.zeros((0, 4))
+    after = np.arange(1, len(coords) + 1)
+    lengths = np.diff(cuts)
+    after[cuts[1:][lengths > 0] - 1] = cuts[:-1][lengths > 0]  # a curve's last point goes on to its first
+    keep = np.ones(len(coords), dtype=bool)
+    keep[cuts[1:][(lengths > 0) & ~flags] - 1] = False  # an open curve's last point starts nothing
+    pairs = np.hstack([coords, coords[after % len(coords)]])[keep]
+    return np.ascontiguousarray(pairs[(pairs[:, :2] != pairs[:, 2:]).any(axis=1)])
 
 
 def corner_positions(
@@ -117,19 +173,32 @@ def corner_positions(
     return out
 
 
-def build(curves: Sequence[Points], closed: Flags, snap: float | None = None) -> tuple[BorderGraph, Ragged]:
+def build(
+    curves: Sequence[Points], closed: Flags, snap: float | None = None, known: Known | None = None
+) -> tuple[BorderGraph, Ragged]:
     """The border graph of ``curves`` (closed ones without their repeated first point), and the curves
-    as the graph sees them (rounded to the grid of ``snap`` when it is given, repeats then dropped)."""
+    as the graph sees them (rounded to the grid of ``snap`` when it is given, repeats then dropped);
+    of one part of a map, given what the others say (``known``)."""
     flags = np.asarray(closed, dtype=bool)
-    if snap is not None:
-        curves = [
-            _snapped(np.asarray(c, dtype=np.float64).reshape(-1, 2), snap, bool(flags[i])) for i, c in enumerate(curves)
-        ]
-    ragged = Ragged.of(curves)
+    ragged = Ragged.of(_snapped_all(curves, flags, snap))
     if not len(ragged):
         return BorderGraph(Ragged.of([]), np.zeros(0, dtype=bool)), ragged
-    native = _native.Borders(ragged.coords, ragged.offsets, flags)
+    native = (
+        _native.Borders(ragged.coords, ragged.offsets, flags)
+        if known is None
+        else _native.Borders(
+            ragged.coords, ragged.offsets, flags, known.junctions, known.shared, known.nearby, known.noded
+        )
+    )
     return BorderGraph(Ragged(native.coords, native.offsets), native.closed, native), ragged
+
+
+def _snapped_all(curves: Sequence[Points], flags: NDArray[np.bool_], snap: float | None) -> Sequence[Points]:
+    if snap is None:
+        return curves
+    return [
+        _snapped(np.asarray(c, dtype=np.float64).reshape(-1, 2), snap, bool(flags[i])) for i, c in enumerate(curves)
+    ]
 
 
 def _snapped(points: Points, snap: float, is_closed: bool) -> Points:

@@ -8,17 +8,14 @@ that reach ``tolerance`` and ``max_segment``), progress between batches, the ``o
 pieces joined again. Here the curves become one ragged array, the settings one request, and the
 core's errors name the caller's curve (its label, or ``curve i``).
 
-The levels are made by the scheme itself, or by a runner: a user's rule written in Python
-(``NonlinearScheme._smooth``), or within ``computing_with(engine)`` the engine (``integrations.dask``
-sends the jobs to a cluster). Each job's result depends only on the job, so any split of the jobs
-gives the same results, bit for bit.
+The levels are made by the scheme itself, or by a user's rule written in Python
+(``NonlinearScheme._smooth``), which the core calls back. Each job's result depends only on the job,
+so any split of the jobs gives the same results, bit for bit.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
-from contextvars import ContextVar
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -50,22 +47,6 @@ class Report:
     held_back_labels: list[str] = field(default_factory=list)
 
 
-#: ``engine(chosen, coords, offsets, closed, request, ceilings)``: a batch of jobs made as
-#: ``chosen._smooth`` makes them (the engine shares them out as it likes).
-Engine = Callable[..., tuple[Points, NDArray[np.int64], NDArray[np.int64], NDArray[np.float64], int]]
-_ENGINE: ContextVar[Engine | None] = ContextVar("circlecut_engine", default=None)
-
-
-@contextmanager
-def computing_with(engine: Engine) -> Iterator[None]:
-    """Within the block, the levels of every smoothing call are made by ``engine``."""
-    token = _ENGINE.set(engine)
-    try:
-        yield
-    finally:
-        _ENGINE.reset(token)
-
-
 def smooth_arrays(
     chosen: Any,
     curves: Sequence[Points],
@@ -95,7 +76,7 @@ def smooth_arrays(
         return label or f"curve {i}"
 
     lone = single and not options.by_accuracy and options.corners is None and options.keep_corners is None
-    if lone and corners is None and report is None and chosen._rules_in_core and _ENGINE.get() is None:
+    if lone and corners is None and report is None and chosen._rules_in_core:
         # One curve at fixed levels into an array numpy allocates (memory it reuses between calls):
         # nothing to plan, and the core tells progress after each level.
         points = np.ascontiguousarray(curves[0], dtype=np.float64)
@@ -135,16 +116,9 @@ def smooth_arrays(
     return coords, offsets
 
 
-#: Input points per batch an engine is given: all of them, for it to share out.
-ALL_AT_ONCE = 1 << 62
-
-
 def _runner(chosen: Any) -> tuple[Smooth, int] | None:
-    """What makes the levels, when not the core's scheme itself: the engine (all jobs at once) or
-    the scheme's own ``_smooth`` (a rule written in Python, in the core's batches)."""
-    engine = _ENGINE.get()
-    if engine is not None:
-        return (lambda *batch: engine(chosen, *batch)), ALL_AT_ONCE
+    """What makes the levels, when not the core's scheme itself: the scheme's own ``_smooth`` (a
+    rule written in Python, in the core's batches)."""
     if chosen._rules_in_core:
         return None
     return chosen._smooth, _native.CHUNK_POINTS

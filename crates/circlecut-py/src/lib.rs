@@ -1043,21 +1043,35 @@ fn wide(values: impl Iterator<Item = usize>) -> Vec<i64> {
 
 #[pymethods]
 impl PyBorders {
-    /// The graph of the curves (ragged `coords` cut by `offsets`), closed where `closed`.
+    /// The graph of the curves (ragged `coords` cut by `offsets`), closed where `closed`; of one
+    /// part of a map when the other parts' `junctions` and `shared` vertices are given
+    /// (`merge_summaries`).
     #[new]
+    #[pyo3(signature = (coords, offsets, closed, junctions=None, shared=None, nearby=None, noded=None))]
+    #[allow(clippy::too_many_arguments)] // the fields of `circlecut::Known`, as numpy arrays
     fn new(
         py: Python<'_>,
         coords: PyReadonlyArray2<'_, f64>,
         offsets: PyReadonlyArray1<'_, i64>,
         closed: PyReadonlyArray1<'_, bool>,
+        junctions: Option<PyReadonlyArray2<'_, f64>>,
+        shared: Option<PyReadonlyArray2<'_, f64>>,
+        nearby: Option<PyReadonlyArray2<'_, f64>>,
+        noded: Option<bool>,
     ) -> PyResult<Self> {
-        let (coords, offsets, closed) = guard(py, || {
+        let (coords, offsets, closed, known) = guard(py, || {
             let coords = points_of(py, &coords)?;
             let offsets = counts(py, &offsets, "offsets")?;
             let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
-            Ok((coords, offsets, closed))
+            let mut known = circlecut::Known { nearby: segments_of(py, nearby.as_ref())?, noded, ..Default::default() };
+            for (given, into) in [(&junctions, &mut known.junctions), (&shared, &mut known.shared)] {
+                if let Some(points) = given {
+                    *into = points_of(py, points)?.to_vec();
+                }
+            }
+            Ok((coords, offsets, closed, known))
         })?;
-        let inner = detached(py, || circlecut::borders(coords, &offsets, closed))?;
+        let inner = detached(py, || circlecut::borders_knowing(coords, &offsets, closed, &known))?;
         Ok(PyBorders { inner })
     }
 
@@ -1097,6 +1111,12 @@ impl PyBorders {
         wide(self.inner.use_offsets.iter().copied()).into_pyarray(py)
     }
 
+    /// Whether any vertex is run through more than once (the curves have something to keep shared).
+    #[getter]
+    fn touches(&self) -> bool {
+        self.inner.touches
+    }
+
     /// Whether each curve is in the graph.
     #[getter]
     fn in_graph<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
@@ -1120,6 +1140,99 @@ impl PyBorders {
         let (points, cuts) = detached(py, || self.inner.rebuild(smoothed, &offsets, closed))?;
         Ok((to_array(py, points)?, wide(cuts.into_iter()).into_pyarray(py)))
     }
+}
+
+/// A part's vertex summary as numpy: `(keys (n, 2), junction (n,), neighbours (n, 4), visits (n,))`.
+type SummaryArrays<'py> =
+    (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<bool>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<i64>>);
+
+/// Segments as an `(n, 4)` array (`x0, y0, x1, y1`), none when not given.
+fn segments_of(py: Python<'_>, array: Option<&PyReadonlyArray2<'_, f64>>) -> Result<Vec<[Point; 2]>, Failure> {
+    let Some(array) = array else { return Ok(Vec::new()) };
+    let flat = array.as_slice().map_err(|_| input_error(py, "segments must be a C-contiguous array".into()))?;
+    if array.shape()[1] != 4 {
+        return Err(input_error(py, format!("segments must have shape (n, 4), got {:?}", array.shape())));
+    }
+    Ok(flat.chunks_exact(4).map(|c| [Point::new(c[0], c[1]), Point::new(c[2], c[3])]).collect())
+}
+
+/// What one part of a map says of its vertices (`circlecut::vertex_summary`), for
+/// `merge_summaries`; `nearby`: the other parts' segments near it, `(n, 4)`; `noded`: whether the
+/// whole map is noded (None: as the part alone says).
+#[pyfunction]
+#[pyo3(signature = (coords, offsets, closed, nearby=None, noded=None))]
+fn vertex_summary<'py>(
+    py: Python<'py>,
+    coords: PyReadonlyArray2<'py, f64>,
+    offsets: PyReadonlyArray1<'py, i64>,
+    closed: PyReadonlyArray1<'py, bool>,
+    nearby: Option<PyReadonlyArray2<'py, f64>>,
+    noded: Option<bool>,
+) -> PyResult<SummaryArrays<'py>> {
+    let (coords, offsets, closed, known) = guard(py, || {
+        let coords = points_of(py, &coords)?;
+        let offsets = counts(py, &offsets, "offsets")?;
+        let closed = closed.as_slice().map_err(|_| input_error(py, "closed must be a contiguous array".into()))?;
+        let known = circlecut::Known { nearby: segments_of(py, nearby.as_ref())?, noded, ..Default::default() };
+        Ok((coords, offsets, closed, known))
+    })?;
+    let summary = detached(py, || circlecut::vertex_summary(coords, &offsets, closed, &known))?;
+    let n = summary.keys.len();
+    let neighbours: Vec<f64> = summary.neighbours.iter().flat_map(|[a, b]| [a.x, a.y, b.x, b.y]).collect();
+    Ok((
+        to_array(py, summary.keys)?,
+        summary.junction.into_pyarray(py),
+        neighbours.into_pyarray(py).reshape([n, 4])?,
+        summary.visits.iter().map(|&v| i64::from(v)).collect::<Vec<i64>>().into_pyarray(py),
+    ))
+}
+
+/// Whether a part of a map has a vertex twice or one that ends a `nearby` segment of another part
+/// (`circlecut::shares_a_vertex`): the whole map is noded when any part says so.
+#[pyfunction]
+#[pyo3(signature = (coords, nearby=None))]
+fn shares_a_vertex(
+    py: Python<'_>,
+    coords: PyReadonlyArray2<'_, f64>,
+    nearby: Option<PyReadonlyArray2<'_, f64>>,
+) -> PyResult<bool> {
+    let (coords, nearby) = guard(py, || Ok((points_of(py, &coords)?, segments_of(py, nearby.as_ref())?)))?;
+    detached(py, || Ok(circlecut::shares_a_vertex(coords, &nearby)))
+}
+
+/// What each part must know of the others (`circlecut::merge_summaries`): per summary given, the
+/// `(junctions, shared)` vertices it could not see itself, as `(k, 2)` arrays.
+#[pyfunction]
+fn merge_summaries<'py>(
+    py: Python<'py>,
+    summaries: Vec<(
+        PyReadonlyArray2<'py, f64>,
+        PyReadonlyArray1<'py, bool>,
+        PyReadonlyArray2<'py, f64>,
+        PyReadonlyArray1<'py, i64>,
+    )>,
+) -> PyResult<Vec<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)>> {
+    let parts = guard(py, || {
+        let mut parts = Vec::with_capacity(summaries.len());
+        for (part, (keys, junction, neighbours, visits)) in summaries.iter().enumerate() {
+            let bad = |what: &str| input_error(py, format!("summary {part}: {what}"));
+            let keys = points_of(py, keys)?.to_vec();
+            let junction = junction.as_slice().map_err(|_| bad("junction must be a contiguous array"))?.to_vec();
+            let flat = neighbours.as_slice().map_err(|_| bad("neighbours must be a contiguous array"))?;
+            let visits = visits.as_slice().map_err(|_| bad("visits must be a contiguous array"))?;
+            if neighbours.shape()[1] != 4
+                || [junction.len(), flat.len() / 4, visits.len()].iter().any(|&n| n != keys.len())
+            {
+                return Err(bad("needs one junction flag, 4 neighbour coordinates and a visit count per key"));
+            }
+            let neighbours = flat.chunks_exact(4).map(|c| [Point::new(c[0], c[1]), Point::new(c[2], c[3])]).collect();
+            let visits = visits.iter().map(|&v| u32::try_from(v.max(0)).unwrap_or(u32::MAX)).collect();
+            parts.push(circlecut::VertexSummary { keys, junction, neighbours, visits });
+        }
+        Ok(parts)
+    })?;
+    let known = detached(py, || Ok(circlecut::merge_summaries(&parts)))?;
+    known.into_iter().map(|k| Ok((to_array(py, k.junctions)?, to_array(py, k.shared)?))).collect()
 }
 
 /// Whole numbers >= 0 from an int64 array, named by `what` and the index when one is negative.
@@ -1195,6 +1308,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(smooth_collection, m)?)?;
     m.add("CHUNK_POINTS", circlecut::CHUNK_POINTS)?;
     m.add_function(wrap_pyfunction!(corners, m)?)?;
+    m.add_function(wrap_pyfunction!(vertex_summary, m)?)?;
+    m.add_function(wrap_pyfunction!(merge_summaries, m)?)?;
+    m.add_function(wrap_pyfunction!(shares_a_vertex, m)?)?;
     m.add_function(wrap_pyfunction!(turning_degrees, m)?)?;
     m.add_function(wrap_pyfunction!(level_distance, m)?)?;
     m.add_function(wrap_pyfunction!(exit_on_interrupt, m)?)?;

@@ -60,7 +60,9 @@ pub mod thresholds;
 mod topology;
 
 pub use accuracy::{level_distance, Goal};
-pub use borders::{borders, Borders};
+pub use borders::{
+    borders, borders_knowing, merge_summaries, shares_a_vertex, vertex_summary, Borders, Known, VertexSummary,
+};
 pub use collection::{smooth_collection, Collection, CollectionProgress, OnInvalid, Runner, Smoothing, CHUNK_POINTS};
 pub use corners::{corner_indices, corner_pieces, corners_of_batch, is_one_point, join_pieces, turning_degrees};
 pub use crossings::{crossings, crossings_of_changed};

@@ -3,11 +3,14 @@ with the same result, bit for bit, as ``integrations.shapely.smooth`` gives on o
 
 - With ``topology`` off, every partition is smoothed where it lies (``map_partitions``), through the
   batch API; nothing but the result leaves the workers.
-- With ``topology`` on (the default), borders may be shared across partitions, so the driver
-  gathers the geometry column, builds the border graph of the whole dataset once (``bordergraph``) and
-  sends the arcs, which are independent, to the workers in shares of about ``TASK_POINTS`` points;
-  validity and the rings are settled on the driver, and each partition gets its smoothed geometry
-  back. The driver's memory bounds it: every vertex of the dataset, with the graph, is held there.
+- With ``topology`` on (the default), borders may be shared across partitions. No geometry moves:
+  each partition says what it sees of its vertices (``bordergraph.summary``: whether each is a
+  junction there, its neighbours, how many rings run through it), split by a hash of the vertex
+  into one bucket per partition; each bucket is merged on its own (``_native.merge_summaries``),
+  which finds the junctions and shared vertices a partition cannot see alone; and each partition
+  then builds its own border graph knowing them and smooths it where it lies. A border both sides
+  of a cut hold runs the same way on both (its canonical direction) and smooths to the same points.
+  The driver builds the task graph and holds no geometry.
 
 Errors name the geometry by its index and its partition: ``geometry 12 (partition 3): ...``.
 The levels run on whatever scheduler Dask has (a ``distributed.Client`` when one is active).
@@ -26,14 +29,11 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InputError, MissingDependencyError, relabel
+from .. import _native
+from ..errors import InputError, MissingDependencyError
 from ..options import Options
-from ..pipeline import computing_with
 from ..subdivision import resolve_scheme
 from . import shapely as shapely_integration
-
-#: Input points per task sent to a worker: big enough that a task's work outweighs its sending.
-TASK_POINTS = 1 << 20
 
 
 def _dask() -> Any:
@@ -65,8 +65,10 @@ def smooth(
 ) -> Any:
     """A dask-geopandas GeoDataFrame with every line and ring smoothed (the ``dask`` extra).
 
-    Lazy with topology off. With it on, the smoothing is done here (the driver gathers the
-    geometry) and the result's partitions only put it back in place.
+    Lazy: nothing is computed until the result is. With topology on, the result equals
+    ``integrations.shapely.smooth`` of the whole frame, bit for bit, when no line or ring of one
+    partition meets another partition's inside a segment (that would be noded on one machine)
+    and no border at a partition cut is held back to keep the geometry valid (docs/datasets.md).
 
     Parameters
     ----------
@@ -107,21 +109,45 @@ def smooth(
         raise InputError(f"expected a dask-geopandas GeoDataFrame, got {type(ddf).__name__}")
     if not opts.topology:
         return ddf.map_partitions(_smooth_partition, chosen, opts, meta=ddf._meta)
-    lengths = [int(n) for n in ddf.map_partitions(len).compute()]
-    geometry = ddf.geometry.compute()
-    partition_of = np.repeat(np.arange(len(lengths)), lengths)
-    labels = [Where(index, int(p)) for index, p in zip(geometry.index.tolist(), partition_of)]
-    client = _client()
-    with computing_with(_Cluster(dask, client)):
-        values = shapely_integration._smooth_array(np.asarray(geometry.array, dtype=object), (chosen, opts), labels)
-    starts = np.concatenate([[0], np.cumsum(lengths)]).astype(int)
-    pieces = [values[starts[p] : starts[p + 1]] for p in range(len(lengths))]
-    # On a cluster the smoothed pieces go to the workers once, ahead of the graph, not inside it.
-    held = client.scatter(pieces) if client is not None else pieces
-    parts = [dask.delayed(_with_geometry)(part, held[p]) for p, part in enumerate(ddf.to_delayed())]
+    parts = ddf.to_delayed()
+    count = len(parts)
+    delayed = dask.delayed
+    snap = opts.snap
+    # 1. Where each partition lies, on a grid over the whole map (a cell holds a box's corner or more).
+    extent = delayed(_extent, pure=True)([delayed(_bounds, pure=True)(part, snap) for part in parts])
+    footprints = [delayed(_footprint, pure=True)(part, snap, extent) for part in parts]
+    # 2. Each partition's segments in the cells of each other partition: what may meet it there.
+    near = [delayed(_near, nout=count, pure=True)(part, snap, extent, footprints, q) for q, part in enumerate(parts)]
+    # 3. Whether the map has a vertex in common anywhere (then it is noded, as on one machine).
+    noded = delayed(_any, pure=True)(
+        [delayed(_touching, pure=True)(part, snap, [near[q][p] for q in range(count)]) for p, part in enumerate(parts)]
+    )
+    # 4. What each partition sees of its vertices, in one bucket per partition by a hash of the vertex.
+    summaries = [
+        delayed(_summary, nout=count, pure=True)(part, snap, [near[q][p] for q in range(count)], noded, count, p)
+        for p, part in enumerate(parts)
+    ]
+    # 5. Each bucket merged: what each partition could not see alone.
+    merged = [
+        delayed(_merged, nout=count + 1, pure=True)([summaries[p][b] for p in range(count)]) for b in range(count)
+    ]
+    # 6. Each partition smoothed where it lies.
+    smoothed = [
+        delayed(_smooth_knowing, pure=True)(
+            part,
+            chosen,
+            opts,
+            [merged[b][p] for b in range(count)],
+            [merged[b][count] for b in range(count)],
+            [near[q][p] for q in range(count)],
+            noded,
+            p,
+        )
+        for p, part in enumerate(parts)
+    ]
     import dask.dataframe  # the submodule, beside dask itself
 
-    return dask.dataframe.from_delayed(parts, meta=ddf._meta, divisions=ddf.divisions)
+    return dask.dataframe.from_delayed(smoothed, meta=ddf._meta, divisions=ddf.divisions, verify_meta=False)
 
 
 def smooth_file(
@@ -389,78 +415,153 @@ def _with_geometry(frame: Any, values: Any) -> Any:
     return out
 
 
-def _client() -> Any:
-    """The active ``distributed.Client``, if any."""
-    try:
-        import distributed
-
-        return distributed.get_client()
-    except (ImportError, ValueError):
-        return None
+#: Cells on each side of the grid that finds which partitions' segments may meet.
+GRID = 256
 
 
-class _Cluster:
-    """The pipeline's engine: a batch of jobs in shares of about ``TASK_POINTS`` points, one task
-    each, made as ``chosen._smooth`` makes them, in the order of the jobs; on a distributed cluster
-    each share is sent to the workers as data, not inside the task graph."""
+def _segments(frame: Any, snap: float | None) -> np.ndarray:
+    """The partition's segments as its border graph sees them, ``(n, 4)``."""
+    from .. import bordergraph
 
-    def __init__(self, dask: Any, client: Any = None):
-        self.dask, self.client = dask, client
-
-    def __call__(
-        self,
-        chosen: Any,
-        coords: np.ndarray,
-        offsets: np.ndarray,
-        closed: np.ndarray,
-        request: Any,
-        ceilings: np.ndarray,
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
-        # Shares of consecutive jobs, each closed once it holds TASK_POINTS input points.
-        sizes = np.cumsum(np.diff(offsets))
-        cuts = [0]
-        while cuts[-1] < len(sizes):
-            before = int(sizes[cuts[-1] - 1]) if cuts[-1] else 0
-            cuts.append(min(int(np.searchsorted(sizes, before + TASK_POINTS, side="left")) + 1, len(sizes)))
-        work = [
-            (
-                np.ascontiguousarray(coords[offsets[a] : offsets[b]]),
-                np.ascontiguousarray(offsets[a : b + 1] - offsets[a]),
-                np.ascontiguousarray(closed[a:b]),
-                np.ascontiguousarray(ceilings[a:b]),
-            )
-            for a, b in zip(cuts[:-1], cuts[1:])
-        ]
-        if self.client is not None:
-            sent = self.client.scatter(work)
-            futures = [self.client.submit(_share, chosen, data, request, a) for data, a in zip(sent, cuts)]
-            done = self.client.gather(futures)
-        else:
-            done = self.dask.compute(
-                *[self.dask.delayed(_share)(chosen, data, request, a) for data, a in zip(work, cuts)]
-            )
-        if not done:
-            return np.zeros((0, 2)), np.zeros(1, dtype=np.int64), np.zeros(0, np.int64), np.zeros(0), 0
-        starts = np.cumsum([0] + [len(share[0]) for share in done])
-        out_offsets = np.concatenate([[0]] + [share[1][1:] + at for share, at in zip(done, starts)])
-        return (
-            np.concatenate([share[0] for share in done]),
-            out_offsets.astype(np.int64),
-            np.concatenate([share[2] for share in done]),
-            np.concatenate([share[3] for share in done]),
-            sum(int(share[4]) for share in done),
-        )
+    curves, closed = shapely_integration._graph_input(np.asarray(frame.geometry.array, dtype=object))
+    return bordergraph.segments(curves, closed, snap)
 
 
-def _share(chosen: Any, work: tuple[np.ndarray, ...], request: Any, first: int) -> tuple[Any, ...]:
-    """A share of the jobs, on a worker, which chooses their levels itself; an error names the job by
-    its place among all of them."""
-    # Arrays that crossed a process boundary may come unaligned within the message that carried them.
-    coords, offsets, closed, ceilings = (np.require(a, requirements=["C", "A"]) for a in work)
-    try:
-        return tuple(chosen._smooth(coords, offsets, closed, request, ceilings))
-    except InputError as exc:
-        raise relabel(exc, None, first + (exc.curve if exc.curve is not None else 0)) from None
+def _bounds(frame: Any, snap: float | None) -> np.ndarray:
+    """The box of the partition's finite points (NaN when it has none)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        points = _segments(frame, snap).reshape(-1, 2)
+        points = points[np.isfinite(points).all(axis=1)]
+    if not len(points):
+        return np.full(4, np.nan)
+    return np.concatenate([points.min(axis=0), points.max(axis=0)])
 
 
-__all__ = ["TASK_POINTS", "Where", "smooth", "smooth_file"]
+def _extent(boxes: list[np.ndarray]) -> np.ndarray:
+    """The box of the whole map."""
+    found = np.array([b for b in boxes if np.isfinite(b).all()]).reshape(-1, 4)
+    if not len(found):
+        return np.array([0.0, 0.0, 1.0, 1.0])
+    return np.concatenate([found[:, :2].min(axis=0), found[:, 2:].max(axis=0)])
+
+
+def _cells(segments: np.ndarray, extent: np.ndarray) -> np.ndarray:
+    """Each segment's box as the grid cells it covers, ``(n, 4)``: first column and row, last column
+    and row. Monotone in the coordinates, so two boxes that meet share a cell."""
+    finite = segments[np.isfinite(segments).all(axis=1)]
+    low = np.minimum(finite[:, :2], finite[:, 2:])
+    high = np.maximum(finite[:, :2], finite[:, 2:])
+    size = np.where(extent[2:] > extent[:2], extent[2:] - extent[:2], 1.0)
+
+    def cell(p: np.ndarray) -> np.ndarray:
+        return np.asarray(np.clip(np.floor((p - extent[:2]) / size * GRID), 0, GRID - 1), dtype=np.int64)
+
+    return np.hstack([cell(low), cell(high)])
+
+
+def _footprint(frame: Any, snap: float | None, extent: np.ndarray) -> np.ndarray:
+    """The grid cells the partition's segments cover, as a table of sums (``(GRID + 1)²``): the
+    count of covered cells in any rectangle is four lookups."""
+    cells = _cells(_segments(frame, snap), extent)
+    marks = np.zeros((GRID + 1, GRID + 1), dtype=np.int64)
+    x0, y0, x1, y1 = cells.T
+    for dx, dy, sign in ((x0, y0, 1), (x1 + 1, y0, -1), (x0, y1 + 1, -1), (x1 + 1, y1 + 1, 1)):
+        np.add.at(marks, (dy, dx), sign)
+    covered = (marks.cumsum(axis=0).cumsum(axis=1)[:GRID, :GRID] > 0).astype(np.int64)
+    table = np.zeros((GRID + 1, GRID + 1), dtype=np.int64)
+    table[1:, 1:] = covered.cumsum(axis=0).cumsum(axis=1)
+    return table
+
+
+def _near(
+    frame: Any, snap: float | None, extent: np.ndarray, footprints: list[np.ndarray], number: int
+) -> tuple[np.ndarray, ...]:
+    """Partition ``number``'s segments whose boxes lie in cells each other partition covers (none
+    for itself)."""
+    segments = _segments(frame, snap)
+    segments = segments[np.isfinite(segments).all(axis=1)]
+    x0, y0, x1, y1 = _cells(segments, extent).T
+    out = []
+    for p, table in enumerate(footprints):
+        if p == number:
+            out.append(np.zeros((0, 4)))
+            continue
+        hits = table[y1 + 1, x1 + 1] - table[y0, x1 + 1] - table[y1 + 1, x0] + table[y0, x0]
+        out.append(np.ascontiguousarray(segments[hits > 0]))
+    return tuple(out)
+
+
+def _touching(frame: Any, snap: float | None, near: list[np.ndarray]) -> bool:
+    """Whether the partition has a vertex twice, or one that ends another partition's segment."""
+    from .. import bordergraph
+
+    curves, closed = shapely_integration._graph_input(np.asarray(frame.geometry.array, dtype=object))
+    return bordergraph.shares_a_vertex(curves, closed, snap, _stacked(near))
+
+
+def _any(flags: list[bool]) -> bool:
+    return any(flags)
+
+
+def _summary(
+    frame: Any, snap: float | None, near: list[np.ndarray], noded: bool, buckets: int, number: int
+) -> tuple[Any, ...]:
+    """What partition ``number`` says of its vertices, noded (when the map is) where the others'
+    ``near`` segments meet them, in ``buckets`` parts by a hash of each vertex."""
+    from .. import bordergraph
+
+    values = np.asarray(frame.geometry.array, dtype=object)
+    labels = [Where(index, number) for index in frame.index.tolist()]
+    curves, closed = shapely_integration._graph_input(values, labels)
+    found = bordergraph.summary(curves, closed, snap, _stacked(near), noded)
+    if found is None:  # a point that is not finite: the partition's smoothing names it
+        found = (np.zeros((0, 2)), np.zeros(0, dtype=bool), np.zeros((0, 4)), np.zeros(0, dtype=np.int64))
+    bucket = _bucket(found[0], buckets)
+    return tuple(tuple(np.ascontiguousarray(a[bucket == b]) for a in found) for b in range(buckets))
+
+
+def _stacked(pieces: list[Any], width: int = 4) -> np.ndarray:
+    """Arrays that came from other partitions, one after the other, aligned for the core."""
+    return np.ascontiguousarray(np.concatenate([np.asarray(p, dtype=np.float64).reshape(-1, width) for p in pieces]))
+
+
+def _bucket(keys: np.ndarray, buckets: int) -> np.ndarray:
+    """Each vertex's bucket, from its coordinates' bits (the same on every machine)."""
+    bits = np.ascontiguousarray(keys, dtype=np.float64).view(np.uint64).reshape(-1, 2)
+    mix = np.uint64(0x9E3779B97F4A7C15)
+    spread: np.ndarray = ((bits[:, 0] * mix) ^ bits[:, 1]) * mix
+    return np.asarray((spread >> np.uint64(32)) % np.uint64(buckets), dtype=np.int64)
+
+
+def _merged(pieces: list[Any]) -> tuple[Any, ...]:
+    """One bucket of every partition's summary merged: what each partition must know of it, and
+    whether any vertex in it is run through more than once in the whole map."""
+    summaries = [tuple(np.require(a, requirements=["C", "A"]) for a in piece) for piece in pieces]
+    known = _native.merge_summaries(summaries)
+    shares = any(len(shared) for _, shared in known) or any(bool((piece[3] > 1).any()) for piece in summaries)
+    return (*known, shares)
+
+
+def _smooth_knowing(
+    frame: Any,
+    chosen: Any,
+    opts: Options,
+    known: list[Any],
+    shares: list[bool],
+    near: list[np.ndarray],
+    noded: bool,
+    number: int,
+) -> Any:
+    """Partition ``number`` smoothed where it lies, knowing what the other partitions say of its
+    vertices (one piece per bucket) and their segments near it."""
+    from ..bordergraph import Known
+
+    junctions, shared = (_stacked([piece[k] for piece in known], 2) for k in (0, 1))
+    told = Known(junctions, shared, any(shares), _stacked(near), noded)
+    values = np.asarray(frame.geometry.array, dtype=object)
+    labels = [Where(index, number) for index in frame.index.tolist()]
+    return _with_geometry(frame, shapely_integration._smooth_array(values, (chosen, opts), labels, told))
+
+
+__all__ = ["Where", "smooth", "smooth_file"]

@@ -116,9 +116,41 @@ _LINES = ("LineString", "MultiLineString")
 _POLYGONS = ("Polygon", "MultiPolygon")
 
 
-def _smooth_array(geoms: NDArray[Any], scheme_and_options: tuple[Any, Options], labels: Any = None) -> NDArray[Any]:
+def _smooth_array(
+    geoms: NDArray[Any], scheme_and_options: tuple[Any, Options], labels: Any = None, known: Any = None
+) -> NDArray[Any]:
+    """``geoms`` smoothed as one collection; ``known``: what the other parts of a map say of this
+    part's vertices (``bordergraph.Known``)."""
     shapely = _shapely()
     out: NDArray[Any] = geoms.copy()
+    kinds, live, label, present_families = _sorted(geoms, labels)
+    rebuilt = _smooth_families(
+        [(geoms[chosen], closed, [label(i) for i in chosen]) for _, closed, chosen in present_families],
+        scheme_and_options,
+        known,
+    )
+    for (family, _, chosen), smoothed in zip(present_families, rebuilt):
+        out[chosen] = smoothed
+        singles = chosen[kinds[chosen] == family[0]]
+        # to_ragged_array answers a mix of single and multi with multis
+        if singles.size and shapely.get_type_id(out[singles[0]]) != shapely.get_type_id(geoms[singles[0]]):
+            out[singles] = shapely.get_geometry(out[singles].astype(object), 0)
+    for i in np.flatnonzero(live & (kinds == "GeometryCollection")):
+        parts = shapely.get_parts(geoms[i])
+        out[i] = shapely.geometrycollections(
+            list(_smooth_array(parts, scheme_and_options, labels=[f"{label(i)} part {k}" for k in range(len(parts))]))
+        )
+    for i in np.flatnonzero(live & (kinds == "LinearRing")):
+        ring = _smooth_families([(np.array([shapely.Polygon(geoms[i])]), True, [label(i)])], scheme_and_options)[0][0]
+        out[i] = shapely.get_exterior_ring(ring)
+    return out
+
+
+def _sorted(geoms: NDArray[Any], labels: Any) -> tuple[NDArray[Any], NDArray[np.bool_], Any, list[Any]]:
+    """Each geometry's kind, which are neither missing nor empty, how errors name them, and the lines
+    and polygons among them (each family with its curves' closedness and the geometries' places);
+    geometries with z coordinates are refused."""
+    shapely = _shapely()
     present = np.array([g is not None for g in geoms], dtype=bool)
     kinds = np.full(len(geoms), "", dtype=object)
     kinds[present] = shapely.get_type_id(geoms[present].astype(object))
@@ -147,25 +179,16 @@ def _smooth_array(geoms: NDArray[Any], scheme_and_options: tuple[Any, Options], 
         for family, closed in ((_LINES, False), (_POLYGONS, True))
     ]
     present_families = [f for f in families if f[2].size]
-    rebuilt = _smooth_families(
-        [(geoms[chosen], closed, [label(i) for i in chosen]) for _, closed, chosen in present_families],
-        scheme_and_options,
-    )
-    for (family, _, chosen), smoothed in zip(present_families, rebuilt):
-        out[chosen] = smoothed
-        singles = chosen[kinds[chosen] == family[0]]
-        # to_ragged_array answers a mix of single and multi with multis
-        if singles.size and shapely.get_type_id(out[singles[0]]) != shapely.get_type_id(geoms[singles[0]]):
-            out[singles] = shapely.get_geometry(out[singles].astype(object), 0)
-    for i in np.flatnonzero(live & (kinds == "GeometryCollection")):
-        parts = shapely.get_parts(geoms[i])
-        out[i] = shapely.geometrycollections(
-            list(_smooth_array(parts, scheme_and_options, labels=[f"{label(i)} part {k}" for k in range(len(parts))]))
-        )
-    for i in np.flatnonzero(live & (kinds == "LinearRing")):
-        ring = _smooth_families([(np.array([shapely.Polygon(geoms[i])]), True, [label(i)])], scheme_and_options)[0][0]
-        out[i] = shapely.get_exterior_ring(ring)
-    return out
+    return kinds, live, label, present_families
+
+
+def _graph_input(geoms: NDArray[Any], labels: Any = None) -> tuple[Any, list[bool]]:
+    """The lines and rings of ``geoms`` as ``_smooth_array`` gives them to the border graph, and
+    which are closed."""
+    _, _, label, present_families = _sorted(geoms, labels)
+    parts = [_Family(geoms[chosen], closed, [label(i) for i in chosen]) for _, closed, chosen in present_families]
+    curves = parts[0].curves if len(parts) == 1 else [c for f in parts for c in f.curves]
+    return curves, [f.closed for f in parts for _ in f.curves]
 
 
 class _Family:
@@ -206,7 +229,7 @@ class _Family:
 
 
 def _smooth_families(
-    families: list[tuple[NDArray[Any], bool, list[str]]], scheme_and_options: tuple[Any, Options]
+    families: list[tuple[NDArray[Any], bool, list[str]]], scheme_and_options: tuple[Any, Options], known: Any = None
 ) -> list[Any]:
     """Lines and polygons smoothed as one collection (so that they keep the borders they share), each
     family rebuilt with its parts' structure. The rings of one geometry make a group (they may not
@@ -217,7 +240,7 @@ def _smooth_families(
     closed = [f.closed for f in parts for _ in f.curves]
     labels: list[str | None] = [label for f in parts for label in f.labels]
     groups = [int(g) + k * (1 << 40) for k, f in enumerate(parts) for g in f.owners]
-    smoothed = smooth_collection(chosen, curves, closed, opts, labels=labels, groups=groups, shared=True)
+    smoothed = smooth_collection(chosen, curves, closed, opts, labels=labels, groups=groups, shared=True, known=known)
     out, start = [], 0
     for f in parts:
         out.append(f.rebuilt(smoothed[start : start + len(f.curves)]))
