@@ -395,78 +395,98 @@ def main(argv=None):
     return 0
 
 
-def dask_rows(smoke, workdir):
-    """(f): a synthetic GeoParquet (200k polygons of 50 vertices, 10M vertices, 16 partitions) read,
-    smoothed by lian4 at 2 levels and written: by one process (geopandas and the batch API), and on a
-    LocalCluster of 1 and 2 worker processes (one thread each), with topology off (each partition where
-    it lies) and on (the driver gathers the geometry; the levels go to the workers). Median of 3 (one
-    run with topology on); peak resident memory per worker over its runs, and of the single process."""
-    try:
-        import logging
+#: (f)'s driver: a LocalCluster of worker processes, then one timed run (read, smooth, write) per
+#: line of stdin, each printing its time and the driver's and the largest worker's peak memory.
+CLUSTER_DRIVER = """
+import logging, shutil, sys, time, json
+import dask_geopandas, distributed
+from circlecut.integrations import dask as cluster_smoothing
 
+def peak():
+    return next(int(l.split()[1]) for l in open('/proc/self/status') if l.startswith('VmHWM:')) * 1024
+
+def reset():
+    open('/proc/self/clear_refs', 'w').write('5')
+
+if __name__ == '__main__':
+    source, target, workers = sys.argv[1], sys.argv[2], int(sys.argv[3])
+    with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                  dashboard_address=':0', silence_logs=logging.CRITICAL) as cluster, \
+            distributed.Client(cluster) as client:
+        for line in sys.stdin:
+            topology = line.strip() == 'on'
+            shutil.rmtree(target, ignore_errors=True)
+            reset(); client.run(reset)
+            start = time.perf_counter()
+            ddf = dask_geopandas.read_parquet(source)
+            cluster_smoothing.smooth(ddf, 'lian4', 2, topology=topology).to_parquet(target)
+            took = time.perf_counter() - start
+            print(json.dumps([took, peak(), max(client.run(peak).values())]), flush=True)
+"""
+
+
+def dask_rows(smoke, workdir):
+    """(f): a made coverage (a jittered grid, borders shared exactly, rows in grid order so that every
+    partition cut runs along shared borders) as a GeoParquet of 16 partitions, read, smoothed by lian4
+    at 2 levels and written: by one process (geopandas and the shapely integration) and on a
+    LocalCluster of 2 worker processes (one thread each), topology on and off, at about 1M and 10M
+    input vertices. Times are medians (3 runs at 1M, 1 at 10M); peaks are the resident high-water
+    marks: of the one process (the memory the work adds), of the driver and of the largest worker.
+    Whether the cluster's output equals the one process's, bit for bit, is checked on each."""
+    try:
         import dask_geopandas
-        import distributed
         import geopandas
         import shapely
 
-        from circlecut.integrations import dask as cluster_smoothing
         from circlecut.integrations import shapely as geo
     except ImportError:
         return None
+    sizes = [(12, 2)] if smoke else [(204, 3), (640, 1)]
+    parts = 4 if smoke else 16
+    out = []
+    for side, repeats in sizes:
+        frame = geopandas.GeoDataFrame(
+            {"id": np.arange(side * side)}, geometry=coverage_polygons(side), crs="EPSG:3857"
+        )
+        vertices = int(shapely.get_num_coordinates(np.asarray(frame.geometry.array)).sum()) - len(frame)
+        source = os.path.join(workdir, "coverage.parquet")
+        shutil.rmtree(source, ignore_errors=True)
+        dask_geopandas.from_geopandas(frame, npartitions=parts).to_parquet(source)
+        del frame
+        target = os.path.join(workdir, "single.parquet")
+        parts_target = os.path.join(workdir, "parts.parquet")
 
-    def reset_peak():  # nested: sent to the workers by value
-        with open("/proc/self/clear_refs", "w") as handle:
-            handle.write("5")
+        def here(target=target, source=source):
+            geo.smooth(geopandas.read_parquet(source), "lian4", 2).to_parquet(target)
 
-    def peak():
-        with open("/proc/self/status") as handle:
-            return next(int(line.split()[1]) for line in handle if line.startswith("VmHWM:")) * 1024
-
-    m, k, parts, repeats = (2_000, 50, 4, 1) if smoke else (200_000, 50, 16, 3)
-    rng = np.random.default_rng(11)
-    geometry = shapely.polygons(polygons(m, k, rng).reshape(m, k, 2))
-    frame = geopandas.GeoDataFrame({"id": np.arange(m)}, geometry=geometry, crs="EPSG:3857")
-    source = os.path.join(workdir, "big.parquet")
-    dask_geopandas.from_geopandas(frame, npartitions=parts).to_parquet(source)
-    target = os.path.join(workdir, "smooth.parquet")
-    parts_target = os.path.join(workdir, "smooth-parts.parquet")
-
-    def here():
-        geo.smooth(geopandas.read_parquet(source), "lian4", 2).to_parquet(target)
-
-    t_single, _ = median_time(here, repeats)
-    peak_single = peak_memory(
-        f"geo.smooth(geopandas.read_parquet({source!r}), 'lian4', 2).to_parquet({target!r})",
-        "import geopandas\nfrom circlecut.integrations import shapely as geo",
-    )
-    rows = [("one process", "", t_single, peak_single)]
-    for workers in (1, 2):
-        with (
-            distributed.LocalCluster(
-                n_workers=workers,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=":0",
-                silence_logs=logging.CRITICAL,
-            ) as cluster,
-            distributed.Client(cluster) as client,
-        ):
-            for topology in (False, True):
-
-                def there(topology=topology):
-                    ddf = dask_geopandas.read_parquet(source)
-                    shutil.rmtree(parts_target, ignore_errors=True)
-                    cluster_smoothing.smooth(ddf, "lian4", 2, topology=topology).to_parquet(parts_target)
-
-                # Each worker's high-water mark, reset first (Linux: /proc/self/clear_refs): a worker
-                # process may start with its parent's.
-                client.run(reset_peak)
-                # Topology on is the slow path by far (see the table): one run of it is enough to say so.
-                t, _ = median_time(there, 1 if topology else repeats)
-                peaks = client.run(peak)
-                rows.append((f"{workers} worker{'s' if workers > 1 else ''}", topology, t, max(peaks.values())))
+        t_single, _ = median_time(here, repeats)
+        peak_single = peak_memory(
+            f"geo.smooth(geopandas.read_parquet({source!r}), 'lian4', 2).to_parquet({target!r})",
+            "import geopandas\nfrom circlecut.integrations import shapely as geo",
+        )
+        single = geopandas.read_parquet(target).geometry.array
+        rows = [("one process", "", t_single, None, peak_single, True)]
+        script = os.path.join(workdir, "driver.py")
+        with open(script, "w", encoding="utf-8") as handle:
+            handle.write(CLUSTER_DRIVER)
+        for topology in ("on", "off"):
+            runs = subprocess.run(
+                [sys.executable, script, source, parts_target, "2"],
+                input=f"{topology}\n" * repeats,
+                capture_output=True,
+                text=True,
+            )
+            measured = [json.loads(line) for line in runs.stdout.splitlines() if line.startswith("[")]
+            if not measured:
+                print(runs.stderr[-2000:], file=sys.stderr)
+                continue
+            there = geopandas.read_parquet(parts_target).geometry.array
+            same = len(there) == len(single) and bool(shapely.equals_identical(there, single).all())
+            t = statistics.median(m[0] for m in measured)
+            rows.append(("2 workers", topology == "on", t, max(m[1] for m in measured), max(m[2] for m in measured), same))
+        out.append({"polygons": side * side, "vertices": vertices, "partitions": parts, "rows": rows})
         shutil.rmtree(parts_target, ignore_errors=True)
-    return {"polygons": m, "vertices": m * k, "partitions": parts, "rows": rows}
+    return out
 
 
 def arc_rows(smoke):
@@ -510,21 +530,15 @@ def coverage_polygons(n, k=6):
         h = np.sin(u * 12.9898 + v * 78.233) * 43758.5453
         return (h - np.floor(h) - 0.5) * 0.3
 
-    polys = []
-    for i in range(n):
-        for j in range(n):
-            corners = [(k * i, k * j), (k * (i + 1), k * j), (k * (i + 1), k * (j + 1)), (k * i, k * (j + 1))]
-            lattice = [
-                (ax + (bx - ax) // k * m, ay + (by - ay) // k * m)
-                for s, (ax, ay) in enumerate(corners)
-                for (bx, by) in [corners[(s + 1) % 4]]
-                for m in range(k)
-            ]
-            u = np.array(lattice, dtype=float)
-            polys.append(
-                shapely.Polygon((u + np.column_stack([jitter(u[:, 0], u[:, 1]), jitter(u[:, 1], u[:, 0])])) / k)
-            )
-    return polys
+    # One cell's lattice points (each side from its corner, k steps), then every cell's, row by row.
+    corners = np.array([(0, 0), (k, 0), (k, k), (0, k)])
+    steps = np.sign(np.roll(corners, -1, axis=0) - corners)
+    pattern = (corners[:, None, :] + steps[:, None, :] * np.arange(k)[None, :, None]).reshape(-1, 2)
+    i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    origins = k * np.column_stack([i.ravel(), j.ravel()])
+    u = (origins[:, None, :] + pattern[None, :, :]).astype(float)
+    moved = (u + np.stack([jitter(u[..., 0], u[..., 1]), jitter(u[..., 1], u[..., 0])], axis=-1)) / k
+    return list(shapely.polygons(moved))
 
 
 def coverage_rows(smoke, workdir, repeats):
@@ -814,22 +828,27 @@ def report(rows, memory, scaling, maps=None, arcs=None, cluster=None, hatch=None
                 f"{polyline_time:.2f} s | {arc_time:.2f} s |"
             )
     if cluster:
-        single = cluster["rows"][0][2]
         lines += [
             "",
-            f"(f) A GeoParquet of {cluster['polygons']:,} polygons, {cluster['vertices']:,} vertices in "
-            f"{cluster['partitions']} partitions, read, smoothed (lian4, 2 levels) and written: by one process, "
-            "and on a Dask LocalCluster of worker processes (one thread each). Topology off: each partition "
-            "where it lies; on: the driver gathers the geometry, the workers compute the levels (one run). Peak: "
-            "for one process, the memory the work adds; on the cluster, the largest worker's resident "
-            "high-water mark over those runs (its own imports included).",
+            f"(f) A made coverage (a jittered grid, rows in grid order) as a GeoParquet of "
+            f"{cluster[0]['partitions']} partitions, read, smoothed (lian4, 2 levels) and written: by one "
+            "process, and on a Dask LocalCluster of 2 worker processes (one thread each), topology on and "
+            "off. Peaks: the resident high-water marks of the one process (what the work adds), of the "
+            "driver and of the largest worker. Same: the cluster's output equals the one process's, bit "
+            "for bit (with topology off, borders are not kept shared and it differs by design).",
             "",
-            "| engine | topology | median | speed-up | peak memory |",
-            "|---|---|---|---|---|",
+            "| vertices | engine | topology | median | speed-up | driver peak | worker peak | same |",
+            "|---|---|---|---|---|---|---|---|",
         ]
-        for label, topology, t, peak in cluster["rows"]:
-            mark = "" if topology == "" else ("on" if topology else "off")
-            lines.append(f"| {label} | {mark} | {t:.2f} s | {single / t:.2f} | {peak / 2**20:.0f} MiB |")
+        for size in cluster:
+            single = size["rows"][0][2]
+            for label, topology, t, driver, peak, same in size["rows"]:
+                mark = "" if topology == "" else ("on" if topology else "off")
+                lines.append(
+                    f"| {size['vertices']:,} | {label} | {mark} | {t:.2f} s | {single / t:.2f} | "
+                    + ("" if driver is None else f"{driver / 2**20:.0f} MiB")
+                    + f" | {peak / 2**20:.0f} MiB | {'yes' if same else 'no'} |"
+                )
     if hatch:
         ratio = hatch["reduce"] / hatch["keep"]
         lines += [

@@ -258,6 +258,70 @@ def test_the_cluster_gives_the_single_machine_result_bit_for_bit(tmp_path, clien
         assert defects > 100, "smoothed alone, neighbours' borders part"
 
 
+def _made_coverage(side):
+    """A coverage of side × side jittered cells whose sides are cut in three, neighbours sharing every
+    border point exactly; rows in grid order, so that partition cuts run along shared borders."""
+
+    def jitter(u, v):
+        h = np.sin(u * 12.9898 + v * 78.233) * 43758.5453
+        return (h - np.floor(h) - 0.5) * 0.3
+
+    cells = []
+    for i in range(side):
+        for j in range(side):
+            corners = [(3 * i, 3 * j), (3 * i + 3, 3 * j), (3 * i + 3, 3 * j + 3), (3 * i, 3 * j + 3)]
+            u = np.array(
+                [
+                    (ax + (bx - ax) // 3 * m, ay + (by - ay) // 3 * m)
+                    for s, (ax, ay) in enumerate(corners)
+                    for (bx, by) in [corners[(s + 1) % 4]]
+                    for m in range(3)
+                ],
+                dtype=float,
+            )
+            cells.append(
+                shapely.Polygon((u + np.column_stack([jitter(u[:, 0], u[:, 1]), jitter(u[:, 1], u[:, 0])])) / 3)
+            )
+    return geopandas.GeoDataFrame({"cell": np.arange(side * side)}, geometry=cells, crs="EPSG:3857")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("partitions", [2, 7])
+def test_a_made_coverage_cut_into_partitions_keeps_its_borders_across_the_cuts(tmp_path, client, partitions):
+    frame = _made_coverage(14)
+    assert shapely.coverage_is_valid(np.asarray(frame.geometry.array))
+    path = tmp_path / "in.parquet"
+    dask_geopandas.from_geopandas(frame, npartitions=partitions).to_parquet(path)
+    ddf = dask_geopandas.read_parquet(path)
+    assert ddf.npartitions == partitions
+    single = geo.smooth(frame, "lian4", 3)
+    out = cluster_smoothing.smooth(ddf, "lian4", 3).compute()
+    assert _identical(out, single)
+    assert shapely.coverage_is_valid(np.asarray(out.geometry.array)), "the borders across the cuts stay shared"
+    alone = cluster_smoothing.smooth(ddf, "lian4", 3, topology=False).compute()
+    assert not shapely.coverage_is_valid(np.asarray(alone.geometry.array)), "smoothed alone, the cuts would part"
+
+
+@pytest.mark.slow
+def test_a_cluster_of_separate_processes_reads_and_writes_fsspec_urls(tmp_path, external_cluster, countries):
+    source, target = tmp_path / "in.parquet", tmp_path / "out.parquet"
+    dask_geopandas.from_geopandas(countries, npartitions=4).to_parquet(source)
+    result = _cli(
+        "smooth",
+        f"file://{source}",
+        "-o",
+        f"file://{target}",
+        "--levels",
+        "2",
+        "--engine",
+        "dask",
+        "--scheduler",
+        external_cluster["address"],
+    )
+    assert result.returncode == 0, result.stderr
+    assert _identical(geopandas.read_parquet(target), geo.smooth(countries, "lian4", 2))
+
+
 @pytest.mark.slow
 def test_the_cli_on_a_local_cluster_writes_what_the_single_machine_writes(tmp_path, countries):
     source = tmp_path / "in.parquet"

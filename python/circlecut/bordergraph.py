@@ -118,40 +118,40 @@ def shared_graph(
     return (graph, seen) if shares else None
 
 
-def summary(
-    curves: Sequence[Points], closed: Flags, snap: float | None, nearby: Points, noded: bool
-) -> _native.VertexSummary | None:
-    """What one part of a map says of its vertices, as ``build`` sees them, noded (when the whole map
-    is) where the other parts' ``nearby`` segments meet them; None when a point is not finite (the
+def graph_input(curves: Sequence[Points], closed: Flags, snap: float | None) -> tuple[Ragged, NDArray[np.bool_]]:
+    """The curves as ``build`` gives them to the core (rounded to the grid of ``snap``), and which are
+    closed: what ``summary``, ``segments`` and ``shares_a_vertex`` take."""
+    flags = np.asarray(closed, dtype=bool)
+    return Ragged.of(_snapped_all(curves, flags, snap)), flags
+
+
+def summary(curves: Ragged, closed: NDArray[np.bool_], nearby: Points, noded: bool) -> _native.VertexSummary | None:
+    """What one part of a map (``graph_input``) says of its vertices, noded (when the whole map is)
+    where the other parts' ``nearby`` segments meet them; None when a point is not finite (the
     part's smoothing then names it)."""
-    flags = np.asarray(closed, dtype=bool)
-    ragged = Ragged.of(_snapped_all(curves, flags, snap))
-    if not np.isfinite(ragged.coords).all() or not np.isfinite(nearby).all():
+    if not np.isfinite(curves.coords).all() or not np.isfinite(nearby).all():
         return None
-    return _native.vertex_summary(ragged.coords, ragged.offsets, flags, nearby, noded)
+    return _native.vertex_summary(curves.coords, curves.offsets, closed, nearby, noded)
 
 
-def shares_a_vertex(curves: Sequence[Points], closed: Flags, snap: float | None, nearby: Points) -> bool:
-    """Whether one part of a map has a vertex twice, or one that ends another part's ``nearby``
-    segment (the whole map is noded when any part does)."""
-    ragged = Ragged.of(_snapped_all(curves, np.asarray(closed, dtype=bool), snap))
+def shares_a_vertex(curves: Ragged, nearby: Points) -> bool:
+    """Whether one part of a map (``graph_input``) has a vertex twice, or one that ends another
+    part's ``nearby`` segment (the whole map is noded when any part does)."""
     finite = np.isfinite(nearby).all(axis=1)
-    return _native.shares_a_vertex(ragged.coords, np.ascontiguousarray(nearby[finite]))
+    return _native.shares_a_vertex(curves.coords, np.ascontiguousarray(nearby[finite]))
 
 
-def segments(curves: Sequence[Points], closed: Flags, snap: float | None) -> Points:
-    """Every segment of the curves as ``build`` sees them, ``(n, 4)``: ``x0, y0, x1, y1`` (a closed
-    curve's last to its first too)."""
-    flags = np.asarray(closed, dtype=bool)
-    ragged = Ragged.of(_snapped_all(curves, flags, snap))
-    coords, cuts = ragged.coords, np.asarray(ragged.offsets, dtype=np.int64)
+def segments(curves: Ragged, closed: NDArray[np.bool_]) -> Points:
+    """Every segment of one part of a map (``graph_input``), ``(n, 4)``: ``x0, y0, x1, y1`` (a
+    closed curve's last to its first too)."""
+    coords, cuts = curves.coords, np.asarray(curves.offsets, dtype=np.int64)
     if not len(coords):
         return np.zeros((0, 4))
     after = np.arange(1, len(coords) + 1)
     lengths = np.diff(cuts)
     after[cuts[1:][lengths > 0] - 1] = cuts[:-1][lengths > 0]  # a curve's last point goes on to its first
     keep = np.ones(len(coords), dtype=bool)
-    keep[cuts[1:][(lengths > 0) & ~flags] - 1] = False  # an open curve's last point starts nothing
+    keep[cuts[1:][(lengths > 0) & ~closed] - 1] = False  # an open curve's last point starts nothing
     pairs = np.hstack([coords, coords[after % len(coords)]])[keep]
     return np.ascontiguousarray(pairs[(pairs[:, :2] != pairs[:, 2:]).any(axis=1)])
 
@@ -179,8 +179,7 @@ def build(
     """The border graph of ``curves`` (closed ones without their repeated first point), and the curves
     as the graph sees them (rounded to the grid of ``snap`` when it is given, repeats then dropped);
     of one part of a map, given what the others say (``known``)."""
-    flags = np.asarray(closed, dtype=bool)
-    ragged = Ragged.of(_snapped_all(curves, flags, snap))
+    ragged, flags = graph_input(curves, closed, snap)
     if not len(ragged):
         return BorderGraph(Ragged.of([]), np.zeros(0, dtype=bool)), ragged
     native = (

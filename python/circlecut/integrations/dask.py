@@ -111,34 +111,30 @@ def smooth(
         return ddf.map_partitions(_smooth_partition, chosen, opts, meta=ddf._meta)
     parts = ddf.to_delayed()
     count = len(parts)
+    buckets = min(count, BUCKETS)
     delayed = dask.delayed
-    snap = opts.snap
-    # 1. Where each partition lies, on a grid over the whole map (a cell holds a box's corner or more).
-    extent = delayed(_extent, pure=True)([delayed(_bounds, pure=True)(part, snap) for part in parts])
-    footprints = [delayed(_footprint, pure=True)(part, snap, extent) for part in parts]
-    # 2. Each partition's segments in the cells of each other partition: what may meet it there.
-    near = [delayed(_near, nout=count, pure=True)(part, snap, extent, footprints, q) for q, part in enumerate(parts)]
-    # 3. Whether the map has a vertex in common anywhere (then it is noded, as on one machine).
-    noded = delayed(_any, pure=True)(
-        [delayed(_touching, pure=True)(part, snap, [near[q][p] for q in range(count)]) for p, part in enumerate(parts)]
-    )
-    # 4. What each partition sees of its vertices, in one bucket per partition by a hash of the vertex.
-    summaries = [
-        delayed(_summary, nout=count, pure=True)(part, snap, [near[q][p] for q in range(count)], noded, count, p)
-        for p, part in enumerate(parts)
+    # 1. Each partition's curves as its border graph sees them, and the grid cells they cover.
+    read = [delayed(_read, nout=2, pure=True)(part, opts.snap) for part in parts]
+    footprints = [footprint for _, footprint in read]
+    # 2. Each partition's segments in the cells of each other partition: what may meet its own there.
+    near = [delayed(_near, nout=count, pure=True)(curves, footprints, q) for q, (curves, _) in enumerate(read)]
+    # 3. Whether it has a vertex in common with itself or a nearby segment (the map is then noded,
+    #    as on one machine), and what it sees of its vertices, in buckets by a hash of the vertex.
+    seen = [
+        delayed(_summary, nout=buckets + 1, pure=True)(curves, [near[q][p] for q in range(count)], buckets, p)
+        for p, (curves, _) in enumerate(read)
     ]
-    # 5. Each bucket merged: what each partition could not see alone.
-    merged = [
-        delayed(_merged, nout=count + 1, pure=True)([summaries[p][b] for p in range(count)]) for b in range(count)
-    ]
-    # 6. Each partition smoothed where it lies.
+    noded = delayed(_any, pure=True)([summary[buckets] for summary in seen])
+    # 4. Each bucket merged: what each partition could not see alone.
+    merged = [delayed(_merged, nout=count + 1, pure=True)([summary[b] for summary in seen]) for b in range(buckets)]
+    # 5. Each partition smoothed where it lies.
     smoothed = [
         delayed(_smooth_knowing, pure=True)(
             part,
             chosen,
             opts,
-            [merged[b][p] for b in range(count)],
-            [merged[b][count] for b in range(count)],
+            [merged[b][p] for b in range(buckets)],
+            [merged[b][count] for b in range(buckets)],
             [near[q][p] for q in range(count)],
             noded,
             p,
@@ -167,9 +163,11 @@ def smooth_file(
     Parameters
     ----------
     source : str
-        The dataset to read (GeoParquet, GeoPackage, FlatGeobuf, Shapefile).
+        The dataset to read (GeoParquet, GeoPackage, FlatGeobuf, Shapefile); a GeoParquet may be an
+        fsspec URL (``s3://bucket/big.parquet``), read by each worker where it is.
     target : str
-        Where to write; a GeoParquet target becomes a folder of part files.
+        Where to write; a GeoParquet target becomes a folder of part files (at an fsspec URL, written
+        there part by part by the workers, not moved into place whole).
     chosen : Scheme or NonlinearScheme
         The scheme.
     options : Options
@@ -253,7 +251,7 @@ def _smooth_on(client: Any, dask_geopandas: Any, source: str, target: str, chose
     from ..formats.files import staging_folder
 
     kind = datasets.kind(source)
-    if not os.path.exists(source):
+    if not _is_url(source) and not os.path.exists(source):
         raise InputError("no such file", source=source)
     try:
         if kind == "parquet":
@@ -265,13 +263,22 @@ def _smooth_on(client: Any, dask_geopandas: Any, source: str, target: str, chose
     except Exception as exc:
         raise InputError(f"cannot read it: {_first_line(exc.__cause__ or exc)}", source=source) from None
     out = smooth(ddf, chosen, options=options)
-    if datasets.kind(target) == "parquet":
+    if datasets.kind(target) == "parquet" and _is_url(target):
+        # Object storage has no folder to move into place: the parts are written where they go.
+        out.to_parquet(target)
+    elif datasets.kind(target) == "parquet":
         with staging_folder(os.path.dirname(os.path.abspath(target))) as work:
             staged = os.path.join(work, "dataset")
             out.to_parquet(staged)
             datasets.replace_directory(staged, target)
     else:
         datasets.write(out.compute(), target)
+
+
+def _is_url(path: str) -> bool:
+    """Whether ``path`` names a file through fsspec (``s3://bucket/key``, ``file:///data/x``)."""
+    protocol, sep, _ = str(path).partition("://")
+    return bool(sep) and protocol.isidentifier()
 
 
 #: Seconds to wait for a scheduler to answer: distributed's own timeout covers the connection, not
@@ -415,110 +422,108 @@ def _with_geometry(frame: Any, values: Any) -> Any:
     return out
 
 
-#: Cells on each side of the grid that finds which partitions' segments may meet.
+#: Cells along the longer side of a partition's footprint: the grid that finds which partitions'
+#: segments may meet.
 GRID = 256
 
+#: Buckets the vertex summaries are merged in, at most: one per partition up to this.
+BUCKETS = 64
 
-def _segments(frame: Any, snap: float | None) -> np.ndarray:
-    """The partition's segments as its border graph sees them, ``(n, 4)``."""
+
+def _read(frame: Any, snap: float | None) -> tuple[Any, Any]:
+    """The partition's curves as its border graph sees them (``bordergraph.graph_input``), and their
+    footprint."""
     from .. import bordergraph
 
     curves, closed = shapely_integration._graph_input(np.asarray(frame.geometry.array, dtype=object))
-    return bordergraph.segments(curves, closed, snap)
+    ragged, flags = bordergraph.graph_input(curves, closed, snap)
+    made = (ragged.coords, ragged.offsets, flags)
+    return made, _footprint(bordergraph.segments(ragged, flags))
 
 
-def _bounds(frame: Any, snap: float | None) -> np.ndarray:
-    """The box of the partition's finite points (NaN when it has none)."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        points = _segments(frame, snap).reshape(-1, 2)
-        points = points[np.isfinite(points).all(axis=1)]
-    if not len(points):
-        return np.full(4, np.nan)
-    return np.concatenate([points.min(axis=0), points.max(axis=0)])
+def _cells(segments: np.ndarray, level: int) -> np.ndarray:
+    """Each segment's box as the cells of side ``2**level`` it covers, ``(n, 4)``: first column and
+    row, last column and row. Cells of a power of two nest and are found by an exact scaling, so two
+    boxes that meet share a cell at any level."""
+    low = np.minimum(segments[:, :2], segments[:, 2:])
+    high = np.maximum(segments[:, :2], segments[:, 2:])
+    return np.hstack([np.floor(np.ldexp(low, -level)), np.floor(np.ldexp(high, -level))])
 
 
-def _extent(boxes: list[np.ndarray]) -> np.ndarray:
-    """The box of the whole map."""
-    found = np.array([b for b in boxes if np.isfinite(b).all()]).reshape(-1, 4)
-    if not len(found):
-        return np.array([0.0, 0.0, 1.0, 1.0])
-    return np.concatenate([found[:, :2].min(axis=0), found[:, 2:].max(axis=0)])
-
-
-def _cells(segments: np.ndarray, extent: np.ndarray) -> np.ndarray:
-    """Each segment's box as the grid cells it covers, ``(n, 4)``: first column and row, last column
-    and row. Monotone in the coordinates, so two boxes that meet share a cell."""
-    finite = segments[np.isfinite(segments).all(axis=1)]
-    low = np.minimum(finite[:, :2], finite[:, 2:])
-    high = np.maximum(finite[:, :2], finite[:, 2:])
-    size = np.where(extent[2:] > extent[:2], extent[2:] - extent[:2], 1.0)
-
-    def cell(p: np.ndarray) -> np.ndarray:
-        return np.asarray(np.clip(np.floor((p - extent[:2]) / size * GRID), 0, GRID - 1), dtype=np.int64)
-
-    return np.hstack([cell(low), cell(high)])
-
-
-def _footprint(frame: Any, snap: float | None, extent: np.ndarray) -> np.ndarray:
-    """The grid cells the partition's segments cover, as a table of sums (``(GRID + 1)²``): the
-    count of covered cells in any rectangle is four lookups."""
-    cells = _cells(_segments(frame, snap), extent)
-    marks = np.zeros((GRID + 1, GRID + 1), dtype=np.int64)
-    x0, y0, x1, y1 = cells.T
+def _footprint(segments: np.ndarray) -> tuple[int, np.ndarray, np.ndarray] | None:
+    """The cells the partition's segments cover, at the level where its box is about ``GRID`` cells
+    across: the level, the first cell, and a table of sums (the covered cells in any rectangle are four
+    lookups). None for a partition without a finite segment."""
+    segments = segments[np.isfinite(segments).all(axis=1)]
+    if not len(segments):
+        return None
+    span = float(np.max(segments.max(axis=0) - segments.min(axis=0)))
+    level = int(np.ceil(np.log2(span / GRID))) if span > 0 else 0
+    cells = _cells(segments, level)
+    first = cells[:, :2].min(axis=0)
+    x0, y0, x1, y1 = (cells - np.tile(first, 2)).astype(np.int64).T
+    width, height = int(x1.max()) + 1, int(y1.max()) + 1
+    marks = np.zeros((height + 1, width + 1), dtype=np.int64)
     for dx, dy, sign in ((x0, y0, 1), (x1 + 1, y0, -1), (x0, y1 + 1, -1), (x1 + 1, y1 + 1, 1)):
         np.add.at(marks, (dy, dx), sign)
-    covered = (marks.cumsum(axis=0).cumsum(axis=1)[:GRID, :GRID] > 0).astype(np.int64)
-    table = np.zeros((GRID + 1, GRID + 1), dtype=np.int64)
+    covered = (marks.cumsum(axis=0).cumsum(axis=1)[:height, :width] > 0).astype(np.int64)
+    table = np.zeros((height + 1, width + 1), dtype=np.int64)
     table[1:, 1:] = covered.cumsum(axis=0).cumsum(axis=1)
-    return table
+    return level, first, table
 
 
-def _near(
-    frame: Any, snap: float | None, extent: np.ndarray, footprints: list[np.ndarray], number: int
-) -> tuple[np.ndarray, ...]:
+def _near(curves: tuple[Any, ...], footprints: list[Any], number: int) -> tuple[np.ndarray, ...]:
     """Partition ``number``'s segments whose boxes lie in cells each other partition covers (none
     for itself)."""
-    segments = _segments(frame, snap)
+    from .. import bordergraph
+    from ..ragged import Ragged
+
+    coords, offsets, closed = curves
+    segments = bordergraph.segments(Ragged(coords, offsets), closed)
     segments = segments[np.isfinite(segments).all(axis=1)]
-    x0, y0, x1, y1 = _cells(segments, extent).T
+    low = np.minimum(segments[:, :2], segments[:, 2:])
+    high = np.maximum(segments[:, :2], segments[:, 2:])
+    cells_at: dict[int, np.ndarray] = {}  # partitions of one size share a level: scaled once
     out = []
-    for p, table in enumerate(footprints):
-        if p == number:
+    for p, footprint in enumerate(footprints):
+        if p == number or footprint is None or not len(segments):
             out.append(np.zeros((0, 4)))
             continue
+        level, first, table = footprint
+        height, width = table.shape[0] - 1, table.shape[1] - 1
+        # The boxes that reach the footprint's box at all, then the cells they cover.
+        scale = np.ldexp(1.0, level)
+        reach = ((high >= first * scale) & (low < (first + [width, height]) * scale)).all(axis=1)
+        if level not in cells_at:
+            cells_at[level] = _cells(segments, level)
+        cells = cells_at[level][reach] - np.tile(first, 2)
+        x0, y0 = (np.clip(cells[:, k], 0, n - 1).astype(np.int64) for k, n in ((0, width), (1, height)))
+        x1, y1 = (np.clip(cells[:, k], 0, n - 1).astype(np.int64) for k, n in ((2, width), (3, height)))
         hits = table[y1 + 1, x1 + 1] - table[y0, x1 + 1] - table[y1 + 1, x0] + table[y0, x0]
-        out.append(np.ascontiguousarray(segments[hits > 0]))
+        out.append(np.ascontiguousarray(segments[reach][hits > 0]))
     return tuple(out)
-
-
-def _touching(frame: Any, snap: float | None, near: list[np.ndarray]) -> bool:
-    """Whether the partition has a vertex twice, or one that ends another partition's segment."""
-    from .. import bordergraph
-
-    curves, closed = shapely_integration._graph_input(np.asarray(frame.geometry.array, dtype=object))
-    return bordergraph.shares_a_vertex(curves, closed, snap, _stacked(near))
 
 
 def _any(flags: list[bool]) -> bool:
     return any(flags)
 
 
-def _summary(
-    frame: Any, snap: float | None, near: list[np.ndarray], noded: bool, buckets: int, number: int
-) -> tuple[Any, ...]:
-    """What partition ``number`` says of its vertices, noded (when the map is) where the others'
-    ``near`` segments meet them, in ``buckets`` parts by a hash of each vertex."""
+def _summary(curves: tuple[Any, ...], near: list[np.ndarray], buckets: int, number: int) -> tuple[Any, ...]:
+    """What partition ``number`` says of its vertices, noded where the others' ``near`` segments
+    meet them, in ``buckets`` parts by a hash of each vertex; and last, whether it has a vertex
+    twice or one that ends a nearby segment. The summary is made noded: when no partition has a
+    shared vertex, nothing is kept shared and the summaries go unused."""
     from .. import bordergraph
+    from ..ragged import Ragged
 
-    values = np.asarray(frame.geometry.array, dtype=object)
-    labels = [Where(index, number) for index in frame.index.tolist()]
-    curves, closed = shapely_integration._graph_input(values, labels)
-    found = bordergraph.summary(curves, closed, snap, _stacked(near), noded)
+    coords, offsets, closed = (np.require(a, requirements=["C", "A"]) for a in curves)
+    ragged, nearby = Ragged(coords, offsets), _stacked(near)
+    found = bordergraph.summary(ragged, closed, nearby, True)
     if found is None:  # a point that is not finite: the partition's smoothing names it
         found = (np.zeros((0, 2)), np.zeros(0, dtype=bool), np.zeros((0, 4)), np.zeros(0, dtype=np.int64))
     bucket = _bucket(found[0], buckets)
-    return tuple(tuple(np.ascontiguousarray(a[bucket == b]) for a in found) for b in range(buckets))
+    pieces = tuple(tuple(np.ascontiguousarray(a[bucket == b]) for a in found) for b in range(buckets))
+    return (*pieces, bordergraph.shares_a_vertex(ragged, nearby))
 
 
 def _stacked(pieces: list[Any], width: int = 4) -> np.ndarray:
@@ -558,7 +563,8 @@ def _smooth_knowing(
     from ..bordergraph import Known
 
     junctions, shared = (_stacked([piece[k] for piece in known], 2) for k in (0, 1))
-    told = Known(junctions, shared, any(shares), _stacked(near), noded)
+    # Without a vertex in common anywhere, nothing is kept shared (the summaries were made noded).
+    told = Known(junctions, shared, noded and any(shares), _stacked(near), noded)
     values = np.asarray(frame.geometry.array, dtype=object)
     labels = [Where(index, number) for index in frame.index.tolist()]
     return _with_geometry(frame, shapely_integration._smooth_array(values, (chosen, opts), labels, told))
