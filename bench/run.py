@@ -483,7 +483,9 @@ def dask_rows(smoke, workdir):
             there = geopandas.read_parquet(parts_target).geometry.array
             same = len(there) == len(single) and bool(shapely.equals_identical(there, single).all())
             t = statistics.median(m[0] for m in measured)
-            rows.append(("2 workers", topology == "on", t, max(m[1] for m in measured), max(m[2] for m in measured), same))
+            rows.append(
+                ("2 workers", topology == "on", t, max(m[1] for m in measured), max(m[2] for m in measured), same)
+            )
         out.append({"polygons": side * side, "vertices": vertices, "partitions": parts, "rows": rows})
         shutil.rmtree(parts_target, ignore_errors=True)
     return out

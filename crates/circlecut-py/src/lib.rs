@@ -1200,18 +1200,17 @@ fn shares_a_vertex(
     detached(py, || Ok(circlecut::shares_a_vertex(coords, &nearby)))
 }
 
+/// A vertex summary as it comes from Python (`vertex_summary`'s four arrays).
+type SummaryInput<'py> =
+    (PyReadonlyArray2<'py, f64>, PyReadonlyArray1<'py, bool>, PyReadonlyArray2<'py, f64>, PyReadonlyArray1<'py, i64>);
+
+/// What a part must know of the others, as numpy: its junctions and shared vertices.
+type KnownArrays<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
+
 /// What each part must know of the others (`circlecut::merge_summaries`): per summary given, the
 /// `(junctions, shared)` vertices it could not see itself, as `(k, 2)` arrays.
 #[pyfunction]
-fn merge_summaries<'py>(
-    py: Python<'py>,
-    summaries: Vec<(
-        PyReadonlyArray2<'py, f64>,
-        PyReadonlyArray1<'py, bool>,
-        PyReadonlyArray2<'py, f64>,
-        PyReadonlyArray1<'py, i64>,
-    )>,
-) -> PyResult<Vec<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)>> {
+fn merge_summaries<'py>(py: Python<'py>, summaries: Vec<SummaryInput<'py>>) -> PyResult<Vec<KnownArrays<'py>>> {
     let parts = guard(py, || {
         let mut parts = Vec::with_capacity(summaries.len());
         for (part, (keys, junction, neighbours, visits)) in summaries.iter().enumerate() {

@@ -787,7 +787,9 @@ mod tests {
 
     /// Cells of a 6×6 grid, about one in five missing, each edge cut in thirds; every ring runs
     /// either way from any of its points.
-    fn grid(random: &mut crate::testing::Lcg) -> (Vec<Vec<(f64, f64)>>, Vec<(i32, i32)>) {
+    type Curves = Vec<Vec<(f64, f64)>>;
+
+    fn grid(random: &mut crate::testing::Lcg) -> (Curves, Vec<(i32, i32)>) {
         let mut curves = Vec::new();
         let mut cells: Vec<(i32, i32)> = Vec::new();
         for cx in 0..6 {
