@@ -58,8 +58,9 @@ pub fn borders(coords: &[Point], offsets: &[usize], closed: &[bool]) -> Result<B
 }
 
 /// What the rest of a map cut into parts says of the vertices one part holds: which of them are
-/// junctions there, and which are run along by more than one curve in all (though once here). Made
-/// by [`merge_summaries`] from every part's [`vertex_summary`].
+/// junctions there, and which are run along by more than one curve in all (though once here), both
+/// made by [`merge_summaries`] from every part's [`vertex_summary`]; and, from the caller's exchange
+/// between parts, the other parts' segments near this one and whether the map is noded.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Known {
     /// Vertices that are junctions in the whole map.
