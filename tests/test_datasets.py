@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 geopandas = pytest.importorskip("geopandas")
 shapely = pytest.importorskip("shapely")
@@ -214,6 +216,7 @@ def test_a_dataset_output_goes_through_a_link_and_never_over_a_fifo(tmp_path, co
 # -- Dask --------------------------------------------------------------------------------------------
 
 dask_geopandas = pytest.importorskip("dask_geopandas")
+dask = pytest.importorskip("dask")
 distributed = pytest.importorskip("distributed")
 
 from circlecut.integrations import dask as cluster_smoothing
@@ -300,6 +303,28 @@ def test_a_made_coverage_cut_into_partitions_keeps_its_borders_across_the_cuts(t
     assert shapely.coverage_is_valid(np.asarray(out.geometry.array)), "the borders across the cuts stay shared"
     alone = cluster_smoothing.smooth(ddf, "lian4", 3, topology=False).compute()
     assert not shapely.coverage_is_valid(np.asarray(alone.geometry.array)), "smoothed alone, the cuts would part"
+
+
+@pytest.mark.slow
+@settings(max_examples=8, deadline=None)
+@given(
+    order=st.permutations(range(64)),
+    partitions=st.integers(1, 12),
+    scheme=st.sampled_from(["dlg4", "quintic", "lian4"]),
+)
+def test_a_maps_result_depends_neither_on_its_row_order_nor_on_its_partitions(order, partitions, scheme):
+    # Borders run in a direction of their own points, not of the first ring that has them: each
+    # polygon comes out the same, bit for bit, however the rows are ordered and cut. (dlg4 and
+    # quintic give other bits run backwards, so a border's direction shows.)
+    frame = _made_coverage(8)
+    shuffled = frame.iloc[list(order)]
+    expected = geo.smooth(frame, scheme, 2).geometry
+    alone = geo.smooth(shuffled, scheme, 2).geometry
+    with dask.config.set(scheduler="synchronous"):
+        cut = cluster_smoothing.smooth(dask_geopandas.from_geopandas(shuffled, npartitions=partitions), scheme, 2)
+        parts = cut.compute().geometry
+    for result in (alone, parts):
+        assert all(shapely.equals_identical(result.loc[i], expected.loc[i]) for i in shuffled.index)
 
 
 @pytest.mark.slow
