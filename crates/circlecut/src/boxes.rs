@@ -85,16 +85,16 @@ impl BoxTree {
         self.pairs_of_nodes(self.level_ends[0]..nodes_end, &mut found);
     }
 
-    /// What `keep` makes of every pair of items whose boxes meet (a pair it returns `None` for is
-    /// left out), in an order that depends only on the boxes. A large tree shares its leaves' nodes
-    /// among every core ([`Threads::Auto`]); the result is the same.
-    pub(crate) fn collect_pairs<T: Send>(&self, keep: impl Fn(usize, usize) -> Option<T> + Sync) -> Vec<T> {
+    /// What `keep` makes of every pair of items whose boxes meet (it pushes what it finds of the
+    /// pair, if anything, onto the list it is given), in an order that depends only on the boxes. A
+    /// large tree shares its leaves' nodes among every core ([`Threads::Auto`]); the result is the same.
+    pub(crate) fn collect_pairs<T: Send>(&self, keep: impl Fn(usize, usize, &mut Vec<T>) + Sync) -> Vec<T> {
         use rayon::prelude::*;
         let Some(&nodes_end) = self.level_ends.get(1) else { return Vec::new() };
         let leaves = self.level_ends[0];
         let run = |nodes: std::ops::Range<usize>| {
             let mut out = Vec::new();
-            self.pairs_of_nodes(nodes, &mut |a, b| out.extend(keep(a, b)));
+            self.pairs_of_nodes(nodes, &mut |a, b| keep(a, b, &mut out));
             out
         };
         if leaves < PARALLEL_ITEMS {
@@ -176,7 +176,7 @@ impl BoxTree {
 }
 
 /// The smallest box holding both.
-fn union(a: Bounds, b: Bounds) -> Bounds {
+pub(crate) fn union(a: Bounds, b: Bounds) -> Bounds {
     [a[0].min(b[0]), a[1].min(b[1]), a[2].max(b[2]), a[3].max(b[3])]
 }
 
@@ -298,7 +298,7 @@ mod tests {
             BoxTree::new(&items).pairs(|a, b| found.push((a.min(b), a.max(b))));
             let count = found.len();
             let tree = BoxTree::new(&items);
-            let collected = tree.collect_pairs(|a, b| Some((a.min(b), a.max(b))));
+            let collected = tree.collect_pairs(|a, b, out| out.push((a.min(b), a.max(b))));
             assert_eq!(collected, found, "collected pairs (on every core when many) in the order pairs() gives them");
             found.sort_unstable();
             found.dedup();

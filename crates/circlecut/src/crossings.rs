@@ -6,8 +6,9 @@
 
 use robust::{orient2d, Coord};
 
-use crate::boxes::{Bounds, BoxTree};
+use crate::boxes::{meets, Bounds, BoxTree};
 use crate::error::Error;
+use crate::kernel::threads::Threads;
 use crate::Point;
 
 /// One segment of a polyline: its curve, its place among the curve's segments of non-zero length,
@@ -20,14 +21,6 @@ struct Segment {
     at: usize,
     a: Point,
     b: Point,
-}
-
-/// What the contact test needs of each polyline: its ends, whether it is closed, and how many
-/// segments of non-zero length it has.
-struct Curves<'a> {
-    ends: Vec<(Point, Point)>,
-    closed: &'a [bool],
-    segments: Vec<usize>,
 }
 
 /// The pairs `(i, j)`, `i ≤ j`, of polylines that cross or touch where they may not (`i == j`: a
@@ -99,81 +92,217 @@ fn find(
     if let Some(index) = coords.iter().position(|p| !p.is_finite()) {
         return Err(Error::NonFinite { index, x: coords[index].x, y: coords[index].y });
     }
-    let (mut segments, info) = segments_of(coords, offsets, closed);
     // One tree per group: segments of other groups never count, and would only crowd the index.
-    segments.sort_by_key(|s| groups[s.curve]);
+    let mut order: Vec<usize> = (0..curves).collect();
+    order.sort_by_key(|&c| groups[c]);
+    let lines = Linework::new(coords, offsets, closed);
     let mut found = Vec::new();
-    let mut start = 0;
-    while start < segments.len() {
-        let group = groups[segments[start].curve];
-        let end =
-            start + segments[start..].iter().position(|s| groups[s.curve] != group).unwrap_or(segments.len() - start);
-        let members = &segments[start..end];
-        let boxes: Vec<Bounds> = members.iter().map(bounds).collect();
-        let mut test = |k: usize, j: usize| {
-            let (s, t) = (&members[k], &members[j]);
-            let (i, j) = if s.curve <= t.curve { (s.curve, t.curve) } else { (t.curve, s.curve) };
-            if found.last() != Some(&(i, j)) && meet(s, t) && !allowed(s, t, &info) {
-                found.push((i, j));
-            }
-        };
+    for members in order.chunk_by(|&c, &d| groups[c] == groups[d]) {
+        let runs = lines.runs(members);
         match changed {
-            None => {
-                let tree = BoxTree::new(&boxes);
-                let pairs = tree.collect_pairs(|k, j| {
-                    let (s, t) = (&members[k], &members[j]);
-                    (meet(s, t) && !allowed(s, t, &info)).then(|| (s.curve.min(t.curve), s.curve.max(t.curve)))
-                });
-                found.extend(pairs);
-            }
+            None => found.extend(lines.meeting_pairs(&runs, |s, t, out| {
+                if !consecutive_apart(s, t) && meet(s, t) && !allowed(s, t, &lines) {
+                    out.push((s.curve.min(t.curve), s.curve.max(t.curve)));
+                }
+            })),
             Some(changed) => {
                 // A tree of the changed segments only (few, after a round of the validity guard),
-                // queried by every segment of the group.
-                let picked: Vec<usize> = (0..members.len()).filter(|&k| changed[members[k].curve]).collect();
-                if !picked.is_empty() {
-                    let tree = BoxTree::new(&picked.iter().map(|&k| boxes[k]).collect::<Vec<Bounds>>());
-                    let mut stack = Vec::new();
-                    for k in 0..members.len() {
-                        let both = changed[members[k].curve];
-                        tree.search(boxes[k], &mut stack, |p| {
-                            let j = picked[p];
+                // queried by every run of the group.
+                let picked: Vec<Segment> = runs
+                    .iter()
+                    .filter(|run| changed[run.curve])
+                    .flat_map(|run| lines.segments(run).into_iter().take(run.count))
+                    .collect();
+                if picked.is_empty() {
+                    continue;
+                }
+                let tree = BoxTree::new(&picked.iter().map(bounds).collect::<Vec<Bounds>>());
+                let mut stack = Vec::new();
+                for run in &runs {
+                    let (own, both) = (lines.segments(run), changed[run.curve]);
+                    tree.search(run.bounds, &mut stack, |p| {
+                        let t = &picked[p];
+                        for s in &own[..run.count] {
                             // Two changed segments: tested from the first of them only.
-                            if j != k && !(both && j < k) {
-                                test(k, j);
+                            if s.at != t.at
+                                && !(both && t.at < s.at)
+                                && meets(bounds(s), bounds(t))
+                                && meet(s, t)
+                                && !allowed(s, t, &lines)
+                            {
+                                found.push((s.curve.min(t.curve), s.curve.max(t.curve)));
                             }
-                        });
-                    }
+                        }
+                    });
                 }
             }
         }
-        start = end;
     }
     found.sort_unstable();
     found.dedup();
     Ok(found)
 }
 
-/// Every segment of non-zero length, and what the contact test needs of each curve.
-fn segments_of<'a>(coords: &[Point], offsets: &[usize], closed: &'a [bool]) -> (Vec<Segment>, Curves<'a>) {
-    let curves = closed.len();
-    let mut segments = Vec::new();
-    let mut info = Curves { ends: Vec::with_capacity(curves), closed, segments: Vec::with_capacity(curves) };
-    for curve in 0..curves {
-        let points = &coords[offsets[curve]..offsets[curve + 1]];
-        let n = points.len();
-        let edges = if closed[curve] && n >= 3 { n } else { n.saturating_sub(1) };
-        let mut index = 0;
-        for k in 0..edges {
-            let (a, b) = (points[k], points[(k + 1) % n]);
-            if a != b {
-                segments.push(Segment { curve, index, at: offsets[curve] + k, a, b });
-                index += 1;
+/// The segments of a collection's curves, read from its coordinates where needed (a list of them
+/// all would be the largest thing the check makes, and filling fresh memory costs more than the
+/// tests), and what the contact test needs of each curve: its ends, whether it is closed, and how
+/// many segments of non-zero length it has.
+struct Linework<'a> {
+    coords: &'a [Point],
+    offsets: &'a [usize],
+    closed: &'a [bool],
+    ends: Vec<(Point, Point)>,
+    segments: Vec<usize>,
+}
+
+/// Up to [`RUN`] consecutive edges of one curve, the item the index holds: a smoothed curve's
+/// segments are short and each meets its neighbours' boxes, so a tree of runs has an eighth of
+/// the items and far fewer pairs of boxes to look at, while a run's box stays about as small as its
+/// segments'.
+struct Run {
+    curve: usize,
+    /// The curve's edge the run starts at.
+    first: usize,
+    /// The curve's segments of non-zero length before it.
+    index: usize,
+    /// The segments of non-zero length in the run.
+    count: usize,
+    bounds: Bounds,
+}
+
+const RUN: usize = 8;
+
+/// Collections of fewer runs than this look inside their runs on one thread.
+const PARALLEL_RUNS: usize = 1 << 13;
+
+impl<'a> Linework<'a> {
+    fn new(coords: &'a [Point], offsets: &'a [usize], closed: &'a [bool]) -> Self {
+        let curves = closed.len();
+        let mut lines = Linework {
+            coords,
+            offsets,
+            closed,
+            ends: Vec::with_capacity(curves),
+            segments: Vec::with_capacity(curves),
+        };
+        for curve in 0..curves {
+            let points = &coords[offsets[curve]..offsets[curve + 1]];
+            let count = (0..lines.edges(curve)).filter(|&k| lines.edge(curve, k).0 != lines.edge(curve, k).1).count();
+            lines.ends.push(points.first().zip(points.last()).map_or((Point::ZERO, Point::ZERO), |(a, b)| (*a, *b)));
+            lines.segments.push(count);
+        }
+        lines
+    }
+
+    /// The edges of a curve: one per point when it is closed (the last back to the first), one
+    /// fewer when it is open.
+    fn edges(&self, curve: usize) -> usize {
+        let n = self.offsets[curve + 1] - self.offsets[curve];
+        if self.closed[curve] && n >= 3 {
+            n
+        } else {
+            n.saturating_sub(1)
+        }
+    }
+
+    /// Edge `k` of a curve: where its first point is in the coordinates, and its two points.
+    fn edge(&self, curve: usize, k: usize) -> (Point, Point) {
+        let (start, n) = (self.offsets[curve], self.offsets[curve + 1] - self.offsets[curve]);
+        let next = if k + 1 == n { start } else { start + k + 1 };
+        (self.coords[start + k], self.coords[next])
+    }
+
+    /// The runs of the `members` curves, in their order.
+    fn runs(&self, members: &[usize]) -> Vec<Run> {
+        let mut runs = Vec::new();
+        for &curve in members {
+            let (edges, mut index) = (self.edges(curve), 0);
+            for first in (0..edges).step_by(RUN) {
+                let mut run = Run {
+                    curve,
+                    first,
+                    index,
+                    count: 0,
+                    bounds: [f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY],
+                };
+                for k in first..(first + RUN).min(edges) {
+                    let (a, b) = self.edge(curve, k);
+                    if a != b {
+                        run.count += 1;
+                        run.bounds =
+                            crate::boxes::union(run.bounds, [a.x.min(b.x), a.y.min(b.y), a.x.max(b.x), a.y.max(b.y)]);
+                    }
+                }
+                index += run.count;
+                if run.count > 0 {
+                    runs.push(run);
+                }
             }
         }
-        info.ends.push(points.first().zip(points.last()).map_or((Point::ZERO, Point::ZERO), |(a, b)| (*a, *b)));
-        info.segments.push(index);
+        runs
     }
-    (segments, info)
+
+    /// A run's segments of non-zero length (the first `run.count` entries).
+    fn segments(&self, run: &Run) -> [Segment; RUN] {
+        let mut out = [Segment { curve: run.curve, index: 0, at: 0, a: Point::ZERO, b: Point::ZERO }; RUN];
+        let (start, end) = (self.offsets[run.curve], self.offsets[run.curve + 1]);
+        let last = (start + run.first + RUN).min(start + self.edges(run.curve));
+        let mut count = 0;
+        for at in start + run.first..last {
+            let (a, b) = (self.coords[at], self.coords[if at + 1 == end { start } else { at + 1 }]);
+            if a != b {
+                out[count] = Segment { curve: run.curve, index: run.index + count, at, a, b };
+                count += 1;
+            }
+        }
+        out
+    }
+
+    /// What `keep` makes of every pair of segments of the runs whose boxes meet, in an order that
+    /// depends only on the segments: the pairs inside each run directly, the pairs of runs from a
+    /// tree of their boxes.
+    fn meeting_pairs<T: Send>(&self, runs: &[Run], keep: impl Fn(&Segment, &Segment, &mut Vec<T>) + Sync) -> Vec<T> {
+        let inside = |runs: &[Run]| {
+            let mut out = Vec::new();
+            for run in runs {
+                let own = &self.segments(run)[..run.count];
+                for (p, s) in own.iter().enumerate() {
+                    for t in &own[p + 1..] {
+                        if meets(bounds(s), bounds(t)) {
+                            keep(s, t, &mut out);
+                        }
+                    }
+                }
+            }
+            out
+        };
+        let mut out = if runs.len() < PARALLEL_RUNS {
+            inside(runs)
+        } else {
+            use rayon::prelude::*;
+            Threads::Auto.install(|parallel| match parallel {
+                false => inside(runs),
+                true => runs.par_chunks(PARALLEL_RUNS / 4).map(inside).flatten_iter().collect(),
+            })
+        };
+        let boxes: Vec<Bounds> = runs.iter().map(|run| run.bounds).collect();
+        out.extend(BoxTree::new(&boxes).collect_pairs(|a, b, out| {
+            let (first, second) = (self.segments(&runs[a]), self.segments(&runs[b]));
+            let second = &second[..runs[b].count];
+            for s in &first[..runs[a].count] {
+                let near = bounds(s);
+                if !meets(near, runs[b].bounds) {
+                    continue;
+                }
+                for t in second {
+                    if meets(near, bounds(t)) {
+                        keep(s, t, out);
+                    }
+                }
+            }
+        }));
+        out
+    }
 }
 
 /// Where the curves' linework meets other than at a vertex of both: each such point, and the
@@ -182,14 +311,14 @@ fn segments_of<'a>(coords: &[Point], offsets: &[usize], closed: &'a [bool]) -> (
 /// crossing point to both. Added as vertices, these points make every contact a shared vertex.
 /// The input is checked (finite, offsets) by the caller.
 pub(crate) fn contact_points(coords: &[Point], offsets: &[usize], closed: &[bool]) -> Vec<(usize, Point)> {
-    let (segments, _) = segments_of(coords, offsets, closed);
-    let boxes: Vec<Bounds> = segments.iter().map(bounds).collect();
-    let tree = BoxTree::new(&boxes);
-    let found = tree.collect_pairs(|k, j| {
-        let (s, t) = (&segments[k], &segments[j]);
+    let lines = Linework::new(coords, offsets, closed);
+    let every: Vec<usize> = (0..closed.len()).collect();
+    lines.meeting_pairs(&lines.runs(&every), |s, t, points| {
+        if consecutive_apart(s, t) {
+            return;
+        }
         let (o1, o2) = (orient(s.a, s.b, t.a), orient(s.a, s.b, t.b));
         let (o3, o4) = (orient(t.a, t.b, s.a), orient(t.a, t.b, s.b));
-        let mut points = Vec::new();
         if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
             let point = crossing_point((s.a, s.b), (t.a, t.b));
             points.extend([(s.at, point), (t.at, point)]);
@@ -200,9 +329,18 @@ pub(crate) fn contact_points(coords: &[Point], offsets: &[usize], closed: &[bool
                 }
             }
         }
-        (!points.is_empty()).then_some(points)
-    });
-    found.into_iter().flatten().collect()
+    })
+}
+
+/// Whether `s` and `t` are consecutive segments of one curve that meet only at their common vertex
+/// (the far end of one off the other's line): the contact every curve has, told by one orientation
+/// test instead of four.
+fn consecutive_apart(s: &Segment, t: &Segment) -> bool {
+    let (first, second) = if s.index < t.index { (s, t) } else { (t, s) };
+    s.curve == t.curve
+        && second.index == first.index + 1
+        && first.b == second.a
+        && orient(first.a, first.b, second.b) != 0.0
 }
 
 /// Where two segments that cross properly cross, computed from the segments as sets: the same
@@ -245,7 +383,7 @@ fn meet(s: &Segment, t: &Segment) -> bool {
 }
 
 /// Whether the contact of two meeting segments is one a valid collection has.
-fn allowed(s: &Segment, t: &Segment, curves: &Curves) -> bool {
+fn allowed(s: &Segment, t: &Segment, curves: &Linework) -> bool {
     // The shared point, if the segments meet only at one common end point.
     let common = [(s.a, t.a), (s.a, t.b), (s.b, t.a), (s.b, t.b)].into_iter().find(|(p, q)| p == q).map(|(p, _)| p);
     let Some(point) = common else { return false };
@@ -325,48 +463,72 @@ mod tests {
 
     #[test]
     fn the_index_finds_what_all_pairs_find() {
+        // Curves of 2 to 24 points, open and closed, some with repeated points: several runs of
+        // the index per curve, segments of zero length inside them.
         let mut random = crate::testing::Lcg(7);
-        let mut next = || ((random.next_u64() >> 33) % 1000) as f64 / 100.0;
-        for _ in 0..20 {
-            let curves: Vec<Vec<(f64, f64)>> = (0..6).map(|_| (0..5).map(|_| (next(), next())).collect()).collect();
+        let mut next = |m: u64| (random.next_u64() >> 33) % m;
+        for round in 0..40 {
+            let curves: Vec<Vec<(f64, f64)>> = (0..6)
+                .map(|_| {
+                    let n = 2 + next(23) as usize;
+                    let mut points: Vec<(f64, f64)> =
+                        (0..n).map(|_| (next(1000) as f64 / 100.0, next(1000) as f64 / 100.0)).collect();
+                    if n > 3 && round % 3 == 0 {
+                        points[n / 2] = points[n / 2 - 1];
+                    }
+                    points
+                })
+                .collect();
+            let closed: Vec<bool> = (0..6).map(|c| curves[c].len() >= 3 && (c + round) % 2 == 0).collect();
             let refs: Vec<&[(f64, f64)]> = curves.iter().map(|c| c.as_slice()).collect();
-            let found = check(&refs, &[false; 6]);
-            let info = Curves {
-                ends: curves.iter().map(|c| (Point::new(c[0].0, c[0].1), Point::new(c[4].0, c[4].1))).collect(),
-                closed: &[false; 6],
-                segments: vec![4; 6],
+            let found = check(&refs, &closed);
+            let (coords, offsets) = batch(&refs);
+            let lines = Linework::new(&coords, &offsets, &closed);
+            // Every segment of non-zero length, numbered along its curve, by hand.
+            let segs = |c: usize| -> Vec<Segment> {
+                let points: Vec<Point> = curves[c].iter().map(|&(x, y)| Point::new(x, y)).collect();
+                let n = points.len();
+                let edges = if closed[c] { n } else { n - 1 };
+                let mut out = Vec::new();
+                for k in 0..edges {
+                    let (a, b) = (points[k], points[(k + 1) % n]);
+                    if a != b {
+                        out.push(Segment { curve: c, index: out.len(), at: offsets[c] + k, a, b });
+                    }
+                }
+                out
             };
             let mut brute = Vec::new();
             for i in 0..6 {
                 for j in i..6 {
-                    let segs = |c: usize| -> Vec<Segment> {
-                        (0..4)
-                            .map(|k| Segment {
-                                curve: c,
-                                index: k,
-                                at: k,
-                                a: Point::new(curves[c][k].0, curves[c][k].1),
-                                b: Point::new(curves[c][k + 1].0, curves[c][k + 1].1),
-                            })
-                            .collect()
-                    };
                     let (si, sj) = (segs(i), segs(j));
                     let hit = si.iter().any(|s| {
-                        sj.iter().any(|t| (i != j || s.index != t.index) && meet(s, t) && !allowed(s, t, &info))
+                        sj.iter().any(|t| (i != j || s.index != t.index) && meet(s, t) && !allowed(s, t, &lines))
                     });
                     if hit {
                         brute.push((i, j));
                     }
                 }
             }
-            assert_eq!(found, brute);
+            assert_eq!(found, brute, "round {round}");
             // Only the pairs with a changed curve, found by querying the changed curves' segments.
             let changed: Vec<bool> = (0..6).map(|c| (c * 7 + found.len()) % 3 == 0).collect();
-            let (coords, offsets) = batch(&refs);
-            let some = crossings_of_changed(&coords, &offsets, &[false; 6], &[0; 6], &changed).unwrap();
+            let some = crossings_of_changed(&coords, &offsets, &closed, &[0; 6], &changed).unwrap();
             let expected: Vec<(usize, usize)> =
                 brute.iter().copied().filter(|&(i, j)| changed[i] || changed[j]).collect();
-            assert_eq!(some, expected);
+            assert_eq!(some, expected, "round {round}");
         }
+    }
+
+    #[test]
+    fn contacts_are_found_across_runs_of_a_long_curve() {
+        // A 40-point zigzag crossed by a line near its far end (in its fifth run), and touched by
+        // a point on its tenth segment.
+        let zigzag: Vec<(f64, f64)> = (0..40).map(|k| (k as f64, (k % 2) as f64)).collect();
+        let (coords, offsets) = batch(&[&zigzag, &[(35.2, -1.0), (35.2, 2.0)], &[(9.5, 0.5), (9.5, 3.0)]]);
+        let found = contact_points(&coords, &offsets, &[false; 3]);
+        assert!(found.iter().any(|&(at, p)| at == 35 && p.x == 35.2), "{found:?}");
+        assert!(found.iter().any(|&(at, p)| at == 9 && p == Point::new(9.5, 0.5)), "{found:?}");
+        assert_eq!(found.len(), 3, "{found:?}");
     }
 }
