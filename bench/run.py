@@ -544,26 +544,43 @@ def coverage_polygons(n, k=6):
 
 
 def coverage_rows(smoke, workdir, repeats):
-    """(h): a GeoParquet coverage (a jittered grid, borders shared exactly) read, smoothed (lian4, 2
-    levels) and written by the CLI in this process, against geopandas reading and writing it."""
+    """(h): GeoParquet coverages read, smoothed (lian4, 2 levels) and written by the CLI in this
+    process, against geopandas reading the input and writing the output (the smoothed file, read
+    back): a made one (a jittered grid, borders shared exactly) and world-atlas's countries at 1:10m
+    (1:110m with --smoke)."""
     import geopandas as gpd
 
     from circlecut import cli
 
     side = 10 if smoke else 160
-    source, target = os.path.join(workdir, "coverage.parquet"), os.path.join(workdir, "smoothed.parquet")
-    frame = gpd.GeoDataFrame({"id": np.arange(side * side)}, geometry=coverage_polygons(side), crs="EPSG:3857")
-    frame.to_parquet(source)
-    vertices = side * side * 24
-    rows = [("geopandas read + write", median_time(lambda: gpd.read_parquet(source).to_parquet(target), repeats)[0])]
-    for label, extra in (
-        ("circlecut, topology on (the default)", []),
-        ("circlecut, topology on, --on-invalid keep", ["--on-invalid", "keep"]),
-        ("circlecut, topology off", ["--no-topology"]),
+    made = gpd.GeoDataFrame({"id": np.arange(side * side)}, geometry=coverage_polygons(side), crs="EPSG:3857")
+    world = gpd.GeoDataFrame.from_features(realdata.countries("110m" if smoke else "10m")["features"], crs="EPSG:4326")
+    out = []
+    for label, frame in (
+        (f"a made coverage of {side * side:,} polygons", made),
+        (f"world-atlas countries {'110m' if smoke else '10m'}, {len(world)} rows", world),
     ):
-        argv = ["smooth", source, "-o", target, "--levels", "2", "--quiet", *extra]
-        rows.append((label, median_time(lambda argv=argv: cli.main(argv), repeats)[0]))
-    return {"polygons": side * side, "vertices": vertices, "rows": rows}
+        source, target = os.path.join(workdir, "coverage.parquet"), os.path.join(workdir, "smoothed.parquet")
+        copy = os.path.join(workdir, "copy.parquet")
+        frame.to_parquet(source)
+        vertices = int(frame.geometry.count_coordinates().sum())
+        rows = []
+        for run, extra in (
+            ("circlecut, topology on (the default)", []),
+            ("circlecut, topology on, --on-invalid keep", ["--on-invalid", "keep"]),
+            ("circlecut, topology off", ["--no-topology"]),
+        ):
+            argv = ["smooth", source, "-o", target, "--levels", "2", "--quiet", *extra]
+            rows.append((run, median_time(lambda argv=argv: cli.main(argv), repeats)[0]))
+        cli.main(["smooth", source, "-o", target, "--levels", "2", "--quiet"])
+        smoothed = gpd.read_parquet(target)
+        output = int(smoothed.geometry.count_coordinates().sum())
+        read = median_time(lambda: gpd.read_parquet(source), repeats)[0]
+        write = median_time(lambda: smoothed.to_parquet(copy), repeats)[0]
+        same = median_time(lambda: gpd.read_parquet(source).to_parquet(copy), repeats)[0]
+        out.append({"label": label, "vertices": vertices, "output": output, "read": read, "write": write,
+                    "same": same, "rows": rows})
+    return out
 
 
 def hatch_rows(smoke, repeats):
@@ -866,23 +883,32 @@ def report(rows, memory, scaling, maps=None, arcs=None, cluster=None, hatch=None
             f"- checked against unchecked: {ratio:.2f}× (target ≤ 3): {'met' if ratio <= 3 else 'missed'}.",
         ]
     if covered:
-        baseline = covered["rows"][0][1]
         lines += [
             "",
-            f"(h) A GeoParquet coverage of {covered['polygons']:,} polygons ({covered['vertices']:,} vertices; a "
-            "jittered grid whose neighbours share every border point) read, smoothed (lian4, 2 levels) and "
-            "written by the CLI in this process, against geopandas reading and writing it.",
-            "",
-            "| run | median | against geopandas |",
-            "|---|---|---|",
+            "(h) GeoParquet coverages read, smoothed (lian4, 2 levels) and written by the CLI in this process. "
+            "The baseline is geopandas reading the input and writing the output (circlecut's smoothed file, read "
+            "back: four times the input's points); geopandas reading and writing the input alone is shown too.",
         ]
-        for label, t in covered["rows"]:
-            lines.append(f"| {label} | {t:.2f} s | {t / baseline:.1f}× |")
-        ratio = covered["rows"][1][1] / baseline
-        lines += [
-            "",
-            f"- topology on against geopandas: {ratio:.1f}× (target ≤ 3): {'met' if ratio <= 3 else 'missed'}.",
-        ]
+        for data in covered:
+            baseline = data["read"] + data["write"]
+            lines += [
+                "",
+                f"{data['label']}: {data['vertices']:,} vertices in, {data['output']:,} out.",
+                "",
+                "| run | median | against geopandas (read input + write output) | against geopandas (read + write input) |",
+                "|---|---|---|---|",
+                f"| geopandas read input + write output | {baseline:.2f} s ({data['read']:.2f} + {data['write']:.2f}) "
+                f"| 1.0× | {baseline / data['same']:.1f}× |",
+                f"| geopandas read + write input | {data['same']:.2f} s | {data['same'] / baseline:.1f}× | 1.0× |",
+            ]
+            for label, t in data["rows"]:
+                lines.append(f"| {label} | {t:.2f} s | {t / baseline:.1f}× | {t / data['same']:.1f}× |")
+            ratio = data["rows"][0][1] / baseline
+            lines += [
+                "",
+                f"- topology on against geopandas reading the input and writing the output: {ratio:.1f}× "
+                f"(target ≤ 3): {'met' if ratio <= 3 else 'missed'}.",
+            ]
     peers_seen = {r["contender"] for r in rows}
     missing = [
         name

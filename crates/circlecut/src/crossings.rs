@@ -156,9 +156,8 @@ struct Linework<'a> {
 }
 
 /// Up to [`RUN`] consecutive edges of one curve, the item the index holds: a smoothed curve's
-/// segments are short and each meets its neighbours' boxes, so a tree of runs has an eighth of
-/// the items and far fewer pairs of boxes to look at, while a run's box stays about as small as its
-/// segments'.
+/// segments are short and each meets its neighbours' boxes, so a tree of runs has a sixteenth of
+/// the items and far fewer pairs of boxes to look at, while a run's box stays small.
 struct Run {
     curve: usize,
     /// The curve's edge the run starts at.
@@ -170,7 +169,9 @@ struct Run {
     bounds: Bounds,
 }
 
-const RUN: usize = 8;
+/// Measured on a smoothed coverage of 1.4M points: 8 edges a run take 1.4 times as long as 16, 32
+/// about as long.
+const RUN: usize = 16;
 
 /// Collections of fewer runs than this look inside their runs on one thread.
 const PARALLEL_RUNS: usize = 1 << 13;
@@ -522,7 +523,7 @@ mod tests {
 
     #[test]
     fn contacts_are_found_across_runs_of_a_long_curve() {
-        // A 40-point zigzag crossed by a line near its far end (in its fifth run), and touched by
+        // A 40-point zigzag crossed by a line near its far end (in its last run), and touched by
         // a point on its tenth segment.
         let zigzag: Vec<(f64, f64)> = (0..40).map(|k| (k as f64, (k % 2) as f64)).collect();
         let (coords, offsets) = batch(&[&zigzag, &[(35.2, -1.0), (35.2, 2.0)], &[(9.5, 0.5), (9.5, 3.0)]]);

@@ -214,16 +214,13 @@ class _Family:
         ragged = Ragged.of(smoothed)
         coords, new_offsets = ragged.coords, ragged.offsets
         lengths = ragged.lengths
-        if self.closed:
-            # Each ring's first point again at its end, placed in one pass (np.insert costs as much
-            # as the levels for many small rings).
+        if self.closed and len(coords):
+            # Each ring's first point again at its end, in one gather (np.insert, or a mask, costs as
+            # much as the levels for many small rings): ring r's points move r places on.
             shifted = new_offsets + np.arange(len(new_offsets))
-            rings = np.zeros((len(coords) + len(lengths), 2))
-            keep = np.ones(len(rings), dtype=bool)
-            keep[shifted[1:] - 1] = False
-            rings[keep] = coords
-            rings[shifted[1:] - 1] = coords[new_offsets[:-1]] if len(coords) else rings[shifted[1:] - 1]
-            coords, new_offsets = rings, shifted
+            source = np.arange(len(coords) + len(lengths)) - np.repeat(np.arange(len(lengths)), lengths + 1)
+            source[shifted[1:] - 1] = new_offsets[:-1]
+            coords, new_offsets = np.take(coords, source, axis=0), shifted
         parts = (new_offsets.astype(self.offsets[0].dtype), *self.offsets[1:])
         return np.asarray(shapely.from_ragged_array(self.kind, coords, parts), dtype=object)
 
