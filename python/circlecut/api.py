@@ -289,8 +289,8 @@ def smooth_collection(
     what the other parts say);
     geometry that smoothing would make invalid is handled as ``options.on_invalid`` says (default
     ``reduce``). ``groups`` says which curves make one geometry (they may not cross one another)."""
-    flags = np.array([bool(c) for c in closed], dtype=bool)
-    own = list(range(len(curves))) if groups is None else list(groups)
+    flags = np.asarray(closed, dtype=bool).reshape(-1)
+    own = np.arange(len(curves), dtype=np.int64) if groups is None else np.asarray(groups, dtype=np.int64)
     on_invalid = options.on_invalid or "reduce"
     found = bordergraph.shared_graph(curves, flags, shared and options.topology, options.snap, known)
     if found is not None:

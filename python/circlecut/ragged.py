@@ -56,6 +56,17 @@ class Ragged(Sequence[Points]):
             coords = np.concatenate([np.asarray(c, dtype=np.float64).reshape(-1, 2) for c in curves])
         return cls(coords, offsets)
 
+    @classmethod
+    def joined(cls, parts: Sequence[Ragged]) -> Ragged:
+        """The curves of ``parts``, one after another, in one copy (none for a lone part)."""
+        if len(parts) == 1:
+            return parts[0]
+        offsets = [np.zeros(1, dtype=np.int64)]
+        for part in parts:
+            offsets.append(part.offsets[1:] - part.offsets[0] + offsets[-1][-1])
+        coords = [part.coords[part.offsets[0] : part.offsets[-1]] for part in parts]
+        return cls(np.concatenate(coords) if coords else np.zeros((0, 2)), np.concatenate(offsets))
+
     def __len__(self) -> int:
         return len(self.offsets) - 1
 

@@ -1,8 +1,8 @@
 //! [`crossings`]: which polylines of a collection cross or touch themselves or one another, for the
 //! check that smoothing keeps valid geometry valid. Candidate pairs come from a packed R-tree of
-//! the segments' boxes ([`BoxTree`]), one per group, so that no layout makes the check quadratic in
-//! anything but the pairs whose boxes really overlap; each candidate gets exact orientation tests
-//! (Shewchuk's adaptive predicates, the `robust` crate).
+//! the boxes of runs of consecutive segments ([`BoxTree`]), so that no layout makes the check
+//! quadratic in anything but the pairs whose boxes really overlap; each candidate gets exact
+//! orientation tests (Shewchuk's adaptive predicates, the `robust` crate).
 
 use robust::{orient2d, Coord};
 
@@ -92,36 +92,37 @@ fn find(
     if let Some(index) = coords.iter().position(|p| !p.is_finite()) {
         return Err(Error::NonFinite { index, x: coords[index].x, y: coords[index].y });
     }
-    // One tree per group: segments of other groups never count, and would only crowd the index.
-    let mut order: Vec<usize> = (0..curves).collect();
-    order.sort_by_key(|&c| groups[c]);
+    // One index for every group, a pair of runs of different groups passed over before any test:
+    // a tree per group costs more than it saves when the groups are many and small (a polygon
+    // each, in a map smoothed without shared borders).
     let lines = Linework::new(coords, offsets, closed);
+    let runs = lines.runs(&(0..curves).collect::<Vec<usize>>());
+    let together = |c: usize, d: usize| groups[c] == groups[d];
     let mut found = Vec::new();
-    for members in order.chunk_by(|&c, &d| groups[c] == groups[d]) {
-        let runs = lines.runs(members);
-        match changed {
-            None => found.extend(lines.meeting_pairs(&runs, |s, t, out| {
-                if !consecutive_apart(s, t) && meet(s, t) && !allowed(s, t, &lines) {
-                    out.push((s.curve.min(t.curve), s.curve.max(t.curve)));
-                }
-            })),
-            Some(changed) => {
-                // A tree of the changed segments only (few, after a round of the validity guard),
-                // queried by every run of the group.
-                let picked: Vec<Segment> = runs
-                    .iter()
-                    .filter(|run| changed[run.curve])
-                    .flat_map(|run| lines.segments(run).into_iter().take(run.count))
-                    .collect();
-                if picked.is_empty() {
-                    continue;
-                }
+    match changed {
+        None => found.extend(lines.meeting_pairs(&runs, together, |s, t, out| {
+            if !consecutive_apart(s, t) && meet(s, t) && !allowed(s, t, &lines) {
+                out.push((s.curve.min(t.curve), s.curve.max(t.curve)));
+            }
+        })),
+        Some(changed) => {
+            // A tree of the changed segments only (few, after a round of the validity guard),
+            // queried by every run.
+            let picked: Vec<Segment> = runs
+                .iter()
+                .filter(|run| changed[run.curve])
+                .flat_map(|run| lines.segments(run).into_iter().take(run.count))
+                .collect();
+            if !picked.is_empty() {
                 let tree = BoxTree::new(&picked.iter().map(bounds).collect::<Vec<Bounds>>());
                 let mut stack = Vec::new();
                 for run in &runs {
                     let (own, both) = (lines.segments(run), changed[run.curve]);
                     tree.search(run.bounds, &mut stack, |p| {
                         let t = &picked[p];
+                        if !together(run.curve, t.curve) {
+                            return;
+                        }
                         for s in &own[..run.count] {
                             // Two changed segments: tested from the first of them only.
                             if s.at != t.at
@@ -259,10 +260,15 @@ impl<'a> Linework<'a> {
         out
     }
 
-    /// What `keep` makes of every pair of segments of the runs whose boxes meet, in an order that
-    /// depends only on the segments: the pairs inside each run directly, the pairs of runs from a
-    /// tree of their boxes.
-    fn meeting_pairs<T: Send>(&self, runs: &[Run], keep: impl Fn(&Segment, &Segment, &mut Vec<T>) + Sync) -> Vec<T> {
+    /// What `keep` makes of every pair of segments of the runs whose boxes meet (of curves that
+    /// `together` says may meet), in an order that depends only on the segments: the pairs inside
+    /// each run directly, the pairs of runs from a tree of their boxes.
+    fn meeting_pairs<T: Send>(
+        &self,
+        runs: &[Run],
+        together: impl Fn(usize, usize) -> bool + Sync,
+        keep: impl Fn(&Segment, &Segment, &mut Vec<T>) + Sync,
+    ) -> Vec<T> {
         let inside = |runs: &[Run]| {
             let mut out = Vec::new();
             for run in runs {
@@ -288,6 +294,9 @@ impl<'a> Linework<'a> {
         };
         let boxes: Vec<Bounds> = runs.iter().map(|run| run.bounds).collect();
         out.extend(BoxTree::new(&boxes).collect_pairs(|a, b, out| {
+            if !together(runs[a].curve, runs[b].curve) {
+                return;
+            }
             let (first, second) = (self.segments(&runs[a]), self.segments(&runs[b]));
             let second = &second[..runs[b].count];
             for s in &first[..runs[a].count] {
@@ -314,23 +323,27 @@ impl<'a> Linework<'a> {
 pub(crate) fn contact_points(coords: &[Point], offsets: &[usize], closed: &[bool]) -> Vec<(usize, Point)> {
     let lines = Linework::new(coords, offsets, closed);
     let every: Vec<usize> = (0..closed.len()).collect();
-    lines.meeting_pairs(&lines.runs(&every), |s, t, points| {
-        if consecutive_apart(s, t) {
-            return;
-        }
-        let (o1, o2) = (orient(s.a, s.b, t.a), orient(s.a, s.b, t.b));
-        let (o3, o4) = (orient(t.a, t.b, s.a), orient(t.a, t.b, s.b));
-        if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
-            let point = crossing_point((s.a, s.b), (t.a, t.b));
-            points.extend([(s.at, point), (t.at, point)]);
-        } else {
-            for (end, side, on) in [(t.a, o1, s), (t.b, o2, s), (s.a, o3, t), (s.b, o4, t)] {
-                if side == 0.0 && end != on.a && end != on.b && within(end, on.a, on.b) {
-                    points.push((on.at, end));
+    lines.meeting_pairs(
+        &lines.runs(&every),
+        |_, _| true,
+        |s, t, points| {
+            if consecutive_apart(s, t) {
+                return;
+            }
+            let (o1, o2) = (orient(s.a, s.b, t.a), orient(s.a, s.b, t.b));
+            let (o3, o4) = (orient(t.a, t.b, s.a), orient(t.a, t.b, s.b));
+            if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+                let point = crossing_point((s.a, s.b), (t.a, t.b));
+                points.extend([(s.at, point), (t.at, point)]);
+            } else {
+                for (end, side, on) in [(t.a, o1, s), (t.b, o2, s), (s.a, o3, t), (s.b, o4, t)] {
+                    if side == 0.0 && end != on.a && end != on.b && within(end, on.a, on.b) {
+                        points.push((on.at, end));
+                    }
                 }
             }
-        }
-    })
+        },
+    )
 }
 
 /// Whether `s` and `t` are consecutive segments of one curve that meet only at their common vertex
@@ -482,8 +495,10 @@ mod tests {
                 .collect();
             let closed: Vec<bool> = (0..6).map(|c| curves[c].len() >= 3 && (c + round) % 2 == 0).collect();
             let refs: Vec<&[(f64, f64)]> = curves.iter().map(|c| c.as_slice()).collect();
-            let found = check(&refs, &closed);
+            // Every curve in one group, or three groups (curves of different groups may cross).
+            let groups: Vec<u64> = (0..6).map(|c| if round % 2 == 0 { 0 } else { c as u64 % 3 }).collect();
             let (coords, offsets) = batch(&refs);
+            let found = crossings(&coords, &offsets, &closed, &groups).unwrap();
             let lines = Linework::new(&coords, &offsets, &closed);
             // Every segment of non-zero length, numbered along its curve, by hand.
             let segs = |c: usize| -> Vec<Segment> {
@@ -501,7 +516,7 @@ mod tests {
             };
             let mut brute = Vec::new();
             for i in 0..6 {
-                for j in i..6 {
+                for j in (i..6).filter(|&j| groups[i] == groups[j]) {
                     let (si, sj) = (segs(i), segs(j));
                     let hit = si.iter().any(|s| {
                         sj.iter().any(|t| (i != j || s.index != t.index) && meet(s, t) && !allowed(s, t, &lines))
@@ -514,7 +529,7 @@ mod tests {
             assert_eq!(found, brute, "round {round}");
             // Only the pairs with a changed curve, found by querying the changed curves' segments.
             let changed: Vec<bool> = (0..6).map(|c| (c * 7 + found.len()) % 3 == 0).collect();
-            let some = crossings_of_changed(&coords, &offsets, &closed, &[0; 6], &changed).unwrap();
+            let some = crossings_of_changed(&coords, &offsets, &closed, &groups, &changed).unwrap();
             let expected: Vec<(usize, usize)> =
                 brute.iter().copied().filter(|&(i, j)| changed[i] || changed[j]).collect();
             assert_eq!(some, expected, "round {round}");

@@ -113,6 +113,11 @@ def smooth(
 
 
 _LINES = ("LineString", "MultiLineString")
+#: Each shapely type id's name.
+_KINDS = np.array(
+    ["Point", "LineString", "LinearRing", "Polygon", "MultiPoint", "MultiLineString", "MultiPolygon", "GeometryCollection"],
+    dtype=object,
+)
 _POLYGONS = ("Polygon", "MultiPolygon")
 
 
@@ -125,7 +130,7 @@ def _smooth_array(
     out: NDArray[Any] = geoms.copy()
     kinds, live, label, present_families = _sorted(geoms, labels)
     rebuilt = _smooth_families(
-        [(geoms[chosen], closed, [label(i) for i in chosen]) for _, closed, chosen in present_families],
+        [(geoms[chosen], closed, _named(label, chosen)) for _, closed, chosen in present_families],
         scheme_and_options,
         known,
     )
@@ -141,8 +146,8 @@ def _smooth_array(
             list(_smooth_array(parts, scheme_and_options, labels=[f"{label(i)} part {k}" for k in range(len(parts))]))
         )
     for i in np.flatnonzero(live & (kinds == "LinearRing")):
-        ring = _smooth_families([(np.array([shapely.Polygon(geoms[i])]), True, [label(i)])], scheme_and_options)[0][0]
-        out[i] = shapely.get_exterior_ring(ring)
+        ring = _smooth_families([(np.array([shapely.Polygon(geoms[i])]), True, _named(label, [i]))], scheme_and_options)
+        out[i] = shapely.get_exterior_ring(ring[0][0])
     return out
 
 
@@ -151,20 +156,9 @@ def _sorted(geoms: NDArray[Any], labels: Any) -> tuple[NDArray[Any], NDArray[np.
     and polygons among them (each family with its curves' closedness and the geometries' places);
     geometries with z coordinates are refused."""
     shapely = _shapely()
-    present = np.array([g is not None for g in geoms], dtype=bool)
+    present = ~shapely.is_missing(geoms.astype(object))
     kinds = np.full(len(geoms), "", dtype=object)
-    kinds[present] = shapely.get_type_id(geoms[present].astype(object))
-    names = {
-        0: "Point",
-        1: "LineString",
-        2: "LinearRing",
-        3: "Polygon",
-        4: "MultiPoint",
-        5: "MultiLineString",
-        6: "MultiPolygon",
-        7: "GeometryCollection",
-    }
-    kinds[present] = [names[int(k)] for k in kinds[present]]
+    kinds[present] = _KINDS[shapely.get_type_id(geoms[present].astype(object))]
     live = present.copy()
     live[present] = ~shapely.is_empty(geoms[present].astype(object))
     label = (lambda i: repr(labels[i])) if labels is not None else str
@@ -186,15 +180,25 @@ def _graph_input(geoms: NDArray[Any], labels: Any = None) -> tuple[Any, list[boo
     """The lines and rings of ``geoms`` as ``_smooth_array`` gives them to the border graph, and
     which are closed."""
     _, _, label, present_families = _sorted(geoms, labels)
-    parts = [_Family(geoms[chosen], closed, [label(i) for i in chosen]) for _, closed, chosen in present_families]
-    curves = parts[0].curves if len(parts) == 1 else [c for f in parts for c in f.curves]
-    return curves, [f.closed for f in parts for _ in f.curves]
+    parts = [_Family(geoms[chosen], closed, _named(label, chosen)) for _, closed, chosen in present_families]
+    return _joined(parts)
+
+
+def _named(label: Any, chosen: Any) -> Any:
+    """How errors name a family's geometry ``k``: as ``label`` names geometry ``chosen[k]``."""
+    return lambda k: label(chosen[k])
+
+
+def _joined(parts: list[_Family]) -> tuple[Any, NDArray[np.bool_]]:
+    """The curves of every family as one collection, and which are closed."""
+    curves = Ragged.joined([f.curves for f in parts])
+    return curves, np.concatenate([np.full(len(f.curves), f.closed) for f in parts] or [np.zeros(0, dtype=bool)])
 
 
 class _Family:
     """The curves of one family of geometries (lines, or polygons) as ragged arrays."""
 
-    def __init__(self, geoms: NDArray[Any], closed: bool, labels: list[str]):
+    def __init__(self, geoms: NDArray[Any], closed: bool, name: Any):
         shapely = _shapely()
         self.closed = closed
         self.kind, coords, self.offsets = shapely.to_ragged_array(geoms)
@@ -207,7 +211,7 @@ class _Family:
             curve_offsets = curve_offsets - np.arange(len(curve_offsets))
         self.curves = Ragged(coords, curve_offsets)
         self.owners = _owners(self.offsets)
-        self.labels = [f"geometry {labels[g]}" for g in self.owners.tolist()]
+        self.name = name
 
     def rebuilt(self, smoothed: Sequence[NDArray[np.float64]]) -> NDArray[Any]:
         shapely = _shapely()
@@ -232,17 +236,34 @@ def _smooth_families(
     family rebuilt with its parts' structure. The rings of one geometry make a group (they may not
     cross one another); the groups of lines and of polygons are apart."""
     chosen, opts = scheme_and_options
-    parts = [_Family(geoms, closed, labels) for geoms, closed, labels in families]
-    curves = parts[0].curves if len(parts) == 1 else [c for f in parts for c in f.curves]
-    closed = [f.closed for f in parts for _ in f.curves]
-    labels: list[str | None] = [label for f in parts for label in f.labels]
-    groups = [int(g) + k * (1 << 40) for k, f in enumerate(parts) for g in f.owners]
+    parts = [_Family(geoms, closed, name) for geoms, closed, name in families]
+    curves, closed = _joined(parts)
+    groups = np.concatenate([f.owners + k * (1 << 40) for k, f in enumerate(parts)])
+    labels = _CurveNames(parts)
     smoothed = smooth_collection(chosen, curves, closed, opts, labels=labels, groups=groups, shared=True, known=known)
     out, start = [], 0
     for f in parts:
         out.append(f.rebuilt(smoothed[start : start + len(f.curves)]))
         start += len(f.curves)
     return out
+
+
+class _CurveNames(Sequence[str]):
+    """Each curve's name in errors and reports (``geometry 'a'``), made when asked for: its
+    geometry's, as its family names it."""
+
+    def __init__(self, parts: list[_Family]):
+        self._parts = parts
+        self._starts = np.cumsum([0] + [len(f.curves) for f in parts])
+
+    def __len__(self) -> int:
+        return int(self._starts[-1])
+
+    def __getitem__(self, k: int) -> str:  # type: ignore[override]
+        k = range(len(self))[k]
+        p = int(np.searchsorted(self._starts, k, side="right")) - 1
+        family = self._parts[p]
+        return f"geometry {family.name(int(family.owners[k - self._starts[p]]))}"
 
 
 def _owners(offsets: tuple[Any, ...]) -> NDArray[np.int64]:
