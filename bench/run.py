@@ -578,8 +578,17 @@ def coverage_rows(smoke, workdir, repeats):
         read = median_time(lambda: gpd.read_parquet(source), repeats)[0]
         write = median_time(lambda: smoothed.to_parquet(copy), repeats)[0]
         same = median_time(lambda: gpd.read_parquet(source).to_parquet(copy), repeats)[0]
-        out.append({"label": label, "vertices": vertices, "output": output, "read": read, "write": write,
-                    "same": same, "rows": rows})
+        out.append(
+            {
+                "label": label,
+                "vertices": vertices,
+                "output": output,
+                "read": read,
+                "write": write,
+                "same": same,
+                "rows": rows,
+            }
+        )
     return out
 
 
@@ -895,7 +904,8 @@ def report(rows, memory, scaling, maps=None, arcs=None, cluster=None, hatch=None
                 "",
                 f"{data['label']}: {data['vertices']:,} vertices in, {data['output']:,} out.",
                 "",
-                "| run | median | against geopandas (read input + write output) | against geopandas (read + write input) |",
+                "| run | median | against geopandas (read input + write output) "
+                "| against geopandas (read + write input) |",
                 "|---|---|---|---|",
                 f"| geopandas read input + write output | {baseline:.2f} s ({data['read']:.2f} + {data['write']:.2f}) "
                 f"| 1.0× | {baseline / data['same']:.1f}× |",

@@ -115,7 +115,16 @@ def smooth(
 _LINES = ("LineString", "MultiLineString")
 #: Each shapely type id's name.
 _KINDS = np.array(
-    ["Point", "LineString", "LinearRing", "Polygon", "MultiPoint", "MultiLineString", "MultiPolygon", "GeometryCollection"],
+    [
+        "Point",
+        "LineString",
+        "LinearRing",
+        "Polygon",
+        "MultiPoint",
+        "MultiLineString",
+        "MultiPolygon",
+        "GeometryCollection",
+    ],
     dtype=object,
 )
 _POLYGONS = ("Polygon", "MultiPolygon")
