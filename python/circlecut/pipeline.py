@@ -56,7 +56,7 @@ def smooth_arrays(
     labels: Sequence[str | None] | None = None,
     single: bool = False,
     progress: Progress | None = None,
-    groups: Sequence[int] | None = None,
+    groups: Sequence[int] | NDArray[np.int64] | None = None,
     corners: Sequence[Sequence[int] | None] | None = None,
     on_invalid: str = "keep",
     report: Report | None = None,

@@ -185,7 +185,7 @@ def _sorted(geoms: NDArray[Any], labels: Any) -> tuple[NDArray[Any], NDArray[np.
     return kinds, live, label, present_families
 
 
-def _graph_input(geoms: NDArray[Any], labels: Any = None) -> tuple[Any, list[bool]]:
+def _graph_input(geoms: NDArray[Any], labels: Any = None) -> tuple[Any, NDArray[np.bool_]]:
     """The lines and rings of ``geoms`` as ``_smooth_array`` gives them to the border graph, and
     which are closed."""
     _, _, label, present_families = _sorted(geoms, labels)
