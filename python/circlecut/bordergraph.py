@@ -152,8 +152,12 @@ def segments(curves: Ragged, closed: NDArray[np.bool_]) -> Points:
     after[cuts[1:][lengths > 0] - 1] = cuts[:-1][lengths > 0]  # a curve's last point goes on to its first
     keep = np.ones(len(coords), dtype=bool)
     keep[cuts[1:][(lengths > 0) & ~closed] - 1] = False  # an open curve's last point starts nothing
-    pairs = np.hstack([coords, coords[after % len(coords)]])[keep]
-    return np.ascontiguousarray(pairs[(pairs[:, :2] != pairs[:, 2:]).any(axis=1)])
+    start, end = coords[keep], coords[after[keep] % len(coords)]
+    # Column by column: a reduction along rows of two is many times slower in numpy.
+    moving = (start[:, 0] != end[:, 0]) | (start[:, 1] != end[:, 1])
+    pairs = np.empty((int(moving.sum()), 4))
+    pairs[:, :2], pairs[:, 2:] = start[moving], end[moving]
+    return pairs
 
 
 def corner_positions(

@@ -670,10 +670,31 @@ def _run(args: argparse.Namespace) -> None:
         print(write_findings(args.output))
 
 
+#: What the command asks of glibc's allocator (``mallopt``): blocks of up to 32 MiB (its largest
+#: threshold) from the heap instead of fresh mappings, and freed memory kept, up to 1 GiB at the top
+#: of the heap. A dataset run makes and drops many large arrays; each fresh mapping faults every
+#: page in again, which on a virtual machine cost 10-20% of a coverage's run (measured with
+#: ``bench/run.py`` (h)). The memory is the process's until it exits, as it is with the peak.
+_MALLOPT = {-3: 32 << 20, -1: 1 << 30, -2: 64 << 20}  # M_MMAP_THRESHOLD, M_TRIM_THRESHOLD, M_TOP_PAD
+
+
+def _keep_freed_memory() -> None:
+    """``_MALLOPT`` where the C library is glibc; elsewhere nothing."""
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    with contextlib.suppress(OSError, AttributeError):
+        mallopt = ctypes.CDLL(None).mallopt
+        for option, value in _MALLOPT.items():
+            mallopt(option, value)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """The command; returns its exit status (0 done, 1 internal error, 2 bad input, 130 interrupted)."""
     global _EXIT_AT_ONCE
     _EXIT_AT_ONCE = argv is None
+    _keep_freed_memory()
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _warning_line

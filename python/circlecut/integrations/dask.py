@@ -454,7 +454,7 @@ def _footprint(segments: np.ndarray) -> tuple[int, np.ndarray, np.ndarray] | Non
     """The cells the partition's segments cover, at the level where its box is about ``GRID`` cells
     across: the level, the first cell, and a table of sums (the covered cells in any rectangle are four
     lookups). None for a partition without a finite segment."""
-    segments = segments[np.isfinite(segments).all(axis=1)]
+    segments = _finite(segments)
     if not len(segments):
         return None
     span = float(np.max(segments.max(axis=0) - segments.min(axis=0)))
@@ -463,9 +463,12 @@ def _footprint(segments: np.ndarray) -> tuple[int, np.ndarray, np.ndarray] | Non
     first = cells[:, :2].min(axis=0)
     x0, y0, x1, y1 = (cells - np.tile(first, 2)).astype(np.int64).T
     width, height = int(x1.max()) + 1, int(y1.max()) + 1
-    marks = np.zeros((height + 1, width + 1), dtype=np.int64)
+    # Each box's four corners marked +1/-1 (counted in one pass: np.add.at is slow), summed up.
+    size = (height + 1) * (width + 1)
+    marks = np.zeros(size, dtype=np.int64)
     for dx, dy, sign in ((x0, y0, 1), (x1 + 1, y0, -1), (x0, y1 + 1, -1), (x1 + 1, y1 + 1, 1)):
-        np.add.at(marks, (dy, dx), sign)
+        marks += sign * np.bincount(dy * (width + 1) + dx, minlength=size)
+    marks = marks.reshape(height + 1, width + 1)
     covered = (marks.cumsum(axis=0).cumsum(axis=1)[:height, :width] > 0).astype(np.int64)
     table = np.zeros((height + 1, width + 1), dtype=np.int64)
     table[1:, 1:] = covered.cumsum(axis=0).cumsum(axis=1)
@@ -479,29 +482,39 @@ def _near(curves: tuple[Any, ...], footprints: list[Any], number: int) -> tuple[
     from ..ragged import Ragged
 
     coords, offsets, closed = curves
-    segments = bordergraph.segments(Ragged(coords, offsets), closed)
-    segments = segments[np.isfinite(segments).all(axis=1)]
+    segments = _finite(bordergraph.segments(Ragged(coords, offsets), closed))
     low = np.minimum(segments[:, :2], segments[:, 2:])
     high = np.maximum(segments[:, :2], segments[:, 2:])
-    cells_at: dict[int, np.ndarray] = {}  # partitions of one size share a level: scaled once
+    box = (low.min(axis=0), high.max(axis=0)) if len(segments) else None
     out = []
     for p, footprint in enumerate(footprints):
-        if p == number or footprint is None or not len(segments):
+        if p == number or footprint is None or box is None:
             out.append(np.zeros((0, 4)))
             continue
         level, first, table = footprint
         height, width = table.shape[0] - 1, table.shape[1] - 1
-        # The boxes that reach the footprint's box at all, then the cells they cover.
+        # The boxes that reach the footprint's box at all, then the cells they cover; a partition
+        # whose box misses it (most of them, in a large map) is passed over without a look at its
+        # segments.
         scale = np.ldexp(1.0, level)
-        reach = ((high >= first * scale) & (low < (first + [width, height]) * scale)).all(axis=1)
-        if level not in cells_at:
-            cells_at[level] = _cells(segments, level)
-        cells = cells_at[level][reach] - np.tile(first, 2)
+        start, stop = first * scale, (first + [width, height]) * scale
+        if (box[1] < start).any() or (box[0] >= stop).any():
+            out.append(np.zeros((0, 4)))
+            continue
+        reach = (high[:, 0] >= start[0]) & (high[:, 1] >= start[1]) & (low[:, 0] < stop[0]) & (low[:, 1] < stop[1])
+        cells = _cells(segments[reach], level) - np.tile(first, 2)
         x0, y0 = (np.clip(cells[:, k], 0, n - 1).astype(np.int64) for k, n in ((0, width), (1, height)))
         x1, y1 = (np.clip(cells[:, k], 0, n - 1).astype(np.int64) for k, n in ((2, width), (3, height)))
         hits = table[y1 + 1, x1 + 1] - table[y0, x1 + 1] - table[y1 + 1, x0] + table[y0, x0]
         out.append(np.ascontiguousarray(segments[reach][hits > 0]))
     return tuple(out)
+
+
+def _finite(segments: np.ndarray) -> np.ndarray:
+    """The segments whose four numbers are finite (all of them, without a copy, as usual)."""
+    if np.isfinite(segments).all():
+        return segments
+    return segments[np.isfinite(segments).all(axis=1)]
 
 
 def _any(flags: list[bool]) -> bool:
@@ -521,8 +534,12 @@ def _summary(curves: tuple[Any, ...], near: list[np.ndarray], buckets: int, numb
     found = bordergraph.summary(ragged, closed, nearby, True)
     if found is None:  # a point that is not finite: the partition's smoothing names it
         found = (np.zeros((0, 2)), np.zeros(0, dtype=bool), np.zeros((0, 4)), np.zeros(0, dtype=np.int64))
+    # Split by bucket in one stable sort (a mask per bucket would pass over every vertex each time).
     bucket = _bucket(found[0], buckets)
-    pieces = tuple(tuple(np.ascontiguousarray(a[bucket == b]) for a in found) for b in range(buckets))
+    order = np.argsort(bucket, kind="stable")
+    cuts = np.searchsorted(bucket[order], np.arange(1, buckets))
+    parts = [np.split(a[order], cuts) for a in found]
+    pieces = tuple(tuple(np.ascontiguousarray(part[b]) for part in parts) for b in range(buckets))
     return (*pieces, bordergraph.shares_a_vertex(ragged, nearby))
 
 
