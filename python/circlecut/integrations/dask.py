@@ -465,10 +465,10 @@ def _footprint(segments: np.ndarray) -> tuple[int, np.ndarray, np.ndarray] | Non
     width, height = int(x1.max()) + 1, int(y1.max()) + 1
     # Each box's four corners marked +1/-1 (counted in one pass: np.add.at is slow), summed up.
     size = (height + 1) * (width + 1)
-    marks = np.zeros(size, dtype=np.int64)
+    counts = np.zeros(size, dtype=np.int64)
     for dx, dy, sign in ((x0, y0, 1), (x1 + 1, y0, -1), (x0, y1 + 1, -1), (x1 + 1, y1 + 1, 1)):
-        marks += sign * np.bincount(dy * (width + 1) + dx, minlength=size)
-    marks = marks.reshape(height + 1, width + 1)
+        counts += sign * np.bincount(dy * (width + 1) + dx, minlength=size)
+    marks = counts.reshape(height + 1, width + 1)
     covered = (marks.cumsum(axis=0).cumsum(axis=1)[:height, :width] > 0).astype(np.int64)
     table = np.zeros((height + 1, width + 1), dtype=np.int64)
     table[1:, 1:] = covered.cumsum(axis=0).cumsum(axis=1)
@@ -514,7 +514,8 @@ def _finite(segments: np.ndarray) -> np.ndarray:
     """The segments whose four numbers are finite (all of them, without a copy, as usual)."""
     if np.isfinite(segments).all():
         return segments
-    return segments[np.isfinite(segments).all(axis=1)]
+    kept: np.ndarray = segments[np.isfinite(segments).all(axis=1)]
+    return kept
 
 
 def _any(flags: list[bool]) -> bool:
