@@ -8,7 +8,7 @@ export VIRTUAL_ENV := $(abspath $(VENV))
 DEMO_TOOLS := "maturin>=1.5,<2" "numpy>=1.24" "matplotlib>=3.7"
 # What the tests and the linters need beside it, pinned where their output is checked (formatting, types).
 DEV_TOOLS := "pytest>=7" "pytest-xdist>=3" "hypothesis>=6.80" "shapely>=2" "geopandas>=0.14" "svgelements>=1.9" "ezdxf>=1.1" \
-	"pygcode>=0.2" "fonttools>=4.50" "pyarrow>=14" "pyogrio>=0.7" "dask[dataframe,distributed]>=2024.1" "dask-geopandas>=0.4" \
+	"pygcode>=0.2" "fonttools>=4.50" "pyarrow>=14" "pyogrio>=0.7" "dask[dataframe,distributed]>=2024.1" "dask-geopandas>=0.4" "orjson>=3.9" \
 	"ruff==0.17.7" "mypy==2.4.1" "build>=1.2" "twine>=5" "sphinx==9.0.4" "numpydoc==1.11.0"
 # What the extension is built from: it is rebuilt only when one of these changes.
 NATIVE_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock pyproject.toml

@@ -526,3 +526,58 @@ def test_geojson_is_written_in_pieces_that_join_to_the_whole_document(monkeypatc
     assert len(pieces) > 4 and "".join(pieces) == json.dumps(document.result(), separators=(",", ":")) + "\n"
     back = json.loads("".join(pieces))
     assert back["bbox"] == [0, 0, 4, 1] and back["name"] == "five" and len(back["features"]) == 5
+
+
+def test_geojson_and_topojson_come_out_the_same_with_orjson_or_the_standard_library(monkeypatch):
+    # world-atlas 1:110m countries, as a TopoJSON topology and as GeoJSON, smoothed and written with
+    # orjson (the json extra) and again with the standard library alone: the same numbers.
+    import realdata
+    from circlecut.formats import files
+
+    assert files.fast_json() is not None, "the tests run with the json extra"
+    topology = json.dumps(realdata.topology("110m"))
+    geojson = json.dumps(realdata.countries("110m"))
+
+    def written() -> list[str]:
+        out = []
+        for text, fmt in ((topology, "topojson"), (geojson, "geojson")):
+            document = formats.read(text, fmt)
+            smooth_curves(document.curves, "lian4", 2, shared=True)
+            out.append(formats.convert(document, fmt))
+        return out
+
+    fast = written()
+    monkeypatch.setattr(files, "fast_json", lambda: None)
+    plain = written()
+    for a, b in zip(fast, plain):
+        assert a.endswith("\n") and json.loads(a) == json.loads(b)
+    assert len(json.loads(fast[1])["features"]) == len(json.loads(geojson)["features"])
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        '{"a": [1, 2.5, -0.0, 1e-7, 123456789012345678901234567890]}',  # a whole number past 64 bits
+        '{"a": [-9223372036854775809, 18446744073709551615, 0.12345678901234567890123]}',  # just past them
+        '{"a": NaN}',
+        '{"a": "\\ud800"}',  # a lone surrogate
+        "[" * 5000 + "]" * 5000,
+        '{"a": 1,}',
+        '{"a": 1e400}',
+        "[1, 2",
+    ],
+    ids=["big-number", "edge-numbers", "nan", "surrogate", "deep", "trailing-comma", "overflow", "cut-off"],
+)
+def test_json_is_read_with_orjson_as_the_standard_library_reads_it(monkeypatch, text):
+    from circlecut.errors import FormatError
+    from circlecut.formats import files
+
+    def outcome():
+        try:
+            return ("value", files.parse_json(text, "GeoJSON"))
+        except FormatError as exc:
+            return ("error", str(exc))
+
+    fast = outcome()
+    monkeypatch.setattr(files, "fast_json", lambda: None)
+    assert fast == outcome()

@@ -7,6 +7,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
 import shutil
 import signal
 import stat
@@ -14,6 +15,8 @@ import sys
 import tempfile
 from collections.abc import Callable, Iterable
 from typing import Any
+
+import numpy as np
 
 from ..errors import FormatError, InputError
 
@@ -24,9 +27,58 @@ TEMP_PREFIX = ".circlecut-"
 TEMP_SUFFIX = ".tmp"
 
 
+def fast_json() -> Any:
+    """orjson when it is installed (the ``json`` extra), else None: GeoJSON and TopoJSON are read and
+    written with it several times faster than with the standard library (docs/datasets.md), and
+    coordinates go out of their arrays without a list of Python floats."""
+    try:
+        import orjson
+    except ImportError:
+        return None
+    return orjson
+
+
+def dump_json(value: Any, default: Callable[[Any], Any] | None = None, fast: bool = True) -> str:
+    """``value`` as compact JSON text, float64 arrays included; ``default`` makes what JSON lacks. With
+    orjson (``fast_json``, unless ``fast`` is False) the arrays are written as they are; else by the
+    standard library, as lists, refusing NaN and infinities (a ``ValueError``). orjson writes those
+    as ``null``: it is given only documents read from JSON text, and arrays checked finite."""
+    orjson = fast_json() if fast else None
+    if orjson is not None:
+        try:
+            return str(orjson.dumps(value, default=default, option=orjson.OPT_SERIALIZE_NUMPY), "utf-8")
+        except orjson.JSONEncodeError:
+            pass  # what orjson cannot write (a whole number of more than 64 bits): the standard library
+
+    def plain(item: Any) -> Any:
+        if isinstance(item, np.ndarray):
+            return item.tolist()
+        if default is None:
+            raise TypeError(f"{type(item).__name__} is not JSON")
+        made = default(item)
+        return made.tolist() if isinstance(made, np.ndarray) else made
+
+    return json.dumps(value, default=plain, separators=(",", ":"), allow_nan=False)
+
+
+#: 19 digits in a row, in text or in bytes.
+_LONG_DIGITS: dict[type, Any] = {str: re.compile(r"[0-9]{19}"), bytes: re.compile(rb"[0-9]{19}")}
+_LONG_DIGITS[bytearray] = _LONG_DIGITS[bytes]
+
+
 def parse_json(text: str | bytes, what: str) -> Any:
     """JSON text as Python objects; malformed, too deeply nested or oversized numbers are a
-    ``FormatError`` naming ``what`` and the place."""
+    ``FormatError`` naming ``what`` and the place. orjson (``fast_json``) reads it when installed;
+    what it refuses (NaN, a whole number of more than 64 bits, a lone surrogate, a fault) is read
+    again by the standard library, which answers as it would alone."""
+    orjson = fast_json()
+    # orjson reads a whole number beyond 64 bits as a float: text with 19 digits in a row is left to
+    # the standard library (a linear scan, rarely true of coordinates, which have at most 17).
+    if orjson is not None and _LONG_DIGITS[type(text)].search(text) is None:
+        try:
+            return orjson.loads(text)
+        except orjson.JSONDecodeError:
+            pass
 
     def constant(name: str) -> Any:
         raise FormatError(f"{what}: {name} is not a number circlecut accepts")

@@ -1,4 +1,5 @@
-"""GeoJSON (RFC 7946) in and out, with the standard library's json only.
+"""GeoJSON (RFC 7946) in and out, with orjson when it is installed (the ``json`` extra), else the
+standard library's json (``files.parse_json``, ``files.dump_json``).
 
 LineString and MultiLineString are open curves; the rings of Polygon and MultiPolygon (holes too) are
 closed ones: their repeated closing position is dropped when read and restored when written, so
@@ -23,7 +24,7 @@ import numpy as np
 
 from ..document import Curve, Document
 from ..errors import FormatError
-from .files import parse_json
+from .files import dump_json, parse_json
 
 _CURVES = {"LineString": (1, False), "MultiLineString": (2, False), "Polygon": (2, True), "MultiPolygon": (3, True)}
 _PASSED = ("Point", "MultiPoint")
@@ -54,19 +55,25 @@ class GeoDocument(Document):
         if owned:
             data = parse_json(data, "GeoJSON")
         curves: list[Curve] = []
+        # Read from text, the document holds only what JSON holds: orjson may write it.
+        self._from_text = owned
         try:
             self._skeleton = _document(data, curves, owned)
         except RecursionError:
             raise FormatError("GeoJSON: nested too deeply to read") from None
         super().__init__(curves)
 
-    def _positions(self, index: int) -> list[list[float]]:
+    def _position_array(self, index: int) -> np.ndarray:
+        """A curve's positions as written: a closed one's first again at its end."""
         curve = self.curves[index]
-        points = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
+        points = np.ascontiguousarray(curve.points, dtype=np.float64).reshape(-1, 2)
         if not np.isfinite(points).all():
             raise FormatError(f"{curve.where}: a point is not finite, and GeoJSON has no number for it")
-        positions = points.tolist()
-        return positions + positions[:1] if curve.closed else positions
+        return np.vstack([points, points[:1]]) if curve.closed and len(points) else points
+
+    def _positions(self, index: int) -> list[list[float]]:
+        positions: list[list[float]] = self._position_array(index).tolist()
+        return positions
 
     def result(self) -> Any:
         """The document as Python objects, the curves' current points in place."""
@@ -77,15 +84,15 @@ class GeoDocument(Document):
 
     def chunks(self) -> Iterator[str]:
         """The text in pieces of ``FEATURES_PER_CHUNK`` features (a FeatureCollection), so that Ctrl-C
-        is answered while a large map is written; the pieces join to ``json.dumps`` of the whole."""
+        is answered while a large map is written; the pieces join to the text of the whole."""
 
         def fill(value: Any) -> Any:
             if isinstance(value, _CurvePlace):
-                return self._positions(value.index)
+                return self._position_array(value.index)
             raise TypeError(f"{type(value).__name__} is not JSON")
 
         def dump(value: Any) -> str:
-            return json.dumps(value, default=fill, separators=(",", ":"), allow_nan=False)
+            return dump_json(value, fill, fast=self._from_text)
 
         skeleton = self._skeleton
         features = skeleton.get("features") if isinstance(skeleton, dict) else None
@@ -93,7 +100,7 @@ class GeoDocument(Document):
             yield dump(skeleton) + "\n"
             return
         for k, (key, value) in enumerate(skeleton.items()):
-            yield ("," if k else "{") + json.dumps(key) + ":"
+            yield ("," if k else "{") + dump_json(key) + ":"
             if key != "features":
                 yield dump(value)
                 continue
@@ -219,13 +226,13 @@ def write_curves(curves: list[Curve]) -> str:
     """A FeatureCollection of the curves: closed ones as Polygons, open ones as LineStrings."""
     features = []
     for curve in curves:
-        points = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2).tolist()
+        points = np.ascontiguousarray(curve.points, dtype=np.float64).reshape(-1, 2)
+        if not np.isfinite(points).all():
+            raise FormatError(f"{curve.where}: a point is not finite, and GeoJSON has no number for it")
         geometry = (
-            {"type": "Polygon", "coordinates": [points + points[:1]]}
+            {"type": "Polygon", "coordinates": [np.vstack([points, points[:1]])]}
             if curve.closed
             else {"type": "LineString", "coordinates": points}
         )
         features.append({"type": "Feature", "properties": {}, "geometry": geometry})
-    return (
-        json.dumps({"type": "FeatureCollection", "features": features}, separators=(",", ":"), allow_nan=False) + "\n"
-    )
+    return dump_json({"type": "FeatureCollection", "features": features}) + "\n"

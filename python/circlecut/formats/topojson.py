@@ -27,7 +27,7 @@ import numpy as np
 
 from ..document import Curve, Document
 from ..errors import FormatError
-from .files import parse_json
+from .files import dump_json, parse_json
 
 _RINGS = {"LineString": 0, "MultiLineString": 1, "Polygon": 1, "MultiPolygon": 2}
 _POLYGONAL = ("Polygon", "MultiPolygon")
@@ -46,6 +46,8 @@ class TopoDocument(Document):
         if not isinstance(data, dict) or data.get("type") != "Topology":
             raise FormatError('TopoJSON: the document must be an object of type "Topology"')
         self._data = data if owned else copy.deepcopy(data)
+        # Read from text, the document holds only what JSON holds: orjson may write it.
+        self._from_text = owned
         self._topology = topology
         self._arcs = _decode_arcs(self._data)
         objects = self._data.get("objects")
@@ -163,11 +165,11 @@ class TopoDocument(Document):
         for points in arcs:
             if not np.isfinite(points).all():
                 raise FormatError("TopoJSON: a point is not finite, and JSON has no number for it")
-        data["arcs"] = [a.tolist() for a in arcs]
+        data["arcs"] = [np.ascontiguousarray(a, dtype=np.float64) for a in arcs]
         data["objects"] = objects
         if self._data.get("transform"):
             _decode_points(objects, self._data["transform"])
-        return json.dumps(data, separators=(",", ":"), allow_nan=False) + "\n"
+        return dump_json(data, fast=self._from_text) + "\n"
 
     def _arcs_per_ring(self) -> tuple[list[np.ndarray], Any]:
         """Every ring and line its own new arc (topology=False)."""
@@ -234,10 +236,7 @@ class TopoDocument(Document):
                 feature["id"] = geometry["id"]
             feature["geometry"] = convert(geometry)
             features.append(feature)
-        return (
-            json.dumps({"type": "FeatureCollection", "features": features}, separators=(",", ":"), allow_nan=False)
-            + "\n"
-        )
+        return dump_json({"type": "FeatureCollection", "features": features}, fast=self._from_text) + "\n"
 
 
 def _object_geometries(objects: dict[str, Any]) -> list[dict[str, Any]]:
@@ -373,11 +372,13 @@ def write_curves(curves: list[Curve]) -> str:
     arcs, geometries = [], []
     for i, curve in enumerate(curves):
         points = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
-        arcs.append((np.vstack([points, points[:1]]) if curve.closed else points).tolist())
+        if not np.isfinite(points).all():
+            raise FormatError(f"{curve.where}: a point is not finite, and JSON has no number for it")
+        arcs.append(np.ascontiguousarray(np.vstack([points, points[:1]]) if curve.closed else points))
         geometries.append({"type": "Polygon", "arcs": [[i]]} if curve.closed else {"type": "LineString", "arcs": [i]})
     topology = {
         "type": "Topology",
         "objects": {"curves": {"type": "GeometryCollection", "geometries": geometries}},
         "arcs": arcs,
     }
-    return json.dumps(topology, separators=(",", ":"), allow_nan=False) + "\n"
+    return dump_json(topology) + "\n"
