@@ -124,6 +124,10 @@ def test_single_geometries_and_text_and_collections():
         ),
         ({"type": "LineString", "coordinates": [[0, 0, 1], [1, 1, 1]]}, "position 0 has 3 coordinates"),
         ({"type": "LineString", "coordinates": [[0, 0], ["a", 1]]}, "position 1 must be an array of numbers"),
+        ({"type": "LineString", "coordinates": [[0, 0], [1, 1], [True, 1]]}, "position 2 must be an array of numbers"),
+        ({"type": "LineString", "coordinates": [[0, 0], [1, None]]}, "position 1 must be an array of numbers"),
+        ({"type": "LineString", "coordinates": [[0, 0], 5]}, "position 1 must be an array of numbers"),
+        ({"type": "LineString", "coordinates": [[0, 0], [1]]}, "position 1 has 1 coordinates"),
         ({"type": "LineString", "coordinates": [[0, 0]]}, "a line needs at least 2 positions"),
         (
             {

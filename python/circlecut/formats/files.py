@@ -61,8 +61,10 @@ def dump_json(value: Any, default: Callable[[Any], Any] | None = None, fast: boo
     return json.dumps(value, default=plain, separators=(",", ":"), allow_nan=False)
 
 
-#: 19 digits in a row, in text or in bytes.
-_LONG_DIGITS: dict[type, Any] = {str: re.compile(r"[0-9]{19}"), bytes: re.compile(rb"[0-9]{19}")}
+#: A whole number of 19 digits or more (not the digits after a decimal point: 0.00012345678901234567
+#: is a float), in text or in bytes; a string of such digits matches too, and is only read slower.
+_WHOLE = r"(?<![.0-9])[0-9]{19,}(?![.eE0-9])"
+_LONG_DIGITS: dict[type, Any] = {str: re.compile(_WHOLE), bytes: re.compile(_WHOLE.encode())}
 _LONG_DIGITS[bytearray] = _LONG_DIGITS[bytes]
 
 
@@ -72,8 +74,8 @@ def parse_json(text: str | bytes, what: str) -> Any:
     what it refuses (NaN, a whole number of more than 64 bits, a lone surrogate, a fault) is read
     again by the standard library, which answers as it would alone."""
     orjson = fast_json()
-    # orjson reads a whole number beyond 64 bits as a float: text with 19 digits in a row is left to
-    # the standard library (a linear scan, rarely true of coordinates, which have at most 17).
+    # orjson reads a whole number beyond 64 bits as a float: text with a whole number of 19 digits
+    # or more is left to the standard library (one linear scan).
     if orjson is not None and _LONG_DIGITS[type(text)].search(text) is None:
         try:
             return orjson.loads(text)
