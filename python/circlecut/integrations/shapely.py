@@ -113,6 +113,7 @@ def smooth(
 
 
 _LINES = ("LineString", "MultiLineString")
+_POLYGONS = ("Polygon", "MultiPolygon")
 #: Each shapely type id's name.
 _KINDS = np.array(
     [
@@ -127,7 +128,6 @@ _KINDS = np.array(
     ],
     dtype=object,
 )
-_POLYGONS = ("Polygon", "MultiPolygon")
 
 
 def _smooth_array(
