@@ -5,6 +5,7 @@ existing file untouched."""
 from __future__ import annotations
 
 import contextlib
+import itertools
 import json
 import os
 import re
@@ -98,6 +99,21 @@ def parse_json(text: str | bytes, what: str) -> Any:
             limit = sys.get_int_max_str_digits()
             raise FormatError(f"{what}: a whole number has more than {limit} digits") from None
         raise FormatError(f"{what}: {exc}"[:200]) from None
+
+
+#: What JSON text makes of a number.
+_NUMBER_TYPES = {int, float}
+
+
+def plain_positions(positions: list[Any]) -> bool:
+    """Whether every position (GeoJSON's, TopoJSON's) is a list of two plain numbers, told by passes
+    at C speed: a test of each coordinate in Python took half of reading a large map, and is left
+    to name the fault where this says no."""
+    return (
+        set(map(type, positions)) <= {list}
+        and set(map(len, positions)) <= {2}
+        and set(map(type, itertools.chain.from_iterable(positions))) <= _NUMBER_TYPES
+    )
 
 
 #: Bytes read per piece: the progress line moves, and Ctrl-C is answered, between pieces.

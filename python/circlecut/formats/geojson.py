@@ -15,7 +15,6 @@ the document.
 from __future__ import annotations
 
 import copy
-import itertools
 import json
 import numbers
 from collections.abc import Iterator
@@ -25,7 +24,7 @@ import numpy as np
 
 from ..document import Curve, Document
 from ..errors import FormatError
-from .files import dump_json, parse_json
+from .files import dump_json, parse_json, plain_positions
 
 _CURVES = {"LineString": (1, False), "MultiLineString": (2, False), "Polygon": (2, True), "MultiPolygon": (3, True)}
 _PASSED = ("Point", "MultiPoint")
@@ -196,22 +195,8 @@ def _next_group(curves: list[Curve]) -> int:
     return 0 if last is None else last + 1
 
 
-#: What JSON text makes of a number.
-_NUMBER_TYPES = {int, float}
-
-
-def _plain_positions(positions: list[Any]) -> bool:
-    """Whether every position is a list of two plain numbers, told by passes at C speed (a test of
-    each coordinate in Python took half of reading a large map)."""
-    return (
-        set(map(type, positions)) <= {list}
-        and set(map(len, positions)) <= {2}
-        and set(map(type, itertools.chain.from_iterable(positions))) <= _NUMBER_TYPES
-    )
-
-
 def _curve(positions: list[Any], closed: bool, where: str, curves: list[Curve], group: int) -> _CurvePlace:
-    for i, p in enumerate(() if _plain_positions(positions) else positions):
+    for i, p in enumerate(() if plain_positions(positions) else positions):
         if not (isinstance(p, list) and all(isinstance(c, numbers.Real) and not isinstance(c, bool) for c in p)):
             raise FormatError(f"{where}: position {i} must be an array of numbers, got {json.dumps(p)[:40]}")
         if len(p) != 2:

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..document import Curve, Document
 from ..errors import FormatError
-from .files import dump_json, parse_json
+from .files import dump_json, parse_json, plain_positions
 
 _RINGS = {"LineString": 0, "MultiLineString": 1, "Polygon": 1, "MultiPolygon": 2}
 _POLYGONAL = ("Polygon", "MultiPolygon")
@@ -316,7 +316,7 @@ def _decode_arcs(data: dict[str, Any]) -> list[np.ndarray]:
     for i, arc in enumerate(arcs):
         if not isinstance(arc, list) or len(arc) < 2:
             raise FormatError(f"TopoJSON: arc {i} must be an array of at least 2 positions")
-        for k, p in enumerate(arc):
+        for k, p in enumerate(() if plain_positions(arc) else arc):
             if not (isinstance(p, list) and all(isinstance(c, numbers.Real) and not isinstance(c, bool) for c in p)):
                 raise FormatError(f"TopoJSON: arc {i}: position {k} must be an array of numbers")
             if len(p) != 2:
