@@ -189,7 +189,12 @@ impl<'a> Linework<'a> {
         };
         for curve in 0..curves {
             let points = &coords[offsets[curve]..offsets[curve + 1]];
-            let count = (0..lines.edges(curve)).filter(|&k| lines.edge(curve, k).0 != lines.edge(curve, k).1).count();
+            let count = (0..lines.edges(curve))
+                .filter(|&k| {
+                    let (a, b) = lines.edge(curve, k);
+                    a != b
+                })
+                .count();
             lines.ends.push(points.first().zip(points.last()).map_or((Point::ZERO, Point::ZERO), |(a, b)| (*a, *b)));
             lines.segments.push(count);
         }

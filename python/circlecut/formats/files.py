@@ -8,7 +8,6 @@ import contextlib
 import itertools
 import json
 import os
-import re
 import shutil
 import signal
 import stat
@@ -62,11 +61,26 @@ def dump_json(value: Any, default: Callable[[Any], Any] | None = None, fast: boo
     return json.dumps(value, default=plain, separators=(",", ":"), allow_nan=False)
 
 
-#: A whole number of 19 digits or more (not the digits after a decimal point: 0.00012345678901234567
-#: is a float), in text or in bytes; a string of such digits matches too, and is only read slower.
-_WHOLE = r"(?<![.0-9])[0-9]{19,}(?![.eE0-9])"
-_LONG_DIGITS: dict[type, Any] = {str: re.compile(_WHOLE), bytes: re.compile(_WHOLE.encode())}
-_LONG_DIGITS[bytearray] = _LONG_DIGITS[bytes]
+def _has_long_whole_number(text: str | bytes) -> bool:
+    """Whether the text has a whole number of 19 digits or more (digits not after a decimal point
+    and not before one or an exponent: 0.00012345678901234567 is a float; a string of such digits
+    counts too, and is only read slower). Found with numpy over the bytes: a regular expression took
+    longer than orjson's whole parse."""
+    data = np.frombuffer(
+        text.encode("utf-8", "surrogatepass") if isinstance(text, str) else bytes(text), dtype=np.uint8
+    )
+    digit = (data >= ord("0")) & (data <= ord("9"))
+    edges = np.diff(digit.view(np.int8), prepend=np.int8(0), append=np.int8(0))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    long = (ends - starts) >= 19
+    if not long.any():
+        return False
+    starts, ends = starts[long], ends[long]
+    before = np.where(starts > 0, data[np.maximum(starts - 1, 0)], ord(" "))
+    after = np.where(ends < len(data), data[np.minimum(ends, len(data) - 1)], ord(" "))
+    fraction = before == ord(".")
+    float_ahead = (after == ord(".")) | (after == ord("e")) | (after == ord("E"))
+    return bool((~fraction & ~float_ahead).any())
 
 
 def parse_json(text: str | bytes, what: str) -> Any:
@@ -77,7 +91,7 @@ def parse_json(text: str | bytes, what: str) -> Any:
     orjson = fast_json()
     # orjson reads a whole number beyond 64 bits as a float: text with a whole number of 19 digits
     # or more is left to the standard library (one linear scan).
-    if orjson is not None and _LONG_DIGITS[type(text)].search(text) is None:
+    if orjson is not None and not _has_long_whole_number(text):
         try:
             return orjson.loads(text)
         except orjson.JSONDecodeError:
