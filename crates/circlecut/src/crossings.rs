@@ -96,11 +96,11 @@ fn find(
     // a tree per group costs more than it saves when the groups are many and small (a polygon
     // each, in a map smoothed without shared borders).
     let lines = Linework::new(coords, offsets, closed);
-    let runs = lines.runs(&(0..curves).collect::<Vec<usize>>());
+    let runs = &lines.runs;
     let together = |c: usize, d: usize| groups[c] == groups[d];
     let mut found = Vec::new();
     match changed {
-        None => found.extend(lines.meeting_pairs(&runs, together, |s, t, out| {
+        None => found.extend(lines.meeting_pairs(together, |s, t, out| {
             if !consecutive_apart(s, t) && meet(s, t) && !allowed(s, t, &lines) {
                 out.push((s.curve.min(t.curve), s.curve.max(t.curve)));
             }
@@ -116,7 +116,7 @@ fn find(
             if !picked.is_empty() {
                 let tree = BoxTree::new(&picked.iter().map(bounds).collect::<Vec<Bounds>>());
                 let mut stack = Vec::new();
-                for run in &runs {
+                for run in runs {
                     let (own, both) = (lines.segments(run), changed[run.curve]);
                     tree.search(run.bounds, &mut stack, |p| {
                         let t = &picked[p];
@@ -146,14 +146,17 @@ fn find(
 
 /// The segments of a collection's curves, read from its coordinates where needed (a list of them
 /// all would be the largest thing the check makes, and filling fresh memory costs more than the
-/// tests), and what the contact test needs of each curve: its ends, whether it is closed, and how
-/// many segments of non-zero length it has.
+/// tests), in runs, and what the contact test needs of each curve: its ends, whether it is closed,
+/// and how many segments of non-zero length it has.
 struct Linework<'a> {
     coords: &'a [Point],
     offsets: &'a [usize],
     closed: &'a [bool],
     ends: Vec<(Point, Point)>,
-    segments: Vec<usize>,
+    /// Each curve's number of segments of non-zero length.
+    counts: Vec<usize>,
+    /// Every curve's runs, curve by curve.
+    runs: Vec<Run>,
 }
 
 /// Up to [`RUN`] consecutive edges of one curve, the item the index holds: a smoothed curve's
@@ -185,18 +188,14 @@ impl<'a> Linework<'a> {
             offsets,
             closed,
             ends: Vec::with_capacity(curves),
-            segments: Vec::with_capacity(curves),
+            counts: Vec::with_capacity(curves),
+            runs: Vec::new(),
         };
         for curve in 0..curves {
             let points = &coords[offsets[curve]..offsets[curve + 1]];
-            let count = (0..lines.edges(curve))
-                .filter(|&k| {
-                    let (a, b) = lines.edge(curve, k);
-                    a != b
-                })
-                .count();
             lines.ends.push(points.first().zip(points.last()).map_or((Point::ZERO, Point::ZERO), |(a, b)| (*a, *b)));
-            lines.segments.push(count);
+            let count = lines.add_runs(curve);
+            lines.counts.push(count);
         }
         lines
     }
@@ -219,34 +218,32 @@ impl<'a> Linework<'a> {
         (self.coords[start + k], self.coords[next])
     }
 
-    /// The runs of the `members` curves, in their order.
-    fn runs(&self, members: &[usize]) -> Vec<Run> {
-        let mut runs = Vec::new();
-        for &curve in members {
-            let (edges, mut index) = (self.edges(curve), 0);
-            for first in (0..edges).step_by(RUN) {
-                let mut run = Run {
-                    curve,
-                    first,
-                    index,
-                    count: 0,
-                    bounds: [f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY],
-                };
-                for k in first..(first + RUN).min(edges) {
-                    let (a, b) = self.edge(curve, k);
-                    if a != b {
-                        run.count += 1;
-                        run.bounds =
-                            crate::boxes::union(run.bounds, [a.x.min(b.x), a.y.min(b.y), a.x.max(b.x), a.y.max(b.y)]);
-                    }
-                }
-                index += run.count;
-                if run.count > 0 {
-                    runs.push(run);
+    /// The runs of a curve, after those of the curves before it; returns its number of segments
+    /// of non-zero length.
+    fn add_runs(&mut self, curve: usize) -> usize {
+        let (edges, mut index) = (self.edges(curve), 0);
+        for first in (0..edges).step_by(RUN) {
+            let mut run = Run {
+                curve,
+                first,
+                index,
+                count: 0,
+                bounds: [f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY],
+            };
+            for k in first..(first + RUN).min(edges) {
+                let (a, b) = self.edge(curve, k);
+                if a != b {
+                    run.count += 1;
+                    run.bounds =
+                        crate::boxes::union(run.bounds, [a.x.min(b.x), a.y.min(b.y), a.x.max(b.x), a.y.max(b.y)]);
                 }
             }
+            index += run.count;
+            if run.count > 0 {
+                self.runs.push(run);
+            }
         }
-        runs
+        index
     }
 
     /// A run's segments of non-zero length (the first `run.count` entries).
@@ -265,15 +262,15 @@ impl<'a> Linework<'a> {
         out
     }
 
-    /// What `keep` makes of every pair of segments of the runs whose boxes meet (of curves that
+    /// What `keep` makes of every pair of segments whose boxes meet (of curves that
     /// `together` says may meet), in an order that depends only on the segments: the pairs inside
     /// each run directly, the pairs of runs from a tree of their boxes.
     fn meeting_pairs<T: Send>(
         &self,
-        runs: &[Run],
         together: impl Fn(usize, usize) -> bool + Sync,
         keep: impl Fn(&Segment, &Segment, &mut Vec<T>) + Sync,
     ) -> Vec<T> {
+        let runs = &self.runs[..];
         let inside = |runs: &[Run]| {
             let mut out = Vec::new();
             for run in runs {
@@ -327,9 +324,7 @@ impl<'a> Linework<'a> {
 /// The input is checked (finite, offsets) by the caller.
 pub(crate) fn contact_points(coords: &[Point], offsets: &[usize], closed: &[bool]) -> Vec<(usize, Point)> {
     let lines = Linework::new(coords, offsets, closed);
-    let every: Vec<usize> = (0..closed.len()).collect();
     lines.meeting_pairs(
-        &lines.runs(&every),
         |_, _| true,
         |s, t, points| {
             if consecutive_apart(s, t) {
@@ -414,7 +409,7 @@ fn allowed(s: &Segment, t: &Segment, curves: &Linework) -> bool {
     }
     if s.curve == t.curve {
         // Consecutive segments, or the last and the first of a curve that closes.
-        let (count, gap) = (curves.segments[s.curve], s.index.abs_diff(t.index));
+        let (count, gap) = (curves.counts[s.curve], s.index.abs_diff(t.index));
         let (first, last) = curves.ends[s.curve];
         return gap == 1 || (gap + 1 == count && (curves.closed[s.curve] || first == last));
     }
