@@ -9,7 +9,8 @@ Workloads: (a) one closed ring of 1M vertices, 1 and 5 levels; (b) 100k closed p
 vertices, 3 levels; (c) 10k open polylines of 100 vertices, 4 levels; (d) a whole map, Natural Earth's
 countries at 1:50m (world-atlas, fetched from npm into out/data; 1:110m with --smoke) as GeoJSON, with
 and without shared borders, and by tolerance; (e) arc splines against the polyline of the same
-tolerance, on bootstrap-icons and the 1:110m countries.
+tolerance and against an independent greedy fitter, on bootstrap-icons, Roboto glyphs and the 1:110m
+countries.
 """
 
 from __future__ import annotations
@@ -492,8 +493,11 @@ def dask_rows(smoke, workdir):
 
 
 def arc_rows(smoke):
-    """(e): arc splines against the polyline of the same tolerance (lian4, by tolerance): primitives
-    (segments of the simplified polyline; pieces of the arc spline), and the time of each."""
+    """(e): arc splines against the polyline of the same tolerance (lian4, by tolerance), and against
+    an independent greedy fitter without the tangent condition (bench/greedy_arcs.py, on the limit
+    curve within a tenth of the tolerance): primitives of each (segments of the simplified polyline;
+    pieces of the arc spline; the greedy fitter's pieces), and the time of the first two."""
+    import greedy_arcs
     from circlecut import formats
 
     rows = []
@@ -502,24 +506,36 @@ def arc_rows(smoke):
     document = realdata.countries("110m")
     rings = [np.asarray(r[:-1], dtype=float) for f in document["features"] for r in _rings(f["geometry"])]
     rings = rings[:20] if smoke else rings
+    characters = "@&g" if smoke else "@&gRSa8%"
+    glyphs = [contour for character in characters for contour in realdata.glyph(character)]
     sets = [
-        (f"bootstrap-icons, {len(icons)} icons (16 units)", [(c.array(), c.closed) for c in drawings], 0.01),
-        (f"world-atlas 110m, {len(rings)} rings (degrees)", [(r, True) for r in rings], 0.01),
+        (f"bootstrap-icons, {len(icons)} icons (16 units)", [(c.array(), c.closed) for c in drawings], 0.01, None),
+        (
+            f"Roboto glyphs {characters} (font units, 2048 to the em), corners of 30° kept",
+            [(g, True) for g in glyphs],
+            0.5,
+            30,
+        ),
+        (f"world-atlas 110m, {len(rings)} rings (degrees)", [(r, True) for r in rings], 0.01, None),
     ]
     if not smoke:
-        sets.append((f"world-atlas 110m, {len(rings)} rings (degrees)", [(r, True) for r in rings], 0.001))
-    for label, curves, tolerance in sets:
+        sets.append((f"world-atlas 110m, {len(rings)} rings (degrees)", [(r, True) for r in rings], 0.001, None))
+    for label, curves, tolerance, corners in sets:
         curves = [(p, closed) for p, closed in curves if len(p) >= 3]
-        segments = pieces = 0
+        options = {"tolerance": tolerance, "keep_corners": corners}
+        segments = pieces = greedy = 0
         start = time.perf_counter()
         for p, closed in curves:
-            segments += len(circlecut.subdivide(p, "lian4", closed=closed, tolerance=tolerance)) - (0 if closed else 1)
+            segments += len(circlecut.subdivide(p, "lian4", closed=closed, **options)) - (0 if closed else 1)
         polyline_time = time.perf_counter() - start
         start = time.perf_counter()
         for p, closed in curves:
-            pieces += len(circlecut.subdivide(p, "lian4", closed=closed, arcs=True, tolerance=tolerance))
+            pieces += len(circlecut.subdivide(p, "lian4", closed=closed, arcs=True, **options))
         arc_time = time.perf_counter() - start
-        rows.append((label, tolerance, segments, pieces, polyline_time, arc_time))
+        for p, closed in curves:
+            fine = circlecut.subdivide(p, "lian4", closed=closed, tolerance=tolerance / 10, keep_corners=corners)
+            greedy += greedy_arcs.pieces(fine, tolerance, closed)
+        rows.append((label, tolerance, segments, pieces, greedy, polyline_time, arc_time))
     return rows
 
 
@@ -844,15 +860,19 @@ def report(rows, memory, scaling, maps=None, arcs=None, cluster=None, hatch=None
         lines += [
             "",
             "(e) Arc splines (`subdivide(..., arcs=True)`) against the polyline of the same tolerance (lian4, "
-            "levels by tolerance, Douglas–Peucker thinned): primitives of each, their ratio (target ≥ 5), and "
-            "the time of each over the whole set.",
+            "levels by tolerance, Douglas–Peucker thinned), and against an independent greedy fitter "
+            "(ArcWelder's three-point method, without the tangent condition, bench/greedy_arcs.py) on the limit "
+            "curve: primitives of each, the polyline's ratio to the arcs (target ≥ 5), the arcs' to the greedy "
+            "fitter's (target ≤ 1.3), and the time of the first two over the whole set.",
             "",
-            "| data | tolerance | polyline segments | arc spline pieces | ratio | polyline time | arcs time |",
-            "|---|---|---|---|---|---|---|",
+            "| data | tolerance | polyline segments | arc spline pieces | greedy pieces | segments / pieces "
+            "| pieces / greedy | polyline time | arcs time |",
+            "|---|---|---|---|---|---|---|---|---|",
         ]
-        for label, tolerance, segments, pieces, polyline_time, arc_time in arcs:
+        for label, tolerance, segments, pieces, greedy, polyline_time, arc_time in arcs:
             lines.append(
-                f"| {label} | {tolerance:g} | {segments:,} | {pieces:,} | {segments / max(pieces, 1):.2f} | "
+                f"| {label} | {tolerance:g} | {segments:,} | {pieces:,} | {greedy:,} | "
+                f"{segments / max(pieces, 1):.2f} | {pieces / max(greedy, 1):.2f} | "
                 f"{polyline_time:.2f} s | {arc_time:.2f} s |"
             )
     if cluster:

@@ -22,6 +22,22 @@ GOLDEN = 1e-12
 #: Two computations of one curve that differ only in rounding (transformed data, other masks).
 ROUNDING = 1e-10
 
+#: The largest tangent jump at a joint of an arc spline (the core merges below this in its frame).
+JOINT = 1e-9
+
+
+def joint_allowance(spline) -> np.ndarray:
+    """At each joint of ``spline`` (after piece k), the tangent jump it may show: ``JOINT`` plus
+    float64's resolution of a tangent there. An arc's tangent is known to that of its centre against
+    its radius, a segment's to that of its ends against its length, each to the rounding of the
+    coordinates there or of the curve's extent (the core computes in a frame around the curve): the
+    short pieces that round a level's sharp turn (radii down to 1e-7 of the extent) carry tangents
+    known to about 1e-8."""
+    scale = np.where(spline.is_arc, np.nan_to_num(spline.radii), spline.piece_lengths())
+    size = np.maximum(np.abs(spline.starts).max(axis=1), np.ptp(spline.starts, axis=0).max())
+    return JOINT + 8 * np.finfo(float).eps * size / np.minimum(scale, np.roll(scale, -1))
+
+
 #: The registry's schemes, in its order, and the facts the tests need of each (the registry is the one
 #: source of them; the golden vectors and the level-size tests hold the rules to these facts).
 REGISTRY = {info["name"]: info for info in circlecut.schemes()}

@@ -19,9 +19,7 @@ from hypothesis import strategies as st
 import circlecut
 from circlecut.arcs import ArcSpline
 from circlecut.paper import shapes as ex
-
-#: Tangent jumps at joints (radians): the core merges only below 1e-9.
-JOINT = 1e-9
+from support import JOINT, joint_allowance
 
 
 def _both_ways(spline: ArcSpline, curve: np.ndarray, closed: bool) -> float:
@@ -370,7 +368,7 @@ def test_the_written_program_is_within_the_tolerance_of_the_limit_curve(polygon,
     # Tangent-continuous, but where the tolerance is as wide as the shape (a rectangle 1 wide): a line
     # there and back is within it.
     if tolerance < 0.25:
-        assert spline.tangent_jumps().max() <= JOINT
+        assert (spline.tangent_jumps() <= joint_allowance(spline)).all()
 
 
 @pytest.mark.parametrize("character", ["@", "&", "g", "R"])
@@ -392,8 +390,10 @@ def test_a_font_glyph_with_kept_corners_is_within_the_tolerance_as_written(chara
         assert _polyline_distance(cut, reference, True).max() <= tolerance * 0.95
         assert _polyline_distance(reference, cut, False).max() <= tolerance * 0.95
         corners = set(spline.corners)
-        smooth = [j for k, j in enumerate(spline.tangent_jumps()) if (k + 1) % len(spline) not in corners]
-        assert max(smooth, default=0.0) <= JOINT
+        allowed = joint_allowance(spline)
+        assert all(
+            j <= allowed[k] for k, j in enumerate(spline.tangent_jumps()) if (k + 1) % len(spline) not in corners
+        )
 
 
 @pytest.mark.parametrize(
@@ -478,7 +478,9 @@ def test_wkt_curves_are_read_back_by_postgis(tmp_path):
     import postgis
 
     source = tmp_path / "shapes.json"
-    road = [[0, 0], [10, 0], [20, 0], [25, 5], [25, 15], [30, 20]]
+    # A hairpin kept as a corner (135°, the quadrilateral turns by at most 104°): the straight run
+    # before it is one segment, the rest arcs.
+    road = [[0, 0], [10, 0], [20, 0], [12, 8], [12, 18], [17, 23]]
     source.write_text(
         json.dumps(
             [
@@ -488,13 +490,13 @@ def test_wkt_curves_are_read_back_by_postgis(tmp_path):
         )
     )
     out = tmp_path / "out.wkt"
-    result = _cli("smooth", source, "-o", out, "--arcs", "--tolerance", "0.01")
+    result = _cli("smooth", source, "-o", out, "--arcs", "--tolerance", "0.01", "--keep-corners", "120")
     assert result.returncode == 0, result.stderr
     lines = out.read_text().splitlines()
-    assert lines[0].startswith("CURVEPOLYGON(") and lines[1].startswith("COMPOUNDCURVE(")
+    assert lines[0].startswith("CURVEPOLYGON(") and lines[1].startswith("COMPOUNDCURVE((0 0, 20 0, ")
     references = [
         (circlecut.subdivide(ex.QUADRILATERAL * 10, "lian4", 11), True),
-        (circlecut.subdivide(road, "lian4", 11, closed=False), False),
+        (circlecut.subdivide(road, "lian4", 11, closed=False, keep_corners=120), False),
     ]
     with postgis.server() as sql:
         for line, (reference, closed) in zip(lines, references):

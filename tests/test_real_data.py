@@ -17,6 +17,7 @@ import pytest
 
 import circlecut
 import realdata
+import support
 from circlecut.formats import convert, read
 from support import SCHEMES
 
@@ -313,14 +314,8 @@ def test_arcs_of_a_map_keep_every_shared_border_and_stay_valid(world110, name, t
     assert not (valid_in & ~valid_out).any(), f"polygons became invalid: {np.flatnonzero(valid_in & ~valid_out)}"
     for spline in splines:
         if len(spline):
-            # The core merges below 1e-9 in its frame; a tangent is known to float64's resolution of
-            # its arc's centre against its radius, or a segment's ends against its length (for the
-            # short pieces that round a border's hairpin, radii down to 1e-8°, more than 1e-9).
-            scale = np.where(spline.is_arc, np.nan_to_num(spline.radii), spline.piece_lengths())
-            size = np.abs(spline.starts).max(axis=1)
-            resolution = 8 * np.finfo(float).eps * size / np.minimum(scale, np.roll(scale, -1))
             smooth = np.delete(np.arange(len(spline)), [(c - 1) % len(spline) for c in spline.corners])
-            assert (spline.tangent_jumps()[smooth] <= 1e-9 + resolution[smooth]).all()
+            assert (spline.tangent_jumps()[smooth] <= support.joint_allowance(spline)[smooth]).all()
     pieces = [_pieces(s) for s in splines]
     shared = sum(len(a & b) for i, a in enumerate(pieces) for b in pieces[i + 1 :])
     assert shared > 500, "neighbours share the arcs of their border"

@@ -216,6 +216,23 @@ def _pieces(array: np.ndarray) -> list[list[float | None]]:
     return [[None if math.isnan(v) else float(v) for v in row] for row in array.tolist()]
 
 
+def _rounded_rectangle(width: float = 40, height: float = 20, r: float = 5) -> np.ndarray:
+    """A rectangle with corners rounded by quarter circles: each corner at 18 points 5° apart, each
+    side at points 0.5 apart (8 pieces, exactly)."""
+    signs = [(1, 1), (-1, 1), (-1, -1), (1, -1)]
+    centres = [np.array([sx * (width / 2 - r), sy * (height / 2 - r)]) for sx, sy in signs]
+    points = []
+    for k, centre in enumerate(centres):
+        start, finish = k * np.pi / 2, (k + 1) * np.pi / 2
+        points += [centre + r * np.array([np.cos(a), np.sin(a)]) for a in start + np.radians(np.arange(0, 90, 5))]
+        # The side from this corner's end to the next corner's start.
+        a = centre + r * np.array([np.cos(finish), np.sin(finish)])
+        b = centres[(k + 1) % 4] + r * np.array([np.cos(finish), np.sin(finish)])
+        steps = round(float(np.hypot(*(b - a))) / 0.5)
+        points += [a + (b - a) * t for t in np.arange(steps) / steps]
+    return np.array(points)
+
+
 def arc_vectors() -> dict[str, Any]:
     """Golden vectors of the arc fitter (``circlecut.arcs.fit``): polylines, with or without tangents."""
     t = np.linspace(0, 2 * np.pi, 13)[:-1]
@@ -237,6 +254,7 @@ def arc_vectors() -> dict[str, Any]:
         ),
         ("lian4 quadrilateral, touch points of level 5", at, True, 1e-4, along),
         ("repeated points", np.array([[0, 0], [0, 0], [1, 0], [1, 0], [2, 1], [2, 1]], dtype=float), False, 1e-3, None),
+        ("rounded rectangle 40 by 20, corners of radius 5, sampled densely", _rounded_rectangle(), True, 0.1, None),
     ]
     cases = []
     for name, points, closed, tolerance, tangents in inputs:

@@ -107,6 +107,25 @@ interface Span {
   last: number;
 }
 
+/** The pieces of one step of the fit, from point `first` to point `last`. */
+interface Step {
+  pieces: Piece[];
+  first: number;
+  last: number;
+}
+
+/** A state of the search: where the spline is after `count` pieces, and how it arrived. */
+interface Node {
+  step: Step | null;
+  knot: number;
+  tangent: Point;
+  jumps: number;
+  fallbacks: number;
+  bends: number;
+  parent: number;
+  count: number;
+}
+
 class Fitter {
   constructor(
     readonly points: Point[],
@@ -145,16 +164,20 @@ class Fitter {
     return sweepOk && arrives && this.covers([arc], i + 1, j) ? [arc] : null;
   }
 
-  farthest(i: number, reach: number, attempt: (j: number) => Piece[] | null): [number, Piece[]] | null {
+  /** The ends the search for the farthest good one found good, and the NEAR knots before it (the core's `reached`). */
+  reached(i: number, reach: number, attempt: (j: number) => Piece[] | null): [number, Piece[]][] {
+    const NEAR = 2;
     const first = attempt(i + 1);
-    if (!first) return null;
-    let best: [number, Piece[]] = [i + 1, first];
-    let step = 1;
+    if (!first) return [];
+    const good: [number, Piece[]][] = [[i + 1, first]];
+    const tried = [i + 1];
     let bad: number | null = null;
-    while (best[0] < reach) {
+    let step = 1;
+    while (good[good.length - 1][0] < reach) {
       const j = Math.min(i + 2 * step, reach);
+      tried.push(j);
       const found = attempt(j);
-      if (found) best = [j, found];
+      if (found) good.push([j, found]);
       else {
         bad = j;
         break;
@@ -162,40 +185,116 @@ class Fitter {
       step *= 2;
     }
     if (bad !== null) {
+      let best = good[good.length - 1][0];
       let high: number = bad;
-      while (high - best[0] > 1) {
-        const mid: number = best[0] + Math.floor((high - best[0]) / 2);
+      while (high - best > 1) {
+        const mid: number = best + Math.floor((high - best) / 2);
+        tried.push(mid);
         const found = attempt(mid);
-        if (found) best = [mid, found];
-        else high = mid;
+        if (found) {
+          best = mid;
+          good.push([mid, found]);
+        } else high = mid;
       }
     }
-    return best;
+    good.sort((a, b) => b[0] - a[0]);
+    const farthest = good[0][0];
+    for (let j = farthest - 1; j >= Math.max(farthest - NEAR, i + 1); j--) {
+      if (!tried.includes(j)) {
+        const found = attempt(j);
+        if (found) good.push([j, found]);
+      }
+    }
+    good.sort((a, b) => b[0] - a[0]);
+    return good;
   }
 
+  /** The steps from point `i` leaving along `tangent`, and whether it fell back on the segment (the core's `steps_from`). */
+  stepsFrom(i: number, tangent: Point, reach: number): [Step[], boolean] {
+    const end = this.closed ? this.points.length : this.points.length - 1;
+    const step = ([last, found]: [number, Piece[]]): Step => ({ pieces: found.filter((p) => pieceLength(p) > 0), first: i, last });
+    const byArc = this.reached(i, reach, (j) => this.arcTo(i, tangent, j, this.closed && j === end));
+    const byBiarc = this.reached(i, reach, (j) => this.biarcTo(i, tangent, j));
+    const isLine = (j: number): boolean => fromTangent(this.point(i), tangent, this.point(j)).kind === "line";
+    let byLine: [number, Piece[]][] = [];
+    if (isLine(i + 1)) {
+      byLine = this.reached(i, reach, (j) => (isLine(j) ? this.arcTo(i, tangent, j, this.closed && j === end) : null)).slice(0, 1);
+    }
+    const steps = [...byArc, ...byLine, ...byBiarc].map(step);
+    if (steps.length === 0) return [[step([i + 1, [{ kind: "line", start: this.point(i), end: this.point(i + 1) }]])], true];
+    return [steps, false];
+  }
+
+  /** The fewest pieces by a beam search over the states after each count of pieces (the core's `run`). */
   run(): Piece[] {
+    const BEAM = 3;
+    const SLACK = 4;
     const n = this.points.length;
     const end = this.closed ? n : n - 1;
-    const spans: Span[] = [];
-    let i = 0;
-    let tangent = this.tangent(0);
-    while (i < end) {
-      const reach = Math.min(end, i + n - 1);
-      const from = i;
-      const t = tangent;
-      const byArc = this.farthest(from, reach, (j) => this.arcTo(from, t, j, this.closed && j === end));
-      const byBiarc = this.farthest(from, reach, (j) => this.biarcTo(from, t, j));
-      let chosen: [number, Piece[]];
-      if (byArc && byBiarc) chosen = byArc[0] >= byBiarc[0] ? byArc : byBiarc;
-      else chosen = byArc ?? byBiarc ?? [i + 1, [{ kind: "line", start: this.point(i), end: this.point(i + 1) }]];
-      const [good, found] = chosen;
-      for (const piece of found) if (pieceLength(piece) > 0) spans.push({ piece, first: i, last: good });
-      tangent = found.length ? endTangent(found[found.length - 1]) : this.tangent(good);
-      i = good;
+    const nodes: Node[] = [{ step: null, knot: 0, tangent: this.tangent(0), jumps: 0, fallbacks: 0, bends: 0, parent: -1, count: 0 }];
+    const layers: number[][] = [[0]];
+    const flawed = (a: Node, b: Node): number => a.jumps - b.jumps || a.fallbacks - b.fallbacks;
+    const off = (node: Node): number => angleBetween(node.tangent, this.tangent(node.knot));
+    let first = -1;
+    let best = -1;
+    for (let c = 0; c < layers.length && (first < 0 || c <= first + SLACK); c++) {
+      const layer = layers[c] ?? [];
+      layers[c] = [];
+      layer.sort(
+        (a, b) =>
+          nodes[b].knot - nodes[a].knot || flawed(nodes[a], nodes[b]) || nodes[a].bends - nodes[b].bends || off(nodes[a]) - off(nodes[b]),
+      );
+      const distinct = layer.filter((k, at) => at === 0 || nodes[layer[at - 1]].knot !== nodes[k].knot);
+      distinct.sort((a, b) => flawed(nodes[a], nodes[b]) || nodes[b].knot - nodes[a].knot);
+      const kept = distinct.slice(0, BEAM);
+      kept.push(
+        ...distinct
+          .slice(BEAM)
+          .filter((k) => off(nodes[k]) <= JOINT_ANGLE)
+          .slice(0, BEAM),
+      );
+      for (const k of kept) {
+        if (nodes[k].knot !== end) continue;
+        const a = nodes[k];
+        const b = best >= 0 ? nodes[best] : null;
+        if (!b || flawed(a, b) < 0 || (flawed(a, b) === 0 && (a.count < b.count || (a.count === b.count && a.bends < b.bends)))) {
+          if (first < 0) first = c;
+          best = k;
+        }
+      }
+      for (const parent of kept) {
+        const from = nodes[parent];
+        if (from.knot === end) continue;
+        const reach = Math.min(end, from.knot + n - 1);
+        const [children, fellBack] = this.stepsFrom(from.knot, from.tangent, reach);
+        for (const step of children) {
+          const jumped = step.pieces.length > 0 && angleBetween(startTangent(step.pieces[0]), from.tangent) > JOINT_ANGLE;
+          const count = c + Math.max(1, step.pieces.length);
+          const last = step.pieces[step.pieces.length - 1];
+          nodes.push({
+            step,
+            knot: step.last,
+            tangent: last ? endTangent(last) : this.tangent(step.last),
+            jumps: from.jumps + (jumped ? 1 : 0),
+            fallbacks: from.fallbacks + (fellBack ? 1 : 0),
+            bends: from.bends + step.pieces.filter((p) => p.kind === "arc").length,
+            parent,
+            count,
+          });
+          while (layers.length <= count) layers.push([]);
+          layers[count].push(nodes.length - 1);
+        }
+      }
     }
+    const steps: Step[] = [];
+    for (let at = best; at >= 0 && nodes[at].step; at = nodes[at].parent) {
+      const step = nodes[at].step as Step;
+      if (step.pieces.length) steps.push(step);
+    }
+    steps.reverse();
+    const spans = steps.flatMap((s) => s.pieces.map((piece) => ({ piece, first: s.first, last: s.last })));
     const merged = this.merge(spans);
-    const pieces = (this.closed ? (this.oneCircle(merged) ?? merged) : merged).map((s) => s.piece);
-    return pieces;
+    return (this.closed ? (this.oneCircle(merged) ?? merged) : merged).map((s) => s.piece);
   }
 
   merge(spans: Span[]): Span[] {
@@ -276,9 +375,37 @@ function circleOf(points: Point[]): Point | null {
   return [mx + (bu * svv - bv * suv) / det, my + (suu * bv - suv * bu) / det];
 }
 
+/** The core's `estimate_tangents`: each point's circle through its neighbours, or where the circles
+ * on either side agree with each other better than the middle one agrees with either, their mean. */
 function estimateTangents(points: Point[], closed: boolean): Point[] {
   const ext = padded(points, closed, { before: 1, after: 1 }, "mirror");
-  return points.map((p, k) => circleTangent(ext[k], p, ext[k + 2]) ?? [1, 0]);
+  const middle = points.map((p, k) => circleTangent(ext[k], p, ext[k + 2]) ?? ([1, 0] as Point));
+  const n = points.length;
+  if (n < 5) return middle;
+  const at = (k: number): Point => points[k % n];
+  const carried = (t: Point | null, from: Point, to: Point): Point | null => {
+    if (!t) return null;
+    const chord = sub(to, from);
+    const l = length(chord);
+    if (!(l > 0)) return null;
+    const c = scale(chord, 1 / l);
+    const d = 2 * dot(t, c);
+    return [c[0] * d - t[0], c[1] * d - t[1]];
+  };
+  return middle.map((m, k) => {
+    if (!(closed || (k >= 2 && k + 2 < n))) return m;
+    const p = at(k);
+    const prev = at(k + n - 1);
+    const next = at(k + 1);
+    const left = carried(circleTangent(at(k + n - 2), prev, p), prev, p);
+    const right = carried(circleTangent(p, next, at(k + 2)), next, p);
+    if (left && right && angleBetween(left, right) < Math.min(angleBetween(m, left), angleBetween(m, right))) {
+      const mean: Point = [left[0] + right[0], left[1] + right[1]];
+      const l = length(mean);
+      return l > 0 ? scale(mean, 1 / l) : m;
+    }
+    return m;
+  });
 }
 
 /** The arc spline within `tolerance` of every point; `tangents` (unit, one per point) or estimated. */

@@ -1,15 +1,16 @@
 //! [`fit`]: a polyline as an arc spline — segments and circular arcs, tangent-continuous at every
 //! joint — within a tolerance of its points (docs/arcs.md).
 //!
-//! The method is biarc interpolation with greedy merging (after Meek & Walton, *Approximating smooth
-//! planar curves by arc splines*, 1995, and the biarcs of Bolton 1975): every point carries a unit
-//! tangent (the caller's, or that of the circle through it and its neighbours); from the current
-//! point, the farthest point is found (galloping, then bisection) for which the biarc between the two
-//! — two arcs with the points' tangents at its ends and one tangent where they meet — passes within
-//! the tolerance of every point between. Consecutive pieces are then merged wherever one piece
-//! leaving the first start with its tangent still ends where, and in the direction, the second ends,
-//! within the tolerance of their points: points of one circle become one arc, collinear runs one
-//! segment. A closed curve that is one circle comes out as two half circles.
+//! The method is biarc interpolation (after Meek & Walton, *Approximating smooth planar curves by
+//! arc splines*, 1995, and the biarcs of Bolton 1975), its steps chosen for the fewest pieces: every
+//! point carries a unit tangent (the caller's, or that of the circle through it and its neighbours,
+//! or where a segment meets an arc, of the circles on either side); from a point, a step is one arc
+//! leaving along the tangent the spline has there, or a biarc to a later point's own tangent, that
+//! passes within the tolerance of every point between. A beam search over the spline's states after
+//! each count of pieces chooses the steps. Consecutive pieces are then merged
+//! wherever one piece leaving the first start with its tangent still ends where, and in the
+//! direction, the second ends, within the tolerance of their points: points of one circle become one
+//! arc, collinear runs one segment. A closed curve that is one circle comes out as two half circles.
 
 mod biarc;
 mod primitive;
@@ -314,16 +315,56 @@ pub fn touch_points(points: &[Point], topology: Topology) -> Result<(Vec<Point>,
 
 /// The tangent at each point of the circle through it and its neighbours (mirror phantoms at open
 /// ends: the circle through the first three points, the last three); where no circle is defined, the
-/// chord's direction.
+/// chord's direction. Where a line meets an arc tangentially, or two arcs do, the circle through a
+/// point and its neighbours mixes the two and misses the tangent both share. There the circles
+/// through the point and its two neighbours on either side agree with each other better than the
+/// middle circle agrees with either, and the point takes their mean: exact at every joint of a
+/// tangent-continuous composition of lines and arcs, and unchanged where the curve is smooth.
 fn estimate_tangents(points: &[Point], closed: bool) -> Vec<Point> {
     let n = points.len();
     let before = if closed { points[n - 1] } else { phantom_before(points, Phantom::Mirror) };
     let after = if closed { points[0] } else { phantom_after(points, Phantom::Mirror) };
-    (0..n)
+    let at = |k: usize| points[k % n];
+    let middle: Vec<Point> = (0..n)
         .map(|k| {
             let prev = if k == 0 { before } else { points[k - 1] };
             let next = if k + 1 == n { after } else { points[k + 1] };
             circle_tangent(prev, points[k], next).unwrap_or(Point::new(1.0, 0.0))
+        })
+        .collect();
+    if n < 5 {
+        return middle;
+    }
+    // The tangent at `to` of the circle whose tangent at `from` is `t`: its mirror image in the chord.
+    let carried = |t: Point, from: Point, to: Point| {
+        let chord = to - from;
+        let length = chord.length();
+        (length > 0.0).then(|| {
+            let c = chord * (1.0 / length);
+            c * (2.0 * t.dot(c)) - t
+        })
+    };
+    (0..n)
+        .map(|k| {
+            let inside = closed || (k >= 2 && k + 2 < n);
+            if !inside {
+                return middle[k];
+            }
+            let (p, prev, next) = (at(k), at(k + n - 1), at(k + 1));
+            let left = circle_tangent(at(k + n - 2), prev, p).and_then(|t| carried(t, prev, p));
+            let right = circle_tangent(p, next, at(k + 2)).and_then(|t| carried(t, next, p));
+            match (left, right) {
+                (Some(l), Some(r)) if angle(l, r) < angle(middle[k], l).min(angle(middle[k], r)) => {
+                    let mean = l + r;
+                    let length = mean.length();
+                    if length > 0.0 {
+                        mean * (1.0 / length)
+                    } else {
+                        middle[k]
+                    }
+                }
+                _ => middle[k],
+            }
         })
         .collect()
 }
@@ -353,10 +394,6 @@ struct Step {
     pieces: Vec<Primitive>,
     first: usize,
     last: usize,
-    /// The direction the spline left `first` in.
-    leaving: Point,
-    /// Whether the step is one arc (which arrives in its own direction, not the point's).
-    single_arc: bool,
 }
 
 struct Fitter<'a> {
@@ -448,7 +485,9 @@ impl Fitter<'_> {
             let half = |length: f64, end: bool| if end { length } else { length / 2.0 };
             // The fillet of radius ρ sits ρ (sec(φ/2) − 1) inside the corner, its ends ρ tan(φ/2) from it.
             let within = self.tolerance * (turn / 2.0).tan() / (1.0 / (turn / 2.0).cos() - 1.0);
-            let reach = half(before, k == 1).min(half(after, k + 2 == vertices.len())).min(within);
+            // The first segment is only half taken, so that the path begins with a segment a biarc can
+            // turn onto ([`Fitter::turned_onto`]).
+            let reach = half(before, false).min(half(after, k + 2 == vertices.len())).min(within);
             if !(turn > JOINT_ANGLE && turn < std::f64::consts::PI - JOINT_ANGLE && reach > 0.0) {
                 pieces.push(Primitive::Line { start: from, end: v });
                 from = v;
@@ -525,21 +564,28 @@ impl Fitter<'_> {
         (sweep_ok && arrives && self.holds(&[arc], i, j)).then(|| vec![arc])
     }
 
-    /// The farthest `j` in `i + 1 ..= reach` for which `attempt(j)` gives pieces (galloping, then
-    /// bisection), with them; `None` if not even `i + 1` does.
-    fn farthest(
+    /// The ends `j` in `i + 1 ..= reach` the search for the farthest one for which `attempt(j)`
+    /// gives pieces (galloping, then bisection) found good, with the `NEAR` knots just before that
+    /// farthest one, and their pieces: farthest first, none if not even `i + 1` is good. A step
+    /// may end before the farthest knot it reaches, and arrive there in a direction that goes on
+    /// farther.
+    fn reached(
         &self,
         i: usize,
         reach: usize,
         attempt: impl Fn(usize) -> Option<Vec<Primitive>>,
-    ) -> Option<(usize, Vec<Primitive>)> {
-        let mut best = (i + 1, attempt(i + 1)?);
-        let mut step = 1;
+    ) -> Vec<(usize, Vec<Primitive>)> {
+        const NEAR: usize = 2;
+        let Some(first) = attempt(i + 1) else { return Vec::new() };
+        let mut good = vec![(i + 1, first)];
+        let mut tried = vec![i + 1];
         let mut bad = None;
-        while best.0 < reach {
+        let mut step = 1;
+        while good[good.len() - 1].0 < reach {
             let j = (i + 2 * step).min(reach);
+            tried.push(j);
             match attempt(j) {
-                Some(found) => best = (j, found),
+                Some(found) => good.push((j, found)),
                 None => {
                     bad = Some(j);
                     break;
@@ -548,72 +594,165 @@ impl Fitter<'_> {
             step *= 2;
         }
         if let Some(mut bad) = bad {
-            while bad - best.0 > 1 {
-                let mid = best.0 + (bad - best.0) / 2;
+            let mut best = good[good.len() - 1].0;
+            while bad - best > 1 {
+                let mid = best + (bad - best) / 2;
+                tried.push(mid);
                 match attempt(mid) {
-                    Some(found) => best = (mid, found),
+                    Some(found) => {
+                        best = mid;
+                        good.push((mid, found));
+                    }
                     None => bad = mid,
                 }
             }
         }
-        Some(best)
+        good.sort_by_key(|g| std::cmp::Reverse(g.0));
+        let farthest = good[0].0;
+        for j in (farthest.saturating_sub(NEAR).max(i + 1)..farthest).rev() {
+            if !tried.contains(&j) {
+                if let Some(found) = attempt(j) {
+                    good.push((j, found));
+                }
+            }
+        }
+        good.sort_by_key(|g| std::cmp::Reverse(g.0));
+        good
+    }
+
+    /// The steps from knot `i`, leaving along `tangent`: one arc or a biarc to each knot the search
+    /// looks at ([`Fitter::reached`]), or, where neither reaches the next knot, the path to it; and
+    /// whether it was that.
+    fn steps_from(&self, i: usize, tangent: Point, reach: usize) -> (Vec<Step>, bool) {
+        let closing = self.closed;
+        let end = if self.closed { self.points.len() } else { self.points.len() - 1 };
+        let step = |(last, found): (usize, Vec<Primitive>)| Step {
+            pieces: found.into_iter().filter(|p| p.length() > 0.0).collect(),
+            first: i,
+            last,
+        };
+        let by_arc = self.reached(i, reach, |j| self.arc(i, tangent, j, closing && j == end));
+        let by_biarc = self.reached(i, reach, |j| self.biarc(i, tangent, j));
+        // Along a straight run, the segment to its end: an arc that reaches farther bends past it.
+        let is_line = |j: usize| {
+            matches!(Primitive::from_tangent(self.point(i), tangent, self.point(j), STRAIGHT), Primitive::Line { .. })
+        };
+        let mut by_line = Vec::new();
+        if is_line(i + 1) {
+            by_line =
+                self.reached(
+                    i,
+                    reach,
+                    |j| if is_line(j) { self.arc(i, tangent, j, closing && j == end) } else { None },
+                );
+            by_line.truncate(1);
+        }
+        let steps: Vec<Step> = by_arc.into_iter().chain(by_line).chain(by_biarc).map(step).collect();
+        if steps.is_empty() {
+            let path = self.turned_onto(tangent, self.path_between(i, i + 1), i);
+            return (vec![step((i + 1, path))], true);
+        }
+        (steps, false)
     }
 
     /// The pieces, and how many steps fell back on the path between two neighbouring knots.
+    ///
+    /// The steps are chosen for the fewest pieces by a beam search: the spline's states after
+    /// `c` pieces (a knot and the direction the spline arrives there in) are each taken on by
+    /// every step the search looks at ([`Fitter::steps_from`]), and of the states after `c`
+    /// pieces the `BEAM` farthest go on, one per knot: the one arriving nearest the knot's own
+    /// tangent. A single arc that reaches far can arrive in a direction nothing goes on from; the
+    /// search keeps the states a step shorter that go on farther.
     fn run(&self) -> (Vec<Piece>, usize) {
+        const BEAM: usize = 3;
+        // Layers past the first that reaches the end in which a spline with fewer tangent jumps
+        // or fallbacks is still looked for.
+        const SLACK: usize = 4;
+        struct Node {
+            step: Option<Step>,
+            knot: usize,
+            tangent: Point,
+            /// Tangent jumps (where no biarc turned onto the path) and fallbacks on the way here.
+            flaws: (usize, usize),
+            /// Arcs on the way here: of two splines of as many pieces, the one with more segments.
+            bends: usize,
+            parent: usize,
+            count: usize,
+        }
         let n = self.points.len();
-        let mut fallbacks = 0;
         // Closed, the spline ends where it starts, at point n (= point 0).
         let end = if self.closed { n } else { n - 1 };
-        let mut steps: Vec<Step> = Vec::new();
-        let (mut i, mut tangent) = (0, self.tangent(0));
-        // Where a single arc is not tried again: it arrived in a direction no piece could go on from.
-        let mut biarc_only = None;
-        while i < end {
-            // At most n − 1 points ahead, so that no piece joins a point to itself.
-            let reach = end.min(i + n - 1);
-            // One arc on from the tangent the spline has here, or a biarc to a point's own tangent,
-            // whichever reaches farther (the arc on a tie: one piece, not two).
-            let closing = self.closed;
-            let by_arc = match biarc_only == Some(i) {
-                true => None,
-                false => self.farthest(i, reach, |j| self.arc(i, tangent, j, closing && j == end)),
-            };
-            let by_biarc = self.farthest(i, reach, |j| self.biarc(i, tangent, j));
-            let ((good, found), single_arc) = match (by_arc, by_biarc) {
-                (Some(a), Some(b)) => {
-                    if a.0 >= b.0 {
-                        (a, true)
-                    } else {
-                        (b, false)
-                    }
+        let mut nodes = vec![Node {
+            step: None,
+            knot: 0,
+            tangent: self.tangent(0),
+            flaws: (0, 0),
+            bends: 0,
+            parent: usize::MAX,
+            count: 0,
+        }];
+        let mut layers: Vec<Vec<usize>> = vec![vec![0]];
+        let mut done: Option<(usize, usize)> = None;
+        let mut c = 0;
+        while c < layers.len() && done.is_none_or(|(first, _)| c <= first + SLACK) {
+            let mut layer = std::mem::take(&mut layers[c]);
+            // One state per knot: the fewest flaws, then arcs, then the most nearly along the knot's
+            // tangent.
+            let off = |node: &Node| angle(node.tangent, self.tangent(node.knot));
+            layer.sort_by(|&a, &b| {
+                let (a, b) = (&nodes[a], &nodes[b]);
+                b.knot
+                    .cmp(&a.knot)
+                    .then(a.flaws.cmp(&b.flaws))
+                    .then(a.bends.cmp(&b.bends))
+                    .then(off(a).total_cmp(&off(b)))
+            });
+            layer.dedup_by_key(|&mut k| nodes[k].knot);
+            layer.sort_by(|&a, &b| nodes[a].flaws.cmp(&nodes[b].flaws).then(nodes[b].knot.cmp(&nodes[a].knot)));
+            // The farthest states, and the farthest of those that arrive along their knot's own
+            // tangent (after a biarc): a chain of single arcs reaches far, but each arrives less
+            // well than the one before, and the states it crowds out may go on farther.
+            let anchored = |k: usize| off(&nodes[k]) <= JOINT_ANGLE;
+            let mut kept: Vec<usize> = layer.iter().copied().take(BEAM).collect();
+            kept.extend(layer.iter().copied().skip(BEAM).filter(|&k| anchored(k)).take(BEAM));
+            for &k in kept.iter().filter(|&&k| nodes[k].knot == end) {
+                let key = |k: usize| (nodes[k].flaws, nodes[k].count, nodes[k].bends);
+                if done.is_none_or(|(_, best)| key(k) < key(best)) {
+                    done = Some((done.map_or(c, |(first, _)| first), k));
                 }
-                (Some(a), None) => (a, true),
-                (None, Some(b)) => (b, false),
-                // Two neighbours always get a piece: the path between them where neither fits.
-                (None, None) => {
-                    // A single arc before may have arrived here in a direction nothing goes on from
-                    // within the path's tolerance (it keeps the points, not the curve's direction):
-                    // that step is taken again as a biarc, which arrives along this point's tangent.
-                    if let Some(last) = steps.last().filter(|s| self.follow == Follow::Path && s.single_arc) {
-                        if biarc_only != Some(last.first) {
-                            (i, tangent, biarc_only) = (last.first, last.leaving, Some(last.first));
-                            steps.pop();
-                            continue;
-                        }
-                    }
-                    fallbacks += 1;
-                    ((i + 1, self.turned_onto(tangent, self.path_between(i, i + 1), i)), false)
-                }
-            };
-            let leaving = tangent;
-            tangent = found.last().map_or(self.tangent(good), |p| p.end_tangent());
-            let found: Vec<Primitive> = found.into_iter().filter(|p| p.length() > 0.0).collect();
-            if !found.is_empty() {
-                steps.push(Step { pieces: found, first: i, last: good, leaving, single_arc });
             }
-            i = good;
+            kept.retain(|&k| nodes[k].knot != end);
+            for parent in kept {
+                let (i, tangent, flaws) = (nodes[parent].knot, nodes[parent].tangent, nodes[parent].flaws);
+                // At most n − 1 points ahead, so that no piece joins a point to itself.
+                let reach = end.min(i + n - 1);
+                let (children, fell_back) = self.steps_from(i, tangent, reach);
+                for step in children {
+                    let jumped = step.pieces.first().is_some_and(|p| angle(p.start_tangent(), tangent) > JOINT_ANGLE);
+                    let flaws = (flaws.0 + jumped as usize, flaws.1 + fell_back as usize);
+                    let bends = nodes[parent].bends + step.pieces.iter().filter(|p| p.radius().is_some()).count();
+                    let count = c + step.pieces.len().max(1);
+                    let tangent = step.pieces.last().map_or(self.tangent(step.last), |p| p.end_tangent());
+                    let knot = step.last;
+                    nodes.push(Node { step: Some(step), knot, tangent, flaws, bends, parent, count });
+                    if layers.len() <= count {
+                        layers.resize_with(count + 1, Vec::new);
+                    }
+                    layers[count].push(nodes.len() - 1);
+                }
+            }
+            c += 1;
         }
+        let (_, mut at) = done.expect("every state goes on by at least one piece, so some reaches the end");
+        let fallbacks = nodes[at].flaws.1;
+        let mut steps: Vec<Step> = Vec::new();
+        while let Some(step) = nodes[at].step.take() {
+            if !step.pieces.is_empty() {
+                steps.push(step);
+            }
+            at = nodes[at].parent;
+        }
+        steps.reverse();
         let merged = match self.follow {
             Follow::Points => self.merge(
                 steps
@@ -673,7 +812,7 @@ impl Fitter<'_> {
                     && angle(joined.end_tangent(), b.end_tangent()) <= JOINT_ANGLE
                     && self.follows(&[joined], last.first, step.last)
                 {
-                    *last = Step { pieces: vec![joined], first: last.first, last: step.last, ..*last };
+                    *last = Step { pieces: vec![joined], first: last.first, last: step.last };
                     continue;
                 }
             }
@@ -784,7 +923,7 @@ fn circle_of(points: &[Point]) -> Option<(Point, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::TAU;
+    use std::f64::consts::{FRAC_PI_2, TAU};
 
     fn circle(n: usize, r: f64, centre: Point, phase: f64) -> Vec<Point> {
         (0..n)
@@ -806,6 +945,63 @@ mod tests {
             let (a, b) = (spline[k], spline[(k + 1) % spline.len()]);
             assert!((a.end() - b.start()).length() < 1e-12, "joint {k}: {a:?} {b:?}");
             assert!(angle(a.end_tangent(), b.start_tangent()) <= 1e-9, "joint {k}: {a:?} {b:?}");
+        }
+    }
+
+    /// A rounded rectangle `w` by `h`, corners of radius `r` at 5° steps, sides at steps of 0.5: a
+    /// closed composition of 4 segments and 4 quarter circles, tangent-continuous.
+    fn rounded_rectangle(w: f64, h: f64, r: f64) -> Vec<Point> {
+        let signs = [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)];
+        let centres: Vec<Point> =
+            signs.iter().map(|&(sx, sy)| Point::new(sx * (w / 2.0 - r), sy * (h / 2.0 - r))).collect();
+        let on = |c: Point, a: f64| c + Point::new(a.cos(), a.sin()) * r;
+        let mut points = Vec::new();
+        for (k, &c) in centres.iter().enumerate() {
+            let (start, finish) = (k as f64 * FRAC_PI_2, (k + 1) as f64 * FRAC_PI_2);
+            points.extend((0..18).map(|s| on(c, start + (s as f64 * 5.0).to_radians())));
+            let (a, b) = (on(c, finish), on(centres[(k + 1) % 4], finish));
+            let steps = ((b - a).length() / 0.5).round() as usize;
+            points.extend((0..steps).map(|s| a.lerp(b, s as f64 / steps as f64)));
+        }
+        points
+    }
+
+    #[test]
+    fn a_composition_of_segments_and_arcs_is_fitted_by_its_own_pieces() {
+        // Where a side meets a corner, the circle through a point and its neighbours mixes the two;
+        // the circles on either side agree, and give the tangent both share.
+        let shape = rounded_rectangle(40.0, 20.0, 5.0);
+        let tangents = estimate_tangents(&shape, true);
+        assert!((tangents[0] - Point::new(0.0, 1.0)).length() < 1e-12, "{:?}", tangents[0]);
+        assert!((tangents[18] - Point::new(-1.0, 0.0)).length() < 1e-12, "{:?}", tangents[18]);
+        for tolerance in [1e-1, 3e-2, 1e-2, 1e-3, 1e-6] {
+            let spline = fit(&shape, None, true, tolerance).unwrap();
+            assert_eq!(spline.len(), 8, "{tolerance}: {spline:?}");
+            for (k, piece) in spline.iter().enumerate() {
+                match (k % 2, piece.radius()) {
+                    (0, Some(radius)) => assert!((radius - 5.0).abs() < 1e-9, "{tolerance}: {piece:?}"),
+                    (1, None) => {}
+                    _ => panic!("{tolerance}: piece {k} is {piece:?}"),
+                }
+            }
+            assert_tangent_continuous(&spline, true);
+        }
+        // A slot: two half circles, at 10° steps, and the two sides between, at steps of 0.5.
+        let half = |centre: Point, from: f64| {
+            (0..18).map(move |s| {
+                let a = from + (s as f64 * 10.0).to_radians();
+                centre + Point::new(a.cos(), a.sin()) * 3.0
+            })
+        };
+        let slot: Vec<Point> = half(Point::new(10.0, 0.0), -FRAC_PI_2)
+            .chain((0..20).map(|s| Point::new(10.0 - s as f64 * 0.5, 3.0)))
+            .chain(half(Point::ZERO, FRAC_PI_2))
+            .chain((0..20).map(|s| Point::new(s as f64 * 0.5, -3.0)))
+            .collect();
+        for tolerance in [1e-1, 1e-4] {
+            let spline = fit(&slot, None, true, tolerance).unwrap();
+            assert_eq!(spline.len(), 4, "{tolerance}: {spline:?}");
+            assert_tangent_continuous(&spline, true);
         }
     }
 
