@@ -659,10 +659,12 @@ impl Fitter<'_> {
     ///
     /// The steps are chosen for the fewest pieces by a beam search: the spline's states after
     /// `c` pieces (a knot and the direction the spline arrives there in) are each taken on by
-    /// every step the search looks at ([`Fitter::steps_from`]), and of the states after `c`
-    /// pieces the `BEAM` farthest go on, one per knot: the one arriving nearest the knot's own
+    /// every step the search looks at ([`Fitter::steps_from`]). Of the states after `c` pieces,
+    /// one per knot (the fewest flaws, then arcs, then the nearest its knot's own tangent), the
+    /// `BEAM` farthest go on, and the `BEAM` farthest of the rest that arrive along their knot's
     /// tangent. A single arc that reaches far can arrive in a direction nothing goes on from; the
-    /// search keeps the states a step shorter that go on farther.
+    /// search keeps the states a step shorter that go on farther. Of the splines that reach the
+    /// end within `SLACK` counts of the first, the fewest flaws, then pieces, then arcs wins.
     fn run(&self) -> (Vec<Piece>, usize) {
         const BEAM: usize = 3;
         // Layers past the first that reaches the end in which a spline with fewer tangent jumps
