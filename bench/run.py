@@ -494,7 +494,7 @@ def dask_rows(smoke, workdir):
 
 def arc_rows(smoke):
     """(e): arc splines against the polyline of the same tolerance (lian4, by tolerance), and against
-    an independent greedy fitter without the tangent condition (bench/greedy_arcs.py, on the limit
+    an independent greedy fitter without the tangent condition (tests/greedy_arcs.py, on the limit
     curve within a tenth of the tolerance): primitives of each (segments of the simplified polyline;
     pieces of the arc spline; the greedy fitter's pieces), and the time of the first two."""
     import greedy_arcs
@@ -861,7 +861,7 @@ def report(rows, memory, scaling, maps=None, arcs=None, cluster=None, hatch=None
             "",
             "(e) Arc splines (`subdivide(..., arcs=True)`) against the polyline of the same tolerance (lian4, "
             "levels by tolerance, Douglas–Peucker thinned), and against an independent greedy fitter "
-            "(ArcWelder's three-point method, without the tangent condition, bench/greedy_arcs.py) on the limit "
+            "(ArcWelder's three-point method, without the tangent condition, tests/greedy_arcs.py) on the limit "
             "curve: primitives of each, the polyline's ratio to the arcs (target ≥ 5), the arcs' to the greedy "
             "fitter's (target ≤ 1.3), and the time of the first two over the whole set.",
             "",

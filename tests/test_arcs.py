@@ -609,3 +609,47 @@ def test_a_tolerance_that_is_not_a_number_is_refused_in_one_line(tolerance):
         circlecut.arcs.fit([[0, 0], [1, 0], [1, 1]], tolerance)
     with pytest.raises(circlecut.errors.BadValueError, match="tolerance = 0 is out of range"):
         circlecut.arcs.fit([[0, 0], [1, 0], [1, 1]], 0)
+
+
+def _rounded_rectangle(width=40.0, height=20.0, r=5.0):
+    """Corners at 18 points 5° apart, sides at points 0.5 apart: 4 quarter circles and 4 segments."""
+    signs = [(1, 1), (-1, 1), (-1, -1), (1, -1)]
+    centres = [np.array([sx * (width / 2 - r), sy * (height / 2 - r)]) for sx, sy in signs]
+    points = []
+    for k, centre in enumerate(centres):
+        angles = k * np.pi / 2 + np.radians(np.arange(0, 90, 5))
+        points += list(centre + r * np.c_[np.cos(angles), np.sin(angles)])
+        finish = (k + 1) * np.pi / 2
+        a = centre + r * np.array([np.cos(finish), np.sin(finish)])
+        b = centres[(k + 1) % 4] + r * np.array([np.cos(finish), np.sin(finish)])
+        steps = round(float(np.hypot(*(b - a))) / 0.5)
+        points += [a + (b - a) * t for t in np.arange(steps) / steps]
+    return np.array(points), centres
+
+
+@pytest.mark.parametrize("tolerance", [1e-1, 1e-2, 1e-4, 1e-6])
+def test_a_rounded_rectangle_is_fitted_by_its_own_four_arcs_and_four_segments(tolerance):
+    points, centres = _rounded_rectangle()
+    spline = circlecut.arcs.fit(points, tolerance, closed=True)
+    assert len(spline) == 8 and spline.is_arc.tolist() == [True, False] * 4
+    assert np.allclose(spline.centres[spline.is_arc], centres, atol=1e-9)
+    assert np.allclose(spline.radii[spline.is_arc], 5.0, atol=1e-9)
+    assert (spline.tangent_jumps() <= joint_allowance(spline)).all()
+
+
+def test_glyphs_take_few_more_pieces_than_a_greedy_fitter_without_tangents():
+    """Roboto's glyphs, corners of 30° kept, at 0.5 font units: the tangent-continuous spline against
+    an independent greedy three-point fitter on the limit curve (tests/greedy_arcs.py), whose pieces
+    may meet at any angle. Measured 1.54 times its count (`make bench`, (e)); the fit that took the
+    farthest step each time made 2.2 times."""
+    pytest.importorskip("fontTools")
+    import greedy_arcs
+    import realdata
+
+    ours = theirs = 0
+    for character in "@&gRS":
+        for contour in realdata.glyph(character):
+            ours += len(circlecut.subdivide(contour, "lian4", arcs=True, tolerance=0.5, keep_corners=30))
+            fine = circlecut.subdivide(contour, "lian4", tolerance=0.05, keep_corners=30)
+            theirs += greedy_arcs.pieces(fine, 0.5, closed=True)
+    assert ours <= 1.7 * theirs, (ours, theirs)
