@@ -556,6 +556,16 @@ def test_a_reversed_spline_is_the_same_curve_the_other_way():
     assert np.allclose(np.sort(back.tangent_jumps()), np.sort(spline.tangent_jumps()), atol=1e-12)
 
 
+def test_a_piece_is_named_by_the_same_midpoint_whichever_way_it_runs():
+    """WKT names an arc by its midpoint: two neighbours that run a border in opposite directions must
+    write the same numbers for it (evaluated from the start, they differ in the last digits)."""
+    spline = circlecut.subdivide(ex.QUADRILATERAL, "lian4", arcs=True, tolerance=1e-3)
+    assert np.array_equal(spline.reversed().midpoints()[::-1], spline.midpoints())
+    from_start = spline._along(np.full(len(spline), 0.5))
+    assert not np.array_equal(spline.reversed()._along(np.full(len(spline), 0.5))[::-1], from_start)
+    assert np.abs(spline.midpoints() - from_start).max() <= 1e-14
+
+
 def test_neighbours_share_the_arcs_of_their_border_exactly():
     chosen = circlecut.scheme("lian4")
     splines = circlecut.arcs.limit_collection(chosen, TWO_SQUARES, [True, True], circlecut.Options(tolerance=1e-3))
@@ -595,7 +605,8 @@ def test_a_map_with_arcs_is_written_with_its_borders_shared(tmp_path):
         if not flag:
             assert all("1 0, 1 1" in line or "1 1, 1 0" in line for line in lines), "the border, straight"
     assert coordinates[0] == {"1 0", "1 1"}, "both polygons pass through the nodes"
-    assert not coordinates[1], "each fitted alone, the squares share no point"
+    # Each fitted alone, each square is its incircle: the two touch at (1, 0.5), and share nothing else.
+    assert not coordinates[1] & {"1 0", "1 1"} and len(coordinates[1]) <= 1, coordinates[1]
 
 
 def test_arcs_that_would_overflow_float64_are_refused_not_infinite():
@@ -653,3 +664,137 @@ def test_glyphs_take_few_more_pieces_than_a_greedy_fitter_without_tangents():
             fine = circlecut.subdivide(contour, "lian4", tolerance=0.05, keep_corners=30)
             theirs += greedy_arcs.pieces(fine, 0.5, closed=True)
     assert ours <= 1.7 * theirs, (ours, theirs)
+
+
+# -- maps: valid where the input was, one geometry per feature -------------------------------------
+
+SQUARE = np.array([[0.0, 0], [10, 0], [10, 10], [0, 10]])
+#: A hole 0.2 inside the square: chaikin's limit curves of the two are about 0.2 apart, so arcs within
+#: 0.5 of them may cross.
+HOLE = ((SQUARE - 5) * 0.96 + 5)[::-1]
+
+
+def _fitted_ring_pair(policy):
+    report = circlecut.pipeline.Report()
+    splines = circlecut.arcs.limit_collection(
+        circlecut.scheme("chaikin"),
+        [SQUARE, HOLE],
+        [True, True],
+        circlecut.Options(tolerance=0.5, on_invalid=policy),
+        groups=[0, 0],
+        report=report,
+    )
+    shapely = pytest.importorskip("shapely")
+    outer, hole = (s.sample(tolerance=1e-4) for s in splines)
+    return splines, shapely.is_valid(shapely.Polygon(outer, [hole])), report
+
+
+def test_arcs_that_would_cross_are_fitted_less_until_they_do_not():
+    _, valid, report = _fitted_ring_pair("keep")
+    assert not valid and report.held_back == 0, "as fitted, the hole's arcs cross the shell's"
+    splines, valid, report = _fitted_ring_pair("reduce")
+    assert valid and report.held_back == 2 and report.jobs == 2, report
+    # Held back a level or more, not all the way: still arcs, tangent-continuous.
+    assert all(spline.is_arc.any() and not spline.corners for spline in splines)
+    assert all((spline.tangent_jumps() <= joint_allowance(spline)).all() for spline in splines)
+    with pytest.raises(
+        circlecut.errors.CrossingError, match=r"curve \d: its arcs cross curve \d where the input did not"
+    ):
+        _fitted_ring_pair("raise")
+
+
+def _feature_collection(*geometries):
+    return {
+        "type": "FeatureCollection",
+        "features": [{"type": "Feature", "properties": {}, "geometry": g} for g in geometries],
+    }
+
+
+def _ring(points):
+    points = np.asarray(points, dtype=float)
+    return points.tolist() + points[:1].tolist()
+
+
+MAP = _feature_collection(
+    {"type": "Polygon", "coordinates": [_ring(SQUARE), _ring((SQUARE - 5) * 0.5 + 5)]},
+    {"type": "MultiPolygon", "coordinates": [[_ring(SQUARE + [20, 0])], [_ring(SQUARE + [40, 0])]]},
+    {"type": "LineString", "coordinates": [[0, 20], [10, 30], [20, 20]]},
+    {"type": "MultiLineString", "coordinates": [[[0, 40], [10, 50], [20, 40]], [[0, 60], [10, 61]]]},
+    {"type": "Point", "coordinates": [3, 4]},
+    None,
+)
+
+
+@pytest.mark.parametrize(
+    "args, kinds",
+    [
+        (["--levels", "2"], ["POLYGON((", "MULTIPOLYGON(((", "LINESTRING(", "MULTILINESTRING((", "POINT(3 4)"]),
+        (
+            ["--arcs", "--tolerance", "0.01"],
+            [
+                "CURVEPOLYGON(CIRCULARSTRING(",
+                "MULTISURFACE(CURVEPOLYGON(",
+                "COMPOUNDCURVE(",
+                "MULTICURVE(",
+                "POINT(3 4)",
+            ],
+        ),
+    ],
+)
+def test_wkt_of_a_map_is_one_geometry_per_feature_with_its_holes(tmp_path, args, kinds):
+    source, out = tmp_path / "map.geojson", tmp_path / "out.wkt"
+    source.write_text(json.dumps(MAP))
+    result = _cli("smooth", source, "-o", out, *args)
+    assert result.returncode == 0, result.stderr
+    lines = out.read_text().splitlines()
+    assert len(lines) == 6 and lines[5] == "GEOMETRYCOLLECTION EMPTY", lines
+    for line, kind in zip(lines, kinds):
+        assert line.startswith(kind), (kind, line[:60])
+    # The shell and its hole in one polygon: two rings, both circles (lian4 keeps the squares'
+    # incircles), the hole's inside the shell's.
+    if args[0] != "--arcs":
+        assert lines[0].count("), (") == 1, "the shell and its hole"
+    else:
+        rings = re.findall(r"CIRCULARSTRING\(([^()]*)\)", lines[0])
+        assert len(rings) == 2
+        radii = [np.abs(np.array([[float(v) for v in p.split()] for p in r.split(",")]) - 5).max() for r in rings]
+        assert radii[0] == pytest.approx(5, abs=1e-9) and radii[1] == pytest.approx(2.5, abs=1e-9)
+
+
+def test_topojson_to_wkt_writes_features_whose_shared_arcs_are_the_same_numbers(tmp_path):
+    """Two squares sharing the arc x = 1 (bent, so that it has arcs of its own), one feature each."""
+    topology = {
+        "type": "Topology",
+        "arcs": [
+            [[1, 0], [1.2, 0.5], [1, 1]],
+            [[1, 1], [0, 1], [0, 0], [1, 0]],
+            [[1, 0], [2, 0], [2, 1], [1, 1]],
+        ],
+        "objects": {
+            "squares": {
+                "type": "GeometryCollection",
+                "geometries": [{"type": "Polygon", "arcs": [[0, 1]]}, {"type": "Polygon", "arcs": [[2, ~0]]}],
+            }
+        },
+    }
+    source, out = tmp_path / "map.topojson", tmp_path / "out.wkt"
+    source.write_text(json.dumps(topology))
+    result = _cli("smooth", source, "-o", out, "--arcs", "--tolerance", "0.001")
+    assert result.returncode == 0, result.stderr
+    lines = out.read_text().splitlines()
+    assert len(lines) == 2 and all(line.startswith("CURVEPOLYGON(") for line in lines)
+
+    def arcs(line):
+        """Every arc as (its ends either way, its midpoint), in the numbers written."""
+        found = set()
+        for run in re.findall(r"CIRCULARSTRING\(([^()]*)\)", line):
+            points = [p.strip() for p in run.split(",")]
+            found |= {(frozenset([points[k], points[k + 2]]), points[k + 1]) for k in range(0, len(points) - 2, 2)}
+        return found
+
+    shared = arcs(lines[0]) & arcs(lines[1])
+    assert shared and all(float(mid.split()[0]) > 1 for _, mid in shared), "the bent border's arcs, alike"
+    ends = {end for pair, _ in shared for end in pair}
+    for end in ends:
+        assert lines[0].count(end) == lines[1].count(end) == 2, "each arc's ends are its neighbours' too"
+    assert all(("1 0" in line) and ("1 1" in line) for line in lines), "both pass through the nodes"

@@ -11,6 +11,10 @@ import copy
 import dataclasses
 import functools
 import json
+import re
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,6 +26,7 @@ from circlecut.formats import convert, read
 from support import SCHEMES
 
 shapely = pytest.importorskip("shapely")
+EXE = Path(sys.executable).with_name("circlecut")
 # Whole maps and icon sets: make check samples one case of each test.
 pytestmark = pytest.mark.slow
 
@@ -185,6 +190,65 @@ def test_us_counties_as_topojson_keep_every_border():
     (defect_in, valid_in), (defect_out, valid_out) = _defects(before), _defects(counties(document))
     assert len(before) == 3231 and valid_in.sum() > 3100
     assert not (valid_in & ~valid_out).any() and not (defect_out & ~defect_in).any()
+
+
+def _wkt_arcs(line):
+    """Every arc a WKT geometry writes, as (its two ends either way, its midpoint), in its numbers."""
+    found = set()
+    for run in re.findall(r"CIRCULARSTRING\(([^()]*)\)", line):
+        points = [p.strip() for p in run.split(",")]
+        found |= {(frozenset([points[k], points[k + 2]]), points[k + 1]) for k in range(0, len(points) - 2, 2)}
+    return found
+
+
+@pytest.mark.postgres
+def test_us_counties_as_wkt_arcs_stay_valid_and_write_shared_arcs_alike(tmp_path):
+    """The counties' TopoJSON (3,231 counties, 56 states, the nation) written as WKT arcs within
+    0.05°, read back by PostGIS: one geometry per feature, its holes in it; every polygon valid as
+    given stays valid (linearised within 1e-4 by PostGIS); and an arc that two neighbours write, by
+    the same ends, has the same midpoint, digit for digit."""
+    import postgis
+
+    source = realdata.package("us-atlas") / "counties-10m.json"
+    written = {}
+    for name, args in (("input", ["--levels", "0"]), ("arcs", ["--arcs", "--tolerance", "0.05"])):
+        written[name] = tmp_path / f"{name}.wkt"
+        done = subprocess.run(
+            [str(EXE), "smooth", str(source), "-o", str(written[name]), "-q", *args], capture_output=True, text=True
+        )
+        assert done.returncode == 0, done.stderr
+    lines = {name: path.read_text().splitlines() for name, path in written.items()}
+    assert len(lines["input"]) == len(lines["arcs"]) == 3231 + 56 + 1
+    midpoints: dict[frozenset, set] = {}
+    writers: dict[frozenset, int] = {}
+    for line in lines["arcs"]:
+        for ends, mid in _wkt_arcs(line):
+            midpoints.setdefault(ends, set()).add(mid)
+            writers[ends] = writers.get(ends, 0) + 1
+    shared = [ends for ends, count in writers.items() if count >= 2]
+    assert len(shared) > 10000, f"neighbours write their borders' arcs by the same ends ({len(shared)})"
+
+    def near_twins(mids):
+        """Midpoints of one pair of ends that name the same arc (a circle's two halves differ)."""
+        points = np.array([[float(v) for v in m.split()] for m in mids])
+        return sum(np.hypot(*(p - q)) < 1e-6 for i, p in enumerate(points) for q in points[i + 1 :])
+
+    differing = [ends for ends in shared if near_twins(midpoints[ends])]
+    assert not differing, f"{len(differing)} arcs written with two midpoints, e.g. {sorted(differing[0])}"
+    with postgis.server() as sql:
+        for name, rows in lines.items():
+            sql(f"CREATE TABLE {name} (id int, g geometry);")
+            sql(f"INSERT INTO {name} VALUES " + ",".join(f"({i}, ST_GeomFromText('{w}'))" for i, w in enumerate(rows)))
+        arcs, holes = sql(
+            "SELECT count(*) FILTER (WHERE ST_HasArc(g)), "
+            "max(ST_NumInteriorRings(ST_GeometryN(ST_CurveToLine(g), 1))) FROM arcs;"
+        ).split("|")
+        assert int(arcs) > 2500 and int(holes) >= 1  # measured: 2,985 of 3,288 with arcs
+        broken = sql(
+            "SELECT count(*) FROM input JOIN arcs a USING (id) "
+            "WHERE ST_IsValid(input.g) AND NOT ST_IsValid(ST_CurveToLine(a.g, 1e-4, 1, 1));"
+        )
+        assert broken == "0", f"{broken} valid polygons became invalid"
 
 
 def test_borders_as_lines_stay_simple_and_meet_only_where_they_met():

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -25,8 +26,10 @@ from numpy.typing import ArrayLike, NDArray
 from . import _native, bordergraph
 from ._checks import as_flag, as_points, as_positive, shown
 from .corners import corner_indices, is_one_point, pieces
-from .errors import InputError, relabel
+from .errors import CrossingError, InputError, relabel
 from .options import Options
+from .pipeline import Report
+from .ragged import Ragged
 
 Progress = Callable[[int, int], None]
 
@@ -117,7 +120,8 @@ class ArcSpline:
         Returns
         -------
         ndarray, shape (m, 2)
-            What WKT's CIRCULARSTRING names an arc by.
+            What WKT's CIRCULARSTRING names an arc by. Like ``sample``, each is evaluated from the
+            smaller of its piece's ends, so a piece run either way gives the same point, bit for bit.
 
         Examples
         --------
@@ -125,7 +129,10 @@ class ArcSpline:
         >>> (circlecut.ArcSpline([[1, 0, -1, 0, 0, 0, np.pi]], closed=False).midpoints().round(12) + 0.0).tolist()
         [[0.0, 1.0]]
         """
-        return self._along(np.full(len(self), 0.5))
+        backward = _runs_backward(self.pieces)
+        canonical = self.pieces.copy()
+        canonical[backward] = ArcSpline(self.pieces[backward], False).reversed().pieces[::-1]
+        return ArcSpline(canonical, False)._along(np.full(len(self), 0.5))
 
     def _along(self, t: NDArray[np.float64]) -> NDArray[np.float64]:
         r = self.starts - np.nan_to_num(self.centres)
@@ -169,7 +176,9 @@ class ArcSpline:
         """
         return float(self.piece_lengths().sum())
 
-    def sample(self, max_angle: float = math.radians(1), max_step: float | None = None) -> NDArray[np.float64]:
+    def sample(
+        self, max_angle: float = math.radians(1), max_step: float | None = None, tolerance: float | None = None
+    ) -> NDArray[np.float64]:
         """A polyline through the spline.
 
         A piece gives the same points whichever way it is run (each is evaluated from the smaller
@@ -181,6 +190,8 @@ class ArcSpline:
             Every piece is cut into parts turning by at most this many radians.
         max_step : float, optional
             And no longer than this.
+        tolerance : float, optional
+            And within this distance of the arc (each part's sagitta at most this).
 
         Returns
         -------
@@ -200,9 +211,14 @@ class ArcSpline:
             parts = max(1, math.ceil(abs(self.sweeps[k]) / max_angle))
             if max_step is not None:
                 parts = max(parts, math.ceil(lengths[k] / max_step))
+            if tolerance is not None and self.is_arc[k]:
+                # A part turning by φ leaves its chord by r (1 − cos(φ / 2)).
+                radius = float(np.hypot(*(self.starts[k] - self.centres[k])))
+                if radius > tolerance:
+                    parts = max(parts, math.ceil(abs(self.sweeps[k]) / (2 * math.acos(1 - tolerance / radius))))
             piece = self.pieces[k : k + 1]
             steps = np.arange(1, parts)
-            if tuple(piece[0, 2:4]) < tuple(piece[0, 0:2]):
+            if _runs_backward(piece)[0]:
                 piece, steps = ArcSpline(piece, False).reversed().pieces, parts - steps
             inner = ArcSpline(np.repeat(piece, len(steps), 0), False)._along(steps / parts)
             out.append(np.vstack([self.starts[k : k + 1], inner]))
@@ -295,6 +311,13 @@ class ArcSpline:
         return np.asarray(np.abs(np.arctan2(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0], (a * b).sum(1))), dtype=np.float64)
 
 
+def _runs_backward(pieces: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Which pieces end before they start, in the order of (x, y): those are evaluated from their
+    end, so that a piece gives the same points whichever way a curve runs it."""
+    x0, y0, x1, y1 = pieces[:, 0], pieces[:, 1], pieces[:, 2], pieces[:, 3]
+    return np.asarray((x1 < x0) | ((x1 == x0) & (y1 < y0)))
+
+
 def _start_tangents(spline: ArcSpline) -> NDArray[np.float64]:
     return _tangents_at(spline, spline.starts)
 
@@ -372,14 +395,17 @@ def _finite(pieces: NDArray[np.float64], points: NDArray[np.float64]) -> NDArray
     return pieces
 
 
-def limit(chosen: Any, points: ArrayLike, closed: bool, options: Options) -> ArcSpline:
+def limit(chosen: Any, points: ArrayLike, closed: bool, options: Options, held: int = 0) -> ArcSpline:
     """The arc spline within ``options.tolerance`` of ``chosen``'s limit curve of ``points``: a level
     within half of it of the limit (as ``tolerance`` alone chooses it, with a bound on that distance),
     and the arcs within the rest of the tolerance of points on that level's curve. A corner cutter that
     keeps incircles (lian4) gives the points where each edge touches the circle of its corners, with
     the edges' directions; every other scheme its level's points, with the tangents of the circles
     through them and their neighbours.
-    Kept corners (``keep_corners``, ``corners``) are joints where the tangent may jump."""
+    Kept corners (``keep_corners``, ``corners``) are joints where the tangent may jump.
+
+    ``held`` (used by ``limit_collection`` to keep a map valid): fitted ``held`` levels below the level
+    the tolerance chooses, within ``2^-held`` of the room, and past level 0 the polygon itself."""
     if options.tolerance is None:
         raise InputError("arcs need a tolerance: the distance the arcs may keep from the limit curve")
     tolerance = as_positive("tolerance", options.tolerance)
@@ -388,16 +414,18 @@ def limit(chosen: Any, points: ArrayLike, closed: bool, options: Options) -> Arc
     if (options.keep_corners is not None or options.corners is not None) and len(p) and np.isfinite(p).all():
         found = corner_indices(p, closed, options.keep_corners, options.corners)
     if len(found) == 0:
-        return _fit_limit(chosen, p, closed, options.keep_ends, options, tolerance)
+        return _fit_limit(chosen, p, closed, options.keep_ends, options, tolerance, held)
     parts: list[NDArray[np.float64]] = []
     corners: list[int] = []
     for piece in pieces(p, closed, np.asarray(found)):
         corners.append(sum(len(part) for part in parts))
         if is_one_point(piece):
             continue
-        parts.append(_fit_limit(chosen, piece, False, True, options, tolerance).pieces)
-    joined = np.vstack(parts) if parts else np.zeros((0, 7))
-    return ArcSpline(joined, closed, tuple(c for c in corners if c < len(joined)))
+        part = _fit_limit(chosen, piece, False, True, options, tolerance, held)
+        corners.extend(corners[-1] + c for c in part.corners if c)
+        parts.append(part.pieces)
+    stacked = np.vstack(parts) if parts else np.zeros((0, 7))
+    return ArcSpline(stacked, closed, tuple(sorted({c for c in corners if c < len(stacked)})))
 
 
 def limit_collection(
@@ -408,14 +436,22 @@ def limit_collection(
     *,
     shared: bool = True,
     labels: Sequence[str | None] | None = None,
+    groups: Sequence[int] | None = None,
     progress: Progress | None = None,
+    report: Report | None = None,
 ) -> list[ArcSpline]:
     """Every curve's limit arc spline (``limit``), as one collection: when ``shared`` (a map) and
     ``options.topology``, every border two or more curves run along is fitted once (``bordergraph``, as
     ``smooth_collection`` smooths it once) and each curve is made of those splines, forward or
     reversed, so neighbours share exactly the same arcs. Where a curve passes from one border to
     the next (a node of the graph) the tangent may jump: the joint is one of its ``corners``.
-    Errors name a curve by its label (``labels``, default ``curve N``)."""
+
+    As ``options.on_invalid`` says (default ``"reduce"``), a border or curve whose arcs cross
+    themselves or another where the input did not (borders: any other; curves: those of their
+    ``groups``, default each only itself) is fitted a level less at a time, in less room, down to its
+    polygon itself (``limit``'s ``held``), or the call fails naming it (``"raise"``); the arcs are
+    checked as polylines within ``SAMPLE_SHARE`` of the tolerance. ``report`` learns which were held
+    back. Errors name a curve by its label (``labels``, default ``curve N``)."""
 
     def name(i: int) -> str:
         return (labels[i] if labels is not None else None) or f"curve {i}"
@@ -428,46 +464,170 @@ def limit_collection(
             raise relabel(exc, name(i), curve=i) from None
     arrays: Sequence[NDArray[np.float64]] = listed
     flags = np.array([bool(c) for c in closed], dtype=bool)
-    done = 0
-    total = len(arrays)
-    out: list[ArcSpline | None] = [None] * len(arrays)
+    own = list(range(len(arrays))) if groups is None else [int(g) for g in groups]
+    units: list[_Unit] = []
     found = bordergraph.shared_graph(arrays, flags, shared and options.topology, options.snap)
+    uses: list[Any] = [None] * len(arrays)
     if found is not None:
-        graph, seen = found
+        graph, arrays = found
+        uses = list(graph.uses)
         positions = bordergraph.corner_positions(graph, arrays, options.corners)
-        runs = {border: i for i in reversed(range(len(graph.uses))) for border, _ in graph.uses[i] or ()}
-        fitted = []
+        runs = {border: i for i in reversed(range(len(uses))) for border, _ in uses[i] or ()}
         for k, border in enumerate(graph.borders):
             hits = positions[k]
-            border_options = options.with_(keep_ends=True, corners=tuple(hits) if hits else None)
-            try:
-                fitted.append(limit(chosen, border, bool(graph.closed[k]), border_options))
-            except InputError as exc:
-                raise relabel(exc, f"{name(runs.get(k, 0))} (border {k})", runs.get(k)) from None
-        for i, uses in enumerate(graph.uses):
-            if uses is not None:
-                out[i] = _joined([fitted[a] if forward else fitted[a].reversed() for a, forward in uses], flags[i])
-                done += 1
-                if progress is not None:
-                    progress(done, total)
-        arrays = seen
+            units.append(
+                _Unit(
+                    border,
+                    bool(graph.closed[k]),
+                    options.with_(keep_ends=True, corners=tuple(hits) if hits else None),
+                    f"{name(runs.get(k, 0))} (border {k})",
+                    runs.get(k),
+                    -1,  # the borders are one planar graph: none may cross another
+                )
+            )
+    alone = {}
     for i, points in enumerate(arrays):
-        if out[i] is None and len(points) == 0:
-            out[i] = ArcSpline(np.zeros((0, 7)), bool(flags[i]))
-        elif out[i] is None:
-            try:
-                out[i] = limit(chosen, points, bool(flags[i]), options)
-            except InputError as exc:
-                raise relabel(exc, name(i), curve=i) from None
-            done += 1
-            if progress is not None:
-                progress(done, total)
-    return [spline if spline is not None else ArcSpline(np.zeros((0, 7)), False) for spline in out]
+        if uses[i] is None and len(points):
+            alone[i] = len(units)
+            units.append(_Unit(points, bool(flags[i]), options, name(i), i, own[i]))
+    splines = []
+    for unit in units:
+        try:
+            splines.append(limit(chosen, unit.points, unit.closed, unit.options))
+        except InputError as exc:
+            raise relabel(exc, unit.label, unit.curve) from None
+        if progress is not None:
+            progress(len(splines), len(units))
+    policy = options.on_invalid or "reduce"
+    if policy != "keep" and units:
+        held = _held_valid(chosen, units, splines, policy, as_positive("tolerance", options.tolerance))
+        if report is not None:
+            report.held_back += len(held)
+            report.held_back_labels.extend(units[k].label for k in held)
+    if report is not None:
+        report.jobs += len(units)
+    out = []
+    for i in range(len(arrays)):
+        if uses[i] is not None:
+            out.append(joined([splines[a] if forward else splines[a].reversed() for a, forward in uses[i]], flags[i]))
+        elif i in alone:
+            out.append(splines[alone[i]])
+        else:
+            out.append(ArcSpline(np.zeros((0, 7)), bool(flags[i])))
+    return out
 
 
-def _joined(parts: Sequence[ArcSpline], closed: bool) -> ArcSpline:
-    """Splines end to end; each junction is a corner (a closed curve's closing one too, unless it is
-    one closed spline)."""
+#: The share of the tolerance within which arcs are checked for crossings, as polylines through them.
+SAMPLE_SHARE = 0.01
+
+
+@dataclass
+class _Unit:
+    """What is fitted once: a border of a map's graph, or a curve alone; its ``group``'s units may
+    not cross one another."""
+
+    points: NDArray[np.float64]
+    closed: bool
+    options: Options
+    label: str
+    curve: int | None
+    group: int
+
+
+def _stroked(spline: ArcSpline) -> NDArray[np.float64]:
+    """The polyline PostGIS makes of the spline (``ST_CurveToLine`` and ``ST_IsValid``: 32 segments
+    per quarter circle from each arc's start, at least 2 an arc)."""
+    out = []
+    step = math.pi / 64
+    for k in range(len(spline)):
+        out.append(spline.starts[k : k + 1])
+        sweep = float(spline.sweeps[k])
+        if sweep == 0:
+            continue
+        increment = step if math.ceil(abs(sweep) / step) >= 2 else abs(sweep) / 2
+        angles = np.arange(1, math.ceil(abs(sweep) / increment)) * increment
+        angles = angles[angles < abs(sweep)] * math.copysign(1, sweep)
+        r = spline.starts[k] - spline.centres[k]
+        c, s = np.cos(angles), np.sin(angles)
+        out.append(spline.centres[k] + np.column_stack([r[0] * c - r[1] * s, r[0] * s + r[1] * c]))
+    if not spline.closed:
+        out.append(spline.ends[-1:])
+    return np.vstack(out)
+
+
+def _held_valid(
+    chosen: Any, units: Sequence[_Unit], splines: list[ArcSpline], policy: str, tolerance: float
+) -> list[int]:
+    """Units whose arcs cross where their input did not, fitted again a level less at a time
+    (``limit``'s ``held``) until none does (the last step, the polygon itself, is as valid as the
+    input); returns them in order. With ``policy == "raise"``, the first is an error."""
+    inputs = Ragged.of([u.points for u in units])
+    flags = np.array([u.closed for u in units], dtype=bool)
+    groups = np.array([u.group for u in units], dtype=np.int64)
+    offsets = np.ascontiguousarray(inputs.offsets, dtype=np.int64)
+    allowed = {tuple(p) for p in _native.crossings(inputs.coords, offsets, flags, groups).tolist()}
+
+    def fine(spline: ArcSpline) -> NDArray[np.float64]:
+        return spline.sample(tolerance=SAMPLE_SHARE * tolerance)
+
+    def backward(spline: ArcSpline) -> NDArray[np.float64]:
+        return _stroked(spline.reversed())[::-1]
+
+    count = len(units)
+
+    def found(changed: NDArray[np.bool_] | None = None) -> set[tuple[int, int]]:
+        # The arcs as a polyline within SAMPLE_SHARE of them; and as PostGIS strokes them, either
+        # way (neighbours run a shared border in opposite directions), each unit's two strokes
+        # being two curves of its group that are not compared with each other.
+        pairs: set[tuple[int, int]] = set()
+        for strokes in ((fine,), (_stroked, backward)):
+            lines = [stroke(s) if len(s) else u.points for stroke in strokes for s, u in zip(splines, units)]
+            made = Ragged.of(lines)
+            many = len(strokes)
+            done = _native.crossings(
+                made.coords,
+                np.ascontiguousarray(made.offsets, dtype=np.int64),
+                np.tile(flags, many),
+                np.tile(groups, many),
+                None if changed is None else np.tile(changed, many),
+            )
+            for i, j in done.tolist():
+                if j - i != count or i >= count:
+                    pairs.add((min(i % count, j % count), max(i % count, j % count)))
+        return pairs - allowed
+
+    pairs = found()
+    stage = [0] * len(units)
+    final = [False] * len(units)
+    held: set[int] = set()
+    while True:
+        offending = sorted({k for pair in pairs for k in pair if not final[k]})
+        if not offending:
+            return sorted(held)
+        if policy == "raise":
+            i, j = min(pairs)
+            other = "itself" if i == j else units[j].label
+            raise CrossingError(
+                f"its arcs cross {other} where the input did not (on_invalid='reduce' fits them less)",
+                curve=units[i].curve,
+                label=units[i].label,
+                values={"other": other},
+            )
+        changed = np.zeros(len(units), dtype=bool)
+        for k in offending:
+            stage[k] += 1
+            unit = units[k]
+            splines[k] = limit(chosen, unit.points, unit.closed, unit.options, held=stage[k])
+            final[k] = not splines[k].is_arc.any() and len(splines[k]) == len(polyline(unit.points, unit.closed))
+            changed[k] = True
+            held.add(k)
+        pairs = {pair for pair in pairs if not (changed[pair[0]] or changed[pair[1]])}
+        pairs |= found(changed)
+
+
+def joined(parts: Sequence[ArcSpline], closed: bool) -> ArcSpline:
+    """Splines end to end (each starting where the one before ends); each junction is a corner (a
+    closed curve's closing one too, unless it is one closed spline)."""
     if len(parts) == 1 and parts[0].closed:
         return ArcSpline(parts[0].pieces, closed, parts[0].corners)
     pieces: list[NDArray[np.float64]] = []
@@ -479,8 +639,8 @@ def _joined(parts: Sequence[ArcSpline], closed: bool) -> ArcSpline:
         corners.extend(start + c for c in part.corners if c)
         pieces.append(part.pieces)
         start += len(part)
-    joined = np.vstack(pieces) if pieces else np.zeros((0, 7))
-    return ArcSpline(joined, closed, tuple(sorted({c for c in corners if c < len(joined)})))
+    stacked = np.vstack(pieces) if pieces else np.zeros((0, 7))
+    return ArcSpline(stacked, closed, tuple(sorted({c for c in corners if c < len(stacked)})))
 
 
 def _through(chosen: Any, level: int) -> str:
@@ -493,7 +653,13 @@ def _through(chosen: Any, level: int) -> str:
 
 
 def _fit_limit(
-    chosen: Any, points: NDArray[np.float64], closed: bool, keep_ends: bool, options: Options, tolerance: float
+    chosen: Any,
+    points: NDArray[np.float64],
+    closed: bool,
+    keep_ends: bool,
+    options: Options,
+    tolerance: float,
+    held: int = 0,
 ) -> ArcSpline:
     # The level and the arcs share all of the tolerance but the share left for writing them: the
     # level is within its bound (at most half of that) of the limit, the arcs take the rest.
@@ -502,8 +668,15 @@ def _fit_limit(
     offsets = np.array([0, len(points)], dtype=np.int64)
     flags = np.array([closed])
     curve, _, levels, bounds, _ = chosen._smooth(np.ascontiguousarray(points), offsets, flags, request)
-    room = goal - float(bounds[0])
-    found, _ = _native.fit_level(curve, closed, keep_ends, room, _through(chosen, int(levels[0])))
+    level, room = int(levels[0]), goal - float(bounds[0])
+    if held:
+        level -= held
+        if level < 0:
+            return polyline(points, closed)
+        request = options.with_(levels=level, tolerance=None, max_segment=None).request(keep_ends, thin=False)
+        curve = chosen._smooth(np.ascontiguousarray(points), offsets, flags, request)[0]
+        room = goal / 2**held
+    found, _ = _native.fit_level(curve, closed, keep_ends, room, _through(chosen, level))
     pieces = _finite(found, curve)
     if keep_ends and not closed and len(pieces):
         # The kept ends are the polygon's own, not their rounding through the level's arithmetic:
@@ -512,4 +685,23 @@ def _fit_limit(
     return ArcSpline(pieces, closed)
 
 
-__all__ = ["ArcSpline", "fit", "limit", "limit_collection"]
+def polyline(points: ArrayLike, closed: bool) -> ArcSpline:
+    """A polyline as an arc spline of segments (repeated points once), every joint a corner.
+
+    Examples
+    --------
+    >>> import circlecut
+    >>> circlecut.arcs.polyline([[0, 0], [1, 0], [1, 0], [1, 1]], closed=True)
+    <ArcSpline: 0 arcs, 3 segments, closed>
+    """
+    p = as_points(points)
+    if closed and len(p):
+        p = np.vstack([p, p[:1]])
+    if len(p):
+        p = p[np.concatenate([[True], np.any(p[1:] != p[:-1], axis=1)])]
+    pieces = np.column_stack([p[:-1], p[1:], np.full((max(len(p) - 1, 0), 2), np.nan), np.zeros(max(len(p) - 1, 0))])
+    count = len(pieces)
+    return ArcSpline(pieces, closed and count > 0, tuple(range(0 if closed else 1, count)))
+
+
+__all__ = ["ArcSpline", "fit", "limit", "limit_collection", "polyline"]

@@ -471,7 +471,7 @@ def _smooth(args: argparse.Namespace) -> None:
     progress = Progress(quiet=args.quiet)
     report = Report()
     if args.arcs:
-        _arcs(document, chosen, options, target, progress)
+        _arcs(document, chosen, options, target, progress, report)
     else:
         smooth_curves(
             document.curves,
@@ -496,7 +496,7 @@ def _smooth(args: argparse.Namespace) -> None:
         )
 
 
-def _arcs(document: Any, chosen: Any, options: Options, target: str, progress: Any) -> None:
+def _arcs(document: Any, chosen: Any, options: Options, target: str, progress: Any, report: Report) -> None:
     """Every curve of the document as the arc spline of its limit curve (``circlecut.arcs``), a
     map's shared borders fitted once; the curve's points become a polyline through the arcs."""
     require_arcs(target)
@@ -512,7 +512,9 @@ def _arcs(document: Any, chosen: Any, options: Options, target: str, progress: A
         options,
         shared=document.shares_borders,
         labels=[curve.where for curve in curves],
+        groups=[-2 - i if curve.group is None else curve.group for i, curve in enumerate(curves)],
         progress=progress.update,
+        report=report,
     )
     for curve, spline in zip(curves, splines):
         curve.arcs = spline

@@ -122,7 +122,7 @@ FORMATS: dict[str, Format] = {
         Format(
             "wkt",
             (".wkt",),
-            "WKT (written only): one geometry per curve; arcs as CIRCULARSTRING and COMPOUNDCURVE",
+            "WKT (written only): one geometry per feature or curve; arcs as CIRCULARSTRING and COMPOUNDCURVE",
             lambda text, s: wkt.read(text),
             lambda curves, w: wkt.write_curves(curves),
             arcs=True,

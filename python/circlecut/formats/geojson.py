@@ -24,6 +24,7 @@ import numpy as np
 
 from ..document import Curve, Document
 from ..errors import FormatError
+from . import wkt
 from .files import dump_json, parse_json, plain_positions
 
 _CURVES = {"LineString": (1, False), "MultiLineString": (2, False), "Polygon": (2, True), "MultiPolygon": (3, True)}
@@ -108,6 +109,26 @@ class GeoDocument(Document):
                 yield ("," if start else "[") + dump(features[start : start + FEATURES_PER_CHUNK])[1:-1]
             yield "]"
         yield "}\n"
+
+    def convert(self, fmt: str) -> str | None:
+        return self.wkt() if fmt == "wkt" else None
+
+    def wkt(self) -> str:
+        """One WKT geometry per feature (or the document's geometry), each polygon with its holes,
+        a ring or line with arcs in the curved types (``formats.wkt``)."""
+        skeleton = self._skeleton
+        if skeleton.get("type") == "FeatureCollection":
+            geometries = [feature["geometry"] for feature in skeleton["features"]]
+        else:
+            geometries = [skeleton["geometry"] if skeleton.get("type") == "Feature" else skeleton]
+        lines = []
+        for i, geometry in enumerate(geometries):
+            try:
+                lines.append(wkt.geometry_text(geometry, lambda place: wkt.curve_part(self.curves[place.index])))
+            except FormatError as exc:
+                where = f"feature {i}" if skeleton.get("type") == "FeatureCollection" else "geometry"
+                raise FormatError(f"{where}: {str(exc).removeprefix('WKT: ')}") from None
+        return "\n".join(lines) + "\n"
 
 
 def _filled(value: Any, positions: Any) -> Any:

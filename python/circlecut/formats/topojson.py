@@ -25,8 +25,10 @@ from typing import Any
 
 import numpy as np
 
+from ..arcs import joined
 from ..document import Curve, Document
 from ..errors import FormatError
+from . import wkt
 from .files import dump_json, parse_json, plain_positions
 
 _RINGS = {"LineString": 0, "MultiLineString": 1, "Polygon": 1, "MultiPolygon": 2}
@@ -188,7 +190,59 @@ class TopoDocument(Document):
         return arcs, objects
 
     def convert(self, fmt: str) -> str | None:
+        if fmt == "wkt":
+            return self.wkt()
         return self.geojson() if fmt == "geojson" else None
+
+    def _geometry_parts(self) -> dict[int, list[wkt.Part]]:
+        """Per geometry (by ``id``), its rings and lines as WKT parts: in topology mode each made of
+        its arcs' splines end to end, forward or reversed, so neighbours write the same arcs."""
+        out: dict[int, list[wkt.Part]] = {}
+        curves = iter(self.curves)
+        arcs = self.smoothed_arcs() if self._topology else []
+        splines = [curve.arcs for curve in self.curves] if self._topology else []
+        for geometry, rings, _, polygonal in self._parts:
+            parts: list[wkt.Part] = []
+            for ring in rings:
+                if not self._topology:
+                    parts.append(wkt.curve_part(next(curves)))
+                    continue
+                points = self._stitch(ring, arcs)
+                if polygonal and len(points) > 1 and np.array_equal(points[0], points[-1]):
+                    points = points[:-1]
+                spline = None
+                if all(splines[i if i >= 0 else ~i] is not None for i in ring):
+                    pieces = [splines[i] if i >= 0 else splines[~i].reversed() for i in ring]
+                    spline = joined(pieces, polygonal)
+                parts.append((spline, points, polygonal))
+            out[id(geometry)] = parts
+        return out
+
+    def wkt(self) -> str:
+        """One WKT geometry per feature of the topology's objects (``formats.wkt``)."""
+        parts = self._geometry_parts()
+        transform = self._data.get("transform")
+
+        def as_geojson(geometry: Any) -> Any:
+            if not isinstance(geometry, dict) or geometry.get("type") is None:
+                return None
+            kind = geometry["type"]
+            if kind == "GeometryCollection":
+                return {"type": kind, "geometries": [as_geojson(g) for g in geometry["geometries"]]}
+            if kind in ("Point", "MultiPoint"):
+                coordinates = copy.deepcopy(geometry.get("coordinates"))
+                if transform:
+                    coordinates = _decoded_position(coordinates, transform, kind == "MultiPoint")
+                return {"type": kind, "coordinates": coordinates}
+            return {"type": kind, "coordinates": _nest_positions(parts[id(geometry)], geometry)}
+
+        lines = []
+        for i, geometry in enumerate(_object_geometries(self._data["objects"])):
+            try:
+                lines.append(wkt.geometry_text(as_geojson(geometry), lambda part: part))
+            except FormatError as exc:
+                raise FormatError(f"geometry {i}: {str(exc).removeprefix('WKT: ')}") from None
+        return "\n".join(lines) + "\n"
 
     def geojson(self) -> str:
         """The topology's objects as one GeoJSON FeatureCollection (each object's geometries)."""
