@@ -425,8 +425,29 @@ impl Fitter<'_> {
         }
     }
 
+    /// Whether a few of the points strictly between `from` and `to` (as `point` gives them), spread
+    /// over the span, are within the tolerance of the chain: a point that is not fails every check
+    /// of the whole span (its distance to the chain bounds what the walk finds from below), so a
+    /// candidate that leaves the curve is turned down without walking all of it.
+    fn probes_near(&self, chain: &[Primitive], from: usize, to: usize, point: impl Fn(usize) -> Point) -> bool {
+        const PROBES: usize = 4;
+        let span = to - from;
+        if span <= 2 * PROBES {
+            return true;
+        }
+        (1..=PROBES).rev().all(|probe| {
+            let p = point(from + span * probe / (PROBES + 1));
+            // A NaN distance (a degenerate piece) is left to the walk.
+            let distance = chain.iter().map(|q| q.distance(p)).fold(f64::INFINITY, f64::min);
+            distance <= self.tolerance || distance.is_nan()
+        })
+    }
+
     /// The points a piece answers for are all within the tolerance of it.
     fn covers(&self, primitives: &[Primitive], first: usize, last: usize) -> bool {
+        if !self.probes_near(primitives, first, last, |k| self.point(k)) {
+            return false;
+        }
         (first..=last).all(|k| {
             let p = self.point(k);
             primitives.iter().map(|q| q.distance(p)).fold(f64::INFINITY, f64::min) <= self.tolerance
@@ -450,6 +471,9 @@ impl Fitter<'_> {
     fn follows(&self, chain: &[Primitive], first: usize, last: usize) -> bool {
         let (from, to) = (self.unrolled(first), self.unrolled(last));
         let n = self.path.len();
+        if !self.probes_near(chain, from, to, |u| self.path[u % n]) {
+            return false;
+        }
         let (mut at, mut previous, mut previous_gap) = (0.0, self.path[from % n], 0.0f64);
         for u in from + 1..=to {
             let vertex = self.path[u % n];
@@ -865,6 +889,11 @@ impl Fitter<'_> {
 fn nearest(chain: &[Primitive], p: Point, from: f64) -> (f64, f64) {
     let mut best = (chain.len() as f64, f64::INFINITY);
     for (k, piece) in chain.iter().enumerate().skip(from.floor() as usize) {
+        // A piece surely no nearer than the best so far (its whole circle or line is not) cannot
+        // win: it is passed over without its angle.
+        if piece.distance_below(p) >= best.1 {
+            continue;
+        }
         let (t, distance) = piece.nearest_from(p, (from - k as f64).max(0.0));
         if distance < best.1 {
             best = (k as f64 + t, distance);

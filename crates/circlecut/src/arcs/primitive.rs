@@ -158,6 +158,26 @@ impl Primitive {
         }
     }
 
+    /// A lower bound of the distance from `p` to the piece, cheap (no angle): its distance to the
+    /// piece's whole circle or line, less a margin far above the rounding of either, so that it is
+    /// below the distance [`Primitive::nearest_from`] computes too.
+    pub(crate) fn distance_below(&self, p: Point) -> f64 {
+        const MARGIN: f64 = 1e-9;
+        let (distance, scale) = match *self {
+            Primitive::Line { start, end } => {
+                let (d, q) = (end - start, p - start);
+                let length = d.length();
+                let across = if length > 0.0 { q.cross(d).abs() / length } else { q.length() };
+                (across, q.length() + length)
+            }
+            Primitive::Arc { start, centre, .. } => {
+                let (q, r) = ((p - centre).length(), (start - centre).length());
+                ((q - r).abs(), q + r)
+            }
+        };
+        distance - MARGIN * scale
+    }
+
     /// How far a part of the piece, `share` of it long, is at most from its chord: an arc's
     /// sagitta `r (1 − cos(θ/2)) = 2 r sin²(θ/4)` for the part's sweep `θ` (≤ π), 0 for a segment.
     pub(crate) fn sagitta(&self, share: f64) -> f64 {
@@ -221,6 +241,31 @@ mod tests {
         let down = Primitive::from_tangent(Point::new(1.0, 0.0), Point::new(0.0, -1.0), Point::new(0.0, -1.0), 1e-12);
         assert!(matches!(down, Primitive::Arc { sweep, .. } if (sweep + FRAC_PI_2).abs() < 1e-15));
         assert!((down.start_tangent() - Point::new(0.0, -1.0)).length() < 1e-15);
+    }
+
+    #[test]
+    fn the_cheap_lower_bound_is_below_every_distance_computed() {
+        // Arcs of radii 1e-6 to 1e6 and segments, points near and far: the bound the nearest-point
+        // search skips pieces by never exceeds the distance it would have computed.
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            let scale = 10f64.powf(12.0 * next() - 6.0);
+            let start = Point::new(next() - 0.5, next() - 0.5) * 100.0;
+            let angle = std::f64::consts::TAU * next();
+            let tangent = Point::new(angle.cos(), angle.sin());
+            let end = start + Point::new(next() - 0.5, next() - 0.5) * scale;
+            let piece = Primitive::from_tangent(start, tangent, end, 1e-12);
+            let p = start + Point::new(next() - 0.5, next() - 0.5) * scale * 3.0 * next();
+            for t_min in [0.0, 0.3, 0.9] {
+                let (_, distance) = piece.nearest_from(p, t_min);
+                assert!(piece.distance_below(p) <= distance, "{piece:?} {p:?}");
+            }
+            assert!(piece.distance_below(p) <= piece.distance(p));
+        }
     }
 
     #[test]
