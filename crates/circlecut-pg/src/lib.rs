@@ -4,7 +4,8 @@
 //! one ragged batch. Every error is a PostgreSQL error in the core's words, never a crash.
 
 use circlecut_core::{
-    borders, registry, smooth_collection, Collection, Depth, Error, Goal, OnInvalid, Point, Request, Scheme, Threads,
+    borders, registry, smooth_collection, smooth_many, Collection, Depth, Error, Goal, OnInvalid, Point, Request,
+    Scheme, Threads,
 };
 use pgrx::prelude::*;
 use pgrx::JsonB;
@@ -112,9 +113,12 @@ fn write_smoothed<'a>(
         let curve = smoothed.next().unwrap_or_default();
         let close = closes && !curve.is_empty();
         out.u32((curve.len() + usize::from(close)) as u32);
+        out.bytes.reserve(16 * (curve.len() + usize::from(close)));
         for p in curve.iter().chain(curve.first().filter(|_| close)) {
-            out.bytes.extend_from_slice(&p.x.to_le_bytes());
-            out.bytes.extend_from_slice(&p.y.to_le_bytes());
+            let mut xy = [0u8; 16];
+            xy[..8].copy_from_slice(&p.x.to_le_bytes());
+            xy[8..].copy_from_slice(&p.y.to_le_bytes());
+            out.bytes.extend_from_slice(&xy);
         }
     };
     match shape {
@@ -174,15 +178,68 @@ fn slices<'a>(coords: &'a [Point], offsets: &'a [usize]) -> impl Iterator<Item =
     offsets.windows(2).map(move |w| &coords[w[0]..w[1]])
 }
 
+/// The curves of a shape end to end, in the order [`collect`] finds them, without copying each
+/// or naming it: one geometry's batch, made for every row.
+#[derive(Default)]
+struct Batch {
+    coords: Vec<Point>,
+    offsets: Vec<usize>,
+    closed: Vec<bool>,
+}
+
+fn gather(shape: &Shape, batch: &mut Batch) {
+    if batch.offsets.is_empty() {
+        batch.offsets.push(0);
+    }
+    let mut push = |points: &[[f64; 2]], closed: bool| {
+        batch.coords.extend(points.iter().map(|&[x, y]| Point::new(x, y)));
+        batch.offsets.push(batch.coords.len());
+        batch.closed.push(closed);
+    };
+    match shape {
+        Shape::LineString(line) if !line.is_empty() => push(line, false),
+        Shape::Polygon(rings) => {
+            for ring in rings {
+                let open =
+                    if ring.len() > 1 && ring[0] == ring[ring.len() - 1] { &ring[..ring.len() - 1] } else { ring };
+                push(open, true);
+            }
+        }
+        Shape::Multi(_, parts) => parts.iter().for_each(|part| gather(part, batch)),
+        _ => {}
+    }
+}
+
 /// Every curve of `geometry` smoothed alone (as ST_ChaikinSmoothing does), in one batch, as EWKB.
 fn smooth(geometry: &Geometry, plan: &Plan) -> Result<Vec<u8>, String> {
-    let mut curves = Vec::new();
-    collect(&geometry.shape, "", &mut curves);
+    let mut batch = Batch::default();
+    gather(&geometry.shape, &mut batch);
     // As ST_ChaikinSmoothing, without the validity check (which costs more than the smoothing):
-    // `circlecut.subdivide` of each ring and line, bit for bit.
+    // `circlecut.subdivide` of each ring and line, bit for bit. Without corners to keep, the
+    // batch goes straight to the kernel (`smooth_many`, as the collection would send it).
     let request = Request { on_invalid: OnInvalid::Keep, ..plan.request };
-    let (coords, offsets) = smooth_curves(&curves, &vec![0; curves.len()], &plan.scheme, &request)?;
-    let mut out = Writer::default();
+    let done = if plan.keep_corners.is_none() {
+        smooth_many(&batch.coords, &batch.offsets, &batch.closed, &plan.scheme, &request, None)
+            .map(|smoothed| (smoothed.coords, smoothed.offsets))
+    } else {
+        let collection = Collection {
+            coords: &batch.coords,
+            offsets: &batch.offsets,
+            closed: &batch.closed,
+            ..Collection::default()
+        };
+        smooth_collection(&collection, &plan.scheme, &plan.scheme, &request, &|_, _| true)
+            .map(|smoothed| (smoothed.coords, smoothed.offsets))
+    };
+    let (coords, offsets) = done.map_err(|e| match e {
+        Error::Curve { index, error } => {
+            let mut curves = Vec::new();
+            collect(&geometry.shape, "", &mut curves);
+            format!("{}: {error}", curves.get(index).map_or("a curve", |c| c.name.as_str()))
+        }
+        other => other.to_string(),
+    })?;
+    let mut out = Writer { bytes: Vec::with_capacity(16 * coords.len() + 9 + 8 * offsets.len() + 64) };
     write_smoothed(&geometry.shape, geometry.srid, &mut slices(&coords, &offsets), &mut out);
     Ok(out.bytes)
 }
