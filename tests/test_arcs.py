@@ -563,7 +563,9 @@ def test_a_piece_is_named_by_the_same_midpoint_whichever_way_it_runs():
     assert np.array_equal(spline.reversed().midpoints()[::-1], spline.midpoints())
     from_start = spline._along(np.full(len(spline), 0.5))
     assert not np.array_equal(spline.reversed()._along(np.full(len(spline), 0.5))[::-1], from_start)
-    assert np.abs(spline.midpoints() - from_start).max() <= 1e-14
+    # Made without trigonometry (numpy builds differ in its last bits; QGIS's Python is not the
+    # package's), still the point halfway round.
+    assert np.abs(spline.midpoints() - from_start).max() <= 1e-12
 
 
 def test_neighbours_share_the_arcs_of_their_border_exactly():

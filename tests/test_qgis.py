@@ -5,7 +5,9 @@ stay shared; the arcs algorithm writes curved geometry."""
 
 import json
 import os
+import re
 import sqlite3
+import struct
 import subprocess
 import sys
 import zipfile
@@ -79,7 +81,7 @@ def test_smooth_keeps_attributes_crs_order_and_shared_borders_and_equals_the_lib
         want = shapely.geometry.shape(want["geometry"])
         if want.geom_type == "Polygon" and got.geom_type == "MultiPolygon":  # the layer's type is multi
             want = shapely.MultiPolygon([want])
-        assert shapely.equals_exact(shapely.normalize(got), shapely.normalize(want), 1e-9), got.wkt[:80]
+        assert shapely.equals_exact(shapely.normalize(got), shapely.normalize(want), 0), got.wkt[:80]  # bit for bit
     valid_before = frame.geometry.is_valid
     assert (out.geometry.is_valid | ~valid_before).all()  # no polygon made invalid
     valid = set(np.flatnonzero(valid_before))  # GEOS cannot intersect the five invalid in the data
@@ -111,7 +113,7 @@ def test_scheme_parameters_come_from_the_registry(qgis, tmp_path):
         want = shapely.geometry.shape(want["geometry"])
         if want.geom_type == "Polygon":
             want = shapely.MultiPolygon([want])
-        assert shapely.equals_exact(shapely.normalize(got), shapely.normalize(want), 1e-9)
+        assert shapely.equals_exact(shapely.normalize(got), shapely.normalize(want), 0)
 
 
 def test_arcs_write_curved_geometry(qgis, tmp_path):
@@ -129,6 +131,51 @@ def test_arcs_write_curved_geometry(qgis, tmp_path):
         wkb = blob[8 + envelope :]
         kinds.add(int.from_bytes(wkb[1:5], "little" if wkb[0] == 1 else "big") % 1000)
     assert kinds <= {10, 12} and 12 in kinds  # CurvePolygon, MultiSurface
+    # Point by point what the library writes of the same features (`circlecut smooth --arcs` to WKT):
+    # shared borders fitted once and held valid, each ring's arcs by their start, middle and end.
+    from circlecut import formats
+
+    frame = geopandas.read_file(source)
+    features = [{"type": "Feature", "properties": {}, "geometry": shapely.geometry.mapping(g)} for g in frame.geometry]
+    document = formats.read(json.dumps({"type": "FeatureCollection", "features": features}), "geojson")
+    circlecut.arcs.limit_document(circlecut.scheme("lian4"), document, circlecut.Options(tolerance=0.01))
+    expected = formats.convert(document, "wkt").splitlines()
+    assert len(expected) == len(blobs) == len(frame)
+    for blob, text in zip(blobs, expected):
+        envelope = {0: 0, 1: 32, 2: 48, 3: 48, 4: 64}[(blob[3] >> 1) & 7]
+        want = [
+            [float(v) for v in pair.split()] for pair in re.findall(r"-?[\d.]+(?:e-?\d+)? -?[\d.]+(?:e-?\d+)?", text)
+        ]
+        assert _wkb_points(blob[8 + envelope :]) == want
+
+
+def _wkb_points(wkb):
+    """Every position of a (curved) WKB geometry, in order: a reader of its own, so that what QGIS
+    wrote is compared with the library's numbers exactly."""
+    out = []
+
+    def walk(at):
+        order = "<" if wkb[at] == 1 else ">"
+        kind = struct.unpack_from(order + "I", wkb, at + 1)[0] % 1000
+        at += 5
+        if kind in (2, 8):  # LineString, CircularString
+            (count,) = struct.unpack_from(order + "I", wkb, at)
+            out.extend(list(p) for p in struct.iter_unpack(order + "dd", wkb[at + 4 : at + 4 + 16 * count]))
+            return at + 4 + 16 * count
+        (count,) = struct.unpack_from(order + "I", wkb, at)
+        at += 4
+        if kind == 3:  # Polygon: bare rings
+            for _ in range(count):
+                (points,) = struct.unpack_from(order + "I", wkb, at)
+                out.extend(list(p) for p in struct.iter_unpack(order + "dd", wkb[at + 4 : at + 4 + 16 * points]))
+                at += 4 + 16 * points
+            return at
+        for _ in range(count):  # CompoundCurve, CurvePolygon, Multi*: geometries
+            at = walk(at)
+        return at
+
+    walk(0)
+    return out
 
 
 def test_bad_settings_fail_with_the_library_s_message(qgis, tmp_path):

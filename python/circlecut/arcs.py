@@ -132,7 +132,16 @@ class ArcSpline:
         backward = _runs_backward(self.pieces)
         canonical = self.pieces.copy()
         canonical[backward] = ArcSpline(self.pieces[backward], False).reversed().pieces[::-1]
-        return ArcSpline(canonical, False)._along(np.full(len(self), 0.5))
+        start, end, centre, sweep = canonical[:, 0:2], canonical[:, 2:4], canonical[:, 4:6], canonical[:, 6]
+        # Without trigonometry (whose last bits differ between numpy builds): an arc turning
+        # counter-clockwise passes to the right of its chord, at its radius from the centre.
+        chord = end - start
+        normal = np.column_stack([-chord[:, 1], chord[:, 0]])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            unit = normal / np.sqrt((normal * normal).sum(1))[:, None]
+            radius = np.sqrt(((start - centre) ** 2).sum(1))
+            on_arc = centre - (np.sign(sweep) * radius)[:, None] * unit
+        return np.where((sweep != 0)[:, None], on_arc, start + chord * 0.5)
 
     def _along(self, t: NDArray[np.float64]) -> NDArray[np.float64]:
         r = self.starts - np.nan_to_num(self.centres)
@@ -517,6 +526,35 @@ def limit_collection(
     return out
 
 
+def limit_document(
+    chosen: Any,
+    document: Any,
+    options: Options,
+    *,
+    progress: Progress | None = None,
+    report: Report | None = None,
+) -> None:
+    """Every curve of a document (``circlecut.formats``) as its limit arc spline, in place: each
+    ``Curve.arcs`` is set (``limit_collection``: a map's shared borders fitted once, the rings of
+    one geometry held valid) and its points become a polyline through the arcs, for the formats
+    that write arcs (SVG, DXF, G-code, WKT). The CLI's ``--arcs`` and the QGIS plugin do this."""
+    curves = document.curves
+    splines = limit_collection(
+        chosen,
+        [curve.array() for curve in curves],
+        [curve.closed for curve in curves],
+        options,
+        shared=document.shares_borders,
+        labels=[curve.where for curve in curves],
+        groups=[-2 - i if curve.group is None else curve.group for i, curve in enumerate(curves)],
+        progress=progress,
+        report=report,
+    )
+    for curve, spline in zip(curves, splines):
+        curve.arcs = spline
+        curve.points = spline.sample() if len(spline) else curve.array()
+
+
 #: The share of the tolerance within which arcs are checked for crossings, as polylines through them.
 SAMPLE_SHARE = 0.01
 
@@ -704,4 +742,4 @@ def polyline(points: ArrayLike, closed: bool) -> ArcSpline:
     return ArcSpline(pieces, closed and count > 0, tuple(range(0 if closed else 1, count)))
 
 
-__all__ = ["ArcSpline", "fit", "limit", "limit_collection", "polyline"]
+__all__ = ["ArcSpline", "fit", "limit", "limit_collection", "limit_document", "polyline"]

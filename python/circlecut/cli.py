@@ -25,7 +25,7 @@ from . import _native
 from ._checks import as_levels
 from ._native import __version__
 from .api import smooth_curves
-from .arcs import limit_collection
+from .arcs import limit_document
 from .errors import FormatError, InputError, InternalError, MissingDependencyError, TooManyPointsError, in_source
 from .formats import (
     FORMATS,
@@ -504,21 +504,7 @@ def _arcs(document: Any, chosen: Any, options: Options, target: str, progress: A
         raise InputError("--arcs needs --tolerance: the distance the arcs may keep from the limit curve")
     if options.levels is not None or options.max_segment is not None:
         raise InputError("--arcs fits the limit curve within --tolerance: give no --levels or --max-segment")
-    curves = document.curves
-    splines = limit_collection(
-        chosen,
-        [curve.array() for curve in curves],
-        [curve.closed for curve in curves],
-        options,
-        shared=document.shares_borders,
-        labels=[curve.where for curve in curves],
-        groups=[-2 - i if curve.group is None else curve.group for i, curve in enumerate(curves)],
-        progress=progress.update,
-        report=report,
-    )
-    for curve, spline in zip(curves, splines):
-        curve.arcs = spline
-        curve.points = spline.sample() if len(spline) else curve.array()
+    limit_document(chosen, document, options, progress=progress.update, report=report)
 
 
 def _smooth_dataset(args: argparse.Namespace, chosen: Any, options: Options) -> None:

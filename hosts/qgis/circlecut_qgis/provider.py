@@ -24,7 +24,8 @@ from qgis.core import (
 
 try:
     import circlecut
-    from circlecut.formats import wkt
+    import circlecut.arcs
+    from circlecut import formats
 except ImportError:  # said in the algorithm's error, where a user sees it
     circlecut = None
 
@@ -128,13 +129,33 @@ class _Base(QgsProcessingAlgorithm):
         features = list(source.getFeatures())
 
         def geometry(feature):
-            return json.loads(feature.geometry().asJson(17)) if feature.hasGeometry() else None
+            return _geojson(feature.geometry()) if feature.hasGeometry() else None
 
         data = {
             "type": "FeatureCollection",
             "features": [{"type": "Feature", "properties": {}, "geometry": geometry(f)} for f in features],
         }
         return features, data
+
+
+def _geojson(geometry):
+    """A QGIS geometry as GeoJSON, its coordinates exactly (``asJson`` rounds some in their last
+    digits, and the library's result would then differ from what it makes of the layer's file)."""
+
+    def xy(points):
+        return [[p.x(), p.y()] for p in points]
+
+    if not QgsWkbTypes.isCurvedType(geometry.wkbType()):
+        multi = geometry.isMultipart()
+        if geometry.type() == QgsWkbTypes.PolygonGeometry:
+            if multi:
+                return {"type": "MultiPolygon", "coordinates": [[xy(r) for r in p] for p in geometry.asMultiPolygon()]}
+            return {"type": "Polygon", "coordinates": [xy(r) for r in geometry.asPolygon()]}
+        if geometry.type() == QgsWkbTypes.LineGeometry:
+            if multi:
+                return {"type": "MultiLineString", "coordinates": [xy(line) for line in geometry.asMultiPolyline()]}
+            return {"type": "LineString", "coordinates": xy(geometry.asPolyline())}
+    return json.loads(geometry.asJson(17))
 
 
 class SmoothAlgorithm(_Base):
@@ -221,47 +242,32 @@ class ArcsAlgorithm(_Base):
         scheme, chosen = self.settings(parameters, context, levels=False)
         if "tolerance" not in chosen:
             raise QgsProcessingException("arcs need a tolerance: the distance they may keep from the limit curve")
-        chosen.pop("topology")
-        features, _ = self.collection(source)
+        features, data = self.collection(source)
+        # The library's own path, as `circlecut smooth map.geojson -o map.wkt --arcs` takes it: shared
+        # borders fitted once and held valid, one WKT geometry per feature with its holes.
+        settings = {k: chosen.pop(k) for k in list(chosen) if k in PARAMS}
+        document = formats.read(json.dumps(data), "geojson")
+        try:
+            circlecut.arcs.limit_document(circlecut.scheme(scheme, **settings), document, circlecut.Options(**chosen))
+            lines = formats.convert(document, "wkt").splitlines()
+        except circlecut.InputError as error:
+            raise QgsProcessingException(str(error)) from None
         curved = QgsWkbTypes.curveType(QgsWkbTypes.flatType(source.wkbType()))
-        if QgsWkbTypes.isMultiType(source.wkbType()):
+        multi = QgsWkbTypes.isMultiType(source.wkbType())
+        if multi:
             curved = QgsWkbTypes.multiType(curved)
         sink, dest = self.parameterAsSink(parameters, self.OUTPUT, context, source.fields(), curved, source.sourceCrs())
-        chosen_scheme = circlecut.scheme(scheme)
-        for feature in features:
+        for feature, text in zip(features, lines):
             out = QgsFeature(feature)
             if feature.hasGeometry():
-                try:
-                    out.setGeometry(QgsGeometry.fromWkt(_arcs_wkt(feature.geometry(), chosen_scheme, chosen)))
-                except circlecut.InputError as error:
-                    raise QgsProcessingException(f"feature {feature.id()}: {error}") from None
+                geometry = QgsGeometry.fromWkt(text)
+                if multi:
+                    geometry.convertToMultiType()
+                out.setGeometry(geometry)
             sink.addFeature(out, QgsFeatureSink.FastInsert)
+            if feedback.isCanceled():
+                break
         return {self.OUTPUT: dest}
-
-
-def _arcs_wkt(geometry, scheme, chosen):
-    """Every part's lines and rings as arcs, as curved WKT (circlecut's WKT writer)."""
-    import numpy as np
-
-    tolerance = chosen["tolerance"]
-    rest = {k: v for k, v in chosen.items() if k != "tolerance"}
-
-    def curve(points, closed):
-        p = np.array([[q.x(), q.y()] for q in points])
-        spline = scheme.arcs(p[:-1] if closed else p, tolerance, closed, **rest)
-        if len(spline):
-            return wkt.curve_text(spline)
-        return "(" + ", ".join(f"{x!r} {y!r}" for x, y in p.tolist()) + ")"  # no arcs: as it was
-
-    if geometry.type() == QgsWkbTypes.LineGeometry:
-        lines = geometry.asMultiPolyline() if geometry.isMultipart() else [geometry.asPolyline()]
-        parts = [curve(line, False) for line in lines]
-        if geometry.isMultipart():
-            return f"MULTICURVE({', '.join(parts)})"
-        return f"LINESTRING{parts[0]}" if parts[0].startswith("(") else parts[0]
-    polygons = geometry.asMultiPolygon() if geometry.isMultipart() else [geometry.asPolygon()]
-    parts = ["CURVEPOLYGON(" + ", ".join(curve(ring, True) for ring in polygon) + ")" for polygon in polygons]
-    return f"MULTISURFACE({', '.join(parts)})" if geometry.isMultipart() else parts[0]
 
 
 class CirclecutProvider(QgsProcessingProvider):
