@@ -141,7 +141,7 @@ class ArcSpline:
             unit = normal / np.sqrt((normal * normal).sum(1))[:, None]
             radius = np.sqrt(((start - centre) ** 2).sum(1))
             on_arc = centre - (np.sign(sweep) * radius)[:, None] * unit
-        return np.where((sweep != 0)[:, None], on_arc, start + chord * 0.5)
+        return np.asarray(np.where((sweep != 0)[:, None], on_arc, start + chord * 0.5), dtype=np.float64)
 
     def _along(self, t: NDArray[np.float64]) -> NDArray[np.float64]:
         r = self.starts - np.nan_to_num(self.centres)
