@@ -305,3 +305,12 @@ def slow_midpoints(prev, p, q, following, seconds=0.2):
 
     time.sleep(seconds)
     return np.stack([p, (p + q) / 2], 1)
+
+
+def wkt_arcs(line):
+    """Every arc a WKT geometry writes, as (its two ends either way, its midpoint), in its numbers."""
+    found = set()
+    for run in re.findall(r"CIRCULARSTRING\(([^()]*)\)", line):
+        points = [p.strip() for p in run.split(",")]
+        found |= {(frozenset([points[k], points[k + 2]]), points[k + 1]) for k in range(0, len(points) - 2, 2)}
+    return found

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 import circlecut
 from circlecut.arcs import ArcSpline
 from circlecut.paper import shapes as ex
-from support import JOINT, joint_allowance
+from support import JOINT, joint_allowance, wkt_arcs
 
 
 def _both_ways(spline: ArcSpline, curve: np.ndarray, closed: bool) -> float:
@@ -786,15 +786,7 @@ def test_topojson_to_wkt_writes_features_whose_shared_arcs_are_the_same_numbers(
     lines = out.read_text().splitlines()
     assert len(lines) == 2 and all(line.startswith("CURVEPOLYGON(") for line in lines)
 
-    def arcs(line):
-        """Every arc as (its ends either way, its midpoint), in the numbers written."""
-        found = set()
-        for run in re.findall(r"CIRCULARSTRING\(([^()]*)\)", line):
-            points = [p.strip() for p in run.split(",")]
-            found |= {(frozenset([points[k], points[k + 2]]), points[k + 1]) for k in range(0, len(points) - 2, 2)}
-        return found
-
-    shared = arcs(lines[0]) & arcs(lines[1])
+    shared = wkt_arcs(lines[0]) & wkt_arcs(lines[1])
     assert shared and all(float(mid.split()[0]) > 1 for _, mid in shared), "the bent border's arcs, alike"
     ends = {end for pair, _ in shared for end in pair}
     for end in ends:

@@ -11,7 +11,6 @@ import copy
 import dataclasses
 import functools
 import json
-import re
 import subprocess
 import sys
 from pathlib import Path
@@ -192,15 +191,6 @@ def test_us_counties_as_topojson_keep_every_border():
     assert not (valid_in & ~valid_out).any() and not (defect_out & ~defect_in).any()
 
 
-def _wkt_arcs(line):
-    """Every arc a WKT geometry writes, as (its two ends either way, its midpoint), in its numbers."""
-    found = set()
-    for run in re.findall(r"CIRCULARSTRING\(([^()]*)\)", line):
-        points = [p.strip() for p in run.split(",")]
-        found |= {(frozenset([points[k], points[k + 2]]), points[k + 1]) for k in range(0, len(points) - 2, 2)}
-    return found
-
-
 @pytest.mark.postgres
 def test_us_counties_as_wkt_arcs_stay_valid_and_write_shared_arcs_alike(tmp_path):
     """The counties' TopoJSON (3,231 counties, 56 states, the nation) written as WKT arcs within
@@ -222,7 +212,7 @@ def test_us_counties_as_wkt_arcs_stay_valid_and_write_shared_arcs_alike(tmp_path
     midpoints: dict[frozenset, set] = {}
     writers: dict[frozenset, int] = {}
     for line in lines["arcs"]:
-        for ends, mid in _wkt_arcs(line):
+        for ends, mid in support.wkt_arcs(line):
             midpoints.setdefault(ends, set()).add(mid)
             writers[ends] = writers.get(ends, 0) + 1
     shared = [ends for ends, count in writers.items() if count >= 2]

@@ -21,6 +21,7 @@ from __future__ import annotations
 import copy
 import json
 import numbers
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -218,24 +219,30 @@ class TopoDocument(Document):
             out[id(geometry)] = parts
         return out
 
-    def wkt(self) -> str:
-        """One WKT geometry per feature of the topology's objects (``formats.wkt``)."""
-        parts = self._geometry_parts()
+    def _as_geojson(self, coordinates: Callable[[Any, str], Any]) -> Callable[[Any], Any]:
+        """A GeoJSON geometry of a topology's geometry: points decoded, collections member by
+        member, a line's or polygon's coordinates as ``coordinates(geometry, kind)`` makes them."""
         transform = self._data.get("transform")
 
-        def as_geojson(geometry: Any) -> Any:
+        def convert(geometry: Any) -> Any:
             if not isinstance(geometry, dict) or geometry.get("type") is None:
                 return None
             kind = geometry["type"]
             if kind == "GeometryCollection":
-                return {"type": kind, "geometries": [as_geojson(g) for g in geometry["geometries"]]}
+                return {"type": kind, "geometries": [convert(g) for g in geometry["geometries"]]}
             if kind in ("Point", "MultiPoint"):
-                coordinates = copy.deepcopy(geometry.get("coordinates"))
+                points = copy.deepcopy(geometry.get("coordinates"))
                 if transform:
-                    coordinates = _decoded_position(coordinates, transform, kind == "MultiPoint")
-                return {"type": kind, "coordinates": coordinates}
-            return {"type": kind, "coordinates": _nest_positions(parts[id(geometry)], geometry)}
+                    points = _decoded_position(points, transform, kind == "MultiPoint")
+                return {"type": kind, "coordinates": points}
+            return {"type": kind, "coordinates": coordinates(geometry, kind)}
 
+        return convert
+
+    def wkt(self) -> str:
+        """One WKT geometry per feature of the topology's objects (``formats.wkt``)."""
+        parts = self._geometry_parts()
+        as_geojson = self._as_geojson(lambda geometry, kind: _nest_positions(parts[id(geometry)], geometry))
         lines = []
         for i, geometry in enumerate(_object_geometries(self._data["objects"])):
             try:
@@ -268,22 +275,12 @@ class TopoDocument(Document):
             return out
 
         parts = {id(g): rings for g, rings, _, _ in self._parts}
-        transform = self._data.get("transform")
 
-        def convert(geometry: Any) -> Any:
-            if not isinstance(geometry, dict) or geometry.get("type") is None:
-                return None
-            kind = geometry["type"]
-            if kind == "GeometryCollection":
-                return {"type": kind, "geometries": [convert(g) for g in geometry["geometries"]]}
-            if kind in ("Point", "MultiPoint"):
-                coordinates = copy.deepcopy(geometry.get("coordinates"))
-                if transform:
-                    coordinates = _decoded_position(coordinates, transform, kind == "MultiPoint")
-                return {"type": kind, "coordinates": coordinates}
+        def coordinates(geometry: Any, kind: str) -> Any:
             flat = rings_of(parts[id(geometry)], kind in ("Polygon", "MultiPolygon"))
-            return {"type": kind, "coordinates": _nest_positions(flat, geometry)}
+            return _nest_positions(flat, geometry)
 
+        convert = self._as_geojson(coordinates)
         for geometry in _object_geometries(self._data["objects"]):
             feature: dict[str, Any] = {"type": "Feature", "properties": copy.deepcopy(geometry.get("properties", {}))}
             if "id" in geometry:
