@@ -612,15 +612,22 @@ def _held_valid(
         return _stroked(spline.reversed())[::-1]
 
     count = len(units)
+    # The arcs as a polyline within SAMPLE_SHARE of them; and as PostGIS strokes them, either way
+    # (neighbours run a shared border in opposite directions), each unit's two strokes being two
+    # curves of its group that are not compared with each other. Made again only where a unit changed.
+    checks = [(fine,), (_stroked, backward)]
+    lines = [
+        [stroke(s) if len(s) else u.points for stroke in strokes for s, u in zip(splines, units)] for strokes in checks
+    ]
 
     def found(changed: NDArray[np.bool_] | None = None) -> set[tuple[int, int]]:
-        # The arcs as a polyline within SAMPLE_SHARE of them; and as PostGIS strokes them, either
-        # way (neighbours run a shared border in opposite directions), each unit's two strokes
-        # being two curves of its group that are not compared with each other.
         pairs: set[tuple[int, int]] = set()
-        for strokes in ((fine,), (_stroked, backward)):
-            lines = [stroke(s) if len(s) else u.points for stroke in strokes for s, u in zip(splines, units)]
-            made = Ragged.of(lines)
+        for strokes, made_lines in zip(checks, lines):
+            if changed is not None:
+                for k in np.flatnonzero(changed).tolist():
+                    for m, stroke in enumerate(strokes):
+                        made_lines[m * count + k] = stroke(splines[k]) if len(splines[k]) else units[k].points
+            made = Ragged.of(made_lines)
             many = len(strokes)
             done = _native.crossings(
                 made.coords,
