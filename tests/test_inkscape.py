@@ -168,3 +168,25 @@ def test_inkscape_renders_the_smoothed_drawing(tmp_path):
     )
     assert rendered.returncode == 0 and picture.stat().st_size > 5000, rendered.stderr
     assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_arcs_are_the_library_s_arcs_of_the_same_path_piece_by_piece(tmp_path):
+    """Chaikin's limit of the triangle (not a circle: many arcs), as the extension writes it, against
+    the library's arcs of the same corners in the same units (svgelements' px): the same pieces, each
+    arc's end and radius the library's, to rounding."""
+    source = tmp_path / "drawing.svg"
+    source.write_text(DRAWING)
+    done = run(source, "--scheme=chaikin", "--tolerance=0.01", "--arcs=true", "--id=triangle")
+    assert done.returncode == 0, done.stderr
+    written = [s for s in paths(done.stdout)["triangle"] if not isinstance(s, (svgelements.Move, svgelements.Close))]
+    px = 96 / 25.4  # a document unit is a millimetre; svgelements measures in px
+    corners = np.array(nodes(paths(DRAWING)["triangle"])[0][0], dtype=float)
+    spline = circlecut.scheme("chaikin").arcs(corners, 0.01 * px, closed=True)
+    assert len(written) == len(spline) > 4
+    scale = np.abs(corners).max()
+    for segment, k in zip(written, range(len(spline))):
+        assert isinstance(segment, svgelements.Arc) == bool(spline.is_arc[k])
+        end = np.array([segment.end.x, segment.end.y])
+        assert np.abs(end - spline.ends[k]).max() <= 1e-9 * scale
+        if spline.is_arc[k]:
+            assert abs(segment.rx - spline.radii[k]) <= 1e-9 * scale
